@@ -4,15 +4,12 @@
 
 #include <Eigen/SparseLU>
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
-#include <mutex>
 #include <numbers>
 #include <stdexcept>
-#include <thread>
 
 #include "raildyn/core/error.hpp"
+#include "raildyn/core/parallel.hpp"
 
 namespace raildyn {
 
@@ -83,51 +80,31 @@ std::vector<Eigen::MatrixXcd> track_receptances(const Track& track, const std::v
 
   const DynamicStiffness shared(track);
   std::vector<Eigen::MatrixXcd> out(f.size());
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
 
   // Each worker: its own copy of D and its own LU with the symbolic analysis
   // done once; then any frequency it takes is factorised from scratch
   // numerically, so the result does not depend on which worker computed it.
-  auto worker = [&]() {
-    try {
-      DynamicStiffness d = shared;
-      Eigen::SparseLU<ComplexSparse, Eigen::COLAMDOrdering<int>> lu;
-      lu.analyzePattern(d.d);
-      for (std::size_t k = next++; k < f.size() && !stop; k = next++) {
-        d.set(2 * std::numbers::pi * f[k]);
-        lu.factorize(d.d);
-        if (lu.info() != Eigen::Success)
-          throw NumericalError(fmt::format("track receptance: singular dynamic stiffness at f = {} Hz", f[k]));
-        const Eigen::MatrixXcd u = lu.solve(load);
-        Eigen::MatrixXcd a(ne, nr);
-        for (int i = 0; i < ne; ++i)
-          for (int j = 0; j < nr; ++j) {
-            Complex r = 0;
-            for (int q = 0; q < 4; ++q)
-              if (pr[j].dofs[q] >= 0) r += pr[j].w[q] * u(pr[j].dofs[q], i);
-            a(i, j) = r + bubble(i, j);  // exact static deflection inside a loaded element
-          }
-        out[k] = std::move(a);
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-      stop = true;
+  parallel_workers(f.size(), 1, threads, [&](const auto& claim) {
+    DynamicStiffness d = shared;
+    Eigen::SparseLU<ComplexSparse, Eigen::COLAMDOrdering<int>> lu;
+    lu.analyzePattern(d.d);
+    for (std::size_t k = 0, end = 0; claim(k, end);) {
+      d.set(2 * std::numbers::pi * f[k]);
+      lu.factorize(d.d);
+      if (lu.info() != Eigen::Success)
+        throw NumericalError(fmt::format("track receptance: singular dynamic stiffness at f = {} Hz", f[k]));
+      const Eigen::MatrixXcd u = lu.solve(load);
+      Eigen::MatrixXcd a(ne, nr);
+      for (int i = 0; i < ne; ++i)
+        for (int j = 0; j < nr; ++j) {
+          Complex r = 0;
+          for (int q = 0; q < 4; ++q)
+            if (pr[j].dofs[q] >= 0) r += pr[j].w[q] * u(pr[j].dofs[q], i);
+          a(i, j) = r + bubble(i, j);  // exact static deflection inside a loaded element
+        }
+      out[k] = std::move(a);
     }
-  };
-  const int workers = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(f.size(), 1)));
-  if (workers <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    pool.reserve(static_cast<std::size_t>(workers));
-    for (int t = 0; t < workers; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-  }
-  if (failure) std::rethrow_exception(failure);
+  });
   return out;
 }
 

@@ -3,15 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
-#include <mutex>
 #include <numbers>
 #include <stdexcept>
-#include <thread>
 
 #include "raildyn/core/error.hpp"
+#include "raildyn/core/parallel.hpp"
 #include "raildyn/solver/frequency_response.hpp"
 #include "raildyn/solver/periodic_track.hpp"
 
@@ -23,37 +20,6 @@ using Complex = std::complex<double>;
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument(what);
-}
-
-/// Runs body(begin, end) over [0, n) in chunks of `chunk` shared by `threads`
-/// workers; the first exception is rethrown after all workers stopped.
-template <class Body>
-void parallel_chunks(std::size_t n, std::size_t chunk, int threads, const Body& body) {
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto worker = [&]() {
-    try {
-      for (std::size_t b = next.fetch_add(chunk); b < n && !stop; b = next.fetch_add(chunk))
-        body(b, std::min(n, b + chunk));
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-      stop = true;
-    }
-  };
-  const std::size_t chunks = (n + chunk - 1) / chunk;
-  const int workers = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(chunks, 1)));
-  if (workers <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    pool.reserve(static_cast<std::size_t>(workers));
-    for (int t = 0; t < workers; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-  }
-  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace
