@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -144,3 +145,42 @@ TEST(DecayRate, MatchesLeastAttenuatedWaveWhereItDominates) {
 }
 
 }  // namespace
+
+/// The simulated roving-hammer measurement (time domain, one Newmark hammer
+/// test per hit position, U/F by DFT) against the frequency-domain decay rate
+/// of the same finite track (exact harmonic solution): they differ only by
+/// Newmark's period elongation (ωΔt)²/12 and the record truncation, so they
+/// agree closely in every band and the difference shrinks with Δt.
+TEST(DecayRate, RovingHammerTestMatchesFrequencyDomain) {
+  const TrackSpec spec = raildyn::testing::diff_track_a(60, 4);
+  const Track track(spec);
+  std::vector<double> d = en15461_distances(kSpacing);
+  d.resize(17);                                // 0 … 16 L (10.4 m): the range fits on the 39 m track
+  const auto bands = third_octaves(-10, 1);    // 100 Hz … 1.25 kHz
+  const double x0 = 10.5 * kSpacing;           // a mid-span 6.8 m from the left end
+  const DecayRate direct = track_decay_rate(track, x0, d, bands, 10, 2);
+
+  HammerOptions h;
+  h.duration = 0.1;                            // long enough: the records have decayed (truncation error < dt error)
+  h.pulse_duration = 2e-4;                     // valid band (|F| ≥ 0.1 |F(0)|) up to ≈ 6.5 kHz
+  h.time_step = 4e-5;
+  const DecayRate coarse = roving_decay_rate(track, x0, d, bands, 10, h, 2);
+  h.time_step = 2e-5;
+  const DecayRate fine = roving_decay_rate(track, x0, d, bands, 10, h, 2);
+  ASSERT_EQ(fine.rate.size(), bands.size());
+  double err_coarse = 0, err_fine = 0;
+  for (std::size_t b = 0; b < bands.size(); ++b) {
+    const double ef = std::abs(fine.rate[b] - direct.rate[b]) / direct.rate[b];
+    const double ec = std::abs(coarse.rate[b] - direct.rate[b]) / direct.rate[b];
+    EXPECT_LT(ef, 0.02) << "band " << b << ": roving " << fine.rate[b] << " vs direct " << direct.rate[b];
+    err_fine = std::max(err_fine, ef);
+    err_coarse = std::max(err_coarse, ec);
+  }
+  EXPECT_LT(err_fine, 0.5 * err_coarse) << "the roving estimate must converge with the time step";
+  std::printf("roving vs direct: max relative DR difference %.4f at dt = 4e-5 s, %.4f at 2e-5 s\n", err_coarse,
+              err_fine);
+
+  // A band above the pulse's valid band is refused, not silently wrong.
+  h.pulse_duration = 2e-3;                     // valid band only up to ≈ 650 Hz
+  EXPECT_THROW(roving_decay_rate(track, x0, d, bands, 10, h, 2), std::invalid_argument);
+}

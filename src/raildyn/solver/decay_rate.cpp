@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <stdexcept>
 
+#include "raildyn/core/parallel.hpp"
 #include "raildyn/solver/frequency_response.hpp"
 
 namespace raildyn {
@@ -122,6 +124,41 @@ DecayRate infinite_track_decay_rate(const PeriodicTrack& track, double x_excitat
   for (std::size_t k = 0; k < f.size(); ++k)
     for (std::size_t n = 0; n < xr.size(); ++n)
       a2[k][n] = std::norm(alpha(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n)));
+  return reduce(distances, bands, per_band, f, a2);
+}
+
+DecayRate roving_decay_rate(const Track& track, double x_sensor, const std::vector<double>& distances,
+                            const std::vector<FrequencyBand>& bands, int per_band, const HammerOptions& hammer,
+                            int threads) {
+  check_distances(distances, "roving_decay_rate");
+  check_bands(bands, per_band, "roving_decay_rate");
+  const std::vector<double> f = all_frequencies(bands, per_band);
+  std::vector<std::vector<double>> a2(f.size(), std::vector<double>(distances.size()));
+  // One hit position per item; each writes only its own column of a2.
+  parallel_chunks(distances.size(), 1, threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t n = begin; n < end; ++n) {
+      const HammerTestResult r = simulated_hammer_test(track, x_sensor + distances[n], {x_sensor}, hammer);
+      for (const auto& [lo, hi] : bands)
+        if (hi > r.valid_band)
+          throw std::invalid_argument(fmt::format(
+              "roving_decay_rate: the band up to {:.4g} Hz lies above the valid band of the hammer pulse ({:.4g} Hz, "
+              "where |F| falls below {} of |F(0)|): use a shorter pulse",
+              hi, r.valid_band, hammer.valid_fraction));
+      const std::vector<double>& F = r.force;
+      const std::vector<double>& u = r.displacement[0];
+      for (std::size_t k = 0; k < f.size(); ++k) {
+        // U(f)/F(f) by direct DFT at f (the Δt factors cancel); the phasor is
+        // advanced by one rotation per sample.
+        const std::complex<double> step = std::polar(1.0, -2 * std::numbers::pi * f[k] * r.time_step);
+        std::complex<double> e = 1, sf = 0, su = 0;
+        for (std::size_t i = 0; i < F.size(); ++i, e *= step) {
+          sf += F[i] * e;
+          su += u[i] * e;
+        }
+        a2[k][n] = std::norm(su / sf);
+      }
+    }
+  });
   return reduce(distances, bands, per_band, f, a2);
 }
 

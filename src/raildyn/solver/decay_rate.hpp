@@ -24,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include "raildyn/solver/hammer_test.hpp"
 #include "raildyn/solver/periodic_track.hpp"
 #include "raildyn/track/track.hpp"
 
@@ -70,5 +71,24 @@ DecayRate track_decay_rate(const Track& track, double x_excitation, const std::v
 DecayRate infinite_track_decay_rate(const PeriodicTrack& track, double x_excitation,
                                     const std::vector<double>& distances, const std::vector<FrequencyBand>& bands,
                                     int per_band = 10);
+
+/// Simulated roving-hammer measurement on the finite FE track, as EN 15461
+/// is carried out on site: the accelerometer stays at x_sensor, the hammer
+/// hits the rail at x_sensor + d_n, one time-domain hammer test per position
+/// (simulated_hammer_test with `hammer`, its default half-sine pulse unless
+/// force histories are given), and A(d_n; f) = U(f)/F(f) is the ratio of the
+/// Fourier transforms of the recorded rail displacement and the force,
+/// evaluated at the same band frequencies as track_decay_rate (a direct DFT
+/// of the records, not the FFT bins), so both estimates weigh the bands
+/// alike. By reciprocity A(d_n) equals the transfer receptance from x_sensor
+/// to x_sensor + d_n, so the result approaches track_decay_rate as Δt → 0 and
+/// the record length grows (Newmark's period elongation (ωΔt)²/12 and the
+/// truncation of the record are the only differences). Hits run in parallel
+/// on `threads`. @throws std::invalid_argument if a band reaches above the
+/// valid band of the pulse or for the errors of track_decay_rate and
+/// simulated_hammer_test.
+DecayRate roving_decay_rate(const Track& track, double x_sensor, const std::vector<double>& distances,
+                            const std::vector<FrequencyBand>& bands, int per_band, const HammerOptions& hammer,
+                            int threads = 1);
 
 }  // namespace raildyn
