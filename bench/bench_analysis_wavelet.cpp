@@ -1,7 +1,7 @@
 // Benchmarks of the continuous wavelet transform (never asserted: the machine is
 // shared). 10^6 samples at fs = 10 kHz (100 s of a wheel–rail force-like signal),
 // 100 log-spaced frequencies 10 Hz … 2 kHz (the range of seed 001, Fig. 4).
-// Each benchmark runs 3 repetitions of one iteration and prints mean/median/stddev.
+// Each benchmark runs 5 repetitions of one iteration and prints mean/median/stddev.
 //
 //   build/bench/bench_analysis_wavelet [--benchmark_filter=PowerOnly]
 #include <benchmark/benchmark.h>
@@ -64,7 +64,7 @@ void CwtPowerOnly(benchmark::State& state) {
   }
   set_counters(state, r);
 }
-BENCHMARK(CwtPowerOnly)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+BENCHMARK(CwtPowerOnly)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5);
 
 /// Same, decimated in time by m = state.range(0) (exact sub-sampling; cost and memory / m).
 void CwtPowerOnlyDecimated(benchmark::State& state) {
@@ -77,7 +77,7 @@ void CwtPowerOnlyDecimated(benchmark::State& state) {
   }
   set_counters(state, r);
 }
-BENCHMARK(CwtPowerOnlyDecimated)->Arg(4)->Arg(10)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+BENCHMARK(CwtPowerOnlyDecimated)->Arg(4)->Arg(10)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5);
 
 /// Streaming global wavelet spectrum (nothing N_f × N stored).
 void CwtVisitGlobalSpectrum(benchmark::State& state) {
@@ -92,7 +92,7 @@ void CwtVisitGlobalSpectrum(benchmark::State& state) {
     benchmark::DoNotOptimize(global.data());
   }
 }
-BENCHMARK(CwtVisitGlobalSpectrum)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+BENCHMARK(CwtVisitGlobalSpectrum)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5);
 
 /// Complex coefficients and power of 10^5 samples (0.1 × the record: 240 MB for 10^6).
 void CwtCoefficients1e5(benchmark::State& state) {
@@ -104,7 +104,7 @@ void CwtCoefficients1e5(benchmark::State& state) {
   }
   set_counters(state, r);
 }
-BENCHMARK(CwtCoefficients1e5)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+BENCHMARK(CwtCoefficients1e5)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5);
 
 }  // namespace
 

@@ -14,83 +14,94 @@ int half_bandwidth(const Eigen::SparseMatrix<double>& A) {
   return b;
 }
 
-SymmetricBand::SymmetricBand(const Eigen::SparseMatrix<double>& A, int bandwidth)
-    : n_(static_cast<int>(A.rows())), b_(bandwidth < 0 ? half_bandwidth(A) : bandwidth) {
-  band_.setZero(b_ + 1, n_);
+namespace {
+
+/// The lower band of A, (b + 1) × n, column j: band(k, j) = A(j + k, j).
+Eigen::MatrixXd lower_band(const Eigen::SparseMatrix<double>& A, int b) {
+  const int n = static_cast<int>(A.rows());
+  Eigen::MatrixXd band = Eigen::MatrixXd::Zero(b + 1, n);
   // Column-major sparse: column j, rows i ≥ j are the lower band.
   for (int j = 0; j < A.outerSize(); ++j)
     for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it) {
       const int i = static_cast<int>(it.row());
-      if (i >= j && i - j <= b_) band_(i - j, j) += it.value();
+      if (i >= j && i - j <= b) band(i - j, j) += it.value();
     }
+  return band;
+}
+
+}  // namespace
+
+SymmetricBand::SymmetricBand(const Eigen::SparseMatrix<double>& A, int bandwidth)
+    : n_(static_cast<int>(A.rows())), b_(bandwidth < 0 ? half_bandwidth(A) : bandwidth) {
+  diag_ = lower_band(A, b_).transpose();
 }
 
 double SymmetricBand::operator()(int i, int j) const {
   if (i < j) std::swap(i, j);
-  return i - j <= b_ ? band_(i - j, j) : 0.0;
+  return i - j <= b_ ? diag_(j, i - j) : 0.0;
 }
 
 namespace {
 
-/// y = A x for the lower band a (column-wise, leading dimension b + 1); B as in band_solve.
+/// y = A x for A stored by diagonals (d + k n = diagonal k, zero-padded at its
+/// end); B > 0: the half-bandwidth at compile time, B = 0: `b_runtime`.
 template <int B>
-void band_multiply(const double* a, int n, int b_runtime, const double* x, double* y) {
+void band_multiply(const double* d, int n, int b_runtime, const double* x, double* y) {
   const int b = B > 0 ? B : b_runtime;
-  const int ld = b + 1;
-  for (int i = 0; i < n; ++i) y[i] = 0.0;
-  const int interior = n - b;
-  int j = 0;
-  for (; j < interior; ++j) {
-    const double* col = a + static_cast<std::ptrdiff_t>(j) * ld;
-    const double xj = x[j];
-    double sum = col[0] * xj;
+  // Row i with the band clipped to [0, n).
+  auto edge_row = [&](int i) {
+    double s = d[i] * x[i];
+    for (int k = 1; k <= b; ++k) {
+      if (i + k < n) s += d[static_cast<std::ptrdiff_t>(k) * n + i] * x[i + k];
+      if (i - k >= 0) s += d[static_cast<std::ptrdiff_t>(k) * n + i - k] * x[i - k];
+    }
+    y[i] = s;
+  };
+  const int lo = std::min(b, n), hi = std::max(lo, n - b);
+  for (int i = 0; i < lo; ++i) edge_row(i);
+  // Interior rows: the whole band lies inside; independent rows, so the
+  // compiler vectorises this loop across i.
+  for (int i = lo; i < hi; ++i) {
+    double s = d[i] * x[i];
     for (int k = 1; k <= (B > 0 ? B : b); ++k) {
-      sum += col[k] * x[j + k];  // row j, column j + k (upper, by symmetry)
-      y[j + k] += col[k] * xj;   // row j + k, column j
+      const double* dk = d + static_cast<std::ptrdiff_t>(k) * n;
+      s += dk[i] * x[i + k] + dk[i - k] * x[i - k];
     }
-    y[j] += sum;
+    y[i] = s;
   }
-  for (; j < n; ++j) {
-    const double* col = a + static_cast<std::ptrdiff_t>(j) * ld;
-    const double xj = x[j];
-    double sum = col[0] * xj;
-    for (int k = 1; k < n - j; ++k) {
-      sum += col[k] * x[j + k];
-      y[j + k] += col[k] * xj;
-    }
-    y[j] += sum;
-  }
+  for (int i = hi; i < n; ++i) edge_row(i);
 }
 
 }  // namespace
 
 void SymmetricBand::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
   y.resize(n_);
-  const double* a = band_.data();
+  const double* d = diag_.data();
   switch (b_) {
-    case 1: return band_multiply<1>(a, n_, b_, x.data(), y.data());
-    case 2: return band_multiply<2>(a, n_, b_, x.data(), y.data());
-    case 3: return band_multiply<3>(a, n_, b_, x.data(), y.data());
-    case 4: return band_multiply<4>(a, n_, b_, x.data(), y.data());
-    case 5: return band_multiply<5>(a, n_, b_, x.data(), y.data());
-    case 6: return band_multiply<6>(a, n_, b_, x.data(), y.data());
-    case 7: return band_multiply<7>(a, n_, b_, x.data(), y.data());
-    case 8: return band_multiply<8>(a, n_, b_, x.data(), y.data());
-    default: return band_multiply<0>(a, n_, b_, x.data(), y.data());
+    case 1: return band_multiply<1>(d, n_, b_, x.data(), y.data());
+    case 2: return band_multiply<2>(d, n_, b_, x.data(), y.data());
+    case 3: return band_multiply<3>(d, n_, b_, x.data(), y.data());
+    case 4: return band_multiply<4>(d, n_, b_, x.data(), y.data());
+    case 5: return band_multiply<5>(d, n_, b_, x.data(), y.data());
+    case 6: return band_multiply<6>(d, n_, b_, x.data(), y.data());
+    case 7: return band_multiply<7>(d, n_, b_, x.data(), y.data());
+    case 8: return band_multiply<8>(d, n_, b_, x.data(), y.data());
+    default: return band_multiply<0>(d, n_, b_, x.data(), y.data());
   }
 }
 
 BandedCholesky::BandedCholesky(const Eigen::SparseMatrix<double>& A) { compute(A); }
 
 void BandedCholesky::compute(const Eigen::SparseMatrix<double>& A) {
-  static_cast<SymmetricBand&>(*this) = SymmetricBand(A);
+  n_ = static_cast<int>(A.rows());
+  b_ = half_bandwidth(A);
+  band_ = lower_band(A, b_);
   ok_ = true;
-  inv_diag_.resize(n_);
   const int ld = b_ + 1;
   double* a = band_.data();
   const Eigen::VectorXd diagonal = band_.row(0).transpose();
-  // Right-looking band Cholesky: column j is scaled, then it updates the
-  // trailing (b × b) triangle.
+  // Right-looking band LDLᵀ: column j gives D(j) and L(·, j), then updates the
+  // trailing (b × b) triangle: A(j+m, j+k) −= L(j+m, j) D(j) L(j+k, j).
   for (int j = 0; j < n_; ++j) {
     double* col = a + static_cast<std::ptrdiff_t>(j) * ld;
     const double d = col[0];
@@ -100,56 +111,75 @@ void BandedCholesky::compute(const Eigen::SparseMatrix<double>& A) {
       ok_ = false;
       return;
     }
-    const double l = std::sqrt(d);
-    col[0] = l;
-    inv_diag_[j] = 1.0 / l;
     const int kmax = std::min(b_, n_ - 1 - j);
-    for (int k = 1; k <= kmax; ++k) col[k] *= inv_diag_[j];
     for (int k = 1; k <= kmax; ++k) {
       double* target = a + static_cast<std::ptrdiff_t>(j + k) * ld;  // column j + k
-      const double lk = col[k];
-      for (int m = k; m <= kmax; ++m) target[m - k] -= col[m] * lk;
+      const double lk = col[k] / d;
+      for (int m = k; m <= kmax; ++m) target[m - k] -= col[m] * lk;  // col[m] = L(j+m, j) D(j)
     }
+    for (int k = 1; k <= kmax; ++k) col[k] /= d;
+    col[0] = 1.0 / d;
   }
 }
 
-void BandedCholesky::solve_in_place(Eigen::VectorXd& x) const { solve_column(x.data()); }
-
 namespace {
 
-/// Forward and backward substitution with the half-bandwidth B known at
-/// compile time (the inner loops unroll); B = 0 means "runtime b".
+/// Solves L D Lᵀ x = rhs in place (x holds rhs on entry), B as in band_multiply.
+/// a: the factor, (b + 1) per column, a[j ld] = 1/D(j), a[j ld + k] = L(j+k, j).
 template <int B>
-void band_solve(const double* a, const double* inv_diag, int n, int b_runtime, double* x) {
+void band_solve(const double* a, int n, int b_runtime, double* x) {
   const int b = B > 0 ? B : b_runtime;
   const int ld = b + 1;
-  const int interior = n - b;  // columns with a full band below the diagonal
-  // L y = x (column-oriented: contiguous axpy).
+  auto col = [&](int j) { return a + static_cast<std::ptrdiff_t>(j) * ld; };
+  // Rows with the whole band inside the matrix use the register window.
+  const int interior = B > 0 ? std::max(0, n - B) : 0;
+
+  // Forward, L y = rhs, by columns: y_j is final once columns < j are done,
+  // then x_{j+k} −= L(j+k, j) y_j. w[k] holds the pending x_{j+k}.
   int j = 0;
-  for (; j < interior; ++j) {
-    const double* col = a + static_cast<std::ptrdiff_t>(j) * ld;
-    const double yj = x[j] * inv_diag[j];
-    x[j] = yj;
-    for (int k = 1; k <= (B > 0 ? B : b); ++k) x[j + k] -= col[k] * yj;
+  if constexpr (B > 0) {
+    if (interior > 0) {
+      double w[B];
+      for (int k = 0; k < B; ++k) w[k] = x[k];
+      for (; j < interior; ++j) {
+        const double* l = col(j);
+        const double y = w[0];
+        x[j] = y;
+        for (int k = 1; k < B; ++k) w[k - 1] = w[k] - l[k] * y;
+        w[B - 1] = x[j + B] - l[B] * y;
+      }
+      for (int k = 0; k < B; ++k) x[j + k] = w[k];
+    }
   }
   for (; j < n; ++j) {
-    const double* col = a + static_cast<std::ptrdiff_t>(j) * ld;
-    const double yj = x[j] * inv_diag[j];
-    x[j] = yj;
-    for (int k = 1; k < n - j; ++k) x[j + k] -= col[k] * yj;
+    const double* l = col(j);
+    const double y = x[j];
+    for (int k = 1; k < std::min(ld, n - j); ++k) x[j + k] -= l[k] * y;
   }
-  // Lᵀ z = y (row of Lᵀ = column of L: contiguous dot).
-  for (j = n - 1; j >= interior && j >= 0; --j) {
-    const double* col = a + static_cast<std::ptrdiff_t>(j) * ld;
-    double s = x[j];
-    for (int k = 1; k < n - j; ++k) s -= col[k] * x[j + k];
-    x[j] = s * inv_diag[j];
+
+  // Backward, Lᵀ x = D⁻¹ y, by rows of Lᵀ: x_j = y_j / D(j) − Σ_k L(j+k, j) x_{j+k}.
+  for (j = n - 1; j >= interior; --j) {
+    const double* l = col(j);
+    double s = x[j] * l[0];
+    for (int k = 1; k < std::min(ld, n - j); ++k) s -= l[k] * x[j + k];
+    x[j] = s;
   }
-  for (; j >= 0; --j) {
-    const double* col = a + static_cast<std::ptrdiff_t>(j) * ld;
-    double s = x[j];
-    for (int k = 1; k <= (B > 0 ? B : b); ++k) s -= col[k] * x[j + k];
-    x[j] = s * inv_diag[j];
+  if constexpr (B > 0) {
+    if (interior > 0) {
+      double w[B];  // w[k − 1] = x_{j+k}
+      for (int k = 1; k <= B; ++k) w[k - 1] = x[j + k];
+      for (; j >= 0; --j) {
+        const double* l = col(j);
+        // The newest value x_{j+1} enters last: the row-to-row dependency is one
+        // multiply and one subtraction.
+        double s = x[j] * l[0];
+        for (int k = B; k >= 2; --k) s -= l[k] * w[k - 1];
+        s -= l[1] * w[0];
+        x[j] = s;
+        for (int k = B - 1; k >= 1; --k) w[k] = w[k - 1];
+        w[0] = s;
+      }
+    }
   }
 }
 
@@ -157,17 +187,16 @@ void band_solve(const double* a, const double* inv_diag, int n, int b_runtime, d
 
 void BandedCholesky::solve_column(double* x) const {
   const double* a = band_.data();
-  const double* d = inv_diag_.data();
   switch (b_) {
-    case 1: return band_solve<1>(a, d, n_, b_, x);
-    case 2: return band_solve<2>(a, d, n_, b_, x);
-    case 3: return band_solve<3>(a, d, n_, b_, x);
-    case 4: return band_solve<4>(a, d, n_, b_, x);
-    case 5: return band_solve<5>(a, d, n_, b_, x);
-    case 6: return band_solve<6>(a, d, n_, b_, x);
-    case 7: return band_solve<7>(a, d, n_, b_, x);
-    case 8: return band_solve<8>(a, d, n_, b_, x);
-    default: return band_solve<0>(a, d, n_, b_, x);
+    case 1: return band_solve<1>(a, n_, b_, x);
+    case 2: return band_solve<2>(a, n_, b_, x);
+    case 3: return band_solve<3>(a, n_, b_, x);
+    case 4: return band_solve<4>(a, n_, b_, x);
+    case 5: return band_solve<5>(a, n_, b_, x);
+    case 6: return band_solve<6>(a, n_, b_, x);
+    case 7: return band_solve<7>(a, n_, b_, x);
+    case 8: return band_solve<8>(a, n_, b_, x);
+    default: return band_solve<0>(a, n_, b_, x);
   }
 }
 

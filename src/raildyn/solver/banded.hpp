@@ -1,15 +1,21 @@
 #pragma once
 /// @file
-/// Symmetric banded matrices in LAPACK-style lower band storage: the Cholesky
-/// factorisation of the Newmark effective stiffness and the mass-matrix
-/// product, the two O(n) kernels of a time step.
+/// Symmetric banded matrices: the LDLᵀ factorisation of the Newmark effective
+/// stiffness and the mass-matrix product, the two O(n) kernels of a time step.
 ///
 /// The track's DOFs are numbered along the rail (track.hpp), so K̂ = K + a₁C
-/// + a₀M has a small half-bandwidth b (≈ 4–6) and its Cholesky factor has no
-/// fill-in outside the band. Storing the band densely, column by column
-/// (column j holds A(j, j) … A(j + b, j) contiguously), turns the forward and
-/// backward substitutions into short contiguous loops without index
-/// indirection — about half the work of a general sparse LDLᵀ solve.
+/// + a₀M has a small half-bandwidth b (4 for DIFF track A, 6 for track B) and
+/// its factor has no fill-in outside the band. Both kernels keep the band
+/// dense, without index indirection, and have the common bandwidths compiled
+/// in (the inner loops over the band unroll):
+///  - the product y = A x stores A by diagonals (each diagonal contiguous), so
+///    the loop over rows vectorises;
+///  - the factor L (unit lower triangular, A = L D Lᵀ) is stored column by
+///    column; the substitutions keep the b values they are working on in
+///    registers (a sliding window), so each row costs b multiply–adds and one
+///    load of its band, and the chain from one row to the next is a single
+///    multiply and subtract (no division or scaling by the pivot on the chain:
+///    that is why LDLᵀ rather than L Lᵀ).
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
@@ -19,7 +25,7 @@ namespace raildyn {
 /// Largest |i − j| over the stored entries of A.
 int half_bandwidth(const Eigen::SparseMatrix<double>& A);
 
-/// A symmetric band matrix, lower band stored column-wise.
+/// A symmetric band matrix, stored by diagonals.
 class SymmetricBand {
  public:
   SymmetricBand() = default;
@@ -35,14 +41,16 @@ class SymmetricBand {
   /// y = A x (y is overwritten; no allocation if y has the right size).
   void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const;
 
- protected:
+ private:
   int n_ = 0, b_ = 0;
-  Eigen::MatrixXd band_;  // (b + 1) × n: band_(k, j) = A(j + k, j)
+  // n × (b + 1), column k = diagonal k: diag_(i, k) = A(i + k, i) = A(i, i + k),
+  // zero for i + k ≥ n.
+  Eigen::MatrixXd diag_;
 };
 
-/// Cholesky factorisation A = L Lᵀ of a symmetric positive definite band
-/// matrix, in place of its band.
-class BandedCholesky : private SymmetricBand {
+/// Factorisation A = L D Lᵀ (L unit lower triangular) of a symmetric positive
+/// definite band matrix, without pivoting (none is needed for SPD matrices).
+class BandedCholesky {
  public:
   BandedCholesky() = default;
   /// Factorises A. info() is false if A is not (numerically) positive
@@ -55,7 +63,7 @@ class BandedCholesky : private SymmetricBand {
   int bandwidth() const { return b_; }
 
   /// x ← A⁻¹ x, in place, for one right-hand side.
-  void solve_in_place(Eigen::VectorXd& x) const;
+  void solve_in_place(Eigen::VectorXd& x) const { solve_column(x.data()); }
   /// X ← A⁻¹ X, in place, column by column.
   template <int Cols>
   void solve_in_place(Eigen::Matrix<double, Eigen::Dynamic, Cols>& X) const {
@@ -64,8 +72,11 @@ class BandedCholesky : private SymmetricBand {
 
  private:
   void solve_column(double* x) const;
+  int n_ = 0, b_ = 0;
   bool ok_ = false;
-  Eigen::VectorXd inv_diag_;  // 1 / L(j, j)
+  // (b + 1) × n, column j of L below the diagonal: band_(k, j) = L(j + k, j)
+  // for k ≥ 1 (zero beyond the last row); band_(0, j) = 1 / D(j).
+  Eigen::MatrixXd band_;
 };
 
 }  // namespace raildyn

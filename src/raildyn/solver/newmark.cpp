@@ -41,15 +41,17 @@ NewmarkSolver::NewmarkSolver(const CoupledModel& model, const NewmarkSettings& s
 
   const Vehicle& v = m_.vehicle;
   const int nw = m_.wheels();
-  kv_.compute(v.stiffness + a1_ * v.damping + a0_ * v.mass);
-  if (kv_.info() != Eigen::Success) throw NumericalError("Newmark: vehicle effective stiffness is singular");
+  const Eigen::LDLT<Eigen::MatrixXd> kv(v.stiffness + a1_ * v.damping + a0_ * v.mass);
+  if (kv.info() != Eigen::Success) throw NumericalError("Newmark: vehicle effective stiffness is singular");
+  rv_ = kv.solve(v.load);
+  hu_ = kv.solve(a0_ * v.mass + a1_ * v.damping);
+  hvel_ = kv.solve(a2_ * v.mass + a4_ * v.damping);
+  ha_ = kv.solve(a3_ * v.mass + a5_ * v.damping);
   Eigen::MatrixXd B(v.dofs(), nw);
   for (int j = 0; j < nw; ++j) B.col(j) = v.wheels[j].contact;
-  hv_ = kv_.solve(B);
+  hv_ = kv.solve(B);
   vv_ = B.transpose() * hv_;
 
-  unit_.resize(t.dofs(), 4);
-  g_.resize(t.dofs(), nw);
   z_.assign(nw, Eigen::Matrix<double, Eigen::Dynamic, 4>());
   element_.assign(nw, -1);
   hertz_.resize(nw);
@@ -68,55 +70,72 @@ void NewmarkSolver::start(const CoupledState& initial) {
   s_ = initial;
   t_start_ = initial.time;
   steps_ = 0;
-  for (int j = 0; j < m_.wheels(); ++j) at_[j] = m_.track.rail_at(m_.wheel_x(j, s_.time));
+  p_ = a0_ * s_.track_u + a2_ * s_.track_v + a3_ * s_.track_a;
+  uhat_.resize(m_.track.dofs());
+  pv_.resize(m_.vehicle.dofs());
+  // The per-wheel element responses are recomputed at the first step (a
+  // restart may follow a shift of the state, simulation/window.hpp).
+  element_.assign(nw, -1);
+  for (int j = 0; j < nw; ++j) at_[j] = m_.track.rail_at(m_.wheel_x(j, s_.time));
 }
 
 void NewmarkSolver::step() {
   if (!started_) throw std::logic_error("NewmarkSolver::step() called before start()");
   const Track& t = m_.track;
   const Vehicle& v = m_.vehicle;
-  const int nw = m_.wheels();
+  const int n = t.dofs(), nv = v.dofs(), nw = m_.wheels();
   // Time from the step count, not accumulated: no drift over long runs.
   const double t1 = t_start_ + static_cast<double>(++steps_) * set_.time_step;
+  Eigen::VectorXd& u = s_.track_u;
+  Eigen::VectorXd& vel = s_.track_v;
+  Eigen::VectorXd& acc = s_.track_a;
 
-  // 1. History response of the track (no contact force): û_t = K̂⁻¹ (M … + C …).
-  tmp_t_.noalias() = a0_ * s_.track_u + a2_ * s_.track_v + a3_ * s_.track_a;
-  mass_.multiply(tmp_t_, hist_);
-  tmp_t_.noalias() = a1_ * s_.track_u + a4_ * s_.track_v + a5_ * s_.track_a;
-  for (const Eigen::Triplet<double>& c : damping_) hist_[c.row()] += c.value() * tmp_t_[c.col()];
-  uhat_ = hist_;
+  // 1. History response of the track (no contact force): û_t = K̂⁻¹ (M p + C q),
+  //    p = a0 u + a2 v + a3 a (kept from the last step), q = a1 u + a4 v + a5 a
+  //    taken only where C has entries.
+  mass_.multiply(p_, uhat_);
+  for (const Eigen::Triplet<double>& c : damping_) {
+    const int k = c.col();
+    uhat_[c.row()] += c.value() * (a1_ * u[k] + a4_ * vel[k] + a5_ * acc[k]);
+  }
   kt_.solve_in_place(uhat_);
 
-  // 2. Unit-force responses g_j = K̂⁻¹ N_j(x_j(t₁)) = Z_e N_j, with Z_e = K̂⁻¹ [e_d1 … e_d4]
+  // 2. Unit-force responses K̂⁻¹ N_j(x_j(t₁)) = Z_e N_j, with Z_e = K̂⁻¹ [e_d1 … e_d4]
   //    for the 4 DOFs of the wheel's element; Z_e is recomputed only when the
   //    wheel enters another element.
   for (int j = 0; j < nw; ++j) {
     at_[j] = t.rail_at(m_.wheel_x(j, t1));
     if (at_[j].element != element_[j]) {
-      unit_.setZero();
+      z_[j].setZero(n, 4);
       for (int k = 0; k < 4; ++k)
-        if (at_[j].dofs[k] >= 0) unit_(at_[j].dofs[k], k) = 1.0;
-      z_[j] = unit_;
+        if (at_[j].dofs[k] >= 0) z_[j](at_[j].dofs[k], k) = 1.0;
       kt_.solve_in_place(z_[j]);
       element_[j] = at_[j].element;
     }
-    g_.col(j).noalias() = z_[j] * at_[j].w;
   }
 
-  tmp_v_ = v.load + v.mass * (a0_ * s_.vehicle_u + a2_ * s_.vehicle_v + a3_ * s_.vehicle_a) +
-           v.damping * (a1_ * s_.vehicle_u + a4_ * s_.vehicle_v + a5_ * s_.vehicle_a);
-  qhat_ = kv_.solve(tmp_v_);
+  // Vehicle history response q̂ = K̂_v⁻¹ (f + M (a0 q + a2 q̇ + a3 q̈) + C (a1 q + a4 q̇ + a5 q̈)).
+  qhat_.noalias() = rv_;
+  qhat_.noalias() += hu_ * s_.vehicle_u;
+  qhat_.noalias() += hvel_ * s_.vehicle_v;
+  qhat_.noalias() += ha_ * s_.vehicle_a;
 
-  // 3: contact at the new time level.
+  // 3: contact at the new time level. N_iᵀ K̂⁻¹ N_j needs only the rows of Z_j
+  //    at wheel i's element DOFs.
   compliance_.resize(nw, nw);
   dhat_.resize(nw);
   for (int i = 0; i < nw; ++i) {
     dhat_[i] = v.wheels[i].contact.dot(qhat_) - t.rail_value(uhat_, at_[i]) - m_.irregularity(i, t1);
     // + the exact static deflection inside the loaded element (theory §1.3)
-    for (int j = 0; j < nw; ++j)
-      compliance_(i, j) = t.rail_value(g_.col(j), at_[i]) + t.bubble(at_[i], at_[j]) + vv_(i, j);
+    for (int j = 0; j < nw; ++j) {
+      double track = 0;
+      for (int k = 0; k < 4; ++k)
+        if (at_[i].dofs[k] >= 0) track += at_[i].w[k] * z_[j].row(at_[i].dofs[k]).dot(at_[j].w);
+      compliance_(i, j) = track + t.bubble(at_[i], at_[j]) + vv_(i, j);
+    }
   }
-  compliance_ = 0.5 * (compliance_ + compliance_.transpose());  // symmetric up to round-off
+  for (int i = 0; i < nw; ++i)  // symmetric up to round-off
+    for (int j = 0; j < i; ++j) compliance_(i, j) = compliance_(j, i) = 0.5 * (compliance_(i, j) + compliance_(j, i));
   delta_ = s_.compression;
   const ContactSolveResult cr = solve_contact(compliance_, dhat_, hertz_, delta_);
   iterations_ = cr.iterations;
@@ -126,23 +145,38 @@ void NewmarkSolver::step() {
   for (int j = 0; j < nw; ++j) s_.force[j] = hertz_force(hertz_[j], delta_[j]).force;
   const Eigen::VectorXd& P = s_.force;
 
-  // 4: displacements u₁ (in place of û), then Newmark accelerations and
-  // velocities; the work vectors are members, so a step allocates nothing.
-  uhat_.noalias() += g_ * P;
+  // 4: displacements u₁ = û + Σ P_j Z_j N_j (in place of û) and q₁ = q̂ − Σ P_j h_j.
+  for (int j = 0; j < nw; ++j) {
+    const Eigen::Vector4d c = P[j] * at_[j].w;
+    uhat_.noalias() += z_[j] * c;
+  }
   qhat_.noalias() -= hv_ * P;
-  auto advance = [&](Eigen::VectorXd& u, Eigen::VectorXd& vel, Eigen::VectorXd& acc, Eigen::VectorXd& u1,
-                     Eigen::VectorXd& a1) {
-    a1 = a0_ * (u1 - u) - a2_ * vel - a3_ * acc;
-    vel += set_.time_step * ((1.0 - set_.gamma) * acc + set_.gamma * a1);
-    acc.swap(a1);
-    u.swap(u1);
-  };
-  advance(s_.track_u, s_.track_v, s_.track_a, uhat_, work_t_);
-  advance(s_.vehicle_u, s_.vehicle_v, s_.vehicle_a, qhat_, work_v_);
+  // Newmark accelerations and velocities, and the next step's p, in one pass:
+  //   a₁ = a0 (u₁ − u₀) − a2 v₀ − a3 a₀ = a0 u₁ − p₀,
+  //   v₁ = v₀ + Δt ((1 − γ) a₀ + γ a₁),   p₁ = a0 u₁ + a2 v₁ + a3 a₁.
+  // p₁ contains u₁, v₁ and a₁, so a NaN or Inf anywhere in the track state
+  // makes the sum of p₁ non-finite.
+  const double cv0 = set_.time_step * (1.0 - set_.gamma), cv1 = set_.time_step * set_.gamma;
+  double check = 0;
+  for (int i = 0; i < n; ++i) {
+    const double u1 = uhat_[i];
+    const double a1 = a0_ * u1 - p_[i];
+    const double v1 = vel[i] + cv0 * acc[i] + cv1 * a1;
+    u[i] = u1;
+    vel[i] = v1;
+    acc[i] = a1;
+    p_[i] = a0_ * u1 + a2_ * v1 + a3_ * a1;
+    check += p_[i];
+  }
+  for (int i = 0; i < nv; ++i) {
+    const double a1 = a0_ * (qhat_[i] - s_.vehicle_u[i]) - a2_ * s_.vehicle_v[i] - a3_ * s_.vehicle_a[i];
+    s_.vehicle_v[i] += cv0 * s_.vehicle_a[i] + cv1 * a1;
+    s_.vehicle_a[i] = a1;
+    s_.vehicle_u[i] = qhat_[i];
+  }
   s_.time = t1;
   s_.compression.swap(delta_);
-  // A NaN or Inf anywhere makes the sum non-finite (one vectorised pass).
-  if (!P.allFinite() || !std::isfinite(s_.track_u.sum()) || !s_.vehicle_u.allFinite())
+  if (!P.allFinite() || !std::isfinite(check) || !s_.vehicle_u.allFinite() || !s_.vehicle_v.allFinite())
     throw NumericalError(fmt::format("the solution is not finite at t = {} s", t1));
 }
 

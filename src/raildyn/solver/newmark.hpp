@@ -15,6 +15,9 @@
 ///      δ̂_j = bⱼᵀ û_v − N_jᵀ û_t − r_j(t₁) — position and irregularity at t₁;
 ///   4. u_t = û_t + Σ P_j g_j, q = û_v − Σ P_j h_j; then a₁ and v₁.
 /// The result is exactly the Newmark solution of the coupled nonlinear system.
+/// How the step is evaluated at ≈ 10 ns per track DOF (one band product, one
+/// band solve, one pass for a₁, v₁ and the next history; no allocation) is in
+/// docs/theory.md §6 and docs/performance.md.
 
 #include "raildyn/solver/banded.hpp"
 #include "raildyn/solver/coupled_model.hpp"
@@ -53,21 +56,25 @@ class NewmarkSolver {
   const CoupledModel& m_;
   NewmarkSettings set_;
   double a0_, a1_, a2_, a3_, a4_, a5_;
-  // DOFs are numbered along x, so K̂ is banded: band Cholesky, no fill-in beyond the band.
+  // DOFs are numbered along x, so K̂ is banded: band LDLᵀ, no fill-in beyond the band.
   BandedCholesky kt_;
   SymmetricBand mass_;        // the track mass matrix, same band
   // The track damping matrix as (row, column, value) triplets: it has entries
   // only at the supports, so a list beats a column loop over every DOF.
   std::vector<Eigen::Triplet<double>> damping_;
-  Eigen::LDLT<Eigen::MatrixXd> kv_;
+  // p = a0 u + a2 v + a3 a of the track at the current state: the mass part of
+  // the history load, M p, and the new acceleration a₁ = a0 u₁ − p.
+  Eigen::VectorXd p_;
+  Eigen::VectorXd uhat_;      // the track response to the history load, then u₁
+  // The vehicle (a few DOFs) through precomputed matrices: q̂ = r + Hu u + Hv v + Ha a,
+  // with r = K̂_v⁻¹ f and H· = K̂_v⁻¹ (M a· + C a·).
+  Eigen::VectorXd rv_, qhat_, pv_;
+  Eigen::MatrixXd hu_, hvel_, ha_;
   Eigen::MatrixXd hv_;        // K̂_v⁻¹ B
   Eigen::MatrixXd vv_;        // Bᵀ K̂_v⁻¹ B
-  Eigen::VectorXd hist_, uhat_, tmp_t_, tmp_v_;  // track history load and response
-  Eigen::VectorXd qhat_, work_t_, work_v_, delta_;  // vehicle response, acceleration work, compressions
-  Eigen::Matrix<double, Eigen::Dynamic, 4> unit_;      // unit loads on one element's DOFs
+  Eigen::VectorXd delta_;     // compressions being solved for
   std::vector<Eigen::Matrix<double, Eigen::Dynamic, 4>> z_;  // per wheel: K̂⁻¹ of its element's unit loads
   std::vector<int> element_;                           // per wheel: element of z_ (−1: none yet)
-  Eigen::MatrixXd g_;                                  // K̂⁻¹ N_j, one column per wheel
   Eigen::MatrixXd compliance_;
   Eigen::VectorXd dhat_, hertz_;
   std::vector<RailInterpolation> at_;
