@@ -1,25 +1,34 @@
 /// raildyn command line: a thin layer over the library.
 ///
-/// Exit codes: 0 success, 2 bad input (message names file:line and key),
-/// 3 numerical failure, 1 internal error.
+/// Exit codes: 0 success, 2 bad input (message names file:line and key) or a
+/// case beyond the resource limits without --allow-large, 3 numerical failure,
+/// 1 internal error, 130 / 143 interrupted by SIGINT / SIGTERM (the results so
+/// far are written; docs/errors.md).
 
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include "raildyn/core/error.hpp"
+#include "raildyn/core/interrupt.hpp"
 #include "raildyn/io/analyze_command.hpp"
 #include "raildyn/io/case_reader.hpp"
 #include "raildyn/io/receptance_command.hpp"
 #include "raildyn/io/freq_command.hpp"
+#include "raildyn/io/hdf5_writer.hpp"
 #include "raildyn/io/modes_command.hpp"
+#include "raildyn/io/plot_command.hpp"
 #include "raildyn/io/result_writer.hpp"
 #include "raildyn/io/study_command.hpp"
+#include "raildyn/io/study_mpi.hpp"
+#include "raildyn/simulation/resources.hpp"
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -27,12 +36,26 @@
 
 namespace {
 
+/// Exit code of an interrupted command: 128 + the signal (130 SIGINT, 143 SIGTERM).
+int interrupted_exit_code() {
+  const int sig = raildyn::stop_signal();
+  return 128 + (sig > 0 ? sig : SIGINT);
+}
+
 int run_command(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets,
-                bool force, bool quiet) {
+                bool force, bool quiet, bool allow_large) {
   const raildyn::LoadedCase loaded = raildyn::load_case(case_file, sets);
   for (const auto& note : loaded.spec.notes) fmt::print(stderr, "raildyn: note: {}\n", note);
+  if (!allow_large) raildyn::check_resources(loaded.spec, case_file);
   raildyn::OutputFolder folder(out, force);
-  raildyn::CsvRecorder csv(folder.file("timeseries.csv"));
+  // The time series: timeseries.csv, or timeseries.h5 with [output] format = "hdf5".
+  std::unique_ptr<raildyn::CsvRecorder> csv;
+  std::unique_ptr<raildyn::Hdf5Recorder> h5;
+  if (loaded.spec.output.format == raildyn::OutputSpec::Format::hdf5)
+    h5 = std::make_unique<raildyn::Hdf5Recorder>(folder.file("timeseries.h5"));
+  else
+    csv = std::make_unique<raildyn::CsvRecorder>(folder.file("timeseries.csv"));
+  raildyn::Recorder* const recorder = h5 ? static_cast<raildyn::Recorder*>(h5.get()) : csv.get();
 
   const bool tty = !quiet && ::isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();
@@ -45,12 +68,25 @@ int run_command(const std::string& case_file, const std::string& out, const std:
     fmt::print(stderr, "\rraildyn: {:5.1f} %  ({:.1f} s, about {:.0f} s left)   ", 100 * fraction, t,
                t * (1 - fraction) / std::max(fraction, 1e-9));
   };
-  const raildyn::RunSummary summary = raildyn::run(loaded.spec, &csv, progress);
+  raildyn::install_stop_handlers();
+  const raildyn::RunSummary summary = raildyn::run(loaded.spec, recorder, progress);
   if (tty && last > 0) fmt::print(stderr, "\r{:60}\r", "");
   raildyn::write_postprocess_files(folder, summary);
-  raildyn::write_json(folder.file("summary.json"),
-                      raildyn::summary_json(summary, loaded.spec, loaded.effective, case_file));
+  const auto summary_doc = raildyn::summary_json(summary, loaded.spec, loaded.effective, case_file);
+  raildyn::write_json(folder.file("summary.json"), summary_doc);
+  if (h5) {
+    h5->write_summary(summary_doc.dump(2));
+    h5->close();
+  }
   folder.commit();
+  for (const auto& w : raildyn::run_warnings(summary)) fmt::print(stderr, "raildyn: warning: {}\n", w);
+  if (summary.interrupted) {
+    // The data up to the last step are complete and loadable (docs/errors.md).
+    fmt::print(stderr, "raildyn: interrupted at t = {:.6g} s after {} steps; the results so far are in {} "
+               "(summary.json: \"status\": \"interrupted\")\n",
+               summary.interrupted_at, summary.steps, out);
+    return interrupted_exit_code();
+  }
   if (!quiet) {
     for (const auto& w : summary.wheels)
       fmt::print("{}: static {:.4g} kN, max {:.4g} kN, min {:.4g} kN, impact factor {:.3f}, contact loss {:.3g} ms\n",
@@ -64,11 +100,17 @@ int run_command(const std::string& case_file, const std::string& out, const std:
 
 /// `raildyn study`: parameter studies on a time-domain case (docs/input.md §10).
 /// Exit 0 if every case ran, 3 if some failed (their rows say so; the tables
-/// are written anyway).
+/// are written anyway). With `mpi` (started by mpirun) the cases are spread
+/// over the ranks (study_mpi.hpp) and only rank 0 prints.
 int study_cli(const std::string& study_file, const std::string& out, const std::vector<std::string>& sets,
-              bool force, bool quiet, int threads, bool dry_run) {
+              bool force, bool quiet, int threads, bool dry_run, bool allow_large,
+              const raildyn::MpiSession* mpi = nullptr) {
   const auto start = std::chrono::steady_clock::now();
   const raildyn::Study study = raildyn::load_study(study_file, sets);
+  if (!allow_large)
+    for (std::size_t i = 0; i < study.cases.size(); ++i)
+      raildyn::check_resources(study.cases[i].loaded.spec,
+                               fmt::format("{}: case {} ({})", study_file, i, study.cases[i].label));
   if (dry_run) {
     for (std::size_t i = 0; i < study.cases.size(); ++i)
       fmt::print("case {}: {}\n", i, study.cases[i].label);
@@ -76,17 +118,22 @@ int study_cli(const std::string& study_file, const std::string& out, const std::
     return 0;
   }
   if (out.empty()) throw raildyn::InputError("raildyn study: -o OUT is required (unless --dry-run)");
-  for (const auto& note : study.cases.front().loaded.spec.notes) fmt::print(stderr, "raildyn: note: {}\n", note);
+  if (!mpi || mpi->rank() == 0)
+    for (const auto& note : study.cases.front().loaded.spec.notes) fmt::print(stderr, "raildyn: note: {}\n", note);
   const bool tty = !quiet && ::isatty(STDERR_FILENO);
   auto progress = [&](std::size_t done, std::size_t total) {
     if (tty) fmt::print(stderr, "\rraildyn: {}/{} cases done   ", done, total);
   };
-  const auto doc = raildyn::study_command(study, out, force, threads, progress);
+  raildyn::install_stop_handlers();
+  const auto doc = mpi ? raildyn::study_command_mpi(*mpi, study, out, force, threads, progress)
+                       : raildyn::study_command(study, out, force, threads, progress);
+  if (doc.is_null()) return 0;  // an MPI rank other than 0: rank 0 reports
   if (tty) fmt::print(stderr, "\r{:40}\r", "");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::size_t failed = 0;
   for (const auto& c : doc["cases"]) {
     const std::string status = c["status"].get<std::string>();
+    if (status == "interrupted") continue;  // summarised below
     if (status != "ok") {
       ++failed;
       fmt::print(stderr, "raildyn: case {} ({}) failed: {}: {}\n", c["case"].get<int>(),
@@ -100,9 +147,37 @@ int study_cli(const std::string& study_file, const std::string& out, const std::
                (*w)["impact_factor"].get<double>());
   }
   if (!quiet)
-    fmt::print("{} cases ({} failed) on {} thread{}, {:.2f} s wall; results in {}\n", doc["cases"].size(), failed,
-               threads, threads == 1 ? "" : "s", wall, out);
+    fmt::print("{} cases ({} failed) on {}{} thread{}, {:.2f} s wall; results in {}\n", doc["cases"].size(), failed,
+               mpi ? fmt::format("{} MPI ranks x ", mpi->size()) : std::string(), threads, threads == 1 ? "" : "s",
+               wall, out);
+  if (doc.contains("status") && doc["status"] == "interrupted") {
+    fmt::print(stderr, "raildyn: interrupted: {} of {} cases finished; their results are in {} (study.json: "
+               "\"status\": \"interrupted\")\n",
+               doc["counts"]["ok"].get<int>(), doc["cases"].size(), out);
+    return interrupted_exit_code();
+  }
   return failed ? 3 : 0;
+}
+
+/// `mpirun -np N raildyn study …`: study_cli() on every rank with MPI; one
+/// worker thread per rank unless --threads is given. The ranks other than 0
+/// print nothing (rank 0 reports every case and error; all ranks read and
+/// validate the same study, so an input error stops all of them).
+int study_mpi_cli(const std::string& study_file, const std::string& out, const std::vector<std::string>& sets,
+                  bool force, bool quiet, int threads, bool threads_given, bool dry_run, bool allow_large) {
+  const raildyn::MpiSession mpi;
+  if (!threads_given) threads = 1;
+  if (mpi.rank() == 0) return study_cli(study_file, out, sets, force, quiet, threads, dry_run, allow_large, &mpi);
+  if (dry_run) return 0;
+  try {
+    return study_cli(study_file, out, sets, force, true, threads, false, allow_large, &mpi);
+  } catch (const raildyn::InputError&) {
+    return 2;
+  } catch (const raildyn::NumericalError&) {
+    return 3;
+  } catch (const std::exception&) {
+    return 1;
+  }
 }
 
 /// `raildyn freq`: moving-irregularity model of the vehicle's wheels on one rail (docs/input.md §11).
@@ -366,10 +441,10 @@ int main(int argc, char** argv) {
 
   std::string case_file, out;
   std::vector<std::string> sets;
-  bool force = false, quiet = false;
-  CLI::App* run = app.add_subcommand("run", "Time-domain simulation of a case");
+  bool force = false, quiet = false, allow_large = false;
+  CLI::App* run = app.add_subcommand("run", "Time-domain simulation of a case (docs/input.md §1-7)");
   run->add_option("case", case_file, "Case file (TOML), see docs/input.md")->required();
-  run->add_option("-o,--output", out, "Output folder (summary.json, timeseries.csv; psd.csv / wavelet_local.csv with [postprocess] psd / wavelet = true)")->required();
+  run->add_option("-o,--output", out, "Output folder (summary.json, timeseries.csv or .h5 ([output] format); psd.csv / wavelet_local.csv with [postprocess] psd / wavelet = true)")->required();
   run->add_option("--set", sets, "Override an input value: --set track.pad.stiffness=\"150 MN/m\"")
       ->type_name("KEY=VALUE")
       ->expected(1)
@@ -377,12 +452,17 @@ int main(int argc, char** argv) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   run->add_flag("--force", force, "Replace the output folder if it exists");
   run->add_flag("-q,--quiet", quiet, "No progress and no result lines");
+  run->add_flag("--allow-large", allow_large,
+                "Run even if the estimate exceeds 8 GiB of memory, 20 GiB of time series, 1e9 steps or 1 h");
 
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   CLI::App* receptance = app.add_subcommand(
       "receptance", "Track receptance, mobility, accelerance at rail points vs frequency (docs/input.md §8)");
   receptance->add_option("case", case_file, "Case file (TOML) with [track] and [receptance]")->required();
-  receptance->add_option("-o,--output", out, "Output folder (summary.json, receptance.csv, ...)")->required();
+  receptance->add_option("-o,--output", out,
+                         "Output folder (summary.json, receptance.csv / mobility.csv / accelerance.csv; decay_rate.csv, "
+                         "support_stiffness.csv if asked for)")
+      ->required();
   receptance->add_option("--set", sets, "Override an input value: --set receptance.f_max=\"3 kHz\"")
       ->type_name("KEY=VALUE")
       ->expected(1)
@@ -413,29 +493,33 @@ int main(int argc, char** argv) {
   modes->add_flag("--complex", complex_request.enabled,
                   "Also the complex modes of the damped track in [fmin, fmax] (complex_modes.csv)");
   modes->add_option("--decay-max", complex_request.options.decay_max,
-                    "Deepest decay rate -Re(lambda) of a complex pair [1/s] (default 2000)");
+                    "With --complex: deepest decay rate -Re(lambda) of a complex pair [1/s] (default 2000)");
   modes->add_option("--real-max", complex_request.options.real_max,
-                    "Largest |lambda| of an over-damped real mode [1/s] (default: --decay-max)");
-  modes->add_flag("--complex-shapes", complex_request.shapes, "Also write complex_mode_shapes.csv");
+                    "With --complex: largest |lambda| of an over-damped real mode [1/s] (default: --decay-max)");
+  modes->add_flag("--complex-shapes", complex_request.shapes, "With --complex: also write complex_mode_shapes.csv");
   modes->add_flag("--force", force, "Replace the output folder if it exists");
   modes->add_flag("-q,--quiet", quiet, "No result lines");
 
   bool dry_run = false;
-  CLI::App* study = app.add_subcommand("study", "Parameter study: a base case and variations, run in parallel "
-                                                "(docs/input.md §10)");
+  CLI::App* study = app.add_subcommand("study", "Parameter study: a base case and variations, run in parallel threads "
+                                                "or over MPI ranks under mpirun (docs/input.md §10)");
   study->add_option("study", case_file, "Study file (TOML) with a [study] table")->required();
-  study->add_option("-o,--output", out, "Output folder (study.csv, study.json, cases/NNN/)");
+  study->add_option("-o,--output", out, "Output folder (study.csv, study.json, cases/NNN/); required unless --dry-run");
   study->add_option("--set", sets, "Override an input value of every case: --set \"solver.distance=1 m\"")
       ->type_name("KEY=VALUE")
       ->expected(1)
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  study->add_option("--threads", threads, "Worker threads, one case each (results do not depend on it)")
+  CLI::Option* o_study_threads = study->add_option(
+      "--threads", threads,
+      "Worker threads, one case each (results do not depend on it); under mpirun: per rank, default 1")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
   study->add_flag("--dry-run", dry_run, "Validate every case and list them; run and write nothing");
   study->add_flag("--force", force, "Replace the output folder if it exists");
   study->add_flag("-q,--quiet", quiet, "No progress and no result lines");
+  study->add_flag("--allow-large", allow_large,
+                  "Run even if a case's estimate exceeds 8 GiB of memory, 20 GiB of time series, 1e9 steps or 1 h");
 
   CLI::App* freq = app.add_subcommand(
       "freq", "Moving-irregularity model: contact force per unit roughness of each wheel vs frequency (docs/input.md §11)");
@@ -458,6 +542,19 @@ int main(int argc, char** argv) {
       "analyze", "Analyse one column of a CSV signal, measured or simulated (docs/analysis.md §4)");
   add_analyze_options(analyze, analyze_cli);
 
+  raildyn::PlotOptions plot_options;
+  CLI::App* plot = app.add_subcommand(
+      "plot", "Figures of a result folder of run, receptance, modes, study, freq or analyze -> OUT/figures/ "
+              "(python3 + matplotlib; docs/guide.md)");
+  plot->add_option("folder", plot_options.folder, "Result folder written by another raildyn command")->required();
+  plot->add_option("--format", plot_options.format, "Figure file format: png or pdf")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"png", "pdf"}));
+  plot->add_option("--dpi", plot_options.dpi, "Resolution of PNG figures [dots per inch]")
+      ->capture_default_str()
+      ->check(CLI::Range(50, 1200));
+  plot->add_flag("-q,--quiet", plot_options.quiet, "No list of the figures written");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -465,11 +562,15 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    if (*run) return run_command(case_file, out, sets, force, quiet);
+    if (*run) return run_command(case_file, out, sets, force, quiet, allow_large);
     if (*analyze) return analyze_command(analyze_cli);
+    if (*plot) return raildyn::plot_command(plot_options);
     if (*receptance) return receptance_cli(case_file, out, sets, force, quiet, threads);
     if (*freq) return freq_cli(case_file, out, sets, force, quiet, threads);
-    if (*study) return study_cli(case_file, out, sets, force, quiet, threads, dry_run);
+    if (*study && raildyn::launched_by_mpi())
+      return study_mpi_cli(case_file, out, sets, force, quiet, threads, o_study_threads->count() > 0, dry_run,
+                           allow_large);
+    if (*study) return study_cli(case_file, out, sets, force, quiet, threads, dry_run, allow_large);
     if (*modes) {
       if (o_fmax->count() == 0 && o_count->count() == 0) mode_options.f_max = 1500;
       return modes_cli(case_file, out, sets, force, quiet, mode_options, complex_request);

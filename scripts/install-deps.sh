@@ -7,6 +7,8 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libfftw3-dev libspectra-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libhdf5-dev pybind11-dev python3-dev python3-numpy python3-pytest python3-h5py
+  python3-matplotlib libopenmpi-dev openmpi-bin
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -431,6 +431,50 @@ TEST(Receptance, DecayRateCsvFiniteAndInfiniteTrack) {
   EXPECT_NEAR(b.col.at("decay_rate_dB_per_m")[10], 0.40, 0.01);  // 1 kHz
 }
 
+// decay_track = "roving": the EN 15461 measurement simulated in the time
+// domain (one hammer test per hit position, sensor fixed) on the same finite
+// track gives the frequency-domain decay rate to within Newmark's period error.
+TEST(Receptance, DecayRateRovingHammerMatchesFiniteTrack) {
+  const fs::path dir = scratch();
+  const std::vector<std::string> common{
+      "--set", "track.bays=56", "--set", "receptance.f_max=\"1 kHz\"", "--set", "receptance.decay_rate=true",
+      "--set", "receptance.decay_f_min=\"200 Hz\"", "--set", "receptance.decay_f_max=\"800 Hz\"",
+      "--set", "receptance.decay_positions=[\"0 m\", \"0.325 m\", \"0.65 m\", \"1.3 m\", \"2.6 m\", \"3.9 m\", \"5.2 m\", \"7.8 m\"]"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.begin(), common.begin(), common.end());
+    return extra;
+  };
+  const json fin = run_ok(kExample, dir, "fin", with({}));
+  const json rov = run_ok(kExample, dir, "rov", with({"--set", "receptance.decay_track=\"roving\""}));
+  ASSERT_TRUE(rov.contains("decay_rate"));
+  EXPECT_NE(rov["decay_rate"]["track"].get<std::string>().find("roving-hammer"), std::string::npos);
+  EXPECT_EQ(rov["decay_rate"]["hammer"]["hits"], 8);
+  // Default Δt: 40 steps per period of the top band's upper edge (891 Hz).
+  EXPECT_NEAR(rov["decay_rate"]["hammer"]["time_step_s"].get<double>(), 1.0 / (40 * 891.25), 1e-7);
+  const Csv a = read_csv(dir / "fin" / "decay_rate.csv"), b = read_csv(dir / "rov" / "decay_rate.csv");
+  ASSERT_EQ(a.rows, 7u);  // 200 … 800 Hz
+  ASSERT_EQ(b.rows, a.rows);
+  for (std::size_t k = 0; k < a.rows; ++k) {
+    const double da = a.col.at("decay_rate_dB_per_m")[k], db = b.col.at("decay_rate_dB_per_m")[k];
+    EXPECT_NEAR(db, da, 0.01 * da) << "band " << a.col.at("f_nominal_Hz")[k] << " Hz";  // 0.5 % measured
+  }
+  // The hammer keys belong to the roving test only, and the step must resolve the top band.
+  const Result r1 = raildyn({"receptance", kExample, "-o", (dir / "bad1").string(), "--set", "receptance.decay_rate=true",
+                             "--set", "receptance.decay_hammer_duration=\"0.1 s\""},
+                            dir);
+  EXPECT_EQ(r1.code, 2);
+  EXPECT_NE(r1.err.find("is used only with receptance.decay_track = \"roving\""), std::string::npos) << r1.err;
+  const Result r2 = raildyn(
+      {"receptance", kExample, "-o", (dir / "bad2").string(), "--set", "receptance.decay_rate=true", "--set",
+       "receptance.decay_track=\"roving\"", "--set", "receptance.decay_hammer_time_step=\"1 ms\""},
+      dir);
+  EXPECT_EQ(r2.code, 2);
+  EXPECT_NE(r2.err.find("receptance.decay_hammer_time_step = \"1 ms\": must resolve the top band"), std::string::npos)
+      << r2.err;
+  EXPECT_FALSE(fs::exists(dir / "bad1"));
+  EXPECT_FALSE(fs::exists(dir / "bad2"));
+}
+
 TEST(Receptance, DecayRateBadInputExitsWith2) {
   const fs::path dir = scratch();
   const std::string text = read_text(kExample);

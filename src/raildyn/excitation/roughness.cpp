@@ -37,7 +37,8 @@ std::optional<int> roughness_band_index(double wavelength) {
   if (!(std::isfinite(wavelength) && wavelength > 0)) return std::nullopt;
   const double k = band_index_real(wavelength);
   const double r = std::round(k);
-  if (std::abs(k - r) > kBandSlack) return std::nullopt;
+  // |k| > 1000: λ beyond 10^±100 m (e.g. 1/λ underflows to 0 for λ ≈ 1e308, k = −inf; found by fuzz_csv).
+  if (!(std::abs(r) <= 1000) || std::abs(k - r) > kBandSlack) return std::nullopt;
   return static_cast<int>(r);
 }
 

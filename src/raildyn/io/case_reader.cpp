@@ -6,6 +6,7 @@
 
 #include "raildyn/analysis/octave.hpp"
 #include "raildyn/io/case_sections.hpp"
+#include "raildyn/io/hdf5_writer.hpp"
 #include "raildyn/solver/decay_rate.hpp"
 
 namespace raildyn {
@@ -15,8 +16,41 @@ namespace {
 using namespace reader;
 
 void read_solver(Table& t, CaseSpec& c) {
-  t.keys({"scheme", "time_step", "duration", "distance", "beta", "gamma"});
-  t.choice("scheme", {"newmark"}, "newmark");
+  t.keys({"scheme", "time_step", "duration", "distance", "beta", "gamma", "modal_cutoff", "modal_count",
+          "modal_residual", "window", "window_shift"});
+  const bool modal = t.choice("scheme", {"newmark", "modal"}, "newmark") == "modal";
+  if (modal) {
+    SchemeSpec& m = c.scheme;
+    m.kind = SchemeSpec::Kind::modal;
+    if (!t.has("modal_cutoff") && !t.has("modal_count"))
+      throw InputError(fmt::format("{}[solver]: scheme = \"modal\" needs 'modal_cutoff' (frequency, e.g. "
+                                   "\"5 kHz\") and/or 'modal_count' (number of modes)",
+                                   t.where("scheme")));
+    m.modal_cutoff = t.quantity_or("modal_cutoff", dim::frequency, 0.0);
+    if (t.has("modal_cutoff") && !std::isfinite(m.modal_cutoff)) t.fail("modal_cutoff", "must be finite");
+    m.modal_count = static_cast<int>(t.integer_or("modal_count", 0, 1, 1000000));
+    m.modal_residual = t.boolean_or("modal_residual", true);
+  } else {
+    for (const char* k : {"modal_cutoff", "modal_count", "modal_residual"})
+      if (t.has(k)) t.fail(k, "is used only with scheme = \"modal\"");
+  }
+  // Moving track window (docs/input.md §4.7, docs/theory.md §6.1).
+  c.window.moving = t.choice("window", {"fixed", "moving"}, "fixed") == "moving";
+  if (c.window.moving) {
+    if (modal)
+      t.fail("window", "is available with scheme = \"newmark\" only (the modal state does not carry every track DOF "
+                       "across a shift)");
+    c.window.shift = static_cast<int>(t.integer_or("window_shift", 1, 1, 100000));
+    if (c.window.shift + 2 > static_cast<int>(c.track.supports.size()))
+      t.fail("window_shift", fmt::format("the track of {} bays is too short to move by {} bays (give track.bays >= {})",
+                                         c.track.supports.size(), c.window.shift, c.window.shift + 2));
+    if (c.track.elements_per_bay % 2 != 0)
+      t.fail("window", fmt::format("needs an even track.elements_per_bay (now {}), so that the mesh is periodic per "
+                                   "bay (the half bays at the rail ends get half a bay's elements)",
+                                   c.track.elements_per_bay));
+  } else if (t.has("window_shift")) {
+    t.fail("window_shift", "is only used with window = \"moving\"");
+  }
   c.newmark.time_step = t.quantity("time_step", dim::time);
   c.newmark.beta = t.quantity_or("beta", dim::dimensionless, 0.25, Check::any);
   if (!(c.newmark.beta > 0 && c.newmark.beta <= 0.5)) t.fail("beta", "must be in (0, 0.5]");
@@ -131,7 +165,11 @@ void read_postprocess(Table& t, CaseSpec& c) {
 }
 
 void read_output(Table& t, CaseSpec& c) {
-  t.keys({"every", "probe"});
+  t.keys({"format", "every", "probe"});
+  const std::string format = t.choice("format", {"csv", "hdf5"}, "csv");
+  c.output.format = format == "hdf5" ? OutputSpec::Format::hdf5 : OutputSpec::Format::csv;
+  if (c.output.format == OutputSpec::Format::hdf5 && !hdf5_available())
+    t.fail("format", "this raildyn was built without HDF5 (install libhdf5-dev and rebuild); use \"csv\"");
   c.output.every = static_cast<int>(t.integer_or("every", 1, 1, 1000000000));
   auto probes = t.tables("probe");
   std::set<std::string> names;
@@ -144,9 +182,14 @@ void read_output(Table& t, CaseSpec& c) {
     if (s.name.empty() || s.name.find_first_of(" ,\"\t") != std::string::npos)
       p.fail("name", "must be non-empty without spaces, commas or quotes");
     if (!names.insert(s.name).second) p.fail("name", "is used by another probe");
+    if (c.output.format == OutputSpec::Format::hdf5 && s.name.find('/') != std::string::npos)
+      p.fail("name", "must not contain '/' with output.format = \"hdf5\" (it separates HDF5 groups)");
     const std::string on = p.choice("on", {"rail", "sleeper", "ballast"}, "rail");
     s.target = on == "rail" ? ProbeTarget::rail : on == "sleeper" ? ProbeTarget::sleeper : ProbeTarget::ballast;
     s.x = p.quantity("x", dim::length, Check::non_negative);
+    if (c.window.moving)
+      p.fail("x", "probes at a fixed x are not available with solver.window = \"moving\" (the track moves with the "
+                  "vehicle); the wheel channels x, F, zw, zr, delta are still recorded");
     if (s.x > c.track.length)
       p.fail("x", fmt::format("must lie on the rail [0, {:.6g}] m", c.track.length));
     if (s.target == ProbeTarget::ballast && c.track.supports.front().ballast_mass == 0)
@@ -210,11 +253,17 @@ void read_decay(Table& t, const TrackSpec& tr, ReceptanceSpec& r) {
   DecaySpec& d = r.decay;
   d.enabled = t.has("decay_rate") && t.boolean_or("decay_rate", false);  // absent: not echoed
   if (!d.enabled) {
-    for (const char* k : {"decay_positions", "decay_at", "decay_f_min", "decay_f_max", "decay_track", "decay_per_band"})
+    for (const char* k : {"decay_positions", "decay_at", "decay_f_min", "decay_f_max", "decay_track", "decay_per_band",
+                          "decay_hammer_time_step", "decay_hammer_duration"})
       if (t.has(k)) t.fail(k, "is used only with receptance.decay_rate = true");
     return;
   }
-  d.infinite = t.choice("decay_track", {"finite", "infinite"}, "finite") == "infinite";
+  const std::string track_kind = t.choice("decay_track", {"finite", "infinite", "roving"}, "finite");
+  d.infinite = track_kind == "infinite";
+  d.roving = track_kind == "roving";
+  if (!d.roving)
+    for (const char* k : {"decay_hammer_time_step", "decay_hammer_duration"})
+      if (t.has(k)) t.fail(k, "is used only with receptance.decay_track = \"roving\" (simulated roving-hammer test)");
   d.per_band = static_cast<int>(t.integer_or("decay_per_band", 10, 1, 1000));
   d.f_min = t.quantity_or("decay_f_min", dim::frequency, 100.0);
   d.f_max = t.quantity_or("decay_f_max", dim::frequency, r.grid.f_max);
@@ -222,9 +271,29 @@ void read_decay(Table& t, const TrackSpec& tr, ReceptanceSpec& r) {
   if (d.f_max > r.grid.f_max)
     t.fail("decay_f_max", fmt::format("must not exceed receptance.f_max = {:.6g} Hz (the mesh is checked up to f_max)",
                                       r.grid.f_max));
-  if (analysis::third_octave_bands(d.f_min, d.f_max).empty())
+  const auto bands = analysis::third_octave_bands(d.f_min, d.f_max);
+  if (bands.empty())
     t.fail("decay_f_min", fmt::format("no one-third-octave band has its nominal frequency in [{:.6g}, {:.6g}] Hz",
                                       d.f_min, d.f_max));
+  if (d.roving) {
+    // Δt: 40 steps per period of the top band's upper edge (Newmark's period
+    // elongation there ≈ (2π/40)²/12 = 0.2 %, which keeps the decay rate within
+    // ≈ 0.5 % of the frequency-domain value; 20 steps gave 2 % in the lightly
+    // damped bands); a record long enough for the track's response to die out.
+    const double f_top = bands.back().upper;
+    d.hammer_time_step = t.quantity_or("decay_hammer_time_step", dim::time, 1.0 / (40 * f_top));
+    if (!(d.hammer_time_step <= 1.0 / (4 * f_top)))
+      t.fail("decay_hammer_time_step",
+             fmt::format("must resolve the top band (up to {:.6g} Hz) with at least 4 steps per period, i.e. be "
+                         "<= {:.3g} s (40 steps, the default {:.3g} s, keep the period error at 0.2 %)",
+                         f_top, 1.0 / (4 * f_top), 1.0 / (40 * f_top)));
+    d.hammer_duration = t.quantity_or("decay_hammer_duration", dim::time, 0.2);
+    if (!(d.hammer_duration >= 100 * d.hammer_time_step) || d.hammer_duration / d.hammer_time_step > 1e7)
+      t.fail("decay_hammer_duration",
+             fmt::format("must span 100 … 1e7 time steps of {:.3g} s (the record of each hit must outlast the "
+                         "track's response)",
+                         d.hammer_time_step));
+  }
   const auto& sup = tr.supports;
   if (sup.size() < 2) t.fail("decay_rate", "needs a track with at least 2 sleepers (the positions are in sleeper spacings)");
   const double L = sup[1].position - sup[0].position;  // the spacing of the first two sleepers
@@ -289,7 +358,7 @@ void read_decay(Table& t, const TrackSpec& tr, ReceptanceSpec& r) {
 void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std::string>& notes) {
   t.keys({"quantity", "f_min", "f_max", "count", "spacing", "point", "excitation", "response", "pairs",
           "peak_prominence", "decay_rate", "decay_positions", "decay_at", "decay_f_min", "decay_f_max",
-          "decay_track", "decay_per_band", "support_stiffness", "rail"});
+          "decay_track", "decay_per_band", "decay_hammer_time_step", "decay_hammer_duration", "support_stiffness", "rail"});
   r.quantities.clear();
   for (const auto& q : t.choices("quantity", {"receptance", "mobility", "accelerance"}, {"receptance"}))
     r.quantities.push_back(q == "receptance" ? FrfQuantity::receptance
@@ -460,8 +529,8 @@ void apply_override(toml::table& root, const std::string& item, Source& src) {
   // The value as TOML (number, string, bool, array); anything else is a string.
   toml::table doc;
   try {
-    doc = toml::parse("v = " + value);
-  } catch (const toml::parse_error&) {
+    doc = reader::parse_toml_text("v = " + value, "--set");
+  } catch (const InputError&) {
     doc = toml::table{};
     doc.insert("v", value);
   }
@@ -503,6 +572,9 @@ LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::
   CaseSpec& c = out.spec;
   c.title = top.string_opt("title").value_or("");
   top.echo("title", c.title);
+  // A moving track window lets irregularities lie beyond the track length:
+  // known before [solver] is read (the key itself is checked there).
+  c.window.moving = root["solver"]["window"].value<std::string>() == std::optional<std::string>("moving");
   const double radius = read_track_vehicle_contact(top, c);
   {
     Table vehicle = top.table("vehicle");
@@ -518,7 +590,7 @@ LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::
     read_output(*t, c);
   } else {
     c.output = OutputSpec{};
-    top.echo("output", json{{"every", 1}, {"probe", json::array()}});
+    top.echo("output", json{{"format", "csv"}, {"every", 1}, {"probe", json::array()}});
   }
   if (auto t = top.table_opt("postprocess")) read_postprocess(*t, c);
   if (auto t = top.table_opt("receptance")) check_receptance_of_run(*t, c);  // for raildyn receptance
@@ -527,11 +599,20 @@ LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::
 
   // Cross-checks that need several sections.
   const double len = c.track.length;
-  const double travelled = c.vehicle.speed * static_cast<double>(step_count(c)) * c.newmark.time_step;
+  double travelled = c.vehicle.speed * static_cast<double>(step_count(c)) * c.newmark.time_step;
+  if (c.window.moving)  // the leading wheel runs k bays (and one step) on the window before it moves
+    travelled = std::min(travelled, c.window.shift * (c.track.supports[1].position - c.track.supports[0].position) +
+                                        c.vehicle.speed * c.newmark.time_step);
   for (const WheelSpec& w : c.vehicle.wheels) {
     const double x0 = c.vehicle.position + w.offset, x1 = x0 + travelled;
     if (x0 < 0 || x1 > len) {
       Table vt = top.table("vehicle");
+      if (c.window.moving)
+        throw InputError(fmt::format(
+            "{}vehicle.position: wheel '{}' would run from x = {:.6g} m to x = {:.6g} m on the moving track window "
+            "[0, {:.6g}] m before the window moves (solver.window_shift bays): move the vehicle back or lengthen the "
+            "track",
+            vt.where("position"), w.name, x0, x1, len));
       throw InputError(fmt::format(
           "{}vehicle.position: wheel '{}' would run from x = {:.6g} m to x = {:.6g} m, outside the rail [0, {:.6g}] "
           "m (track.bays × track.spacing); move the vehicle, shorten the run or lengthen the track",
@@ -583,13 +664,7 @@ std::string read_case_file(const std::string& path) {
   return buf.str();
 }
 
-toml::table parse_toml(const std::string& text, const std::string& name) {
-  try {
-    return toml::parse(text, name);
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}: invalid TOML: {}", name, e.source().begin.line, e.description()));
-  }
-}
+toml::table parse_toml(const std::string& text, const std::string& name) { return reader::parse_toml_text(text, name); }
 
 }  // namespace
 

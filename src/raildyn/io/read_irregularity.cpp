@@ -98,7 +98,7 @@ ContactFilterSpec read_filter(Table& t, const CaseSpec& c, std::vector<std::stri
 
 /// The x-range [a, b] must lie on the rail.
 void check_on_rail(Table& t, const char* key, double a, double b, const CaseSpec& c, const char* what) {
-  if (a < 0 || b > c.track.length)
+  if (a < 0 || b > rail_end(c))  // unbounded with a moving track window
     t.fail(key, fmt::format("the {} [{:.6g}, {:.6g}] m must lie on the rail [0, {:.6g}] m", what, a, b,
                             c.track.length));
 }
@@ -148,7 +148,7 @@ void read_wheel_flat(Table& t, CaseSpec& c, double radius, Table& wheel_where, c
   const std::string name = t.choice("wheel", names, fallback);
   f.wheel = static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
   f.start = t.quantity("start", dim::length, Check::any);
-  if (f.start < 0 || f.start > c.track.length)
+  if (f.start < 0 || f.start > rail_end(c))
     t.fail("start", fmt::format("must lie on the rail [0, {:.6g}] m", c.track.length));
   // Where the flat first meets the rail after t = 0.
   const double x0 = c.vehicle.position + c.vehicle.wheels[static_cast<std::size_t>(f.wheel)].offset;
@@ -262,7 +262,12 @@ void read_roughness(Table& t, CaseSpec& c, const std::string& case_file, const s
   s.per_band = static_cast<int>(t.integer_or("per_band", 20, 1, 1000));
   s.seed = static_cast<std::uint64_t>(t.integer_or("seed", 1, 0, std::numeric_limits<long>::max()));
   s.start = t.quantity_or("start", dim::length, 0.0, Check::non_negative);
-  s.end = t.quantity_or("end", dim::length, c.track.length, Check::non_negative);
+  if (c.window.moving && !t.has("end")) {  // a moving track window: rough all the way
+    s.end = std::numeric_limits<double>::infinity();
+    t.echo("end", "inf");
+  } else {
+    s.end = t.quantity_or("end", dim::length, c.track.length, Check::non_negative);
+  }
   if (!(s.end > s.start)) t.fail("end", fmt::format("must be after start = {:.6g} m", s.start));
   check_on_rail(t, "end", s.start, s.end, c, "rough stretch");
   std::vector<std::pair<int, double>> levels;
@@ -318,7 +323,7 @@ void read_profile(Table& t, CaseSpec& c, const std::string& case_file, const std
                                    path, line(i), s.x[i] - s.x[i - 1], s.x[i - 1], line(i - 1), s.x[i], t.path(),
                                    max_gap));
   }
-  if (s.x.front() < 0 || s.x.back() > c.track.length)
+  if (s.x.front() < 0 || s.x.back() > rail_end(c))
     throw InputError(fmt::format("{}: the profile x = {:.6g} … {:.6g} m must lie on the rail [0, {:.6g}] m", path,
                                  s.x.front(), s.x.back(), c.track.length));
   s.depth.resize(h.size());

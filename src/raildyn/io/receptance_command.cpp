@@ -82,9 +82,16 @@ json decay_rate_output(const LoadedTrackCase& c, const Track& track, OutputFolde
   for (const auto& b : bands) edges.push_back({b.lower, b.upper});
   // The infinite track has its sleepers at x = j L: shift by the first sleeper of [track].
   const double x_inf = d.x_excitation - c.track.supports.front().position;
+  // Roving hammer: a half-sine hit of T_p = 0.5 / f_top, whose spectrum stays
+  // above 10 % of F(0) up to 2.6 f_top (solver/hammer_test.hpp).
+  HammerOptions hammer;
+  hammer.time_step = d.hammer_time_step;
+  hammer.duration = d.hammer_duration;
+  hammer.pulse_duration = 0.5 / edges.back().second;
   const DecayRate dr =
       d.infinite ? infinite_track_decay_rate(PeriodicTrack(periodic_cell(c.track)), x_inf, d.distances, edges,
                                              d.per_band)
+      : d.roving ? roving_decay_rate(track, d.x_excitation, d.distances, edges, d.per_band, hammer, threads)
                  : track_decay_rate(track, d.x_excitation, d.distances, edges, d.per_band, threads);
   std::string text = "f_centre_Hz,f_nominal_Hz,decay_rate_dB_per_m\n";
   json rows = json::array();
@@ -101,7 +108,15 @@ json decay_rate_output(const LoadedTrackCase& c, const Track& track, OutputFolde
   json o;
   o["file"] = "decay_rate.csv";
   o["track"] = d.infinite ? "infinite periodic track continuing [track] (Floquet waves, docs/theory.md 7.1)"
+               : d.roving ? "simulated roving-hammer test on the finite FE track of [track] (docs/theory.md 7.2)"
                           : "finite FE track of [track]";
+  if (d.roving)
+    o["hammer"] = {{"time_step_s", d.hammer_time_step},
+                   {"duration_s", d.hammer_duration},
+                   {"pulse", "half-sine"},
+                   {"pulse_duration_s", hammer.pulse_duration},
+                   {"hits", d.distances.size()},
+                   {"sensor", "fixed at the excitation mid-span; the hammer roves over the positions"}};
   o["excitation"] = d.at;
   o["x_excitation_m"] = d.x_excitation;
   o["distances_m"] = d.distances;

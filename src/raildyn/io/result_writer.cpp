@@ -70,10 +70,36 @@ OutputFolder::~OutputFolder() {
 
 void OutputFolder::commit() {
   std::error_code ec;
-  if (fs::exists(target_, ec)) fs::remove_all(target_, ec);
+  // An existing target (--force) is moved aside first and removed only once
+  // the new folder is in place: at every moment one complete folder exists.
+  fs::path old;
+  if (fs::exists(target_, ec)) {
+    old = target_;
+    old += fmt::format(".old-{}", ::getpid());
+    fs::remove_all(old, ec);
+    fs::rename(target_, old, ec);
+    if (ec) throw std::runtime_error(fmt::format("cannot replace {}: {}", target_.string(), ec.message()));
+  }
   fs::rename(tmp_, target_, ec);
-  if (ec) throw std::runtime_error(fmt::format("cannot move the results into {}: {}", target_.string(), ec.message()));
+  if (ec) {
+    std::error_code ignored;
+    if (!old.empty()) fs::rename(old, target_, ignored);  // put the previous results back
+    throw std::runtime_error(fmt::format("cannot move the results into {}: {}", target_.string(), ec.message()));
+  }
   committed_ = true;
+  if (!old.empty()) fs::remove_all(old, ec);
+}
+
+std::vector<std::string> run_warnings(const RunSummary& s) {
+  std::vector<std::string> out;
+  for (const WheelSummary& w : s.wheels)
+    if (w.contact_loss > kContactLossWarning)
+      out.push_back(fmt::format("wheel '{}' lost contact with the rail for {:.3g} ms in total (more than {:.3g} ms): "
+                                "the contact force was 0 then and the wheel flew; the results remain valid (the "
+                                "model allows contact loss), but check the irregularity depth, the speed and the "
+                                "static load if this is not expected",
+                                w.name, w.contact_loss * 1e3, kContactLossWarning * 1e3));
+  return out;
 }
 
 nlohmann::ordered_json summary_json(const RunSummary& s, const CaseSpec& spec, const nlohmann::ordered_json& input,
@@ -82,6 +108,9 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const CaseSpec& spec, c
   j["raildyn_version"] = "0.1.0";
   j["case_file"] = case_file;
   j["title"] = spec.title;
+  // "ok", or "interrupted" (SIGINT/SIGTERM): the data up to interrupted_at_s are complete.
+  j["status"] = s.interrupted ? "interrupted" : "ok";
+  if (s.interrupted) j["interrupted_at_s"] = s.interrupted_at;
   j["wheels"] = nlohmann::ordered_json::object();
   for (const WheelSummary& w : s.wheels) {
     auto& o = j["wheels"][w.name];
@@ -171,6 +200,7 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const CaseSpec& spec, c
     }
   }
   j["notes"] = spec.notes;
+  j["warnings"] = run_warnings(s);
   j["input"] = input;
   return j;
 }

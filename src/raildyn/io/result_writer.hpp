@@ -57,6 +57,13 @@ class OutputFolder {
   bool overwrite_ = false, committed_ = false;
 };
 
+/// Total contact loss of a wheel above which a run reports a warning [s].
+inline constexpr double kContactLossWarning = 1e-3;
+
+/// Warnings about a completed run (not failures), for stderr and summary.json
+/// "warnings": a wheel out of contact for more than kContactLossWarning in total.
+std::vector<std::string> run_warnings(const RunSummary& summary);
+
 /// The summary document (summary.json): per-wheel results, run statistics,
 /// conventions and the effective input.
 nlohmann::ordered_json summary_json(const RunSummary& summary, const CaseSpec& spec,

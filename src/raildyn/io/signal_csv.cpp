@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -42,8 +43,18 @@ std::size_t SignalTable::index(const std::string& name) const {
 }
 
 SignalTable read_signal_csv(const std::string& path, const std::vector<std::string>& wanted) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the signal file", path));
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(fmt::format("{}: is a folder; expected a CSV signal file", path));
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(fmt::format("{}: cannot open the signal file", path));
+  std::stringstream buf;
+  buf << file.rdbuf();
+  return parse_signal_csv(buf.str(), path, wanted);
+}
+
+SignalTable parse_signal_csv(const std::string& text, const std::string& path, const std::vector<std::string>& wanted) {
+  std::istringstream in(text);
   SignalTable t;
   t.file = path;
   std::string line;
@@ -95,10 +106,12 @@ double sample_rate_from_time(const std::vector<double>& t, const std::string& wh
   if (t.size() < 2) throw InputError(fmt::format("{}: at least 2 samples are needed", what));
   const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   if (!(dt > 0)) throw InputError(fmt::format("{}: time must increase", what));
+  if (!std::isfinite(dt))  // e.g. t from -1e308 to 1e308: the spacing overflows
+    throw InputError(fmt::format("{}: the time step (t_end - t_start) / (N - 1) is not a finite number", what));
   for (std::size_t i = 1; i < t.size(); ++i)
     // Tolerance: 1e-6 of the step, plus the round-off of times printed with
     // ~10 significant digits, but never more than 0.1 % of the step.
-    if (std::abs((t[i] - t[i - 1]) - dt) > std::min(1e-6 * dt + 1e-9 * std::abs(t[i]), 1e-3 * dt))
+    if (!(std::abs((t[i] - t[i - 1]) - dt) <= std::min(1e-6 * dt + 1e-9 * std::abs(t[i]), 1e-3 * dt)))
       throw InputError(fmt::format("{}: row {} of the data: time step {} s differs from the mean {} s; the signal "
                                    "must be uniformly sampled (resample it first)",
                                    what, i + 1, t[i] - t[i - 1], dt));

@@ -25,6 +25,9 @@ struct SignalTable {
 
 /// Reads the named columns (all columns if `wanted` is empty). @throws InputError.
 SignalTable read_signal_csv(const std::string& path, const std::vector<std::string>& wanted = {});
+/// Same, from the text of a CSV file; `name` is used as the file name in messages.
+SignalTable parse_signal_csv(const std::string& text, const std::string& name,
+                             const std::vector<std::string>& wanted = {});
 
 /// Sample rate [Hz] from a time column: 1/Δt of uniformly spaced, increasing
 /// times. @throws InputError if the spacing varies by more than 1e-6 relative

@@ -198,11 +198,7 @@ class StudyReader {
  public:
   StudyReader(const std::string& text, const std::string& name, const std::vector<std::string>& extra_sets)
       : name_(name), extra_(extra_sets) {
-    try {
-      root_ = toml::parse(text, name);
-    } catch (const toml::parse_error& e) {
-      throw InputError(fmt::format("{}:{}: invalid TOML: {}", name, e.source().begin.line, e.description()));
-    }
+    root_ = reader::parse_toml_text(text, name);
   }
 
   Study read() {
@@ -251,8 +247,8 @@ class StudyReader {
     // of [study.set] shows here, before any variation.
     const LoadedCase base_case = load({}, "", fmt::format("{}base case {}: ", at(base_line_), s.base_file));
     try {
-      base_doc_ = toml::parse(base_text_, base_name_);
-    } catch (const toml::parse_error&) {
+      base_doc_ = reader::parse_toml_text(base_text_, base_name_);
+    } catch (const InputError&) {
       // load() above has reported invalid TOML already
     }
     for (StudyVariation& v : s.variations) {
@@ -741,35 +737,36 @@ Study load_study(const std::string& path, const std::vector<std::string>& extra_
   return load_study_text(read_text_file(path, "the study file"), path, extra_sets);
 }
 
-json study_command(const Study& study, const std::string& out, bool overwrite, int threads,
-                   const std::function<void(std::size_t, std::size_t)>& progress) {
-  if (threads < 1) throw InputError(fmt::format("--threads {}: must be >= 1", threads));
-  OutputFolder folder(out, overwrite);
-  const fs::path cases_dir = folder.file("cases");
-  fs::create_directories(cases_dir);
+std::vector<json> run_study_cases(const Study& study, const fs::path& cases_dir, const std::vector<std::size_t>& indices,
+                                  int threads, const std::function<void(std::size_t, std::size_t)>& progress,
+                                  const json& study_info) {
   const std::size_t n = study.cases.size();
   std::vector<const CaseSpec*> specs;
-  for (const StudyCase& c : study.cases) specs.push_back(&c.loaded.spec);
+  for (std::size_t i : indices) specs.push_back(&study.cases.at(i).loaded.spec);
 
-  std::vector<json> per_case(n);  // wheels and postprocess of summary.json, by case
+  std::vector<json> per_case(indices.size());  // wheels and postprocess of summary.json, by case
   std::atomic<std::size_t> done{0};
   CaseHooks hooks;
-  hooks.recorder = [&](std::size_t i) -> std::unique_ptr<Recorder> {
-    const fs::path dir = cases_dir / case_folder(i, n);
+  hooks.recorder = [&](std::size_t k) -> std::unique_ptr<Recorder> {
+    const fs::path dir = cases_dir / case_folder(indices[k], n);
     fs::create_directories(dir);
     if (!study.write_timeseries) return nullptr;
     return std::make_unique<CsvRecorder>(dir / "timeseries.csv");
   };
-  hooks.done = [&](std::size_t i, const CaseResult& r) {
+  hooks.done = [&](std::size_t k, const CaseResult& r) {
+    const std::size_t i = indices[k];
     const fs::path dir = cases_dir / case_folder(i, n);
+    fs::create_directories(dir);  // a case not started (interrupted study) has no folder yet
     const StudyCase& c = study.cases[i];
     json info = {{"study_file", study.file}, {"case", i}, {"label", c.label}, {"overrides", c.overrides}};
+    if (study_info.is_object())
+      for (const auto& [key, value] : study_info.items()) info[key] = value;
     if (r.status == CaseStatus::ok) {
       json doc = summary_json(r.summary, c.loaded.spec, c.loaded.effective, study.base_file);
       doc["study"] = info;
       write_postprocess_files(dir, r.summary);
       write_json(dir / "summary.json", doc);
-      json& keep = per_case[i];
+      json& keep = per_case[k];
       keep["wheels"] = doc["wheels"];
       if (doc.contains("postprocess")) keep["postprocess"] = doc["postprocess"];
     } else {
@@ -779,10 +776,30 @@ json study_command(const Study& study, const std::string& out, bool overwrite, i
       info["message"] = r.message;
       write_json(dir / "failed.json", info);
     }
-    if (progress) progress(++done, n);
+    if (progress) progress(++done, indices.size());
   };
   const std::vector<CaseResult> results = run_cases(specs, threads, hooks);
+  std::vector<json> outcomes(indices.size());
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const CaseResult& r = results[k];
+    json& o = outcomes[k];
+    o["status"] = case_status_name(r.status);
+    if (r.status != CaseStatus::ok) {
+      o["message"] = r.message;
+      continue;
+    }
+    o["steps"] = r.summary.steps;
+    o["dofs"] = r.summary.dofs;
+    o["wheels"] = per_case[k]["wheels"];
+    if (per_case[k].contains("postprocess")) o["postprocess"] = per_case[k]["postprocess"];
+  }
+  return outcomes;
+}
 
+json study_document(const Study& study, const std::vector<json>& outcomes) {
+  const std::size_t n = study.cases.size();
+  if (outcomes.size() != n)
+    throw std::logic_error(fmt::format("study_document: {} outcomes for {} cases", outcomes.size(), n));
   json doc;
   doc["raildyn_version"] = "0.1.0";
   doc["study_file"] = study.file;
@@ -808,22 +825,27 @@ json study_command(const Study& study, const std::string& out, bool overwrite, i
     }
     doc["variations"].push_back(j);
   }
-  std::map<std::string, int> counts{{"ok", 0}, {"numerical_error", 0}, {"input_error", 0}};
-  for (const CaseResult& r : results) ++counts[case_status_name(r.status)];
+  std::map<std::string, int> counts{{"ok", 0}, {"numerical_error", 0}, {"input_error", 0}, {"interrupted", 0}};
+  for (const json& o : outcomes) ++counts[o["status"].get<std::string>()];
   doc["counts"] = {{"cases", n},
                    {"ok", counts["ok"]},
                    {"numerical_error", counts["numerical_error"]},
                    {"input_error", counts["input_error"]}};
+  if (counts["interrupted"] > 0) {  // SIGINT/SIGTERM: the finished cases are complete
+    doc["status"] = "interrupted";
+    doc["counts"]["interrupted"] = counts["interrupted"];
+  }
   doc["cases"] = json::array();
   for (std::size_t i = 0; i < n; ++i) {
     const StudyCase& c = study.cases[i];
-    const CaseResult& r = results[i];
+    const json& o = outcomes[i];
+    const bool ok = o["status"] == "ok";
     json j;
     j["case"] = i;
     j["folder"] = "cases/" + case_folder(i, n);
     j["label"] = c.label;
-    j["status"] = case_status_name(r.status);
-    if (r.status != CaseStatus::ok) j["message"] = r.message;
+    j["status"] = o["status"];
+    if (!ok) j["message"] = o["message"];
     j["variation"] = json::object();
     for (std::size_t k = 0; k < study.variations.size(); ++k) {
       const StudyVariation& v = study.variations[k];
@@ -836,16 +858,32 @@ json study_command(const Study& study, const std::string& out, bool overwrite, i
       j["variation"][v.key] = e;
     }
     j["overrides"] = c.overrides;
-    if (r.status == CaseStatus::ok) {
-      j["steps"] = r.summary.steps;
-      j["dofs"] = r.summary.dofs;
-      j["wheels"] = per_case[i]["wheels"];
-      if (per_case[i].contains("postprocess")) j["postprocess"] = per_case[i]["postprocess"];
+    if (ok) {
+      j["steps"] = o["steps"];
+      j["dofs"] = o["dofs"];
+      j["wheels"] = o["wheels"];
+      if (o.contains("postprocess")) j["postprocess"] = o["postprocess"];
     }
     doc["cases"].push_back(j);
   }
-  write_file(folder.file("study.csv"), study_csv(doc));
-  write_json(folder.file("study.json"), doc);
+  return doc;
+}
+
+void write_study_tables(const fs::path& dir, const json& doc) {
+  write_file(dir / "study.csv", study_csv(doc));
+  write_json(dir / "study.json", doc);
+}
+
+json study_command(const Study& study, const std::string& out, bool overwrite, int threads,
+                   const std::function<void(std::size_t, std::size_t)>& progress) {
+  if (threads < 1) throw InputError(fmt::format("--threads {}: must be >= 1", threads));
+  OutputFolder folder(out, overwrite);
+  const fs::path cases_dir = folder.file("cases");
+  fs::create_directories(cases_dir);
+  std::vector<std::size_t> all(study.cases.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  const json doc = study_document(study, run_study_cases(study, cases_dir, all, threads, progress));
+  write_study_tables(folder.file(""), doc);
   folder.commit();
   return doc;
 }

@@ -34,6 +34,7 @@
 /// any thread count.
 
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -97,5 +98,26 @@ Study load_study_text(const std::string& text, const std::string& name,
 /// std::runtime_error (writing); a failing case does not throw.
 nlohmann::ordered_json study_command(const Study& study, const std::string& out, bool overwrite, int threads,
                                      const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+// Building blocks of study_command(), shared with the MPI driver (study_mpi.hpp).
+
+/// Runs the cases `indices` of `study` on `threads` worker threads, writing
+/// each case's folder `cases_dir`/NNN as study_command() does, and returns
+/// per case (in the order of `indices`) what study.json keeps of it: `status`,
+/// `message` (failed), or `steps`, `dofs`, `wheels`, `postprocess` (ok).
+/// `progress(done, indices.size())` (optional) is called after each case.
+/// The keys of `study_info` (an object, or null) are added to the `study`
+/// section of each case's summary.json / failed.json (e.g. the MPI rank).
+std::vector<nlohmann::ordered_json> run_study_cases(const Study& study, const std::filesystem::path& cases_dir,
+                                                    const std::vector<std::size_t>& indices, int threads,
+                                                    const std::function<void(std::size_t, std::size_t)>& progress = {},
+                                                    const nlohmann::ordered_json& study_info = nullptr);
+
+/// The study.json document from the outcomes of every case, in case order
+/// (outcomes.size() == study.cases.size()).
+nlohmann::ordered_json study_document(const Study& study, const std::vector<nlohmann::ordered_json>& outcomes);
+
+/// Writes study.csv and study.json of `doc` (from study_document()) into the folder `dir`.
+void write_study_tables(const std::filesystem::path& dir, const nlohmann::ordered_json& doc);
 
 }  // namespace raildyn

@@ -25,6 +25,56 @@ namespace raildyn::reader {
 
 using json = nlohmann::ordered_json;
 
+/// Rejects a byte >= 0x80 outside strings and comments, where TOML 1.0 allows
+/// only ASCII (bare keys, whitespace, values): Debian's toml++ 3.3 reaches an
+/// `unreachable` (undefined behaviour) for some non-ASCII code points where
+/// whitespace may stand (found by fuzz/fuzz_case; fuzz/known/README.md), so
+/// such text must never reach it. Basic and literal strings (single- and
+/// multi-line) and comments may hold any UTF-8.
+/// @throws InputError naming `name` and the line.
+inline void check_ascii_outside_strings(const std::string& text, const std::string& name) {
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+    } else if (c == '#') {  // a comment, to the end of the line
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+    } else if (c == '"' || c == '\'') {
+      const std::string fence(3, c);
+      const bool multi = text.compare(i, 3, fence) == 0;
+      for (i += multi ? 3 : 1; i < text.size(); ++i) {
+        if (text[i] == '\n') {
+          if (!multi) break;  // an unterminated string: toml++ reports it
+          ++line;
+        } else if (c == '"' && text[i] == '\\') {
+          if (i + 1 < text.size() && text[i + 1] == '\n') ++line;
+          ++i;  // the escaped character
+        } else if (text[i] == c && (!multi || text.compare(i, 3, fence) == 0)) {
+          if (multi) i += 2;
+          break;
+        }
+      }
+      if (i < text.size() && text[i] == '\n') --i;  // the outer loop counts this newline
+    } else if (static_cast<unsigned char>(c) >= 0x80) {
+      throw InputError(fmt::format("{}:{}: invalid TOML: a non-ASCII character outside a quoted string or a comment "
+                                   "(keys, values and spacing must be ASCII; quote text such as \"µm\")",
+                                   name, line));
+    }
+  }
+}
+
+/// toml::parse after check_ascii_outside_strings, with parse errors as
+/// InputError "name:line: invalid TOML: ...".
+inline toml::table parse_toml_text(const std::string& text, const std::string& name) {
+  check_ascii_outside_strings(text, name);
+  try {
+    return toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}: invalid TOML: {}", name, e.source().begin.line, e.description()));
+  }
+}
+
 /// Where a value came from, for messages.
 struct Source {
   std::string file;

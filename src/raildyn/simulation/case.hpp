@@ -114,6 +114,9 @@ struct ProbeSpec {
 };
 
 struct OutputSpec {
+  /// File format of the time series: timeseries.csv, or timeseries.h5 (io/hdf5_writer.hpp).
+  enum class Format { csv, hdf5 };
+  Format format = Format::csv;
   int every = 1;  ///< record every n-th step (extremes use all steps)
   std::vector<ProbeSpec> probes;
 };
@@ -139,6 +142,23 @@ struct PostprocessSpec {
   double wavelet_prominence = 1;       ///< minimum peak prominence [dB]
 };
 
+/// The track as a window moving with the vehicle (simulation/window.hpp,
+/// docs/theory.md §6.2, docs/input.md §4.7).
+struct WindowSpec {
+  bool moving = false;  ///< false: the fixed track [0, track.length]
+  int shift = 1;        ///< bays per shift, ≥ 1
+};
+
+/// [solver] scheme (docs/input.md §4.7): direct Newmark, or the track by
+/// complex modal superposition (ModalSolver, docs/theory.md §6.1).
+struct SchemeSpec {
+  enum class Kind { newmark, modal };
+  Kind kind = Kind::newmark;
+  double modal_cutoff = 0;     ///< [Hz], 0 = not given
+  int modal_count = 0;         ///< 0 = not given
+  bool modal_residual = true;  ///< static correction of the truncated modes
+};
+
 struct CaseSpec {
   std::string title;
   TrackSpec track;
@@ -146,11 +166,19 @@ struct CaseSpec {
   ContactSpec contact;
   std::vector<IrregularitySpec> irregularities;
   NewmarkSettings newmark;
+  SchemeSpec scheme;
+  WindowSpec window;
   double duration = 0;  ///< simulated time [s]
   OutputSpec output;
   PostprocessSpec postprocess;
   std::vector<std::string> notes;  ///< remarks for the user about the input (ignored values)
 };
+
+/// End of the rail in global x [m] on which irregularities may lie: the track
+/// length, or unbounded with a moving window.
+inline double rail_end(const CaseSpec& c) {
+  return c.window.moving ? std::numeric_limits<double>::infinity() : c.track.length;
+}
 
 /// Builds the coupled model. @throws InputError (via std::invalid_argument
 /// from the components) for non-physical data.
@@ -182,9 +210,16 @@ struct RunSummary {
   int track_dofs = 0, vehicle_dofs = 0;
   double wall_time = 0;  ///< [s], assembly + static + time stepping
   int max_contact_iterations = 0;
+  long window_shifts = 0;  ///< moves of a moving track window (solver.window = "moving")
+  /// Moving window: most roughness grid points tabulated at once (SlidingRoughness), 16 bytes each.
+  long window_roughness_points = 0;
   double hertz_coefficient = 0;  ///< C_H of the first wheel [N/m^1.5]
   std::vector<WheelSummary> wheels;
   std::vector<WheelPostprocess> postprocess;  ///< per wheel, if asked for
+  /// Stopped early by request_stop() (core/interrupt.hpp): `steps` steps were
+  /// done, the last at t = interrupted_at [s]; no post-processing.
+  bool interrupted = false;
+  double interrupted_at = 0;
 };
 
 /// Receives the recorded channels.

@@ -9,10 +9,13 @@
 #include <stdexcept>
 
 #include "raildyn/core/error.hpp"
+#include "raildyn/core/interrupt.hpp"
 #include "raildyn/excitation/contact_filter.hpp"
 #include "raildyn/excitation/corrugation.hpp"
 #include "raildyn/excitation/profile.hpp"
 #include "raildyn/simulation/case.hpp"
+#include "raildyn/simulation/window.hpp"
+#include "raildyn/solver/modal_solver.hpp"
 #include "raildyn/solver/static_equilibrium.hpp"
 
 namespace raildyn {
@@ -90,8 +93,8 @@ void add_irregularities(const CaseSpec& spec, CoupledModel& m) {
   const double travelled = spec.vehicle.speed * static_cast<double>(step_count(spec)) * spec.newmark.time_step;
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo;
   for (int j = 0; j < m.wheels(); ++j) {
-    x_lo = std::min(x_lo, m.wheel_x(j, 0.0));
-    x_hi = std::max(x_hi, m.wheel_x(j, 0.0) + travelled);
+    x_lo = std::min(x_lo, m.global_x(j, 0.0));
+    x_hi = std::max(x_hi, m.global_x(j, 0.0) + travelled);
   }
   for (const IrregularitySpec& irr : spec.irregularities) {
     std::visit(
@@ -115,8 +118,13 @@ void add_irregularities(const CaseSpec& spec, CoupledModel& m) {
             const auto components = roughness_components(
                 roughness_band_levels(s.spectrum, s.offset, s.wavelength_min, s.wavelength_max), s.per_band, s.seed);
             add_rail(m, filter_lengths(s.filter, spec), [&](double b) -> std::shared_ptr<const Irregularity> {
-              return std::make_shared<Roughness>(components, s.start, s.end, x_lo - 0.01, x_hi + 0.01, b,
-                                                 fmt::format("({}, seed {})", s.source, s.seed));
+              const std::string label = fmt::format("({}, seed {})", s.source, s.seed);
+              // Moving window: tabulated chunk by chunk as the wheels go (memory
+              // independent of the distance); `end` may be unbounded there.
+              if (spec.window.moving)
+                return std::make_shared<SlidingRoughness>(components, s.start,
+                                                          std::min(s.end, std::max(x_hi, s.start) + 1.0), b, label);
+              return std::make_shared<Roughness>(components, s.start, s.end, x_lo - 0.01, x_hi + 0.01, b, label);
             });
           } else if constexpr (std::is_same_v<T, ProfileSpec>) {
             add_rail(m, filter_lengths(s.filter, spec), [&](double b) {
@@ -241,6 +249,73 @@ std::vector<WheelPostprocess> postprocess(const CaseSpec& spec, const RunSummary
   return out;
 }
 
+/// The time integrator of a run (spec.scheme): direct Newmark, or the track
+/// by complex modal superposition (ModalSolver). The modal solver computes
+/// only the track DOFs that the probes read (and those under the wheels).
+class Integrator {
+ public:
+  Integrator(const CoupledModel& model, const CaseSpec& spec) {
+    if (spec.scheme.kind == SchemeSpec::Kind::newmark) {
+      newmark_.emplace(model, spec.newmark);
+      return;
+    }
+    ModalSettings ms;
+    ms.newmark = spec.newmark;
+    ms.cutoff = spec.scheme.modal_cutoff;
+    ms.count = spec.scheme.modal_count;
+    ms.residual = spec.scheme.modal_residual;
+    modal_.emplace(model, ms);
+    std::vector<int> dofs;
+    for (const ProbeSpec& p : spec.output.probes) {
+      if (p.target == ProbeTarget::rail) {
+        for (int d : model.track.rail_at(p.x).dofs)
+          if (d >= 0) dofs.push_back(d);
+      } else {
+        const int k = model.track.nearest_support(p.x);
+        const int d = p.target == ProbeTarget::sleeper ? model.track.sleeper_dof(k) : model.track.ballast_dof(k);
+        if (d >= 0) dofs.push_back(d);
+      }
+    }
+    if (dofs.empty()) dofs.push_back(0);  // (an empty list would mean every DOF)
+    modal_->set_output_dofs(std::move(dofs));
+  }
+  void start(const CoupledState& s) { newmark_ ? newmark_->start(s) : modal_->start(s); }
+  void step() { newmark_ ? newmark_->step() : modal_->step(); }
+  const CoupledState& state() const { return newmark_ ? newmark_->state() : modal_->state(); }
+  const std::vector<RailInterpolation>& wheel_points() const {
+    return newmark_ ? newmark_->wheel_points() : modal_->wheel_points();
+  }
+  int contact_iterations() const { return newmark_ ? newmark_->contact_iterations() : modal_->contact_iterations(); }
+
+ private:
+  std::optional<NewmarkSolver> newmark_;
+  std::optional<ModalSolver> modal_;
+};
+
+/// The message of a numerical failure in time step n: the step, the time, the
+/// offending quantity and what to change (docs/errors.md).
+std::string step_failure(const std::string& what, long n, long steps, const CaseSpec& spec, const CoupledModel& model,
+                         const CoupledState& s) {
+  const double dt = spec.newmark.time_step;
+  std::string quantity, advice;
+  for (int j = 0; j < model.wheels() && quantity.empty(); ++j)
+    if (j < static_cast<int>(s.force.size()) && !std::isfinite(s.force[j]))
+      quantity = fmt::format("; contact force of wheel '{}' = {} N", model.vehicle.wheels[j].name, s.force[j]);
+  if (quantity.empty() && !s.vehicle_u.allFinite()) quantity = "; a vehicle displacement is not finite";
+  if (quantity.empty() && !s.track_u.allFinite()) quantity = "; a track displacement is not finite";
+  if (what.find("Newton") != std::string::npos)
+    advice = fmt::format("the wheel-rail compression changed too much in one step: halve solver.time_step "
+                         "(now {:.3g} s), or check the irregularity depth and the contact stiffness",
+                         dt);
+  else
+    advice = fmt::format("check the input for extreme values (stiffness, mass, damping, irregularity depth); with "
+                         "very stiff elements a smaller solver.time_step (now {:.3g} s) helps, and solver.beta = 0.25, "
+                         "gamma = 0.5 (the default) is unconditionally stable",
+                         dt);
+  return fmt::format("step {} of {} (t = {:.6g} s): {}{}; {}", n, steps, static_cast<double>(n) * dt, what, quantity,
+                     advice);
+}
+
 }  // namespace
 
 long step_count(const CaseSpec& spec) {
@@ -250,20 +325,64 @@ long step_count(const CaseSpec& spec) {
 RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<void(double)>& progress) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
-  const CoupledModel model = assemble(spec);
+  if (spec.window.moving && !spec.output.probes.empty())
+    throw InputError(fmt::format("probe '{}': probes at a fixed x are not available with solver.window = \"moving\" "
+                                 "(the track moves with the vehicle)",
+                                 spec.output.probes.front().name));
+  // Not const: a moving window advances model.origin (the solver reads it).
+  CoupledModel model = assemble(spec);
   const int nw = model.wheels();
   const long steps = step_count(spec);
-
-  // Every wheel must stay on the rail for the whole run.
-  const double len = spec.track.length;
-  for (int j = 0; j < nw; ++j) {
-    const double xa = model.wheel_x(j, 0.0), xb = model.wheel_x(j, static_cast<double>(steps) * spec.newmark.time_step);
-    if (xa < 0 || xb > len)
-      throw InputError(fmt::format("wheel '{}' would run from x = {:.4g} m to x = {:.4g} m, outside the rail [0, {:.4g}] m",
-                                   model.vehicle.wheels[j].name, xa, xb, len));
+  std::optional<TrackWindow> window;
+  if (spec.window.moving) {
+    if (spec.scheme.kind != SchemeSpec::Kind::newmark)
+      throw InputError("solver.window = \"moving\" is available with scheme = \"newmark\" only");
+    window.emplace(model.track, spec.window.shift);
   }
 
-  NewmarkSolver solver(model, spec.newmark);
+  // Every wheel must stay on the rail for the whole run; on a moving window,
+  // for the k·L (+ one step) the leading wheel runs before each shift.
+  const double len = spec.track.length;
+  const double travelled = static_cast<double>(steps) * spec.newmark.time_step * model.speed;
+  const double run_on = window ? std::min(travelled, window->shift_length() + model.speed * spec.newmark.time_step)
+                               : travelled;
+  for (int j = 0; j < nw; ++j) {
+    const double xa = model.wheel_x(j, 0.0), xb = xa + run_on;
+    if (xa < 0 || xb > len) {
+      if (window)
+        throw InputError(fmt::format(
+            "wheel '{}' would run from x = {:.4g} m to x = {:.4g} m on the moving track window [0, {:.4g}] m before "
+            "the window moves by {:.4g} m: start the vehicle further back or lengthen the track",
+            model.vehicle.wheels[j].name, xa, xb, len, window->shift_length()));
+      throw InputError(fmt::format("wheel '{}' would run from x = {:.4g} m to x = {:.4g} m, outside the rail [0, {:.4g}] m",
+                                   model.vehicle.wheels[j].name, xa, xb, len));
+    }
+  }
+  // Moving window: the leading wheel, its window position at which the window
+  // moves (at the step nearest to k·L past its start: robust to round-off, and
+  // exactly every k·L/(vΔt) steps when that is a whole number), and the stretch
+  // of roughness tabulated (the wheels and one shift ahead).
+  int lead = 0;
+  for (int j = 1; j < nw; ++j)
+    if (model.vehicle.wheels[j].offset > model.vehicle.wheels[lead].offset) lead = j;
+  const double lead_shift_at =
+      model.wheel_x(lead, 0.0) + (window ? window->shift_length() - 0.5 * model.speed * spec.newmark.time_step : 0.0);
+  std::size_t roughness_points = 0;
+  auto cover_roughness = [&](double t) {
+    if (!window) return;
+    double a = std::numeric_limits<double>::infinity(), b = -a;
+    for (int j = 0; j < nw; ++j) {
+      a = std::min(a, model.global_x(j, t));
+      b = std::max(b, model.global_x(j, t));
+    }
+    roughness_points = std::max(roughness_points, cover_sliding_roughness(model, a - 0.01,
+                                                                          b + window->shift_length() +
+                                                                              2 * model.speed * spec.newmark.time_step +
+                                                                              0.01));
+  };
+  cover_roughness(0.0);
+
+  Integrator solver(model, spec);
   solver.start(static_equilibrium(model, 0.0));
 
   // Channels.
@@ -291,7 +410,7 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
     std::size_t k = 0;
     row[k++] = s.time;
     for (int j = 0; j < nw; ++j) {
-      row[k++] = model.wheel_x(j, s.time);
+      row[k++] = model.global_x(j, s.time);
       row[k++] = s.force[j];
       row[k++] = s.vehicle_u[model.vehicle.wheels[j].body_dof];
       const auto& at = solver.wheel_points();
@@ -311,6 +430,7 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
   RunSummary sum;
   sum.steps = steps;
   sum.time_step = spec.newmark.time_step;
+  sum.window_roughness_points = static_cast<long>(roughness_points);
   sum.track_dofs = model.track.dofs();
   sum.vehicle_dofs = model.vehicle.dofs();
   sum.dofs = sum.track_dofs + sum.vehicle_dofs;
@@ -321,7 +441,7 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
     WheelSummary& w = sum.wheels[j];
     w.name = model.vehicle.wheels[j].name;
     w.static_force = w.max_force = w.min_force = s.force[j];
-    w.x_of_max = model.wheel_x(j, 0.0);
+    w.x_of_max = model.global_x(j, 0.0);
   }
   if (recorder) {
     recorder->begin(names);
@@ -335,9 +455,14 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
   if (pp.enabled && first_kept == 0)
     for (int j = 0; j < nw; ++j) force_history[j].push_back(s.force[j]);
   const int every = std::max(1, spec.output.every);
+  CoupledState shifted = s;  // work state of the window shifts (no allocation in the loop)
   const long report = std::max(1L, steps / 200);
   for (long n = 1; n <= steps; ++n) {
-    solver.step();
+    try {
+      solver.step();
+    } catch (const NumericalError& e) {
+      throw NumericalError(step_failure(e.what(), n, steps, spec, model, s));
+    }
     sum.max_contact_iterations = std::max(sum.max_contact_iterations, solver.contact_iterations());
     for (int j = 0; j < nw; ++j) {
       WheelSummary& w = sum.wheels[j];
@@ -345,7 +470,7 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
       if (f > w.max_force) {
         w.max_force = f;
         w.time_of_max = s.time;
-        w.x_of_max = model.wheel_x(j, s.time);
+        w.x_of_max = model.global_x(j, s.time);
       }
       w.min_force = std::min(w.min_force, f);
       if (f == 0.0) w.contact_loss += spec.newmark.time_step;
@@ -356,10 +481,31 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
       recorder->record(row);
     }
     if (progress && n % report == 0) progress(static_cast<double>(n) / steps);
+    if (window && model.wheel_x(lead, s.time) >= lead_shift_at) {
+      // Move the window by k bays (docs/theory.md §6.2) and restart the solver
+      // from the shifted state: the same Newmark recursion continues.
+      shifted = s;
+      window->shift(shifted);
+      ++sum.window_shifts;
+      model.origin = static_cast<double>(sum.window_shifts) * window->shift_length();
+      cover_roughness(s.time);
+      solver.start(shifted);
+    }
+    if (stop_requested()) [[unlikely]] {  // SIGINT/SIGTERM: keep what is done (relaxed load)
+      if (recorder && n % every != 0) {
+        fill_row(s);
+        recorder->record(row);
+      }
+      sum.interrupted = true;
+      sum.interrupted_at = s.time;
+      sum.steps = n;
+      break;
+    }
   }
   if (recorder) recorder->end();
+  sum.window_roughness_points = static_cast<long>(roughness_points);
   for (auto& w : sum.wheels) w.impact_factor = w.max_force / w.static_force;
-  if (pp.enabled) sum.postprocess = postprocess(spec, sum, force_history, first_kept);
+  if (pp.enabled && !sum.interrupted) sum.postprocess = postprocess(spec, sum, force_history, first_kept);
   sum.wall_time = std::chrono::duration<double>(clock::now() - t0).count();
   return sum;
 }

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "raildyn/core/error.hpp"
+#include "raildyn/core/interrupt.hpp"
 
 namespace raildyn {
 
@@ -18,6 +19,7 @@ const char* case_status_name(CaseStatus s) {
     case CaseStatus::ok: return "ok";
     case CaseStatus::numerical_error: return "numerical_error";
     case CaseStatus::input_error: return "input_error";
+    case CaseStatus::interrupted: return "interrupted";
   }
   return "";
 }
@@ -36,10 +38,20 @@ std::vector<CaseResult> run_cases(const std::vector<const CaseSpec*>& cases, int
       if (i >= cases.size()) return;
       try {
         CaseResult& r = results[i];
+        if (stop_requested()) {  // SIGINT/SIGTERM: start no further case
+          r.status = CaseStatus::interrupted;
+          r.message = "not run: the study was interrupted";
+          if (hooks.done) hooks.done(i, r);
+          continue;
+        }
         {
           std::unique_ptr<Recorder> recorder = hooks.recorder ? hooks.recorder(i) : nullptr;
           try {
             r.summary = run(*cases[i], recorder.get());
+            if (r.summary.interrupted) {
+              r.status = CaseStatus::interrupted;
+              r.message = fmt::format("interrupted at t = {:.6g} s", r.summary.interrupted_at);
+            }
           } catch (const NumericalError& e) {
             r.status = CaseStatus::numerical_error;
             r.message = e.what();

@@ -25,9 +25,11 @@
 
 namespace raildyn {
 
-enum class CaseStatus { ok, numerical_error, input_error };
+/// interrupted: stopped by request_stop() (core/interrupt.hpp) during its run
+/// or before it started.
+enum class CaseStatus { ok, numerical_error, input_error, interrupted };
 
-/// "ok", "numerical_error", "input_error".
+/// "ok", "numerical_error", "input_error", "interrupted".
 const char* case_status_name(CaseStatus s);
 
 struct CaseResult {

@@ -5,7 +5,7 @@
 ///
 /// Contact (docs/theory.md §2): compression of wheel j
 ///   δ_j = bⱼᵀ q_v − w(x_j) − r_j(x_j, s_j)     [m], displacements downwards,
-/// with x_j(t) = x0 + offset_j + v t the contact position, s_j = v t the rolled
+/// with x_j(t) = x0 + offset_j + v t the (global) contact position, s_j = v t the rolled
 /// distance and r_j the irregularity depth. P_j = C_H,j max(δ_j, 0)^{3/2} acts
 /// downwards on the rail at x_j (through the rail's shape functions) and
 /// upwards on the vehicle (−P_j bⱼ).
@@ -25,13 +25,18 @@ struct CoupledModel {
   Excitation excitation;
   std::vector<double> hertz_coefficient;  ///< C_H per wheel [N/m^1.5]
   double speed = 0;                       ///< [m/s]
-  double start = 0;                       ///< x of the leading wheel at t = 0 [m]
+  double start = 0;                       ///< global x of the leading wheel at t = 0 [m]
+  /// Global x of the track's x = 0 [m]: 0 for a fixed track; a moving track
+  /// window (simulation/window.hpp, docs/theory.md §6.2) advances it by whole bays.
+  double origin = 0;
 
   int wheels() const { return static_cast<int>(vehicle.wheels.size()); }
-  /// Contact position of wheel j at time t [m].
-  double wheel_x(int j, double t) const { return start + vehicle.wheels[j].offset + speed * t; }
-  /// Irregularity depth under wheel j at time t [m].
-  double irregularity(int j, double t) const { return excitation.depth(j, wheel_x(j, t), speed * t); }
+  /// Global contact position of wheel j at time t [m] (where the rail irregularity is evaluated).
+  double global_x(int j, double t) const { return start + vehicle.wheels[j].offset + speed * t; }
+  /// Contact position of wheel j at time t on the track, x = global x − origin [m].
+  double wheel_x(int j, double t) const { return global_x(j, t) - origin; }
+  /// Irregularity depth under wheel j at time t [m] (rail irregularities at the global x).
+  double irregularity(int j, double t) const { return excitation.depth(j, global_x(j, t), speed * t); }
 };
 
 /// Displacement, velocity and acceleration of track and vehicle, and the

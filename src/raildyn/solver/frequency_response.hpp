@@ -77,6 +77,9 @@ struct FrfPair {
 struct DecaySpec {
   bool enabled = false;             ///< decay_rate = true
   bool infinite = false;            ///< decay_track = "infinite": the periodic track continuing [track]
+  bool roving = false;              ///< decay_track = "roving": simulated roving-hammer test on the finite track
+  double hammer_time_step = 0;      ///< [s] Δt of the roving hammer tests
+  double hammer_duration = 0.2;     ///< [s] record length of each hit
   std::vector<double> distances;    ///< [m] from the excitation point, increasing, first 0
   double x_excitation = 0;          ///< [m] the mid-span loaded on the finite track
   std::string at;                   ///< "midspan K" of x_excitation

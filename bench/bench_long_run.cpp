@@ -1,0 +1,55 @@
+// Long run on a moving track window (issue 7, target 2): vehicle D at 160 km/h
+// over random roughness, bench/cases/long_run_1km.toml, for 100 m and 1 km.
+// Never asserted in tests (the machine is shared). Prints wall time, time per
+// step, steps per second, DOFs, window shifts, the roughness table held at
+// once and the process's peak resident memory (getrusage: run one distance at
+// a time with --benchmark_filter to see that it does not grow with distance).
+//
+//   build/bench/bench_long_run [--benchmark_filter=LongRun/1000] [--benchmark_repetitions=5]
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include "raildyn/io/case_reader.hpp"
+#include "raildyn/simulation/case.hpp"
+
+namespace {
+
+class NullRecorder final : public raildyn::Recorder {
+ public:
+  void begin(const std::vector<std::string>&) override {}
+  void record(const std::vector<double>& row) override { benchmark::DoNotOptimize(row.data()); }
+  void end() override {}
+};
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kB
+}
+
+/// The whole run (assembly, static equilibrium, all steps, recording) over
+/// state.range(0) metres.
+void LongRun(benchmark::State& state) {
+  raildyn::CaseSpec spec = raildyn::load_case(RAILDYN_SOURCE_DIR "/bench/cases/long_run_1km.toml").spec;
+  spec.duration = static_cast<double>(state.range(0)) / spec.vehicle.speed;
+  raildyn::RunSummary s;
+  for (auto _ : state) {
+    NullRecorder rec;
+    s = raildyn::run(spec, &rec);
+  }
+  state.counters["steps"] = static_cast<double>(s.steps);
+  state.counters["dofs"] = s.dofs;
+  state.counters["shifts"] = static_cast<double>(s.window_shifts);
+  state.counters["roughness_points"] = static_cast<double>(s.window_roughness_points);
+  state.counters["peak_rss_MB"] = peak_rss_mb();
+  state.counters["us_per_step"] =
+      benchmark::Counter(static_cast<double>(s.steps) * 1e-6, benchmark::Counter::kIsIterationInvariantRate |
+                                                               benchmark::Counter::kInvert);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(s.steps), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(LongRun)->Arg(100)->Arg(1000)->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

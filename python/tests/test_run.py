@@ -1,0 +1,185 @@
+"""raildyn.run / receptance / study against the command line."""
+import json
+import math
+import pathlib
+import tomllib
+
+import numpy as np
+import pytest
+
+import raildyn
+from conftest import FLAGSHIP, SOURCE, cli, cli_run, read_csv_text
+
+
+@pytest.fixture(scope="module")
+def flagship():
+    return raildyn.run(str(FLAGSHIP))
+
+
+def test_flagship_pmax_equals_the_cli_summary(flagship, tmp):
+    summary = cli_run(FLAGSHIP, tmp / "out")
+    for wheel, w in summary["wheels"].items():
+        py = flagship["summary"]["wheels"][wheel]
+        for key in ("max_contact_force_N", "min_contact_force_N", "static_contact_force_N", "time_of_max_s"):
+            assert abs(py[key] - w[key]) <= 1e-12 * abs(w[key]), key
+    assert flagship["summary"]["steps"] == summary["steps"] == 9000
+    assert flagship["summary"]["input"] == summary["input"]
+
+
+def test_time_series_are_the_csv_columns_to_their_digits(flagship, tmp):
+    cli_run(FLAGSHIP, tmp / "out")
+    header, rows = read_csv_text(tmp / "out" / "timeseries.csv")
+    series = flagship["time_series"]
+    assert list(series) == header
+    assert "t_s" in series and "F_w1_N" in series and "rail_dip_a_m_per_s2" in series
+    for k, name in enumerate(header):
+        a = series[name]
+        assert isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == (len(rows),)
+        text = ["%.10g" % v for v in a]
+        mismatches = sum(t != r[k] for t, r in zip(text, rows))
+        assert mismatches == 0, name
+    # P_max of the summary is the maximum over all steps (output.every = 1)
+    assert series["F_w1_N"].max() == flagship["summary"]["wheels"]["w1"]["max_contact_force_N"]
+
+
+def test_dict_input_equals_file_input(flagship):
+    case = tomllib.loads(FLAGSHIP.read_text())
+    from_dict = raildyn.run(case)
+    assert list(from_dict["time_series"]) == list(flagship["time_series"])
+    for name, a in flagship["time_series"].items():
+        assert np.array_equal(from_dict["time_series"][name], a), name
+    s_dict, s_file = dict(from_dict["summary"]), dict(flagship["summary"])
+    assert s_dict.pop("case_file") == "<dict>"
+    assert s_file.pop("case_file") == str(FLAGSHIP)
+    for s in (s_dict, s_file):
+        s.pop("wall_s")
+    assert s_dict == s_file
+
+
+def test_set_overrides_like_the_cli(tmp):
+    sets = ["vehicle.speed=60 km/h", "solver.distance=1.5 m"]
+    summary = cli_run(FLAGSHIP, tmp / "out", *[a for s in sets for a in ("--set", s)])
+    for given in (sets, {"vehicle.speed": "60 km/h", "solver.distance": "1.5 m"}):
+        r = raildyn.run(FLAGSHIP, set=given)  # a pathlib.Path works as well as a str
+        assert r["summary"]["wheels"]["w1"]["max_contact_force_N"] == summary["wheels"]["w1"]["max_contact_force_N"]
+        assert r["summary"]["input"]["vehicle"]["speed"] == pytest.approx(60 / 3.6, rel=1e-15)
+
+
+def bad_case_file(tmp):
+    text = FLAGSHIP.read_text().replace('damping = "25 kN s/m"', 'dampin = "25 kN s/m"')
+    path = tmp / "bad.toml"
+    path.write_text(text)
+    return path
+
+
+def test_bad_key_raises_value_error_with_the_cli_message(tmp):
+    path = bad_case_file(tmp)
+    code, _, err = cli("run", path, "-o", tmp / "out")
+    assert code == 2
+    assert err.startswith("raildyn: error: ")
+    message = err[len("raildyn: error: "):].rstrip("\n")
+    assert "track.pad.dampin: unknown key" in message
+    with pytest.raises(ValueError) as e:
+        raildyn.run(str(path))
+    assert str(e.value) == message
+    assert isinstance(e.value, raildyn.InputError)
+
+
+def test_bad_key_in_a_dict_names_the_dict_and_the_key(tmp):
+    path = bad_case_file(tmp)
+    _, _, err = cli("run", path, "-o", tmp / "out")
+    file_message = err[len("raildyn: error: "):].rstrip("\n")
+    with pytest.raises(ValueError) as e:
+        raildyn.run(tomllib.loads(path.read_text()))
+    # same text, "<dict>" for "bad.toml:LINE" (the line of generated TOML would mean nothing)
+    prefix = f"{path}:"
+    assert file_message.startswith(prefix)
+    rest = file_message[len(prefix):].split(":", 1)[1]
+    assert str(e.value) == "<dict>:" + rest
+
+
+def test_values_without_a_toml_equivalent_are_rejected():
+    case = tomllib.loads(FLAGSHIP.read_text())
+    case["track"]["pad"]["stiffness"] = None
+    with pytest.raises(ValueError, match=r"<dict>: track\.pad\.stiffness = None: TOML has no null"):
+        raildyn.run(case)
+    with pytest.raises(TypeError):
+        raildyn.run(42)
+
+
+def test_numpy_values_in_a_dict():
+    case = tomllib.loads(FLAGSHIP.read_text())
+    case["solver"]["distance"] = np.float64(1.0)
+    case["track"]["bays"] = np.int64(100)
+    r = raildyn.run(case)
+    assert r["summary"]["steps"] == 1800  # 1 m at 100 km/h, 2e-5 s
+
+
+def test_postprocess_arrays_equal_the_cli_files(tmp):
+    case = tomllib.loads(FLAGSHIP.read_text())
+    case["postprocess"] = {"psd": True, "indicators": True}
+    path = tmp / "pp.toml"
+    # the same case as a file for the CLI: the flagship text plus a [postprocess] table
+    path.write_text(FLAGSHIP.read_text() + "\n[postprocess]\npsd = true\nindicators = true\n")
+    summary = cli_run(path, tmp / "out")
+    r = raildyn.run(case)
+    assert r["summary"]["postprocess"] == summary["postprocess"]
+    header, rows = read_csv_text(tmp / "out" / "psd.csv")
+    assert list(r["psd"]) == header
+    for k, name in enumerate(header):
+        assert ["%.10g" % v for v in r["psd"][name]] == [row[k] for row in rows], name
+
+
+def test_receptance_columns_equal_the_cli_csv(tmp):
+    case = SOURCE / "examples" / "seed002_track_receptance.toml"
+    sets = ["receptance.count=60"]
+    code, _, err = cli("receptance", case, "-o", tmp / "out", "-q", "--threads", "2",
+                       *[a for s in sets for a in ("--set", s)])
+    assert code == 0, err
+    r = raildyn.receptance(str(case), set=sets, threads=1)
+    summary = json.loads((tmp / "out" / "summary.json").read_text())
+    assert r["summary"]["frfs"] == summary["frfs"]
+    header, rows = read_csv_text(tmp / "out" / "receptance.csv")
+    assert list(r["receptance"]) == header
+    for k, name in enumerate(header):
+        expected = np.array([float(row[k]) for row in rows])
+        assert np.array_equal(r["receptance"][name], expected), name  # 17 digits: exact
+    f = r["receptance"]["f_Hz"]
+    assert len(f) == 60
+
+
+def test_study_table_equals_the_cli_and_run(tmp):
+    study = tmp / "study.toml"
+    study.write_text(f"""
+[study]
+title = "speed"
+base = "{FLAGSHIP}"
+[study.set]
+"solver.distance" = "1 m"
+[[study.sweep]]
+key = "vehicle.speed"
+values = ["50 km/h", "100 km/h"]
+""")
+    code, _, err = cli("study", study, "-o", tmp / "out", "-q", "--threads", "1")
+    assert code == 0, err
+    r = raildyn.study(str(study), threads=2)
+    table = r["table"]
+    header, rows = read_csv_text(tmp / "out" / "study.csv")
+    assert list(table) == header
+    assert table["status"] == ["ok", "ok", "ok"]
+    assert list(table["case"]) == [0, 1, 2]
+    pmax = table["w1_max_contact_force_N"]
+    assert ["%.10g" % v for v in pmax] == [row[header.index("w1_max_contact_force_N")] for row in rows]
+    one = raildyn.run(str(FLAGSHIP), set=["solver.distance=1 m", "vehicle.speed=50 km/h"])
+    assert r["study"]["cases"][1]["wheels"]["w1"]["max_contact_force_N"] == \
+        one["summary"]["wheels"]["w1"]["max_contact_force_N"]
+
+
+def test_study_input_error_is_a_value_error(tmp):
+    study = tmp / "study.toml"
+    study.write_text(f'[study]\nbase = "{FLAGSHIP}"\n[[study.sweep]]\nkey = "vehicle.sped"\nvalues = [1]\n')
+    code, _, err = cli("study", study, "--dry-run")
+    assert code == 2
+    with pytest.raises(ValueError) as e:
+        raildyn.study(str(study))
+    assert str(e.value) == err[len("raildyn: error: "):].rstrip("\n")

@@ -1,0 +1,35 @@
+#pragma once
+/// @file
+/// `raildyn plot OUT [--format png|pdf]`: the figures of a result folder
+/// (docs/guide.md "raildyn plot", docs/input.md §12).
+///
+/// The figures are drawn by share/raildyn/plot.py (Python 3 with matplotlib
+/// and NumPy), which raildyn runs as a child process. The script is found, in
+/// this order, at $RAILDYN_PLOT_SCRIPT, <dir of the raildyn executable>/share/
+/// raildyn/plot.py (the build tree: CMake copies it there) and <dir>/../share/
+/// raildyn/plot.py (installed: bin/raildyn, share/raildyn/plot.py). The
+/// interpreter is $RAILDYN_PYTHON if set, otherwise the first of `python3` on
+/// the PATH and /usr/bin/python3 that can import matplotlib and NumPy.
+
+#include <string>
+
+namespace raildyn {
+
+struct PlotOptions {
+  std::string folder;          ///< the result folder OUT
+  std::string format = "png";  ///< "png" or "pdf"
+  int dpi = 200;               ///< resolution of PNG figures
+  bool quiet = false;          ///< no list of figures on stdout
+};
+
+/// Path of plot.py (see above). @throws InputError if it is not found.
+std::string plot_script_path();
+
+/// Runs plot.py on `options.folder`; it writes OUT/figures/ (replacing an
+/// older one) with the figures and index.json (which figure shows which data).
+/// Returns the script's exit code: 0, or 2 (not a result folder, bad data:
+/// the script prints why). @throws InputError if no Python 3 with matplotlib
+/// and NumPy is found or the script is missing.
+int plot_command(const PlotOptions& options);
+
+}  // namespace raildyn
