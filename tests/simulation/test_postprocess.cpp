@@ -1,6 +1,7 @@
 // Post-processing of the contact force inside `run` (docs/analysis.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "../support/cases.hpp"
@@ -40,6 +41,34 @@ TEST(Postprocess, LowPassMaximaGrowWithTheCutOffTowardsTheRawMaximum) {
   EXPECT_LT(l[0].max, l[1].max);
   EXPECT_LT(l[1].max, l[2].max);
   EXPECT_NEAR(l[3].max, s.wheels[0].max_force, 0.005 * s.wheels[0].max_force);
+}
+
+// The low-pass maxima are those of the force filtered from t = 0 and taken
+// after postprocess.skip: the filter's start-up edge (odd padding of
+// sosfiltfilt keeps the edge value) must not set the maximum at the first
+// analysed sample. The skip here falls on the raw impact peak: a record cut
+// there would report the raw peak as the 100 Hz maximum.
+TEST(Postprocess, LowPassMaximaFilterTheWholeRecordAndLookAfterTheSkip) {
+  CaseSpec c = dip_case();
+  const double t_peak = run(c, nullptr).wheels[0].time_of_max;
+  c.postprocess.skip = t_peak;
+  c.postprocess.lowpass_cutoffs = {100, 500};
+  testing::MemoryRecorder rec;
+  const RunSummary s = run(c, &rec);
+  EXPECT_LT(s.postprocess[0].lowpass[0].max, s.wheels[0].static_force + 0.5 * (s.wheels[0].max_force - s.wheels[0].static_force))
+      << "a 100 Hz low-pass removes most of the dip's impact peak";
+  const auto f = rec.column("F_w1_N");
+  const double fs = 1 / c.newmark.time_step;
+  const auto first = static_cast<std::size_t>(std::ceil(c.postprocess.skip * fs - 1e-9));
+  const auto& l = s.postprocess[0].lowpass;
+  ASSERT_EQ(l.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto y = analysis::sosfiltfilt(analysis::butterworth_lowpass(4, l[k].cutoff_Hz, fs), f);
+    const auto imax = std::max_element(y.begin() + static_cast<std::ptrdiff_t>(first), y.end());
+    EXPECT_DOUBLE_EQ(l[k].max, *imax) << l[k].cutoff_Hz;
+    EXPECT_NEAR(l[k].t_max, static_cast<double>(imax - y.begin()) / fs, 1e-12);
+    EXPECT_GE(l[k].t_max, c.postprocess.skip);
+  }
 }
 
 TEST(Postprocess, PsdIntegratesToTheVarianceOfTheForce) {

@@ -421,6 +421,9 @@ std::vector<LowpassExtremum> lowpass_extrema(std::span<const double> x, double f
   if (!std::isfinite(options.t0))
     throw std::invalid_argument(fmt::format("lowpass_extrema: t0 = {} s must be finite", options.t0));
   for (const double fc : cutoffs_Hz) check_edge(who, "cut-off", fc, fs);
+  if (options.first >= x.size())
+    throw std::invalid_argument(
+        fmt::format("lowpass_extrema: first = {} must be below the signal length {}", options.first, x.size()));
 
   std::vector<LowpassExtremum> out;
   out.reserve(cutoffs_Hz.size());
@@ -434,8 +437,9 @@ std::vector<LowpassExtremum> lowpass_extrema(std::span<const double> x, double f
       for (auto& s : zi) s = {s[0] * x[0], s[1] * x[0]};
       y = sosfilt(sos, x, zi);
     }
-    const auto imax = std::max_element(y.begin(), y.end());  // first occurrence
-    const auto imin = std::min_element(y.begin(), y.end());
+    const auto from = y.begin() + static_cast<std::ptrdiff_t>(options.first);
+    const auto imax = std::max_element(from, y.end());  // first occurrence
+    const auto imin = std::min_element(from, y.end());
     const auto i_max = static_cast<double>(imax - y.begin());
     const auto i_min = static_cast<double>(imin - y.begin());
     out.push_back({fc, *imax, options.t0 + i_max / fs, *imin, options.t0 + i_min / fs});

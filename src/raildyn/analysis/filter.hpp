@@ -85,6 +85,10 @@ struct LowpassExtremaOptions {
   bool zero_phase = true;   ///< true: sosfiltfilt (no delay, magnitude |H|²); false: causal
                             ///< sosfilt started from the steady state at x[0] (no start-up transient)
   double t0 = 0.0;          ///< time of sample 0 [s], for the reported times
+  /// The extremes are taken over samples [first, end) only; the samples before
+  /// are a lead-in that moves the filter's start-up edge (the 15-sample odd
+  /// padding of sosfiltfilt) out of the analysed part. Must be < the length.
+  std::size_t first = 0;
 };
 
 /// Extremes of the low-pass-filtered signal for one cut-off frequency.

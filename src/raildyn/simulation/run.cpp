@@ -174,9 +174,12 @@ CoupledModel assemble(const CaseSpec& spec) {
 namespace {
 
 /// The analyses asked for in spec.postprocess, on each wheel's force history
-/// starting at step `first`.
+/// starting at step `first`; `lead` holds the steps before `first` (kept only
+/// for the low-pass maxima, whose filter needs a lead-in: else its start-up
+/// edge can set the maximum at the first analysed sample).
 std::vector<WheelPostprocess> postprocess(const CaseSpec& spec, const RunSummary& sum,
-                                          const std::vector<std::vector<double>>& force, long first) {
+                                          const std::vector<std::vector<double>>& force,
+                                          const std::vector<std::vector<double>>& lead, long first) {
   const PostprocessSpec& pp = spec.postprocess;
   const double fs = 1.0 / spec.newmark.time_step, t0 = static_cast<double>(first) * spec.newmark.time_step;
   std::vector<WheelPostprocess> out(force.size());
@@ -204,8 +207,12 @@ std::vector<WheelPostprocess> postprocess(const CaseSpec& spec, const RunSummary
     if (!pp.lowpass_cutoffs.empty()) {
       analysis::LowpassExtremaOptions o;
       o.order = pp.lowpass_order;
-      o.t0 = t0;
-      out[j].lowpass = analysis::lowpass_extrema(f, fs, pp.lowpass_cutoffs, o);
+      // Filter the whole record from t = 0; the extremes after the skip.
+      std::vector<double> whole = j < lead.size() ? lead[j] : std::vector<double>();
+      o.first = whole.size();
+      o.t0 = t0 - static_cast<double>(whole.size()) / fs;
+      whole.insert(whole.end(), f.begin(), f.end());
+      out[j].lowpass = analysis::lowpass_extrema(whole, fs, pp.lowpass_cutoffs, o);
     }
     if (pp.psd) {
       analysis::WelchOptions o;
@@ -452,8 +459,13 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
   const PostprocessSpec& pp = spec.postprocess;
   std::vector<std::vector<double>> force_history(pp.enabled ? nw : 0);
   const long first_kept = pp.enabled ? static_cast<long>(std::ceil(pp.skip / spec.newmark.time_step - 1e-9)) : 0;
-  if (pp.enabled && first_kept == 0)
-    for (int j = 0; j < nw; ++j) force_history[j].push_back(s.force[j]);
+  // The low-pass maxima also keep the steps before the skip (lead-in of the filter).
+  std::vector<std::vector<double>> lead_history(pp.enabled && !pp.lowpass_cutoffs.empty() ? nw : 0);
+  if (pp.enabled)
+    for (int j = 0; j < nw; ++j) {
+      if (first_kept == 0) force_history[j].push_back(s.force[j]);
+      else if (!lead_history.empty()) lead_history[j].push_back(s.force[j]);
+    }
   const int every = std::max(1, spec.output.every);
   CoupledState shifted = s;  // work state of the window shifts (no allocation in the loop)
   const long report = std::max(1L, steps / 200);
@@ -475,6 +487,7 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
       w.min_force = std::min(w.min_force, f);
       if (f == 0.0) w.contact_loss += spec.newmark.time_step;
       if (pp.enabled && n >= first_kept) force_history[j].push_back(f);
+      else if (!lead_history.empty()) lead_history[j].push_back(f);
     }
     if (recorder && n % every == 0) {
       fill_row(s);
@@ -505,7 +518,7 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
   if (recorder) recorder->end();
   sum.window_roughness_points = static_cast<long>(roughness_points);
   for (auto& w : sum.wheels) w.impact_factor = w.max_force / w.static_force;
-  if (pp.enabled && !sum.interrupted) sum.postprocess = postprocess(spec, sum, force_history, first_kept);
+  if (pp.enabled && !sum.interrupted) sum.postprocess = postprocess(spec, sum, force_history, lead_history, first_kept);
   sum.wall_time = std::chrono::duration<double>(clock::now() - t0).count();
   return sum;
 }
