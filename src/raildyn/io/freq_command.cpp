@@ -23,14 +23,6 @@ namespace {
 using json = nlohmann::ordered_json;
 using Complex = std::complex<double>;
 
-void write_file(const std::filesystem::path& file, const std::string& text) {
-  std::FILE* out = std::fopen(file.c_str(), "wb");
-  if (!out) throw std::runtime_error(fmt::format("cannot create {}", file.string()));
-  const bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
-  if (std::fclose(out) != 0 || !ok)
-    throw std::runtime_error(fmt::format("writing {} failed (disk full?)", file.string()));
-}
-
 double decibel(double m) { return m > 0 ? std::max(20 * std::log10(m), -400.0) : -400.0; }
 
 /// Peaks (sign +1) or troughs (−1) of the curve y (dB) with prominence ≥ p,
@@ -118,7 +110,7 @@ json freq_command(const LoadedFreqCase& c, const std::string& case_file, const s
     }
     text += '\n';
   }
-  write_file(folder.file("contact_force.csv"), text);
+  write_text_file(folder.file("contact_force.csv"), text);
 
   // rail_receptance.csv
   text = "f_Hz";
@@ -137,7 +129,7 @@ json freq_command(const LoadedFreqCase& c, const std::string& case_file, const s
       }
     text += '\n';
   }
-  write_file(folder.file("rail_receptance.csv"), text);
+  write_text_file(folder.file("rail_receptance.csv"), text);
 
   // summary.json
   const TrackSpec& tr = cs.track;

@@ -17,14 +17,6 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-void write_text_file(const std::filesystem::path& file, const std::string& text) {
-  std::FILE* out = std::fopen(file.c_str(), "wb");
-  if (!out) throw std::runtime_error(fmt::format("cannot create {}", file.string()));
-  const bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
-  if (std::fclose(out) != 0 || !ok)
-    throw std::runtime_error(fmt::format("writing {} failed (disk full?)", file.string()));
-}
-
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 }  // namespace

@@ -64,13 +64,6 @@ json extremes(const std::vector<double>& f, const std::vector<double>& db, bool 
   return list;
 }
 
-void write_file(const std::filesystem::path& file, const std::string& text) {
-  std::FILE* out = std::fopen(file.c_str(), "wb");
-  if (!out) throw std::runtime_error(fmt::format("cannot create {}", file.string()));
-  const bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
-  if (std::fclose(out) != 0 || !ok)
-    throw std::runtime_error(fmt::format("writing {} failed (disk full?)", file.string()));
-}
 
 /// The EN 15461 decay rate (spec.decay): writes decay_rate.csv into `folder`
 /// and returns the summary section.
@@ -104,7 +97,7 @@ json decay_rate_output(const LoadedTrackCase& c, const Track& track, OutputFolde
                     {"f_upper_Hz", bands[b].upper},
                     {"decay_rate_dB_per_m", dr.rate[b]}});
   }
-  write_file(folder.file("decay_rate.csv"), text);
+  write_text_file(folder.file("decay_rate.csv"), text);
   json o;
   o["file"] = "decay_rate.csv";
   o["track"] = d.infinite ? "infinite periodic track continuing [track] (Floquet waves, docs/theory.md 7.1)"
@@ -155,7 +148,7 @@ json support_stiffness_output(const TrackSpec& track, const std::vector<double>&
     }
     text += '\n';
   }
-  write_file(folder.file("support_stiffness.csv"), text);
+  write_text_file(folder.file("support_stiffness.csv"), text);
   json o;
   o["file"] = "support_stiffness.csv";
   o["pad_model"] = pad_model_name(s.pad_model);
@@ -274,7 +267,7 @@ json receptance_command(const LoadedTrackCase& c, const std::string& case_file, 
       text += '\n';
     }
     const std::string file = fmt::format("{}.csv", frf_quantity_name(q));
-    write_file(folder.file(file), text);
+    write_text_file(folder.file(file), text);
     files.push_back(file);
     for (std::size_t j = 0; j < spec.pairs.size(); ++j) {
       frfs[j]["peaks"][frf_quantity_name(q)] =

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
@@ -255,6 +256,14 @@ void write_postprocess_files(const fs::path& dir, const RunSummary& s) {
   }
   const bool ok = std::fwrite(buf.data(), 1, buf.size(), f) == buf.size();
   if (std::fclose(f) != 0 || !ok) throw std::runtime_error("writing psd.csv failed (disk full?)");
+}
+
+void write_text_file(const fs::path& file, const std::string& text) {
+  std::FILE* out = std::fopen(file.c_str(), "wb");
+  if (!out) throw std::runtime_error(fmt::format("cannot create {}", file.string()));
+  const bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
+  if (std::fclose(out) != 0 || !ok)
+    throw std::runtime_error(fmt::format("writing {} failed (disk full?)", file.string()));
 }
 
 void write_json(const fs::path& file, const nlohmann::ordered_json& doc) {

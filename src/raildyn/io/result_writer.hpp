@@ -77,4 +77,8 @@ void write_postprocess_files(const std::filesystem::path& dir, const RunSummary&
 /// Writes a JSON document to a file (2-space indent, trailing newline).
 void write_json(const std::filesystem::path& file, const nlohmann::ordered_json& doc);
 
+/// Writes `text` to a file as is (binary). @throws std::runtime_error if it
+/// cannot be created or written completely (e.g. disk full).
+void write_text_file(const std::filesystem::path& file, const std::string& text);
+
 }  // namespace raildyn

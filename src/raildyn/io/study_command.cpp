@@ -721,11 +721,6 @@ std::string study_csv(const json& doc) {
   return out;
 }
 
-void write_file(const fs::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-  if (!out) throw std::runtime_error(fmt::format("cannot write {}", file.string()));
-}
 
 }  // namespace
 
@@ -870,7 +865,7 @@ json study_document(const Study& study, const std::vector<json>& outcomes) {
 }
 
 void write_study_tables(const fs::path& dir, const json& doc) {
-  write_file(dir / "study.csv", study_csv(doc));
+  write_text_file(dir / "study.csv", study_csv(doc));
   write_json(dir / "study.json", doc);
 }
 

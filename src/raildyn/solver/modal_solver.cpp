@@ -187,6 +187,20 @@ void ModalSolver::set_output_dofs(std::vector<int> dofs) {
   for (std::size_t i = 0; i < out_.size(); ++i) phi_out_.row(static_cast<Eigen::Index>(i)) = phi_.row(out_[i]);
 }
 
+void ModalSolver::enter_element(int j) {
+  const RailInterpolation& a = at_[j];
+  phie_[j].setZero(nm_, 4);
+  for (int k = 0; k < 4; ++k)
+    if (a.dofs[k] >= 0) phie_[j].col(k) = phi_.row(a.dofs[k]).transpose();
+  if (set_.residual) {
+    Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(m_.track.dofs(), 4);
+    for (int k = 0; k < 4; ++k)
+      if (a.dofs[k] >= 0) unit(a.dofs[k], k) = 1.0;
+    zs_[j] = kstat_.solve(unit);
+  }
+  element_[j] = a.element;
+}
+
 void ModalSolver::start(const CoupledState& initial) {
   const int nw = m_.wheels();
   const Track& t = m_.track;
@@ -208,20 +222,10 @@ void ModalSolver::start(const CoupledState& initial) {
   for (int j = 0; j < nw; ++j) {
     at_[j] = t.rail_at(m_.wheel_x(j, s_.time));
   }
-  // Reuse the element set-up of step() (positions at t₀).
+  // The element set-up of step() (positions at t₀).
   for (int j = 0; j < nw; ++j) {
-    const RailInterpolation& a = at_[j];
-    phie_[j].setZero(nm_, 4);
-    for (int k = 0; k < 4; ++k)
-      if (a.dofs[k] >= 0) phie_[j].col(k) = phi_.row(a.dofs[k]).transpose();
-    if (set_.residual) {
-      Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(t.dofs(), 4);
-      for (int k = 0; k < 4; ++k)
-        if (a.dofs[k] >= 0) unit(a.dofs[k], k) = 1.0;
-      zs_[j] = kstat_.solve(unit);
-    }
-    element_[j] = a.element;
-    n_.col(j).noalias() = phie_[j] * a.w.cast<cd>();
+    enter_element(j);
+    n_.col(j).noalias() = phie_[j] * at_[j].w.cast<cd>();
   }
   p0_.noalias() = n_ * initial.force.cast<cd>();
   p1_ = p0_;
@@ -316,20 +320,8 @@ void ModalSolver::step() {
   // 1. Wheel points at t₁; mode values n_jk = N_jᵀ φ_k; element data on entering an element.
   for (int j = 0; j < nw; ++j) {
     at_[j] = t.rail_at(m_.wheel_x(j, t1));
-    const RailInterpolation& a = at_[j];
-    if (a.element != element_[j]) {
-      phie_[j].setZero(nm_, 4);
-      for (int k = 0; k < 4; ++k)
-        if (a.dofs[k] >= 0) phie_[j].col(k) = phi_.row(a.dofs[k]).transpose();
-      if (set_.residual) {
-        Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(t.dofs(), 4);
-        for (int k = 0; k < 4; ++k)
-          if (a.dofs[k] >= 0) unit(a.dofs[k], k) = 1.0;
-        zs_[j] = kstat_.solve(unit);
-      }
-      element_[j] = a.element;
-    }
-    n_.col(j).noalias() = phie_[j] * a.w.cast<cd>();
+    if (at_[j].element != element_[j]) enter_element(j);
+    n_.col(j).noalias() = phie_[j] * at_[j].w.cast<cd>();
   }
 
   // 2. Free modal response η̂ = e^{λh} η₀ + c0 p₀ (no load at t₁ yet).

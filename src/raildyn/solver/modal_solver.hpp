@@ -82,6 +82,9 @@ class ModalSolver {
  private:
   void init(const ComplexModes& modes);
   void fill_track(const Eigen::VectorXd& P);
+  /// Element data of wheel j's current element (at_[j]): φ at its DOFs and,
+  /// with the residual correction, K⁻¹ of its unit loads.
+  void enter_element(int j);
 
   const CoupledModel& m_;
   ModalSettings set_;
