@@ -46,6 +46,7 @@ int run_command(const std::string& case_file, const std::string& out, const std:
                 bool force, bool quiet, bool allow_large) {
   const raildyn::LoadedCase loaded = raildyn::load_case(case_file, sets);
   for (const auto& note : loaded.spec.notes) fmt::print(stderr, "raildyn: note: {}\n", note);
+  for (const auto& w : loaded.spec.warnings) fmt::print(stderr, "raildyn: warning: {}\n", w);
   if (!allow_large) raildyn::check_resources(loaded.spec, case_file);
   raildyn::OutputFolder folder(out, force);
   // The time series: timeseries.csv, or timeseries.h5 with [output] format = "hdf5".

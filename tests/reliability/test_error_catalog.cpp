@@ -168,6 +168,14 @@ TEST(ErrorCatalog, CsvProfileGap) {
         {{"p.csv", "x_m,height_m\n28,0\n28.005,0\n28.05,0\n"}});
 }
 
+// A profile in µm read as metres: 50 "m" high.
+TEST(ErrorCatalog, ProfileHeightBeyondAnyIrregularity) {
+  check({"[solver]", "[[irregularity]]\ntype = \"profile\"\nfile = \"p.csv\"\n\n[solver]", {}, 2,
+         "raildyn: error: {dir}/p.csv:3: column 'height_m': height -50 m at x = 28.005 m exceeds 1 m in magnitude, "
+         "which no rail or track irregularity reaches; heights must be in metres (is the column in mm or µm?)\n"},
+        {{"p.csv", "x_m,height_m\n28,12\n28.005,-50\n28.01,3\n"}});
+}
+
 TEST(ErrorCatalog, OutputFolderExists) {
   const fs::path dir = raildyn::testing::scratch("catalog_");
   fs::create_directories(dir / "out");
@@ -222,6 +230,32 @@ TEST(ErrorCatalog, ContactLossWarning) {
          "raildyn: warning: wheel 'w1' lost contact with the rail for 1.06 ms in total (more than 1 ms): the contact "
          "force was 0 then and the wheel flew; the results remain valid (the model allows contact loss), but check "
          "the irregularity depth, the speed and the static load if this is not expected\n"});
+}
+
+// Newmark is unconditionally stable, so a time step far too coarse for the dip
+// gives a peak force 15 % low without any other sign: a warning (also in
+// summary.json) says so before the run.
+TEST(ErrorCatalog, TimeStepTooCoarseForAnIrregularity) {
+  check({"", "", {"--set", "solver.time_step=1e-3 s"}, 0,
+         "raildyn: warning: solver.time_step = 0.001 s: the wheels cross irregularity.0 (cosine_dip, length 40 mm) in "
+         "1.44 steps at 27.78 m/s; at least 10 are needed to resolve the force it causes (about 2 % error there, 1 % "
+         "at 15; at 1.4 steps the flagship dip's peak force is 15 % low): use solver.time_step <= 0.00014 s\n"});
+}
+
+// A 10 mm spike on a 5 mm grid (a mm column read as metres): the model computes
+// a 9 MN blow; the run completes with warnings, not silently.
+TEST(ErrorCatalog, ImpactFactorWarning) {
+  check({"[solver]", "[[irregularity]]\ntype = \"profile\"\nfile = \"p.csv\"\n\n[solver]",
+         {"--set", "solver.distance=4 m"}, 0,
+         "raildyn: note: irregularity.1 (profile): measured profile p.csv: 5 rows, x = 29.99 … 30.01 m, depth r = "
+         "−height_m linearly interpolated, 0 outside\n"
+         "raildyn: warning: wheel 'w1' lost contact with the rail for 36 ms in total (more than 1 ms): the contact "
+         "force was 0 then and the wheel flew; the results remain valid (the model allows contact loss), but check "
+         "the irregularity depth, the speed and the static load if this is not expected\n"
+         "raildyn: warning: wheel 'w1': the peak contact force 9103 kN at t = 0.10798 s (x = 29.9994 m) is 138 times "
+         "the static load 66.2 kN (more than 10): far outside the range of elastic Hertzian contact, where the model "
+         "holds; check the irregularity (depth, units) and the speed\n"},
+        {{"p.csv", "x_m,height_m\n29.99,0\n29.995,0\n30,0.01\n30.005,0\n30.01,0\n"}});
 }
 
 }  // namespace

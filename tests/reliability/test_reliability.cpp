@@ -14,6 +14,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -24,6 +25,7 @@
 #include "../support/cli.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/io/case_reader.hpp"
+#include "raildyn/simulation/case.hpp"
 #include "raildyn/simulation/resources.hpp"
 
 extern char** environ;
@@ -299,6 +301,36 @@ TEST(NumericalGuard, FailureNamesStepTimeQuantityAndASuggestion) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// The contact Newton iteration converges in a few iterations on every valid
+// case we know (its potential is convex, with a line search); with the limit
+// (a library setting) one below what the landing after a deep dip needs, the
+// failure path is reached in the middle of the run, and the message must name
+// that step.
+TEST(NumericalGuard, ContactNewtonFailureMidRunNamesTheStepTimeAndASuggestion) {
+  // A 3 mm dip: the wheel flies and lands again, which needs the most iterations.
+  raildyn::CaseSpec spec = raildyn::load_case(kFlagship, {"solver.distance=4 m", "irregularity.0.depth=3 mm"}).spec;
+  const int needed = raildyn::run(spec, nullptr).max_contact_iterations;
+  ASSERT_GE(needed, 2);
+  spec.newmark.contact_iterations = needed - 1;
+  const long steps = raildyn::step_count(spec);
+  try {
+    (void)raildyn::run(spec, nullptr);
+    FAIL() << "expected a NumericalError";
+  } catch (const raildyn::NumericalError& e) {
+    const std::string m = e.what();
+    long n = 0;
+    double t = 0;
+    char what[64] = {};
+    ASSERT_EQ(std::sscanf(m.c_str(), "step %ld of %*ld (t = %lf s): %63[^;]", &n, &t, what), 3) << m;
+    EXPECT_GT(n, 1) << m;
+    EXPECT_LT(n, steps) << m;
+    EXPECT_NEAR(t, static_cast<double>(n) * spec.newmark.time_step, 1e-12) << m;
+    EXPECT_TRUE(contains(m, fmt::format("step {} of {} (t = ", n, steps))) << m;
+    EXPECT_TRUE(contains(m, "contact Newton iteration did not converge at t = ")) << m;
+    EXPECT_TRUE(contains(m, "halve solver.time_step (now 2e-05 s)")) << m;
+  }
+}
+
 TEST(NumericalGuard, WheelRunningOffTheRailIsRefusedBeforeTheRun) {
   const fs::path dir = scratch();
   const Result r =
@@ -320,6 +352,25 @@ TEST(NumericalGuard, LongContactLossIsAWarningNotAFailure) {
   EXPECT_GT(s["wheels"]["w1"]["contact_loss_s"].get<double>(), 1e-3);
   ASSERT_EQ(s["warnings"].size(), 1u);
   EXPECT_EQ(s["status"], "ok");
+}
+
+TEST(NumericalGuard, TimeStepTooCoarseForTheDipIsAWarningInTheSummary) {
+  const fs::path dir = scratch();
+  for (const char* dt : {"1e-3 s", "1e-4 s"}) {  // 1.4 and 14 steps across the 40 mm dip at 100 km/h
+    const fs::path out = dir / (std::string("out") + dt[3]);
+    const Result r = raildyn({"run", kFlagship, "-o", out.string(), "-q", "--set", std::string("solver.time_step=") + dt},
+                             dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json s = json::parse(read_text(out / "summary.json"));
+    if (std::string(dt) == "1e-3 s") {
+      ASSERT_EQ(s["warnings"].size(), 1u) << s["warnings"];
+      EXPECT_TRUE(contains(s["warnings"][0].get<std::string>(), "in 1.44 steps at 27.78 m/s")) << s["warnings"];
+      EXPECT_TRUE(contains(r.err, "raildyn: warning: solver.time_step = 0.001 s")) << r.err;
+    } else {
+      EXPECT_EQ(s["warnings"].size(), 0u) << s["warnings"];
+      EXPECT_FALSE(contains(r.err, "warning")) << r.err;
+    }
+  }
 }
 
 // --- Determinism -----------------------------------------------------------

@@ -82,6 +82,25 @@ TEST(Track, ExtraNodesAreMeshNodes) {
   EXPECT_EQ(track.supports(), 10);
 }
 
+
+// The readers check the mesh against the bending wavelength without assembling
+// a Track (rail_mesh_nodes / RailMeshSegments): both must give what Track builds.
+TEST(Track, MeshWithoutAssemblyIsTheTracksMesh) {
+  for (int epb : {1, 3, 6, 11}) {
+    TrackSpec t = diff_track_a(12, epb);
+    t.extra_nodes = {0.1, 1.0, 2.0005, 0.3255, 7.77};
+    const Track track(t);
+    std::vector<int> support_nodes;
+    EXPECT_EQ(rail_mesh_nodes(t, &support_nodes), track.nodes()) << "elements_per_bay " << epb;
+    ASSERT_EQ(support_nodes.size(), t.supports.size());
+    for (std::size_t i = 0; i < support_nodes.size(); ++i)
+      EXPECT_EQ(track.nodes()[support_nodes[i]], t.supports[i].position);
+    double longest = 0;
+    for (std::size_t i = 1; i < track.nodes().size(); ++i)
+      longest = std::max(longest, track.nodes()[i] - track.nodes()[i - 1]);
+    EXPECT_NEAR(RailMeshSegments(t).longest_element(epb), longest, 1e-12) << "elements_per_bay " << epb;
+  }
+}
 /// Frequency of the largest |receptance| in [lo, hi] on a 1 Hz grid.
 double peak_frequency(const Track& t, double x, double lo, double hi) {
   std::vector<double> f;

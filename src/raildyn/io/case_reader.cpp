@@ -212,6 +212,9 @@ void read_output(Table& t, CaseSpec& c) {
 /// which a receptance case is rejected, and below which a note is given.
 constexpr double kMinElementsPerWavelength = 4.0;
 constexpr double kGoodElementsPerWavelength = 6.0;
+// The wheel must cross an irregularity feature (dip, flat, wavelength) in at
+// least this many time steps (time_step_warnings).
+constexpr double kStepsPerFeature = 10.0;
 
 /// x of a named rail position (`at`): "sleeper K" (K = 1 … number of sleepers,
 /// counted from the left), "midspan K" (half-way between sleepers K and K+1),
@@ -442,14 +445,10 @@ void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std
       if (!direct || e == q) r.pairs.push_back({index_of(e), index_of(q)});
 
   // The mesh must resolve the bending wave of the rail at f_max.
-  auto longest_element = [](const TrackSpec& spec) {
-    const Track track(spec);
-    double longest = 0;
-    for (std::size_t i = 1; i < track.nodes().size(); ++i)
-      longest = std::max(longest, track.nodes()[i] - track.nodes()[i - 1]);
-    return longest;
-  };
-  const double element = longest_element(tr);
+  // From the mesh segments alone: assembling a Track here for every trial
+  // elements_per_bay made a large valid case take seconds to load (found by fuzzing).
+  const RailMeshSegments mesh(tr);
+  const double element = mesh.longest_element(tr.elements_per_bay);
   const double per_wave = rail_bending_wavelength(tr, g.f_max) / element;
   if (per_wave < kGoodElementsPerWavelength) {
     // Highest frequency with enough elements per wavelength (the wavelength falls with f).
@@ -463,12 +462,11 @@ void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std
     };
     // Smallest elements_per_bay that gives `need` elements per wavelength at f_max.
     auto epb_for = [&](double need) {
-      TrackSpec finer = tr;  // start a little below the estimate ℓ ∝ 1/elements_per_bay
-      finer.elements_per_bay = std::clamp(static_cast<int>(0.8 * tr.elements_per_bay * need / per_wave),
-                                          tr.elements_per_bay, 1000);
-      auto enough = [&] { return rail_bending_wavelength(tr, g.f_max) / longest_element(finer) >= need; };
-      while (finer.elements_per_bay < 1000 && !enough()) ++finer.elements_per_bay;
-      return enough() ? finer.elements_per_bay : 1001;  // 1001: not even the largest allowed mesh
+      // start a little below the estimate ℓ ∝ 1/elements_per_bay
+      int epb = std::clamp(static_cast<int>(0.8 * tr.elements_per_bay * need / per_wave), tr.elements_per_bay, 1000);
+      auto enough = [&] { return rail_bending_wavelength(tr, g.f_max) / mesh.longest_element(epb) >= need; };
+      while (epb < 1000 && !enough()) ++epb;
+      return enough() ? epb : 1001;  // 1001: not even the largest allowed mesh
     };
     const int epb_needed = epb_for(kGoodElementsPerWavelength);
     const int epb_min = per_wave < kMinElementsPerWavelength ? epb_for(kMinElementsPerWavelength) : 0;
@@ -561,6 +559,43 @@ void apply_override(toml::table& root, const std::string& item, Source& src) {
   src.overridden.insert(dotted);
 }
 
+/// A time step too coarse for the shortest irregularity: Newmark stays stable
+/// but the force it causes is sampled too sparsely and comes out wrong without
+/// any sign of it. Flagship dip (40 mm at 100 km/h), peak force against
+/// 94.9 kN at 72 steps across the dip: +0.9 % at 14 steps, +1.8 % at 10, +3.4 %
+/// at 7, −15 % at 1.4. The wheel must cross each feature in at least
+/// kStepsPerFeature steps.
+/// x rounded down to two significant digits (a suggested limit that is not above the limit).
+double floor_to_2_digits(double x) {
+  const double unit = std::pow(10.0, std::floor(std::log10(x)) - 1);
+  return std::floor(x / unit * (1 + 1e-12)) * unit;
+}
+
+void time_step_warnings(CaseSpec& c) {
+  const double dx = c.vehicle.speed * c.newmark.time_step;  // distance per step [m]
+  for (std::size_t i = 0; i < c.irregularities.size(); ++i) {
+    std::string what;
+    double length = 0;
+    std::visit(
+        [&](const auto& s) {
+          using S = std::decay_t<decltype(s)>;
+          if constexpr (std::is_same_v<S, CosineDipSpec>) what = "cosine_dip, length", length = s.length;
+          else if constexpr (std::is_same_v<S, WheelFlatSpec>) what = "wheel_flat, length", length = s.length;
+          else if constexpr (std::is_same_v<S, CorrugationSpec>) what = "corrugation, wavelength", length = s.wavelength;
+          else if constexpr (std::is_same_v<S, RoughnessSpec>)
+            what = "roughness, shortest wavelength", length = s.wavelength_min;
+        },
+        c.irregularities[i]);
+    if (length > 0 && length < kStepsPerFeature * dx)
+      c.warnings.push_back(fmt::format(
+          "solver.time_step = {:.3g} s: the wheels cross irregularity.{} ({} {:.3g} mm) in {:.3g} steps at {:.4g} m/s; "
+          "at least {:g} are needed to resolve the force it causes (about 2 % error there, 1 % at 15; at 1.4 steps the "
+          "flagship dip's peak force is 15 % low): use solver.time_step <= {:.2g} s",
+          c.newmark.time_step, i, what, length * 1e3, length / dx, c.vehicle.speed, kStepsPerFeature,
+          floor_to_2_digits(length / (kStepsPerFeature * c.vehicle.speed))));
+  }
+}
+
 LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::string>& overrides) {
   for (const auto& o : overrides) apply_override(root, o, src);
   LoadedCase out;
@@ -619,6 +654,7 @@ LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::
           vt.where("position"), w.name, x0, x1, len));
     }
   }
+  time_step_warnings(c);
   return out;
 }
 

@@ -38,14 +38,6 @@ double sleeper_or_midspan(Table& t, const std::string& at, const TrackSpec& tr) 
   return 0.5 * (tr.supports[static_cast<std::size_t>(k - 1)].position + tr.supports[static_cast<std::size_t>(k)].position);
 }
 
-double longest_element(const TrackSpec& spec) {
-  const Track track(spec);
-  double longest = 0;
-  for (std::size_t i = 1; i < track.nodes().size(); ++i)
-    longest = std::max(longest, track.nodes()[i] - track.nodes()[i - 1]);
-  return longest;
-}
-
 void read_freq(Table& t, const CaseSpec& c, FreqSpec& f, std::vector<std::string>& notes) {
   t.keys({"f_min", "f_max", "count", "spacing", "rail", "at", "x", "roughness", "peak_prominence"});
   const TrackSpec& tr = c.track;
@@ -107,7 +99,7 @@ void read_freq(Table& t, const CaseSpec& c, FreqSpec& f, std::vector<std::string
   f.peak_prominence_dB = t.quantity_or("peak_prominence", dim::dimensionless, 1.0, Check::non_negative);
 
   // The rail mesh must resolve the bending wave at f_max (the same rule as raildyn receptance).
-  const double element = longest_element(tr);
+  const double element = RailMeshSegments(tr).longest_element(tr.elements_per_bay);
   const double lambda = rail_bending_wavelength(tr, g.f_max);
   const double per_wave = lambda / element;
   auto epb_for = [&](double need) {

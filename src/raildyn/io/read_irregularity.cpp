@@ -1,5 +1,6 @@
 // [[irregularity]] (docs/input.md §4.6): rail and wheel irregularities.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,10 @@ namespace raildyn::reader {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+// Measured profile heights: above the limit an input error, above the note a
+// note asking to check the unit (read_profile).
+constexpr double kProfileHeightLimit = 1.0;    // [m]
+constexpr double kProfileHeightNote = 0.025;   // [m]
 
 /// A data file named in the case: relative paths are relative to the case file's folder.
 std::string resolve_path(const std::string& file, const std::string& case_file) {
@@ -326,6 +331,21 @@ void read_profile(Table& t, CaseSpec& c, const std::string& case_file, const std
   if (s.x.front() < 0 || s.x.back() > rail_end(c))
     throw InputError(fmt::format("{}: the profile x = {:.6g} … {:.6g} m must lie on the rail [0, {:.6g}] m", path,
                                  s.x.front(), s.x.back(), c.track.length));
+  // Plausibility of the heights: a profile in mm or µm read as metres (a unit
+  // mix-up) would launch the wheel with forces of 1e10 N and more, which the
+  // model would compute without complaint. Rail roughness, squats and joints
+  // are below a few mm, track geometry below a few cm.
+  const auto highest = std::max_element(h.begin(), h.end(), [](double a, double b) { return std::abs(a) < std::abs(b); });
+  const std::size_t ih = static_cast<std::size_t>(highest - h.begin());
+  if (std::abs(*highest) > kProfileHeightLimit)
+    throw InputError(fmt::format("{}:{}: column '{}': height {} m at x = {} m exceeds {} m in magnitude, which no rail "
+                                 "or track irregularity reaches; heights must be in metres (is the column in mm or "
+                                 "µm?)",
+                                 path, line(ih), h_col, *highest, s.x[ih], kProfileHeightLimit));
+  if (std::abs(*highest) > kProfileHeightNote)
+    c.notes.push_back(fmt::format("{}: the measured height reaches {:.4g} mm at x = {:.6g} m ({}:{}); rail roughness "
+                                  "and local defects are usually below a few mm: check that {} is in metres",
+                                  what, *highest * 1e3, s.x[ih], *file, line(ih), h_col));
   s.depth.resize(h.size());
   for (std::size_t i = 0; i < h.size(); ++i) s.depth[i] = -h[i];  // height up → depth r = −height
   c.notes.push_back(fmt::format("{}: measured profile {}: {} rows, x = {:.6g} … {:.6g} m, depth r = −{} linearly "

@@ -100,6 +100,14 @@ std::vector<std::string> run_warnings(const RunSummary& s) {
                                 "model allows contact loss), but check the irregularity depth, the speed and the "
                                 "static load if this is not expected",
                                 w.name, w.contact_loss * 1e3, kContactLossWarning * 1e3));
+  for (const WheelSummary& w : s.wheels)
+    if (w.static_force > 0 && w.max_force > kImpactFactorWarning * w.static_force)
+      out.push_back(fmt::format("wheel '{}': the peak contact force {:.4g} kN at t = {:.6g} s (x = {:.6g} m) is {:.3g} "
+                                "times the static load {:.4g} kN (more than {:g}): far outside the range of elastic "
+                                "Hertzian contact, where the model holds; check the irregularity (depth, units) and "
+                                "the speed",
+                                w.name, w.max_force * 1e-3, w.time_of_max, w.x_of_max, w.impact_factor,
+                                w.static_force * 1e-3, kImpactFactorWarning));
   return out;
 }
 
@@ -201,7 +209,9 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const CaseSpec& spec, c
     }
   }
   j["notes"] = spec.notes;
-  j["warnings"] = run_warnings(s);
+  auto warnings = spec.warnings;  // about the input, then about the run
+  for (auto& w : run_warnings(s)) warnings.push_back(std::move(w));
+  j["warnings"] = warnings;
   j["input"] = input;
   return j;
 }

@@ -59,9 +59,14 @@ class OutputFolder {
 
 /// Total contact loss of a wheel above which a run reports a warning [s].
 inline constexpr double kContactLossWarning = 1e-3;
+/// Peak contact force, as a multiple of the static load, above which a run
+/// reports a warning: wheel flats and joints give 2–5, the elastic Hertz
+/// contact is far exceeded at 10.
+inline constexpr double kImpactFactorWarning = 10.0;
 
 /// Warnings about a completed run (not failures), for stderr and summary.json
-/// "warnings": a wheel out of contact for more than kContactLossWarning in total.
+/// "warnings": a wheel out of contact for more than kContactLossWarning in total,
+/// or a peak contact force above kImpactFactorWarning times the static load.
 std::vector<std::string> run_warnings(const RunSummary& summary);
 
 /// The summary document (summary.json): per-wheel results, run statistics,

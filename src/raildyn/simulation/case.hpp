@@ -172,6 +172,9 @@ struct CaseSpec {
   OutputSpec output;
   PostprocessSpec postprocess;
   std::vector<std::string> notes;  ///< remarks for the user about the input (ignored values)
+  /// Doubts about the input that do not stop the run (e.g. a time step too
+  /// coarse for an irregularity): printed before the run and in summary.json.
+  std::vector<std::string> warnings;
 };
 
 /// End of the rail in global x [m] on which irregularities may lie: the track

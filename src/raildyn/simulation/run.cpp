@@ -309,7 +309,11 @@ std::string step_failure(const std::string& what, long n, long steps, const Case
     if (j < static_cast<int>(s.force.size()) && !std::isfinite(s.force[j]))
       quantity = fmt::format("; contact force of wheel '{}' = {} N", model.vehicle.wheels[j].name, s.force[j]);
   if (quantity.empty() && !s.vehicle_u.allFinite()) quantity = "; a vehicle displacement is not finite";
-  if (quantity.empty() && !s.track_u.allFinite()) quantity = "; a track displacement is not finite";
+  // The modal scheme leaves the track entries it does not compute as NaN by
+  // design (ModalSolver::state()), so only the direct scheme's track state says
+  // something; a modal failure shows in the forces or the vehicle.
+  if (quantity.empty() && spec.scheme.kind == SchemeSpec::Kind::newmark && !s.track_u.allFinite())
+    quantity = "; a track displacement is not finite";
   if (what.find("Newton") != std::string::npos)
     advice = fmt::format("the wheel-rail compression changed too much in one step: halve solver.time_step "
                          "(now {:.3g} s), or check the irregularity depth and the contact stiffness",

@@ -347,7 +347,7 @@ void ModalSolver::step() {
     }
   }
   delta_ = s_.compression;
-  const ContactSolveResult cr = solve_contact(compliance_, dhat_, hertz_, delta_);
+  const ContactSolveResult cr = solve_contact(compliance_, dhat_, hertz_, delta_, set_.newmark.contact_iterations);
   iterations_ = cr.iterations;
   if (!cr.converged)
     throw NumericalError(fmt::format("contact Newton iteration did not converge at t = {} s", t1));

@@ -137,7 +137,7 @@ void NewmarkSolver::step() {
   for (int i = 0; i < nw; ++i)  // symmetric up to round-off
     for (int j = 0; j < i; ++j) compliance_(i, j) = compliance_(j, i) = 0.5 * (compliance_(i, j) + compliance_(j, i));
   delta_ = s_.compression;
-  const ContactSolveResult cr = solve_contact(compliance_, dhat_, hertz_, delta_);
+  const ContactSolveResult cr = solve_contact(compliance_, dhat_, hertz_, delta_, set_.contact_iterations);
   iterations_ = cr.iterations;
   if (!cr.converged)
     throw NumericalError(fmt::format("contact Newton iteration did not converge at t = {} s", t1));

@@ -28,6 +28,10 @@ struct NewmarkSettings {
   double time_step = 0;   ///< Δt [s], > 0
   double beta = 0.25;     ///< β, 0 < β ≤ 1/2, with 2β ≥ γ (unconditional stability)
   double gamma = 0.5;     ///< γ ∈ [1/2, 1] (γ > 1/2 adds numerical damping)
+  /// Newton iterations allowed per contact solve (solve_contact); a step that
+  /// needs more throws NumericalError. Library-level: the default converges in
+  /// a few iterations on every valid case we know.
+  int contact_iterations = 100;
 };
 
 class NewmarkSolver {

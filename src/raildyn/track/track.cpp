@@ -112,6 +112,71 @@ std::complex<double> support_dynamic_stiffness(const SupportSpec& s, double omeg
 double pad_static_stiffness(const SupportSpec& s) { return pad_dynamic_stiffness(s, 0.0).real(); }
 double ballast_static_stiffness(const SupportSpec& s) { return ballast_dynamic_stiffness(s, 0.0).real(); }
 
+namespace {
+
+// Key points of the mesh (rail ends, supports, extra nodes more than 1 mm from
+// another key point), the typical spacing, and which key points are supports.
+struct MeshKeys {
+  std::vector<double> x;
+  std::vector<char> is_support;
+  double spacing = 0;
+};
+
+MeshKeys mesh_keys(const TrackSpec& spec) {
+  const auto& sup = spec.supports;
+  MeshKeys k;
+  k.spacing = sup.empty() ? spec.length : spec.length / static_cast<double>(sup.size());
+  if (sup.size() > 1) k.spacing = (sup.back().position - sup.front().position) / static_cast<double>(sup.size() - 1);
+  std::vector<double>& keys = k.x;
+  keys.push_back(0.0);
+  for (const auto& p : sup) keys.push_back(p.position);
+  keys.push_back(spec.length);
+  for (double x : spec.extra_nodes) {  // nodes closer than 1 mm to a key point are not added
+    if (!(x > 0 && x < spec.length)) continue;
+    auto it = std::lower_bound(keys.begin(), keys.end(), x);
+    const bool near = (it != keys.end() && *it - x < 1e-3) || (it != keys.begin() && x - *(it - 1) < 1e-3);
+    if (!near) keys.insert(it, x);
+  }
+  k.is_support.assign(keys.size(), 0);
+  for (std::size_t i = 0, s = 0; i < keys.size() && s < sup.size(); ++i)
+    if (keys[i] == sup[s].position) {
+      k.is_support[i] = 1;
+      ++s;
+    }
+  return k;
+}
+
+int segment_elements(int elements_per_bay, double segment, double spacing) {
+  return std::max(1, static_cast<int>(std::lround(elements_per_bay * segment / spacing)));
+}
+
+}  // namespace
+
+std::vector<double> rail_mesh_nodes(const TrackSpec& spec, std::vector<int>* node_of_support) {
+  const MeshKeys k = mesh_keys(spec);
+  std::vector<double> x{0.0};
+  if (node_of_support) node_of_support->clear();
+  for (std::size_t i = 0; i + 1 < k.x.size(); ++i) {
+    const double a = k.x[i], b = k.x[i + 1];
+    const int n = segment_elements(spec.elements_per_bay, b - a, k.spacing);
+    for (int e = 1; e <= n; ++e) x.push_back(e == n ? b : a + (b - a) * e / n);
+    if (node_of_support && k.is_support[i + 1]) node_of_support->push_back(static_cast<int>(x.size()) - 1);
+  }
+  return x;
+}
+
+RailMeshSegments::RailMeshSegments(const TrackSpec& spec) {
+  const MeshKeys k = mesh_keys(spec);
+  spacing_ = k.spacing;
+  for (std::size_t i = 0; i + 1 < k.x.size(); ++i) lengths_.push_back(k.x[i + 1] - k.x[i]);
+}
+
+double RailMeshSegments::longest_element(int elements_per_bay) const {
+  double longest = 0;
+  for (double l : lengths_) longest = std::max(longest, l / segment_elements(elements_per_bay, l, spacing_));
+  return longest;
+}
+
 Track::Track(const TrackSpec& spec) : spec_(spec) {
   validate(spec_);
   const auto& sup = spec_.supports;
@@ -119,35 +184,8 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
   if (spec_.rail_model == RailModel::euler_bernoulli) section.shear_stiffness = 0;
   section_ = section;
 
-  // Mesh: key points are the rail ends and the supports; each segment gets
-  // elements in proportion to its length relative to the typical spacing.
-  double spacing = spec_.length / static_cast<double>(sup.size());
-  if (sup.size() > 1) spacing = (sup.back().position - sup.front().position) / static_cast<double>(sup.size() - 1);
-  std::vector<double> keys{0.0};
-  for (const auto& p : sup) keys.push_back(p.position);
-  std::vector<double> extra;
-  for (double x : spec_.extra_nodes)  // nodes closer than 1 mm to a key point are not added
-    if (x > 0 && x < spec_.length) extra.push_back(x);
-  keys.push_back(spec_.length);
-  for (double x : extra) {
-    auto it = std::lower_bound(keys.begin(), keys.end(), x);
-    const bool near = (it != keys.end() && *it - x < 1e-3) || (it != keys.begin() && x - *(it - 1) < 1e-3);
-    if (!near) keys.insert(it, x);
-  }
-  std::vector<char> is_support(keys.size(), 0);
-  for (std::size_t k = 0, s = 0; k < keys.size() && s < sup.size(); ++k)
-    if (keys[k] == sup[s].position) {
-      is_support[k] = 1;
-      ++s;
-    }
   std::vector<int> node_of_support;
-  x_.push_back(0.0);
-  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
-    const double a = keys[k], b = keys[k + 1];
-    const int n = std::max(1, static_cast<int>(std::lround(spec_.elements_per_bay * (b - a) / spacing)));
-    for (int e = 1; e <= n; ++e) x_.push_back(e == n ? b : a + (b - a) * e / n);
-    if (is_support[k + 1]) node_of_support.push_back(static_cast<int>(x_.size()) - 1);
-  }
+  x_ = rail_mesh_nodes(spec_, &node_of_support);
 
   // DOF numbering along x (banded matrices): node w, θ, then the sleeper and
   // ballast mass of a support at that node.

@@ -117,6 +117,26 @@ struct TrackSpec {
 /// in the middle of each cell; the rail ends lie at mid-span).
 std::vector<SupportSpec> uniform_supports(int bays, double spacing, const SupportSpec& support);
 
+/// Rail mesh of a spec (what Track::nodes() will be), without assembling
+/// anything: the key points are the rail ends, the supports and the extra
+/// nodes; each segment between key points gets
+/// max(1, round(elements_per_bay · length / typical spacing)) equal elements.
+/// `node_of_support`, if given, receives the node index of each support.
+/// Does not validate the spec (Track::Track does).
+std::vector<double> rail_mesh_nodes(const TrackSpec& spec, std::vector<int>* node_of_support = nullptr);
+
+/// Longest rail element of the mesh rail_mesh_nodes(spec) would give, for any
+/// elements_per_bay, from the key-point segments alone (O(segments)).
+class RailMeshSegments {
+ public:
+  explicit RailMeshSegments(const TrackSpec& spec);
+  double longest_element(int elements_per_bay) const;
+
+ private:
+  std::vector<double> lengths_;  // segment lengths between key points
+  double spacing_ = 0;           // typical support spacing
+};
+
 /// (DOF index, weight) pairs that evaluate or load the rail at one x.
 struct RailInterpolation {
   int element = -1;
