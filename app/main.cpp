@@ -141,6 +141,9 @@ int study_cli(const std::string& study_file, const std::string& out, const std::
                  c["label"].get<std::string>(), status, c["message"].get<std::string>());
       continue;
     }
+    for (const auto& w : c.value("warnings", nlohmann::json::array()))
+      fmt::print(stderr, "raildyn: warning: case {} ({}): {}\n", c["case"].get<int>(), c["label"].get<std::string>(),
+                 w.get<std::string>());
     if (quiet) continue;
     const auto w = c["wheels"].begin();  // the leading wheel
     fmt::print("case {} ({}): {} max {:.4g} kN, impact factor {:.3f}\n", c["case"].get<int>(),

@@ -5,7 +5,7 @@ Run by `raildyn plot` (src/raildyn/io/plot_command.cpp); it can also be run
 directly: python3 plot.py OUT [--format png|pdf] [--dpi N] [--quiet].
 
 The kind of folder is told by the files in it:
-  run         summary.json with "wheels" + timeseries.csv (psd.csv, wavelet_local.csv)
+  run         summary.json with "wheels" + timeseries.csv or timeseries.h5 (psd.csv, wavelet_local.csv)
   receptance  summary.json "command" = "receptance" (receptance.csv, ..., decay_rate.csv)
   modes       modes.csv + mode_shapes.csv
   study       study.csv + study.json
@@ -102,6 +102,29 @@ def read_csv(path):
         except ValueError:
             cols[name] = values
     return header, cols
+
+
+def read_timeseries(out):
+    """The time series of a run folder: (file name, header, columns), from
+    timeseries.csv or, with [output] format = "hdf5", timeseries.h5 (one
+    dataset per column, their order in the file attribute "columns"; needs h5py)."""
+    csv_path, h5_path = os.path.join(out, "timeseries.csv"), os.path.join(out, "timeseries.h5")
+    if os.path.isfile(csv_path) or not os.path.isfile(h5_path):
+        header, cols = read_csv(csv_path)
+        return "timeseries.csv", header, cols
+    try:
+        import h5py
+    except ImportError:
+        raise PlotError(f"{h5_path}: reading HDF5 needs the Python package h5py (Debian: python3-h5py)")
+    with h5py.File(h5_path, "r") as f:
+        names = f.attrs.get("columns", "")
+        names = names.decode() if isinstance(names, bytes) else str(names)
+        header = [c for c in names.split(",") if c]
+        missing = [c for c in header if c not in f]
+        if not header or missing:
+            raise PlotError(f"{h5_path}: the 'columns' attribute does not match the datasets")
+        cols = {c: np.asarray(f[c][...], dtype=float) for c in header}
+    return "timeseries.h5", header, cols
 
 
 def read_json(path):
@@ -247,8 +270,8 @@ def wps_panel(fig, ax_map, ax_loc, t, f, power, f_coi, t_local, local_f, local_p
 # raildyn run
 
 def plot_run(out, figs, summary):
-    ts_path = os.path.join(out, "timeseries.csv")
-    header, ts = read_csv(ts_path)
+    ts_name, header, ts = read_timeseries(out)
+    ts_path = os.path.join(out, ts_name)
     t = need(ts, "t_s", ts_path)
     wheels = wheel_names(summary)
 
@@ -277,7 +300,7 @@ def plot_run(out, figs, summary):
     title = summary.get("title") or "contact force"
     fig.suptitle(title, fontsize=9.5)
     figs.save(fig, "contact_force", "Contact force per wheel with the static load and P_max",
-              [{"file": "timeseries.csv", "columns": ["t_s"] + [f"F_{w}_N" for w in wheels]},
+              [{"file": ts_name, "columns": ["t_s"] + [f"F_{w}_N" for w in wheels]},
                {"file": "summary.json", "keys": keys}], values)
 
     # Probe channels (rail, sleeper, ballast responses), if any.
@@ -293,7 +316,7 @@ def plot_run(out, figs, summary):
             ax.set_title(name, loc="left", fontsize=8.5)
         axes[-1, 0].set_xlabel("time t [s]")
         axes[-1, 0].set_xlim(t[0], t[-1])
-        figs.save(fig, "probes", "Track response at the probes", [{"file": "timeseries.csv", "columns": ["t_s"] + probes}])
+        figs.save(fig, "probes", "Track response at the probes", [{"file": ts_name, "columns": ["t_s"] + probes}])
 
     post = summary.get("postprocess", {})
     # PSD of the contact force.
@@ -342,12 +365,12 @@ def plot_run(out, figs, summary):
             fig, (a, b) = plt.subplots(1, 2, figsize=(WIDTH, 3.3), width_ratios=[3.2, 1], sharey=True)
             wps_panel(fig, a, b, tk, f[fmask], power, f_coi, e["time_s"], f, local, peaks, "N²", "|W|² [N²]")
             fig.suptitle(f"Wavelet power spectrum of the contact force of {w} (Morlet, ω0 = {omega0:g})", fontsize=9.5)
-            notes = ("map computed by plot.py from timeseries.csv (raildyn writes only the local spectrum); "
+            notes = (f"map computed by plot.py from {ts_name} (raildyn writes only the local spectrum); "
                      "local spectrum from wavelet_local.csv")
             if dt > summary["dt_s"] * 1.0001:
-                notes += f"; timeseries.csv is decimated (every {dt / summary['dt_s']:.0f}): map up to {1 / (4 * dt):.4g} Hz"
+                notes += f"; {ts_name} is decimated (every {dt / summary['dt_s']:.0f}): map up to {1 / (4 * dt):.4g} Hz"
             figs.save(fig, f"wavelet_{w}", f"Wavelet power spectrum and local spectrum of the contact force of {w}",
-                      [{"file": "timeseries.csv", "columns": ["t_s", f"F_{w}_N"]},
+                      [{"file": ts_name, "columns": ["t_s", f"F_{w}_N"]},
                        {"file": "wavelet_local.csv", "columns": ["f_Hz", col]},
                        {"file": "summary.json", "keys": [f"postprocess.{w}.wavelet", "postprocess.skip_s"]}],
                       {"local_time_s": e["time_s"], "local_spectrum_check": check,
@@ -738,10 +761,8 @@ def detect(out):
     command = summary.get("command")
     if command in ("receptance", "freq", "analyze"):
         return command, summary
-    if "wheels" in summary and (has("timeseries.csv")):
+    if "wheels" in summary and (has("timeseries.csv") or has("timeseries.h5")):
         return "run", summary
-    if "wheels" in summary and has("timeseries.h5"):
-        raise PlotError(f"{out}: the time series is in timeseries.h5; raildyn plot reads timeseries.csv only")
     raise PlotError(f"{out}: summary.json of an unknown kind (command = {command!r})")
 
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "../support/cli.hpp"
+#include "raildyn/io/hdf5_writer.hpp"
 
 namespace {
 
@@ -89,7 +90,7 @@ void check_plot(json& index, const fs::path& out, const fs::path& dir, const std
     for (const json& d : fig["data"]) {
       const fs::path data = out / d["file"].get<std::string>();
       ASSERT_TRUE(fs::is_regular_file(data)) << file << " claims " << data;
-      if (d.contains("columns")) {
+      if (d.contains("columns") && data.extension() == ".csv") {  // (.h5: checked by the values read from it)
         const auto header = csv_header(data);
         ASSERT_FALSE(d["columns"].empty()) << file;
         for (const json& c : d["columns"]) EXPECT_TRUE(header.count(c.get<std::string>())) << file << ": " << c;
@@ -237,6 +238,27 @@ TEST(Plot, FreqAndAnalyzeFolders) {
               dir);
   ASSERT_EQ(r.code, 0) << r.err;
   plot_and_check(an, dir, "analyze", {"psd", "octave", "cwt"});
+}
+
+// With [output] format = "hdf5" the same run gives the same figures from
+// timeseries.h5 (read with h5py), and index.json names that file.
+TEST(Plot, RunFolderWithAnHdf5TimeSeries) {
+  if (!raildyn::hdf5_available()) GTEST_SKIP() << "raildyn built without HDF5";
+  const fs::path dir = raildyn::testing::scratch("plot_");
+  const fs::path out = dir / "run_h5";
+  const Result r = raildyn({"run", kExamples + "seed001_singular_defect.toml", "-o", out.string(), "-q", "--set",
+                            "vehicle.position=\"45.2 m\"", "--set", "solver.distance=\"0.5 m\"", "--set",
+                            "postprocess.skip=\"0.1 m\"", "--set", "output.format=\"hdf5\""},
+                           dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_FALSE(fs::exists(out / "timeseries.csv"));
+  const json index = plot_and_check(out, dir, "run", {"contact_force", "probes"});
+  const json summary = json::parse(read_text(out / "summary.json"));
+  const json* cf = figure(index, "contact_force.png");
+  ASSERT_TRUE(cf);
+  EXPECT_EQ((*cf)["data"][0]["file"], "timeseries.h5");
+  for (const auto& [w, s] : summary["wheels"].items())
+    EXPECT_EQ((*cf)["values"][w + "_P_max_N"].get<double>(), s["max_contact_force_N"].get<double>()) << w;
 }
 
 TEST(Plot, BadFolderAndMissingPythonExit2) {

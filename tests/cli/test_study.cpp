@@ -288,7 +288,10 @@ TEST(Study, ScaleOfAUnitStringGivesTheSIValue) {
   EXPECT_EQ(cols[4], "track.pad.stiffness_N_per_m");
   EXPECT_EQ(cols[5], "w1_static_contact_force_N");
   EXPECT_TRUE(std::find(cols.begin(), cols.end(), "w1_ind_P2_N") != cols.end()) << csv;  // [postprocess] indicators
-  EXPECT_EQ(cols.back(), "dofs");
+  ASSERT_GE(cols.size(), 3u);
+  EXPECT_EQ(cols[cols.size() - 3], "steps");
+  EXPECT_EQ(cols[cols.size() - 2], "dofs");
+  EXPECT_EQ(cols.back(), "warnings");
   EXPECT_TRUE(contains(csv, "\n1,ok,track.pad.stiffness x1/3,0.3333333333,40000000,")) << csv;
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
 
@@ -365,6 +368,36 @@ TEST(Study, FailingCaseIsReportedInItsRowAndTheOthersRun) {
   const std::string csv = read_text(dir / "out" / "study.csv");
   EXPECT_TRUE(contains(csv, "\n0,input_error,base,1,120000000,27.77777778,,")) << csv;
   EXPECT_TRUE(contains(csv, "\n3,ok,vehicle.speed = 50 km/h,1,120000000,13.88888889,")) << csv;
+}
+
+// A case that runs but deserves doubt (here a time step far too coarse for the
+// 40 mm dip) must not hide in a table: its warnings are in study.json, counted
+// in study.csv and printed.
+TEST(Study, WarningsOfACaseReachTheTablesAndStderr) {
+  const fs::path dir = scratch();
+  const std::string text = study_head() + "\n[[study.sweep]]\nkey = \"solver.time_step\"\nvalues = [\"5e-4 s\"]\n";
+  write_text(dir / "study.toml", text);
+  const Result r = raildyn({"study", (dir / "study.toml").string(), "-o", (dir / "out").string(), "-q"}, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "raildyn: warning: case 1 (solver.time_step = 5e-4 s): solver.time_step = 0.0005 s: "
+                              "the wheels cross irregularity.0 (cosine_dip, length 40 mm) in 2.88 steps"))
+      << r.err;
+  EXPECT_FALSE(contains(r.err, "case 0 (base)")) << r.err;
+  const json doc = read_json(dir / "out" / "study.json");
+  ASSERT_EQ(doc["cases"].size(), 2u);
+  EXPECT_EQ(doc["cases"][0]["warnings"].size(), 0u);
+  ASSERT_EQ(doc["cases"][1]["warnings"].size(), 1u);
+  EXPECT_EQ(doc["cases"][1]["warnings"],
+            read_json(dir / "out" / "cases" / "001" / "summary.json")["warnings"]);
+  const std::string csv = read_text(dir / "out" / "study.csv");
+  EXPECT_TRUE(contains(csv.substr(0, csv.find('\n')), ",dofs,warnings")) << csv;
+  std::istringstream rows(csv);
+  std::string header, row0, row1;
+  std::getline(rows, header);
+  std::getline(rows, row0);
+  std::getline(rows, row1);
+  EXPECT_EQ(row0.substr(row0.rfind(',')), ",0") << row0;
+  EXPECT_EQ(row1.substr(row1.rfind(',')), ",1") << row1;
 }
 
 TEST(Study, ExampleStudiesAreValid) {
@@ -451,7 +484,9 @@ TEST(Seed001Study, ImpactForceGrowsNearlyLinearlyWithSpeed) {
   for (std::size_t i = 0; i < points.size(); ++i) {
     SCOPED_TRACE(points[i].first * 3.6);
     EXPECT_NEAR((points[i].second - sta) / points[i].first / ref, 1.0, 0.20);
-    if (i > 0) EXPECT_GT(points[i].second, points[i - 1].second);
+    if (i > 0) {
+      EXPECT_GT(points[i].second, points[i - 1].second);
+    }
   }
 }
 

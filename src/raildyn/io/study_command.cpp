@@ -686,6 +686,7 @@ std::vector<std::pair<std::string, json>> flat_row(const json& c, const json& va
     }
   row.emplace_back("steps", c.value("steps", json()));
   row.emplace_back("dofs", c.value("dofs", json()));
+  row.emplace_back("warnings", c.contains("warnings") ? json(c["warnings"].size()) : json());  // count; text in study.json
   return row;
 }
 
@@ -699,8 +700,8 @@ std::string study_csv(const json& doc) {
     for (const auto& [name, _] : rows.back())
       if (seen.insert(name).second) columns.push_back(name);
   }
-  // "steps" and "dofs" last, whatever the first row had.
-  for (const char* k : {"steps", "dofs"}) {
+  // "steps", "dofs" and "warnings" last, whatever the first row had.
+  for (const char* k : {"steps", "dofs", "warnings"}) {
     columns.erase(std::find(columns.begin(), columns.end(), k));
     columns.push_back(k);
   }
@@ -764,6 +765,7 @@ std::vector<json> run_study_cases(const Study& study, const fs::path& cases_dir,
       json& keep = per_case[k];
       keep["wheels"] = doc["wheels"];
       if (doc.contains("postprocess")) keep["postprocess"] = doc["postprocess"];
+      keep["warnings"] = doc["warnings"];
     } else {
       std::error_code ec;
       fs::remove(dir / "timeseries.csv", ec);  // partial: not kept
@@ -787,6 +789,7 @@ std::vector<json> run_study_cases(const Study& study, const fs::path& cases_dir,
     o["dofs"] = r.summary.dofs;
     o["wheels"] = per_case[k]["wheels"];
     if (per_case[k].contains("postprocess")) o["postprocess"] = per_case[k]["postprocess"];
+    o["warnings"] = per_case[k]["warnings"];
   }
   return outcomes;
 }
@@ -858,6 +861,8 @@ json study_document(const Study& study, const std::vector<json>& outcomes) {
       j["dofs"] = o["dofs"];
       j["wheels"] = o["wheels"];
       if (o.contains("postprocess")) j["postprocess"] = o["postprocess"];
+      // Doubts that did not stop the case (coarse time step, contact loss, …), as in its summary.json.
+      j["warnings"] = o.value("warnings", json::array());
     }
     doc["cases"].push_back(j);
   }
