@@ -11,6 +11,7 @@
 
 #include "raildyn/core/error.hpp"
 #include "raildyn/io/case_reader.hpp"
+#include "raildyn/io/result_writer.hpp"
 #include "raildyn/simulation/case.hpp"
 #include "raildyn/simulation/window.hpp"
 #include "../support/cases.hpp"
@@ -141,6 +142,9 @@ TEST(MovingWindow, SmoothTrackGivesPeriodicSteadyStateAcrossShifts) {
   CaseSpec w = windowed(24, v, 40 * kSpacing, dt);
   const Forces fw = forces(w);
   EXPECT_EQ(fw.sum.window_shifts, 40);
+  const auto js = summary_json(fw.sum, w, {}, "")["solver"];
+  EXPECT_EQ(js["window"], "moving");
+  EXPECT_EQ(js["window_shifts"], 40);
   const std::size_t n = fw.f1.size();
   ASSERT_EQ(n, 40u * per_bay + 1);
   // The last 5 periods repeat (the start transient has died out).

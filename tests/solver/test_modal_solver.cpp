@@ -14,6 +14,7 @@
 
 #include "raildyn/core/error.hpp"
 #include "raildyn/io/case_reader.hpp"
+#include "raildyn/io/result_writer.hpp"
 #include "raildyn/solver/modal_solver.hpp"
 #include "raildyn/solver/newmark.hpp"
 #include "raildyn/solver/static_equilibrium.hpp"
@@ -213,10 +214,19 @@ TEST(ModalSolver, RunWithModalSchemeAndStrictInput) {
   c.output.probes = {ProbeSpec{"rail", ProbeTarget::rail, 0.65 * 6, {ProbeQuantity::displacement}},
                      ProbeSpec{"sl", ProbeTarget::sleeper, 0.65 * 6.5, {ProbeQuantity::displacement}}};
   raildyn::testing::MemoryRecorder rn, rm;
-  run(c, &rn);
+  const RunSummary sn = run(c, &rn);
   c.scheme.kind = SchemeSpec::Kind::modal;
   c.scheme.modal_cutoff = 4000;
-  run(c, &rm);
+  const RunSummary sm = run(c, &rm);
+  // summary.json says how the run was integrated.
+  EXPECT_EQ(summary_json(sn, CaseSpec{}, {}, "")["solver"]["scheme"], "newmark");
+  const auto js = summary_json(sm, c, {}, "")["solver"];
+  EXPECT_EQ(js["scheme"], "modal");
+  EXPECT_GT(sm.modal_modes, 10);
+  EXPECT_EQ(js["modes"], sm.modal_modes);
+  EXPECT_GT(sm.modal_highest_frequency, 3000);
+  EXPECT_LT(sm.modal_highest_frequency, 8000);  // |λ|/2π of the kept modes, cut at 4 kHz (damped)
+  EXPECT_EQ(js["window"], "fixed");
   for (const char* ch : {"F_w1_N", "zr_w1_m", "rail_u_m", "sl_u_m"}) {
     const auto a = rn.column(ch), b = rm.column(ch);
     ASSERT_EQ(a.size(), b.size()) << ch;

@@ -140,6 +140,20 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const CaseSpec& spec, c
   j["wall_s"] = s.wall_time;
   j["hertz_coefficient_N_per_m1.5"] = s.hertz_coefficient;
   j["max_contact_iterations"] = s.max_contact_iterations;
+  {  // How the run was integrated ([solver] scheme, window).
+    auto& o = j["solver"];
+    o["scheme"] = spec.scheme.kind == SchemeSpec::Kind::modal ? "modal" : "newmark";
+    if (spec.scheme.kind == SchemeSpec::Kind::modal) {
+      o["modes"] = s.modal_modes;
+      o["highest_mode_Hz"] = s.modal_highest_frequency;
+      o["residual_correction"] = spec.scheme.modal_residual;
+    }
+    o["window"] = spec.window.moving ? "moving" : "fixed";
+    if (spec.window.moving) {
+      o["window_shifts"] = s.window_shifts;
+      o["window_roughness_points"] = s.window_roughness_points;
+    }
+  }
   j["conventions"] = {
       {"axes", "x along the rail from the left rail end [m]; displacements positive downwards [m]"},
       {"contact", "P = C_H max(delta, 0)^1.5, delta = z_wheel_contact - w_rail(x_wheel) - r(x_wheel) [m]"},

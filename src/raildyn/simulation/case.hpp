@@ -214,6 +214,10 @@ struct RunSummary {
   double wall_time = 0;  ///< [s], assembly + static + time stepping
   int max_contact_iterations = 0;
   long window_shifts = 0;  ///< moves of a moving track window (solver.window = "moving")
+  /// scheme = "modal": track modes kept (a conjugate pair counts once) and the
+  /// highest natural frequency |λ|/2π among them [Hz].
+  int modal_modes = 0;
+  double modal_highest_frequency = 0;
   /// Moving window: most roughness grid points tabulated at once (SlidingRoughness), 16 bytes each.
   long window_roughness_points = 0;
   double hertz_coefficient = 0;  ///< C_H of the first wheel [N/m^1.5]

@@ -293,6 +293,14 @@ class Integrator {
     return newmark_ ? newmark_->wheel_points() : modal_->wheel_points();
   }
   int contact_iterations() const { return newmark_ ? newmark_->contact_iterations() : modal_->contact_iterations(); }
+  /// The modal scheme's kept modes (0 for Newmark) and their highest natural frequency [Hz].
+  int modes() const { return modal_ ? static_cast<int>(modal_->modes().size()) : 0; }
+  double highest_mode_frequency() const {
+    double f = 0;
+    if (modal_)
+      for (const ComplexMode& m : modal_->modes()) f = std::max(f, m.natural_frequency());
+    return f;
+  }
 
  private:
   std::optional<NewmarkSolver> newmark_;
@@ -442,6 +450,8 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
   sum.steps = steps;
   sum.time_step = spec.newmark.time_step;
   sum.window_roughness_points = static_cast<long>(roughness_points);
+  sum.modal_modes = solver.modes();
+  sum.modal_highest_frequency = solver.highest_mode_frequency();
   sum.track_dofs = model.track.dofs();
   sum.vehicle_dofs = model.vehicle.dofs();
   sum.dofs = sum.track_dofs + sum.vehicle_dofs;
