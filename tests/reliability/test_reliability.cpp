@@ -321,7 +321,7 @@ TEST(NumericalGuard, ContactNewtonFailureMidRunNamesTheStepTimeAndASuggestion) {
     long n = 0;
     double t = 0;
     char what[64] = {};
-    ASSERT_EQ(std::sscanf(m.c_str(), "step %ld of %*ld (t = %lf s): %63[^;]", &n, &t, what), 3) << m;
+    ASSERT_EQ(std::sscanf(m.c_str(), "step %ld of %*d (t = %lf s): %63[^;]", &n, &t, what), 3) << m;
     EXPECT_GT(n, 1) << m;
     EXPECT_LT(n, steps) << m;
     EXPECT_NEAR(t, static_cast<double>(n) * spec.newmark.time_step, 1e-12) << m;
