@@ -190,8 +190,12 @@ TEST(MovingIrregularitySeed004, TransferReceptanceAt1p8mHasStopZones) {
   for (std::size_t k = 0; k < f.size(); ++k) {
     const double ratio = std::abs(g[k](1, 0)) / std::abs(g[k](0, 0));
     const bool stop = (f[k] < zones[0].second - 20) || (f[k] > zones[1].first + 20 && f[k] < zones[1].second - 60);
-    if (stop) EXPECT_LT(ratio, 0.15) << f[k] << " Hz";
-    if (f[k] > 400 && f[k] < 1000) EXPECT_GT(ratio, 0.3) << f[k] << " Hz";
+    if (stop) {
+      EXPECT_LT(ratio, 0.15) << f[k] << " Hz";
+    }
+    if (f[k] > 400 && f[k] < 1000) {
+      EXPECT_GT(ratio, 0.3) << f[k] << " Hz";
+    }
   }
 }
 

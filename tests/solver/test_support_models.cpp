@@ -191,7 +191,9 @@ TEST(SupportModelsSolver, InfinitePeriodicTrackBAgreesWithALongFiniteTrack) {
   for (std::size_t i = 0; i < f.size(); ++i) {
     const double bound = 5 * std::exp(-200 * mu.mu[i][0].real());
     EXPECT_LT(rel(finite[i], infinite[i]), bound + 1e-10) << f[i] << " Hz";
-    if (bound < 1e-5) EXPECT_LT(rel(finite[i], infinite[i]), 1e-4) << f[i] << " Hz";
+    if (bound < 1e-5) {
+      EXPECT_LT(rel(finite[i], infinite[i]), 1e-4) << f[i] << " Hz";
+    }
   }
   int tight = 0;
   for (std::size_t i = 0; i < f.size(); ++i) tight += 5 * std::exp(-200 * mu.mu[i][0].real()) < 1e-5;
