@@ -6,6 +6,7 @@
 # whole program at exit).
 #   scripts/sanitize.sh [CTEST_ARGS...]     e.g. scripts/sanitize.sh -R Study
 # Environment: BUILD (default build-asan), JOBS (default nproc).
+# The MPI study tests run without LeakSanitizer (see below).
 # Skipped (10x slower under ASan, several minutes each; the same code paths
 # are covered by the faster tests): see EXCLUDE below.
 set -euo pipefail
@@ -13,13 +14,23 @@ cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build-asan}
 JOBS=${JOBS:-$(nproc)}
 EXCLUDE=${EXCLUDE:-'Examples\.|Seed001Wps|Seed001Receptance'}
-cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=g++ -DRAILDYN_BUILD_BENCH=OFF \
+# The Python module is not built: an ASan-instrumented extension cannot be
+# loaded by an uninstrumented python3 (its tests run in the normal build).
+LAUNCHER=()
+command -v ccache >/dev/null && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=g++ -DRAILDYN_BUILD_BENCH=OFF -DRAILDYN_BUILD_PYTHON=OFF "${LAUNCHER[@]}" \
   -DCMAKE_CXX_FLAGS="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
 cmake --build "$BUILD" -j"$JOBS"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-ctest --test-dir "$BUILD" --output-on-failure -j"$JOBS" --timeout 600 -E "$EXCLUDE" "$@"
+ctest --test-dir "$BUILD" --output-on-failure -j"$JOBS" --timeout 600 -E "$EXCLUDE|StudyMpi" "$@"
+# The MPI study tests (mpirun raildyn) with ASan and UBSan but without
+# LeakSanitizer: Open MPI 4.1 keeps ≈ 116 kB of its start-up allocations until
+# exit, in its libraries and dlopen'ed components, whose stacks LeakSanitizer
+# cannot unwind (no frame pointers), so they cannot be told apart by suppressions.
+ASAN_OPTIONS=${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0} \
+  ctest --test-dir "$BUILD" --output-on-failure -j"$JOBS" --timeout 600 -R StudyMpi
 # The CLI on short examples (LeakSanitizer at exit): run, receptance, modes.
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
