@@ -95,7 +95,7 @@ ModalSolver::ModalSolver(const CoupledModel& model, const ModalSettings& setting
 }
 
 void ModalSolver::init(const ComplexModes& cm) {
-  const double dt = set_.newmark.time_step, b = set_.newmark.beta, g = set_.newmark.gamma;
+  const double dt = set_.newmark.time_step;
   const Track& t = m_.track;
   // 1. The modes inside the cut-off, then the `count` of lowest |λ|.
   const double wc = set_.cutoff > 0 ? two_pi * set_.cutoff : HUGE_VAL;
@@ -150,15 +150,10 @@ void ModalSolver::init(const ComplexModes& cm) {
   }
 
   // 2. Vehicle: Newmark as in NewmarkSolver.
-  a0_ = 1.0 / (b * dt * dt);
-  a1_ = g / (b * dt);
-  a2_ = 1.0 / (b * dt);
-  a3_ = 1.0 / (2 * b) - 1.0;
-  a4_ = g / b - 1.0;
-  a5_ = dt / 2.0 * (g / b - 2.0);
+  nc_ = NewmarkConstants(set_.newmark);
   const Vehicle& v = m_.vehicle;
   const int nw = m_.wheels();
-  kv_.compute(v.stiffness + a1_ * v.damping + a0_ * v.mass);
+  kv_.compute(v.stiffness + nc_.a1 * v.damping + nc_.a0 * v.mass);
   if (kv_.info() != Eigen::Success) throw NumericalError("modal solver: vehicle effective stiffness is singular");
   Eigen::MatrixXd B(v.dofs(), nw);
   for (int j = 0; j < nw; ++j) B.col(j) = v.wheels[j].contact;
@@ -328,8 +323,8 @@ void ModalSolver::step() {
   hat_ = e_.cwiseProduct(eta_) + c0_.cwiseProduct(p0_);
 
   // Vehicle history response (Newmark).
-  tmp_v_ = v.load + v.mass * (a0_ * s_.vehicle_u + a2_ * s_.vehicle_v + a3_ * s_.vehicle_a) +
-           v.damping * (a1_ * s_.vehicle_u + a4_ * s_.vehicle_v + a5_ * s_.vehicle_a);
+  tmp_v_ = v.load + v.mass * (nc_.a0 * s_.vehicle_u + nc_.a2 * s_.vehicle_v + nc_.a3 * s_.vehicle_a) +
+           v.damping * (nc_.a1 * s_.vehicle_u + nc_.a4 * s_.vehicle_v + nc_.a5 * s_.vehicle_a);
   qhat_ = kv_.solve(tmp_v_);
 
   // 3. Contact at the new time level.
@@ -359,7 +354,7 @@ void ModalSolver::step() {
   p1_.noalias() = n_ * P.cast<cd>();
   eta_ = hat_ + c1_.cwiseProduct(p1_);
   qhat_.noalias() -= hv_ * P;
-  work_v_ = a0_ * (qhat_ - s_.vehicle_u) - a2_ * s_.vehicle_v - a3_ * s_.vehicle_a;
+  work_v_ = nc_.a0 * (qhat_ - s_.vehicle_u) - nc_.a2 * s_.vehicle_v - nc_.a3 * s_.vehicle_a;
   s_.vehicle_v += set_.newmark.time_step * ((1.0 - set_.newmark.gamma) * s_.vehicle_a + set_.newmark.gamma * work_v_);
   s_.vehicle_a.swap(work_v_);
   s_.vehicle_u.swap(qhat_);

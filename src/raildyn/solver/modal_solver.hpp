@@ -104,7 +104,7 @@ class ModalSolver {
   std::vector<int> element_;
   Eigen::MatrixXcd n_;                      // nm × nw, n_jk = N_jᵀ φ_k at t₁
   // Vehicle (Newmark, as NewmarkSolver).
-  double a0_, a1_, a2_, a3_, a4_, a5_;
+  NewmarkConstants nc_;
   Eigen::LDLT<Eigen::MatrixXd> kv_;
   Eigen::MatrixXd hv_, vv_;
   Eigen::VectorXd qhat_, tmp_v_, work_v_;

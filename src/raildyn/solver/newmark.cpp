@@ -11,6 +11,16 @@
 
 namespace raildyn {
 
+NewmarkConstants::NewmarkConstants(const NewmarkSettings& s) {
+  const double dt = s.time_step, b = s.beta, g = s.gamma;
+  a0 = 1.0 / (b * dt * dt);
+  a1 = g / (b * dt);
+  a2 = 1.0 / (b * dt);
+  a3 = 1.0 / (2 * b) - 1.0;
+  a4 = g / b - 1.0;
+  a5 = dt / 2.0 * (g / b - 2.0);
+}
+
 NewmarkSolver::NewmarkSolver(const CoupledModel& model, const NewmarkSettings& settings)
     : m_(model), set_(settings) {
   const double dt = set_.time_step, b = set_.beta, g = set_.gamma;
@@ -21,15 +31,10 @@ NewmarkSolver::NewmarkSolver(const CoupledModel& model, const NewmarkSettings& s
     throw std::invalid_argument(fmt::format("Newmark: beta = {} with gamma = {} is only conditionally stable; use "
                                             "2 beta >= gamma (unconditionally stable), e.g. beta = {}",
                                             b, g, (g + 0.5) * (g + 0.5) / 4));
-  a0_ = 1.0 / (b * dt * dt);
-  a1_ = g / (b * dt);
-  a2_ = 1.0 / (b * dt);
-  a3_ = 1.0 / (2 * b) - 1.0;
-  a4_ = g / b - 1.0;
-  a5_ = dt / 2.0 * (g / b - 2.0);
+  nc_ = NewmarkConstants(set_);
 
   const Track& t = m_.track;
-  const Eigen::SparseMatrix<double> kt = t.stiffness() + a1_ * t.damping() + a0_ * t.mass();
+  const Eigen::SparseMatrix<double> kt = t.stiffness() + nc_.a1 * t.damping() + nc_.a0 * t.mass();
   kt_.compute(kt);
   if (!kt_.info()) throw NumericalError(
         "Newmark: the track effective stiffness K + a1 C + a0 M is not positive definite or numerically singular "
@@ -41,12 +46,12 @@ NewmarkSolver::NewmarkSolver(const CoupledModel& model, const NewmarkSettings& s
 
   const Vehicle& v = m_.vehicle;
   const int nw = m_.wheels();
-  const Eigen::LDLT<Eigen::MatrixXd> kv(v.stiffness + a1_ * v.damping + a0_ * v.mass);
+  const Eigen::LDLT<Eigen::MatrixXd> kv(v.stiffness + nc_.a1 * v.damping + nc_.a0 * v.mass);
   if (kv.info() != Eigen::Success) throw NumericalError("Newmark: vehicle effective stiffness is singular");
   rv_ = kv.solve(v.load);
-  hu_ = kv.solve(a0_ * v.mass + a1_ * v.damping);
-  hvel_ = kv.solve(a2_ * v.mass + a4_ * v.damping);
-  ha_ = kv.solve(a3_ * v.mass + a5_ * v.damping);
+  hu_ = kv.solve(nc_.a0 * v.mass + nc_.a1 * v.damping);
+  hvel_ = kv.solve(nc_.a2 * v.mass + nc_.a4 * v.damping);
+  ha_ = kv.solve(nc_.a3 * v.mass + nc_.a5 * v.damping);
   Eigen::MatrixXd B(v.dofs(), nw);
   for (int j = 0; j < nw; ++j) B.col(j) = v.wheels[j].contact;
   hv_ = kv.solve(B);
@@ -70,7 +75,7 @@ void NewmarkSolver::start(const CoupledState& initial) {
   s_ = initial;
   t_start_ = initial.time;
   steps_ = 0;
-  p_ = a0_ * s_.track_u + a2_ * s_.track_v + a3_ * s_.track_a;
+  p_ = nc_.a0 * s_.track_u + nc_.a2 * s_.track_v + nc_.a3 * s_.track_a;
   uhat_.resize(m_.track.dofs());
   pv_.resize(m_.vehicle.dofs());
   // The per-wheel element responses are recomputed at the first step (a
@@ -96,7 +101,7 @@ void NewmarkSolver::step() {
   mass_.multiply(p_, uhat_);
   for (const Eigen::Triplet<double>& c : damping_) {
     const int k = c.col();
-    uhat_[c.row()] += c.value() * (a1_ * u[k] + a4_ * vel[k] + a5_ * acc[k]);
+    uhat_[c.row()] += c.value() * (nc_.a1 * u[k] + nc_.a4 * vel[k] + nc_.a5 * acc[k]);
   }
   kt_.solve_in_place(uhat_);
 
@@ -160,16 +165,16 @@ void NewmarkSolver::step() {
   double check = 0;
   for (int i = 0; i < n; ++i) {
     const double u1 = uhat_[i];
-    const double a1 = a0_ * u1 - p_[i];
+    const double a1 = nc_.a0 * u1 - p_[i];
     const double v1 = vel[i] + cv0 * acc[i] + cv1 * a1;
     u[i] = u1;
     vel[i] = v1;
     acc[i] = a1;
-    p_[i] = a0_ * u1 + a2_ * v1 + a3_ * a1;
+    p_[i] = nc_.a0 * u1 + nc_.a2 * v1 + nc_.a3 * a1;
     check += p_[i];
   }
   for (int i = 0; i < nv; ++i) {
-    const double a1 = a0_ * (qhat_[i] - s_.vehicle_u[i]) - a2_ * s_.vehicle_v[i] - a3_ * s_.vehicle_a[i];
+    const double a1 = nc_.a0 * (qhat_[i] - s_.vehicle_u[i]) - nc_.a2 * s_.vehicle_v[i] - nc_.a3 * s_.vehicle_a[i];
     s_.vehicle_v[i] += cv0 * s_.vehicle_a[i] + cv1 * a1;
     s_.vehicle_a[i] = a1;
     s_.vehicle_u[i] = qhat_[i];

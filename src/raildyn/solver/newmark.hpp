@@ -34,6 +34,16 @@ struct NewmarkSettings {
   int contact_iterations = 100;
 };
 
+/// Newmark's integration constants for Δt, β, γ, shared by NewmarkSolver and
+/// the vehicle part of ModalSolver:
+///   a0 = 1/(βΔt²), a1 = γ/(βΔt), a2 = 1/(βΔt), a3 = 1/(2β) − 1,
+///   a4 = γ/β − 1,  a5 = Δt/2 (γ/β − 2).
+struct NewmarkConstants {
+  double a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0;
+  NewmarkConstants() = default;
+  explicit NewmarkConstants(const NewmarkSettings& s);
+};
+
 class NewmarkSolver {
  public:
   /// Factorises K̂ of track and vehicle. The model must outlive the solver.
@@ -59,7 +69,7 @@ class NewmarkSolver {
  private:
   const CoupledModel& m_;
   NewmarkSettings set_;
-  double a0_, a1_, a2_, a3_, a4_, a5_;
+  NewmarkConstants nc_;
   // DOFs are numbered along x, so K̂ is banded: band LDLᵀ, no fill-in beyond the band.
   BandedCholesky kt_;
   SymmetricBand mass_;        // the track mass matrix, same band
