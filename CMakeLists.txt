@@ -66,7 +66,7 @@ endif()
 
 # One static library per layer; the link order enforces the direction of
 # dependencies: core -> {track, vehicle, contact, excitation, analysis (signal
-# processing, FFTW)} -> solver -> simulation -> io -> cli.
+# processing, FFTW)} -> solver -> simulation -> io -> commands -> cli, python.
 function(raildyn_layer name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/raildyn/${name}/*.cpp)
@@ -90,19 +90,25 @@ if(HDF5_FOUND)
   target_compile_definitions(raildyn_io PUBLIC RAILDYN_HAVE_HDF5=1)
 endif()
 
+# The command layer (docs/architecture.md): one file per command, each a
+# function from a typed request to a typed result; app/ and python/ call it.
+raildyn_layer(commands DEPS raildyn_io)
+
 if(RAILDYN_MPI)
   find_package(MPI COMPONENTS C)
 endif()
 if(RAILDYN_MPI AND MPI_C_FOUND)
-  target_link_libraries(raildyn_io PRIVATE MPI::MPI_C)  # src/raildyn/io/study_mpi.cpp
-  target_compile_definitions(raildyn_io PRIVATE RAILDYN_HAVE_MPI=1)
+  foreach(_layer io commands)  # the MPI study (study_mpi.cpp)
+    target_link_libraries(raildyn_${_layer} PRIVATE MPI::MPI_C)
+    target_compile_definitions(raildyn_${_layer} PRIVATE RAILDYN_HAVE_MPI=1)
+  endforeach()
   message(STATUS "raildyn study: MPI ${MPI_C_VERSION} (mpirun -np N raildyn study ...)")
 else()
   message(STATUS "raildyn study: threads only (no MPI)")
 endif()
 
 add_executable(raildyn app/main.cpp)
-target_link_libraries(raildyn PRIVATE raildyn_io CLI11::CLI11)
+target_link_libraries(raildyn PRIVATE raildyn_commands CLI11::CLI11)
 
 # `raildyn plot` runs share/raildyn/plot.py (python3 + matplotlib), found next to
 # the executable: <bin>/share/raildyn/plot.py in the build tree (copied here),

@@ -24,7 +24,7 @@
 #include "raildyn/io/freq_command.hpp"
 #include "raildyn/io/hdf5_writer.hpp"
 #include "raildyn/io/modes_command.hpp"
-#include "raildyn/io/plot_command.hpp"
+#include "raildyn/commands/plot.hpp"
 #include "raildyn/io/result_writer.hpp"
 #include "raildyn/io/study_command.hpp"
 #include "raildyn/io/study_mpi.hpp"

@@ -6,7 +6,7 @@ pybind11_add_module(raildyn_python MODULE raildyn_module.cpp)
 set_target_properties(raildyn_python PROPERTIES
   OUTPUT_NAME raildyn
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
-target_link_libraries(raildyn_python PRIVATE raildyn_io)
+target_link_libraries(raildyn_python PRIVATE raildyn_commands)
 
 if(RAILDYN_BUILD_TESTS)
   execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy, pytest"

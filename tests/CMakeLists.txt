@@ -6,7 +6,7 @@ foreach(layer core track vehicle contact excitation solver simulation analysis i
   file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/test_*.cpp)
   if(_tests)
     add_executable(test_${layer} ${_tests})
-    target_link_libraries(test_${layer} PRIVATE raildyn_io GTest::gtest_main)
+    target_link_libraries(test_${layer} PRIVATE raildyn_commands GTest::gtest_main)
     target_compile_definitions(test_${layer} PRIVATE
       RAILDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       RAILDYN_CLI="$<TARGET_FILE:raildyn>")

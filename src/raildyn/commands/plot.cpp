@@ -1,4 +1,4 @@
-#include "raildyn/io/plot_command.hpp"
+#include "raildyn/commands/plot.hpp"
 
 #include <fmt/format.h>
 #include <spawn.h>
