@@ -14,6 +14,7 @@ option(RAILDYN_BUILD_BENCH "Build the benchmarks" ON)
 option(RAILDYN_WITH_HDF5 "HDF5 time-series output ([output] format = \"hdf5\"), if HDF5 is found" ON)
 option(RAILDYN_BUILD_PYTHON "Build the Python module raildyn (python/), if pybind11 is found" ON)
 option(RAILDYN_MPI "Spread the cases of `raildyn study` over MPI ranks (mpirun), if MPI is found" ON)
+option(RAILDYN_WERROR "Treat compiler warnings as errors (CI's build, scripts/test.sh)" OFF)
 option(RAILDYN_FUZZ "Build the libFuzzer targets in fuzz/ (clang; every library with ASan+UBSan; scripts/fuzz.sh)" OFF)
 
 # Dependencies: Debian packages only (scripts/install-deps.sh).
@@ -56,6 +57,9 @@ if(RAILDYN_BUILD_PYTHON AND NOT RAILDYN_FUZZ)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(RAILDYN_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(RAILDYN_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "RAILDYN_FUZZ=ON needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")

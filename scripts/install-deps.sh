@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libhdf5-dev pybind11-dev python3-dev python3-numpy python3-pytest python3-h5py
   python3-matplotlib libopenmpi-dev openmpi-bin
+  clang-format              # scripts/check-format.sh (CI)
   clang libclang-rt-14-dev   # libFuzzer + sanitizer runtimes for fuzz/ (scripts/fuzz.sh)
 )
 missing=()

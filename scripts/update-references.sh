@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Rewrites the regression references tests/reference/<name>.summary.json from
-# a fresh run of every examples/<name>.toml (checked by tests/examples/test_examples.cpp).
+# a fresh run of every examples/<name>.toml (checked by tests/regression/test_examples_regression.cpp).
 #
 # WHEN TO RUN IT: only after an INTENDED change of results, i.e.
 #   * a new example (it has no reference yet), or a changed example file;

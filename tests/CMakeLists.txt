@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test executable per layer folder (tests/<layer>/test_*.cpp).
-foreach(layer core track vehicle contact excitation solver simulation analysis io cli examples seed002 reliability)
+foreach(layer core track vehicle contact excitation solver simulation analysis io cli examples integration regression seed002 reliability)
   file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/test_*.cpp)
   if(_tests)
     add_executable(test_${layer} ${_tests})

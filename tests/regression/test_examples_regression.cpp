@@ -3,9 +3,11 @@
 // compared with the stored reference tests/reference/<name>.summary.json.
 // (Track-only receptance examples are checked by tests/cli/test_receptance.cpp.)
 //
-// The examples are listed with std::filesystem when the test runs, inside one
-// test, so a new example is covered without rebuilding or re-discovering the
-// tests; it fails until its reference exists. To create or refresh the
+// One test per example (the examples are listed when the test program starts,
+// so a new example gets its test at the next build; it fails until its
+// reference exists). These are the long runs: ctest label "long" (CI runs
+// them; `ctest -LE long` skips them). The short test of every example is
+// tests/examples/test_examples_short.cpp. To create or refresh the
 // references after an intended change of results, run
 //     scripts/update-references.sh
 // and say in the commit why the results changed.
@@ -23,6 +25,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -211,45 +214,52 @@ void check_against_reference(const json& summary, const json& ref, const fs::pat
   }
 }
 
-TEST(Examples, ThereAreExamples) {
-  const auto files = example_files();
-  EXPECT_FALSE(files.empty()) << "no *.toml in " << kExamples;
-  EXPECT_TRUE(std::find(files.begin(), files.end(), kExamples / "flagship_diff_dip.toml") != files.end())
-      << "the flagship example is missing";
+class ExampleRegression : public ::testing::TestWithParam<fs::path> {};
+
+TEST_P(ExampleRegression, MatchesItsReference) {
+  const fs::path dir = scratch();
+  const fs::path& example = GetParam();
+  const std::string name = example.stem().string();
+  const RunResult r = run_example(example, dir);
+  ASSERT_EQ(r.code, 0) << "raildyn run failed:\n" << r.err;
+  ASSERT_FALSE(r.summary.is_null());
+  if (r.summary.contains("wall_s"))
+    std::cout << "[ example  ] " << name << ": " << r.summary.value("steps", 0) << " steps, wall " << r.summary["wall_s"]
+              << " s\n";
+
+  check_sanity(r.summary);
+
+  const fs::path ref_file = reference_file(name);
+  ASSERT_TRUE(fs::is_regular_file(ref_file))
+      << "no reference " << ref_file << " for the example " << example
+      << ".\nIf the example is new and you have checked its results, create the reference with\n    " << kUpdate
+      << "\nand commit tests/reference/" << name << ".summary.json with it.";
+  json ref;
+  try {
+    ref = json::parse(read_text(ref_file));
+  } catch (const std::exception& e) {
+    FAIL() << ref_file << ": cannot parse: " << e.what() << "\nRegenerate it with " << kUpdate;
+  }
+  EXPECT_EQ(ref.value("case_file", std::string()), "examples/" + example.filename().string())
+      << ref_file << " was not made from this example";
+  check_against_reference(r.summary, ref, ref_file);
 }
 
-TEST(Examples, EveryExampleMatchesItsReference) {
-  const fs::path dir = scratch();
-  for (const fs::path& example : example_files()) {
-    const std::string name = example.stem().string();
-    SCOPED_TRACE("example " + example.string());
-    const RunResult r = run_example(example, dir);
-    EXPECT_EQ(r.code, 0) << "raildyn run failed:\n" << r.err;
-    if (r.code != 0 || r.summary.is_null()) continue;
-    if (r.summary.contains("wall_s"))
-      std::cout << "[ example  ] " << name << ": " << r.summary.value("steps", 0) << " steps, wall "
-                << r.summary["wall_s"] << " s\n";
+std::string test_name(const ::testing::TestParamInfo<fs::path>& info) {
+  std::string s = info.param.stem().string();
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return s;
+}
 
-    check_sanity(r.summary);
+INSTANTIATE_TEST_SUITE_P(Examples, ExampleRegression, ::testing::ValuesIn(example_files()), test_name);
 
-    const fs::path ref_file = reference_file(name);
-    if (!fs::is_regular_file(ref_file)) {
-      ADD_FAILURE() << "no reference " << ref_file << " for the example " << example
-                    << ".\nIf the example is new and you have checked its results, create the reference with\n    "
-                    << kUpdate << "\nand commit tests/reference/" << name << ".summary.json with it.";
-      continue;
-    }
-    json ref;
-    try {
-      ref = json::parse(read_text(ref_file));
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << ref_file << ": cannot parse: " << e.what() << "\nRegenerate it with " << kUpdate;
-      continue;
-    }
-    EXPECT_EQ(ref.value("case_file", std::string()), "examples/" + example.filename().string())
-        << ref_file << " was not made from this example";
-    check_against_reference(r.summary, ref, ref_file);
-  }
+TEST(Examples, EveryRunExampleHasAReference) {
+  const auto files = example_files();
+  EXPECT_FALSE(files.empty()) << "no *.toml with a [vehicle] table in " << kExamples;
+  for (const fs::path& example : files)
+    EXPECT_TRUE(fs::is_regular_file(reference_file(example.stem().string())))
+        << "no reference for " << example << "; see " << kUpdate;
 }
 
 TEST(Examples, EveryReferenceHasAnExample) {
