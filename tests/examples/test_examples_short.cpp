@@ -7,7 +7,8 @@
 // Shortened how (the same input otherwise):
 //   run, study   --set solver.distance = a quarter of the example's distance
 //                (at least 0.3 m), and postprocess.skip = 0 where the case has
-//                a [postprocess] table (the skip may exceed the short run);
+//                a [postprocess] table (the skip may exceed the short run),
+//                and postprocess.psd = false where a psd_segment is given;
 //                a study is first validated whole with --dry-run;
 //   receptance   --set receptance.count = 24 frequencies;
 //   freq         --set freq.count = 24 frequencies;
@@ -65,6 +66,8 @@ std::vector<std::string> shortening(const std::string& text) {
   EXPECT_TRUE(std::isfinite(d)) << "the example gives no solver.distance = \"X m\" to shorten";
   if (std::isfinite(d)) sets.push_back("solver.distance=\"" + std::to_string(std::max(0.3, d / 4)) + " m\"");
   if (has_table(text, "postprocess")) sets.push_back("postprocess.skip=0");
+  // A Welch segment of fixed length may exceed the short run.
+  if (std::regex_search(text, std::regex("(^|\n)psd_segment *="))) sets.push_back("postprocess.psd=false");
   return sets;
 }
 
