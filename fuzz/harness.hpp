@@ -20,7 +20,7 @@
 #include "raildyn/excitation/roughness.hpp"
 #include "raildyn/io/case_reader.hpp"
 #include "raildyn/io/signal_csv.hpp"
-#include "raildyn/vehicle/modal_wheelset.hpp"
+#include "raildyn/io/csv.hpp"
 
 namespace raildyn::fuzz {
 

@@ -456,16 +456,10 @@ an::CwtOptions cwt_options(double omega0, const std::string& padding, std::size_
                            const std::string& normalisation) {
   an::CwtOptions o;
   o.omega0 = omega0;
-  if (padding == "linear") o.padding = an::CwtPadding::linear;
-  else if (padding == "fast") o.padding = an::CwtPadding::fast;
-  else throw std::invalid_argument(fmt::format("cwt: unknown padding '{}' (valid: linear, fast)", padding));
+  o.padding = raildyn::parse_name<an::CwtPadding>(padding, "cwt padding");
   o.decimation = decimation;
-  if (output == "coefficients_and_power") o.output = an::CwtOutput::coefficients_and_power;
-  else if (output == "power_only") o.output = an::CwtOutput::power_only;
-  else throw std::invalid_argument(fmt::format("cwt: unknown output '{}' (valid: coefficients_and_power, power_only)", output));
-  if (normalisation == "none") o.normalisation = an::PowerNormalisation::none;
-  else if (normalisation == "variance") o.normalisation = an::PowerNormalisation::variance;
-  else throw std::invalid_argument(fmt::format("cwt: unknown normalisation '{}' (valid: none, variance)", normalisation));
+  o.output = raildyn::parse_name<an::CwtOutput>(output, "cwt output");
+  o.normalisation = raildyn::parse_name<an::PowerNormalisation>(normalisation, "cwt normalisation");
   return o;
 }
 
@@ -526,14 +520,7 @@ py::array_t<double> sos_array(const an::Sos& s) {
   return a;
 }
 
-const char* static_source_name(an::StaticLevelSource s) {
-  switch (s) {
-    case an::StaticLevelSource::given: return "given";
-    case an::StaticLevelSource::window_median: return "window_median";
-    case an::StaticLevelSource::pre_onset_median: return "pre_onset_median";
-  }
-  return "";
-}
+const char* static_source_name(an::StaticLevelSource s) { return raildyn::name_of(s).data(); }  // literals: NUL-terminated
 
 }  // namespace
 

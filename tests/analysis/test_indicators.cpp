@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -265,8 +267,8 @@ TEST(Indicators, RejectsAZeroMeanSignalWithoutAStaticLevel) {
   for (std::size_t i = 0; i < a.size(); ++i) a[i] = std::sin(0.05 * static_cast<double>(i));  // an acceleration
   try {
     impact_indicators(a, 1e4);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
+    FAIL() << "expected raildyn::InputError";
+  } catch (const raildyn::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no positive quasi-static level"), std::string::npos) << e.what();
   }
 }

@@ -2,6 +2,8 @@
 // white noise by the FFT-band method, and the PSD route against it.
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -67,8 +69,8 @@ TEST(ThirdOctaveBands, RejectsBadRangesAndNames) {
   EXPECT_EQ(message_of([] { third_octave_bands(0, 100); }), "third_octave_bands: f_min = 0 Hz must be finite and > 0");
   EXPECT_EQ(message_of([] { third_octave_bands(100, 50); }),
             "third_octave_bands: f_max = 50 Hz must be finite and >= f_min = 100 Hz");
-  EXPECT_THROW(third_octave_bands(1e-40, 1), std::invalid_argument);
-  EXPECT_THROW(third_octave_band(301), std::invalid_argument);
+  EXPECT_THROW(third_octave_bands(1e-40, 1), raildyn::InputError);
+  EXPECT_THROW(third_octave_band(301), raildyn::InputError);
   EXPECT_EQ(parse_bin_split("whole"), BinSplit::whole);
   EXPECT_EQ(to_string(BinSplit::proportional), "proportional");
   EXPECT_EQ(message_of([] { parse_bin_split("fractional"); }),
@@ -196,18 +198,18 @@ TEST(ThirdOctaveLevels, RejectsBandsOutsideTheSpectrumAndBadReferences) {
             "third_octave_levels: band 500 Hz (upper edge 562.341 Hz) exceeds the Nyquist frequency fs/2 = 500 Hz");
   EXPECT_EQ(message_of([&] { third_octave_levels(x, 2000.0, bands, 0.0); }),
             "third_octave_levels: reference 0 must be finite and > 0 (in the signal's SI unit)");
-  EXPECT_THROW(third_octave_levels(x, 2000.0, {}, 1.0), std::invalid_argument);
-  EXPECT_THROW(third_octave_levels(std::vector<double>{1.0}, 2000.0, bands, 1.0), std::invalid_argument);
+  EXPECT_THROW(third_octave_levels(x, 2000.0, {}, 1.0), raildyn::InputError);
+  EXPECT_THROW(third_octave_levels(std::vector<double>{1.0}, 2000.0, bands, 1.0), raildyn::InputError);
   WelchOptions opt;
   opt.scaling = PsdScaling::spectrum;
   const Psd spectrum = welch_psd(x, 2000.0, opt);
   EXPECT_EQ(message_of([&] { third_octave_levels_from_psd(spectrum, bands, 1.0); }),
             "third_octave_levels_from_psd: PSD scaling 'spectrum' must be 'density' [unit²/Hz]");
   const Psd density = welch_psd(x, 800.0, {});  // fs/2 = 400 Hz < upper edge of the 500 Hz band
-  EXPECT_THROW(third_octave_levels_from_psd(density, bands, 1.0), std::invalid_argument);
+  EXPECT_THROW(third_octave_levels_from_psd(density, bands, 1.0), raildyn::InputError);
   EXPECT_EQ(level_dB(0.0, 1.0), -std::numeric_limits<double>::infinity());
   EXPECT_NEAR(level_dB(1e-8, 1e-6), 40.0, 1e-12);
-  EXPECT_THROW(level_dB(-1.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(level_dB(-1.0, 1.0), raildyn::InputError);
 }
 
 }  // namespace

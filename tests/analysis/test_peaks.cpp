@@ -2,6 +2,8 @@
 // used to place a peak between grid points.
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <cmath>
 #include <vector>
 
@@ -42,8 +44,8 @@ TEST(FindPeaks, EndsAreNeverPeaksAndFlatTopsCountOnce) {
 }
 
 TEST(FindPeaks, RejectsNanAndNegativeProminence) {
-  EXPECT_THROW(find_peaks(std::vector<double>{0, std::nan(""), 0}, 0), std::invalid_argument);
-  EXPECT_THROW(find_peaks(std::vector<double>{0, 1, 0}, -1), std::invalid_argument);
+  EXPECT_THROW(find_peaks(std::vector<double>{0, std::nan(""), 0}, 0), raildyn::InputError);
+  EXPECT_THROW(find_peaks(std::vector<double>{0, 1, 0}, -1), raildyn::InputError);
 }
 
 TEST(ParabolaVertex, IsExactForAParabolaOnAnUnevenGrid) {

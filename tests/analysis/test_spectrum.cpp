@@ -2,6 +2,8 @@
 // white-noise statistics, and scipy.signal.welch fixtures).
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -41,7 +43,7 @@ TEST(SpectralWindow, NamesRoundTripAndUnknownNameListsTheValidOnes) {
   EXPECT_EQ(message_of([] { parse_detrend("quadratic"); }),
             "unknown detrend 'quadratic' (valid: none, mean, constant, linear)");
   EXPECT_EQ(parse_psd_scaling("spectrum"), PsdScaling::spectrum);
-  EXPECT_THROW(parse_psd_scaling("Density"), std::invalid_argument);
+  EXPECT_THROW(parse_psd_scaling("Density"), raildyn::InputError);
 }
 
 TEST(SpectralWindow, PeriodicAndSymmetricValuesMatchTheClosedForms) {
@@ -123,8 +125,8 @@ TEST(AmplitudeSpectrum, RejectsEmptySignalAndBadRate) {
   const std::vector<double> x{1, 2, 3};
   EXPECT_EQ(message_of([&] { amplitude_spectrum(x, 0.0); }),
             "amplitude_spectrum: sample rate fs = 0 must be finite and > 0 [Hz]");
-  EXPECT_THROW(amplitude_spectrum(x, std::nan("")), std::invalid_argument);
-  EXPECT_THROW(power_spectrum({}), std::invalid_argument);
+  EXPECT_THROW(amplitude_spectrum(x, std::nan("")), raildyn::InputError);
+  EXPECT_THROW(power_spectrum({}), raildyn::InputError);
 }
 
 // ------------------------------------------------------------- Welch PSD --
@@ -323,12 +325,12 @@ TEST(IntegratePsd, IsExactForPiecewiseLinearDensitiesWithInterpolatedEdges) {
   EXPECT_EQ(integrate_psd(f, s, 7.0, 7.0), 0.0);
   EXPECT_EQ(message_of([&] { integrate_psd(f, s, -1.0, 10.0); }),
             "integrate_psd: band [-1, 10] Hz must satisfy f_lo <= f_hi and lie inside the spectrum [0, 50] Hz");
-  EXPECT_THROW(integrate_psd(f, s, 10.0, 60.0), std::invalid_argument);
-  EXPECT_THROW(integrate_psd(f, s, 10.0, 5.0), std::invalid_argument);
+  EXPECT_THROW(integrate_psd(f, s, 10.0, 60.0), raildyn::InputError);
+  EXPECT_THROW(integrate_psd(f, s, 10.0, 5.0), raildyn::InputError);
   std::vector<double> shorter(s.begin(), s.end() - 1);
-  EXPECT_THROW(integrate_psd(f, shorter, 1.0, 2.0), std::invalid_argument);
+  EXPECT_THROW(integrate_psd(f, shorter, 1.0, 2.0), raildyn::InputError);
   f[10] = f[9];
-  EXPECT_THROW(integrate_psd(f, s, 1.0, 2.0), std::invalid_argument);
+  EXPECT_THROW(integrate_psd(f, s, 1.0, 2.0), raildyn::InputError);
 }
 
 }  // namespace

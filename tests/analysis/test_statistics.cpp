@@ -2,6 +2,8 @@
 // statistics against direct per-window evaluation.
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -69,17 +71,17 @@ TEST(SignalStatistics, PercentilesMatchNumpyLinearInterpolation) {
 TEST(SignalStatistics, RejectsEmptyInputNanAndBadPercentile) {
   const std::vector<double> none;
   EXPECT_EQ(message_of([&] { rms(none); }), "rms: signal is empty (need >= 1 sample)");
-  EXPECT_THROW(mean(none), std::invalid_argument);
-  EXPECT_THROW(peak(none), std::invalid_argument);
-  EXPECT_THROW(extremes(none, 1.0), std::invalid_argument);
+  EXPECT_THROW(mean(none), raildyn::InputError);
+  EXPECT_THROW(peak(none), raildyn::InputError);
+  EXPECT_THROW(extremes(none, 1.0), raildyn::InputError);
   const std::vector<double> x{1.0, 2.0, 3.0};
   EXPECT_EQ(message_of([&] { percentile(x, 101.0); }), "percentile: q = 101 must be in [0, 100]");
-  EXPECT_THROW(percentile(x, -0.5), std::invalid_argument);
+  EXPECT_THROW(percentile(x, -0.5), raildyn::InputError);
   const std::vector<double> qs{50.0, std::nan("")};
-  EXPECT_THROW(percentiles(x, qs), std::invalid_argument);
+  EXPECT_THROW(percentiles(x, qs), raildyn::InputError);
   const std::vector<double> with_nan{1.0, std::nan(""), 3.0};
   EXPECT_EQ(message_of([&] { percentile(with_nan, 50.0); }), "percentile: x[1] is NaN");
-  EXPECT_THROW(extremes(with_nan, 1.0), std::invalid_argument);
+  EXPECT_THROW(extremes(with_nan, 1.0), raildyn::InputError);
   EXPECT_TRUE(std::isnan(rms(with_nan)));
   EXPECT_EQ(message_of([&] { extremes(x, 0.0); }), "extremes: sample rate fs = 0 must be finite and > 0 [Hz]");
 }
@@ -139,11 +141,11 @@ TEST(WindowedStatistics, RejectsWindowsThatDoNotFitOrRoundToZeroSamples) {
             "windowed_rms: window duration 0.04 s is 0 samples at fs = 10 Hz; must be >= 1 sample");
   EXPECT_EQ(message_of([&] { windowed_peak(x, 10.0, {.duration = 1.0, .hop = 0.0}); }),
             "windowed_peak: hop 0 s must be finite and > 0");
-  EXPECT_THROW(windowed_rms(x, 10.0, {.duration = 1.0, .hop = 0.01}), std::invalid_argument);
-  EXPECT_THROW(windowed_rms(x, -10.0, {}), std::invalid_argument);
+  EXPECT_THROW(windowed_rms(x, 10.0, {.duration = 1.0, .hop = 0.01}), raildyn::InputError);
+  EXPECT_THROW(windowed_rms(x, -10.0, {}), raildyn::InputError);
   std::vector<double> y = x;
   y[50] = std::nan("");
-  EXPECT_THROW(windowed_peak(y, 10.0, {}), std::invalid_argument);
+  EXPECT_THROW(windowed_peak(y, 10.0, {}), raildyn::InputError);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 // white noise), the cone of influence and the input validation.
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -84,7 +86,7 @@ double tone_power(double amplitude, double f0, double fs, double s, double omega
 std::string message_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const std::invalid_argument& e) {
+  } catch (const raildyn::InputError& e) {
     return e.what();
   } catch (...) {
     return "<other exception>";

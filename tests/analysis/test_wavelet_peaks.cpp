@@ -6,6 +6,8 @@
 // of influence flags the peaks below f_coi near the ends of a record.
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -87,16 +89,16 @@ TEST(SpectrumPeaks, EndsAndFlatSpectraAreNotPeaks) {
 
 TEST(SpectrumPeaks, RejectsInvalidInput) {
   const std::vector<double> f{10, 20, 30}, p{1, 2, 1};
-  EXPECT_THROW(spectrum_peaks(f, std::vector<double>{1, 2}), std::invalid_argument);
-  EXPECT_THROW(spectrum_peaks(std::vector<double>{10, 30, 20}, p), std::invalid_argument);
-  EXPECT_THROW(spectrum_peaks(std::vector<double>{0, 20, 30}, p), std::invalid_argument);
-  EXPECT_THROW(spectrum_peaks(f, std::vector<double>{1, -2, 1}), std::invalid_argument);
-  EXPECT_THROW(spectrum_peaks(f, std::vector<double>{1, std::nan(""), 1}), std::invalid_argument);
-  EXPECT_THROW(spectrum_peaks(f, p, {-1.0}), std::invalid_argument);
-  EXPECT_THROW(spectrum_peaks(f, p, {1.0, 100.0, 50.0}), std::invalid_argument);
+  EXPECT_THROW(spectrum_peaks(f, std::vector<double>{1, 2}), raildyn::InputError);
+  EXPECT_THROW(spectrum_peaks(std::vector<double>{10, 30, 20}, p), raildyn::InputError);
+  EXPECT_THROW(spectrum_peaks(std::vector<double>{0, 20, 30}, p), raildyn::InputError);
+  EXPECT_THROW(spectrum_peaks(f, std::vector<double>{1, -2, 1}), raildyn::InputError);
+  EXPECT_THROW(spectrum_peaks(f, std::vector<double>{1, std::nan(""), 1}), raildyn::InputError);
+  EXPECT_THROW(spectrum_peaks(f, p, {-1.0}), raildyn::InputError);
+  EXPECT_THROW(spectrum_peaks(f, p, {1.0, 100.0, 50.0}), raildyn::InputError);
   try {
     spectrum_peaks(f, std::vector<double>{1, -2, 1});
-  } catch (const std::invalid_argument& e) {
+  } catch (const raildyn::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("power[1] = -2"), std::string::npos) << e.what();
   }
 }
@@ -147,9 +149,9 @@ TEST(CharacteristicFrequencies, PeaksBelowTheConeOfInfluenceFrequencyAreFlagged)
   for (const SpectrumPeak& p : cf.peaks)
     if (std::abs(p.frequency - 400) < 10) has400 = !p.in_coi;
   EXPECT_TRUE(has400);
-  EXPECT_THROW(characteristic_frequencies(c, 0.5), std::invalid_argument);
+  EXPECT_THROW(characteristic_frequencies(c, 0.5), raildyn::InputError);
   const std::vector<double> descending{400, 100, 50};
-  EXPECT_THROW(characteristic_frequencies(cwt(x, fs, descending), 0.2), std::invalid_argument);
+  EXPECT_THROW(characteristic_frequencies(cwt(x, fs, descending), 0.2), raildyn::InputError);
 }
 
 TEST(CharacteristicFrequencies, StreamingFormEqualsTheStoredTransform) {
@@ -183,7 +185,7 @@ TEST(CharacteristicFrequencies, StreamingFormEqualsTheStoredTransform) {
   bool burst = false;
   for (const SpectrumPeak& p : mid.peaks) burst = burst || std::abs(p.frequency - 700) < 0.1 * 700;
   EXPECT_TRUE(burst);
-  EXPECT_THROW(characteristic_frequencies(x, fs, f, std::vector<double>{0.3}), std::invalid_argument);
+  EXPECT_THROW(characteristic_frequencies(x, fs, f, std::vector<double>{0.3}), raildyn::InputError);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -345,11 +347,11 @@ TEST(HertzForceLaw, LinearStiffnessIsTangentAtPreload) {
 TEST(HertzInvalidInput, LineContactThrows) {
   HertzGeometry g;  // cylinder on a flat: B = 0
   g.wheel_curvature_x = 1.0 / 0.44;
-  EXPECT_THROW(hertz_coefficient(g, steel, steel), std::invalid_argument);
+  EXPECT_THROW(hertz_coefficient(g, steel, steel), raildyn::InputError);
   HertzGeometry h;  // A = 0
   h.rail_curvature_y = 1.0 / 0.3;
-  EXPECT_THROW(hertz_coefficient(h, steel, steel), std::invalid_argument);
-  EXPECT_THROW(hertz_ellipse(h, steel, steel, 1e5), std::invalid_argument);
+  EXPECT_THROW(hertz_coefficient(h, steel, steel), raildyn::InputError);
+  EXPECT_THROW(hertz_ellipse(h, steel, steel, 1e5), raildyn::InputError);
 }
 
 TEST(HertzInvalidInput, NonConvexContactThrowsWithMessage) {
@@ -357,8 +359,8 @@ TEST(HertzInvalidInput, NonConvexContactThrowsWithMessage) {
   g.wheel_curvature_y = -1.0 / 0.2;  // concave tread more conformal than the rail head: B < 0
   try {
     hertz_coefficient(g, steel, steel);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& ex) {
+    FAIL() << "expected raildyn::InputError";
+  } catch (const raildyn::InputError& ex) {
     EXPECT_NE(std::string(ex.what()).find("B = "), std::string::npos) << ex.what();
   }
   // A concave tread that stays less curved than the rail head is still convex overall.
@@ -368,20 +370,20 @@ TEST(HertzInvalidInput, NonConvexContactThrowsWithMessage) {
 
 TEST(HertzInvalidInput, InvalidMaterialThrows) {
   const HertzGeometry g = seed002_geometry();
-  EXPECT_THROW(hertz_coefficient(g, ElasticMaterial{0.0, 0.3}, steel), std::invalid_argument);
-  EXPECT_THROW(hertz_coefficient(g, steel, ElasticMaterial{-210e9, 0.3}), std::invalid_argument);
-  EXPECT_THROW(hertz_coefficient(g, ElasticMaterial{210e9, 0.5}, steel), std::invalid_argument);
-  EXPECT_THROW(hertz_coefficient(g, steel, ElasticMaterial{210e9, -1.0}), std::invalid_argument);
-  EXPECT_THROW(hertz_coefficient(g, steel, ElasticMaterial{std::nan(""), 0.3}), std::invalid_argument);
-  EXPECT_THROW(hertz_contact_modulus(steel, ElasticMaterial{210e9, 0.6}), std::invalid_argument);
+  EXPECT_THROW(hertz_coefficient(g, ElasticMaterial{0.0, 0.3}, steel), raildyn::InputError);
+  EXPECT_THROW(hertz_coefficient(g, steel, ElasticMaterial{-210e9, 0.3}), raildyn::InputError);
+  EXPECT_THROW(hertz_coefficient(g, ElasticMaterial{210e9, 0.5}, steel), raildyn::InputError);
+  EXPECT_THROW(hertz_coefficient(g, steel, ElasticMaterial{210e9, -1.0}), raildyn::InputError);
+  EXPECT_THROW(hertz_coefficient(g, steel, ElasticMaterial{std::nan(""), 0.3}), raildyn::InputError);
+  EXPECT_THROW(hertz_contact_modulus(steel, ElasticMaterial{210e9, 0.6}), raildyn::InputError);
 }
 
 TEST(HertzInvalidInput, NegativeForceOrNonPositiveConstantThrows) {
-  EXPECT_THROW(hertz_compression(9.3e10, -1.0), std::invalid_argument);
-  EXPECT_THROW(hertz_compression(0.0, 1.0), std::invalid_argument);
-  EXPECT_THROW(hertz_linear_stiffness(9.3e10, -1.0), std::invalid_argument);
-  EXPECT_THROW(hertz_linear_stiffness(-9.3e10, 1e5), std::invalid_argument);
-  EXPECT_THROW(hertz_ellipse(seed002_geometry(), steel, steel, -1.0), std::invalid_argument);
+  EXPECT_THROW(hertz_compression(9.3e10, -1.0), raildyn::InputError);
+  EXPECT_THROW(hertz_compression(0.0, 1.0), raildyn::InputError);
+  EXPECT_THROW(hertz_linear_stiffness(9.3e10, -1.0), raildyn::InputError);
+  EXPECT_THROW(hertz_linear_stiffness(-9.3e10, 1e5), raildyn::InputError);
+  EXPECT_THROW(hertz_ellipse(seed002_geometry(), steel, steel, -1.0), raildyn::InputError);
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -38,7 +40,7 @@ TEST(HertzContactLength, TakesTheSemiAxisAlongTheRollingDirection) {
   EXPECT_NEAR(hertz_contact_length(turned, kSteel, kSteel, 117.7e3), 2 * e.b, 1e-12);
   // The patch grows as P^{1/3}.
   EXPECT_NEAR(hertz_contact_length(g, kSteel, kSteel, 8 * 117.7e3), 2 * 2 * e.a, 1e-12);
-  EXPECT_THROW(hertz_contact_length(HertzGeometry{1 / 0.44, 0, 0, 0}, kSteel, kSteel, 1e3), std::invalid_argument);
+  EXPECT_THROW(hertz_contact_length(HertzGeometry{1 / 0.44, 0, 0, 0}, kSteel, kSteel, 1e3), raildyn::InputError);
 }
 
 }  // namespace

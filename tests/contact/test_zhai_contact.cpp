@@ -1,6 +1,8 @@
 // Zhai's empirical contact constant G(R) (seed 001 Eq. 1) and its Hertz coefficient.
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -29,8 +31,8 @@ TEST(ZhaiContact, CoefficientIsGToTheMinusThreeHalves) {
 }
 
 TEST(ZhaiContact, RejectsNonPositiveRadius) {
-  EXPECT_THROW(zhai_contact_constant(0.0), std::invalid_argument);
-  EXPECT_THROW(zhai_hertz_coefficient(-0.43), std::invalid_argument);
+  EXPECT_THROW(zhai_contact_constant(0.0), raildyn::InputError);
+  EXPECT_THROW(zhai_hertz_coefficient(-0.43), raildyn::InputError);
 }
 
 }  // namespace

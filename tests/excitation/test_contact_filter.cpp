@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -85,10 +87,10 @@ TEST(ContactFilter, RoughnessComponentsAreScaledBySinc) {
 
 TEST(ContactFilter, RejectsWhatCannotBeFiltered) {
   auto flat = std::make_shared<WheelFlat>(WheelFlat::rounded(0.1, 1e-3, 0.44, 0));
-  EXPECT_THROW(MovingAverage(flat, 0.01), std::invalid_argument);
+  EXPECT_THROW(MovingAverage(flat, 0.01), raildyn::InputError);
   auto c = std::make_shared<Corrugation>(0.05, 1e-5, 1.0, 2.0);
-  EXPECT_THROW(MovingAverage(c, 0.0), std::invalid_argument);
-  EXPECT_THROW(MovingAverage(nullptr, 0.01), std::invalid_argument);
+  EXPECT_THROW(MovingAverage(c, 0.0), raildyn::InputError);
+  EXPECT_THROW(MovingAverage(nullptr, 0.01), raildyn::InputError);
 }
 
 }  // namespace

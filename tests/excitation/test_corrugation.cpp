@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -56,9 +58,9 @@ TEST(Corrugation, TaperRampsTheAmplitude) {
   EXPECT_NEAR(c.depth(6.0), 0.0, 1e-20);
   EXPECT_NEAR(c.depth(6.0 - 0.01), 0.5 * (1 - std::cos(kPi * 0.01 / T)) * a * std::sin(2 * kPi * 0.99 / lambda),
               1e-18);
-  EXPECT_THROW(Corrugation(lambda, a, 5.0, 6.0, 0.6), std::invalid_argument);
-  EXPECT_THROW(Corrugation(lambda, -a, 5.0, 6.0), std::invalid_argument);
-  EXPECT_THROW(Corrugation(lambda, a, 6.0, 5.0), std::invalid_argument);
+  EXPECT_THROW(Corrugation(lambda, a, 5.0, 6.0, 0.6), raildyn::InputError);
+  EXPECT_THROW(Corrugation(lambda, -a, 5.0, 6.0), raildyn::InputError);
+  EXPECT_THROW(Corrugation(lambda, a, 6.0, 5.0), raildyn::InputError);
 }
 
 TEST(Corrugation, IntegralMatchesQuadrature) {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -27,10 +29,10 @@ TEST(MeasuredProfile, InterpolatesLinearly) {
 }
 
 TEST(MeasuredProfile, RejectsBadData) {
-  EXPECT_THROW(MeasuredProfile({1.0}, {0.0}), std::invalid_argument);
-  EXPECT_THROW(MeasuredProfile({1.0, 2.0}, {0.0}), std::invalid_argument);
-  EXPECT_THROW(MeasuredProfile({1.0, 1.0}, {0.0, 0.0}), std::invalid_argument);
-  EXPECT_THROW(MeasuredProfile({1.0, 2.0}, {0.0, std::nan("")}), std::invalid_argument);
+  EXPECT_THROW(MeasuredProfile({1.0}, {0.0}), raildyn::InputError);
+  EXPECT_THROW(MeasuredProfile({1.0, 2.0}, {0.0}), raildyn::InputError);
+  EXPECT_THROW(MeasuredProfile({1.0, 1.0}, {0.0, 0.0}), raildyn::InputError);
+  EXPECT_THROW(MeasuredProfile({1.0, 2.0}, {0.0, std::nan("")}), raildyn::InputError);
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -59,9 +61,9 @@ TEST(Roughness, BandLevelsInterpolateAndSelect) {
   const auto sub = roughness_band_levels(table, 0, 0.04, 0.063);
   ASSERT_EQ(sub.size(), 3u);
   EXPECT_EQ(sub.front().first, -18);
-  EXPECT_THROW(roughness_band_levels(table, 0, 0.01, 0.1), std::invalid_argument);   // beyond the table
-  EXPECT_THROW(roughness_band_levels({{0.045, 1.0}}, 0, 0.04, 0.05), std::invalid_argument);  // not a centre
-  EXPECT_THROW(roughness_band_levels({{0.1, 1.0}, {0.1, 2.0}}, 0, 0.1, 0.1), std::invalid_argument);
+  EXPECT_THROW(roughness_band_levels(table, 0, 0.01, 0.1), raildyn::InputError);   // beyond the table
+  EXPECT_THROW(roughness_band_levels({{0.045, 1.0}}, 0, 0.04, 0.05), raildyn::InputError);  // not a centre
+  EXPECT_THROW(roughness_band_levels({{0.1, 1.0}, {0.1, 2.0}}, 0, 0.1, 0.1), raildyn::InputError);
 }
 
 TEST(Roughness, PhasesFromTheRawEngineOutput) {

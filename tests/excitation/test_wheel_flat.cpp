@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -91,12 +93,12 @@ TEST(WheelFlat, RecursEveryRevolutionAtItsPhase) {
 }
 
 TEST(WheelFlat, RejectsImpossibleGeometry) {
-  EXPECT_THROW(chordal_flat_depth(0.9, 0.44), std::invalid_argument);  // chord longer than the diameter
-  EXPECT_THROW(chordal_flat_depth(0.0, 0.44), std::invalid_argument);
-  EXPECT_THROW(WheelFlat::rounded(0.1, 0.0, 0.44, 0), std::invalid_argument);
-  EXPECT_THROW(WheelFlat::rounded(3.0, 1e-3, 0.44, 0), std::invalid_argument);  // longer than 2πR
-  EXPECT_THROW(WheelFlat::rounded(0.1, 1e-3, -0.44, 0), std::invalid_argument);
-  EXPECT_THROW(WheelFlat::chordal(0.1, 0.44, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(chordal_flat_depth(0.9, 0.44), raildyn::InputError);  // chord longer than the diameter
+  EXPECT_THROW(chordal_flat_depth(0.0, 0.44), raildyn::InputError);
+  EXPECT_THROW(WheelFlat::rounded(0.1, 0.0, 0.44, 0), raildyn::InputError);
+  EXPECT_THROW(WheelFlat::rounded(3.0, 1e-3, 0.44, 0), raildyn::InputError);  // longer than 2πR
+  EXPECT_THROW(WheelFlat::rounded(0.1, 1e-3, -0.44, 0), raildyn::InputError);
+  EXPECT_THROW(WheelFlat::chordal(0.1, 0.44, std::nan("")), raildyn::InputError);
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 #include "raildyn/core/error.hpp"
 #include "raildyn/excitation/roughness.hpp"
 #include "raildyn/io/signal_csv.hpp"
-#include "raildyn/vehicle/modal_wheelset.hpp"
+#include "raildyn/io/csv.hpp"
 
 namespace {
 

@@ -326,16 +326,16 @@ TEST(ComplexModes, ModesCommandWritesTheComplexModes) {
 TEST(ComplexModes, RejectsBadOptions) {
   const Track track(raildyn::testing::diff_track_a(5));
   ComplexModeOptions o;
-  EXPECT_THROW(complex_modes(track, o), std::invalid_argument);  // f_max = 0
+  EXPECT_THROW(complex_modes(track, o), raildyn::InputError);  // f_max = 0
   o.f_max = 1000;
   o.f_min = 1000;
-  EXPECT_THROW(complex_modes(track, o), std::invalid_argument);
+  EXPECT_THROW(complex_modes(track, o), raildyn::InputError);
   o.f_min = 0;
   o.decay_max = -1;
-  EXPECT_THROW(complex_modes(track, o), std::invalid_argument);
+  EXPECT_THROW(complex_modes(track, o), raildyn::InputError);
   o.decay_max = 1000;
   o.nev = 2;
-  EXPECT_THROW(complex_modes(track, o), std::invalid_argument);
+  EXPECT_THROW(complex_modes(track, o), raildyn::InputError);
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -43,8 +45,8 @@ TEST(DecayRate, En15461PositionsAndWeights) {
   EXPECT_NEAR(sum, d.back(), 1e-12);  // the weights tile [0, d_N]
   EXPECT_DOUBLE_EQ(w[0], 0.075);
   EXPECT_DOUBLE_EQ(w.back(), 0.5 * 12 * 0.6);
-  EXPECT_THROW(decay_weights({0.0, 1.0, 1.0}), std::invalid_argument);
-  EXPECT_THROW(decay_rate_from_squares({0.0, 1.0}, {0.0, 1.0}), std::invalid_argument);
+  EXPECT_THROW(decay_weights({0.0, 1.0, 1.0}), raildyn::InputError);
+  EXPECT_THROW(decay_rate_from_squares({0.0, 1.0}, {0.0, 1.0}), raildyn::InputError);
 }
 
 TEST(DecayRate, OneExponentialWaveGives8686Beta) {
@@ -182,5 +184,5 @@ TEST(DecayRate, RovingHammerTestMatchesFrequencyDomain) {
 
   // A band above the pulse's valid band is refused, not silently wrong.
   h.pulse_duration = 2e-3;                     // valid band only up to ≈ 650 Hz
-  EXPECT_THROW(roving_decay_rate(track, x0, d, bands, 10, h, 2), std::invalid_argument);
+  EXPECT_THROW(roving_decay_rate(track, x0, d, bands, 10, h, 2), raildyn::InputError);
 }

@@ -4,6 +4,8 @@
 // wavelength used for the mesh check.
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <Eigen/SparseCholesky>
 #include <cmath>
 #include <cstring>
@@ -99,9 +101,9 @@ TEST(TrackReceptances, ThreadCountDoesNotChangeASingleBit) {
 
 TEST(TrackReceptances, RejectsBadArguments) {
   const Track t = test_track();
-  EXPECT_THROW(track_receptances(t, {1.0}, {1.0}, {10.0}, 0), std::invalid_argument);
-  EXPECT_THROW(track_receptances(t, {1.0}, {1.0}, {-1.0}), std::invalid_argument);
-  EXPECT_THROW(track_receptances(t, {1.0}, {1.0}, {std::nan("")}), std::invalid_argument);
+  EXPECT_THROW(track_receptances(t, {1.0}, {1.0}, {10.0}, 0), raildyn::InputError);
+  EXPECT_THROW(track_receptances(t, {1.0}, {1.0}, {-1.0}), raildyn::InputError);
+  EXPECT_THROW(track_receptances(t, {1.0}, {1.0}, {std::nan("")}), raildyn::InputError);
   EXPECT_THROW(track_receptances(t, {-0.1}, {1.0}, {10.0}), std::out_of_range);
   EXPECT_THROW(track_receptances(t, {1.0}, {30 * 0.65 + 0.01}, {10.0}), std::out_of_range);
   EXPECT_TRUE(track_receptances(t, {1.0}, {1.0}, {}).empty());
@@ -126,11 +128,11 @@ TEST(FrequencyGrid, LinearGridHasConstantStepAndMayStartAtZero) {
 }
 
 TEST(FrequencyGrid, RejectsInvalidGrids) {
-  EXPECT_THROW(frequencies(FrequencyGrid{10, 100, 1, true}), std::invalid_argument);
-  EXPECT_THROW(frequencies(FrequencyGrid{100, 100, 10, true}), std::invalid_argument);
-  EXPECT_THROW(frequencies(FrequencyGrid{200, 100, 10, false}), std::invalid_argument);
-  EXPECT_THROW(frequencies(FrequencyGrid{0, 100, 10, true}), std::invalid_argument);
-  EXPECT_THROW(frequencies(FrequencyGrid{-1, 100, 10, false}), std::invalid_argument);
+  EXPECT_THROW(frequencies(FrequencyGrid{10, 100, 1, true}), raildyn::InputError);
+  EXPECT_THROW(frequencies(FrequencyGrid{100, 100, 10, true}), raildyn::InputError);
+  EXPECT_THROW(frequencies(FrequencyGrid{200, 100, 10, false}), raildyn::InputError);
+  EXPECT_THROW(frequencies(FrequencyGrid{0, 100, 10, true}), raildyn::InputError);
+  EXPECT_THROW(frequencies(FrequencyGrid{-1, 100, 10, false}), raildyn::InputError);
 }
 
 TEST(RailBendingWavelength, EulerMatchesTheClosedFormAndTimoshenkoIsShorter) {

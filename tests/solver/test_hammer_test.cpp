@@ -5,6 +5,8 @@
 // averaging of hits and the valid band of the half-sine pulse.
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -159,14 +161,14 @@ TEST(HammerTest, RejectsInvalidOptions) {
   o.duration = 0.01;
   HammerOptions bad = o;
   bad.time_step = 0;
-  EXPECT_THROW(simulated_hammer_test(t, 3.0, {3.0}, bad), std::invalid_argument);
+  EXPECT_THROW(simulated_hammer_test(t, 3.0, {3.0}, bad), raildyn::InputError);
   bad = o;
   bad.pulse_duration = -1;
-  EXPECT_THROW(simulated_hammer_test(t, 3.0, {3.0}, bad), std::invalid_argument);
+  EXPECT_THROW(simulated_hammer_test(t, 3.0, {3.0}, bad), raildyn::InputError);
   bad = o;
   bad.force_histories = {std::vector<double>(2000, 1.0)};  // longer than the record
-  EXPECT_THROW(simulated_hammer_test(t, 3.0, {3.0}, bad), std::invalid_argument);
-  EXPECT_THROW(simulated_hammer_test(t, 3.0, {}, o), std::invalid_argument);
+  EXPECT_THROW(simulated_hammer_test(t, 3.0, {3.0}, bad), raildyn::InputError);
+  EXPECT_THROW(simulated_hammer_test(t, 3.0, {}, o), raildyn::InputError);
   EXPECT_THROW(simulated_hammer_test(t, 3.0, {100.0}, o), std::out_of_range);
 }
 

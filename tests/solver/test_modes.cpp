@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -80,9 +82,9 @@ TEST(Modes, RejectsBadOptions) {
   ModeOptions o;
   o.f_min = 500;
   o.f_max = 500;
-  EXPECT_THROW(sparse_modes(track.mass(), track.stiffness(), o), std::invalid_argument);
+  EXPECT_THROW(sparse_modes(track.mass(), track.stiffness(), o), raildyn::InputError);
   ModeOptions unbounded;  // neither f_max nor count
-  EXPECT_THROW(sparse_modes(track.mass(), track.stiffness(), unbounded), std::invalid_argument);
+  EXPECT_THROW(sparse_modes(track.mass(), track.stiffness(), unbounded), raildyn::InputError);
 }
 
 // Seed-002 track A, 100 bays: a long track has one mode per bay in each

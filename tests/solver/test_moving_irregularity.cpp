@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -302,17 +304,17 @@ TEST(MovingIrregularity, ResultsDoNotDependOnTheThreadCount) {
 }
 
 TEST(MovingIrregularity, RejectsBadInput) {
-  EXPECT_THROW(rigid_wheel_receptance({750}, 0.0), std::invalid_argument);
-  EXPECT_THROW(rigid_wheel_receptance({-1}, 1.0), std::invalid_argument);
-  EXPECT_THROW(roughness_at_wheels({0.0}, 0.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(rigid_wheel_receptance({750}, 0.0), raildyn::InputError);
+  EXPECT_THROW(rigid_wheel_receptance({-1}, 1.0), raildyn::InputError);
+  EXPECT_THROW(roughness_at_wheels({0.0}, 0.0, 1.0), raildyn::InputError);
   MovingIrregularitySpec s;
   s.x = {kMidspan, kMidspan - 1.8};
   s.speed = kSpeed;
   s.hertz_stiffness = {1e9};  // one value for two wheels
   auto gw = [](double w) { return rigid_wheel_receptance({750, 750}, w); };
-  EXPECT_THROW(moving_irregularity(seed004_track(), s, gw, {100.0}), std::invalid_argument);
+  EXPECT_THROW(moving_irregularity(seed004_track(), s, gw, {100.0}), raildyn::InputError);
   s.hertz_stiffness = {1e9, 1e9};
-  EXPECT_THROW(moving_irregularity(seed004_track(), s, gw, {0.0}), std::invalid_argument);
+  EXPECT_THROW(moving_irregularity(seed004_track(), s, gw, {0.0}), raildyn::InputError);
   s.rail = RailRepresentation::finite;
   s.x = {70.0, 68.2};  // off the 60 m rail
   EXPECT_THROW(moving_irregularity(seed004_track(), s, gw, {100.0}), std::out_of_range);

@@ -5,6 +5,8 @@
 // seed-002 target "track models A and B give nearly the same contact force".
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -205,7 +207,7 @@ TEST(SupportModelsSolver, InfinitePeriodicTrackBAgreesWithALongFiniteTrack) {
   TrackSpec mixed = spec;
   mixed.supports[7] = diff_support_a();
   mixed.supports[7].position = spec.supports[7].position;
-  EXPECT_THROW(periodic_cell(mixed), std::invalid_argument);
+  EXPECT_THROW(periodic_cell(mixed), raildyn::InputError);
 }
 
 TEST(SupportModelsSolver, TrackModelsAAndBGiveNearlyTheSameImpactForce) {

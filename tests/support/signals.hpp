@@ -1,8 +1,10 @@
 #pragma once
 // Helpers shared by the signal-analysis tests (tests/analysis): deterministic
-// test signals and checks of the std::invalid_argument messages.
+// test signals and checks of the raildyn::InputError messages.
 
 #include <gtest/gtest.h>
+
+#include "raildyn/core/error.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -13,24 +15,24 @@
 
 namespace raildyn::testing {
 
-/// The message of the std::invalid_argument that `fn()` throws, or a note that none was thrown.
+/// The message of the raildyn::InputError that `fn()` throws, or a note that none was thrown.
 template <class Fn>
 std::string message_of(Fn&& fn) {
   try {
     fn();
-  } catch (const std::invalid_argument& e) {
+  } catch (const raildyn::InputError& e) {
     return e.what();
   }
-  return "(no std::invalid_argument thrown)";
+  return "(no raildyn::InputError thrown)";
 }
 
-/// Expects `f()` to throw std::invalid_argument whose message contains `text`.
+/// Expects `f()` to throw raildyn::InputError whose message contains `text`.
 template <class F>
 void expect_throw_with(F&& f, const std::string& text) {
   try {
     f();
-    ADD_FAILURE() << "expected std::invalid_argument containing: " << text;
-  } catch (const std::invalid_argument& e) {
+    ADD_FAILURE() << "expected raildyn::InputError containing: " << text;
+  } catch (const raildyn::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
   }
 }

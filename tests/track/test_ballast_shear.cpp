@@ -1,6 +1,8 @@
 // Zhai's shear coupling between neighbouring ballast blocks (seed 001).
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <stdexcept>
 
 #include "../support/seed001.hpp"
@@ -41,7 +43,7 @@ TEST(BallastShear, OnlyBetweenNeighbours) {
 TEST(BallastShear, NeedsABallastMass) {
   TrackSpec t = testing::seed001_track(2, 0.6);
   for (auto& s : t.supports) s.ballast_mass = 0;
-  EXPECT_THROW(Track{t}, std::invalid_argument);
+  EXPECT_THROW(Track{t}, raildyn::InputError);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 // (docs/theory.md §1.6) through the assembled track matrices.
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 #include <cmath>
@@ -284,19 +286,19 @@ TEST(SupportModels, InvalidCombinationsAreRejected) {
   auto build = [](const SupportSpec& s) { return Track(with_support(diff_track_a(3, 2), s)); };
   SupportSpec s = diff_support_a();
   s.pad_series_stiffness = 1e8;  // only for the three-parameter pad
-  EXPECT_THROW(build(s), std::invalid_argument);
+  EXPECT_THROW(build(s), raildyn::InputError);
   s = diff_support_b();
   s.pad_series_stiffness = 0;
-  EXPECT_THROW(build(s), std::invalid_argument);
+  EXPECT_THROW(build(s), raildyn::InputError);
   s = diff_support_b();
   s.pad_series_stiffness = HUGE_VAL;
-  EXPECT_THROW(build(s), std::invalid_argument);
+  EXPECT_THROW(build(s), raildyn::InputError);
   s = diff_support_b();
   s.ballast_lower.stiffness = 0;
-  EXPECT_THROW(build(s), std::invalid_argument);
+  EXPECT_THROW(build(s), raildyn::InputError);
   s = diff_support_a();
   s.ballast_lower = {1e8, 0};  // only for the four-parameter ballast
-  EXPECT_THROW(build(s), std::invalid_argument);
+  EXPECT_THROW(build(s), raildyn::InputError);
   EXPECT_NO_THROW(build(diff_support_b()));
 }
 

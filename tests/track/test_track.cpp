@@ -2,6 +2,8 @@
 // pinned–pinned closed forms, Euler vs Timoshenko.
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <Eigen/SparseCholesky>
 #include <cmath>
 #include <numbers>
@@ -199,13 +201,13 @@ TEST(Track, DofCountFollowsTheLayout) {
 TEST(Track, RejectsNonPhysicalSpecs) {
   TrackSpec t = diff_track_a(10, 4);
   t.supports[3].pad.stiffness = -1;
-  EXPECT_THROW(Track{t}, std::invalid_argument);
+  EXPECT_THROW(Track{t}, raildyn::InputError);
   t = diff_track_a(10, 4);
   t.supports[2].sleeper_mass = 0;
-  EXPECT_THROW(Track{t}, std::invalid_argument);
+  EXPECT_THROW(Track{t}, raildyn::InputError);
   t = diff_track_a(10, 4);
   t.section.shear_stiffness = 0;
-  EXPECT_THROW(Track{t}, std::invalid_argument);
+  EXPECT_THROW(Track{t}, raildyn::InputError);
 }
 
 }  // namespace

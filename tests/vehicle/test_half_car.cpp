@@ -2,6 +2,8 @@
 // suspension elements: statics, lever arms, symmetry.
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <stdexcept>
 
 #include "../support/seed001.hpp"
@@ -104,13 +106,13 @@ TEST(HalfCar, SymmetricCarLoadsEveryWheelWithItsShareOfTheWeight) {
 TEST(HalfCar, RejectsNonPhysicalValues) {
   HalfCarSpec h = seed001_half_car();
   h.car_inertia = 0;
-  EXPECT_THROW(assemble_half_car(h), std::invalid_argument);
+  EXPECT_THROW(assemble_half_car(h), raildyn::InputError);
   h = seed001_half_car();
   h.bogie_centre_distance = 2.0;
-  EXPECT_THROW(assemble_half_car(h), std::invalid_argument);
+  EXPECT_THROW(assemble_half_car(h), raildyn::InputError);
   VehicleSpec v = testing::seed001_vehicle();
   v.wheels.pop_back();
-  EXPECT_THROW(assemble_vehicle(v), std::invalid_argument);
+  EXPECT_THROW(assemble_vehicle(v), raildyn::InputError);
 }
 
 }  // namespace

@@ -17,7 +17,7 @@
 #include "raildyn/core/error.hpp"
 #include "raildyn/solver/static_equilibrium.hpp"
 #include "raildyn/track/beam_element.hpp"
-#include "raildyn/vehicle/modal_wheelset.hpp"
+#include "raildyn/io/csv.hpp"
 
 namespace raildyn {
 namespace {
@@ -205,12 +205,12 @@ TEST(ModalWheelset, AssemblesRigidMassAndUnitModalMasses) {
 }
 
 TEST(ModalWheelset, RejectsNonPhysicalModes) {
-  EXPECT_THROW(one_wheel(modal_wheel({{0, 0.01, 0.01}})), std::invalid_argument);
-  EXPECT_THROW(one_wheel(modal_wheel({{100, -0.01, 0.01}})), std::invalid_argument);
-  EXPECT_THROW(one_wheel(modal_wheel({{100, 0.01, std::nan("")}})), std::invalid_argument);
+  EXPECT_THROW(one_wheel(modal_wheel({{0, 0.01, 0.01}})), raildyn::InputError);
+  EXPECT_THROW(one_wheel(modal_wheel({{100, -0.01, 0.01}})), raildyn::InputError);
+  EXPECT_THROW(one_wheel(modal_wheel({{100, 0.01, std::nan("")}})), raildyn::InputError);
   WheelSpec a = modal_wheel({{100, 0.01, 0.01}});
   a.model = WheelModel::rigid;
-  EXPECT_THROW(one_wheel(a), std::invalid_argument);  // modes with a rigid wheel
+  EXPECT_THROW(one_wheel(a), raildyn::InputError);  // modes with a rigid wheel
 }
 
 // ---------------------------------------------------------- receptance --
@@ -225,7 +225,7 @@ TEST(WheelReceptance, RigidMassIsMinusOneOverMassOmegaSquared) {
     ASSERT_EQ(g.rows(), 1);
     EXPECT_NEAR(std::abs(g(0, 0) - cd(-1 / (567.5 * om * om), 0)), 0.0, 1e-12 / (567.5 * om * om));
   }
-  EXPECT_THROW(wheel_receptance(v, 0.0), std::invalid_argument);
+  EXPECT_THROW(wheel_receptance(v, 0.0), raildyn::InputError);
 }
 
 TEST(WheelReceptance, ContactSpringModelBClosedForm) {

@@ -1,4 +1,5 @@
 #include "raildyn/analysis/fft.hpp"
+#include "raildyn/core/error.hpp"
 
 #include <fftw3.h>
 
@@ -66,7 +67,7 @@ PlanCache& plans() {
 
 std::vector<Complex> rfft(std::span<const double> x) {
   const std::size_t n = x.size();
-  if (n == 0) throw std::invalid_argument("rfft: empty signal");
+  if (n == 0) throw InputError("rfft: empty signal");
   Buffer<double> in(n);
   Buffer<fftw_complex> out(n / 2 + 1);
   std::memcpy(in.p, x.data(), n * sizeof(double));
@@ -77,7 +78,7 @@ std::vector<Complex> rfft(std::span<const double> x) {
 }
 
 std::vector<double> irfft(std::span<const Complex> bins, std::size_t n) {
-  if (n == 0 || bins.size() != n / 2 + 1) throw std::invalid_argument("irfft: expected n/2 + 1 bins");
+  if (n == 0 || bins.size() != n / 2 + 1) throw InputError("irfft: expected n/2 + 1 bins");
   Buffer<fftw_complex> in(bins.size());
   Buffer<double> out(n);
   std::memcpy(static_cast<void*>(in.p), bins.data(), bins.size() * sizeof(fftw_complex));

@@ -1,4 +1,5 @@
 #include "raildyn/analysis/filter.hpp"
+#include "raildyn/core/error.hpp"
 
 #include <fmt/format.h>
 
@@ -24,25 +25,25 @@ struct Zpk {
 };
 
 void check_order(const char* who, int order) {
-  if (order < 1) throw std::invalid_argument(fmt::format("{}: order {} must be >= 1", who, order));
+  if (order < 1) throw InputError(fmt::format("{}: order {} must be >= 1", who, order));
 }
 
 void check_fs(const char* who, double fs) {
   if (!(std::isfinite(fs) && fs > 0))
-    throw std::invalid_argument(fmt::format("{}: sampling rate fs = {} Hz must be finite and > 0", who, fs));
+    throw InputError(fmt::format("{}: sampling rate fs = {} Hz must be finite and > 0", who, fs));
 }
 
 void check_edge(const char* who, const char* what, double f, double fs) {
   if (!(std::isfinite(f) && f > 0 && f < fs / 2))
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("{}: {} {} Hz must be in (0, fs/2 = {} Hz)", who, what, f, fs / 2));
 }
 
 void check_sos(const char* who, const Sos& sos) {
-  if (sos.sections.empty()) throw std::invalid_argument(fmt::format("{}: sos has no section", who));
+  if (sos.sections.empty()) throw InputError(fmt::format("{}: sos has no section", who));
   for (std::size_t s = 0; s < sos.sections.size(); ++s)
     if (sos.sections[s][3] != 1.0)
-      throw std::invalid_argument(
+      throw InputError(
           fmt::format("{}: section {} has a0 = {}, expected 1", who, s, sos.sections[s][3]));
 }
 
@@ -310,7 +311,7 @@ Sos butterworth_bandpass(int order, double f1, double f2, double fs) {
   check_edge(who, "lower edge f1 =", f1, fs);
   check_edge(who, "upper edge f2 =", f2, fs);
   if (!(f1 < f2))
-    throw std::invalid_argument(fmt::format("{}: lower edge f1 = {} Hz must be < upper edge f2 = {} Hz", who, f1, f2));
+    throw InputError(fmt::format("{}: lower edge f1 = {} Hz must be < upper edge f2 = {} Hz", who, f1, f2));
   const double w1 = prewarp(f1, fs), w2 = prewarp(f2, fs);
   return zpk2sos(bilinear(lp2bp(buttap(order), std::sqrt(w1 * w2), w2 - w1)));
 }
@@ -318,7 +319,7 @@ Sos butterworth_bandpass(int order, double f1, double f2, double fs) {
 std::complex<double> frequency_response(const Sos& sos, double f, double fs) {
   check_sos("frequency_response", sos);
   check_fs("frequency_response", fs);
-  if (!std::isfinite(f)) throw std::invalid_argument(fmt::format("frequency_response: frequency f = {} Hz must be finite", f));
+  if (!std::isfinite(f)) throw InputError(fmt::format("frequency_response: frequency f = {} Hz must be finite", f));
   // w = z⁻¹ = e^{−iω}. Each quadratic c0 + c1 w + c2 w² is evaluated as a Taylor expansion about
   // the nearer of w0 = ±1, c(w0) + c'(w0)(w − w0) + c2 (w − w0)², with w − w0 formed without
   // cancellation: the direct form loses all digits near the zeros at z = ±1 (deep stop bands).
@@ -347,7 +348,7 @@ std::vector<double> sosfilt(const Sos& sos, std::span<const double> x) {
 std::vector<double> sosfilt(const Sos& sos, std::span<const double> x, std::span<const std::array<double, 2>> zi) {
   check_sos("sosfilt", sos);
   if (zi.size() != sos.sections.size())
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("sosfilt: initial state zi has {} sections, expected {}", zi.size(), sos.sections.size()));
   std::vector<std::array<double, 2>> state(zi.begin(), zi.end());
   std::vector<double> y(x.begin(), x.end());
@@ -362,7 +363,7 @@ std::vector<std::array<double, 2>> sosfilt_zi(const Sos& sos) {
   for (const auto& c : sos.sections) {
     // Steady state of DF-II-T under a unit step: y = G = Σb/Σa, z1 = b2 − a2 G, z0 = b1 − a1 G + z1.
     const double asum = c[3] + c[4] + c[5];
-    if (asum == 0.0) throw std::invalid_argument("sosfilt_zi: a section has a pole at z = 1 (no steady state)");
+    if (asum == 0.0) throw InputError("sosfilt_zi: a section has a pole at z = 1 (no steady state)");
     const double g = (c[0] + c[1] + c[2]) / asum;
     const double z1 = c[2] - c[5] * g;
     const double z0 = c[1] - c[4] * g + z1;
@@ -386,7 +387,7 @@ std::vector<double> sosfiltfilt(const Sos& sos, std::span<const double> x) {
   const std::size_t edge = sosfiltfilt_padlen(sos);
   const std::size_t n = x.size();
   if (n <= edge)
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "sosfiltfilt: signal length {} must be > padlen = {} (3·(2·sections + 1 − first-order sections))", n,
         edge));
   // Odd extension.
@@ -414,15 +415,15 @@ std::vector<LowpassExtremum> lowpass_extrema(std::span<const double> x, double f
   const char* who = "lowpass_extrema";
   check_order(who, options.order);
   check_fs(who, fs);
-  if (x.empty()) throw std::invalid_argument("lowpass_extrema: empty signal");
+  if (x.empty()) throw InputError("lowpass_extrema: empty signal");
   for (std::size_t i = 0; i < x.size(); ++i)
     if (!std::isfinite(x[i]))
-      throw std::invalid_argument(fmt::format("lowpass_extrema: sample {} = {} is not finite", i, x[i]));
+      throw InputError(fmt::format("lowpass_extrema: sample {} = {} is not finite", i, x[i]));
   if (!std::isfinite(options.t0))
-    throw std::invalid_argument(fmt::format("lowpass_extrema: t0 = {} s must be finite", options.t0));
+    throw InputError(fmt::format("lowpass_extrema: t0 = {} s must be finite", options.t0));
   for (const double fc : cutoffs_Hz) check_edge(who, "cut-off", fc, fs);
   if (options.first >= x.size())
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("lowpass_extrema: first = {} must be below the signal length {}", options.first, x.size()));
 
   std::vector<LowpassExtremum> out;

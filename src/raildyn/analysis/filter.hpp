@@ -23,7 +23,7 @@
 /// scipy.signal.butter(N, [f1, f2], 'bandpass'); its skirts fall at 20·N dB/decade.
 ///
 /// Units: frequencies in Hz, the sampling rate fs in Hz (samples per second).
-/// All functions throw std::invalid_argument on bad arguments, naming the
+/// All functions throw InputError on bad arguments, naming the
 /// argument, its value and the valid range.
 
 #include <array>

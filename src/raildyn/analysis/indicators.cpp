@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "raildyn/analysis/filter.hpp"
+#include "raildyn/core/error.hpp"
 
 namespace raildyn::analysis {
 
@@ -32,16 +33,16 @@ double crossing(double ta, double a, double tb, double b, double level) {
 
 void check_fraction(const char* name, double v) {
   if (!(std::isfinite(v) && v > 0 && v < 1))
-    throw std::invalid_argument(fmt::format("impact_indicators: {} = {} must be in (0, 1)", name, v));
+    throw InputError(fmt::format("impact_indicators: {} = {} must be in (0, 1)", name, v));
 }
 
 }  // namespace
 
 double duration_at_or_below(std::span<const double> x, double fs, double threshold) {
   if (!(std::isfinite(fs) && fs > 0))
-    throw std::invalid_argument(fmt::format("duration_at_or_below: sampling rate fs = {} Hz must be finite and > 0", fs));
+    throw InputError(fmt::format("duration_at_or_below: sampling rate fs = {} Hz must be finite and > 0", fs));
   if (!std::isfinite(threshold))
-    throw std::invalid_argument(fmt::format("duration_at_or_below: threshold = {} must be finite", threshold));
+    throw InputError(fmt::format("duration_at_or_below: threshold = {} must be finite", threshold));
   const double dt = 1.0 / fs;
   double total = 0.0;
   for (std::size_t i = 0; i + 1 < x.size(); ++i) {
@@ -59,31 +60,31 @@ double duration_at_or_below(std::span<const double> x, double fs, double thresho
 ImpactIndicators impact_indicators(std::span<const double> x, double fs, const ImpactOptions& o) {
   const char* who = "impact_indicators";
   if (!(std::isfinite(fs) && fs > 0))
-    throw std::invalid_argument(fmt::format("{}: sampling rate fs = {} Hz must be finite and > 0", who, fs));
-  if (x.empty()) throw std::invalid_argument(fmt::format("{}: empty signal", who));
+    throw InputError(fmt::format("{}: sampling rate fs = {} Hz must be finite and > 0", who, fs));
+  if (x.empty()) throw InputError(fmt::format("{}: empty signal", who));
   for (std::size_t i = 0; i < x.size(); ++i)
-    if (!std::isfinite(x[i])) throw std::invalid_argument(fmt::format("{}: sample {} = {} is not finite", who, i, x[i]));
-  if (!std::isfinite(o.t0)) throw std::invalid_argument(fmt::format("{}: t0 = {} s must be finite", who, o.t0));
+    if (!std::isfinite(x[i])) throw InputError(fmt::format("{}: sample {} = {} is not finite", who, i, x[i]));
+  if (!std::isfinite(o.t0)) throw InputError(fmt::format("{}: t0 = {} s must be finite", who, o.t0));
   check_fraction("onset_threshold", o.onset_threshold);
   check_fraction("settle_band", o.settle_band);
   if (!(std::isfinite(o.p1_window) && o.p1_window >= 1.0 / fs))
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("{}: p1_window = {} s must be >= one sample interval 1/fs = {} s", who, o.p1_window, 1.0 / fs));
   if (!(std::isfinite(o.p2_window) && o.p2_window > o.p1_window))
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("{}: p2_window = {} s must be > p1_window = {} s", who, o.p2_window, o.p1_window));
   if (!(std::isfinite(o.p2_cutoff_Hz) && o.p2_cutoff_Hz > 0 && o.p2_cutoff_Hz < fs / 2))
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("{}: p2_cutoff_Hz = {} Hz must be in (0, fs/2 = {} Hz)", who, o.p2_cutoff_Hz, fs / 2));
   if (o.p2_filter_order < 1)
-    throw std::invalid_argument(fmt::format("{}: p2_filter_order = {} must be >= 1", who, o.p2_filter_order));
+    throw InputError(fmt::format("{}: p2_filter_order = {} must be >= 1", who, o.p2_filter_order));
   if (!std::isfinite(o.contact_loss_threshold))
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("{}: contact_loss_threshold = {} must be finite", who, o.contact_loss_threshold));
   if (!std::isnan(o.static_level) && !(std::isfinite(o.static_level) && o.static_level > 0))
-    throw std::invalid_argument(fmt::format("{}: static_level = {} must be > 0 (compression positive)", who, o.static_level));
+    throw InputError(fmt::format("{}: static_level = {} must be > 0 (compression positive)", who, o.static_level));
   if (!std::isnan(o.excitation_duration) && !(std::isfinite(o.excitation_duration) && o.excitation_duration >= 0))
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("{}: excitation_duration = {} s must be >= 0", who, o.excitation_duration));
 
   const std::size_t n = x.size();
@@ -107,7 +108,7 @@ ImpactIndicators impact_indicators(std::span<const double> x, double fs, const I
   // --- quasi-static reference for the onset, and P_s when given or from a window -------------
   const bool has_wb = !std::isnan(o.static_window_begin), has_we = !std::isnan(o.static_window_end);
   if (has_wb != has_we)
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "{}: static_window_begin = {} s and static_window_end = {} s: give both or neither", who,
         o.static_window_begin, o.static_window_end));
   double ps = nan;
@@ -117,17 +118,17 @@ ImpactIndicators impact_indicators(std::span<const double> x, double fs, const I
   } else if (has_wb) {
     if (!(std::isfinite(o.static_window_begin) && std::isfinite(o.static_window_end) &&
           o.static_window_begin < o.static_window_end))
-      throw std::invalid_argument(fmt::format("{}: static window [{}, {}] s must have begin < end", who,
+      throw InputError(fmt::format("{}: static window [{}, {}] s must have begin < end", who,
                                               o.static_window_begin, o.static_window_end));
     std::vector<double> w;
     for (std::size_t i = 0; i < n; ++i)
       if (t_of(i) >= o.static_window_begin - t_eps && t_of(i) <= o.static_window_end + t_eps) w.push_back(x[i]);
     if (w.empty())
-      throw std::invalid_argument(fmt::format("{}: static window [{}, {}] s contains no sample of the record [{}, {}] s",
+      throw InputError(fmt::format("{}: static window [{}, {}] s contains no sample of the record [{}, {}] s",
                                               who, o.static_window_begin, o.static_window_end, o.t0, t_end));
     ps = median(std::move(w));
     if (!(ps > 0))
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "{}: quasi-static level from the window, {}, must be > 0 (compression positive)", who, ps));
     r.static_source = StaticLevelSource::window_median;
   } else {
@@ -139,7 +140,7 @@ ImpactIndicators impact_indicators(std::span<const double> x, double fs, const I
   double t_on = nan;
   if (!std::isnan(o.onset_time)) {
     if (!(std::isfinite(o.onset_time) && o.onset_time >= o.t0 - t_eps && o.onset_time <= t_end + t_eps))
-      throw std::invalid_argument(fmt::format("{}: onset_time = {} s must be within the record [{}, {}] s", who,
+      throw InputError(fmt::format("{}: onset_time = {} s must be within the record [{}, {}] s", who,
                                               o.onset_time, o.t0, t_end));
     t_on = o.onset_time;
     i_on = std::min(n - 1, first_at_or_after(t_on));
@@ -151,7 +152,7 @@ ImpactIndicators impact_indicators(std::span<const double> x, double fs, const I
     // median is near zero, not a level to detect an onset against (a force has
     // median ≈ static level ≥ 5 % of its peak unless the impact factor exceeds 20).
     if (!(ref > 0.05 * range))
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "{}: the signal has no positive quasi-static level (median {} vs peak {}): impact indicators are for a "
           "compressive force; give static_level",
           who, ref, range));
@@ -176,13 +177,13 @@ ImpactIndicators impact_indicators(std::span<const double> x, double fs, const I
     std::vector<double> before;
     for (std::size_t i = 0; i < n && (i_on == n || t_of(i) < t_on - t_eps); ++i) before.push_back(x[i]);
     if (before.empty())
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "{}: no sample before the onset at t = {} s to estimate the quasi-static level; give static_level or a "
           "static window",
           who, t_on));
     ps = median(std::move(before));
     if (!(ps > 0))
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "{}: quasi-static level before the onset, {}, must be > 0 (compression positive)", who, ps));
   }
   r.static_level = ps;
@@ -226,7 +227,7 @@ ImpactIndicators impact_indicators(std::span<const double> x, double fs, const I
   // --- P2: max of the low-pass-filtered signal in [t_P1, t_onset + T2] ------------------------
   const Sos lp = butterworth_lowpass(o.p2_filter_order, o.p2_cutoff_Hz, fs);
   if (n <= sosfiltfilt_padlen(lp))
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "{}: signal of {} samples is too short for the P2 low-pass (zero-phase padding needs > {})", who, n,
         sosfiltfilt_padlen(lp)));
   const std::vector<double> y = sosfiltfilt(lp, x);
@@ -268,18 +269,18 @@ ImpactIndicators impact_indicators(std::span<const double> x, double fs, const I
 std::vector<double> spectrum_difference_dB(std::span<const double> a, std::span<const double> b,
                                            SpectrumQuantity quantity) {
   if (a.size() != b.size())
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("spectrum_difference_dB: spectra have {} and {} bands, expected equal sizes", a.size(), b.size()));
   std::vector<double> d(a.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (quantity == SpectrumQuantity::level_dB) {
       if (!(std::isfinite(a[i]) && std::isfinite(b[i])))
-        throw std::invalid_argument(
+        throw InputError(
             fmt::format("spectrum_difference_dB: band {}: levels {} dB and {} dB must be finite", i, a[i], b[i]));
       d[i] = a[i] - b[i];
     } else {
       if (!(std::isfinite(a[i]) && std::isfinite(b[i]) && a[i] > 0 && b[i] > 0))
-        throw std::invalid_argument(fmt::format(
+        throw InputError(fmt::format(
             "spectrum_difference_dB: band {}: values {} and {} must be finite and > 0 for a {} quantity", i, a[i],
             b[i], quantity == SpectrumQuantity::power ? "power" : "amplitude"));
       d[i] = (quantity == SpectrumQuantity::power ? 10.0 : 20.0) * std::log10(a[i] / b[i]);
@@ -291,19 +292,19 @@ std::vector<double> spectrum_difference_dB(std::span<const double> a, std::span<
 SpectrumComparison compare_spectra(const BandValues& a, const BandValues& b, double tolerance_dB,
                                    SpectrumQuantity quantity) {
   if (!(std::isfinite(tolerance_dB) && tolerance_dB >= 0))
-    throw std::invalid_argument(fmt::format("compare_spectra: tolerance {} dB must be finite and >= 0", tolerance_dB));
+    throw InputError(fmt::format("compare_spectra: tolerance {} dB must be finite and >= 0", tolerance_dB));
   if (a.centre_Hz.size() != a.value.size() || b.centre_Hz.size() != b.value.size())
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "compare_spectra: spectrum a has {} centres and {} values, spectrum b {} centres and {} values; expected one "
         "value per centre",
         a.centre_Hz.size(), a.value.size(), b.centre_Hz.size(), b.value.size()));
   if (a.centre_Hz.size() != b.centre_Hz.size())
-    throw std::invalid_argument(fmt::format("compare_spectra: spectra have {} and {} bands, expected the same bands",
+    throw InputError(fmt::format("compare_spectra: spectra have {} and {} bands, expected the same bands",
                                             a.centre_Hz.size(), b.centre_Hz.size()));
   for (std::size_t i = 0; i < a.centre_Hz.size(); ++i) {
     const double ca = a.centre_Hz[i], cb = b.centre_Hz[i];
     if (!(std::abs(ca - cb) <= 1e-6 * std::max(std::abs(ca), std::abs(cb))))
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "compare_spectra: band {}: centre {} Hz of a differs from centre {} Hz of b (must agree to 1e-6 relative)", i,
           ca, cb));
   }
@@ -323,7 +324,7 @@ SpectrumComparison compare_spectra(const BandValues& a, const BandValues& b, dou
 
 SpectrumComparison compare_spectra(const BandSpectrum& a, const BandSpectrum& b, double tolerance_dB) {
   if (a.reference != b.reference)
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "compare_spectra: levels are re {} and re {}; expected the same reference", a.reference, b.reference));
   BandValues va, vb;
   for (const auto& l : a.bands) {

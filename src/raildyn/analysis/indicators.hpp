@@ -30,7 +30,7 @@
 ///              t_free_end = max(t_forced_end, time after which |P − P_s| ≤ b·P_s up to the end of the
 ///              record); quasi-static after t_free_end.
 ///
-/// All functions throw std::invalid_argument on bad input, naming the argument and its valid range.
+/// All functions throw InputError on bad input, naming the argument and its valid range.
 
 #include <cstddef>
 #include <limits>
@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "raildyn/analysis/octave.hpp"
+#include "raildyn/core/names.hpp"
 
 namespace raildyn::analysis {
 
@@ -135,3 +136,16 @@ SpectrumComparison compare_spectra(const BandValues& a, const BandValues& b, dou
 SpectrumComparison compare_spectra(const BandSpectrum& a, const BandSpectrum& b, double tolerance_dB = 3.0);
 
 }  // namespace raildyn::analysis
+
+namespace raildyn {
+
+/// Names of the static-level sources (as reported in results).
+template <>
+struct EnumNames<analysis::StaticLevelSource> {
+  static constexpr std::array<NamedValue<analysis::StaticLevelSource>, 3> table{
+      {{analysis::StaticLevelSource::given, "given"},
+       {analysis::StaticLevelSource::window_median, "window_median"},
+       {analysis::StaticLevelSource::pre_onset_median, "pre_onset_median"}}};
+};
+
+}  // namespace raildyn

@@ -1,4 +1,5 @@
 #include "raildyn/analysis/octave.hpp"
+#include "raildyn/core/error.hpp"
 
 #include <fmt/format.h>
 
@@ -26,12 +27,12 @@ int floor_div(int a, int b) { return a / b - (a % b != 0 && (a < 0) != (b < 0));
 
 void check_reference(const char* fn, double reference) {
   if (!(std::isfinite(reference) && reference > 0))
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("{}: reference {} must be finite and > 0 (in the signal's SI unit)", fn, reference));
 }
 
 void check_bands(const char* fn, std::span<const ThirdOctaveBand> bands) {
-  if (bands.empty()) throw std::invalid_argument(fmt::format("{}: no bands given (need >= 1)", fn));
+  if (bands.empty()) throw InputError(fmt::format("{}: no bands given (need >= 1)", fn));
 }
 
 BandSpectrum finish(std::vector<BandLevel> levels, double reference) {
@@ -53,7 +54,7 @@ constexpr std::array<std::pair<std::string_view, BinSplit>, 2> kSplitNames{
 
 ThirdOctaveBand third_octave_band(int index) {
   if (index < -kMaxIndex || index > kMaxIndex)
-    throw std::invalid_argument(fmt::format("third_octave_band: index {} must be in [{}, {}]", index,
+    throw InputError(fmt::format("third_octave_band: index {} must be in [{}, {}]", index,
                                             -kMaxIndex, kMaxIndex));
   ThirdOctaveBand b;
   b.index = index;
@@ -70,12 +71,12 @@ std::string nominal_label(const ThirdOctaveBand& band) { return fmt::format("{}"
 std::vector<ThirdOctaveBand> third_octave_bands(double f_min, double f_max) {
   const double lo_limit = third_octave_band(-kMaxIndex).nominal, hi_limit = third_octave_band(kMaxIndex).nominal;
   if (!(std::isfinite(f_min) && f_min > 0))
-    throw std::invalid_argument(fmt::format("third_octave_bands: f_min = {} Hz must be finite and > 0", f_min));
+    throw InputError(fmt::format("third_octave_bands: f_min = {} Hz must be finite and > 0", f_min));
   if (!(std::isfinite(f_max) && f_max >= f_min))
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("third_octave_bands: f_max = {} Hz must be finite and >= f_min = {} Hz", f_max, f_min));
   if (f_min < lo_limit || f_max > hi_limit)
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "third_octave_bands: range [{}, {}] Hz must lie inside [{}, {}] Hz", f_min, f_max, lo_limit, hi_limit));
   const int k0 = std::max(-kMaxIndex, static_cast<int>(std::floor(10.0 * std::log10(f_min / 1000.0))) - 1);
   const int k1 = std::min(kMaxIndex, static_cast<int>(std::ceil(10.0 * std::log10(f_max / 1000.0))) + 1);
@@ -96,13 +97,13 @@ std::string_view to_string(BinSplit split) {
 BinSplit parse_bin_split(std::string_view name) {
   for (const auto& [n, v] : kSplitNames)
     if (n == name) return v;
-  throw std::invalid_argument(fmt::format("unknown bin split '{}' (valid: proportional, whole)", name));
+  throw InputError(fmt::format("unknown bin split '{}' (valid: proportional, whole)", name));
 }
 
 double level_dB(double mean_square, double reference) {
   check_reference("level_dB", reference);
   if (!(mean_square >= 0))
-    throw std::invalid_argument(fmt::format("level_dB: mean square {} must be >= 0", mean_square));
+    throw InputError(fmt::format("level_dB: mean square {} must be >= 0", mean_square));
   if (mean_square == 0) return -std::numeric_limits<double>::infinity();
   return 10.0 * std::log10(mean_square / (reference * reference));
 }
@@ -111,15 +112,15 @@ BandSpectrum third_octave_levels(std::span<const double> x, double fs, std::span
                                  double reference, BinSplit split) {
   const char* fn = "third_octave_levels";
   if (x.size() < 2)
-    throw std::invalid_argument(fmt::format("{}: signal has {} samples; need >= 2", fn, x.size()));
+    throw InputError(fmt::format("{}: signal has {} samples; need >= 2", fn, x.size()));
   if (!(std::isfinite(fs) && fs > 0))
-    throw std::invalid_argument(fmt::format("{}: sample rate fs = {} must be finite and > 0 [Hz]", fn, fs));
+    throw InputError(fmt::format("{}: sample rate fs = {} must be finite and > 0 [Hz]", fn, fs));
   check_reference(fn, reference);
   check_bands(fn, bands);
   const double nyquist = 0.5 * fs;
   for (const ThirdOctaveBand& b : bands)
     if (b.upper > nyquist)
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "{}: band {} Hz (upper edge {:.6g} Hz) exceeds the Nyquist frequency fs/2 = {} Hz", fn,
           nominal_label(b), b.upper, nyquist));
 
@@ -156,19 +157,19 @@ BandSpectrum third_octave_levels_from_psd(std::span<const double> f, std::span<c
                                           std::span<const ThirdOctaveBand> bands, double reference) {
   const char* fn = "third_octave_levels_from_psd";
   if (f.size() != psd.size())
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("{}: {} frequencies but {} PSD values; sizes must be equal", fn, f.size(), psd.size()));
-  if (f.size() < 2) throw std::invalid_argument(fmt::format("{}: {} PSD samples; need >= 2", fn, f.size()));
+  if (f.size() < 2) throw InputError(fmt::format("{}: {} PSD samples; need >= 2", fn, f.size()));
   for (std::size_t i = 1; i < f.size(); ++i)
     if (!(f[i] > f[i - 1]))
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "{}: frequency[{}] = {} is not > frequency[{}] = {}; must be strictly increasing", fn, i, f[i], i - 1,
           f[i - 1]));
   check_reference(fn, reference);
   check_bands(fn, bands);
   for (const ThirdOctaveBand& b : bands)
     if (b.lower < f.front() || b.upper > f.back())
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "{}: band {} Hz [{:.6g}, {:.6g}] Hz is not inside the PSD's frequency range [{}, {}] Hz", fn,
           nominal_label(b), b.lower, b.upper, f.front(), f.back()));
   const double spacing = (f.back() - f.front()) / static_cast<double>(f.size() - 1);
@@ -193,7 +194,7 @@ BandSpectrum third_octave_levels_from_psd(std::span<const double> f, std::span<c
 BandSpectrum third_octave_levels_from_psd(const Psd& psd, std::span<const ThirdOctaveBand> bands,
                                           double reference) {
   if (psd.scaling != PsdScaling::density)
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "third_octave_levels_from_psd: PSD scaling '{}' must be 'density' [unit²/Hz]", to_string(psd.scaling)));
   return third_octave_levels_from_psd(psd.frequency, psd.value, bands, reference);
 }

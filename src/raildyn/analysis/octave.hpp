@@ -23,7 +23,7 @@
 ///
 /// The independent variable need not be time: with fs in samples/m the bands
 /// are in cycles/m.
-/// Invalid arguments throw std::invalid_argument naming the function, the
+/// Invalid arguments throw InputError naming the function, the
 /// argument, its value and the valid range.
 
 #include <span>
@@ -54,7 +54,7 @@ struct ThirdOctaveBand {
   double upper = 0;    ///< [Hz] upper edge f_m·10^{+1/20}
 };
 
-/// Band k. @throws std::invalid_argument if |k| > 300 (f_m outside ~1e-27 … 1e33 Hz).
+/// Band k. @throws InputError if |k| > 300 (f_m outside ~1e-27 … 1e33 Hz).
 ThirdOctaveBand third_octave_band(int index);
 
 /// The nominal frequency as printed, e.g. "31.5", "1000", "12500", "0.8".
@@ -64,7 +64,7 @@ std::string nominal_label(const ThirdOctaveBand& band);
 /// increasing order (third_octave_bands(20, 20000) gives the 31 bands
 /// labelled 20 Hz … 20 kHz although the exact centre of the first is 19.95 Hz).
 /// The result may be empty (e.g. [1010, 1200]).
-/// @throws std::invalid_argument unless 0 < f_min ≤ f_max, both finite.
+/// @throws InputError unless 0 < f_min ≤ f_max, both finite.
 std::vector<ThirdOctaveBand> third_octave_bands(double f_min, double f_max);
 
 /// How the FFT-band method assigns DFT bins to bands.
@@ -77,7 +77,7 @@ enum class BinSplit {
 /// "proportional" or "whole".
 std::string_view to_string(BinSplit split);
 
-/// @throws std::invalid_argument listing the valid names.
+/// @throws InputError listing the valid names.
 BinSplit parse_bin_split(std::string_view name);
 
 /// Level in one band.
@@ -97,7 +97,7 @@ struct BandSpectrum {
 };
 
 /// 10·log10(mean_square / reference²) [dB]; −∞ if mean_square == 0.
-/// @throws std::invalid_argument if mean_square < 0 or NaN, or reference is not finite and > 0.
+/// @throws InputError if mean_square < 0 or NaN, or reference is not finite and > 0.
 double level_dB(double mean_square, double reference);
 
 /// Band levels of a time signal by the FFT-band method: one DFT of the whole
@@ -111,7 +111,7 @@ double level_dB(double mean_square, double reference);
 /// Δf = fs/N: bands with few bins (BandLevel::bins) are coarse; off-bin tones
 /// leak into neighbouring bins (but the band total is kept when the tone is
 /// well inside a band).
-/// @throws std::invalid_argument if x has < 2 samples, fs is not finite and
+/// @throws InputError if x has < 2 samples, fs is not finite and
 ///         > 0, reference is not finite and > 0, bands is empty, or a band's
 ///         upper edge exceeds fs/2.
 BandSpectrum third_octave_levels(std::span<const double> x, double fs, std::span<const ThirdOctaveBand> bands,
@@ -120,14 +120,14 @@ BandSpectrum third_octave_levels(std::span<const double> x, double fs, std::span
 /// Band levels from a one-sided PSD S(f) [unit²/Hz] sampled at increasing
 /// frequencies: ⟨x²⟩_band = ∫_{f_lo}^{f_hi} S df by integrate_psd (trapezoid,
 /// band edges interpolated). BandLevel::bins counts PSD intervals per band.
-/// @throws std::invalid_argument if the sizes differ or are < 2, frequency is
+/// @throws InputError if the sizes differ or are < 2, frequency is
 ///         not strictly increasing, reference is not finite and > 0, bands is
 ///         empty, or a band is not inside [frequency.front(), frequency.back()].
 BandSpectrum third_octave_levels_from_psd(std::span<const double> frequency, std::span<const double> psd,
                                           std::span<const ThirdOctaveBand> bands, double reference);
 
 /// As above from a welch_psd result.
-/// @throws std::invalid_argument also if psd.scaling is not PsdScaling::density.
+/// @throws InputError also if psd.scaling is not PsdScaling::density.
 BandSpectrum third_octave_levels_from_psd(const Psd& psd, std::span<const ThirdOctaveBand> bands,
                                           double reference);
 

@@ -1,4 +1,5 @@
 #include "raildyn/analysis/peaks.hpp"
+#include "raildyn/core/error.hpp"
 
 #include <fmt/format.h>
 
@@ -10,9 +11,9 @@ namespace raildyn::analysis {
 
 std::vector<CurvePeak> find_peaks(std::span<const double> y, double min_prominence) {
   if (!(min_prominence >= 0))
-    throw std::invalid_argument(fmt::format("find_peaks: min_prominence = {} must be >= 0", min_prominence));
+    throw InputError(fmt::format("find_peaks: min_prominence = {} must be >= 0", min_prominence));
   for (std::size_t i = 0; i < y.size(); ++i)
-    if (std::isnan(y[i])) throw std::invalid_argument(fmt::format("find_peaks: y[{}] is NaN", i));
+    if (std::isnan(y[i])) throw InputError(fmt::format("find_peaks: y[{}] is NaN", i));
   std::vector<CurvePeak> out;
   const std::size_t n = y.size();
   std::size_t i = 1;

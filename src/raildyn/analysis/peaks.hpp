@@ -11,7 +11,7 @@
 /// with the curve's end standing in for a higher sample that does not exist
 /// (the definition of scipy.signal.peak_prominences). The end samples are never
 /// peaks: a curve still rising at the end of the range has no maximum there.
-/// Functions are pure; NaN samples throw std::invalid_argument.
+/// Functions are pure; NaN samples throw InputError.
 
 #include <cstddef>
 #include <span>
@@ -26,7 +26,7 @@ struct CurvePeak {
 };
 
 /// Local maxima of y with prominence ≥ min_prominence (≥ 0), in order of index.
-/// @throws std::invalid_argument for NaN in y or a negative/NaN min_prominence.
+/// @throws InputError for NaN in y or a negative/NaN min_prominence.
 std::vector<CurvePeak> find_peaks(std::span<const double> y, double min_prominence);
 
 /// Vertex of the parabola through (x0, y0), (x1, y1), (x2, y2) with x0 < x1 < x2

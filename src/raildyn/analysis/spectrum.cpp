@@ -1,4 +1,5 @@
 #include "raildyn/analysis/spectrum.hpp"
+#include "raildyn/core/error.hpp"
 
 #include <fmt/format.h>
 
@@ -14,40 +15,9 @@ namespace raildyn::analysis {
 
 namespace {
 
-template <class E, std::size_t M>
-using NameTable = std::array<std::pair<std::string_view, E>, M>;
-
-constexpr NameTable<Window, 4> kWindowNames{{{"rectangular", Window::rectangular},
-                                             {"hann", Window::hann},
-                                             {"hamming", Window::hamming},
-                                             {"blackman", Window::blackman}}};
-constexpr NameTable<Detrend, 4> kDetrendNames{{{"none", Detrend::none},
-                                               {"mean", Detrend::mean},
-                                               {"constant", Detrend::mean},
-                                               {"linear", Detrend::linear}}};
-constexpr NameTable<PsdScaling, 2> kScalingNames{{{"density", PsdScaling::density},
-                                                  {"spectrum", PsdScaling::spectrum}}};
-
-template <class E, std::size_t M>
-std::string_view name_of(const NameTable<E, M>& table, E value) {
-  for (const auto& [name, v] : table)
-    if (v == value) return name;
-  return "?";
-}
-
-template <class E, std::size_t M>
-E parse_name(const NameTable<E, M>& table, std::string_view what, std::string_view name) {
-  std::string valid;
-  for (const auto& [n, v] : table) {
-    if (n == name) return v;
-    valid += (valid.empty() ? "" : ", ") + std::string(n);
-  }
-  throw std::invalid_argument(fmt::format("unknown {} '{}' (valid: {})", what, name, valid));
-}
-
 void check_rate(const char* fn, double fs) {
   if (!(std::isfinite(fs) && fs > 0))
-    throw std::invalid_argument(fmt::format("{}: sample rate fs = {} must be finite and > 0 [Hz]", fn, fs));
+    throw InputError(fmt::format("{}: sample rate fs = {} must be finite and > 0 [Hz]", fn, fs));
 }
 
 /// One-sided weight g_k: 1 for DC and (n even) Nyquist, 2 otherwise.
@@ -59,17 +29,15 @@ double one_sided_gain(std::size_t k, std::size_t n) {
 
 // ---------------------------------------------------------------- windows --
 
-std::string_view to_string(Window window) { return name_of(kWindowNames, window); }
-Window parse_window(std::string_view name) { return parse_name(kWindowNames, "window", name); }
-std::string_view to_string(Detrend detrend) { return name_of(kDetrendNames, detrend); }
-Detrend parse_detrend(std::string_view name) { return parse_name(kDetrendNames, "detrend", name); }
-std::string_view to_string(PsdScaling scaling) { return name_of(kScalingNames, scaling); }
-PsdScaling parse_psd_scaling(std::string_view name) {
-  return parse_name(kScalingNames, "PSD scaling", name);
-}
+std::string_view to_string(Window window) { return name_of(window); }
+Window parse_window(std::string_view name) { return parse_name<Window>(name, "window"); }
+std::string_view to_string(Detrend detrend) { return name_of(detrend); }
+Detrend parse_detrend(std::string_view name) { return parse_name<Detrend>(name, "detrend"); }
+std::string_view to_string(PsdScaling scaling) { return name_of(scaling); }
+PsdScaling parse_psd_scaling(std::string_view name) { return parse_name<PsdScaling>(name, "PSD scaling"); }
 
 std::vector<double> window_values(Window window, std::size_t length, bool periodic) {
-  if (length == 0) throw std::invalid_argument("window_values: length 0 must be >= 1");
+  if (length == 0) throw InputError("window_values: length 0 must be >= 1");
   std::vector<double> w(length, 1.0);
   std::vector<double> a;
   switch (window) {
@@ -95,7 +63,7 @@ std::vector<double> window_values(Window window, std::size_t length, bool period
 // ------------------------------------------------------ amplitude spectrum --
 
 AmplitudeSpectrum amplitude_spectrum(std::span<const double> x, double fs, Window window) {
-  if (x.empty()) throw std::invalid_argument("amplitude_spectrum: signal is empty (need >= 1 sample)");
+  if (x.empty()) throw InputError("amplitude_spectrum: signal is empty (need >= 1 sample)");
   check_rate("amplitude_spectrum", fs);
   const std::size_t n = x.size();
   const std::vector<double> w = window_values(window, n);
@@ -106,7 +74,7 @@ AmplitudeSpectrum amplitude_spectrum(std::span<const double> x, double fs, Windo
     sum_w += w[i];
   }
   if (!(sum_w > 0))  // only a 1-sample non-rectangular periodic window (w = {0})
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "amplitude_spectrum: the {} window of length {} sums to 0; use >= 2 samples", to_string(window), n));
   const std::vector<Complex> X = rfft(xw);
   AmplitudeSpectrum s;
@@ -125,7 +93,7 @@ AmplitudeSpectrum amplitude_spectrum(std::span<const double> x, double fs, Windo
 }
 
 std::vector<double> power_spectrum(std::span<const double> x) {
-  if (x.empty()) throw std::invalid_argument("power_spectrum: signal is empty (need >= 1 sample)");
+  if (x.empty()) throw InputError("power_spectrum: signal is empty (need >= 1 sample)");
   const std::size_t n = x.size();
   const std::vector<Complex> X = rfft(x);
   const double scale = 1.0 / (static_cast<double>(n) * static_cast<double>(n));
@@ -140,27 +108,27 @@ Psd welch_psd(std::span<const double> x, double fs, const WelchOptions& opt) {
   check_rate("welch_psd", fs);
   const std::size_t n = x.size();
   const std::size_t len = opt.segment_length;
-  if (len < 2) throw std::invalid_argument(fmt::format("welch_psd: segment length {} must be >= 2", len));
+  if (len < 2) throw InputError(fmt::format("welch_psd: segment length {} must be >= 2", len));
   if (len > n)
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("welch_psd: segment length {} must be <= the signal length {}", len, n));
   std::size_t overlap = 0;
   if (opt.overlap_samples) {
     overlap = *opt.overlap_samples;
     if (overlap >= len)
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "welch_psd: overlap {} samples must be < the segment length {}", overlap, len));
   } else {
     const double f = opt.overlap_fraction;
     if (!(f >= 0 && f < 1))
-      throw std::invalid_argument(fmt::format("welch_psd: overlap fraction {} must be in [0, 1)", f));
+      throw InputError(fmt::format("welch_psd: overlap fraction {} must be in [0, 1)", f));
     // ⌊f·L⌋, tolerant to representation error (0.29·100 = 28.999999999999996 → 29).
     overlap = static_cast<std::size_t>(std::floor(f * static_cast<double>(len) * (1 + 1e-12)));
     overlap = std::min(overlap, len - 1);
   }
   const std::size_t nfft = opt.fft_length.value_or(len);
   if (nfft < len)
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("welch_psd: FFT length {} must be >= the segment length {}", nfft, len));
 
   const std::vector<double> w = window_values(opt.window, len);
@@ -220,17 +188,17 @@ Psd welch_psd(std::span<const double> x, double fs, const WelchOptions& opt) {
 
 double integrate_psd(std::span<const double> f, std::span<const double> s, double f_lo, double f_hi) {
   if (f.size() != s.size())
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "integrate_psd: {} frequencies but {} density values; sizes must be equal", f.size(), s.size()));
   if (f.size() < 2)
-    throw std::invalid_argument(fmt::format("integrate_psd: {} samples; need >= 2", f.size()));
+    throw InputError(fmt::format("integrate_psd: {} samples; need >= 2", f.size()));
   for (std::size_t i = 1; i < f.size(); ++i)
     if (!(f[i] > f[i - 1]))
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "integrate_psd: frequency[{}] = {} is not > frequency[{}] = {}; must be strictly increasing", i, f[i],
           i - 1, f[i - 1]));
   if (!(f_lo <= f_hi) || !(f_lo >= f.front()) || !(f_hi <= f.back()))
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "integrate_psd: band [{}, {}] Hz must satisfy f_lo <= f_hi and lie inside the spectrum [{}, {}] Hz",
         f_lo, f_hi, f.front(), f.back()));
   // Interval index i with f[i] ≤ v ≤ f[i+1].

@@ -12,7 +12,7 @@
 ///     k = 0 … ⌊N/2⌋ (one-sided; the negative frequencies are folded in).
 ///   - Every function is pure: no globals, no hidden state (FFT plans are
 ///     cached by fft.cpp, which does not change any result).
-///   - Invalid arguments throw std::invalid_argument with a message naming
+///   - Invalid arguments throw InputError with a message naming
 ///     the function, the argument, its value and the valid range, e.g.
 ///     "welch_psd: segment length 0 must be >= 2".
 
@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "raildyn/analysis/fft.hpp"
+#include "raildyn/core/names.hpp"
 
 namespace raildyn::analysis {
 
@@ -44,13 +45,13 @@ enum class Window { rectangular, hann, hamming, blackman };
 std::string_view to_string(Window window);
 
 /// Inverse of to_string (exact, lower case).
-/// @throws std::invalid_argument "unknown window 'hanning' (valid: rectangular,
+/// @throws InputError "unknown window 'hanning' (valid: rectangular,
 ///         hann, hamming, blackman)".
 Window parse_window(std::string_view name);
 
 /// The L window values w_0 … w_{L−1} (periodic: D = L; symmetric: D = L − 1;
 /// a symmetric window of length 1 is {1}).
-/// @throws std::invalid_argument if length == 0.
+/// @throws InputError if length == 0.
 std::vector<double> window_values(Window window, std::size_t length, bool periodic = true);
 
 // ------------------------------------------------------ amplitude spectrum --
@@ -78,7 +79,7 @@ struct AmplitudeSpectrum {
 ///     (1/N) Σ_n x_n² = |c_0|² + Σ_{0<k<N/2} |c_k|²/2 + |c_{N/2}|² (N even).
 /// Off-bin sinusoids leak (scalloping loss up to 3.9 dB rectangular, 1.4 dB
 /// hann). The phase of bins with negligible magnitude is rounding noise.
-/// @throws std::invalid_argument if x is empty or fs is not finite and > 0.
+/// @throws InputError if x is empty or fs is not finite and > 0.
 AmplitudeSpectrum amplitude_spectrum(std::span<const double> x, double fs,
                                      Window window = Window::rectangular);
 
@@ -87,7 +88,7 @@ AmplitudeSpectrum amplitude_spectrum(std::span<const double> x, double fs,
 ///     P_k = g_k |X_k|² / N²,  g_k as above,  Σ_k P_k = (1/N) Σ_n x_n² exactly.
 /// A sinusoid of amplitude A on bin k shows P_k = A²/2 (its mean square).
 /// Bin frequencies are k·fs/N as in AmplitudeSpectrum.
-/// @throws std::invalid_argument if x is empty.
+/// @throws InputError if x is empty.
 std::vector<double> power_spectrum(std::span<const double> x);
 
 // ------------------------------------------------------------- Welch PSD --
@@ -104,7 +105,7 @@ enum class Detrend {
 std::string_view to_string(Detrend detrend);
 
 /// "none", "mean", "constant" (= mean, scipy's name) or "linear".
-/// @throws std::invalid_argument listing the valid names.
+/// @throws InputError listing the valid names.
 Detrend parse_detrend(std::string_view name);
 
 /// Normalisation of a Welch estimate.
@@ -116,7 +117,7 @@ enum class PsdScaling {
 /// "density" or "spectrum".
 std::string_view to_string(PsdScaling scaling);
 
-/// @throws std::invalid_argument listing the valid names.
+/// @throws InputError listing the valid names.
 PsdScaling parse_psd_scaling(std::string_view name);
 
 /// Parameters of welch_psd. Defaults are scipy.signal.welch's, except the
@@ -159,7 +160,7 @@ struct Psd {
 /// Detrending biases the lowest bins (white noise, hann, Detrend::mean:
 /// E[P_0] = (1/6)·2σ²/fs, E[P_1] = (5/6)·2σ²/fs).
 /// Cost O(N log L); memory O(L + N_fft).
-/// @throws std::invalid_argument if fs is not finite and > 0, L < 2, L > N,
+/// @throws InputError if fs is not finite and > 0, L < 2, L > N,
 ///         the overlap is ≥ L (or the fraction outside [0, 1)), or N_fft < L.
 Psd welch_psd(std::span<const double> x, double fs, const WelchOptions& options = {});
 
@@ -168,10 +169,36 @@ Psd welch_psd(std::span<const double> x, double fs, const WelchOptions& options 
 /// interpolated linearly between their neighbouring samples [unit²].
 /// Note: over the full range of a Welch PSD this halves the DC and Nyquist
 /// bins, so it differs from the Parseval sum Σ P_k Δf by (P_0 + P_last)Δf/2.
-/// @throws std::invalid_argument if the sizes differ or are < 2, frequency is
+/// @throws InputError if the sizes differ or are < 2, frequency is
 ///         not strictly increasing, or [f_lo, f_hi] (f_lo ≤ f_hi) is not inside
 ///         [frequency.front(), frequency.back()].
 double integrate_psd(std::span<const double> frequency, std::span<const double> density,
                      double f_lo, double f_hi);
 
 }  // namespace raildyn::analysis
+
+namespace raildyn {
+
+/// Names of the windows, detrends and scalings (to_string / parse_*), in the
+/// order the messages list them; "constant" is scipy's alias of "mean".
+template <>
+struct EnumNames<analysis::Window> {
+  static constexpr std::array<NamedValue<analysis::Window>, 4> table{{{analysis::Window::rectangular, "rectangular"},
+                                                                      {analysis::Window::hann, "hann"},
+                                                                      {analysis::Window::hamming, "hamming"},
+                                                                      {analysis::Window::blackman, "blackman"}}};
+};
+template <>
+struct EnumNames<analysis::Detrend> {
+  static constexpr std::array<NamedValue<analysis::Detrend>, 4> table{{{analysis::Detrend::none, "none"},
+                                                                       {analysis::Detrend::mean, "mean"},
+                                                                       {analysis::Detrend::mean, "constant"},
+                                                                       {analysis::Detrend::linear, "linear"}}};
+};
+template <>
+struct EnumNames<analysis::PsdScaling> {
+  static constexpr std::array<NamedValue<analysis::PsdScaling>, 2> table{
+      {{analysis::PsdScaling::density, "density"}, {analysis::PsdScaling::spectrum, "spectrum"}}};
+};
+
+}  // namespace raildyn

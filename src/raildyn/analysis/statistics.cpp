@@ -1,4 +1,5 @@
 #include "raildyn/analysis/statistics.hpp"
+#include "raildyn/core/error.hpp"
 
 #include <fmt/format.h>
 
@@ -11,17 +12,17 @@ namespace raildyn::analysis {
 namespace {
 
 void check_not_empty(const char* fn, std::span<const double> x) {
-  if (x.empty()) throw std::invalid_argument(fmt::format("{}: signal is empty (need >= 1 sample)", fn));
+  if (x.empty()) throw InputError(fmt::format("{}: signal is empty (need >= 1 sample)", fn));
 }
 
 void check_no_nan(const char* fn, std::span<const double> x) {
   for (std::size_t i = 0; i < x.size(); ++i)
-    if (std::isnan(x[i])) throw std::invalid_argument(fmt::format("{}: x[{}] is NaN", fn, i));
+    if (std::isnan(x[i])) throw InputError(fmt::format("{}: x[{}] is NaN", fn, i));
 }
 
 void check_rate(const char* fn, double fs) {
   if (!(std::isfinite(fs) && fs > 0))
-    throw std::invalid_argument(fmt::format("{}: sample rate fs = {} must be finite and > 0 [Hz]", fn, fs));
+    throw InputError(fmt::format("{}: sample rate fs = {} must be finite and > 0 [Hz]", fn, fs));
 }
 
 /// Percentile of already sorted, non-empty, NaN-free values (numpy 'linear').
@@ -37,7 +38,7 @@ double sorted_percentile(const std::vector<double>& a, double q) {
 
 void check_q(const char* fn, double q) {
   if (!(q >= 0 && q <= 100))
-    throw std::invalid_argument(fmt::format("{}: q = {} must be in [0, 100]", fn, q));
+    throw InputError(fmt::format("{}: q = {} must be in [0, 100]", fn, q));
 }
 
 struct WindowGeometry {
@@ -47,20 +48,20 @@ struct WindowGeometry {
 WindowGeometry window_geometry(const char* fn, std::size_t n, double fs, const RunningWindow& w) {
   check_rate(fn, fs);
   if (!(std::isfinite(w.duration) && w.duration > 0))
-    throw std::invalid_argument(fmt::format("{}: window duration {} s must be finite and > 0", fn, w.duration));
+    throw InputError(fmt::format("{}: window duration {} s must be finite and > 0", fn, w.duration));
   if (!(std::isfinite(w.hop) && w.hop > 0))
-    throw std::invalid_argument(fmt::format("{}: hop {} s must be finite and > 0", fn, w.hop));
+    throw InputError(fmt::format("{}: hop {} s must be finite and > 0", fn, w.hop));
   if (!std::isfinite(w.start_time))
-    throw std::invalid_argument(fmt::format("{}: start time {} s must be finite", fn, w.start_time));
+    throw InputError(fmt::format("{}: start time {} s must be finite", fn, w.start_time));
   const double l = std::round(w.duration * fs), h = std::round(w.hop * fs);
   if (l < 1)
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "{}: window duration {} s is {} samples at fs = {} Hz; must be >= 1 sample", fn, w.duration, l, fs));
   if (h < 1)
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("{}: hop {} s is {} samples at fs = {} Hz; must be >= 1 sample", fn, w.hop, h, fs));
   if (l > static_cast<double>(n))
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "{}: window duration {} s = {} samples exceeds the signal length {} samples", fn, w.duration, l, n));
   const auto len = static_cast<std::size_t>(l), hop = static_cast<std::size_t>(h);
   return {len, hop, 1 + (n - len) / hop};

@@ -6,7 +6,7 @@
 ///
 /// Conventions: x_n, n = 0 … N−1, sampled at fs [Hz], sample n at time
 /// t_n = t_0 + n/fs [s]; "unit" is the unit of x. Functions are pure.
-/// Invalid arguments throw std::invalid_argument naming the function, the
+/// Invalid arguments throw InputError naming the function, the
 /// argument, its value and the valid range. NaN samples propagate through
 /// mean and rms; extremes, peak and percentile reject them (throw), because a
 /// NaN has no order.
@@ -18,15 +18,15 @@
 namespace raildyn::analysis {
 
 /// Arithmetic mean (1/N) Σ x_n [unit].
-/// @throws std::invalid_argument if x is empty.
+/// @throws InputError if x is empty.
 double mean(std::span<const double> x);
 
 /// Root mean square sqrt((1/N) Σ x_n²) [unit] (the mean is not removed).
-/// @throws std::invalid_argument if x is empty.
+/// @throws InputError if x is empty.
 double rms(std::span<const double> x);
 
 /// Peak value max_n |x_n| [unit].
-/// @throws std::invalid_argument if x is empty or contains NaN.
+/// @throws InputError if x is empty or contains NaN.
 double peak(std::span<const double> x);
 
 /// One extreme sample.
@@ -44,7 +44,7 @@ struct Extremes {
 };
 
 /// Extremes of x with their indices and times t_0 + n/fs.
-/// @throws std::invalid_argument if x is empty or contains NaN, or fs is not
+/// @throws InputError if x is empty or contains NaN, or fs is not
 ///         finite and > 0.
 Extremes extremes(std::span<const double> x, double fs, double t0 = 0.0);
 
@@ -54,7 +54,7 @@ Extremes extremes(std::span<const double> x, double fs, double t0 = 0.0);
 /// a_0 ≤ … ≤ a_{N−1}, h = (N−1) q/100, j = ⌊h⌋:
 ///     P(q) = a_j + (h − j)(a_{j+1} − a_j)    (P(100) = a_{N−1}).
 /// Cost O(N log N) (a sorted copy).
-/// @throws std::invalid_argument if x is empty or contains NaN, or q is not in [0, 100].
+/// @throws InputError if x is empty or contains NaN, or q is not in [0, 100].
 double percentile(std::span<const double> x, double q);
 
 /// Several percentiles of one record (one sort), in the order of q.
@@ -84,12 +84,12 @@ struct WindowedSeries {
 /// running subtraction (van Herk / Gil–Werman block prefix/suffix sums), so a
 /// quiet window after a loud one keeps its full relative accuracy; cost O(N)
 /// for any hop, memory O(L).
-/// @throws std::invalid_argument if fs is not finite and > 0, T or hop is not
+/// @throws InputError if fs is not finite and > 0, T or hop is not
 ///         finite and > 0, L < 1, H < 1, or L > N.
 WindowedSeries windowed_rms(std::span<const double> x, double fs, const RunningWindow& window);
 
 /// Peak max |x_n| over the same windows as windowed_rms [unit].
-/// @throws as windowed_rms, and std::invalid_argument if x contains NaN.
+/// @throws as windowed_rms, and InputError if x contains NaN.
 WindowedSeries windowed_peak(std::span<const double> x, double fs, const RunningWindow& window);
 
 }  // namespace raildyn::analysis

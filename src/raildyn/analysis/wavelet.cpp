@@ -11,6 +11,7 @@
 #include <string>
 
 #include "raildyn/analysis/fft.hpp"
+#include "raildyn/core/error.hpp"
 
 namespace raildyn::analysis {
 
@@ -24,14 +25,14 @@ constexpr double kLinearPadScales = 8.0;
 
 void check_omega0(const char* func, double omega0) {
   if (!std::isfinite(omega0) || omega0 < 5.0 || omega0 > 1000.0) {
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "{}: omega0 = {:g}: must lie in [5, 1000] (Morlet admissibility needs omega0 >= 5)", func, omega0));
   }
 }
 
 void check_positive(const char* func, const char* name, double v, const char* unit) {
   if (!std::isfinite(v) || v <= 0.0) {
-    throw std::invalid_argument(fmt::format("{}: {} = {:g}{}{}: must be finite and > 0", func, name, v,
+    throw InputError(fmt::format("{}: {} = {:g}{}{}: must be finite and > 0", func, name, v,
                                             *unit ? " " : "", unit));
   }
 }
@@ -39,26 +40,26 @@ void check_positive(const char* func, const char* name, double v, const char* un
 /// Validates the inputs shared by cwt() and cwt_visit().
 void check_inputs(const char* func, std::span<const double> x, double fs, std::span<const double> frequencies,
                   const CwtOptions& options) {
-  if (x.empty()) throw std::invalid_argument(fmt::format("{}: signal x is empty: needs at least 1 sample", func));
+  if (x.empty()) throw InputError(fmt::format("{}: signal x is empty: needs at least 1 sample", func));
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i])) {
-      throw std::invalid_argument(fmt::format("{}: sample x[{}] = {:g}: must be finite", func, i, x[i]));
+      throw InputError(fmt::format("{}: sample x[{}] = {:g}: must be finite", func, i, x[i]));
     }
   }
   check_positive(func, "sample rate fs", fs, "Hz");
   check_omega0(func, options.omega0);
   if (frequencies.empty()) {
-    throw std::invalid_argument(fmt::format("{}: frequencies is empty: needs at least 1 frequency", func));
+    throw InputError(fmt::format("{}: frequencies is empty: needs at least 1 frequency", func));
   }
   for (std::size_t j = 0; j < frequencies.size(); ++j) {
     const double f = frequencies[j];
     if (!std::isfinite(f) || f <= 0.0 || f > fs / 2.0) {
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "{}: frequencies[{}] = {:g} Hz: must lie in (0, fs/2] = (0, {:g}] Hz", func, j, f, fs / 2.0));
     }
   }
   if (options.decimation == 0) {
-    throw std::invalid_argument(fmt::format("{}: decimation = 0: must be >= 1", func));
+    throw InputError(fmt::format("{}: decimation = 0: must be >= 1", func));
   }
 }
 
@@ -96,11 +97,11 @@ std::vector<double> log_spaced_frequencies(double f_min, double f_max, std::size
   check_positive("log_spaced_frequencies", "f_min", f_min, "Hz");
   check_positive("log_spaced_frequencies", "f_max", f_max, "Hz");
   if (f_max <= f_min) {
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "log_spaced_frequencies: f_max = {:g} Hz: must be > f_min = {:g} Hz", f_max, f_min));
   }
   if (count < 2) {
-    throw std::invalid_argument(fmt::format("log_spaced_frequencies: count = {}: must be >= 2", count));
+    throw InputError(fmt::format("log_spaced_frequencies: count = {}: must be >= 2", count));
   }
   std::vector<double> f(count);
   const double ratio = std::log(f_max / f_min);
@@ -115,7 +116,7 @@ std::vector<double> log_spaced_frequencies(double f_min, double f_max, std::size
 std::vector<double> dyadic_scales(double s0, double dj, std::size_t count) {
   check_positive("dyadic_scales", "s0", s0, "s");
   check_positive("dyadic_scales", "dj", dj, "");
-  if (count == 0) throw std::invalid_argument("dyadic_scales: count = 0: must be >= 1");
+  if (count == 0) throw InputError("dyadic_scales: count = 0: must be >= 1");
   std::vector<double> s(count);
   for (std::size_t j = 0; j < count; ++j) s[j] = s0 * std::exp2(static_cast<double>(j) * dj);
   return s;
@@ -202,7 +203,7 @@ CwtResult cwt(std::span<const double> x, double fs, std::span<const double> freq
   for (double v : x) r.variance += (v - r.mean) * (v - r.mean);
   r.variance = n > 1 ? r.variance / static_cast<double>(n - 1) : 0.0;  // as var() in T&C's and Grinsted's code
   if (options.normalisation == PowerNormalisation::variance && !(r.variance > 0.0)) {
-    throw std::invalid_argument(
+    throw InputError(
         "cwt: normalisation = variance but the variance of x is 0: use PowerNormalisation::none");
   }
 
@@ -252,10 +253,10 @@ std::vector<std::uint8_t> coi_mask(const CwtResult& result) {
 }
 
 std::vector<double> local_spectrum(const CwtResult& result, double t) {
-  if (result.n_times() == 0) throw std::invalid_argument("local_spectrum: result is empty");
+  if (result.n_times() == 0) throw InputError("local_spectrum: result is empty");
   const double t_end = static_cast<double>(result.n_samples - 1) / result.sample_rate;
   if (!std::isfinite(t) || t < 0.0 || t > t_end) {
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("local_spectrum: time t = {:g} s: must lie in [0, {:g}] s (the record)", t, t_end));
   }
   const double dt_col = static_cast<double>(result.decimation) / result.sample_rate;
@@ -283,7 +284,7 @@ std::vector<double> global_spectrum(const CwtResult& result, bool exclude_coi) {
 
 std::vector<double> time_averaged_spectrum(const CwtResult& result, double t_begin, double t_end) {
   if (!std::isfinite(t_begin) || !std::isfinite(t_end) || t_end < t_begin) {
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "time_averaged_spectrum: window [t_begin, t_end] = [{:g}, {:g}] s: needs finite t_begin <= t_end",
         t_begin, t_end));
   }
@@ -294,7 +295,7 @@ std::vector<double> time_averaged_spectrum(const CwtResult& result, double t_beg
       std::upper_bound(result.time.begin(), result.time.end(), t_end) - result.time.begin());
   const std::size_t count = c1 > c0 ? c1 - c0 : 0;
   if (count == 0) {
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "time_averaged_spectrum: window [{:g}, {:g}] s contains no stored sample (record [0, {:g}] s, step {:g} s)",
         t_begin, t_end, result.time.empty() ? 0.0 : result.time.back(),
         static_cast<double>(result.decimation) / result.sample_rate));

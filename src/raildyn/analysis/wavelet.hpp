@@ -76,7 +76,7 @@
 /// spectrum of 10^6 samples × 100 frequencies in ≈ 40 MB instead of 800 MB of
 /// power). Everything is double precision (no float storage).
 ///
-/// Errors: std::invalid_argument naming the argument, its value and the valid
+/// Errors: InputError naming the argument, its value and the valid
 /// range (empty signal, non-finite samples, fs not finite and > 0, frequencies
 /// not in (0, fs/2], ω0 not in [5, 1000], decimation 0, …).
 
@@ -86,6 +86,7 @@
 #include <functional>
 #include <span>
 #include <vector>
+#include "raildyn/core/names.hpp"
 
 namespace raildyn::analysis {
 
@@ -167,7 +168,7 @@ struct CwtResult {
 };
 
 /// CWT of x (sampled at fs [Hz]) at the given frequencies [Hz] (any order, each in
-/// (0, fs/2]). Throws std::invalid_argument on invalid input (see file comment).
+/// (0, fs/2]). Throws InputError on invalid input (see file comment).
 CwtResult cwt(std::span<const double> x, double fs, std::span<const double> frequencies,
               const CwtOptions& options = {});
 
@@ -197,3 +198,25 @@ std::vector<double> global_spectrum(const CwtResult& result, bool exclude_coi = 
 std::vector<double> time_averaged_spectrum(const CwtResult& result, double t_begin, double t_end);
 
 }  // namespace raildyn::analysis
+
+namespace raildyn {
+
+/// Names of the cwt() options (the Python module's keywords).
+template <>
+struct EnumNames<analysis::CwtPadding> {
+  static constexpr std::array<NamedValue<analysis::CwtPadding>, 2> table{
+      {{analysis::CwtPadding::linear, "linear"}, {analysis::CwtPadding::fast, "fast"}}};
+};
+template <>
+struct EnumNames<analysis::CwtOutput> {
+  static constexpr std::array<NamedValue<analysis::CwtOutput>, 2> table{
+      {{analysis::CwtOutput::coefficients_and_power, "coefficients_and_power"},
+       {analysis::CwtOutput::power_only, "power_only"}}};
+};
+template <>
+struct EnumNames<analysis::PowerNormalisation> {
+  static constexpr std::array<NamedValue<analysis::PowerNormalisation>, 2> table{
+      {{analysis::PowerNormalisation::none, "none"}, {analysis::PowerNormalisation::variance, "variance"}}};
+};
+
+}  // namespace raildyn

@@ -9,34 +9,35 @@
 #include <stdexcept>
 
 #include "raildyn/analysis/peaks.hpp"
+#include "raildyn/core/error.hpp"
 
 namespace raildyn::analysis {
 
 std::vector<SpectrumPeak> spectrum_peaks(std::span<const double> frequencies, std::span<const double> power,
                                          const SpectrumPeakOptions& options) {
   if (frequencies.size() != power.size())
-    throw std::invalid_argument(fmt::format("spectrum_peaks: {} frequencies but {} power values: expected the same "
+    throw InputError(fmt::format("spectrum_peaks: {} frequencies but {} power values: expected the same "
                                             "number",
                                             frequencies.size(), power.size()));
   if (!(options.min_prominence_dB >= 0))
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("spectrum_peaks: min_prominence_dB = {}: must be >= 0", options.min_prominence_dB));
   if (!(options.f_min >= 0) || !(options.f_max >= options.f_min))
-    throw std::invalid_argument(fmt::format("spectrum_peaks: frequency range [{}, {}] Hz: expected 0 <= f_min <= "
+    throw InputError(fmt::format("spectrum_peaks: frequency range [{}, {}] Hz: expected 0 <= f_min <= "
                                             "f_max",
                                             options.f_min, options.f_max));
   const std::size_t n = frequencies.size();
   double p_max = 0;
   for (std::size_t j = 0; j < n; ++j) {
     if (!(frequencies[j] > 0) || !std::isfinite(frequencies[j]))
-      throw std::invalid_argument(
+      throw InputError(
           fmt::format("spectrum_peaks: frequencies[{}] = {}: must be finite and > 0 [Hz]", j, frequencies[j]));
     if (j > 0 && !(frequencies[j] > frequencies[j - 1]))
-      throw std::invalid_argument(fmt::format("spectrum_peaks: frequencies[{}] = {} <= frequencies[{}] = {}: the "
+      throw InputError(fmt::format("spectrum_peaks: frequencies[{}] = {} <= frequencies[{}] = {}: the "
                                               "grid must be strictly ascending",
                                               j, frequencies[j], j - 1, frequencies[j - 1]));
     if (!(power[j] >= 0) || !std::isfinite(power[j]))
-      throw std::invalid_argument(fmt::format("spectrum_peaks: power[{}] = {}: must be finite and >= 0", j, power[j]));
+      throw InputError(fmt::format("spectrum_peaks: power[{}] = {}: must be finite and >= 0", j, power[j]));
     p_max = std::max(p_max, power[j]);
   }
   std::vector<SpectrumPeak> out;
@@ -89,7 +90,7 @@ CharacteristicFrequencies characteristic_frequencies(const CwtResult& cwt, doubl
   r.frequencies = cwt.frequencies;
   for (std::size_t j = 1; j < r.frequencies.size(); ++j)
     if (!(r.frequencies[j] > r.frequencies[j - 1]))
-      throw std::invalid_argument(fmt::format("characteristic_frequencies: CWT frequencies[{}] = {} Hz <= "
+      throw InputError(fmt::format("characteristic_frequencies: CWT frequencies[{}] = {} Hz <= "
                                               "frequencies[{}] = {} Hz: the CWT must use a strictly ascending grid",
                                               j, r.frequencies[j], j - 1, r.frequencies[j - 1]));
   find_characteristic_peaks(r, options);
@@ -101,12 +102,12 @@ std::vector<CharacteristicFrequencies> characteristic_frequencies(std::span<cons
                                                                   std::span<const double> times,
                                                                   const CwtOptions& cwt_options,
                                                                   const SpectrumPeakOptions& options) {
-  if (x.empty()) throw std::invalid_argument("characteristic_frequencies: the signal is empty");
+  if (x.empty()) throw InputError("characteristic_frequencies: the signal is empty");
   if (!(fs > 0) || !std::isfinite(fs))
-    throw std::invalid_argument(fmt::format("characteristic_frequencies: fs = {}: must be finite and > 0 [Hz]", fs));
+    throw InputError(fmt::format("characteristic_frequencies: fs = {}: must be finite and > 0 [Hz]", fs));
   for (std::size_t j = 1; j < frequencies.size(); ++j)
     if (!(frequencies[j] > frequencies[j - 1]))
-      throw std::invalid_argument(fmt::format("characteristic_frequencies: frequencies[{}] = {} Hz <= "
+      throw InputError(fmt::format("characteristic_frequencies: frequencies[{}] = {} Hz <= "
                                               "frequencies[{}] = {} Hz: the grid must be strictly ascending",
                                               j, frequencies[j], j - 1, frequencies[j - 1]));
   const std::size_t n = x.size();
@@ -117,7 +118,7 @@ std::vector<CharacteristicFrequencies> characteristic_frequencies(std::span<cons
   for (std::size_t k = 0; k < times.size(); ++k) {
     const double t = times[k];
     if (!std::isfinite(t) || t < 0.0 || t > t_end)
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "characteristic_frequencies: times[{}] = {:g} s: must lie in [0, {:g}] s (the record)", k, t, t_end));
     column[k] = std::min(static_cast<std::size_t>(std::llround(t * fs)), n - 1);
     CharacteristicFrequencies& r = out[k];

@@ -29,7 +29,7 @@
 /// influence at t_c (f_peak < f_coi(t_c), wavelet.hpp): there the local spectrum
 /// is affected by the ends of the record and the peak is not reliable.
 ///
-/// All functions are pure and throw std::invalid_argument naming the argument and
+/// All functions are pure and throw InputError naming the argument and
 /// its valid range (sizes differ, grid not strictly ascending or not > 0, NaN or
 /// negative power, bad options, t outside the record).
 

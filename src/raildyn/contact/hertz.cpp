@@ -1,4 +1,5 @@
 #include "raildyn/contact/hertz.hpp"
+#include "raildyn/core/error.hpp"
 
 #include <fmt/format.h>
 
@@ -95,7 +96,7 @@ double solve_axis_ratio(double r) {
     hi = lo;
     lo *= 0.5;
     if (lo < 1e-150) {
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "Hertz contact: curvature ratio B/A = {:g} is too extreme to resolve the contact ellipse", r));
     }
   }
@@ -112,18 +113,18 @@ double solve_axis_ratio(double r) {
 
 void check_material(const ElasticMaterial& m, const char* which) {
   if (!(std::isfinite(m.youngs_modulus) && m.youngs_modulus > 0.0)) {
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "Hertz contact: {} Young's modulus E = {:g} Pa: must be finite and > 0", which, m.youngs_modulus));
   }
   if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5)) {
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "Hertz contact: {} Poisson ratio nu = {:g}: must lie in (-1, 0.5)", which, m.poisson_ratio));
   }
 }
 
 void check_c_h(double c_h, const char* func) {
   if (!(std::isfinite(c_h) && c_h > 0.0)) {
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("{}: Hertz constant C_H = {:g} N/m^1.5: must be finite and > 0", func, c_h));
   }
 }
@@ -139,7 +140,7 @@ HertzForce hertz_force(double c_h, double delta) noexcept {
 double hertz_compression(double c_h, double force) {
   check_c_h(c_h, "hertz_compression");
   if (!(std::isfinite(force) && force >= 0.0)) {
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("hertz_compression: force P = {:g} N: must be finite and >= 0", force));
   }
   return std::cbrt((force / c_h) * (force / c_h));
@@ -148,7 +149,7 @@ double hertz_compression(double c_h, double force) {
 double hertz_linear_stiffness(double c_h, double preload) {
   check_c_h(c_h, "hertz_linear_stiffness");
   if (!(std::isfinite(preload) && preload >= 0.0)) {
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("hertz_linear_stiffness: preload P0 = {:g} N: must be finite and >= 0", preload));
   }
   return 1.5 * std::cbrt(c_h * c_h * preload);
@@ -156,7 +157,7 @@ double hertz_linear_stiffness(double c_h, double preload) {
 
 double zhai_contact_constant(double wheel_radius) {
   if (!(std::isfinite(wheel_radius) && wheel_radius > 0.0))
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("zhai_contact_constant: wheel radius R = {:g} m: must be finite and > 0", wheel_radius));
   return 4.57e-8 * std::pow(wheel_radius, -0.149);
 }
@@ -178,7 +179,7 @@ HertzEllipse hertz_ellipse(const HertzGeometry& g, const ElasticMaterial& wheel,
   const double A = 0.5 * (g.wheel_curvature_x + g.rail_curvature_x);
   const double B = 0.5 * (g.wheel_curvature_y + g.rail_curvature_y);
   if (!(std::isfinite(A) && std::isfinite(B) && A > 0.0 && B > 0.0)) {
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "Hertz contact: relative curvatures A = (wheel_x + rail_x)/2 = {:g} 1/m and "
         "B = (wheel_y + rail_y)/2 = {:g} 1/m must both be finite and > 0 "
         "(zero means line contact, negative a non-convex contact)",
@@ -186,7 +187,7 @@ HertzEllipse hertz_ellipse(const HertzGeometry& g, const ElasticMaterial& wheel,
   }
   const double e_star = hertz_contact_modulus(wheel, rail);
   if (!(std::isfinite(force) && force >= 0.0)) {
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("hertz_ellipse: force P = {:g} N: must be finite and >= 0", force));
   }
 

@@ -49,7 +49,7 @@
 /// integrals R_F, R_D, which avoids the cancellation in K − E as e → 0.
 /// Sphere on a flat (A = B = 1/(2R)): C_H = (4/3) E* √R exactly.
 ///
-/// Errors: invalid geometry or material throws std::invalid_argument with a
+/// Errors: invalid geometry or material throws InputError with a
 /// message naming the offending values. The spring-law functions in §1 are on
 /// the time-stepping hot path and do not validate C_H (precondition C_H > 0).
 
@@ -68,19 +68,19 @@ struct HertzForce {
 HertzForce hertz_force(double c_h, double delta) noexcept;
 
 /// Inverse of the Hertz law: compression δ = (P / C_H)^{2/3} [m] for a force
-/// P ≥ 0 [N]. Throws std::invalid_argument if c_h ≤ 0 or force < 0 (or either is not finite).
+/// P ≥ 0 [N]. Throws InputError if c_h ≤ 0 or force < 0 (or either is not finite).
 double hertz_compression(double c_h, double force);
 
 /// Linearised Hertz stiffness about a static preload P0 [N]:
 /// k_H = dP/dδ at δ0 = (P0/C_H)^{2/3}, i.e. k_H = 1.5 C_H^{2/3} P0^{1/3} [N/m].
-/// Throws std::invalid_argument if c_h ≤ 0 or preload < 0 (or either is not finite).
+/// Throws InputError if c_h ≤ 0 or preload < 0 (or either is not finite).
 double hertz_linear_stiffness(double c_h, double preload);
 
 /// Zhai's empirical contact constant for a conical/worn-profile wheel on a rail
 /// (Zhai, *Vehicle–Track Coupled Dynamics*; seed 001 Eq. 1):
 ///   G = 4.57 R^{−0.149} × 10⁻⁸  [m/N^{2/3}],  R = wheel rolling radius [m],
 /// with δ = G P^{2/3}, i.e. P = (δ/G)^{3/2}. Returns G. Throws
-/// std::invalid_argument if radius is not finite and > 0.
+/// InputError if radius is not finite and > 0.
 double zhai_contact_constant(double wheel_radius);
 
 /// Hertz coefficient C_H = G^{−3/2} [N/m^1.5] of Zhai's constant G(R) above.
@@ -111,12 +111,12 @@ struct HertzEllipse {
 };
 
 /// Contact modulus E* [Pa]: 1/E* = (1 − ν1²)/E1 + (1 − ν2²)/E2.
-/// Throws std::invalid_argument if either material is invalid (E ≤ 0 or not
+/// Throws InputError if either material is invalid (E ≤ 0 or not
 /// finite, ν outside the open interval (−1, 0.5)).
 double hertz_contact_modulus(const ElasticMaterial& wheel, const ElasticMaterial& rail);
 
 /// Hertz contact ellipse (a, b, δ) for a normal force P [N] ≥ 0 (P = 0 gives
-/// a = b = δ = 0). Throws std::invalid_argument if A = (wx + rx)/2 or
+/// a = b = δ = 0). Throws InputError if A = (wx + rx)/2 or
 /// B = (wy + ry)/2 is not > 0 (line contact or non-convex contact), if any
 /// curvature is not finite, if the material is invalid, or if force < 0 / not finite.
 HertzEllipse hertz_ellipse(const HertzGeometry& geometry, const ElasticMaterial& wheel,
@@ -129,7 +129,7 @@ double hertz_contact_length(const HertzGeometry& geometry, const ElasticMaterial
                             double force);
 
 /// Hertz constant C_H = P/δ^{3/2} [N/m^1.5] of the elliptical contact (independent of P).
-/// Throws std::invalid_argument if the relative curvatures A = (wx + rx)/2 and
+/// Throws InputError if the relative curvatures A = (wx + rx)/2 and
 /// B = (wy + ry)/2 are not both > 0 (line contact / non-convex), or if the
 /// material is invalid (E ≤ 0, ν outside (−1, 0.5)).
 double hertz_coefficient(const HertzGeometry& geometry, const ElasticMaterial& wheel,

@@ -1,9 +1,16 @@
 #pragma once
 /// @file
-/// Error types of raildyn. Input errors (bad user input) and numerical
-/// failures are distinct so that the CLI can map them to distinct exit codes
-/// (2 for input, 3 for numerical failure) and the Python bindings to
-/// ValueError / RuntimeError. Nothing in the library aborts or asserts on input.
+/// Error types of raildyn, one per kind of failure, so that the CLI maps
+/// exception *types* to exit codes and the Python bindings to exception types:
+///   InputError        anything a user can cause: bad input files, options and
+///                     parameter values, in every layer (exit 2; ValueError);
+///   NumericalError    a numerical failure during a computation (exit 3;
+///                     RuntimeError);
+///   std::logic_error  a programming error (sizes mismatched by the calling
+///                     code, a broken invariant): exit 1, "internal error".
+/// Nothing in the library aborts or asserts on input. The lower layers' input
+/// errors name the quantity, its value and the valid range; the readers that
+/// know the file add file:line:key.
 
 #include <stdexcept>
 #include <string>
@@ -12,9 +19,11 @@ namespace raildyn {
 
 /// Bad user input. The message is complete and user-facing, e.g.
 /// `case.toml:14: track.pad.stiffness = -2e8: must be > 0 [N/m]`.
-class InputError : public std::runtime_error {
+/// It is a std::invalid_argument, so that code that still catches
+/// std::invalid_argument to add context (file, option) catches it too.
+class InputError : public std::invalid_argument {
  public:
-  using std::runtime_error::runtime_error;
+  using std::invalid_argument::invalid_argument;
 };
 
 /// A numerical failure during a run (divergence, Newton non-convergence).

@@ -1,4 +1,5 @@
 #include "raildyn/excitation/contact_filter.hpp"
+#include "raildyn/core/error.hpp"
 
 #include <fmt/format.h>
 
@@ -15,11 +16,11 @@ double moving_average_gain(double wavelength, double length) {
 
 MovingAverage::MovingAverage(std::shared_ptr<const Irregularity> base, double length)
     : base_(std::move(base)), length_(length) {
-  if (!base_) throw std::invalid_argument("contact filter: no irregularity to filter");
+  if (!base_) throw InputError("contact filter: no irregularity to filter");
   if (!(std::isfinite(length) && length > 0))
-    throw std::invalid_argument(fmt::format("contact filter: length {} m must be finite and > 0", length));
+    throw InputError(fmt::format("contact filter: length {} m must be finite and > 0", length));
   if (!base_->integrable())
-    throw std::invalid_argument("contact filter: not available for " + base_->describe());
+    throw InputError("contact filter: not available for " + base_->describe());
 }
 
 double MovingAverage::depth(double x) const {

@@ -26,7 +26,7 @@ double moving_average_gain(double wavelength, double length);
 /// r_b(x) of an integrable irregularity (exact, from its closed-form integral).
 class MovingAverage final : public Irregularity {
  public:
-  /// @throws std::invalid_argument unless length > 0 (finite) and base is
+  /// @throws InputError unless length > 0 (finite) and base is
   /// non-null and integrable().
   MovingAverage(std::shared_ptr<const Irregularity> base, double length);
   double depth(double x) const override;

@@ -1,4 +1,5 @@
 #include "raildyn/excitation/corrugation.hpp"
+#include "raildyn/core/error.hpp"
 
 #include <fmt/format.h>
 
@@ -27,13 +28,13 @@ double int_sin(double m, double c, double u0, double u1) {
 Corrugation::Corrugation(double wavelength, double amplitude, double start, double end, double taper)
     : wavelength_(wavelength), amplitude_(amplitude), start_(start), end_(end), taper_(taper) {
   if (!(std::isfinite(wavelength) && wavelength > 0))
-    throw std::invalid_argument(fmt::format("corrugation: wavelength {} m must be finite and > 0", wavelength));
+    throw InputError(fmt::format("corrugation: wavelength {} m must be finite and > 0", wavelength));
   if (!(std::isfinite(amplitude) && amplitude > 0))
-    throw std::invalid_argument(fmt::format("corrugation: amplitude {} m must be finite and > 0", amplitude));
+    throw InputError(fmt::format("corrugation: amplitude {} m must be finite and > 0", amplitude));
   if (!(std::isfinite(start) && std::isfinite(end) && start < end))
-    throw std::invalid_argument(fmt::format("corrugation: start {} m must be before end {} m", start, end));
+    throw InputError(fmt::format("corrugation: start {} m must be before end {} m", start, end));
   if (!(std::isfinite(taper) && taper >= 0 && 2 * taper <= end - start))
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "corrugation: taper {} m must be >= 0 and at most half the corrugated length {} m", taper, end - start));
 }
 

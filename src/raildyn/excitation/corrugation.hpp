@@ -21,7 +21,7 @@ namespace raildyn {
 
 class Corrugation final : public Irregularity {
  public:
-  /// @throws std::invalid_argument unless wavelength > 0, amplitude > 0,
+  /// @throws InputError unless wavelength > 0, amplitude > 0,
   /// start < end, 0 ≤ taper ≤ (end − start)/2 (all finite).
   Corrugation(double wavelength, double amplitude, double start, double end, double taper = 0);
   double depth(double x) const override;

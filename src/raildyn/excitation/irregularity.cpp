@@ -1,4 +1,5 @@
 #include "raildyn/excitation/irregularity.hpp"
+#include "raildyn/core/error.hpp"
 
 #include <fmt/format.h>
 
@@ -11,8 +12,8 @@ namespace raildyn {
 
 CosineDip::CosineDip(double depth, double length, double start)
     : depth_(depth), length_(length), start_(start) {
-  if (!(depth > 0)) throw std::invalid_argument("cosine dip depth must be > 0");
-  if (!(length > 0)) throw std::invalid_argument("cosine dip length must be > 0");
+  if (!(depth > 0)) throw InputError("cosine dip depth must be > 0");
+  if (!(length > 0)) throw InputError("cosine dip length must be > 0");
 }
 
 double Irregularity::integral(double, double) const {

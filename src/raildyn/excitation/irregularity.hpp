@@ -43,7 +43,7 @@ class Irregularity {
 /// x0 < x < x0 + L, else 0 (SPEC §1.4). Depth A [m] > 0, length L [m] > 0.
 class CosineDip final : public Irregularity {
  public:
-  /// Throws std::invalid_argument unless depth > 0 and length > 0.
+  /// Throws InputError unless depth > 0 and length > 0.
   CosineDip(double depth, double length, double start);
   double depth(double x) const override;
   bool integrable() const override { return true; }

@@ -15,7 +15,7 @@ namespace raildyn {
 
 class MeasuredProfile final : public Irregularity {
  public:
-  /// @throws std::invalid_argument unless x and depth have the same size ≥ 2,
+  /// @throws InputError unless x and depth have the same size ≥ 2,
   /// all values are finite and x is strictly increasing. `name` (e.g. the file)
   /// is used by describe().
   MeasuredProfile(std::vector<double> x, std::vector<double> depth, std::string name = "");

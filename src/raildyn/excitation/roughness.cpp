@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "raildyn/excitation/contact_filter.hpp"
+#include "raildyn/core/error.hpp"
 
 namespace raildyn {
 
@@ -55,31 +56,31 @@ double roughness_band_nominal_wavelength(int k) {
 
 std::vector<std::pair<int, double>> roughness_band_levels(const std::vector<RoughnessBand>& spectrum, double offset,
                                                           double wavelength_min, double wavelength_max) {
-  if (spectrum.empty()) throw std::invalid_argument("roughness spectrum: no bands");
+  if (spectrum.empty()) throw InputError("roughness spectrum: no bands");
   if (!(wavelength_min > 0 && wavelength_min <= wavelength_max && std::isfinite(wavelength_max)))
-    throw std::invalid_argument(fmt::format("roughness: wavelength range [{}, {}] m: need 0 < min <= max",
+    throw InputError(fmt::format("roughness: wavelength range [{}, {}] m: need 0 < min <= max",
                                             wavelength_min, wavelength_max));
   std::map<int, double> listed;
   for (const RoughnessBand& b : spectrum) {
     const auto k = roughness_band_index(b.wavelength);
     if (!k)
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "roughness spectrum: wavelength {} m is not the centre of a one-third-octave band (nearest: {:.4g} m)",
           b.wavelength,
           roughness_band_nominal_wavelength(static_cast<int>(std::round(band_index_real(b.wavelength))))));
     if (!std::isfinite(b.level))
-      throw std::invalid_argument(fmt::format("roughness spectrum: level at {} m is not finite", b.wavelength));
+      throw InputError(fmt::format("roughness spectrum: level at {} m is not finite", b.wavelength));
     if (!listed.emplace(*k, b.level).second)
-      throw std::invalid_argument(fmt::format("roughness spectrum: the band {} m is listed twice", b.wavelength));
+      throw InputError(fmt::format("roughness spectrum: the band {} m is listed twice", b.wavelength));
   }
   // Bands with centres in [λ_min, λ_max]: long wavelength = small k.
   const int k_lo = static_cast<int>(std::ceil(band_index_real(wavelength_max) - kBandSlack));
   const int k_hi = static_cast<int>(std::floor(band_index_real(wavelength_min) + kBandSlack));
   if (k_lo > k_hi)
-    throw std::invalid_argument(fmt::format("roughness: no one-third-octave band centre lies in [{}, {}] m",
+    throw InputError(fmt::format("roughness: no one-third-octave band centre lies in [{}, {}] m",
                                             wavelength_min, wavelength_max));
   if (k_lo < listed.begin()->first || k_hi > listed.rbegin()->first)
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "roughness: the wavelength range [{:.4g}, {:.4g}] m reaches beyond the spectrum, which covers {:.4g} … {:.4g} m",
         roughness_band_nominal_wavelength(k_hi), roughness_band_nominal_wavelength(k_lo),
         roughness_band_nominal_wavelength(listed.rbegin()->first),
@@ -102,8 +103,8 @@ double roughness_phase(std::uint64_t u) { return 2.0 * kPi * static_cast<double>
 
 std::vector<RoughnessComponent> roughness_components(const std::vector<std::pair<int, double>>& levels, int per_band,
                                                      std::uint64_t seed) {
-  if (per_band < 1) throw std::invalid_argument(fmt::format("roughness: per_band = {} must be >= 1", per_band));
-  if (levels.empty()) throw std::invalid_argument("roughness: no bands");
+  if (per_band < 1) throw InputError(fmt::format("roughness: per_band = {} must be >= 1", per_band));
+  if (levels.empty()) throw InputError("roughness: no bands");
   std::vector<std::pair<int, double>> bands = levels;
   std::sort(bands.begin(), bands.end());
   std::mt19937_64 gen(seed);
@@ -134,17 +135,17 @@ double roughness_sum(const std::vector<RoughnessComponent>& components, double x
 Roughness::Roughness(std::vector<RoughnessComponent> components, double start, double end, double grid_begin,
                      double grid_end, double filter_length, std::string label)
     : components_(std::move(components)), start_(start), end_(end), filter_(filter_length), label_(std::move(label)) {
-  if (components_.empty()) throw std::invalid_argument("roughness: no components");
+  if (components_.empty()) throw InputError("roughness: no components");
   if (!(std::isfinite(start) && std::isfinite(end) && start < end))
-    throw std::invalid_argument(fmt::format("roughness: start {} m must be before end {} m", start, end));
+    throw InputError(fmt::format("roughness: start {} m must be before end {} m", start, end));
   if (!(std::isfinite(grid_begin) && std::isfinite(grid_end) && grid_begin <= grid_end))
-    throw std::invalid_argument(fmt::format("roughness: grid [{}, {}] m is not a range", grid_begin, grid_end));
+    throw InputError(fmt::format("roughness: grid [{}, {}] m is not a range", grid_begin, grid_end));
   if (!(std::isfinite(filter_length) && filter_length >= 0))
-    throw std::invalid_argument(fmt::format("roughness: filter length {} m must be >= 0", filter_length));
+    throw InputError(fmt::format("roughness: filter length {} m must be >= 0", filter_length));
   double f_max = 0;
   for (RoughnessComponent& c : components_) {
     if (!(std::isfinite(c.wavenumber) && c.wavenumber > 0 && std::isfinite(c.amplitude) && std::isfinite(c.phase)))
-      throw std::invalid_argument("roughness: a component is not finite (or its wavenumber not > 0)");
+      throw InputError("roughness: a component is not finite (or its wavenumber not > 0)");
     if (filter_ > 0) c.amplitude *= moving_average_gain(1.0 / c.wavenumber, filter_);
     f_max = std::max(f_max, c.wavenumber);
   }

@@ -65,7 +65,7 @@ double roughness_band_nominal_wavelength(int k);
 /// Level of every band k_lo … k_hi (index, L [dB re 1 µm]) whose nominal
 /// centre wavelength lies in [wavelength_min, wavelength_max] (2.3 % slack),
 /// from `spectrum` (any order) plus `offset` [dB]; bands between listed ones
-/// are interpolated linearly in k. @throws std::invalid_argument if a
+/// are interpolated linearly in k. @throws InputError if a
 /// spectrum wavelength is not a band centre, a band is listed twice, no band
 /// lies in the range, or the range reaches beyond the listed bands.
 std::vector<std::pair<int, double>> roughness_band_levels(const std::vector<RoughnessBand>& spectrum, double offset,
@@ -83,7 +83,7 @@ double roughness_phase(std::uint64_t u);
 
 /// The sinusoids of the synthesis above for the bands `levels` (from
 /// roughness_band_levels), `per_band` ≥ 1 per band, phases from `seed`.
-/// @throws std::invalid_argument if per_band < 1 or levels is empty.
+/// @throws InputError if per_band < 1 or levels is empty.
 std::vector<RoughnessComponent> roughness_components(const std::vector<std::pair<int, double>>& levels, int per_band,
                                                      std::uint64_t seed);
 
@@ -97,7 +97,7 @@ double roughness_sum(const std::vector<RoughnessComponent>& components, double x
 /// average (contact filter) of the sum.
 class Roughness final : public Irregularity {
  public:
-  /// @throws std::invalid_argument if components is empty, start ≥ end,
+  /// @throws InputError if components is empty, start ≥ end,
   /// grid_begin > grid_end, filter_length < 0, or a value is not finite.
   Roughness(std::vector<RoughnessComponent> components, double start, double end, double grid_begin, double grid_end,
             double filter_length = 0, std::string label = "");

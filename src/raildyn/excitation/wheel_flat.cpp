@@ -1,4 +1,5 @@
 #include "raildyn/excitation/wheel_flat.hpp"
+#include "raildyn/core/error.hpp"
 
 #include <fmt/format.h>
 
@@ -14,7 +15,7 @@ constexpr double kPi = std::numbers::pi;
 
 void check_radius(double radius) {
   if (!(std::isfinite(radius) && radius > 0))
-    throw std::invalid_argument(fmt::format("wheel flat: radius R = {} m must be finite and > 0", radius));
+    throw InputError(fmt::format("wheel flat: radius R = {} m must be finite and > 0", radius));
 }
 
 }  // namespace
@@ -22,7 +23,7 @@ void check_radius(double radius) {
 double chordal_flat_depth(double length, double radius) {
   check_radius(radius);
   if (!(length > 0 && length < 2 * radius))
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("chordal wheel flat: length l = {} m must be > 0 and < 2R = {} m", length, 2 * radius));
   // R − √(R² − l²/4) written without cancellation: (l²/4) / (R + √(R² − l²/4)).
   const double q = 0.25 * length * length;
@@ -36,9 +37,9 @@ WheelFlat WheelFlat::chordal(double length, double radius, double phase) {
 WheelFlat WheelFlat::rounded(double length, double depth, double radius, double phase) {
   check_radius(radius);
   if (!(depth > 0 && std::isfinite(depth)))
-    throw std::invalid_argument(fmt::format("rounded wheel flat: depth d = {} m must be finite and > 0", depth));
+    throw InputError(fmt::format("rounded wheel flat: depth d = {} m must be finite and > 0", depth));
   if (!(length > 0 && length < 2 * kPi * radius))
-    throw std::invalid_argument(fmt::format(
+    throw InputError(fmt::format(
         "rounded wheel flat: length l = {} m must be > 0 and shorter than the circumference 2πR = {} m", length,
         2 * kPi * radius));
   return WheelFlat(WheelFlatShape::rounded, length, depth, radius, phase);
@@ -47,7 +48,7 @@ WheelFlat WheelFlat::rounded(double length, double depth, double radius, double 
 WheelFlat::WheelFlat(WheelFlatShape shape, double length, double depth, double radius, double phase)
     : shape_(shape), length_(length), depth_(depth), radius_(radius), phase_(phase),
       circumference_(2 * kPi * radius) {
-  if (!std::isfinite(phase)) throw std::invalid_argument("wheel flat: the phase must be finite");
+  if (!std::isfinite(phase)) throw InputError("wheel flat: the phase must be finite");
   if (shape == WheelFlatShape::chordal) {
     alpha_ = std::asin(0.5 * length / radius);
     extent_ = 2 * radius * alpha_;

@@ -26,6 +26,7 @@
 
 #include <string>
 
+#include "raildyn/core/names.hpp"
 #include "raildyn/excitation/irregularity.hpp"
 
 namespace raildyn {
@@ -35,18 +36,25 @@ enum class WheelFlatShape {
   rounded,  ///< worn flat: cosine profile of given length and depth
 };
 
+/// Input names ([[irregularity]] shape, docs/input.md §4.6).
+template <>
+struct EnumNames<WheelFlatShape> {
+  static constexpr std::array<NamedValue<WheelFlatShape>, 2> table{
+      {{WheelFlatShape::chordal, "chordal"}, {WheelFlatShape::rounded, "rounded"}}};
+};
+
 /// Depth d = R − √(R² − l²/4) [m] of a chordal flat of chord length l [m] on a
-/// wheel of radius R [m] (≈ l²/8R). @throws std::invalid_argument unless 0 < l < 2R.
+/// wheel of radius R [m] (≈ l²/8R). @throws InputError unless 0 < l < 2R.
 double chordal_flat_depth(double length, double radius);
 
 class WheelFlat final : public Irregularity {
  public:
   /// New (chordal) flat of chord length `length` [m] on a wheel of rolling
   /// radius `radius` [m]; `phase` s_f [m] (any real). @throws
-  /// std::invalid_argument unless 0 < length < 2·radius (and finite values).
+  /// InputError unless 0 < length < 2·radius (and finite values).
   static WheelFlat chordal(double length, double radius, double phase);
   /// Rounded flat of arc length `length` [m] and depth `depth` [m]. @throws
-  /// std::invalid_argument unless depth > 0, 0 < length < 2π·radius.
+  /// InputError unless depth > 0, 0 < length < 2π·radius.
   static WheelFlat rounded(double length, double depth, double radius, double phase);
 
   /// r(s) [m] at the rolled distance s [m].

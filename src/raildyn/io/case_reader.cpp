@@ -8,6 +8,7 @@
 #include "raildyn/io/case_sections.hpp"
 #include "raildyn/io/hdf5_writer.hpp"
 #include "raildyn/solver/decay_rate.hpp"
+#include "raildyn/track/mesh_resolution.hpp"
 
 namespace raildyn {
 
@@ -166,8 +167,7 @@ void read_postprocess(Table& t, CaseSpec& c) {
 
 void read_output(Table& t, CaseSpec& c) {
   t.keys({"format", "every", "probe"});
-  const std::string format = t.choice("format", {"csv", "hdf5"}, "csv");
-  c.output.format = format == "hdf5" ? OutputSpec::Format::hdf5 : OutputSpec::Format::csv;
+  c.output.format = t.enum_choice("format", std::optional(OutputSpec::Format::csv));
   if (c.output.format == OutputSpec::Format::hdf5 && !hdf5_available())
     t.fail("format", "this raildyn was built without HDF5 (install libhdf5-dev and rebuild); use \"csv\"");
   c.output.every = static_cast<int>(t.integer_or("every", 1, 1, 1000000000));
@@ -184,8 +184,7 @@ void read_output(Table& t, CaseSpec& c) {
     if (!names.insert(s.name).second) p.fail("name", "is used by another probe");
     if (c.output.format == OutputSpec::Format::hdf5 && s.name.find('/') != std::string::npos)
       p.fail("name", "must not contain '/' with output.format = \"hdf5\" (it separates HDF5 groups)");
-    const std::string on = p.choice("on", {"rail", "sleeper", "ballast"}, "rail");
-    s.target = on == "rail" ? ProbeTarget::rail : on == "sleeper" ? ProbeTarget::sleeper : ProbeTarget::ballast;
+    s.target = p.enum_choice("on", std::optional(ProbeTarget::rail));
     s.x = p.quantity("x", dim::length, Check::non_negative);
     if (c.window.moving)
       p.fail("x", "probes at a fixed x are not available with solver.window = \"moving\" (the track moves with the "
@@ -194,11 +193,7 @@ void read_output(Table& t, CaseSpec& c) {
       p.fail("x", fmt::format("must lie on the rail [0, {:.6g}] m", c.track.length));
     if (s.target == ProbeTarget::ballast && c.track.supports.front().ballast_mass == 0)
       p.fail("on", "the track has no ballast mass (track.ballast.mass)");
-    s.quantities.clear();
-    for (const auto& q : p.choices("quantities", {"displacement", "velocity", "acceleration"}, {"displacement"}))
-      s.quantities.push_back(q == "displacement" ? ProbeQuantity::displacement
-                             : q == "velocity"   ? ProbeQuantity::velocity
-                                                 : ProbeQuantity::acceleration);
+    s.quantities = p.enum_choices("quantities", std::vector{ProbeQuantity::displacement});
     p.finish();
     c.output.probes.push_back(s);
   }
@@ -208,10 +203,6 @@ void read_output(Table& t, CaseSpec& c) {
 // ---------------------------------------------------------------------------
 // [receptance] (raildyn receptance; docs/input.md §8)
 
-/// Smallest number of rail elements per bending wavelength at f_max below
-/// which a receptance case is rejected, and below which a note is given.
-constexpr double kMinElementsPerWavelength = 4.0;
-constexpr double kGoodElementsPerWavelength = 6.0;
 // The wheel must cross an irregularity feature (dip, flat, wavelength) in at
 // least this many time steps (time_step_warnings).
 constexpr double kStepsPerFeature = 10.0;
@@ -314,7 +305,7 @@ void read_decay(Table& t, const TrackSpec& tr, ReceptanceSpec& r) {
   if (d.infinite) {
     try {
       (void)periodic_cell(tr);
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
       t.fail("decay_track", fmt::format("the infinite track continues [track] periodically, which needs identical, "
                                         "equally spaced sleepers: {}",
                                         e.what()));
@@ -363,10 +354,7 @@ void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std
           "peak_prominence", "decay_rate", "decay_positions", "decay_at", "decay_f_min", "decay_f_max",
           "decay_track", "decay_per_band", "decay_hammer_time_step", "decay_hammer_duration", "support_stiffness", "rail"});
   r.quantities.clear();
-  for (const auto& q : t.choices("quantity", {"receptance", "mobility", "accelerance"}, {"receptance"}))
-    r.quantities.push_back(q == "receptance" ? FrfQuantity::receptance
-                           : q == "mobility" ? FrfQuantity::mobility
-                                             : FrfQuantity::accelerance);
+  r.quantities = t.enum_choices("quantity", std::vector{FrfQuantity::receptance});
   FrequencyGrid& g = r.grid;
   g.f_min = t.quantity("f_min", dim::frequency, Check::non_negative);
   g.f_max = t.quantity("f_max", dim::frequency);
@@ -381,7 +369,7 @@ void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std
   if (r.infinite) {
     try {
       (void)periodic_cell(tr);
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
       t.fail("rail", fmt::format("the infinite track continues [track] periodically, which needs identical, "
                                  "equally spaced sleepers: {}",
                                  e.what()));
@@ -422,7 +410,7 @@ void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std
                               "there and every FRF of this point is zero; use track.ends = \"free\" for a rail end "
                               "at a joint",
                               pt.x, left ? "left" : "right",
-                              (left ? tr.left_end : tr.right_end) == RailEnd::clamped ? "clamped" : "pinned"));
+                              name_of(left ? tr.left_end : tr.right_end)));
     p.finish();
     names.push_back(pt.name);
     r.points.push_back(pt);
@@ -444,52 +432,27 @@ void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std
     for (const auto& q : resp)
       if (!direct || e == q) r.pairs.push_back({index_of(e), index_of(q)});
 
-  // The mesh must resolve the bending wave of the rail at f_max.
-  // From the mesh segments alone: assembling a Track here for every trial
-  // elements_per_bay made a large valid case take seconds to load (found by fuzzing).
-  const RailMeshSegments mesh(tr);
-  const double element = mesh.longest_element(tr.elements_per_bay);
-  const double per_wave = rail_bending_wavelength(tr, g.f_max) / element;
-  if (per_wave < kGoodElementsPerWavelength) {
-    // Highest frequency with enough elements per wavelength (the wavelength falls with f).
-    auto f_limit = [&](double need) {
-      double lo = 0, hi = g.f_max;
-      for (int i = 0; i < 60; ++i) {
-        const double mid = 0.5 * (lo + hi);
-        (mid > 0 && rail_bending_wavelength(tr, mid) / element < need ? hi : lo) = mid;
-      }
-      return lo;
-    };
-    // Smallest elements_per_bay that gives `need` elements per wavelength at f_max.
-    auto epb_for = [&](double need) {
-      // start a little below the estimate ℓ ∝ 1/elements_per_bay
-      int epb = std::clamp(static_cast<int>(0.8 * tr.elements_per_bay * need / per_wave), tr.elements_per_bay, 1000);
-      auto enough = [&] { return rail_bending_wavelength(tr, g.f_max) / mesh.longest_element(epb) >= need; };
-      while (epb < 1000 && !enough()) ++epb;
-      return enough() ? epb : 1001;  // 1001: not even the largest allowed mesh
-    };
-    const int epb_needed = epb_for(kGoodElementsPerWavelength);
-    const int epb_min = per_wave < kMinElementsPerWavelength ? epb_for(kMinElementsPerWavelength) : 0;
-    if (per_wave < kMinElementsPerWavelength && epb_min > 1000)
+  // The mesh must resolve the bending wave of the rail at f_max (track/mesh_resolution.hpp).
+  const MeshResolution m = mesh_resolution(tr, g.f_max);
+  if (!m.accurate()) {
+    if (!m.resolved() && m.elements_per_bay_min > 1000)
       t.fail("f_max", fmt::format("the rail mesh cannot resolve this frequency: the bending wavelength at f_max is "
                                   "{:.3g} m, shorter than {:g} elements even with the largest track.elements_per_bay "
                                   "(1000); lower f_max to at most {:.0f} Hz for this mesh",
-                                  rail_bending_wavelength(tr, g.f_max), kMinElementsPerWavelength,
-                                  std::floor(f_limit(kMinElementsPerWavelength))));
-    if (per_wave < kMinElementsPerWavelength)
+                                  m.wavelength, kMinElementsPerWavelength, std::floor(m.f_min)));
+    if (!m.resolved())
       t.fail("f_max", fmt::format("the rail mesh cannot resolve this frequency: the bending wavelength at f_max is "
                                   "{:.3g} m, only {:.3g} elements of {:.3g} m (at least {:g} are needed, {:g} for a "
                                   "few % accuracy); raise track.elements_per_bay to at least {} ({} for {:g} per "
                                   "wavelength) or lower f_max to at most {:.0f} Hz",
-                                  rail_bending_wavelength(tr, g.f_max), per_wave, element,
-                                  kMinElementsPerWavelength, kGoodElementsPerWavelength, epb_min, epb_needed,
-                                  kGoodElementsPerWavelength, std::floor(f_limit(kMinElementsPerWavelength))));
+                                  m.wavelength, m.per_wave, m.element, kMinElementsPerWavelength,
+                                  kGoodElementsPerWavelength, m.elements_per_bay_min, m.elements_per_bay_good,
+                                  kGoodElementsPerWavelength, std::floor(m.f_min)));
     notes.push_back(fmt::format("receptance.f_max = {:.6g} Hz: the rail bending wavelength there is {:.3g} m, {:.3g} "
                                 "rail elements; above about {:.0f} Hz (fewer than 6 elements per wavelength) the FRFs "
                                 "may be off by several % up to about 20 %; track.elements_per_bay = {} would give 6 "
                                 "at f_max",
-                                g.f_max, rail_bending_wavelength(tr, g.f_max), per_wave,
-                                std::floor(f_limit(kGoodElementsPerWavelength)), epb_needed));
+                                g.f_max, m.wavelength, m.per_wave, std::floor(m.f_good), m.elements_per_bay_good));
   }
   read_decay(t, tr, r);
   t.finish();

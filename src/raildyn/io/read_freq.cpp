@@ -6,17 +6,13 @@
 #include "raildyn/io/case_sections.hpp"
 #include "raildyn/io/freq_command.hpp"
 #include "raildyn/solver/periodic_track.hpp"
+#include "raildyn/track/mesh_resolution.hpp"
 
 namespace raildyn {
 
 namespace reader {
 
 namespace {
-
-/// Smallest number of rail elements per bending wavelength at f_max (below:
-/// rejected) and the number below which a note is given (as for receptance).
-constexpr double kMinElementsPerWavelength = 4.0;
-constexpr double kGoodElementsPerWavelength = 6.0;
 
 /// x of "sleeper K" (K = 1 … number of sleepers) or "midspan K" (between
 /// sleepers K and K+1), as in [[receptance.point]].
@@ -47,12 +43,11 @@ void read_freq(Table& t, const CaseSpec& c, FreqSpec& f, std::vector<std::string
   if (!(g.f_min < g.f_max)) t.fail("f_min", fmt::format("must be below f_max = {:.6g} Hz", g.f_max));
   g.count = static_cast<int>(t.integer_or("count", 1000, 2, 1000000));
   g.logarithmic = t.choice("spacing", {"linear", "log"}, "linear") == "log";
-  f.rail = t.choice("rail", {"infinite", "finite"}, "infinite") == "finite" ? RailRepresentation::finite
-                                                                             : RailRepresentation::infinite;
+  f.rail = t.enum_choice("rail", std::optional(RailRepresentation::infinite));
   if (f.rail == RailRepresentation::infinite) {
     try {
       (void)periodic_cell(tr);
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
       t.fail("rail", fmt::format("the infinite rail continues [track] periodically, which needs identical, equally "
                                  "spaced sleepers: {}; use rail = \"finite\"",
                                  e.what()));

@@ -31,29 +31,6 @@ std::string resolve_path(const std::string& file, const std::string& case_file) 
   return (std::filesystem::path(case_file).parent_path() / p).lexically_normal().string();
 }
 
-/// Line numbers (1-based) of the data rows of a CSV file read by
-/// read_signal_csv: the rows after the header (first line that is neither
-/// empty nor a '#' comment), empty lines skipped — the same rule as the reader.
-std::vector<long> data_lines(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::vector<long> out;
-  std::string line;
-  long n = 0;
-  bool header = false;
-  while (std::getline(in, line)) {
-    ++n;
-    const auto a = line.find_first_not_of(" \t\r");
-    if (a == std::string::npos) continue;
-    if (!header) {
-      if (line[a] == '#') continue;
-      header = true;
-      continue;
-    }
-    out.push_back(n);
-  }
-  return out;
-}
-
 /// contact_filter = "none" (default) | "hertz" | a length such as "12 mm".
 ContactFilterSpec read_filter(Table& t, const CaseSpec& c, std::vector<std::string>& notes, const std::string& what) {
   ContactFilterSpec f;
@@ -122,7 +99,7 @@ void read_cosine_dip(Table& t, CaseSpec& c, const std::string& what) {
 void read_wheel_flat(Table& t, CaseSpec& c, double radius, Table& wheel_where, const std::string& what) {
   t.keys({"shape", "length", "depth", "wheel", "start"});
   WheelFlatSpec f;
-  f.shape = t.choice("shape", {"chordal", "rounded"}) == "chordal" ? WheelFlatShape::chordal : WheelFlatShape::rounded;
+  f.shape = t.enum_choice<WheelFlatShape>("shape");
   if (!(radius > 0))
     throw InputError(fmt::format("{}[vehicle.wheel]: missing key 'radius' (the wheel rolling radius [m], e.g. "
                                  "\"0.44 m\"), needed by the wheel flat {} (it recurs every 2πR)",
@@ -207,7 +184,7 @@ std::vector<RoughnessBand> read_spectrum_file(const std::string& path) {
   const SignalTable table = read_signal_csv(path, {"wavelength_m", "level_dB"});
   const auto& wl = table.column("wavelength_m");
   const auto& level = table.column("level_dB");
-  const std::vector<long> lines = data_lines(path);
+  const std::vector<long>& lines = table.lines;
   std::vector<RoughnessBand> out;
   for (std::size_t i = 0; i < wl.size(); ++i) {
     const long line = i < lines.size() ? lines[i] : 0;
@@ -278,7 +255,7 @@ void read_roughness(Table& t, CaseSpec& c, const std::string& case_file, const s
   std::vector<std::pair<int, double>> levels;
   try {
     levels = roughness_band_levels(s.spectrum, s.offset, s.wavelength_min, s.wavelength_max);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     t.fail(t.has("wavelength_min") ? "wavelength_min" : t.has("wavelength_max") ? "wavelength_max" : "type", e.what());
   }
   double ms = 0;
@@ -314,7 +291,7 @@ void read_profile(Table& t, CaseSpec& c, const std::string& case_file, const std
   }
   s.x = table.column(x_col);
   const auto& h = table.column(h_col);
-  const std::vector<long> lines = data_lines(path);
+  const std::vector<long>& lines = table.lines;
   auto line = [&](std::size_t i) { return i < lines.size() ? lines[i] : 0L; };
   if (s.x.size() < 2) throw InputError(fmt::format("{}: a profile needs at least 2 rows, got {}", path, s.x.size()));
   for (std::size_t i = 1; i < s.x.size(); ++i) {

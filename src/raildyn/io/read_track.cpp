@@ -28,16 +28,12 @@ void read_track(Table& t, CaseSpec& c) {
   const long bays = t.integer("bays", 1, 100000);
   const double spacing = t.quantity("spacing", dim::length);
   tr.elements_per_bay = static_cast<int>(t.integer_or("elements_per_bay", 6, 1, 1000));
-  const std::string ends = t.choice("ends", {"clamped", "pinned", "free"}, "clamped");
-  tr.left_end = tr.right_end = ends == "clamped" ? RailEnd::clamped
-                               : ends == "pinned" ? RailEnd::pinned
-                                                  : RailEnd::free;
+  tr.left_end = tr.right_end = t.enum_choice("ends", std::optional(RailEnd::clamped));
   tr.length = bays * spacing;
 
   Table rail = t.table("rail");
   rail.keys({"model", "bending_stiffness", "mass_per_length", "shear_stiffness", "rotary_inertia"});
-  const std::string model = rail.choice("model", {"euler", "timoshenko"});
-  tr.rail_model = model == "euler" ? RailModel::euler_bernoulli : RailModel::timoshenko;
+  tr.rail_model = rail.enum_choice<RailModel>("model");
   tr.section.bending_stiffness = rail.quantity("bending_stiffness", dim::bending_stiffness);
   tr.section.mass_per_length = rail.quantity("mass_per_length", dim::mass_per_length);
   if (tr.rail_model == RailModel::timoshenko) {
@@ -54,12 +50,12 @@ void read_track(Table& t, CaseSpec& c) {
   SupportSpec s;
   Table pad = t.table("pad");
   // The valid keys listed in messages are those of the chosen model.
-  const std::string pad_model = pad.choice("model", {"kelvin", "three_parameter"}, "kelvin");
-  if (pad_model == "kelvin")
+  const PadModel pad_model = pad.enum_choice("model", std::optional(PadModel::kelvin));
+  if (pad_model == PadModel::kelvin)
     pad.keys({"stiffness", "damping"});
   else
     pad.keys({"model", "stiffness_1", "stiffness_2", "damping"});
-  if (pad_model == "kelvin") {
+  if (pad_model == PadModel::kelvin) {
     reject_other_model(pad, {"stiffness_1", "stiffness_2"}, "the Kelvin pad (model = \"kelvin\")",
                        "stiffness, damping", "model = \"three_parameter\" (stiffness_1, stiffness_2, damping)");
     s.pad = read_kelvin(pad);
@@ -78,13 +74,13 @@ void read_track(Table& t, CaseSpec& c) {
   s.sleeper_mass = sleeper.quantity("mass", dim::mass);
   sleeper.finish();
   Table ballast = t.table("ballast");
-  const std::string ballast_model = ballast.choice("model", {"kelvin", "four_parameter"}, "kelvin");
-  if (ballast_model == "kelvin")
+  const BallastModel ballast_model = ballast.enum_choice("model", std::optional(BallastModel::kelvin));
+  if (ballast_model == BallastModel::kelvin)
     ballast.keys({"stiffness", "damping", "mass", "shear_stiffness", "shear_damping"});
   else
     ballast.keys({"model", "stiffness_1", "damping_1", "stiffness_2", "damping_2", "mass", "shear_stiffness",
                   "shear_damping"});
-  if (ballast_model == "kelvin") {
+  if (ballast_model == BallastModel::kelvin) {
     reject_other_model(ballast, {"stiffness_1", "damping_1", "stiffness_2", "damping_2"},
                        "the Kelvin ballast (model = \"kelvin\")", "stiffness, damping",
                        "model = \"four_parameter\" (stiffness_1, damping_1, stiffness_2, damping_2)");

@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "raildyn/contact/hertz.hpp"
-#include "raildyn/vehicle/modal_wheelset.hpp"
+#include "raildyn/io/csv.hpp"
 
 namespace raildyn::reader {
 
@@ -193,7 +193,7 @@ void read_contact(Table& t, CaseSpec& c, double wheel_radius, Table& vehicle_whe
   k.wheel_material = k.rail_material = ElasticMaterial{e, nu};
   try {
     k.coefficient = hertz_coefficient(k.geometry, k.wheel_material, k.rail_material);
-  } catch (const std::invalid_argument& ex) {
+  } catch (const InputError& ex) {
     throw InputError(fmt::format("{}[contact]: {}", t.where(), ex.what()));
   }
   t.finish();

@@ -10,31 +10,10 @@
 #include <sstream>
 
 #include "raildyn/core/error.hpp"
+#include "raildyn/io/csv.hpp"
 
 namespace raildyn {
 
-namespace {
-
-std::string trim(const std::string& s) {
-  const auto a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return "";
-  const auto b = s.find_last_not_of(" \t\r");
-  return s.substr(a, b - a + 1);
-}
-
-std::vector<std::string> split(const std::string& line, char sep) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (true) {
-    const auto p = line.find(sep, start);
-    out.push_back(trim(line.substr(start, p == std::string::npos ? std::string::npos : p - start)));
-    if (p == std::string::npos) break;
-    start = p + 1;
-  }
-  return out;
-}
-
-}  // namespace
 
 std::size_t SignalTable::index(const std::string& name) const {
   for (std::size_t k = 0; k < names.size(); ++k)
@@ -43,14 +22,7 @@ std::size_t SignalTable::index(const std::string& name) const {
 }
 
 SignalTable read_signal_csv(const std::string& path, const std::vector<std::string>& wanted) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(fmt::format("{}: is a folder; expected a CSV signal file", path));
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(fmt::format("{}: cannot open the signal file", path));
-  std::stringstream buf;
-  buf << file.rdbuf();
-  return parse_signal_csv(buf.str(), path, wanted);
+  return parse_signal_csv(read_data_file(path, "a CSV signal file", "the signal file"), path, wanted);
 }
 
 SignalTable parse_signal_csv(const std::string& text, const std::string& path, const std::vector<std::string>& wanted) {
@@ -63,10 +35,10 @@ SignalTable parse_signal_csv(const std::string& text, const std::string& path, c
   // Header: the first line that is not empty and not a comment.
   while (std::getline(in, line)) {
     ++lineno;
-    const std::string s = trim(line);
+    const std::string s = csv_trim(line);
     if (s.empty() || s[0] == '#') continue;
-    if (s.find(',') == std::string::npos) sep = s.find(';') != std::string::npos ? ';' : (s.find('\t') != std::string::npos ? '\t' : ',');
-    t.names = split(s, sep);
+    sep = csv_separator(s);
+    t.names = csv_split(s, sep);
     break;
   }
   if (t.names.empty()) throw InputError(fmt::format("{}: no header row (column names) found", path));
@@ -82,20 +54,20 @@ SignalTable parse_signal_csv(const std::string& text, const std::string& path, c
   std::vector<std::vector<double>> cols(t.names.size());
   while (std::getline(in, line)) {
     ++lineno;
-    const std::string s = trim(line);
+    const std::string s = csv_trim(line);
     if (s.empty()) continue;
-    const auto cells = split(s, sep);
+    const auto cells = csv_split(s, sep);
     if (cells.size() != t.names.size())
       throw InputError(fmt::format("{}:{}: {} cells, expected {} (one per header column)", path, lineno,
                                    cells.size(), t.names.size()));
     for (std::size_t k : pick) {
       const std::string& c = cells[k];
       double v = 0;
-      auto [p, ec] = std::from_chars(c.data(), c.data() + c.size(), v);
-      if (c.empty() || ec != std::errc() || p != c.data() + c.size() || !std::isfinite(v))
+      if (csv_number(c, v) != CsvNumber::ok)
         throw InputError(fmt::format("{}:{}: column '{}': '{}' is not a finite number", path, lineno, t.names[k], c));
       cols[k].push_back(v);
     }
+    t.lines.push_back(lineno);
   }
   t.columns = std::move(cols);
   if (!pick.empty() && t.columns[pick[0]].empty()) throw InputError(fmt::format("{}: no data rows", path));

@@ -1,7 +1,9 @@
 #pragma once
 /// @file
 /// Reading signals from CSV files — raildyn's own time series or measured
-/// data (axle-box, rail accelerometers, instrumented wheelsets).
+/// data (axle-box, rail accelerometers, instrumented wheelsets), measured rail
+/// profiles and roughness spectra — as named columns, with the one CSV
+/// reader of io/csv.hpp.
 ///
 /// Format: one header row of column names, then rows of numbers separated by
 /// commas (or semicolons, or tabs: the separator of the header row is used),
@@ -17,6 +19,7 @@ namespace raildyn {
 struct SignalTable {
   std::vector<std::string> names;            ///< header
   std::vector<std::vector<double>> columns;  ///< columns[k][row]
+  std::vector<long> lines;                   ///< line number (1-based) in the file of each data row
   /// Index of the column `name`. @throws InputError listing the available names.
   std::size_t index(const std::string& name) const;
   const std::vector<double>& column(const std::string& name) const { return columns[index(name)]; }

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "raildyn/core/error.hpp"
+#include "raildyn/core/names.hpp"
 #include "raildyn/core/units.hpp"
 
 namespace raildyn::reader {
@@ -123,21 +124,8 @@ inline std::string show(const toml::node& n) {
   return "(date/time)";
 }
 
-/// Edit distance, for "did you mean".
-inline std::size_t distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> d(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t prev = d[0];
-    d[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t cur = d[j];
-      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] != b[j - 1])});
-      prev = cur;
-    }
-  }
-  return d[b.size()];
-}
+/// Edit distance, for "did you mean" (core/names.hpp).
+inline std::size_t distance(const std::string& a, const std::string& b) { return edit_distance(a, b); }
 
 enum class Check { any, positive, non_negative };
 
@@ -360,6 +348,15 @@ class Table {
     return *v;
   }
 
+  /// One of the names of enum E (its EnumNames table, core/names.hpp), as
+  /// choice(): the error lists the names in the table's order.
+  template <class E>
+  E enum_choice(const std::string& key, std::optional<E> fallback = std::nullopt) {
+    std::optional<std::string> fallback_name;
+    if (fallback) fallback_name = std::string(name_of(*fallback));
+    return *find_name<E>(choice(key, enum_names<E>(), fallback_name));
+  }
+
   /// A sub-table; nullopt if absent and not required.
   std::optional<Table> table_opt(const std::string& key) {
     const toml::node* n = t_.get(key);
@@ -423,6 +420,17 @@ class Table {
     echo_at(key) = out;
     return out;
   }
+
+  /// choices() with the names of enum E.
+  template <class E>
+  std::vector<E> enum_choices(const std::string& key, const std::vector<E>& fallback) {
+    std::vector<std::string> fallback_names;
+    for (E e : fallback) fallback_names.emplace_back(name_of(e));
+    std::vector<E> out;
+    for (const std::string& n : choices(key, enum_names<E>(), fallback_names)) out.push_back(*find_name<E>(n));
+    return out;
+  }
+
 
   /// Throws for keys that were never read.
   void finish() const {

@@ -21,8 +21,7 @@
 #include "raildyn/analysis/spectrum.hpp"
 #include "raildyn/analysis/wavelet_peaks.hpp"
 #include "raildyn/contact/hertz.hpp"
-#include "raildyn/excitation/roughness.hpp"
-#include "raildyn/excitation/wheel_flat.hpp"
+#include "raildyn/excitation/irregularity_spec.hpp"
 #include "raildyn/solver/coupled_model.hpp"
 #include "raildyn/solver/newmark.hpp"
 
@@ -37,73 +36,21 @@ struct ContactSpec {
   ElasticMaterial rail_material{210e9, 0.3};
 };
 
-// --- Irregularities (docs/theory.md §3, docs/input.md §4.6) ---------------
-
-/// Contact filter of a rail irregularity (seed 002 §5): moving average over b.
-struct ContactFilterSpec {
-  enum class Kind {
-    none,    ///< raw profile
-    hertz,   ///< b = Hertz contact length 2a_x of each wheel under its static load
-    length,  ///< b = `length`
-  };
-  Kind kind = Kind::none;
-  double length = 0;  ///< b [m] for Kind::length
-};
-
-/// Cosine dip r = (A/2)(1 − cos(2π(x − x0)/L)), x0 < x < x0 + L.
-struct CosineDipSpec {
-  double depth = 0;   ///< A [m]
-  double length = 0;  ///< L [m]
-  double start = 0;   ///< x0 [m]
-  ContactFilterSpec filter{};
-};
-
-/// Wheel flat on one wheel (WheelFlat), met every revolution.
-struct WheelFlatSpec {
-  WheelFlatShape shape = WheelFlatShape::rounded;
-  double length = 0;  ///< l [m]: chord (chordal) or arc length (rounded)
-  double depth = 0;   ///< d [m] (rounded: given; chordal: unused, follows from l and R)
-  double radius = 0;  ///< R [m], wheel rolling radius (period 2πR)
-  int wheel = 0;      ///< index into vehicle.wheels
-  /// A rail position x [m] at which the flat's leading edge reaches the
-  /// contact point; the flat also does at x + n·2πR for every integer n.
-  double start = 0;
-};
-
-/// Sinusoidal corrugation r = a w(x) sin(2π(x − start)/λ) on [start, end].
-struct CorrugationSpec {
-  double wavelength = 0;  ///< λ [m]
-  double amplitude = 0;   ///< a [m], PEAK (half of peak-to-peak)
-  double start = 0, end = 0;  ///< [m]
-  double taper = 0;       ///< T [m], cosine ramps at both ends
-  ContactFilterSpec filter{};
-};
-
-/// Random roughness from a one-third-octave level spectrum (Roughness).
-struct RoughnessSpec {
-  std::string source;                  ///< "iso3095", "table" or the CSV file (for messages)
-  std::vector<RoughnessBand> spectrum; ///< band levels [dB re 1 µm]
-  double offset = 0;                   ///< [dB] added to every level
-  double wavelength_min = 0, wavelength_max = 0;  ///< [m] bands generated
-  int per_band = 20;                   ///< sinusoids per band
-  std::uint64_t seed = 1;
-  double start = 0, end = 0;           ///< [m] stretch with roughness
-  ContactFilterSpec filter{};
-};
-
-/// Measured rail profile (MeasuredProfile).
-struct ProfileSpec {
-  std::string file;              ///< for messages
-  std::vector<double> x;         ///< [m], increasing
-  std::vector<double> depth;     ///< r = −height [m]
-  ContactFilterSpec filter{};
-};
-
-using IrregularitySpec =
-    std::variant<CosineDipSpec, WheelFlatSpec, CorrugationSpec, RoughnessSpec, ProfileSpec>;
-
 enum class ProbeTarget { rail, sleeper, ballast };
 enum class ProbeQuantity { displacement, velocity, acceleration };
+
+/// Input names ([[output.probe]] on, quantities; docs/input.md).
+template <>
+struct EnumNames<ProbeTarget> {
+  static constexpr std::array<NamedValue<ProbeTarget>, 3> table{
+      {{ProbeTarget::rail, "rail"}, {ProbeTarget::sleeper, "sleeper"}, {ProbeTarget::ballast, "ballast"}}};
+};
+template <>
+struct EnumNames<ProbeQuantity> {
+  static constexpr std::array<NamedValue<ProbeQuantity>, 3> table{{{ProbeQuantity::displacement, "displacement"},
+                                                                    {ProbeQuantity::velocity, "velocity"},
+                                                                    {ProbeQuantity::acceleration, "acceleration"}}};
+};
 
 /// A response channel: the rail at x, or the sleeper / ballast mass nearest to x.
 struct ProbeSpec {
@@ -119,6 +66,13 @@ struct OutputSpec {
   Format format = Format::csv;
   int every = 1;  ///< record every n-th step (extremes use all steps)
   std::vector<ProbeSpec> probes;
+};
+
+/// Input names (output.format).
+template <>
+struct EnumNames<OutputSpec::Format> {
+  static constexpr std::array<NamedValue<OutputSpec::Format>, 2> table{
+      {{OutputSpec::Format::csv, "csv"}, {OutputSpec::Format::hdf5, "hdf5"}}};
 };
 
 /// Post-processing of each wheel's contact force at the full time-step rate
@@ -183,7 +137,7 @@ inline double rail_end(const CaseSpec& c) {
   return c.window.moving ? std::numeric_limits<double>::infinity() : c.track.length;
 }
 
-/// Builds the coupled model. @throws InputError (via std::invalid_argument
+/// Builds the coupled model. @throws InputError (via InputError
 /// from the components) for non-physical data.
 CoupledModel assemble(const CaseSpec& spec);
 

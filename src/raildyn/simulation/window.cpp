@@ -12,16 +12,6 @@ namespace raildyn {
 
 namespace {
 
-bool same_kelvin(const Kelvin& a, const Kelvin& b) { return a.stiffness == b.stiffness && a.damping == b.damping; }
-
-bool same_support(const SupportSpec& a, const SupportSpec& b) {
-  return same_kelvin(a.pad, b.pad) && a.sleeper_mass == b.sleeper_mass && same_kelvin(a.ballast, b.ballast) &&
-         a.ballast_mass == b.ballast_mass && same_kelvin(a.subgrade, b.subgrade) &&
-         same_kelvin(a.ballast_shear, b.ballast_shear) && a.pad_model == b.pad_model &&
-         a.pad_series_stiffness == b.pad_series_stiffness && a.ballast_model == b.ballast_model &&
-         same_kelvin(a.ballast_lower, b.ballast_lower);
-}
-
 /// (w, θ) DOFs of rail node i (−1 where constrained).
 std::pair<int, int> node_dofs(const Track& t, int i) {
   const int last = static_cast<int>(t.nodes().size()) - 1;
@@ -54,7 +44,7 @@ TrackWindow::TrackWindow(const Track& track, int bays) : bays_(bays) {
   for (int i = 0; i < ns; ++i) {
     if (std::abs(sup[i].position - (sup[0].position + i * spacing)) > 1e-9 * spec.length)
       reject(fmt::format("the supports must be equally spaced (support {} at x = {} m)", i, sup[i].position));
-    if (!same_support(sup[i], sup[0])) reject(fmt::format("support {} differs from support 0: the bays must be identical", i));
+    if (sup[i].model() != sup[0].model()) reject(fmt::format("support {} differs from support 0: the bays must be identical", i));
   }
   length_ = bays * spacing;
 
@@ -94,7 +84,7 @@ TrackWindow::TrackWindow(const Track& track, int bays) : bays_(bays) {
 void TrackWindow::shift(CoupledState& s) const {
   const int n = static_cast<int>(source_.size());
   if (s.track_u.size() != n || s.track_v.size() != n || s.track_a.size() != n)
-    throw std::invalid_argument("TrackWindow::shift: the state does not match the track");
+    throw std::logic_error("TrackWindow::shift: the state does not match the track");
   for (Eigen::VectorXd* x : {&s.track_u, &s.track_v, &s.track_a}) {
     Eigen::VectorXd& v = *x;
     for (int i = 0; i < n; ++i) v[i] = source_[i] >= 0 ? v[source_[i]] : 0.0;  // source ahead: not yet overwritten
@@ -113,7 +103,7 @@ SlidingRoughness::SlidingRoughness(std::vector<RoughnessComponent> components, d
       label_(label),
       direct_(std::move(components), start, end, start, start, filter_length, std::move(label)) {
   if (!(chunk > 0 && std::isfinite(chunk)))
-    throw std::invalid_argument(fmt::format("sliding roughness: chunk length {} m must be > 0", chunk));
+    throw InputError(fmt::format("sliding roughness: chunk length {} m must be > 0", chunk));
 }
 
 double SlidingRoughness::depth(double x) const {

@@ -44,6 +44,7 @@ class TrackWindow {
   int carried_dofs() const { return carried_; }
 
   /// Shifts the track part (u, v, a) of `s` in place.
+  /// @throws std::logic_error if the state does not belong to the track.
   void shift(CoupledState& s) const;
 
  private:
@@ -62,7 +63,7 @@ class TrackWindow {
 class SlidingRoughness final : public Irregularity {
  public:
   /// Arguments as Roughness (components unfiltered; filter_length applied exactly
-  /// to each sinusoid). @throws std::invalid_argument as Roughness, or chunk ≤ 0.
+  /// to each sinusoid). @throws InputError as Roughness, or chunk ≤ 0.
   SlidingRoughness(std::vector<RoughnessComponent> components, double start, double end, double filter_length,
                    std::string label, double chunk = 2.0);
   double depth(double x) const override;

@@ -36,7 +36,7 @@ double norm1(const SpMat& A) {
 void check_matrices(const SpMat& M, const SpMat& C, const SpMat& K) {
   const Eigen::Index n = K.rows();
   if (n < 1 || K.cols() != n || M.rows() != n || M.cols() != n || C.rows() != n || C.cols() != n)
-    throw std::invalid_argument("complex modes: M, C and K must be square, non-empty and of the same size");
+    throw std::logic_error("complex modes: M, C and K must be square, non-empty and of the same size");
 }
 
 /// The three matrices as complex, with their 1-norms.
@@ -332,16 +332,16 @@ double quadratic_backward_error(const SpMat& M, const SpMat& C, const SpMat& K, 
 ComplexModes complex_modes(const SpMat& M, const SpMat& C, const SpMat& K, const ComplexModeOptions& o) {
   check_matrices(M, C, K);
   if (!(o.f_min >= 0) || !std::isfinite(o.f_min))
-    throw std::invalid_argument("complex modes: f_min must be >= 0 and finite");
+    throw InputError("complex modes: f_min must be >= 0 and finite");
   if (!(o.f_max > o.f_min) || !std::isfinite(o.f_max))
-    throw std::invalid_argument("complex modes: f_max must be finite and > f_min");
+    throw InputError("complex modes: f_max must be finite and > f_min");
   const double D = std::isnan(o.decay_max) ? 2000.0 : o.decay_max;
   const double R = std::isnan(o.real_max) ? D : o.real_max;
-  if (!(D > 0) || !std::isfinite(D)) throw std::invalid_argument("complex modes: decay_max must be > 0 and finite");
-  if (!(R >= 0) || !std::isfinite(R)) throw std::invalid_argument("complex modes: real_max must be >= 0 and finite");
-  if (o.nev < 4) throw std::invalid_argument("complex modes: nev must be >= 4");
+  if (!(D > 0) || !std::isfinite(D)) throw InputError("complex modes: decay_max must be > 0 and finite");
+  if (!(R >= 0) || !std::isfinite(R)) throw InputError("complex modes: real_max must be >= 0 and finite");
+  if (o.nev < 4) throw InputError("complex modes: nev must be >= 4");
   if (!(o.tolerance > 0) || !(o.max_backward_error > 0) || o.max_restarts < 1)
-    throw std::invalid_argument("complex modes: tolerance, max_backward_error and max_restarts must be > 0");
+    throw InputError("complex modes: tolerance, max_backward_error and max_restarts must be > 0");
 
   const Pencil p(M, C, K);
   const int n = p.n(), N = 2 * n;

@@ -87,7 +87,8 @@ struct ComplexModes {
 
 /// Complex modes of (M, C, K) (sparse symmetric, M ≥ 0 possibly singular,
 /// C ≥ 0, K > 0) in the region of `options` (see the file comment).
-/// @throws std::invalid_argument (bad options or matrices), NumericalError
+/// @throws InputError (bad options or matrices), std::logic_error (M, C, K
+/// not square or of different sizes), NumericalError
 /// (singular Q(σ), no convergence, a mode failing the backward-error check).
 ComplexModes complex_modes(const Eigen::SparseMatrix<double>& M, const Eigen::SparseMatrix<double>& C,
                            const Eigen::SparseMatrix<double>& K, const ComplexModeOptions& options);

@@ -9,26 +9,27 @@
 
 #include "raildyn/core/parallel.hpp"
 #include "raildyn/solver/frequency_response.hpp"
+#include "raildyn/core/error.hpp"
 
 namespace raildyn {
 
 namespace {
 
 void check_distances(const std::vector<double>& d, const char* who) {
-  if (d.size() < 2) throw std::invalid_argument(fmt::format("{}: need at least 2 distances, got {}", who, d.size()));
+  if (d.size() < 2) throw InputError(fmt::format("{}: need at least 2 distances, got {}", who, d.size()));
   for (std::size_t n = 0; n < d.size(); ++n) {
-    if (!std::isfinite(d[n])) throw std::invalid_argument(fmt::format("{}: distance {} is not finite", who, n));
+    if (!std::isfinite(d[n])) throw InputError(fmt::format("{}: distance {} is not finite", who, n));
     if (n > 0 && !(d[n] > d[n - 1]))
-      throw std::invalid_argument(fmt::format("{}: distances must increase strictly ({} m after {} m)", who, d[n],
+      throw InputError(fmt::format("{}: distances must increase strictly ({} m after {} m)", who, d[n],
                                               d[n - 1]));
   }
 }
 
 void check_bands(const std::vector<FrequencyBand>& bands, int per_band, const char* who) {
-  if (per_band < 1) throw std::invalid_argument(fmt::format("{}: per_band = {} must be >= 1", who, per_band));
+  if (per_band < 1) throw InputError(fmt::format("{}: per_band = {} must be >= 1", who, per_band));
   for (const auto& [lo, hi] : bands)
     if (!(lo > 0 && hi > lo && std::isfinite(hi)))
-      throw std::invalid_argument(fmt::format("{}: bad band [{}, {}] Hz", who, lo, hi));
+      throw InputError(fmt::format("{}: bad band [{}, {}] Hz", who, lo, hi));
 }
 
 /// DR per band from |A|² at [frequency][position] (frequencies grouped per band).
@@ -59,7 +60,7 @@ std::vector<double> all_frequencies(const std::vector<FrequencyBand>& bands, int
 
 std::vector<double> en15461_distances(double spacing) {
   if (!(spacing > 0 && std::isfinite(spacing)))
-    throw std::invalid_argument(fmt::format("en15461_distances: spacing = {} must be > 0", spacing));
+    throw InputError(fmt::format("en15461_distances: spacing = {} must be > 0", spacing));
   static const double k[] = {0,  0.25, 0.5, 0.75, 1,  1.25, 1.5, 1.75, 2,  3,  4,  5, 6,
                              8,  10,   12,  16,   20, 24,   30,  36,   42, 48, 54, 66};
   std::vector<double> d;
@@ -79,11 +80,11 @@ std::vector<double> decay_weights(const std::vector<double>& d) {
 
 double decay_rate_from_squares(const std::vector<double>& d, const std::vector<double>& a2) {
   if (a2.size() != d.size())
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("decay_rate_from_squares: {} squares for {} distances", a2.size(), d.size()));
   const std::vector<double> w = decay_weights(d);
   if (!(a2[0] > 0 && std::isfinite(a2[0])))
-    throw std::invalid_argument("decay_rate_from_squares: |A(x_0)|^2 must be > 0");
+    throw InputError("decay_rate_from_squares: |A(x_0)|^2 must be > 0");
   double sum = 0;
   for (std::size_t n = 0; n < d.size(); ++n) sum += a2[n] / a2[0] * w[n];
   return 10 * std::log10(std::numbers::e) / sum;  // 10 log10(e) = 4.343 [dB]; Σ ≈ 1/(2β) for one wave
@@ -140,7 +141,7 @@ DecayRate roving_decay_rate(const Track& track, double x_sensor, const std::vect
       const HammerTestResult r = simulated_hammer_test(track, x_sensor + distances[n], {x_sensor}, hammer);
       for (const auto& [lo, hi] : bands)
         if (hi > r.valid_band)
-          throw std::invalid_argument(fmt::format(
+          throw InputError(fmt::format(
               "roving_decay_rate: the band up to {:.4g} Hz lies above the valid band of the hammer pulse ({:.4g} Hz, "
               "where |F| falls below {} of |F(0)|): use a shorter pulse",
               hi, r.valid_band, hammer.valid_fraction));

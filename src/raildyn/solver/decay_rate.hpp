@@ -36,12 +36,12 @@ namespace raildyn {
 std::vector<double> en15461_distances(double spacing);
 
 /// Spacing weights Δx_n [m] of increasing distances (≥ 2 of them), see above.
-/// Throws std::invalid_argument unless the distances increase strictly.
+/// Throws InputError unless the distances increase strictly.
 std::vector<double> decay_weights(const std::vector<double>& distances);
 
 /// DR [dB/m] from band-averaged squared magnitudes |A(d_n)|² (any unit; only
 /// ratios to ratio2[0] enter) at the increasing `distances` [m] (d_0 the
-/// excitation point). Throws std::invalid_argument for sizes that differ or are
+/// excitation point). Throws InputError for sizes that differ or are
 /// < 2, non-increasing distances, or |A(d_0)|² not > 0.
 double decay_rate_from_squares(const std::vector<double>& distances, const std::vector<double>& squares);
 
@@ -84,7 +84,7 @@ DecayRate infinite_track_decay_rate(const PeriodicTrack& track, double x_excitat
 /// to x_sensor + d_n, so the result approaches track_decay_rate as Δt → 0 and
 /// the record length grows (Newmark's period elongation (ωΔt)²/12 and the
 /// truncation of the record are the only differences). Hits run in parallel
-/// on `threads`. @throws std::invalid_argument if a band reaches above the
+/// on `threads`. @throws InputError if a band reaches above the
 /// valid band of the pulse or for the errors of track_decay_rate and
 /// simulated_hammer_test.
 DecayRate roving_decay_rate(const Track& track, double x_sensor, const std::vector<double>& distances,

@@ -61,10 +61,10 @@ struct DynamicStiffness {
 std::vector<Eigen::MatrixXcd> track_receptances(const Track& track, const std::vector<double>& x_excitation,
                                                 const std::vector<double>& x_response, const std::vector<double>& f,
                                                 int threads) {
-  if (threads < 1) throw std::invalid_argument(fmt::format("track_receptances: threads = {} must be >= 1", threads));
+  if (threads < 1) throw InputError(fmt::format("track_receptances: threads = {} must be >= 1", threads));
   for (double fi : f)
     if (!(std::isfinite(fi) && fi >= 0))
-      throw std::invalid_argument(fmt::format("track_receptances: frequency {} Hz must be finite and >= 0", fi));
+      throw InputError(fmt::format("track_receptances: frequency {} Hz must be finite and >= 0", fi));
   std::vector<RailInterpolation> pe, pr;
   for (double x : x_excitation) pe.push_back(track.rail_at(x));
   for (double x : x_response) pr.push_back(track.rail_at(x));
@@ -122,12 +122,12 @@ std::vector<std::complex<double>> track_receptance(const Track& track, double x_
 namespace raildyn {
 
 std::vector<double> frequencies(const FrequencyGrid& g) {
-  if (g.count < 2) throw std::invalid_argument(fmt::format("frequency grid: count = {} must be >= 2", g.count));
+  if (g.count < 2) throw InputError(fmt::format("frequency grid: count = {} must be >= 2", g.count));
   if (!(std::isfinite(g.f_min) && std::isfinite(g.f_max) && g.f_min >= 0 && g.f_max > g.f_min))
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("frequency grid: need 0 <= f_min < f_max, got f_min = {} Hz, f_max = {} Hz", g.f_min, g.f_max));
   if (g.logarithmic && !(g.f_min > 0))
-    throw std::invalid_argument("frequency grid: a logarithmic grid needs f_min > 0");
+    throw InputError("frequency grid: a logarithmic grid needs f_min > 0");
   std::vector<double> f(static_cast<std::size_t>(g.count));
   const double last = g.count - 1;
   for (int i = 0; i < g.count; ++i)
@@ -135,16 +135,6 @@ std::vector<double> frequencies(const FrequencyGrid& g) {
   f.front() = g.f_min;
   f.back() = g.f_max;
   return f;
-}
-
-double rail_bending_wavelength(const TrackSpec& track, double f) {
-  const RailSection& s = track.section;
-  const double w2 = std::pow(2 * std::numbers::pi * f, 2);
-  const double flex = track.rail_model == RailModel::timoshenko ? 1.0 / s.shear_stiffness : 0.0;  // 1/κGA
-  const double a = s.bending_stiffness, b = -w2 * (s.rotary_inertia + s.bending_stiffness * s.mass_per_length * flex),
-               c = -s.mass_per_length * w2 + s.rotary_inertia * s.mass_per_length * w2 * w2 * flex;
-  const double k2 = (-b + std::sqrt(b * b - 4 * a * c)) / (2 * a);  // the larger root: propagating (k² > 0)
-  return 2 * std::numbers::pi / std::sqrt(k2);
 }
 
 }  // namespace raildyn

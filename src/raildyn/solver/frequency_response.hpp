@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "raildyn/track/mesh_resolution.hpp"
 #include "raildyn/track/track.hpp"
 
 namespace raildyn {
@@ -33,7 +34,7 @@ std::vector<std::complex<double>> track_receptance(const Track& track, double x_
 /// computed independently of the others (its own factorisation from the same
 /// symbolic analysis) and stored by index, so the result is bit-identical for
 /// any thread count. Throws std::out_of_range for a point off the rail,
-/// std::invalid_argument for a bad frequency or thread count, NumericalError if
+/// InputError for a bad frequency or thread count, NumericalError if
 /// D(ω) is singular (an undamped resonance hit exactly).
 std::vector<Eigen::MatrixXcd> track_receptances(const Track& track, const std::vector<double>& x_excitation,
                                                 const std::vector<double>& x_response, const std::vector<double>& f,
@@ -46,6 +47,14 @@ std::vector<Eigen::MatrixXcd> track_receptances(const Track& track, const std::v
 /// mobility iωα = v/F [m/(s N)], accelerance −ω²α = a/F [m/(s² N)].
 enum class FrfQuantity { receptance, mobility, accelerance };
 
+/// Input and file names of the quantities ([receptance] quantity).
+template <>
+struct EnumNames<FrfQuantity> {
+  static constexpr std::array<NamedValue<FrfQuantity>, 3> table{{{FrfQuantity::receptance, "receptance"},
+                                                                  {FrfQuantity::mobility, "mobility"},
+                                                                  {FrfQuantity::accelerance, "accelerance"}}};
+};
+
 /// Frequencies f_min … f_max [Hz], `count` ≥ 2 of them, both ends included:
 /// logarithmic f_i = f_min (f_max/f_min)^(i/(count−1)) (needs f_min > 0) or
 /// linear f_i = f_min + i (f_max − f_min)/(count−1).
@@ -57,7 +66,7 @@ struct FrequencyGrid {
 };
 
 /// The frequencies of a grid [Hz]; the last one is exactly f_max. Throws
-/// std::invalid_argument for an invalid grid.
+/// InputError for an invalid grid.
 std::vector<double> frequencies(const FrequencyGrid& grid);
 
 /// A named point on the rail.
@@ -102,10 +111,7 @@ struct ReceptanceSpec {
   bool infinite = false;
 };
 
-/// Wavelength [m] of the propagating bending wave of the free rail of `track`
-/// at f [Hz] > 0 (Timoshenko or Euler/Rayleigh dispersion relation
-///     EI k⁴ − ω²(ρI + EI m/κGA) k² − mω² + ρI m ω⁴/κGA = 0,  1/κGA = 0 for Euler).
-/// Used to check that the rail mesh resolves the highest frequency asked for.
-double rail_bending_wavelength(const TrackSpec& track, double f);
+// rail_bending_wavelength (the check that the rail mesh resolves the highest
+// frequency asked for): track/mesh_resolution.hpp.
 
 }  // namespace raildyn

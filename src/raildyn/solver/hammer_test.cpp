@@ -14,7 +14,7 @@ namespace raildyn {
 namespace {
 
 void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("simulated_hammer_test: " + what);
+  if (!ok) throw InputError("simulated_hammer_test: " + what);
 }
 
 /// a₀ of a structure at rest (u = v = 0) under the load f: M_rr a_r = f_r on

@@ -71,7 +71,7 @@ void normalise(const SpMat& M, Eigen::MatrixXd& shapes) {
 
 void check_pencil(const SpMat& M, const SpMat& K) {
   if (M.rows() != M.cols() || K.rows() != K.cols() || M.rows() != K.rows() || M.rows() < 1)
-    throw std::invalid_argument("modes: M and K must be square, non-empty and of the same size");
+    throw std::logic_error("modes: M and K must be square, non-empty and of the same size");
 }
 
 /// The pencil with its massless DOFs (zero row and column of M, e.g. the
@@ -103,7 +103,7 @@ Condensed condense(const SpMat& M, const SpMat& K) {
   std::vector<int> slot(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     if (!zero_row[static_cast<std::size_t>(i)] && !(diagonal[static_cast<std::size_t>(i)] > 0))
-      throw std::invalid_argument(fmt::format("modes: M is not positive semi-definite (M({0}, {0}) = {1} with a "
+      throw InputError(fmt::format("modes: M is not positive semi-definite (M({0}, {0}) = {1} with a "
                                               "non-zero row)",
                                               i, diagonal[static_cast<std::size_t>(i)]));
     auto& list = zero_row[static_cast<std::size_t>(i)] ? c.massless : c.kept;
@@ -111,7 +111,7 @@ Condensed condense(const SpMat& M, const SpMat& K) {
     list.push_back(i);
   }
   if (c.massless.empty()) return c;
-  if (c.kept.empty()) throw std::invalid_argument("modes: M is zero (no DOF has mass)");
+  if (c.kept.empty()) throw InputError("modes: M is zero (no DOF has mass)");
   c.any = true;
   const int nr = static_cast<int>(c.kept.size()), nz = static_cast<int>(c.massless.size());
   std::vector<Eigen::Triplet<double>> rr, rz, zz, mr;
@@ -183,11 +183,11 @@ namespace {
 
 /// sparse_modes for a pencil with M positive definite.
 Modes pencil_modes(const SpMat& M, const SpMat& K, const ModeOptions& o) {
-  if (!(o.f_min >= 0) || !std::isfinite(o.f_min)) throw std::invalid_argument("modes: f_min must be >= 0 and finite");
-  if (!(o.f_max > o.f_min)) throw std::invalid_argument("modes: f_max must be > f_min");
-  if (o.count < 0) throw std::invalid_argument("modes: count must be >= 0");
-  if (!std::isfinite(o.f_max) && o.count == 0) throw std::invalid_argument("modes: give a finite f_max or a count");
-  if (o.block < 1) throw std::invalid_argument("modes: block must be >= 1");
+  if (!(o.f_min >= 0) || !std::isfinite(o.f_min)) throw InputError("modes: f_min must be >= 0 and finite");
+  if (!(o.f_max > o.f_min)) throw InputError("modes: f_max must be > f_min");
+  if (o.count < 0) throw InputError("modes: count must be >= 0");
+  if (!std::isfinite(o.f_max) && o.count == 0) throw InputError("modes: give a finite f_max or a count");
+  if (o.block < 1) throw InputError("modes: block must be >= 1");
   const int n = static_cast<int>(M.rows());
 
   LdltShiftInvert op(K, M);

@@ -52,8 +52,9 @@ struct Modes {
 /// Modes of the pencil (K, M) (both symmetric, M positive semi-definite with
 /// its massless DOFs held by K, K positive semi-definite) per `options`, by
 /// shift-invert Lanczos (Spectra) on the condensed pencil.
-/// @throws std::invalid_argument (bad options), NumericalError (no convergence,
-/// singular shifted matrix, or a mode count that disagrees with the inertia).
+/// @throws InputError (bad options), std::logic_error (M, K not square or of
+/// different sizes), NumericalError (no convergence, singular shifted matrix,
+/// or a mode count that disagrees with the inertia).
 Modes sparse_modes(const Eigen::SparseMatrix<double>& M, const Eigen::SparseMatrix<double>& K,
                    const ModeOptions& options);
 

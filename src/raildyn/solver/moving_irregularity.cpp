@@ -19,7 +19,7 @@ namespace {
 using Complex = std::complex<double>;
 
 void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument(what);
+  if (!ok) throw InputError(what);
 }
 
 }  // namespace

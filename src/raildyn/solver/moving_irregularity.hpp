@@ -43,13 +43,20 @@ enum class RailRepresentation {
   infinite  ///< the infinite periodic track continuing it (solver/periodic_track.hpp)
 };
 
+/// Input names ([freq] rail, docs/input.md), in the order they are listed.
+template <>
+struct EnumNames<RailRepresentation> {
+  static constexpr std::array<NamedValue<RailRepresentation>, 2> table{
+      {{RailRepresentation::infinite, "infinite"}, {RailRepresentation::finite, "finite"}}};
+};
+
 /// Receptance matrix of the vehicle's contact points at ω [rad/s] (> 0), N×N
 /// [m/N]: z_j = Σ_k G_w[j][k] F_k for downward forces F_k on the contact
 /// points. Must be safe to call from several threads at once.
 using WheelReceptance = std::function<Eigen::MatrixXcd(double omega)>;
 
 /// Rigid wheel masses M_j [kg] (> 0): G_w = diag(−1/(M_j ω²)) (seed 004 Eq. 9).
-/// Throws std::invalid_argument for a non-positive mass or ω ≤ 0.
+/// Throws InputError for a non-positive mass or ω ≤ 0.
 Eigen::MatrixXcd rigid_wheel_receptance(const std::vector<double>& masses, double omega);
 
 /// Roughness under each wheel per unit roughness under wheel 1 at ω [rad/s]:
@@ -57,7 +64,7 @@ Eigen::MatrixXcd rigid_wheel_receptance(const std::vector<double>& masses, doubl
 Eigen::VectorXcd roughness_at_wheels(const std::vector<double>& x, double speed, double omega);
 
 /// ΔP = −(G_w + G_r + diag(1/k_H))⁻¹ r [N per m of roughness]. Throws
-/// std::invalid_argument for mismatched sizes or k_H ≤ 0, NumericalError if
+/// InputError for mismatched sizes or k_H ≤ 0, NumericalError if
 /// the matrix is singular.
 Eigen::VectorXcd contact_forces(const Eigen::MatrixXcd& wheel, const Eigen::MatrixXcd& rail,
                                 const Eigen::VectorXd& hertz_stiffness, const Eigen::VectorXcd& roughness);
@@ -74,7 +81,7 @@ Eigen::VectorXcd single_wheel_contact_forces(const Eigen::MatrixXcd& wheel, cons
 /// continuing `track` (its sleepers keep their positions; any x), one solve per
 /// position and frequency. `threads` ≥ 1 workers share the frequencies; every
 /// frequency is computed on its own, so the result is bit-identical for any
-/// thread count. Throws std::invalid_argument (bad thread count, frequency
+/// thread count. Throws InputError (bad thread count, frequency
 /// < 0, non-periodic track for infinite), std::out_of_range (x off the finite
 /// rail), NumericalError.
 std::vector<Eigen::MatrixXcd> rail_receptance_matrices(const TrackSpec& track, RailRepresentation rail,
@@ -103,7 +110,7 @@ struct MovingIrregularityResult {
 
 /// Solves the model at the frequencies f [Hz] (all > 0): G_r from
 /// rail_receptance_matrices (threads), G_w from `wheel` (N×N), r from
-/// roughness_at_wheels. Throws std::invalid_argument for sizes that do not
+/// roughness_at_wheels. Throws InputError for sizes that do not
 /// match, V ≤ 0, k_H ≤ 0, f ≤ 0; NumericalError.
 MovingIrregularityResult moving_irregularity(const TrackSpec& track, const MovingIrregularitySpec& spec,
                                              const WheelReceptance& wheel, const std::vector<double>& f,

@@ -1,4 +1,5 @@
 #include "raildyn/track/track.hpp"
+#include "raildyn/core/error.hpp"
 
 #include <fmt/format.h>
 
@@ -17,7 +18,7 @@ std::vector<SupportSpec> uniform_supports(int bays, double spacing, const Suppor
 namespace {
 
 void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument(what);
+  if (!ok) throw InputError(what);
 }
 
 void validate(const TrackSpec& s) {

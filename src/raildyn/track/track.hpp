@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "raildyn/core/names.hpp"
 #include "raildyn/track/beam_element.hpp"
 
 namespace raildyn {
@@ -33,10 +34,25 @@ enum class RailModel { euler_bernoulli, timoshenko };
 /// Boundary condition at a rail end.
 enum class RailEnd { clamped, pinned, free };
 
+/// Input names (track.rail.model, track.ends, track.pad.model,
+/// track.ballast.model; docs/input.md §4.2), in the order they are listed.
+template <>
+struct EnumNames<RailModel> {
+  static constexpr std::array<NamedValue<RailModel>, 2> table{
+      {{RailModel::euler_bernoulli, "euler"}, {RailModel::timoshenko, "timoshenko"}}};
+};
+template <>
+struct EnumNames<RailEnd> {
+  static constexpr std::array<NamedValue<RailEnd>, 3> table{
+      {{RailEnd::clamped, "clamped"}, {RailEnd::pinned, "pinned"}, {RailEnd::free, "free"}}};
+};
+
 /// Spring ‖ dashpot.
 struct Kelvin {
   double stiffness = 0;  ///< [N/m]
   double damping = 0;    ///< [N s/m]
+
+  bool operator==(const Kelvin&) const = default;
 };
 
 /// Rail pad model (docs/theory.md §1.6).
@@ -53,15 +69,29 @@ enum class BallastModel {
                   ///< [k_b2 ‖ c_b2] (`ballast_lower`, ground side) (DIFF model B); one massless internal DOF
 };
 
-/// One discrete support (rail seat).
+template <>
+struct EnumNames<PadModel> {
+  static constexpr std::array<NamedValue<PadModel>, 2> table{
+      {{PadModel::kelvin, "kelvin"}, {PadModel::three_parameter, "three_parameter"}}};
+};
+template <>
+struct EnumNames<BallastModel> {
+  static constexpr std::array<NamedValue<BallastModel>, 2> table{
+      {{BallastModel::kelvin, "kelvin"}, {BallastModel::four_parameter, "four_parameter"}}};
+};
+
+/// The model of one discrete support (rail seat), wherever it stands: every
+/// value that makes two supports mechanically the same. Two supports are "the
+/// same support" (a periodic cell, a moving window) exactly when their
+/// SupportModels compare equal (operator==, member-wise and exact); a field
+/// added here is compared without anything else to change.
 ///
 /// With the three-parameter pad the chain is rail –[k_p1]– pad node –[k_p2 ‖ c_p]–
 /// sleeper; with the four-parameter ballast it is sleeper –[k_b1 ‖ c_b1]–
 /// ballast node –[k_b2 ‖ c_b2]– ground (or ballast mass). The internal nodes
 /// have no mass. Which element of a series pair sits on which side does not
 /// change anything but the internal node's own displacement.
-struct SupportSpec {
-  double position = 0;     ///< x of the support [m]
+struct SupportModel {
   Kelvin pad;              ///< rail pad, rail → sleeper
   double sleeper_mass = 0; ///< rigid (half) sleeper [kg], > 0
   Kelvin ballast;          ///< sleeper → ground (or → ballast mass)
@@ -72,8 +102,6 @@ struct SupportSpec {
   /// ballast_mass > 0; the last support's value is not used). Force on block i:
   /// −Kw (z_b,i − z_b,i+1) − Cw (ż_b,i − ż_b,i+1).
   Kelvin ballast_shear;
-  // Visco-elastic models (DIFF track model B); after the fields above so that
-  // existing aggregate initialisations keep their meaning.
   PadModel pad_model = PadModel::kelvin;
   /// Three-parameter pad only: k_p1 [N/m], the spring in series with `pad`
   /// ([k_p2 ‖ c_p]); must stay 0 for the Kelvin pad.
@@ -82,6 +110,17 @@ struct SupportSpec {
   /// Four-parameter ballast only: the second Kelvin set [k_b2 ‖ c_b2], in
   /// series with `ballast` ([k_b1 ‖ c_b1]); must stay zero for the Kelvin ballast.
   Kelvin ballast_lower;
+
+  bool operator==(const SupportModel&) const = default;
+};
+
+/// One discrete support: its model at a position x. Equality compares the
+/// position too; compare `model()` for "the same support elsewhere".
+struct SupportSpec : SupportModel {
+  double position = 0;  ///< x of the support [m]
+
+  const SupportModel& model() const { return *this; }
+  bool operator==(const SupportSpec&) const = default;
 };
 
 /// Dynamic stiffness k(ω) = F / Δz [N/m] of the rail pad element alone (its
@@ -148,7 +187,7 @@ struct RailInterpolation {
 /// Assembled track model (constant once built).
 class Track {
  public:
-  /// Validates the spec (throws std::invalid_argument with a message naming the
+  /// Validates the spec (throws InputError with a message naming the
   /// offending quantity) and assembles M, C, K.
   explicit Track(const TrackSpec& spec);
 

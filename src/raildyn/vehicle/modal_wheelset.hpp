@@ -2,7 +2,7 @@
 /// @file
 /// Modal data of a flexible wheelset (vehicle model C, seed 002 §3.2): the
 /// rigid-body mass and the elastic modes as seen from one rail, read from a
-/// small CSV file (format: docs/input.md §4.4.1).
+/// small CSV file (format: docs/input.md §4.4.1; read by io/csv.hpp).
 ///
 ///     # comment lines start with '#'; blank lines are ignored
 ///     rigid_mass_kg, 567.5
@@ -32,14 +32,7 @@ struct ModalWheelset {
   std::vector<std::string> labels;  ///< the `mode` column (empty strings if absent)
 };
 
-/// Parses the text of a modal data file; `name` is used in messages.
-/// @throws InputError "name:line: column = cell: what" for bad data: missing
-///         or repeated rigid_mass_kg row, missing, unknown or repeated
-///         columns, a row with the wrong number of cells, a cell that is not a
-///         finite number, f ≤ 0, ζ < 0, m_r ≤ 0.
-ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& name);
-
-/// Reads and parses a modal data file. @throws InputError (also if it cannot be opened).
-ModalWheelset read_modal_wheelset(const std::string& path);
+// The file is read by parse_modal_wheelset / read_modal_wheelset, with the
+// one CSV reader of raildyn (io/csv.hpp).
 
 }  // namespace raildyn

@@ -1,4 +1,5 @@
 #include "raildyn/vehicle/vehicle.hpp"
+#include "raildyn/core/error.hpp"
 
 #include <fmt/format.h>
 
@@ -9,7 +10,7 @@
 namespace raildyn {
 
 int VehicleBuilder::add_mass(const std::string& name, double mass, double extra_force) {
-  if (!(mass > 0)) throw std::invalid_argument(fmt::format("vehicle mass '{}' = {} kg must be > 0", name, mass));
+  if (!(mass > 0)) throw InputError(fmt::format("vehicle mass '{}' = {} kg must be > 0", name, mass));
   names_.push_back(name);
   mass_.push_back(mass);
   force_.push_back(mass * kGravity + extra_force);
@@ -18,7 +19,7 @@ int VehicleBuilder::add_mass(const std::string& name, double mass, double extra_
 
 BodyDofs VehicleBuilder::add_body(const std::string& name, double mass, double inertia, double extra_force) {
   if (!(inertia > 0))
-    throw std::invalid_argument(fmt::format("vehicle body '{}': pitch inertia {} kg m^2 must be > 0", name, inertia));
+    throw InputError(fmt::format("vehicle body '{}': pitch inertia {} kg m^2 must be > 0", name, inertia));
   BodyDofs d;
   d.bounce = add_mass(name + ".z", mass, extra_force);
   names_.push_back(name + ".beta");
@@ -33,8 +34,8 @@ void VehicleBuilder::add_kelvin(int a, int b, double k, double c) {
 }
 
 void VehicleBuilder::add_kelvin(const Attachment& a, const Attachment& b, double k, double c) {
-  if (!(k >= 0 && c >= 0)) throw std::invalid_argument("vehicle spring and damper values must be >= 0");
-  if (a.bounce < 0) throw std::invalid_argument("vehicle suspension element: the first end must be a body, not ground");
+  if (!(k >= 0 && c >= 0)) throw InputError("vehicle spring and damper values must be >= 0");
+  if (a.bounce < 0) throw std::logic_error("vehicle suspension element: the first end must be a body, not ground");
   Spring s{{}, k, c};
   s.g.emplace_back(a.bounce, 1.0);
   if (a.pitch >= 0 && a.lever != 0) s.g.emplace_back(a.pitch, a.lever);
@@ -46,18 +47,18 @@ void VehicleBuilder::add_kelvin(const Attachment& a, const Attachment& b, double
 }
 
 void VehicleBuilder::add_kelvin(const std::vector<std::pair<int, double>>& deformation, double k, double c) {
-  if (!(k >= 0 && c >= 0)) throw std::invalid_argument("vehicle spring and damper values must be >= 0");
+  if (!(k >= 0 && c >= 0)) throw InputError("vehicle spring and damper values must be >= 0");
   for (const auto& [dof, coef] : deformation)
     if (dof < 0 || dof >= static_cast<int>(mass_.size()) || !std::isfinite(coef))
-      throw std::invalid_argument("vehicle suspension element: invalid DOF or coefficient");
+      throw std::logic_error("vehicle suspension element: invalid DOF or coefficient");
   springs_.push_back(Spring{deformation, k, c});
 }
 
 int VehicleBuilder::add_modal_coordinate(const std::string& name, double omega, double zeta) {
   if (!(omega > 0 && std::isfinite(omega)))
-    throw std::invalid_argument(fmt::format("modal coordinate '{}': angular frequency {} rad/s must be > 0", name, omega));
+    throw InputError(fmt::format("modal coordinate '{}': angular frequency {} rad/s must be > 0", name, omega));
   if (!(zeta >= 0 && std::isfinite(zeta)))
-    throw std::invalid_argument(fmt::format("modal coordinate '{}': damping ratio {} must be >= 0", name, zeta));
+    throw InputError(fmt::format("modal coordinate '{}': damping ratio {} must be >= 0", name, zeta));
   names_.push_back(name);
   mass_.push_back(1.0);   // unit modal mass
   force_.push_back(0.0);  // no gravity load on an elastic mode
@@ -74,7 +75,7 @@ void VehicleBuilder::add_wheel(const std::string& name, double offset,
                                const std::vector<std::pair<int, double>>& contact, int body_dof) {
   for (const auto& [dof, coef] : contact)
     if (dof < 0 || dof >= static_cast<int>(mass_.size()) || !std::isfinite(coef))
-      throw std::invalid_argument(fmt::format("wheel '{}': invalid contact DOF or coefficient", name));
+      throw std::logic_error(fmt::format("wheel '{}': invalid contact DOF or coefficient", name));
   wheels_.push_back({name, offset, contact, body_dof});
 }
 
@@ -112,7 +113,7 @@ namespace {
 
 void check_half_car(const HalfCarSpec& c) {
   auto positive = [](double v, const char* what, const char* unit) {
-    if (!(v > 0)) throw std::invalid_argument(fmt::format("half car: {} = {} {} must be > 0", what, v, unit));
+    if (!(v > 0)) throw InputError(fmt::format("half car: {} = {} {} must be > 0", what, v, unit));
   };
   positive(c.car_mass, "car body mass", "kg");
   positive(c.car_inertia, "car body pitch inertia", "kg m^2");
@@ -123,9 +124,9 @@ void check_half_car(const HalfCarSpec& c) {
   positive(c.secondary_stiffness, "secondary suspension stiffness", "N/m");
   positive(c.wheelbase, "wheelbase", "m");
   if (!(c.primary_damping >= 0 && c.secondary_damping >= 0))
-    throw std::invalid_argument("half car: suspension damping must be >= 0");
+    throw InputError("half car: suspension damping must be >= 0");
   if (!(c.bogie_centre_distance > c.wheelbase))
-    throw std::invalid_argument(fmt::format("half car: bogie centre distance {} m must exceed the wheelbase {} m",
+    throw InputError(fmt::format("half car: bogie centre distance {} m must exceed the wheelbase {} m",
                                             c.bogie_centre_distance, c.wheelbase));
 }
 
@@ -172,48 +173,48 @@ Vehicle assemble_half_car(const HalfCarSpec& c) {
 }
 
 Vehicle assemble_vehicle(const VehicleSpec& spec) {
-  if (!(spec.speed > 0)) throw std::invalid_argument("vehicle speed must be > 0");
+  if (!(spec.speed > 0)) throw InputError("vehicle speed must be > 0");
   if (spec.half_car) {
     const std::vector<WheelSpec> expected = half_car_wheels(*spec.half_car);
     bool same = spec.wheels.size() == expected.size();
     for (std::size_t j = 0; same && j < expected.size(); ++j)
       same = spec.wheels[j].name == expected[j].name && spec.wheels[j].offset == expected[j].offset;
     if (!same)
-      throw std::invalid_argument("half car: VehicleSpec::wheels must be half_car_wheels(*half_car)");
+      throw std::logic_error("half car: VehicleSpec::wheels must be half_car_wheels(*half_car)");
     return assemble_half_car(*spec.half_car);
   }
-  if (spec.wheels.empty()) throw std::invalid_argument("the vehicle needs at least one wheel");
+  if (spec.wheels.empty()) throw InputError("the vehicle needs at least one wheel");
   VehicleBuilder b;
   for (const WheelSpec& w : spec.wheels) {
     if (w.offset > 0)
-      throw std::invalid_argument(fmt::format("wheel '{}': offset {} m must be <= 0 (behind the leading wheel)",
+      throw InputError(fmt::format("wheel '{}': offset {} m must be <= 0 (behind the leading wheel)",
                                               w.name, w.offset));
     const bool spring = w.model == WheelModel::contact_spring ||
                         (w.model == WheelModel::modal && w.contact_stiffness > 0);
     const double carried = w.mass + (spring ? w.contact_mass : 0.0);
     const double suspended = w.static_load - carried * kGravity;
     if (!(suspended >= 0))
-      throw std::invalid_argument(fmt::format(
+      throw InputError(fmt::format(
           "wheel '{}': static load {} N is less than the weight of its own masses {} N", w.name,
           w.static_load, carried * kGravity));
     if (w.model != WheelModel::modal && !w.modes.empty())
-      throw std::invalid_argument(fmt::format("wheel '{}': modes are only used by wheel model C (modal)", w.name));
+      throw InputError(fmt::format("wheel '{}': modes are only used by wheel model C (modal)", w.name));
     const int body = b.add_mass(w.name + ".wheel", w.mass, suspended);
     // The wheelset's own contact point: z = z_body (A, B) or z_r + Σ φ_k η_k (C).
     std::vector<std::pair<int, double>> point{{body, 1.0}};
     for (std::size_t k = 0; k < w.modes.size(); ++k) {
       const WheelMode& m = w.modes[k];
       if (!std::isfinite(m.shape))
-        throw std::invalid_argument(fmt::format("wheel '{}': mode {} shape value must be finite", w.name, k + 1));
+        throw InputError(fmt::format("wheel '{}': mode {} shape value must be finite", w.name, k + 1));
       const int eta = b.add_modal_coordinate(fmt::format("{}.mode{}", w.name, k + 1), 2 * std::numbers::pi * m.frequency,
                                              m.damping_ratio);
       point.emplace_back(eta, m.shape);
     }
     if (spring) {
       if (!(w.contact_stiffness > 0))
-        throw std::invalid_argument(fmt::format("wheel '{}': contact spring stiffness must be > 0", w.name));
+        throw InputError(fmt::format("wheel '{}': contact spring stiffness must be > 0", w.name));
       if (!(w.contact_damping >= 0))
-        throw std::invalid_argument(fmt::format("wheel '{}': contact damping must be >= 0", w.name));
+        throw InputError(fmt::format("wheel '{}': contact damping must be >= 0", w.name));
       const int contact = b.add_mass(w.name + ".contact", w.contact_mass);
       point.emplace_back(contact, -1.0);  // d = z_point − z_contact
       b.add_kelvin(point, w.contact_stiffness, w.contact_damping);
@@ -227,7 +228,7 @@ Vehicle assemble_vehicle(const VehicleSpec& spec) {
 
 Eigen::MatrixXcd wheel_receptance(const Vehicle& v, double omega) {
   if (!(omega > 0 && std::isfinite(omega)))
-    throw std::invalid_argument(fmt::format("wheel_receptance: angular frequency {} rad/s must be > 0", omega));
+    throw InputError(fmt::format("wheel_receptance: angular frequency {} rad/s must be > 0", omega));
   const int n = v.dofs(), nw = static_cast<int>(v.wheels.size());
   const std::complex<double> i(0.0, 1.0);
   const Eigen::MatrixXcd d = v.stiffness.cast<std::complex<double>>() - omega * omega * v.mass.cast<std::complex<double>>() +
@@ -236,7 +237,7 @@ Eigen::MatrixXcd wheel_receptance(const Vehicle& v, double omega) {
   for (int j = 0; j < nw; ++j) b.col(j) = v.wheels[j].contact.cast<std::complex<double>>();
   const Eigen::MatrixXcd g = b.transpose() * d.partialPivLu().solve(b);
   if (!g.allFinite())
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("wheel_receptance: the vehicle's dynamic stiffness is singular at {} rad/s (an undamped "
                     "resonance)", omega));
   return 0.5 * (g + g.transpose());  // symmetric up to round-off

@@ -71,6 +71,9 @@ struct Attachment {
 
 /// Assembles a vehicle from point masses, rigid bodies (bounce + pitch),
 /// Kelvin elements (also at lever arms) and wheels.
+/// Masses, inertias, stiffnesses and damping out of range throw InputError;
+/// an attachment to ground as first end, a DOF index outside the vehicle or a
+/// non-finite coefficient (the calling code's mistake) std::logic_error.
 class VehicleBuilder {
  public:
   /// Adds a translational DOF with mass m [kg] (> 0) under gravity plus an extra
@@ -184,10 +187,10 @@ struct VehicleSpec {
 
 /// Builds Zhai's half car from rigid bodies and suspension elements (DOFs:
 /// car.z, car.beta, bogie1.z, bogie1.beta, bogie2.z, bogie2.beta, w1…w4.wheel).
-/// Throws std::invalid_argument for non-positive masses/inertias/stiffnesses or geometry.
+/// Throws InputError for non-positive masses/inertias/stiffnesses or geometry.
 Vehicle assemble_half_car(const HalfCarSpec& car);
 
-/// Builds the vehicle of independent A/B/C wheels. Throws std::invalid_argument
+/// Builds the vehicle of independent A/B/C wheels. Throws InputError
 /// for non-physical values (non-positive masses or stiffness, W < (Mw + mw) g,
 /// non-positive modal frequency, negative damping ratio, non-finite values).
 /// Model C DOFs: "<wheel>.wheel" (z_r), "<wheel>.mode<k>" (η_k, k = 1…n) and,
@@ -199,7 +202,7 @@ Vehicle assemble_vehicle(const VehicleSpec& spec);
 /// G_w(i, j) = complex amplitude of the downward displacement of contact
 /// point i per unit downward harmonic force F e^{iωt} at contact point j
 /// (convention e^{iωt}). For a rigid mass m: −1/(m ω²). Symmetric.
-/// @throws std::invalid_argument if ω is not > 0 and finite (the rigid-body
+/// @throws InputError if ω is not > 0 and finite (the rigid-body
 ///         modes make the vehicle singular at ω = 0), or if the dynamic
 ///         stiffness is singular at ω (an undamped resonance).
 Eigen::MatrixXcd wheel_receptance(const Vehicle& vehicle, double omega);

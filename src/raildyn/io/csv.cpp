@@ -1,4 +1,4 @@
-#include "raildyn/vehicle/modal_wheelset.hpp"
+#include "raildyn/io/csv.hpp"
 
 #include <fmt/format.h>
 
@@ -12,26 +12,53 @@
 
 namespace raildyn {
 
-namespace {
+std::string read_data_file(const std::string& path, const std::string& expected, const std::string& what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(fmt::format("{}: is a folder; expected {}", path, expected));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open {}", path, what));
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
 
-std::string trim(const std::string& s) {
+std::string csv_trim(const std::string& s) {
   const auto a = s.find_first_not_of(" \t\r");
   if (a == std::string::npos) return "";
   const auto b = s.find_last_not_of(" \t\r");
   return s.substr(a, b - a + 1);
 }
 
-std::vector<std::string> split(const std::string& line) {
+std::vector<std::string> csv_split(const std::string& line, char sep) {
   std::vector<std::string> out;
   std::size_t start = 0;
-  for (;;) {
-    const auto comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
+  while (true) {
+    const auto p = line.find(sep, start);
+    out.push_back(csv_trim(line.substr(start, p == std::string::npos ? std::string::npos : p - start)));
+    if (p == std::string::npos) break;
+    start = p + 1;
   }
   return out;
 }
+
+char csv_separator(const std::string& header) {
+  if (header.find(',') != std::string::npos) return ',';
+  if (header.find(';') != std::string::npos) return ';';
+  if (header.find('\t') != std::string::npos) return '\t';
+  return ',';
+}
+
+CsvNumber csv_number(const std::string& cell, double& value) {
+  value = 0;
+  const char* end = cell.data() + cell.size();
+  const auto [ptr, ec] = std::from_chars(cell.data(), end, value);
+  if (cell.empty() || ec != std::errc() || ptr != end) return CsvNumber::not_a_number;
+  return std::isfinite(value) ? CsvNumber::ok : CsvNumber::not_finite;
+}
+
+// --------------------------------------------------------- modal data --
+
+namespace {
 
 const char* const kFrequency = "frequency_Hz";
 const char* const kDamping = "damping_ratio";
@@ -54,18 +81,16 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
   };
   auto number = [&](const std::string& column, const std::string& cell) {
     double v = 0;
-    const char* end = cell.data() + cell.size();
-    const auto [ptr, ec] = std::from_chars(cell.data(), end, v);
-    if (cell.empty() || ec != std::errc() || ptr != end)
-      fail(fmt::format("{} = '{}': expected a number", column, cell));
-    if (!std::isfinite(v)) fail(fmt::format("{} = {}: must be a finite number", column, cell));
+    const CsvNumber r = csv_number(cell, v);
+    if (r == CsvNumber::not_a_number) fail(fmt::format("{} = '{}': expected a number", column, cell));
+    if (r == CsvNumber::not_finite) fail(fmt::format("{} = {}: must be a finite number", column, cell));
     return v;
   };
   while (std::getline(in, raw)) {
     ++line;
-    const std::string s = trim(raw);
+    const std::string s = csv_trim(raw);
     if (s.empty() || s[0] == '#') continue;
-    const std::vector<std::string> cells = split(s);
+    const std::vector<std::string> cells = csv_split(s, ',');
     if (cells[0] == kRigidMass) {
       if (mass_line) fail(fmt::format("{} given twice (first on line {})", kRigidMass, mass_line));
       if (!header.empty()) fail(fmt::format("{} must come before the header row", kRigidMass));
@@ -125,14 +150,7 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
 }
 
 ModalWheelset read_modal_wheelset(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(fmt::format("{}: is a folder; expected a modal data file (CSV)", path));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the modal data file", path));
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return parse_modal_wheelset(buf.str(), path);
+  return parse_modal_wheelset(read_data_file(path, "a modal data file (CSV)", "the modal data file"), path);
 }
 
 }  // namespace raildyn

@@ -1,0 +1,83 @@
+#pragma once
+/// @file
+/// Descriptions of the irregularities of a case (docs/theory.md §3,
+/// docs/input.md §4.6): plain data, read from the [[irregularity]] tables by
+/// io/read_irregularity.cpp and turned into the Irregularity objects of this
+/// layer (cosine dip, WheelFlat, Corrugation, Roughness, MeasuredProfile,
+/// contact filter) when a run is assembled. Lengths in m, levels in dB re 1 µm.
+/// Nothing here validates: the reader and the constructors of the physics do.
+
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "raildyn/excitation/roughness.hpp"
+#include "raildyn/excitation/wheel_flat.hpp"
+
+namespace raildyn {
+
+/// Contact filter of a rail irregularity (seed 002 §5): moving average over b.
+struct ContactFilterSpec {
+  enum class Kind {
+    none,    ///< raw profile
+    hertz,   ///< b = Hertz contact length 2a_x of each wheel under its static load
+    length,  ///< b = `length`
+  };
+  Kind kind = Kind::none;
+  double length = 0;  ///< b [m] for Kind::length
+};
+
+/// Cosine dip r = (A/2)(1 − cos(2π(x − x0)/L)), x0 < x < x0 + L.
+struct CosineDipSpec {
+  double depth = 0;   ///< A [m]
+  double length = 0;  ///< L [m]
+  double start = 0;   ///< x0 [m]
+  ContactFilterSpec filter{};
+};
+
+/// Wheel flat on one wheel (WheelFlat), met every revolution.
+struct WheelFlatSpec {
+  WheelFlatShape shape = WheelFlatShape::rounded;
+  double length = 0;  ///< l [m]: chord (chordal) or arc length (rounded)
+  double depth = 0;   ///< d [m] (rounded: given; chordal: unused, follows from l and R)
+  double radius = 0;  ///< R [m], wheel rolling radius (period 2πR)
+  int wheel = 0;      ///< index into vehicle.wheels
+  /// A rail position x [m] at which the flat's leading edge reaches the
+  /// contact point; the flat also does at x + n·2πR for every integer n.
+  double start = 0;
+};
+
+/// Sinusoidal corrugation r = a w(x) sin(2π(x − start)/λ) on [start, end].
+struct CorrugationSpec {
+  double wavelength = 0;  ///< λ [m]
+  double amplitude = 0;   ///< a [m], PEAK (half of peak-to-peak)
+  double start = 0, end = 0;  ///< [m]
+  double taper = 0;       ///< T [m], cosine ramps at both ends
+  ContactFilterSpec filter{};
+};
+
+/// Random roughness from a one-third-octave level spectrum (Roughness).
+struct RoughnessSpec {
+  std::string source;                  ///< "iso3095", "table" or the CSV file (for messages)
+  std::vector<RoughnessBand> spectrum; ///< band levels [dB re 1 µm]
+  double offset = 0;                   ///< [dB] added to every level
+  double wavelength_min = 0, wavelength_max = 0;  ///< [m] bands generated
+  int per_band = 20;                   ///< sinusoids per band
+  std::uint64_t seed = 1;
+  double start = 0, end = 0;           ///< [m] stretch with roughness
+  ContactFilterSpec filter{};
+};
+
+/// Measured rail profile (MeasuredProfile).
+struct ProfileSpec {
+  std::string file;              ///< for messages
+  std::vector<double> x;         ///< [m], increasing
+  std::vector<double> depth;     ///< r = −height [m]
+  ContactFilterSpec filter{};
+};
+
+using IrregularitySpec =
+    std::variant<CosineDipSpec, WheelFlatSpec, CorrugationSpec, RoughnessSpec, ProfileSpec>;
+
+}  // namespace raildyn
