@@ -3,6 +3,8 @@
 // periodicity, pass/stop bands and the pinned–pinned band edge.
 #include <gtest/gtest.h>
 
+#include "raildyn/core/error.hpp"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -340,11 +342,11 @@ TEST(PeriodicTrack, StopZonesInterpolateTheBandEdges) {
   EXPECT_NEAR(z[0].second, 7.5, 1e-12);
   EXPECT_NEAR(z[1].first, 27.5, 1e-12);
   EXPECT_DOUBLE_EQ(z[1].second, 40.0);
-  EXPECT_THROW(stop_zones(p, 0.0), std::invalid_argument);
+  EXPECT_THROW(stop_zones(p, 0.0), raildyn::InputError);
   p.f[2] = 5;
-  EXPECT_THROW(stop_zones(p, 0.1), std::invalid_argument);
+  EXPECT_THROW(stop_zones(p, 0.1), raildyn::InputError);
   p.f.pop_back();
-  EXPECT_THROW(stop_zones(p, 0.1), std::invalid_argument);
+  EXPECT_THROW(stop_zones(p, 0.1), raildyn::InputError);
 }
 
 TEST(PeriodicTrack, RejectsCellsThatAreNotPeriodicOrNotValid) {
@@ -353,25 +355,25 @@ TEST(PeriodicTrack, RejectsCellsThatAreNotPeriodicOrNotValid) {
   try {
     periodic_cell(t);
     ADD_FAILURE() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const raildyn::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("support 4"), std::string::npos) << e.what();
   }
   t = diff_track_a(10, 6);
   t.supports[7].pad.stiffness *= 2;
-  EXPECT_THROW(periodic_cell(t), std::invalid_argument);
+  EXPECT_THROW(periodic_cell(t), raildyn::InputError);
   PeriodicCell c = cell_a();
   c.elements_per_bay = 1;
-  EXPECT_THROW(PeriodicTrack{c}, std::invalid_argument);
+  EXPECT_THROW(PeriodicTrack{c}, raildyn::InputError);
   c = cell_a();
   c.spacing = 0;
-  EXPECT_THROW(PeriodicTrack{c}, std::invalid_argument);
+  EXPECT_THROW(PeriodicTrack{c}, raildyn::InputError);
   c = cell_a();
   c.support.sleeper_mass = 0;
-  EXPECT_THROW(PeriodicTrack{c}, std::invalid_argument);
+  EXPECT_THROW(PeriodicTrack{c}, raildyn::InputError);
   const PeriodicTrack p(cell_a());
-  EXPECT_THROW(p.receptance(0, 0, {-1.0}), std::invalid_argument);
-  EXPECT_THROW(p.receptance(std::nan(""), 0, {1.0}), std::invalid_argument);
-  EXPECT_THROW(p.waves(-5), std::invalid_argument);
+  EXPECT_THROW(p.receptance(0, 0, {-1.0}), raildyn::InputError);
+  EXPECT_THROW(p.receptance(std::nan(""), 0, {1.0}), raildyn::InputError);
+  EXPECT_THROW(p.waves(-5), raildyn::InputError);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <tuple>
 
 #include "raildyn/core/error.hpp"
 
@@ -18,15 +19,7 @@ using Complex = std::complex<double>;
 namespace {
 
 void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument(what);
-}
-
-bool same_support(const SupportSpec& a, const SupportSpec& b) {
-  auto same = [](const Kelvin& p, const Kelvin& q) { return p.stiffness == q.stiffness && p.damping == q.damping; };
-  return same(a.pad, b.pad) && a.sleeper_mass == b.sleeper_mass && same(a.ballast, b.ballast) &&
-         a.ballast_mass == b.ballast_mass && same(a.subgrade, b.subgrade) && a.pad_model == b.pad_model &&
-         a.pad_series_stiffness == b.pad_series_stiffness && a.ballast_model == b.ballast_model &&
-         same(a.ballast_lower, b.ballast_lower);
+  if (!ok) throw InputError(what);
 }
 
 void check_frequency(double f) {
@@ -35,7 +28,8 @@ void check_frequency(double f) {
 
 /// Swaps the adjacent diagonal entries k, k+1 of the complex Schur form
 /// T = Q U Qᴴ by one Givens rotation (U stays upper triangular).
-void swap_schur(Eigen::Matrix4cd& U, Eigen::Matrix4cd& Q, int k) {
+template <int N>
+void swap_schur(Eigen::Matrix<Complex, N, N>& U, Eigen::Matrix<Complex, N, N>& Q, int k) {
   const Complex a = U(k, k), b = U(k, k + 1), c = U(k + 1, k + 1);
   // Eigenvector of [[a, b], [0, c]] for c: v = (b, c − a); G = [v, v⊥]/|v|.
   const Complex v1 = b, v2 = c - a;
@@ -43,25 +37,56 @@ void swap_schur(Eigen::Matrix4cd& U, Eigen::Matrix4cd& Q, int k) {
   if (nv == 0) return;  // equal eigenvalues, diagonal block: nothing to swap
   Eigen::Matrix2cd G;
   G << v1 / nv, -std::conj(v2) / nv, v2 / nv, std::conj(v1) / nv;
-  U.middleRows<2>(k) = (G.adjoint() * U.middleRows<2>(k)).eval();
-  U.middleCols<2>(k) = (U.middleCols<2>(k) * G).eval();
-  Q.middleCols<2>(k) = (Q.middleCols<2>(k) * G).eval();
+  U.template middleRows<2>(k) = (G.adjoint() * U.template middleRows<2>(k)).eval();
+  U.template middleCols<2>(k) = (U.template middleCols<2>(k) * G).eval();
+  Q.template middleCols<2>(k) = (Q.template middleCols<2>(k) * G).eval();
   U(k + 1, k) = 0;
 }
 
-/// Orthonormal basis (4×2) of the invariant subspace of T = Q U Qᴴ that
-/// belongs to the diagonal entries marked in `selected` (two of them).
-Eigen::Matrix<Complex, 4, 2> invariant_subspace(Eigen::Matrix4cd U, Eigen::Matrix4cd Q, std::array<bool, 4> selected) {
+/// Orthonormal basis (N×N/2) of the invariant subspace of T = Q U Qᴴ that
+/// belongs to the diagonal entries marked in `selected` (N/2 of them).
+template <int N>
+Eigen::Matrix<Complex, N, N / 2> invariant_subspace(Eigen::Matrix<Complex, N, N> U, Eigen::Matrix<Complex, N, N> Q,
+                                                    std::array<bool, N> selected) {
   int target = 0;
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < N; ++k) {
     if (!selected[k]) continue;
     for (int p = k; p > target; --p) {
-      swap_schur(U, Q, p - 1);
+      swap_schur<N>(U, Q, p - 1);
       std::swap(selected[p - 1], selected[p]);
     }
     ++target;
   }
-  return Q.leftCols<2>();
+  return Q.template leftCols<N / 2>();
+}
+
+/// All ways to split 0 … N−1 into N/2 pairs (each pairing lists its pairs in
+/// order: (p[0], p[1]), (p[2], p[3]), …); for N = 4: {0,1|2,3}, {0,2|1,3}, {0,3|1,2}.
+template <int N>
+std::vector<std::array<int, N>> pairings() {
+  std::vector<std::array<int, N>> out;
+  std::array<int, N> cur{};
+  std::array<bool, N> used{};
+  auto rec = [&](auto&& self, int depth) -> void {
+    if (depth == N) {
+      out.push_back(cur);
+      return;
+    }
+    int first = 0;
+    while (used[first]) ++first;
+    used[first] = true;
+    cur[depth] = first;
+    for (int b = first + 1; b < N; ++b) {
+      if (used[b]) continue;
+      used[b] = true;
+      cur[depth + 1] = b;
+      self(self, depth + 2);
+      used[b] = false;
+    }
+    used[first] = false;
+  };
+  rec(rec, 0);
+  return out;
 }
 
 }  // namespace
@@ -76,16 +101,16 @@ PeriodicCell periodic_cell(const TrackSpec& track) {
     require(std::abs(s[i].position - expected) <= 1e-9 * spacing,
             fmt::format("periodic cell: support {} at x = {} m breaks the uniform spacing {} m (expected x = {} m)", i,
                         s[i].position, spacing, expected));
-    require(same_support(s[i], s.front()),
+    require(s[i].model() == s.front().model(),
             fmt::format("periodic cell: support {} at x = {} m differs from support 0 (pad, sleeper, ballast, "
-                        "ballast mass or subgrade)",
+                        "ballast mass, subgrade or ballast shear)",
                         i, s[i].position));
   }
   PeriodicCell c;
   c.rail_model = track.rail_model;
   c.section = track.section;
   c.spacing = spacing;
-  c.support = s.front();
+  c.support = s.front().model();
   c.elements_per_bay = track.elements_per_bay;
   return c;
 }
@@ -110,22 +135,44 @@ PeriodicTrack::PeriodicTrack(const PeriodicCell& cell) : cell_(cell) {
   spec.rail_model = cell.rail_model;
   spec.section = cell.section;
   spec.length = L;
-  spec.supports = {cell.support};
-  spec.supports[0].position = L - cut_;
+  spec.supports = {SupportSpec{cell.support, L - cut_}};
   spec.elements_per_bay = n;
   spec.left_end = spec.right_end = RailEnd::free;
   const Track t(spec);  // validates rail and support
   if (t.elements() != n) throw std::logic_error("periodic cell: unexpected cell mesh");
 
-  const int nd = t.dofs();
-  interior_ = nd - 4;
+  // Zhai's shear coupling ties the ballast mass of this cell to the next
+  // cell's: the ballast mass joins the boundary DOFs (m = 3 per side, below).
+  shear_ = cell.support.ballast_mass > 0 &&
+           (cell.support.ballast_shear.stiffness > 0 || cell.support.ballast_shear.damping > 0);
+  const int m = shear_ ? 3 : 2;
+  const int nt = t.dofs(), nd = nt + (shear_ ? 1 : 0);  // + the next cell's ballast mass
+  interior_ = nd - 2 * m;
   const RailInterpolation left = t.rail_at(0.0), right = t.rail_at(L);
+  const int own_ballast = t.ballast_dof(0), next_ballast = nt;
   std::vector<int> order = {left.dofs[0], left.dofs[1]};
-  for (int d = 0; d < nd; ++d)
-    if (d != left.dofs[0] && d != left.dofs[1] && d != right.dofs[2] && d != right.dofs[3]) order.push_back(d);
+  if (shear_) order.push_back(own_ballast);
+  for (int d = 0; d < nt; ++d)
+    if (d != left.dofs[0] && d != left.dofs[1] && d != right.dofs[2] && d != right.dofs[3] &&
+        !(shear_ && d == own_ballast))
+      order.push_back(d);
   order.push_back(right.dofs[2]);
   order.push_back(right.dofs[3]);
-  const Eigen::MatrixXd K(t.stiffness()), C(t.damping()), M(t.mass());
+  if (shear_) order.push_back(next_ballast);
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(nd, nd), C = Eigen::MatrixXd::Zero(nd, nd),
+                  M = Eigen::MatrixXd::Zero(nd, nd);
+  K.topLeftCorner(nt, nt) = Eigen::MatrixXd(t.stiffness());
+  C.topLeftCorner(nt, nt) = Eigen::MatrixXd(t.damping());
+  M.topLeftCorner(nt, nt) = Eigen::MatrixXd(t.mass());
+  if (shear_) {  // the shear Kelvin element between this ballast mass and the next one (massless here)
+    const Kelvin& w = cell.support.ballast_shear;
+    for (auto [mat, v] : {std::pair{&K, w.stiffness}, std::pair{&C, w.damping}}) {
+      (*mat)(own_ballast, own_ballast) += v;
+      (*mat)(next_ballast, next_ballast) += v;
+      (*mat)(own_ballast, next_ballast) -= v;
+      (*mat)(next_ballast, own_ballast) -= v;
+    }
+  }
   K_.resize(nd, nd);
   C_.resize(nd, nd);
   M_.resize(nd, nd);
@@ -137,90 +184,111 @@ PeriodicTrack::PeriodicTrack(const PeriodicCell& cell) : cell_(cell) {
     }
 }
 
-Eigen::Matrix4cd PeriodicTrack::boundary_stiffness(double omega) const {
-  const int nd = static_cast<int>(K_.rows()), ni = interior_;
+namespace {
+
+/// The cell's dynamic stiffness D(ω) = K + iωC − ω²M condensed onto its N
+/// boundary DOFs (the first and last N/2 of K, C, M).
+template <int N>
+Eigen::Matrix<Complex, N, N> condensed_stiffness(const Eigen::MatrixXd& K_, const Eigen::MatrixXd& C_,
+                                                 const Eigen::MatrixXd& M_, int interior, double omega) {
+  constexpr int m = N / 2;
+  const int nd = static_cast<int>(K_.rows()), ni = interior;
   const Eigen::MatrixXcd D = K_.cast<Complex>() + Complex(0, omega) * C_.cast<Complex>() -
                              Complex(omega * omega, 0) * M_.cast<Complex>();
-  const std::array<int, 4> b = {0, 1, nd - 2, nd - 1};
-  Eigen::Matrix4cd Dbb;
-  Eigen::MatrixXcd Dbi(4, ni);
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) Dbb(r, c) = D(b[r], b[c]);
-    Dbi.row(r) = D.block(b[r], 2, 1, ni);
+  std::array<int, N> b{};
+  for (int r = 0; r < m; ++r) {
+    b[r] = r;
+    b[m + r] = nd - m + r;
   }
-  const Eigen::MatrixXcd Dii = D.block(2, 2, ni, ni);
+  Eigen::Matrix<Complex, N, N> Dbb;
+  Eigen::MatrixXcd Dbi(N, ni);
+  for (int r = 0; r < N; ++r) {
+    for (int c = 0; c < N; ++c) Dbb(r, c) = D(b[r], b[c]);
+    Dbi.row(r) = D.block(b[r], m, 1, ni);
+  }
+  const Eigen::MatrixXcd Dii = D.block(m, m, ni, ni);
   // D is symmetric: D_ib = D_biᵀ.
   const Eigen::MatrixXcd X = Dii.partialPivLu().solve(Dbi.transpose());
   return Dbb - Dbi * X;
 }
 
-FloquetWaves PeriodicTrack::waves(double f) const { return floquet(f, true); }
-
-FloquetWaves PeriodicTrack::floquet(double f, bool with_stiffness) const {
-  check_frequency(f);
-  const double omega = 2 * std::numbers::pi * f, L = cell_.spacing;
-  // Scaled boundary variables (w, θL) and forces (F, M/L)/s, s = |S_ww|, so that
-  // the transfer matrix has entries of order one.
-  const Eigen::Vector4cd p(1.0, 1.0 / L, 1.0, 1.0 / L);
-  Eigen::Matrix4cd S = p.asDiagonal() * boundary_stiffness(omega) * p.asDiagonal();
+/// Floquet waves from the condensed cell stiffness B (N×N, boundary DOFs
+/// [left (w, θ[, z_b]) | right (w, θ[, z_b])]), docs/theory.md §7.1.
+template <int N>
+FloquetWaves floquet_waves(const Eigen::Matrix<Complex, N, N>& B, double f, double L, bool with_stiffness) {
+  constexpr int m = N / 2;
+  using MatN = Eigen::Matrix<Complex, N, N>;
+  using Matm = Eigen::Matrix<Complex, m, m>;
+  using VecN = Eigen::Matrix<Complex, N, 1>;
+  // Scaled boundary variables (w, θL[, z_b]) and forces (F, M/L[, F_b])/s,
+  // s = |S_ww|, so that the transfer matrix has entries of order one.
+  Eigen::Matrix<Complex, m, 1> half;
+  half[0] = 1.0;
+  half[1] = 1.0 / L;
+  if constexpr (m == 3) half[2] = 1.0;
+  VecN p;
+  p << half, half;
+  MatN S = p.asDiagonal() * B * p.asDiagonal();
   double s = std::abs(S(0, 0));
   if (!(s > 0) || !std::isfinite(s)) s = 1;
   S /= s;
-  const Eigen::Matrix2cd SLL = S.topLeftCorner<2, 2>(), SLR = S.topRightCorner<2, 2>(),
-                        SRL = S.bottomLeftCorner<2, 2>(), SRR = S.bottomRightCorner<2, 2>();
-  const Eigen::FullPivLU<Eigen::Matrix2cd> lu(SLR);
+  const Matm SLL = S.template topLeftCorner<m, m>(), SLR = S.template topRightCorner<m, m>(),
+             SRL = S.template bottomLeftCorner<m, m>(), SRR = S.template bottomRightCorner<m, m>();
+  const Eigen::FullPivLU<Matm> lu(SLR);
   if (!lu.isInvertible())
     throw NumericalError(fmt::format("periodic track at f = {} Hz: the cell does not couple its two ends", f));
-  const Eigen::Matrix2cd A = lu.inverse();
+  const Matm A = lu.inverse();
   // State (u, f) at a boundary → the next boundary (f: force of the left part on the right part).
-  Eigen::Matrix4cd T;
-  T.topLeftCorner<2, 2>() = -A * SLL;
-  T.topRightCorner<2, 2>() = A;
-  T.bottomLeftCorner<2, 2>() = -SRL + SRR * A * SLL;
-  T.bottomRightCorner<2, 2>() = -SRR * A;
+  MatN T;
+  T.template topLeftCorner<m, m>() = -A * SLL;
+  T.template topRightCorner<m, m>() = A;
+  T.template bottomLeftCorner<m, m>() = -SRL + SRR * A * SLL;
+  T.template bottomRightCorner<m, m>() = -SRR * A;
 
-  const Eigen::ComplexSchur<Eigen::Matrix4cd> schur(T);
+  const Eigen::ComplexSchur<MatN> schur(T);
   if (schur.info() != Eigen::Success || !T.allFinite())
     throw NumericalError(fmt::format("periodic track at f = {} Hz: no Schur form of the cell transfer matrix", f));
-  const Eigen::Matrix4cd& U = schur.matrixT();
-  const Eigen::Matrix4cd& Q = schur.matrixU();
-  std::array<Complex, 4> lam;
-  for (int k = 0; k < 4; ++k) lam[k] = U(k, k);
+  const MatN& U = schur.matrixT();
+  const MatN& Q = schur.matrixU();
+  std::array<Complex, N> lam;
+  for (int k = 0; k < N; ++k) lam[k] = U(k, k);
 
   // Normalised power flow to +x of each wave, Im(uᴴ f)/(|u| |f|) (the power is
   // (ω/2) Im(uᴴ f)); the eigenvector from the triangular factor by back substitution.
-  std::array<double, 4> power{};
-  for (int k = 0; k < 4; ++k) {
-    Eigen::Vector4cd y = Eigen::Vector4cd::Zero();
+  std::array<double, N> power{};
+  for (int k = 0; k < N; ++k) {
+    VecN y = VecN::Zero();
     y[k] = 1;
-    for (int m = k - 1; m >= 0; --m) {
+    for (int mm = k - 1; mm >= 0; --mm) {
       Complex sum = 0;
-      for (int j = m + 1; j <= k; ++j) sum += U(m, j) * y[j];
-      Complex d = U(m, m) - lam[k];
+      for (int j = mm + 1; j <= k; ++j) sum += U(mm, j) * y[j];
+      Complex d = U(mm, mm) - lam[k];
       if (std::abs(d) < 1e-14) d = 1e-14;
-      y[m] = -sum / d;
+      y[mm] = -sum / d;
     }
-    const Eigen::Vector4cd x = Q * y;
-    power[k] = (x.head<2>().adjoint() * x.tail<2>())(0, 0).imag() / (x.head<2>().norm() * x.tail<2>().norm());
+    const VecN x = Q * y;
+    power[k] = (x.template head<m>().adjoint() * x.template tail<m>())(0, 0).imag() /
+               (x.template head<m>().norm() * x.template tail<m>().norm());
   }
 
-  // Pairs (λ, 1/λ): the pairing of the four multipliers with the smallest
+  // Pairs (λ, 1/λ): the pairing of the multipliers with the smallest
   // Σ |λ_a λ_b − 1|. Of each pair, the wave going to +x decays towards +x
   // (|λ| < 1); without attenuation (|ln|λ|| < 1e-6) it is the one carrying
   // power to +x (limiting absorption: the choice a vanishing damping makes).
-  constexpr std::array<std::array<int, 4>, 3> kPairings = {{{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}}};
-  int best = 0;
+  static const std::vector<std::array<int, N>> kPairings = pairings<N>();
+  std::size_t best = 0;
   double best_err = std::numeric_limits<double>::infinity();
-  for (int q = 0; q < 3; ++q) {
+  for (std::size_t q = 0; q < kPairings.size(); ++q) {
     const auto& pq = kPairings[q];
-    const double err = std::abs(lam[pq[0]] * lam[pq[1]] - 1.0) + std::abs(lam[pq[2]] * lam[pq[3]] - 1.0);
+    double err = 0;
+    for (int pair = 0; pair < m; ++pair) err += std::abs(lam[pq[2 * pair]] * lam[pq[2 * pair + 1]] - 1.0);
     if (err < best_err) {
       best_err = err;
       best = q;
     }
   }
-  std::array<int, 2> fwd{}, bwd{};
-  for (int pair = 0; pair < 2; ++pair) {
+  std::array<int, m> fwd{}, bwd{};
+  for (int pair = 0; pair < m; ++pair) {
     int a = kPairings[best][2 * pair], b = kPairings[best][2 * pair + 1];
     const double r = std::log(std::abs(lam[a]));
     bool a_forward = r < 0;
@@ -229,23 +297,32 @@ FloquetWaves PeriodicTrack::floquet(double f, bool with_stiffness) const {
     fwd[pair] = a;
     bwd[pair] = b;
   }
-  if (std::abs(lam[fwd[1]]) > std::abs(lam[fwd[0]])) {  // least attenuated first
-    std::swap(fwd[0], fwd[1]);
-    std::swap(bwd[0], bwd[1]);
-  }
+  // Least attenuated first (insertion sort: stable, and for two waves the one swap).
+  for (int i = 1; i < m; ++i)
+    for (int j = i; j > 0 && std::abs(lam[fwd[j]]) > std::abs(lam[fwd[j - 1]]); --j) {
+      std::swap(fwd[j], fwd[j - 1]);
+      std::swap(bwd[j], bwd[j - 1]);
+    }
 
   FloquetWaves w;
   w.f = f;
-  w.lambda = {lam[fwd[0]], lam[fwd[1]], lam[bwd[0]], lam[bwd[1]]};
+  w.lambda.resize(N);
+  for (int k = 0; k < m; ++k) {
+    w.lambda[k] = lam[fwd[k]];
+    w.lambda[m + k] = lam[bwd[k]];
+  }
   if (!with_stiffness) return w;
 
-  const Eigen::Vector2cd unscale(1.0, L);
-  auto stiffness = [&](const std::array<int, 2>& chosen, double sign) {
-    std::array<bool, 4> sel{};
-    sel[chosen[0]] = sel[chosen[1]] = true;
-    const Eigen::Matrix<Complex, 4, 2> V = invariant_subspace(U, Q, sel);
-    const Eigen::Matrix2cd Vu = V.topRows<2>(), Vf = V.bottomRows<2>();
-    const Eigen::Matrix2cd Z = sign * s * unscale.asDiagonal() * (Vf * Vu.inverse()) * unscale.asDiagonal();
+  Eigen::Matrix<Complex, m, 1> unscale;
+  unscale[0] = 1.0;
+  unscale[1] = L;
+  if constexpr (m == 3) unscale[2] = 1.0;
+  auto stiffness = [&](const std::array<int, m>& chosen, double sign) {
+    std::array<bool, N> sel{};
+    for (int k : chosen) sel[k] = true;
+    const Eigen::Matrix<Complex, N, m> V = invariant_subspace<N>(U, Q, sel);
+    const Matm Vu = V.template topRows<m>(), Vf = V.template bottomRows<m>();
+    const Matm Z = sign * s * unscale.asDiagonal() * (Vf * Vu.inverse()) * unscale.asDiagonal();
     if (!Z.allFinite())
       throw NumericalError(fmt::format("periodic track at f = {} Hz: the Floquet waves cannot be split into the two "
                                        "directions (band edge of an undamped cell?)",
@@ -257,6 +334,17 @@ FloquetWaves PeriodicTrack::floquet(double f, bool with_stiffness) const {
   return w;
 }
 
+}  // namespace
+
+FloquetWaves PeriodicTrack::waves(double f) const { return floquet(f, true); }
+
+FloquetWaves PeriodicTrack::floquet(double f, bool with_stiffness) const {
+  check_frequency(f);
+  const double omega = 2 * std::numbers::pi * f, L = cell_.spacing;
+  if (shear_) return floquet_waves<6>(condensed_stiffness<6>(K_, C_, M_, interior_, omega), f, L, with_stiffness);
+  return floquet_waves<4>(condensed_stiffness<4>(K_, C_, M_, interior_, omega), f, L, with_stiffness);
+}
+
 PropagationConstants PeriodicTrack::propagation_constants(const std::vector<double>& f) const {
   PropagationConstants p;
   p.f = f;
@@ -264,7 +352,10 @@ PropagationConstants PeriodicTrack::propagation_constants(const std::vector<doub
   for (double fi : f) {
     const FloquetWaves w = floquet(fi, false);
     // μ from the partner with |λ| ≥ 1: it is known to full relative precision.
-    p.mu.push_back({std::log(w.lambda[2]), std::log(w.lambda[3])});
+    const std::size_t m = w.lambda.size() / 2;
+    std::vector<Complex> mu(m);
+    for (std::size_t k = 0; k < m; ++k) mu[k] = std::log(w.lambda[m + k]);
+    p.mu.push_back(std::move(mu));
   }
   return p;
 }
@@ -292,9 +383,7 @@ Eigen::MatrixXcd PeriodicTrack::receptances(double x_force, const std::vector<do
   spec.section = cell_.section;
   spec.length = static_cast<double>(hi - lo) * L;
   for (long j = 0; j < hi - lo; ++j) {
-    SupportSpec s = cell_.support;
-    s.position = static_cast<double>(j) * L + (L - cut_);
-    spec.supports.push_back(s);
+    spec.supports.push_back(SupportSpec{cell_.support, static_cast<double>(j) * L + (L - cut_)});
   }
   spec.elements_per_bay = cell_.elements_per_bay;
   spec.left_end = spec.right_end = RailEnd::free;
@@ -303,24 +392,57 @@ Eigen::MatrixXcd PeriodicTrack::receptances(double x_force, const std::vector<do
   const RailInterpolation pf = region.rail_at(x_force - origin);
   std::vector<RailInterpolation> pr;
   for (double x : x_response) pr.push_back(region.rail_at(x - origin));
-  const Eigen::Vector2i left = region.rail_at(0.0).dofs.head<2>(), right = region.rail_at(spec.length).dofs.tail<2>();
+  // Boundary DOFs of the region, as those of the cell: the rail node (w, θ)
+  // and, with ballast shear, the ballast mass of the region's first support
+  // (left) and of the first support beyond the region (right), an extra DOF
+  // coupled to the region's last ballast mass by the shear element.
+  std::vector<int> left = {region.rail_at(0.0).dofs[0], region.rail_at(0.0).dofs[1]};
+  std::vector<int> right = {region.rail_at(spec.length).dofs[2], region.rail_at(spec.length).dofs[3]};
+  const int nt = region.dofs();
+  const int n = nt + (shear_ ? 1 : 0);
+  if (shear_) {
+    left.push_back(region.ballast_dof(0));
+    right.push_back(nt);
+  }
 
   // K, C, M on one common sparsity pattern, so that D = K + iωC − ω²M is
   // formed on the values and the symbolic LU analysis is done once.
-  const int n = region.dofs();
-  const Eigen::SparseMatrix<double> pattern = region.stiffness() + region.damping() + region.mass();
-  const Eigen::SparseMatrix<double> K = region.stiffness() + 0.0 * pattern, C = region.damping() + 0.0 * pattern,
-                                    M = region.mass() + 0.0 * pattern;
+  Eigen::SparseMatrix<double> Kt = region.stiffness(), Ct = region.damping(), Mt = region.mass();
+  if (shear_) {
+    Kt.conservativeResize(n, n);
+    Ct.conservativeResize(n, n);
+    Mt.conservativeResize(n, n);
+    const int last = region.ballast_dof(region.supports() - 1);
+    const Kelvin& w = cell_.support.ballast_shear;
+    std::vector<Eigen::Triplet<double>> tk, tc, tp;
+    for (auto [a, b, sign] : {std::tuple{last, last, 1.0}, std::tuple{nt, nt, 1.0}, std::tuple{last, nt, -1.0},
+                              std::tuple{nt, last, -1.0}}) {
+      tk.emplace_back(a, b, sign * w.stiffness);
+      tc.emplace_back(a, b, sign * w.damping);
+    }
+    for (const std::vector<int>* side : {&left, &right})  // room for Z_L, Z_R
+      for (int a : *side)
+        for (int b : *side) tp.emplace_back(a, b, 0.0);
+    Eigen::SparseMatrix<double> Ks(n, n), Cs(n, n), Zs(n, n);
+    Ks.setFromTriplets(tk.begin(), tk.end());
+    Cs.setFromTriplets(tc.begin(), tc.end());
+    Zs.setFromTriplets(tp.begin(), tp.end());
+    Kt = Kt + Ks + Zs;
+    Ct = Ct + Cs;
+  }
+  const Eigen::SparseMatrix<double> pattern = Kt + Ct + Mt;
+  const Eigen::SparseMatrix<double> K = Kt + 0.0 * pattern, C = Ct + 0.0 * pattern, M = Mt + 0.0 * pattern;
   Eigen::SparseMatrix<Complex> D = pattern.cast<Complex>();
   D.makeCompressed();
-  for (const Eigen::SparseMatrix<double>* m : {&K, &C, &M})
-    if (m->nonZeros() != D.nonZeros() ||
-        !std::equal(m->innerIndexPtr(), m->innerIndexPtr() + m->nonZeros(), D.innerIndexPtr()))
+  for (const Eigen::SparseMatrix<double>* mat : {&K, &C, &M})
+    if (mat->nonZeros() != D.nonZeros() ||
+        !std::equal(mat->innerIndexPtr(), mat->innerIndexPtr() + mat->nonZeros(), D.innerIndexPtr()))
       throw std::logic_error("periodic track: K, C, M do not share one sparsity pattern");
   Eigen::VectorXcd load = Eigen::VectorXcd::Zero(n);
   for (int k = 0; k < 4; ++k)
     if (pf.dofs[k] >= 0) load[pf.dofs[k]] += pf.w[k];
 
+  const int m = static_cast<int>(left.size());
   Eigen::MatrixXcd out(static_cast<Eigen::Index>(f.size()), static_cast<Eigen::Index>(x_response.size()));
   Eigen::SparseLU<Eigen::SparseMatrix<Complex>> lu;
   lu.analyzePattern(D);
@@ -329,10 +451,10 @@ Eigen::MatrixXcd PeriodicTrack::receptances(double x_force, const std::vector<do
     const FloquetWaves w = waves(f[i]);
     for (Eigen::Index v = 0; v < D.nonZeros(); ++v)
       D.valuePtr()[v] = Complex(K.valuePtr()[v] - omega * omega * M.valuePtr()[v], omega * C.valuePtr()[v]);
-    const Eigen::Matrix2cd ZL = 0.5 * (w.left_stiffness + w.left_stiffness.transpose());
-    const Eigen::Matrix2cd ZR = 0.5 * (w.right_stiffness + w.right_stiffness.transpose());
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b) {
+    const Eigen::MatrixXcd ZL = 0.5 * (w.left_stiffness + w.left_stiffness.transpose());
+    const Eigen::MatrixXcd ZR = 0.5 * (w.right_stiffness + w.right_stiffness.transpose());
+    for (int a = 0; a < m; ++a)
+      for (int b = 0; b < m; ++b) {
         D.coeffRef(left[a], left[b]) += ZL(a, b);
         D.coeffRef(right[a], right[b]) += ZR(a, b);
       }
@@ -364,7 +486,13 @@ std::vector<std::pair<double, double>> stop_zones(const PropagationConstants& p,
   for (std::size_t i = 1; i < p.f.size(); ++i)
     require(p.f[i] > p.f[i - 1], fmt::format("stop zones: frequencies must increase (f[{}] = {} Hz)", i, p.f[i]));
   std::vector<std::pair<double, double>> zones;
-  auto excess = [&](std::size_t i) { return std::min(p.mu[i][0].real(), p.mu[i][1].real()) - threshold; };
+  for (std::size_t i = 0; i < p.mu.size(); ++i)
+    require(!p.mu[i].empty(), fmt::format("stop zones: no propagation constants at f[{}]", i));
+  auto excess = [&](std::size_t i) {
+    double least = p.mu[i][0].real();
+    for (const Complex& mu : p.mu[i]) least = std::min(least, mu.real());
+    return least - threshold;
+  };
   auto crossing = [&](std::size_t i) {  // between i − 1 and i
     const double a = excess(i - 1), b = excess(i);
     return p.f[i - 1] + (p.f[i] - p.f[i - 1]) * a / (a - b);

@@ -45,7 +45,7 @@ struct PeriodicCell {
   RailModel rail_model = RailModel::timoshenko;
   RailSection section;       ///< for euler_bernoulli, shear_stiffness is ignored
   double spacing = 0;        ///< support spacing = cell length L [m], > 0
-  SupportSpec support;       ///< the support of every cell (its `position` is ignored)
+  SupportModel support;      ///< the support of every cell
   int elements_per_bay = 6;  ///< equal rail elements per cell, ≥ 2
 };
 
@@ -54,7 +54,7 @@ struct PeriodicCell {
 /// identical (pad and ballast models and values, sleeper, ballast mass,
 /// subgrade) and equally spaced
 /// (to 1e-9 L); with a single support, L = track length (as Track does).
-/// Rail ends and extra nodes are ignored. Throws std::invalid_argument naming
+/// Rail ends and extra nodes are ignored. Throws InputError naming
 /// the first support that breaks the periodicity.
 PeriodicCell periodic_cell(const TrackSpec& track);
 
@@ -64,12 +64,17 @@ struct FloquetWaves {
   /// Multipliers u_{j+1} = λ u_j between consecutive cell boundaries.
   /// [0], [1]: the two waves that go to +x (|λ| < 1, or |λ| = 1 with power
   /// flowing to +x); [2], [3]: their partners 1/λ[0], 1/λ[1], going to −x.
-  std::array<std::complex<double>, 4> lambda;
+  /// With ballast shear (a ballast mass coupled to the next one) there are
+  /// three waves each way: [0], [1], [2] to +x, [3], [4], [5] their partners.
+  std::vector<std::complex<double>> lambda;
   /// Boundary dynamic stiffness [N/m, N/rad; N m/m, N m/rad] of the semi-infinite
   /// track on the right of a cell boundary (Z_R) and on its left (Z_L): the
   /// force and moment (F, M) to apply at the boundary node to move it by
   /// (w, θ) are Z (w, θ). Symmetric up to round-off.
-  Eigen::Matrix2cd right_stiffness, left_stiffness;
+  /// With ballast shear they are 3×3, on (w, θ, z_b): z_b is the ballast mass
+  /// of the first sleeper to the right of the boundary (docs/theory.md §7.1);
+  /// Z_R includes that mass, Z_L only the shear element that reaches it.
+  Eigen::MatrixXcd right_stiffness, left_stiffness;
 };
 
 /// Propagation constants μ of the two wave types: a wave going to +x has
@@ -79,21 +84,23 @@ struct FloquetWaves {
 /// cell [rad]. mu[i][0] is the less attenuated wave at f[i].
 struct PropagationConstants {
   std::vector<double> f;                                 ///< [Hz]
-  std::vector<std::array<std::complex<double>, 2>> mu;   ///< per frequency, sorted by Re μ
+  /// Per frequency, sorted by Re μ: two wave types, three with ballast shear
+  /// (the third one mostly a wave of the coupled ballast masses).
+  std::vector<std::vector<std::complex<double>>> mu;
 };
 
 /// Stop zones: the frequency bands in which *both* waves are attenuated by
 /// more than `threshold` [Np per cell], i.e. min Re μ > threshold (no wave
 /// propagates). Band edges are interpolated linearly between the frequencies
 /// of `p` (which must increase); a band open at the first or last frequency
-/// ends there. Throws std::invalid_argument for threshold ≤ 0, sizes that
+/// ends there. Throws InputError for threshold ≤ 0, sizes that
 /// differ or frequencies that do not increase.
 std::vector<std::pair<double, double>> stop_zones(const PropagationConstants& p, double threshold);
 
 /// The assembled infinite periodic track (constant once built).
 class PeriodicTrack {
  public:
-  /// Validates the cell (std::invalid_argument: spacing ≤ 0, fewer than 2
+  /// Validates the cell (InputError: spacing ≤ 0, fewer than 2
   /// elements per bay, or anything Track rejects in the support or the rail)
   /// and assembles its FE matrices.
   explicit PeriodicTrack(const PeriodicCell& cell);
@@ -105,7 +112,7 @@ class PeriodicTrack {
   double boundary_offset() const { return cut_; }
 
   /// Floquet multipliers and semi-infinite boundary stiffnesses at f ≥ 0 [Hz].
-  /// Throws std::invalid_argument for f < 0 and NumericalError where the
+  /// Throws InputError for f < 0 and NumericalError where the
   /// waves cannot be split into the two directions (exactly at a band edge of
   /// an undamped cell, where the infinite track's receptance is unbounded).
   FloquetWaves waves(double f) const;
@@ -120,7 +127,7 @@ class PeriodicTrack {
   /// force and the responses are interpolated with the element shape
   /// functions, and the static element Green's function (bubble compliance)
   /// is added when x_r and x_f lie in one element, exactly as
-  /// track_receptance does for the finite track. Throws std::invalid_argument
+  /// track_receptance does for the finite track. Throws InputError
   /// for f < 0 or non-finite positions; NumericalError as waves().
   Eigen::MatrixXcd receptances(double x_force, const std::vector<double>& x_response,
                                const std::vector<double>& f) const;
@@ -129,13 +136,13 @@ class PeriodicTrack {
   std::vector<std::complex<double>> receptance(double x_force, double x_response, const std::vector<double>& f) const;
 
  private:
-  Eigen::Matrix4cd boundary_stiffness(double omega) const;
   FloquetWaves floquet(double f, bool with_stiffness) const;
 
   PeriodicCell cell_;
   double cut_ = 0;
+  bool shear_ = false;                  // ballast shear: the ballast mass is a boundary DOF too
   int interior_ = 0;                    // interior DOFs of the cell
-  Eigen::MatrixXd K_, C_, M_;           // cell, DOFs ordered [w_L θ_L | interior | w_R θ_R]
+  Eigen::MatrixXd K_, C_, M_;           // cell, DOFs ordered [w_L θ_L (z_b) | interior | w_R θ_R (z_b next)]
 };
 
 /// Receptance of the infinite track that continues the uniform finite track
