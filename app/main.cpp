@@ -22,13 +22,11 @@
 #include "raildyn/io/case_reader.hpp"
 #include "raildyn/io/receptance_command.hpp"
 #include "raildyn/io/freq_command.hpp"
-#include "raildyn/io/hdf5_writer.hpp"
 #include "raildyn/io/modes_command.hpp"
 #include "raildyn/commands/plot.hpp"
-#include "raildyn/io/result_writer.hpp"
-#include "raildyn/io/study_command.hpp"
-#include "raildyn/io/study_mpi.hpp"
-#include "raildyn/simulation/resources.hpp"
+#include "raildyn/commands/run.hpp"
+#include "raildyn/commands/study.hpp"
+#include "raildyn/commands/study_mpi.hpp"
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -44,24 +42,16 @@ int interrupted_exit_code() {
 
 int run_command(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets,
                 bool force, bool quiet, bool allow_large) {
-  const raildyn::LoadedCase loaded = raildyn::load_case(case_file, sets);
-  for (const auto& note : loaded.spec.notes) fmt::print(stderr, "raildyn: note: {}\n", note);
-  for (const auto& w : loaded.spec.warnings) fmt::print(stderr, "raildyn: warning: {}\n", w);
-  if (!allow_large) raildyn::check_resources(loaded.spec, case_file);
-  raildyn::OutputFolder folder(out, force);
-  // The time series: timeseries.csv, or timeseries.h5 with [output] format = "hdf5".
-  std::unique_ptr<raildyn::CsvRecorder> csv;
-  std::unique_ptr<raildyn::Hdf5Recorder> h5;
-  if (loaded.spec.output.format == raildyn::OutputSpec::Format::hdf5)
-    h5 = std::make_unique<raildyn::Hdf5Recorder>(folder.file("timeseries.h5"));
-  else
-    csv = std::make_unique<raildyn::CsvRecorder>(folder.file("timeseries.csv"));
-  raildyn::Recorder* const recorder = h5 ? static_cast<raildyn::Recorder*>(h5.get()) : csv.get();
-
+  raildyn::RunRequest request;
+  request.case_file = case_file;
+  request.sets = sets;
+  request.output = out;
+  request.force = force;
+  request.allow_large = allow_large;
   const bool tty = !quiet && ::isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();
   double last = 0;
-  auto progress = [&](double fraction) {
+  request.progress = [&](double fraction) {
     if (!tty) return;
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (t < 2.0 || t - last < 0.25) return;
@@ -69,23 +59,19 @@ int run_command(const std::string& case_file, const std::string& out, const std:
     fmt::print(stderr, "\rraildyn: {:5.1f} %  ({:.1f} s, about {:.0f} s left)   ", 100 * fraction, t,
                t * (1 - fraction) / std::max(fraction, 1e-9));
   };
+  const raildyn::PreparedRun prepared = raildyn::prepare_run(request);
+  for (const auto& note : prepared.notes()) fmt::print(stderr, "raildyn: note: {}\n", note);
+  for (const auto& w : prepared.warnings()) fmt::print(stderr, "raildyn: warning: {}\n", w);
   raildyn::install_stop_handlers();
-  const raildyn::RunSummary summary = raildyn::run(loaded.spec, recorder, progress);
+  const raildyn::RunResult result = raildyn::execute_run(prepared, request);
   if (tty && last > 0) fmt::print(stderr, "\r{:60}\r", "");
-  raildyn::write_postprocess_files(folder, summary);
-  const auto summary_doc = raildyn::summary_json(summary, loaded.spec, loaded.effective, case_file);
-  raildyn::write_json(folder.file("summary.json"), summary_doc);
-  if (h5) {
-    h5->write_summary(summary_doc.dump(2));
-    h5->close();
-  }
-  folder.commit();
-  for (const auto& w : raildyn::run_warnings(summary)) fmt::print(stderr, "raildyn: warning: {}\n", w);
-  if (summary.interrupted) {
+  for (const auto& w : result.warnings) fmt::print(stderr, "raildyn: warning: {}\n", w);
+  const raildyn::RunSummary& summary = result.summary;
+  if (result.interrupted()) {
     // The data up to the last step are complete and loadable (docs/errors.md).
     fmt::print(stderr, "raildyn: interrupted at t = {:.6g} s after {} steps; the results so far are in {} "
                "(summary.json: \"status\": \"interrupted\")\n",
-               summary.interrupted_at, summary.steps, out);
+               summary.interrupted_at, summary.steps, result.output);
     return interrupted_exit_code();
   }
   if (!quiet) {
@@ -94,7 +80,7 @@ int run_command(const std::string& case_file, const std::string& out, const std:
                  w.name, w.static_force / 1e3, w.max_force / 1e3, w.min_force / 1e3, w.impact_factor,
                  w.contact_loss * 1e3);
     fmt::print("{} steps of {:.3g} s, {} DOFs, {:.3f} s wall; results in {}\n", summary.steps, summary.time_step,
-               summary.dofs, summary.wall_time, out);
+               summary.dofs, summary.wall_time, result.output);
   }
   return 0;
 }
@@ -102,65 +88,70 @@ int run_command(const std::string& case_file, const std::string& out, const std:
 /// `raildyn study`: parameter studies on a time-domain case (docs/input.md §10).
 /// Exit 0 if every case ran, 3 if some failed (their rows say so; the tables
 /// are written anyway). With `mpi` (started by mpirun) the cases are spread
-/// over the ranks (study_mpi.hpp) and only rank 0 prints.
+/// over the ranks (commands/study_mpi.hpp) and only rank 0 prints.
 int study_cli(const std::string& study_file, const std::string& out, const std::vector<std::string>& sets,
-              bool force, bool quiet, int threads, bool dry_run, bool allow_large,
+              bool force, bool quiet, int threads, bool dry_run, bool allow_large, const std::string& resume = "",
               const raildyn::MpiSession* mpi = nullptr) {
   const auto start = std::chrono::steady_clock::now();
-  const raildyn::Study study = raildyn::load_study(study_file, sets);
-  if (!allow_large)
-    for (std::size_t i = 0; i < study.cases.size(); ++i)
-      raildyn::check_resources(study.cases[i].loaded.spec,
-                               fmt::format("{}: case {} ({})", study_file, i, study.cases[i].label));
+  raildyn::StudyRequest request;
+  request.study_file = study_file;
+  request.sets = sets;
+  request.output = resume.empty() ? out : resume;
+  request.resume = !resume.empty();
+  request.force = force;
+  request.allow_large = allow_large;
+  request.threads = threads;
+  if (study_file.empty() && !request.resume)
+    throw raildyn::InputError("raildyn study: the study file is required (or --resume OUT)");
+  const raildyn::StudySpec study = raildyn::prepare_study(request);
   if (dry_run) {
     for (std::size_t i = 0; i < study.cases.size(); ++i)
       fmt::print("case {}: {}\n", i, study.cases[i].label);
     fmt::print("{} cases of {} ({}) are valid; nothing run\n", study.cases.size(), study.base_file, study.mode);
     return 0;
   }
-  if (out.empty()) throw raildyn::InputError("raildyn study: -o OUT is required (unless --dry-run)");
+  if (request.output.empty()) throw raildyn::InputError("raildyn study: -o OUT is required (unless --dry-run)");
   if (!mpi || mpi->rank() == 0)
     for (const auto& note : study.cases.front().loaded.spec.notes) fmt::print(stderr, "raildyn: note: {}\n", note);
   const bool tty = !quiet && ::isatty(STDERR_FILENO);
-  auto progress = [&](std::size_t done, std::size_t total) {
+  request.progress = [&](std::size_t done, std::size_t total) {
     if (tty) fmt::print(stderr, "\rraildyn: {}/{} cases done   ", done, total);
   };
   raildyn::install_stop_handlers();
-  const auto doc = mpi ? raildyn::study_command_mpi(*mpi, study, out, force, threads, progress)
-                       : raildyn::study_command(study, out, force, threads, progress);
-  if (doc.is_null()) return 0;  // an MPI rank other than 0: rank 0 reports
+  const raildyn::StudyResult result =
+      mpi ? raildyn::execute_study_mpi(*mpi, study, request) : raildyn::execute_study(study, request);
+  if (mpi && mpi->rank() != 0) return 0;  // rank 0 reports
   if (tty) fmt::print(stderr, "\r{:40}\r", "");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::size_t failed = 0;
-  for (const auto& c : doc["cases"]) {
-    const std::string status = c["status"].get<std::string>();
-    if (status == "interrupted") continue;  // summarised below
-    if (status != "ok") {
-      ++failed;
-      fmt::print(stderr, "raildyn: case {} ({}) failed: {}: {}\n", c["case"].get<int>(),
-                 c["label"].get<std::string>(), status, c["message"].get<std::string>());
+  for (std::size_t i = 0; i < result.cases.size(); ++i) {
+    const raildyn::StudyCaseResult& c = result.cases[i];
+    const std::string& label = study.cases[i].label;
+    if (c.status == raildyn::CaseStatus::interrupted) continue;  // summarised below
+    if (c.status != raildyn::CaseStatus::ok) {
+      fmt::print(stderr, "raildyn: case {} ({}) failed: {}: {}\n", i, label, raildyn::case_status_name(c.status),
+                 c.message);
       continue;
     }
-    for (const auto& w : c.value("warnings", nlohmann::json::array()))
-      fmt::print(stderr, "raildyn: warning: case {} ({}): {}\n", c["case"].get<int>(), c["label"].get<std::string>(),
-                 w.get<std::string>());
+    for (const auto& w : c.warnings) fmt::print(stderr, "raildyn: warning: case {} ({}): {}\n", i, label, w);
     if (quiet) continue;
-    const auto w = c["wheels"].begin();  // the leading wheel
-    fmt::print("case {} ({}): {} max {:.4g} kN, impact factor {:.3f}\n", c["case"].get<int>(),
-               c["label"].get<std::string>(), w.key(), (*w)["max_contact_force_N"].get<double>() / 1e3,
-               (*w)["impact_factor"].get<double>());
+    const raildyn::WheelSummary& w = c.wheels.front();  // the leading wheel
+    fmt::print("case {} ({}): {} max {:.4g} kN, impact factor {:.3f}\n", i, label, w.name, w.max_force / 1e3,
+               w.impact_factor);
   }
+  const std::size_t interrupted = result.count(raildyn::CaseStatus::interrupted);
   if (!quiet)
-    fmt::print("{} cases ({} failed) on {}{} thread{}, {:.2f} s wall; results in {}\n", doc["cases"].size(), failed,
+    fmt::print("{} cases ({} failed{}) on {}{} thread{}, {:.2f} s wall; results in {}\n", result.cases.size(),
+               result.failed(), interrupted ? fmt::format(", {} interrupted", interrupted) : std::string(),
                mpi ? fmt::format("{} MPI ranks x ", mpi->size()) : std::string(), threads, threads == 1 ? "" : "s",
-               wall, out);
-  if (doc.contains("status") && doc["status"] == "interrupted") {
-    fmt::print(stderr, "raildyn: interrupted: {} of {} cases finished; their results are in {} (study.json: "
-               "\"status\": \"interrupted\")\n",
-               doc["counts"]["ok"].get<int>(), doc["cases"].size(), out);
+               wall, result.output);
+  if (result.interrupted()) {
+    fmt::print(stderr, "raildyn: interrupted: {} of {} cases finished, {} interrupted; their results are in {} "
+               "(study.json: \"status\": \"interrupted\"); `raildyn study --resume {}` runs the rest\n",
+               result.count(raildyn::CaseStatus::ok) + result.failed(), result.cases.size(), interrupted,
+               result.output, result.output);
     return interrupted_exit_code();
   }
-  return failed ? 3 : 0;
+  return result.failed() ? 3 : 0;
 }
 
 /// `mpirun -np N raildyn study …`: study_cli() on every rank with MPI; one
@@ -168,13 +159,15 @@ int study_cli(const std::string& study_file, const std::string& out, const std::
 /// print nothing (rank 0 reports every case and error; all ranks read and
 /// validate the same study, so an input error stops all of them).
 int study_mpi_cli(const std::string& study_file, const std::string& out, const std::vector<std::string>& sets,
-                  bool force, bool quiet, int threads, bool threads_given, bool dry_run, bool allow_large) {
+                  bool force, bool quiet, int threads, bool threads_given, bool dry_run, bool allow_large,
+                  const std::string& resume) {
+  if (!resume.empty()) throw raildyn::InputError("raildyn study --resume: run it without mpirun (it uses --threads)");
   const raildyn::MpiSession mpi;
   if (!threads_given) threads = 1;
-  if (mpi.rank() == 0) return study_cli(study_file, out, sets, force, quiet, threads, dry_run, allow_large, &mpi);
+  if (mpi.rank() == 0) return study_cli(study_file, out, sets, force, quiet, threads, dry_run, allow_large, "", &mpi);
   if (dry_run) return 0;
   try {
-    return study_cli(study_file, out, sets, force, true, threads, false, allow_large, &mpi);
+    return study_cli(study_file, out, sets, force, true, threads, false, allow_large, "", &mpi);
   } catch (const raildyn::InputError&) {
     return 2;
   } catch (const raildyn::NumericalError&) {
@@ -507,8 +500,17 @@ int main(int argc, char** argv) {
   bool dry_run = false;
   CLI::App* study = app.add_subcommand("study", "Parameter study: a base case and variations, run in parallel threads "
                                                 "or over MPI ranks under mpirun (docs/input.md §10)");
-  study->add_option("study", case_file, "Study file (TOML) with a [study] table")->required();
-  study->add_option("-o,--output", out, "Output folder (study.csv, study.json, cases/NNN/); required unless --dry-run");
+  study->add_option("study", case_file,
+                    "Study file (TOML) with a [study] table; with --resume, default: the one recorded in OUT");
+  CLI::Option* o_study_out =
+      study->add_option("-o,--output", out, "Output folder (study.csv, study.json, cases/NNN/); required unless "
+                                            "--dry-run or --resume");
+  std::string resume;
+  CLI::Option* o_resume = study->add_option(
+      "--resume", resume,
+      "Resume the interrupted study in OUT: run only its interrupted and missing cases (tables as without the "
+      "interruption)");
+  o_resume->excludes(o_study_out);
   study->add_option("--set", sets, "Override an input value of every case: --set \"solver.distance=1 m\"")
       ->type_name("KEY=VALUE")
       ->expected(1)
@@ -519,8 +521,8 @@ int main(int argc, char** argv) {
       "Worker threads, one case each (results do not depend on it); under mpirun: per rank, default 1")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
-  study->add_flag("--dry-run", dry_run, "Validate every case and list them; run and write nothing");
-  study->add_flag("--force", force, "Replace the output folder if it exists");
+  study->add_flag("--dry-run", dry_run, "Validate every case and list them; run and write nothing")->excludes(o_resume);
+  study->add_flag("--force", force, "Replace the output folder if it exists")->excludes(o_resume);
   study->add_flag("-q,--quiet", quiet, "No progress and no result lines");
   study->add_flag("--allow-large", allow_large,
                   "Run even if a case's estimate exceeds 8 GiB of memory, 20 GiB of time series, 1e9 steps or 1 h");
@@ -573,8 +575,8 @@ int main(int argc, char** argv) {
     if (*freq) return freq_cli(case_file, out, sets, force, quiet, threads);
     if (*study && raildyn::launched_by_mpi())
       return study_mpi_cli(case_file, out, sets, force, quiet, threads, o_study_threads->count() > 0, dry_run,
-                           allow_large);
-    if (*study) return study_cli(case_file, out, sets, force, quiet, threads, dry_run, allow_large);
+                           allow_large, resume);
+    if (*study) return study_cli(case_file, out, sets, force, quiet, threads, dry_run, allow_large, resume);
     if (*modes) {
       if (o_fmax->count() == 0 && o_count->count() == 0) mode_options.f_max = 1500;
       return modes_cli(case_file, out, sets, force, quiet, mode_options, complex_request);

@@ -6,20 +6,20 @@
 //   build/bench/bench_study [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
-#include "raildyn/io/study_command.hpp"
+#include "raildyn/io/study_reader.hpp"
 #include "raildyn/simulation/study.hpp"
 
 namespace {
 
-const raildyn::Study& sensitivity() {
-  static const raildyn::Study study = raildyn::load_study(RAILDYN_SOURCE_DIR "/examples/seed001_sensitivity.toml");
+const raildyn::StudySpec& sensitivity() {
+  static const raildyn::StudySpec study = raildyn::load_study(RAILDYN_SOURCE_DIR "/examples/seed001_sensitivity.toml");
   return study;
 }
 
 /// The whole study: every case assembled, in static equilibrium and stepped
 /// (no recorder: the time series are not written).
 void SensitivityStudy(benchmark::State& state) {
-  const raildyn::Study& study = sensitivity();
+  const raildyn::StudySpec& study = sensitivity();
   std::vector<const raildyn::CaseSpec*> specs;
   for (const auto& c : study.cases) specs.push_back(&c.loaded.spec);
   const int threads = static_cast<int>(state.range(0));

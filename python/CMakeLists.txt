@@ -2,7 +2,7 @@
 #     PYTHONPATH=<build>/python python3 -c "import raildyn"
 # works without installing. Tests: python/tests/test_*.py with pytest, one ctest.
 
-pybind11_add_module(raildyn_python MODULE raildyn_module.cpp)
+pybind11_add_module(raildyn_python MODULE module.cpp bind_commands.cpp bind_analysis.cpp convert.cpp)
 set_target_properties(raildyn_python PROPERTIES
   OUTPUT_NAME raildyn
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)

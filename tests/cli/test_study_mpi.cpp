@@ -1,4 +1,4 @@
-// Tests of `mpirun -np N raildyn study` (io/study_mpi.hpp, docs/input.md §10.5):
+// Tests of `mpirun -np N raildyn study` (commands/study_mpi.hpp, docs/input.md §10.5):
 // with 2 ranks (--oversubscribe) study.csv, study.json and every case's
 // timeseries.csv are byte-identical to `raildyn study --threads 1`, the
 // cases are dealt round-robin over the ranks (each case's summary.json names
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "../support/cli.hpp"
-#include "raildyn/io/study_mpi.hpp"
+#include "raildyn/commands/study_mpi.hpp"
 
 namespace {
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "raildyn/io/study_command.hpp"
+#include "raildyn/io/study_reader.hpp"
 #include "seed002.hpp"
 
 namespace {
@@ -25,7 +25,7 @@ using namespace raildyn::seed002;
 /// overrides and validation as `raildyn study`) with raildyn::run, two at a
 /// time; returns the run summaries in case order.
 std::vector<raildyn::RunSummary> run_study(const std::string& name) {
-  const raildyn::Study study = raildyn::load_study((kExamples / name).string());
+  const raildyn::StudySpec study = raildyn::load_study((kExamples / name).string());
   std::vector<raildyn::RunSummary> out(study.cases.size());
   for (std::size_t c = 0; c < study.cases.size(); c += 2) {
     auto second = std::async(std::launch::async, [&, c] {

@@ -1,34 +1,19 @@
 /// @file
-/// The Python module `raildyn` (pybind11): the library's commands and the
-/// analysis toolkit on NumPy arrays. Same names and argument names as the C++
-/// API (the fields of an options struct become keyword arguments with the
-/// C++ defaults); docstrings condensed from the C++ headers, which remain the
-/// reference (src/raildyn/analysis/*.hpp, io/*_command.hpp, docs/analysis.md).
-///
-/// Errors: bad input raises raildyn.InputError (a ValueError) with exactly the
-/// message the command line prints after "raildyn: error: "; invalid
-/// arguments of the analysis functions raise ValueError (their
-/// std::invalid_argument message); numerical failures raise
-/// raildyn.NumericalError (a RuntimeError). The GIL is released while a case,
-/// a receptance or a study is computed; Ctrl-C stops a run (KeyboardInterrupt).
+/// Python bindings of the analysis toolkit (src/raildyn/analysis/*.hpp,
+/// docs/analysis.md) on NumPy arrays: spectra, filters, impact indicators,
+/// one-third octaves, wavelets, statistics.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <fmt/format.h>
-#include <stdlib.h>
 
-#include <algorithm>
 #include <cmath>
 #include <complex>
-#include <filesystem>
-#include <fstream>
-#include <regex>
-#include <sstream>
-#include <thread>
-#include <toml++/toml.h>
 
+#include "bindings.hpp"
+#include "convert.hpp"
 #include "raildyn/analysis/filter.hpp"
 #include "raildyn/analysis/indicators.hpp"
 #include "raildyn/analysis/octave.hpp"
@@ -36,394 +21,14 @@
 #include "raildyn/analysis/statistics.hpp"
 #include "raildyn/analysis/wavelet.hpp"
 #include "raildyn/analysis/wavelet_peaks.hpp"
-#include "raildyn/core/error.hpp"
-#include "raildyn/io/case_reader.hpp"
-#include "raildyn/io/receptance_command.hpp"
-#include "raildyn/io/result_writer.hpp"
-#include "raildyn/io/signal_csv.hpp"
-#include "raildyn/io/study_command.hpp"
 
-namespace py = pybind11;
+namespace raildyn::python {
+
 namespace an = raildyn::analysis;
-namespace fs = std::filesystem;
 using namespace pybind11::literals;
 
 namespace {
 
-using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-// ------------------------------------------------------------- conversions --
-
-py::array_t<double> to_array(const std::vector<double>& v) {
-  return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
-}
-
-/// A 1-D double array argument as a span (the array must outlive the span).
-std::span<const double> span_of(const Array& a, const char* name) {
-  if (a.ndim() != 1) throw std::invalid_argument(fmt::format("{}: expected a 1-D array, got {} dimensions", name, a.ndim()));
-  return {a.data(), static_cast<std::size_t>(a.size())};
-}
-
-/// A read-only NumPy view of a vector owned by the Python object `owner`.
-template <class T>
-py::array view(const std::vector<T>& v, std::vector<py::ssize_t> shape, py::handle owner) {
-  py::array a(py::dtype::of<T>(), std::move(shape), v.data(), owner);
-  a.attr("setflags")("write"_a = false);
-  return a;
-}
-
-/// A JSON document as Python objects (dict, list, float, int, str, bool, None).
-py::object to_python(const nlohmann::ordered_json& j) {
-  return py::module_::import("json").attr("loads")(j.dump());
-}
-
-// --- a Python dict as TOML text (same schema as a case file) -----------------
-
-toml::table dict_to_table(py::handle d, const std::string& path);
-
-/// Adds a value to a table (under `key`) or to an array (key == nullptr).
-template <class Node>
-void add(toml::table& t, const std::string* key, Node&& node) {
-  t.insert_or_assign(*key, std::forward<Node>(node));
-}
-template <class Node>
-void add(toml::array& a, const std::string*, Node&& node) {
-  a.push_back(std::forward<Node>(node));
-}
-
-bool is_numpy(py::handle v) {
-  return py::str(py::type::handle_of(v).attr("__module__")).cast<std::string>() == "numpy";
-}
-
-/// The Python value v (at dotted `path`, for messages) as TOML, added to `target`.
-template <class Target>
-void emit(py::handle v, const std::string& path, Target& target, const std::string* key) {
-  if (py::isinstance<py::bool_>(v)) return add(target, key, toml::value<bool>(v.cast<bool>()));
-  if (py::isinstance<py::int_>(v)) {
-    long long x = 0;
-    try {
-      x = v.cast<long long>();
-    } catch (const py::cast_error&) {
-      throw raildyn::InputError(fmt::format("<dict>: {} = {}: integer out of range", path, py::str(v).cast<std::string>()));
-    }
-    return add(target, key, toml::value<int64_t>(x));
-  }
-  if (py::isinstance<py::float_>(v)) return add(target, key, toml::value<double>(v.cast<double>()));
-  if (py::isinstance<py::str>(v)) return add(target, key, toml::value<std::string>(v.cast<std::string>()));
-  if (py::isinstance<py::dict>(v)) return add(target, key, dict_to_table(v, path));
-  if (is_numpy(v)) {
-    const py::module_ np = py::module_::import("numpy");
-    const py::object o = py::reinterpret_borrow<py::object>(v);
-    if (py::isinstance(v, np.attr("ndarray"))) return emit(o.attr("tolist")(), path, target, key);
-    if (py::isinstance(v, np.attr("bool_"))) return add(target, key, toml::value<bool>(o.cast<bool>()));
-    if (py::isinstance(v, np.attr("integer"))) return add(target, key, toml::value<int64_t>(py::int_(o).cast<long long>()));
-    if (py::isinstance(v, np.attr("floating"))) return add(target, key, toml::value<double>(py::float_(o).cast<double>()));
-  }
-  if (py::hasattr(v, "__fspath__"))
-    return add(target, key, toml::value<std::string>(py::module_::import("os").attr("fspath")(v).cast<std::string>()));
-  if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
-    toml::array a;
-    std::size_t i = 0;
-    for (py::handle e : v) emit(e, fmt::format("{}.{}", path, i++), a, nullptr);
-    return add(target, key, std::move(a));
-  }
-  if (v.is_none())
-    throw raildyn::InputError(fmt::format("<dict>: {} = None: TOML has no null; leave the key out", path));
-  throw raildyn::InputError(fmt::format("<dict>: {} = {}: unsupported type {} (use str, int, float, bool, dict, list)",
-                                        path, py::str(py::repr(v)).cast<std::string>(),
-                                        py::str(py::type::handle_of(v).attr("__name__")).cast<std::string>()));
-}
-
-toml::table dict_to_table(py::handle d, const std::string& path) {
-  toml::table t;
-  for (auto [k, v] : py::reinterpret_borrow<py::dict>(d)) {
-    if (!py::isinstance<py::str>(k))
-      throw raildyn::InputError(fmt::format("<dict>: {}{}: keys must be strings", path.empty() ? "" : path + ".",
-                                            py::str(py::repr(k)).cast<std::string>()));
-    const std::string key = k.cast<std::string>();
-    emit(v, path.empty() ? key : path + "." + key, t, &key);
-  }
-  return t;
-}
-
-/// TOML text of a case given as a dict (arrays of dicts become [[arrays of tables]]).
-std::string dict_to_toml(py::handle d) {
-  std::ostringstream out;
-  out << dict_to_table(d, "");
-  return out.str();
-}
-
-/// Line numbers of generated TOML text mean nothing to the user: "<dict>:12: k" → "<dict>: k".
-std::string without_dict_lines(const std::string& message) {
-  static const std::regex line("<dict>:[0-9]+:");
-  return std::regex_replace(message, line, "<dict>:");
-}
-
-/// `set`: None, "key=value", a list of "key=value" (as --set), or a dict {key: value}.
-std::vector<std::string> overrides_of(py::handle set) {
-  std::vector<std::string> out;
-  if (set.is_none()) return out;
-  if (py::isinstance<py::str>(set)) return {set.cast<std::string>()};
-  if (py::isinstance<py::dict>(set)) {
-    for (auto [k, v] : py::reinterpret_borrow<py::dict>(set)) {
-      std::string value;
-      if (py::isinstance<py::bool_>(v))
-        value = v.cast<bool>() ? "true" : "false";
-      else if (py::isinstance<py::str>(v))
-        value = v.cast<std::string>();
-      else
-        value = py::str(py::repr(v)).cast<std::string>();  // numbers: repr round-trips
-      out.push_back(py::str(k).cast<std::string>() + "=" + value);
-    }
-    return out;
-  }
-  for (py::handle e : set) out.push_back(py::str(e).cast<std::string>());
-  return out;
-}
-
-bool is_path(py::handle c) { return py::isinstance<py::str>(c) || py::hasattr(c, "__fspath__"); }
-
-std::string path_of(py::handle c) { return py::module_::import("os").attr("fspath")(c).cast<std::string>(); }
-
-/// Calls f(); for a dict case, InputError messages lose the meaningless line numbers;
-/// std::invalid_argument becomes an InputError "<file>: <message>" as the CLI prints it.
-template <class F>
-auto with_case_errors(const std::string& name, F&& f) {
-  try {
-    return f();
-  } catch (const raildyn::InputError& e) {
-    if (name == "<dict>") throw raildyn::InputError(without_dict_lines(e.what()));
-    throw;
-  } catch (const std::invalid_argument& e) {
-    throw raildyn::InputError(fmt::format("{}: {}", name, e.what()));
-  }
-}
-
-/// A temporary folder, removed with everything in it.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "raildyn-py-XXXXXX").string();
-    if (!::mkdtemp(tmpl.data())) throw std::runtime_error("cannot create a temporary folder");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// A numeric CSV file written by raildyn as {column: array}, in column order.
-py::dict numeric_csv(const fs::path& file) {
-  const raildyn::SignalTable t = raildyn::parse_signal_csv(read_text(file), file.filename().string());
-  py::dict d;
-  for (std::size_t k = 0; k < t.names.size(); ++k) d[py::str(t.names[k])] = to_array(t.columns[k]);
-  return d;
-}
-
-/// RFC 4180 fields of a CSV text (quoted fields may hold commas, "" and newlines).
-std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
-  std::vector<std::vector<std::string>> rows(1);
-  std::string field;
-  bool quoted = false, any = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') field += '"', ++i;
-      else if (c == '"') quoted = false;
-      else field += c;
-    } else if (c == '"') {
-      quoted = any = true;
-    } else if (c == ',') {
-      rows.back().push_back(field), field.clear();
-    } else if (c == '\n') {
-      rows.back().push_back(field), field.clear();
-      rows.emplace_back();
-    } else if (c != '\r') {
-      field += c, any = true;
-    }
-  }
-  if (!field.empty() || !rows.back().empty()) rows.back().push_back(field);
-  if (rows.back().empty()) rows.pop_back();
-  (void)any;
-  return rows;
-}
-
-/// study.csv as {column: values}: a column whose non-empty cells are all
-/// numbers is a float64 array (NaN where empty), "true"/"false" a bool array,
-/// anything else a list of str.
-py::dict table_csv(const fs::path& file) {
-  const auto rows = csv_rows(read_text(file));
-  py::dict d;
-  if (rows.empty()) return d;
-  const auto& header = rows[0];
-  for (std::size_t k = 0; k < header.size(); ++k) {
-    std::vector<std::string> cells;
-    for (std::size_t r = 1; r < rows.size(); ++r) cells.push_back(k < rows[r].size() ? rows[r][k] : "");
-    bool numeric = true, boolean = true;
-    std::vector<double> x;
-    for (const std::string& s : cells) {
-      boolean = boolean && (s == "true" || s == "false");
-      if (s.empty()) {
-        x.push_back(std::nan(""));
-        continue;
-      }
-      char* end = nullptr;
-      const double v = std::strtod(s.c_str(), &end);
-      if (end != s.c_str() + s.size()) numeric = false;
-      x.push_back(v);
-    }
-    if (numeric && !cells.empty())
-      d[py::str(header[k])] = to_array(x);
-    else if (boolean && !cells.empty()) {
-      py::array_t<bool> b(static_cast<py::ssize_t>(cells.size()));
-      for (std::size_t i = 0; i < cells.size(); ++i) b.mutable_at(i) = cells[i] == "true";
-      d[py::str(header[k])] = b;
-    } else {
-      d[py::str(header[k])] = py::cast(cells);
-    }
-  }
-  return d;
-}
-
-// --------------------------------------------------------------- commands --
-
-/// Keeps the recorded channels in memory, one vector per channel.
-class MemoryRecorder final : public raildyn::Recorder {
- public:
-  explicit MemoryRecorder(std::size_t expected_rows) : expected_(expected_rows) {}
-  void begin(const std::vector<std::string>& channels) override {
-    names = channels;
-    columns.assign(channels.size(), {});
-    for (auto& c : columns) c.reserve(expected_);
-  }
-  void record(const std::vector<double>& row) override {
-    for (std::size_t k = 0; k < row.size(); ++k) columns[k].push_back(row[k]);
-  }
-  void end() override {}
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> columns;
-
- private:
-  std::size_t expected_;
-};
-
-/// Raised by the progress callback when Python has a pending signal (Ctrl-C).
-struct PythonSignal {};
-
-py::dict run_case(py::object case_, py::object set) {
-  const std::vector<std::string> overrides = overrides_of(set);
-  const bool from_file = is_path(case_);
-  if (!from_file && !py::isinstance<py::dict>(case_))
-    throw py::type_error("raildyn.run: case must be a path to a TOML file or a dict");
-  const std::string name = from_file ? path_of(case_) : "<dict>";
-  const std::string text = from_file ? std::string() : dict_to_toml(case_);
-  const raildyn::LoadedCase loaded = with_case_errors(name, [&] {
-    return from_file ? raildyn::load_case(name, overrides) : raildyn::load_case_text(text, name, overrides);
-  });
-  MemoryRecorder recorder(
-      static_cast<std::size_t>(raildyn::step_count(loaded.spec) / std::max(1, loaded.spec.output.every) + 2));
-  auto progress = [](double) {
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) throw PythonSignal{};
-  };
-  raildyn::RunSummary summary;
-  try {
-    py::gil_scoped_release release;
-    summary = with_case_errors(name, [&] { return raildyn::run(loaded.spec, &recorder, progress); });
-  } catch (const PythonSignal&) {
-    throw py::error_already_set();
-  }
-  py::dict series;
-  for (std::size_t k = 0; k < recorder.names.size(); ++k)
-    series[py::str(recorder.names[k])] = to_array(recorder.columns[k]);
-  py::dict out;
-  out["time_series"] = series;
-  out["summary"] = to_python(raildyn::summary_json(summary, loaded.spec, loaded.effective, name));
-  // psd.csv / wavelet_local.csv as arrays, if the case asks for them.
-  py::dict psd, wavelet;
-  for (std::size_t k = 0; k < summary.postprocess.size(); ++k) {
-    const raildyn::WheelPostprocess& w = summary.postprocess[k];
-    const std::string& wheel = summary.wheels[k].name;
-    if (w.psd) {
-      if (!psd.contains("f_Hz")) psd["f_Hz"] = to_array(w.psd->frequency);
-      psd[py::str(fmt::format("psd_F_{}_N2_per_Hz", wheel))] = to_array(w.psd->value);
-    }
-    for (std::size_t i = 0; i < w.wavelet.size(); ++i) {
-      if (!wavelet.contains("f_Hz")) wavelet["f_Hz"] = to_array(w.wavelet[i].frequencies);
-      wavelet[py::str(fmt::format("wps_F_{}_{}_N2", wheel, i))] = to_array(w.wavelet[i].power);
-    }
-  }
-  if (!psd.empty()) out["psd"] = psd;
-  if (!wavelet.empty()) out["wavelet_local"] = wavelet;
-  return out;
-}
-
-int default_threads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
-
-py::dict receptance(py::object case_, py::object set, int threads) {
-  const std::vector<std::string> overrides = overrides_of(set);
-  const bool from_file = is_path(case_);
-  if (!from_file && !py::isinstance<py::dict>(case_))
-    throw py::type_error("raildyn.receptance: case must be a path to a TOML file or a dict");
-  const std::string name = from_file ? path_of(case_) : "<dict>";
-  const std::string text = from_file ? std::string() : dict_to_toml(case_);
-  const raildyn::LoadedTrackCase loaded = with_case_errors(name, [&] {
-    return from_file ? raildyn::load_track_case(name, overrides) : raildyn::load_track_case_text(text, name, overrides);
-  });
-  TempDir tmp;
-  const fs::path out = tmp.path() / "out";
-  nlohmann::ordered_json summary;
-  {
-    py::gil_scoped_release release;
-    summary = with_case_errors(name, [&] { return raildyn::receptance_command(loaded, name, out.string(), true, threads); });
-  }
-  py::dict result;
-  result["summary"] = to_python(summary);
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(out))
-    if (e.path().extension() == ".csv") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  for (const fs::path& f : files) result[py::str(f.stem().string())] = numeric_csv(f);
-  return result;
-}
-
-py::dict study(py::object study_path, int threads, py::object set, py::object output, bool overwrite) {
-  const std::string path = path_of(study_path);
-  const raildyn::Study s = raildyn::load_study(path, overrides_of(set));
-  std::optional<TempDir> tmp;
-  fs::path out;
-  if (output.is_none()) {
-    tmp.emplace();
-    out = tmp->path() / "out";
-  } else {
-    out = path_of(output);
-  }
-  nlohmann::ordered_json doc;
-  {
-    py::gil_scoped_release release;
-    doc = raildyn::study_command(s, out.string(), output.is_none() || overwrite, threads);
-  }
-  py::dict result;
-  result["table"] = table_csv(out / "study.csv");
-  result["study"] = to_python(doc);
-  return result;
-}
-
-// ---------------------------------------------------------------- analysis --
 
 py::dict psd_dict(const an::Psd& p) {
   return py::dict("frequency"_a = to_array(p.frequency), "value"_a = to_array(p.value),
@@ -458,14 +63,14 @@ an::CwtOptions cwt_options(double omega0, const std::string& padding, std::size_
   o.omega0 = omega0;
   if (padding == "linear") o.padding = an::CwtPadding::linear;
   else if (padding == "fast") o.padding = an::CwtPadding::fast;
-  else throw std::invalid_argument(fmt::format("cwt: unknown padding '{}' (valid: linear, fast)", padding));
+  else throw InputError(fmt::format("cwt: unknown padding '{}' (valid: linear, fast)", padding));
   o.decimation = decimation;
   if (output == "coefficients_and_power") o.output = an::CwtOutput::coefficients_and_power;
   else if (output == "power_only") o.output = an::CwtOutput::power_only;
-  else throw std::invalid_argument(fmt::format("cwt: unknown output '{}' (valid: coefficients_and_power, power_only)", output));
+  else throw InputError(fmt::format("cwt: unknown output '{}' (valid: coefficients_and_power, power_only)", output));
   if (normalisation == "none") o.normalisation = an::PowerNormalisation::none;
   else if (normalisation == "variance") o.normalisation = an::PowerNormalisation::variance;
-  else throw std::invalid_argument(fmt::format("cwt: unknown normalisation '{}' (valid: none, variance)", normalisation));
+  else throw InputError(fmt::format("cwt: unknown normalisation '{}' (valid: none, variance)", normalisation));
   return o;
 }
 
@@ -509,7 +114,7 @@ py::dict band_spectrum_dict(const an::BandSpectrum& s) {
 
 an::Sos sos_of(const Array& a) {
   if (a.ndim() != 2 || a.shape(1) != 6)
-    throw std::invalid_argument("sos: expected an array of shape (sections, 6) [b0 b1 b2 a0 a1 a2]");
+    throw InputError("sos: expected an array of shape (sections, 6) [b0 b1 b2 a0 a1 a2]");
   an::Sos s;
   for (py::ssize_t i = 0; i < a.shape(0); ++i) {
     std::array<double, 6> r;
@@ -535,87 +140,10 @@ const char* static_source_name(an::StaticLevelSource s) {
   return "";
 }
 
+
 }  // namespace
 
-PYBIND11_MODULE(raildyn, m) {
-  m.doc() = R"(raildyn: high-frequency vertical vehicle-track interaction.
-
-Commands: run (time-domain case), receptance (track FRFs), study (parameter
-studies). Analysis toolkit on NumPy arrays: welch_psd, amplitude_spectrum,
-power_spectrum, integrate_psd, window_values, butterworth_lowpass/highpass/
-bandpass, sosfilt, sosfiltfilt, frequency_response, lowpass_extrema,
-impact_indicators, duration_at_or_below, third_octave_bands,
-third_octave_levels, third_octave_levels_from_psd, cwt, local_spectrum,
-global_spectrum, time_averaged_spectrum, coi_mask, spectrum_peaks,
-characteristic_frequencies, log_spaced_frequencies, morlet_scale,
-morlet_frequency, mean, rms, peak, percentile.
-
-Units: SI throughout (s, Hz, N, m). Bad input raises raildyn.InputError (a
-ValueError) with the command line's message; numerical failures raise
-raildyn.NumericalError (a RuntimeError). Reference: docs/input.md,
-docs/analysis.md, the C++ headers in src/raildyn/.)";
-  m.attr("__version__") = "0.1.0";
-
-  py::register_exception<raildyn::InputError>(m, "InputError", PyExc_ValueError);
-  py::register_exception<raildyn::NumericalError>(m, "NumericalError", PyExc_RuntimeError);
-
-  // --- commands ---
-  m.def("run", &run_case, "case"_a, "set"_a = py::none(),
-        R"(Runs a time-domain case (`raildyn run`).
-
-case: path of a TOML case file, or a dict with the same schema (tables are
-  dicts, [[arrays of tables]] lists of dicts; values str / int / float / bool,
-  strings with units as in the file: "120 MN/m"). A dict is converted to TOML
-  text and read by the same reader as a file, so validation and messages are
-  the same, with "<dict>" for the file name (and no line numbers). Relative
-  paths in a dict (profile or modal-data files) are taken from the current
-  directory.
-set: overrides applied before reading, as `--set`: "key=value", a list of
-  them, or a dict {"vehicle.speed": "160 km/h"}.
-
-Returns a dict:
-  time_series    {column: 1-D float64 array}, the columns of timeseries.csv
-                 ("t_s", "x_w1_m", "F_w1_N", "zw_w1_m", "zr_w1_m",
-                 "delta_w1_m", probes "<name>_u_m" / "_v_m_per_s" /
-                 "_a_m_per_s2"), every output.every-th step, full precision;
-  summary        the summary.json document as a dict ("wheels",
-                 "max_contact_force_N", ..., "input": the effective input);
-  psd            (with [postprocess] psd = true) the columns of psd.csv;
-  wavelet_local  (with [postprocess] wavelet = true) the columns of
-                 wavelet_local.csv.
-Nothing is written to disk. The GIL is released during the run; Ctrl-C stops
-it (KeyboardInterrupt).
-Raises InputError (ValueError) for bad input, NumericalError (RuntimeError)
-for a numerical failure.)");
-
-  m.def("receptance", &receptance, "case"_a, "set"_a = py::none(), "threads"_a = default_threads(),
-        R"(Track receptance, mobility, accelerance at rail points (`raildyn receptance`, docs/input.md §8).
-
-case: a TOML path or dict with [track] and [receptance] (as for run()).
-set: overrides as for run(). threads: worker threads (>= 1; results do not
-  depend on it).
-Returns a dict: "summary" (the summary.json document: points, grid, peaks,
-antiresonances, ...) and one entry per CSV file the command writes, keyed by
-its stem ("receptance", "mobility", "accelerance", "decay_rate", ...), each
-{column: 1-D float64 array} with the file's columns: "f_Hz", then per FRF
-"<frf>_abs_<u>", "<frf>_phase_rad", "<frf>_re_<u>", "<frf>_im_<u>" (u =
-m_per_N, m_per_s_per_N, m_per_s2_per_N). Values as written (17 significant
-digits: exact).)");
-
-  m.def("study", &study, "study"_a, "threads"_a = default_threads(), "set"_a = py::none(), "output"_a = py::none(),
-        "overwrite"_a = false,
-        R"(Parameter study (`raildyn study`, docs/input.md §10).
-
-study: path of the study file. threads: worker threads, one case each
-  (results do not depend on it). set: overrides of every case, as for run().
-output: folder to keep the results in (study.csv, study.json, cases/NNN/) as
-  the command writes them; None: a temporary folder, removed afterwards.
-overwrite: replace an existing `output` (as --force).
-Returns a dict: "table" = study.csv as {column: values} (numbers as float64
-arrays with NaN for empty cells, true/false as bool arrays, text as lists of
-str) and "study" = the study.json document with every case's results.
-A failing case does not raise: its row has status != "ok".)");
-
+void bind_analysis(py::module_& m) {
   // --- spectra ---
   m.def("window_values", [](const std::string& window, std::size_t length, bool periodic) {
           return to_array(an::window_values(an::parse_window(window), length, periodic));
@@ -930,3 +458,5 @@ characteristic_frequencies(cwt(x, fs, frequencies), t) for each t. Returns a lis
   m.def("percentile", [](const Array& x, double q) { return an::percentile(span_of(x, "x"), q); }, "x"_a, "q"_a,
         "q-th percentile, q in [0, 100], linear interpolation (numpy.percentile's default).");
 }
+
+}  // namespace raildyn::python

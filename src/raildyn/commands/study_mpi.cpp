@@ -1,4 +1,4 @@
-#include "raildyn/io/study_mpi.hpp"
+#include "raildyn/commands/study_mpi.hpp"
 
 #include <fmt/format.h>
 
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "raildyn/core/error.hpp"
+#include "raildyn/core/interrupt.hpp"
 #include "raildyn/io/result_writer.hpp"
 
 #if defined(RAILDYN_HAVE_MPI)
@@ -45,8 +46,7 @@ MpiSession::MpiSession() {
 }
 MpiSession::~MpiSession() = default;
 
-json study_command_mpi(const MpiSession&, const Study&, const std::string&, bool, int,
-                       const std::function<void(std::size_t, std::size_t)>&) {
+StudyResult execute_study_mpi(const MpiSession&, const StudySpec&, const StudyRequest&) {
   throw InputError("this raildyn was built without MPI");
 }
 
@@ -64,6 +64,32 @@ MpiSession::MpiSession() {
 MpiSession::~MpiSession() { MPI_Finalize(); }
 
 namespace {
+
+/// A case's result as JSON, to be sent to rank 0 as CBOR (doubles, NaN and key order kept exactly).
+json to_json(const StudyCaseResult& r) {
+  json wheels = json::array();
+  for (const WheelSummary& w : r.wheels)
+    wheels.push_back({w.name, w.static_force, w.max_force, w.min_force, w.time_of_max, w.x_of_max, w.impact_factor,
+                      w.contact_loss});
+  return {{"status", static_cast<int>(r.status)}, {"message", r.message}, {"steps", r.steps},
+          {"dofs", r.dofs}, {"wheels", wheels}, {"warnings", r.warnings},
+          {"wheels_json", r.wheels_json}, {"postprocess_json", r.postprocess_json}};
+}
+
+StudyCaseResult from_json(const json& j) {
+  StudyCaseResult r;
+  r.status = static_cast<CaseStatus>(j["status"].get<int>());
+  r.message = j["message"].get<std::string>();
+  r.steps = j["steps"].get<long>();
+  r.dofs = j["dofs"].get<int>();
+  for (const json& w : j["wheels"])
+    r.wheels.push_back({w[0].get<std::string>(), w[1].get<double>(), w[2].get<double>(), w[3].get<double>(),
+                        w[4].get<double>(), w[5].get<double>(), w[6].get<double>(), w[7].get<double>()});
+  r.warnings = j["warnings"].get<std::vector<std::string>>();
+  r.wheels_json = j["wheels_json"];
+  r.postprocess_json = j["postprocess_json"];
+  return r;
+}
 
 /// Broadcasts a byte string from rank 0.
 std::string broadcast(std::string text, int rank) {
@@ -101,17 +127,19 @@ std::vector<std::vector<std::uint8_t>> gather(const std::vector<std::uint8_t>& m
 
 }  // namespace
 
-json study_command_mpi(const MpiSession& session, const Study& study, const std::string& out, bool overwrite,
-                       int threads, const std::function<void(std::size_t, std::size_t)>& progress) {
+StudyResult execute_study_mpi(const MpiSession& session, const StudySpec& study, const StudyRequest& request) {
+  const int threads = request.threads;
   if (threads < 1) throw InputError(fmt::format("--threads {}: must be >= 1", threads));
   const int rank = session.rank(), size = session.size();
 
   // 1. Rank 0 creates OUT (temporary name) and broadcasts its path, or the error.
   std::optional<OutputFolder> folder;
+  std::optional<RemoveOnForcedExit> cleanup;  // a second Ctrl-C on rank 0 leaves nothing behind
   std::string status;
   if (rank == 0) {
     try {
-      folder.emplace(out, overwrite);
+      folder.emplace(request.output, request.force);
+      cleanup.emplace(folder->file("").string());
       fs::create_directories(folder->file("cases"));
       status = "ok " + folder->file("").string();
     } catch (const InputError& e) {
@@ -138,17 +166,21 @@ json study_command_mpi(const MpiSession& session, const Study& study, const std:
     for (std::size_t i = static_cast<std::size_t>(rank); i < study.cases.size(); i += static_cast<std::size_t>(size))
       indices.push_back(i);
     const json info = {{"mpi_rank", rank}, {"mpi_ranks", size}};
-    const std::vector<json> outcomes =
-        run_study_cases(study, cases_dir, indices, threads, rank == 0 ? progress : nullptr, info);
-    for (std::size_t k = 0; k < indices.size(); ++k) mine["cases"].push_back({{"case", indices[k]}, {"outcome", outcomes[k]}});
+    const std::vector<StudyCaseResult> outcomes =
+        run_study_cases(study, cases_dir, indices, threads, rank == 0 ? request.progress : nullptr, info);
+    for (std::size_t k = 0; k < indices.size(); ++k)
+      mine["cases"].push_back({{"case", indices[k]}, {"outcome", to_json(outcomes[k])}});
   } catch (const std::exception& e) {
     mine["fatal"] = e.what();
   }
 
   // 3. Rank 0 collects the outcomes (CBOR keeps doubles, NaN and key order exactly) and writes the tables.
   const std::vector<std::vector<std::uint8_t>> parts = gather(json::to_cbor(mine), rank, size);
-  if (rank != 0) return nullptr;
-  std::vector<json> outcomes(study.cases.size());
+  if (rank != 0) return {};
+  StudyResult result;
+  result.output = request.output;
+  result.mpi_ranks = size;
+  result.cases.resize(study.cases.size());
   std::vector<bool> seen(study.cases.size(), false);
   std::string fatal;
   for (const auto& bytes : parts) {
@@ -157,17 +189,16 @@ json study_command_mpi(const MpiSession& session, const Study& study, const std:
       fatal = fmt::format("rank {}: {}", part["rank"].get<int>(), part["fatal"].get<std::string>());
     for (const json& c : part["cases"]) {
       const std::size_t i = c["case"].get<std::size_t>();
-      outcomes.at(i) = c["outcome"];
+      result.cases.at(i) = from_json(c["outcome"]);
       seen[i] = true;
     }
   }
   if (!fatal.empty()) throw std::runtime_error(fatal);
   for (std::size_t i = 0; i < seen.size(); ++i)
     if (!seen[i]) throw std::logic_error(fmt::format("raildyn study (MPI): no result for case {}", i));
-  const json doc = study_document(study, outcomes);
-  write_study_tables(tmp, doc);
+  write_study_tables(tmp, study, result);
   folder->commit();
-  return doc;
+  return result;
 }
 
 #endif

@@ -1,19 +1,16 @@
-#include "raildyn/io/study_command.hpp"
+#include "raildyn/io/study_reader.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
-#include <set>
 #include <sstream>
 
-#include "raildyn/io/result_writer.hpp"
 #include "raildyn/io/toml_table.hpp"
 
 namespace raildyn {
@@ -140,25 +137,6 @@ const toml::node* toml_at(const toml::table& root, const std::string& key) {
   return cur;
 }
 
-/// The value at a dotted path of a JSON document (objects and array indices).
-const json* json_at(const json& root, const std::string& key) {
-  const json* cur = &root;
-  for (const auto& p : split_key(key)) {
-    if (cur->is_object()) {
-      auto it = cur->find(p);
-      if (it == cur->end()) return nullptr;
-      cur = &*it;
-    } else if (cur->is_array()) {
-      const auto i = index_of(p);
-      if (!i || *i >= cur->size()) return nullptr;
-      cur = &(*cur)[*i];
-    } else {
-      return nullptr;
-    }
-  }
-  return cur;
-}
-
 /// Unit as a column-name suffix: "N/m" -> "N_per_m", "N s/m" -> "N_s_per_m", "kg m^2" -> "kg_m2".
 std::string unit_suffix(const std::string& unit) {
   std::string out;
@@ -170,9 +148,6 @@ std::string unit_suffix(const std::string& unit) {
   return out;
 }
 
-std::string column_of(const StudyVariation& v) {
-  return v.unit.empty() ? v.key : v.key + "_" + unit_suffix(v.unit);
-}
 
 std::string read_text_file(const std::string& path, const std::string& what) {
   std::error_code ec;
@@ -201,8 +176,8 @@ class StudyReader {
     root_ = reader::parse_toml_text(text, name);
   }
 
-  Study read() {
-    Study s;
+  StudySpec read() {
+    StudySpec s;
     s.file = name_;
     reader::Source src{name_, {}};
     json echo = json::object();
@@ -288,7 +263,7 @@ class StudyReader {
   }
 
   /// [study.set]: nested tables / dotted keys down to values; each value is one override.
-  void read_set(Study& s) {
+  void read_set(StudySpec& s) {
     if (const toml::node* n = study().get("set")) flatten_set(*n->as_table(), "");
     std::stable_sort(set_.begin(), set_.end(), [](const SetEntry& a, const SetEntry& b) { return a.line < b.line; });
     for (const auto& [key, item, line] : set_) {
@@ -366,7 +341,7 @@ class StudyReader {
     return f;
   }
 
-  void read_variations(Study& s) {
+  void read_variations(StudySpec& s) {
     struct Entry {
       long line;
       StudyVariation v;
@@ -424,7 +399,7 @@ class StudyReader {
     for (auto& e : entries) s.variations.push_back(std::move(e.v));
   }
 
-  void check_conflicts(const Study& s) const {
+  void check_conflicts(const StudySpec& s) const {
     for (std::size_t i = 0; i < s.variations.size(); ++i) {
       const StudyVariation& v = s.variations[i];
       for (std::size_t j = 0; j < i; ++j)
@@ -565,7 +540,7 @@ class StudyReader {
                                                  : fmt::format("{} = {}", v.key, v.labels[l]);
   }
 
-  void make_cases(Study& s) const {
+  void make_cases(StudySpec& s) const {
     const std::size_t nv = s.variations.size();
     std::vector<std::vector<int>> levels;
     if (s.mode == "one_at_a_time") {
@@ -637,255 +612,37 @@ class StudyReader {
   std::map<std::string, const toml::array*> raw_values_;  // sweep key -> its values
 };
 
-// ---------------------------------------------------------------------------
-// Output
-
-std::string case_folder(std::size_t index, std::size_t count) {
-  std::size_t width = 3;
-  for (std::size_t n = count > 0 ? count - 1 : 0; n >= 1000; n /= 10) ++width;
-  return fmt::format("{:0{}}", index, width);
-}
-
-std::string csv_field(const json& v) {
-  if (v.is_null()) return "";
-  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
-  if (v.is_number_integer()) return fmt::format("{}", v.get<long long>());
-  if (v.is_number()) return fmt::format("{:.10g}", v.get<double>());
-  const std::string s = v.is_string() ? v.get<std::string>() : v.dump();
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + '"';
-}
-
-/// One flat row (column -> value) of study.csv from a case of study.json.
-std::vector<std::pair<std::string, json>> flat_row(const json& c, const json& variations) {
-  std::vector<std::pair<std::string, json>> row;
-  row.emplace_back("case", c["case"]);
-  row.emplace_back("status", c["status"]);
-  row.emplace_back("label", c["label"]);
-  for (const json& v : variations) {
-    const json& cv = c["variation"][v["key"].get<std::string>()];
-    if (v["kind"] == "scale") row.emplace_back(v["key"].get<std::string>() + "_factor", cv["factor"]);
-    row.emplace_back(v["column"].get<std::string>(), cv["value"]);
-  }
-  if (c.contains("wheels"))
-    for (const auto& [w, values] : c["wheels"].items())
-      for (const auto& [k, x] : values.items()) row.emplace_back(w + "_" + k, x);
-  if (c.contains("postprocess"))
-    for (const auto& [w, pp] : c["postprocess"].items()) {
-      if (!pp.is_object()) continue;
-      if (pp.contains("indicators"))
-        for (const auto& [k, x] : pp["indicators"].items()) row.emplace_back(w + "_ind_" + k, x);
-      if (pp.contains("lowpass_max"))
-        for (const json& e : pp["lowpass_max"]) {
-          const std::string f = fmt::format("{}", e["f_cut_Hz"].get<double>());
-          row.emplace_back(fmt::format("{}_lowpass_{}Hz_max_N", w, f), e["max_N"]);
-          row.emplace_back(fmt::format("{}_lowpass_{}Hz_min_N", w, f), e["min_N"]);
-        }
-    }
-  row.emplace_back("steps", c.value("steps", json()));
-  row.emplace_back("dofs", c.value("dofs", json()));
-  row.emplace_back("warnings", c.contains("warnings") ? json(c["warnings"].size()) : json());  // count; text in study.json
-  return row;
-}
-
-/// study.csv: the union of the columns of all rows, in order of first appearance.
-std::string study_csv(const json& doc) {
-  std::vector<std::vector<std::pair<std::string, json>>> rows;
-  std::vector<std::string> columns;
-  std::set<std::string> seen;
-  for (const json& c : doc["cases"]) {
-    rows.push_back(flat_row(c, doc["variations"]));
-    for (const auto& [name, _] : rows.back())
-      if (seen.insert(name).second) columns.push_back(name);
-  }
-  // "steps", "dofs" and "warnings" last, whatever the first row had.
-  for (const char* k : {"steps", "dofs", "warnings"}) {
-    columns.erase(std::find(columns.begin(), columns.end(), k));
-    columns.push_back(k);
-  }
-  std::string out;
-  for (std::size_t i = 0; i < columns.size(); ++i) out += (i ? "," : "") + csv_field(columns[i]);
-  out += '\n';
-  for (const auto& row : rows) {
-    for (std::size_t i = 0; i < columns.size(); ++i) {
-      if (i) out += ',';
-      for (const auto& [name, value] : row)
-        if (name == columns[i]) {
-          out += csv_field(value);
-          break;
-        }
-    }
-    out += '\n';
-  }
-  return out;
-}
-
-
 }  // namespace
 
-Study load_study_text(const std::string& text, const std::string& name, const std::vector<std::string>& extra_sets) {
+/// The value at a dotted path of a JSON document (objects and array indices).
+const json* json_at(const json& root, const std::string& key) {
+  const json* cur = &root;
+  for (const auto& p : split_key(key)) {
+    if (cur->is_object()) {
+      auto it = cur->find(p);
+      if (it == cur->end()) return nullptr;
+      cur = &*it;
+    } else if (cur->is_array()) {
+      const auto i = index_of(p);
+      if (!i || *i >= cur->size()) return nullptr;
+      cur = &(*cur)[*i];
+    } else {
+      return nullptr;
+    }
+  }
+  return cur;
+}
+
+std::string variation_column(const StudyVariation& v) {
+  return v.unit.empty() ? v.key : v.key + "_" + unit_suffix(v.unit);
+}
+
+StudySpec load_study_text(const std::string& text, const std::string& name, const std::vector<std::string>& extra_sets) {
   return StudyReader(text, name, extra_sets).read();
 }
 
-Study load_study(const std::string& path, const std::vector<std::string>& extra_sets) {
+StudySpec load_study(const std::string& path, const std::vector<std::string>& extra_sets) {
   return load_study_text(read_text_file(path, "the study file"), path, extra_sets);
-}
-
-std::vector<json> run_study_cases(const Study& study, const fs::path& cases_dir, const std::vector<std::size_t>& indices,
-                                  int threads, const std::function<void(std::size_t, std::size_t)>& progress,
-                                  const json& study_info) {
-  const std::size_t n = study.cases.size();
-  std::vector<const CaseSpec*> specs;
-  for (std::size_t i : indices) specs.push_back(&study.cases.at(i).loaded.spec);
-
-  std::vector<json> per_case(indices.size());  // wheels and postprocess of summary.json, by case
-  std::atomic<std::size_t> done{0};
-  CaseHooks hooks;
-  hooks.recorder = [&](std::size_t k) -> std::unique_ptr<Recorder> {
-    const fs::path dir = cases_dir / case_folder(indices[k], n);
-    fs::create_directories(dir);
-    if (!study.write_timeseries) return nullptr;
-    return std::make_unique<CsvRecorder>(dir / "timeseries.csv");
-  };
-  hooks.done = [&](std::size_t k, const CaseResult& r) {
-    const std::size_t i = indices[k];
-    const fs::path dir = cases_dir / case_folder(i, n);
-    fs::create_directories(dir);  // a case not started (interrupted study) has no folder yet
-    const StudyCase& c = study.cases[i];
-    json info = {{"study_file", study.file}, {"case", i}, {"label", c.label}, {"overrides", c.overrides}};
-    if (study_info.is_object())
-      for (const auto& [key, value] : study_info.items()) info[key] = value;
-    if (r.status == CaseStatus::ok) {
-      json doc = summary_json(r.summary, c.loaded.spec, c.loaded.effective, study.base_file);
-      doc["study"] = info;
-      write_postprocess_files(dir, r.summary);
-      write_json(dir / "summary.json", doc);
-      json& keep = per_case[k];
-      keep["wheels"] = doc["wheels"];
-      if (doc.contains("postprocess")) keep["postprocess"] = doc["postprocess"];
-      keep["warnings"] = doc["warnings"];
-    } else {
-      std::error_code ec;
-      fs::remove(dir / "timeseries.csv", ec);  // partial: not kept
-      info["status"] = case_status_name(r.status);
-      info["message"] = r.message;
-      write_json(dir / "failed.json", info);
-    }
-    if (progress) progress(++done, indices.size());
-  };
-  const std::vector<CaseResult> results = run_cases(specs, threads, hooks);
-  std::vector<json> outcomes(indices.size());
-  for (std::size_t k = 0; k < indices.size(); ++k) {
-    const CaseResult& r = results[k];
-    json& o = outcomes[k];
-    o["status"] = case_status_name(r.status);
-    if (r.status != CaseStatus::ok) {
-      o["message"] = r.message;
-      continue;
-    }
-    o["steps"] = r.summary.steps;
-    o["dofs"] = r.summary.dofs;
-    o["wheels"] = per_case[k]["wheels"];
-    if (per_case[k].contains("postprocess")) o["postprocess"] = per_case[k]["postprocess"];
-    o["warnings"] = per_case[k]["warnings"];
-  }
-  return outcomes;
-}
-
-json study_document(const Study& study, const std::vector<json>& outcomes) {
-  const std::size_t n = study.cases.size();
-  if (outcomes.size() != n)
-    throw std::logic_error(fmt::format("study_document: {} outcomes for {} cases", outcomes.size(), n));
-  json doc;
-  doc["raildyn_version"] = "0.1.0";
-  doc["study_file"] = study.file;
-  doc["title"] = study.title;
-  doc["base_case"] = study.base_file;
-  doc["mode"] = study.mode;
-  doc["write_timeseries"] = study.write_timeseries;
-  doc["set"] = study.set;
-  doc["variations"] = json::array();
-  for (const StudyVariation& v : study.variations) {
-    json j;
-    j["kind"] = v.kind == StudyVariation::Kind::scale ? "scale" : "sweep";
-    j["key"] = v.key;
-    j["column"] = column_of(v);
-    j["unit"] = v.unit;
-    if (v.kind == StudyVariation::Kind::scale) j["base_value"] = v.base_value;
-    j["levels"] = json::array();
-    for (std::size_t l = 0; l < v.values.size(); ++l) {
-      json e = {{"input", v.labels[l]}};
-      if (v.kind == StudyVariation::Kind::scale) e["factor"] = v.factors[l];
-      e["override"] = v.key + "=" + v.values[l];
-      j["levels"].push_back(e);
-    }
-    doc["variations"].push_back(j);
-  }
-  std::map<std::string, int> counts{{"ok", 0}, {"numerical_error", 0}, {"input_error", 0}, {"interrupted", 0}};
-  for (const json& o : outcomes) ++counts[o["status"].get<std::string>()];
-  doc["counts"] = {{"cases", n},
-                   {"ok", counts["ok"]},
-                   {"numerical_error", counts["numerical_error"]},
-                   {"input_error", counts["input_error"]}};
-  if (counts["interrupted"] > 0) {  // SIGINT/SIGTERM: the finished cases are complete
-    doc["status"] = "interrupted";
-    doc["counts"]["interrupted"] = counts["interrupted"];
-  }
-  doc["cases"] = json::array();
-  for (std::size_t i = 0; i < n; ++i) {
-    const StudyCase& c = study.cases[i];
-    const json& o = outcomes[i];
-    const bool ok = o["status"] == "ok";
-    json j;
-    j["case"] = i;
-    j["folder"] = "cases/" + case_folder(i, n);
-    j["label"] = c.label;
-    j["status"] = o["status"];
-    if (!ok) j["message"] = o["message"];
-    j["variation"] = json::object();
-    for (std::size_t k = 0; k < study.variations.size(); ++k) {
-      const StudyVariation& v = study.variations[k];
-      const int l = c.levels[k];
-      json e;
-      e["input"] = l < 0 ? std::string("base") : v.labels[l];
-      if (v.kind == StudyVariation::Kind::scale) e["factor"] = l < 0 ? 1.0 : v.factors[l];
-      const json* value = json_at(c.loaded.effective, v.key);
-      e["value"] = value ? *value : json();
-      j["variation"][v.key] = e;
-    }
-    j["overrides"] = c.overrides;
-    if (ok) {
-      j["steps"] = o["steps"];
-      j["dofs"] = o["dofs"];
-      j["wheels"] = o["wheels"];
-      if (o.contains("postprocess")) j["postprocess"] = o["postprocess"];
-      // Doubts that did not stop the case (coarse time step, contact loss, …), as in its summary.json.
-      j["warnings"] = o.value("warnings", json::array());
-    }
-    doc["cases"].push_back(j);
-  }
-  return doc;
-}
-
-void write_study_tables(const fs::path& dir, const json& doc) {
-  write_text_file(dir / "study.csv", study_csv(doc));
-  write_json(dir / "study.json", doc);
-}
-
-json study_command(const Study& study, const std::string& out, bool overwrite, int threads,
-                   const std::function<void(std::size_t, std::size_t)>& progress) {
-  if (threads < 1) throw InputError(fmt::format("--threads {}: must be >= 1", threads));
-  OutputFolder folder(out, overwrite);
-  const fs::path cases_dir = folder.file("cases");
-  fs::create_directories(cases_dir);
-  std::vector<std::size_t> all(study.cases.size());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  const json doc = study_document(study, run_study_cases(study, cases_dir, all, threads, progress));
-  write_study_tables(folder.file(""), doc);
-  folder.commit();
-  return doc;
 }
 
 }  // namespace raildyn

@@ -3,7 +3,7 @@
 /// `mpirun -np N raildyn study STUDY.toml -o OUT`: the cases of a parameter
 /// study spread over MPI ranks (docs/input.md §10.5).
 ///
-/// Every rank reads and validates the whole study (load_study()), so that an
+/// Every rank reads and validates the whole study (prepare_study()), so that an
 /// input error stops every rank before anything runs. Rank 0 creates OUT
 /// under its temporary name (OutputFolder) and tells the other ranks where it
 /// is; the cases are dealt round-robin (rank r runs cases r, r + N, r + 2N, …,
@@ -12,7 +12,7 @@
 /// ranks see (one machine, or a shared file system on a cluster). The ranks
 /// send rank 0 what study.json keeps of each case (CBOR, doubles bit for bit);
 /// rank 0 assembles study.csv and study.json with the same code as the
-/// threaded run (study_document()), so both files are byte-identical to
+/// threaded run (io/study_writer.hpp), so both files are byte-identical to
 /// `raildyn study --threads 1`, and renames the folder when complete.
 ///
 /// Built only with MPI (CMake option RAILDYN_MPI, on if MPI is found); a
@@ -25,7 +25,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "raildyn/io/study_command.hpp"
+#include "raildyn/commands/study.hpp"
 
 namespace raildyn {
 
@@ -53,15 +53,14 @@ class MpiSession {
   int rank_ = 0, size_ = 1;
 };
 
-/// study_command() over the ranks of `session` (see above); every rank must
-/// call it with the same study and arguments. `threads` worker threads per
-/// rank; `progress(done, total)` (optional, rank 0 only) counts rank 0's
-/// own cases. Returns the study.json document on rank 0, null on the others.
-/// @throws InputError (`out` exists without `overwrite`, threads < 1: on
-/// every rank), std::runtime_error (writing, a rank that cannot see OUT: on
-/// rank 0; the other ranks return normally).
-nlohmann::ordered_json study_command_mpi(const MpiSession& session, const Study& study, const std::string& out,
-                                         bool overwrite, int threads,
-                                         const std::function<void(std::size_t, std::size_t)>& progress = {});
+/// execute_study() over the ranks of `session` (see above); every rank must
+/// call it with the same study and request. request.threads worker threads
+/// per rank; request.progress (optional, rank 0 only) counts rank 0's own
+/// cases. Returns the result on rank 0 (mpi_ranks set), an empty result on
+/// the others.
+/// @throws InputError (OUT exists without force, threads < 1: on every
+/// rank), std::runtime_error (writing, a rank that cannot see OUT: on rank
+/// 0; the other ranks return normally).
+StudyResult execute_study_mpi(const MpiSession& session, const StudySpec& study, const StudyRequest& request);
 
 }  // namespace raildyn

@@ -1,0 +1,224 @@
+/// @file
+/// Python bindings of the commands run, receptance and study: each calls the
+/// command function of src/raildyn/commands/ (or its in-memory variant) and
+/// converts its result struct (docs/input.md).
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <optional>
+#include <thread>
+
+#include "bindings.hpp"
+#include "convert.hpp"
+#include "raildyn/commands/run.hpp"
+#include "raildyn/commands/study.hpp"
+#include "raildyn/io/case_reader.hpp"
+#include "raildyn/io/receptance_command.hpp"
+#include "raildyn/io/result_writer.hpp"
+
+namespace raildyn::python {
+
+namespace fs = std::filesystem;
+using namespace pybind11::literals;
+
+namespace {
+
+
+/// Keeps the recorded channels in memory, one vector per channel.
+class MemoryRecorder final : public Recorder {
+ public:
+  explicit MemoryRecorder(std::size_t expected_rows) : expected_(expected_rows) {}
+  void begin(const std::vector<std::string>& channels) override {
+    names = channels;
+    columns.assign(channels.size(), {});
+    for (auto& c : columns) c.reserve(expected_);
+  }
+  void record(const std::vector<double>& row) override {
+    for (std::size_t k = 0; k < row.size(); ++k) columns[k].push_back(row[k]);
+  }
+  void end() override {}
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+
+ private:
+  std::size_t expected_;
+};
+
+/// Raised by the progress callback when Python has a pending signal (Ctrl-C).
+struct PythonSignal {};
+
+py::dict run_case(py::object case_, py::object set) {
+  RunRequest request;
+  request.sets = overrides_of(set);
+  const bool from_file = is_path(case_);
+  if (!from_file && !py::isinstance<py::dict>(case_))
+    throw py::type_error("raildyn.run: case must be a path to a TOML file or a dict");
+  request.case_file = from_file ? path_of(case_) : "<dict>";
+  if (!from_file) request.case_text = dict_to_toml(case_);
+  const std::string& name = request.case_file;
+  const PreparedRun prepared = with_case_errors(name, [&] { return prepare_run(request); });
+  const CaseSpec& spec = prepared.loaded.spec;
+  MemoryRecorder recorder(static_cast<std::size_t>(step_count(spec) / std::max(1, spec.output.every) + 2));
+  auto progress = [](double) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw PythonSignal{};
+  };
+  RunResult result;
+  try {
+    py::gil_scoped_release release;
+    result = with_case_errors(name, [&] { return run_in_memory(prepared, &recorder, progress); });
+  } catch (const PythonSignal&) {
+    throw py::error_already_set();
+  }
+  const RunSummary& summary = result.summary;
+  py::dict series;
+  for (std::size_t k = 0; k < recorder.names.size(); ++k)
+    series[py::str(recorder.names[k])] = to_array(recorder.columns[k]);
+  py::dict out;
+  out["time_series"] = series;
+  out["summary"] = to_python(summary_json(summary, spec, prepared.loaded.effective, name));
+  // psd.csv / wavelet_local.csv as arrays, if the case asks for them.
+  py::dict psd, wavelet;
+  for (std::size_t k = 0; k < summary.postprocess.size(); ++k) {
+    const WheelPostprocess& w = summary.postprocess[k];
+    const std::string& wheel = summary.wheels[k].name;
+    if (w.psd) {
+      if (!psd.contains("f_Hz")) psd["f_Hz"] = to_array(w.psd->frequency);
+      psd[py::str(fmt::format("psd_F_{}_N2_per_Hz", wheel))] = to_array(w.psd->value);
+    }
+    for (std::size_t i = 0; i < w.wavelet.size(); ++i) {
+      if (!wavelet.contains("f_Hz")) wavelet["f_Hz"] = to_array(w.wavelet[i].frequencies);
+      wavelet[py::str(fmt::format("wps_F_{}_{}_N2", wheel, i))] = to_array(w.wavelet[i].power);
+    }
+  }
+  if (!psd.empty()) out["psd"] = psd;
+  if (!wavelet.empty()) out["wavelet_local"] = wavelet;
+  return out;
+}
+
+int default_threads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+py::dict receptance(py::object case_, py::object set, int threads) {
+  const std::vector<std::string> overrides = overrides_of(set);
+  const bool from_file = is_path(case_);
+  if (!from_file && !py::isinstance<py::dict>(case_))
+    throw py::type_error("raildyn.receptance: case must be a path to a TOML file or a dict");
+  const std::string name = from_file ? path_of(case_) : "<dict>";
+  const std::string text = from_file ? std::string() : dict_to_toml(case_);
+  const raildyn::LoadedTrackCase loaded = with_case_errors(name, [&] {
+    return from_file ? raildyn::load_track_case(name, overrides) : raildyn::load_track_case_text(text, name, overrides);
+  });
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  nlohmann::ordered_json summary;
+  {
+    py::gil_scoped_release release;
+    summary = with_case_errors(name, [&] { return raildyn::receptance_command(loaded, name, out.string(), true, threads); });
+  }
+  py::dict result;
+  result["summary"] = to_python(summary);
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().extension() == ".csv") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const fs::path& f : files) result[py::str(f.stem().string())] = numeric_csv(f);
+  return result;
+}
+
+py::dict study(py::object study_path, int threads, py::object set, py::object output, bool overwrite) {
+  StudyRequest request;
+  request.study_file = path_of(study_path);
+  request.sets = overrides_of(set);
+  request.allow_large = true;  // the Python API does not estimate resources
+  request.threads = threads;
+  const StudySpec s = prepare_study(request);
+  std::optional<TempDir> tmp;
+  fs::path out;
+  if (output.is_none()) {
+    tmp.emplace();
+    out = tmp->path() / "out";
+  } else {
+    out = path_of(output);
+  }
+  request.output = out.string();
+  request.force = output.is_none() || overwrite;
+  StudyResult r;
+  {
+    py::gil_scoped_release release;
+    r = execute_study(s, request);
+  }
+  py::dict result;
+  result["table"] = table_csv(out / "study.csv");
+  result["study"] = to_python(study_document(s, r));
+  return result;
+}
+
+}  // namespace
+
+void bind_commands(py::module_& m) {
+  // --- commands ---
+  m.def("run", &run_case, "case"_a, "set"_a = py::none(),
+        R"(Runs a time-domain case (`raildyn run`).
+
+case: path of a TOML case file, or a dict with the same schema (tables are
+  dicts, [[arrays of tables]] lists of dicts; values str / int / float / bool,
+  strings with units as in the file: "120 MN/m"). A dict is converted to TOML
+  text and read by the same reader as a file, so validation and messages are
+  the same, with "<dict>" for the file name (and no line numbers). Relative
+  paths in a dict (profile or modal-data files) are taken from the current
+  directory.
+set: overrides applied before reading, as `--set`: "key=value", a list of
+  them, or a dict {"vehicle.speed": "160 km/h"}.
+
+Returns a dict:
+  time_series    {column: 1-D float64 array}, the columns of timeseries.csv
+                 ("t_s", "x_w1_m", "F_w1_N", "zw_w1_m", "zr_w1_m",
+                 "delta_w1_m", probes "<name>_u_m" / "_v_m_per_s" /
+                 "_a_m_per_s2"), every output.every-th step, full precision;
+  summary        the summary.json document as a dict ("wheels",
+                 "max_contact_force_N", ..., "input": the effective input);
+  psd            (with [postprocess] psd = true) the columns of psd.csv;
+  wavelet_local  (with [postprocess] wavelet = true) the columns of
+                 wavelet_local.csv.
+Nothing is written to disk. The GIL is released during the run; Ctrl-C stops
+it (KeyboardInterrupt).
+Raises InputError (ValueError) for bad input, NumericalError (RuntimeError)
+for a numerical failure.)");
+
+  m.def("receptance", &receptance, "case"_a, "set"_a = py::none(), "threads"_a = default_threads(),
+        R"(Track receptance, mobility, accelerance at rail points (`raildyn receptance`, docs/input.md §8).
+
+case: a TOML path or dict with [track] and [receptance] (as for run()).
+set: overrides as for run(). threads: worker threads (>= 1; results do not
+  depend on it).
+Returns a dict: "summary" (the summary.json document: points, grid, peaks,
+antiresonances, ...) and one entry per CSV file the command writes, keyed by
+its stem ("receptance", "mobility", "accelerance", "decay_rate", ...), each
+{column: 1-D float64 array} with the file's columns: "f_Hz", then per FRF
+"<frf>_abs_<u>", "<frf>_phase_rad", "<frf>_re_<u>", "<frf>_im_<u>" (u =
+m_per_N, m_per_s_per_N, m_per_s2_per_N). Values as written (17 significant
+digits: exact).)");
+
+  m.def("study", &study, "study"_a, "threads"_a = default_threads(), "set"_a = py::none(), "output"_a = py::none(),
+        "overwrite"_a = false,
+        R"(Parameter study (`raildyn study`, docs/input.md §10).
+
+study: path of the study file. threads: worker threads, one case each
+  (results do not depend on it). set: overrides of every case, as for run().
+output: folder to keep the results in (study.csv, study.json, cases/NNN/) as
+  the command writes them; None: a temporary folder, removed afterwards.
+overwrite: replace an existing `output` (as --force).
+Returns a dict: "table" = study.csv as {column: values} (numbers as float64
+arrays with NaN for empty cells, true/false as bool arrays, text as lists of
+str) and "study" = the study.json document with every case's results.
+A failing case does not raise: its row has status != "ok".)");
+
+}
+
+}  // namespace raildyn::python

@@ -1,0 +1,56 @@
+#include "raildyn/commands/run.hpp"
+
+#include <memory>
+
+#include "raildyn/core/interrupt.hpp"
+#include "raildyn/io/hdf5_writer.hpp"
+#include "raildyn/io/result_writer.hpp"
+#include "raildyn/simulation/resources.hpp"
+
+namespace raildyn {
+
+PreparedRun prepare_run(const RunRequest& request) {
+  PreparedRun p;
+  p.case_name = request.case_file;
+  p.loaded = request.case_text ? load_case_text(*request.case_text, request.case_file, request.sets)
+                               : load_case(request.case_file, request.sets);
+  return p;
+}
+
+RunResult execute_run(const PreparedRun& prepared, const RunRequest& request) {
+  const CaseSpec& spec = prepared.loaded.spec;
+  if (!request.allow_large) check_resources(spec, prepared.case_name);
+  OutputFolder folder(request.output, request.force);
+  const RemoveOnForcedExit cleanup(folder.file("").string());  // a second Ctrl-C leaves nothing behind
+  // The time series: timeseries.csv, or timeseries.h5 with [output] format = "hdf5".
+  std::unique_ptr<CsvRecorder> csv;
+  std::unique_ptr<Hdf5Recorder> h5;
+  if (spec.output.format == OutputSpec::Format::hdf5)
+    h5 = std::make_unique<Hdf5Recorder>(folder.file("timeseries.h5"));
+  else
+    csv = std::make_unique<CsvRecorder>(folder.file("timeseries.csv"));
+  Recorder* const recorder = h5 ? static_cast<Recorder*>(h5.get()) : csv.get();
+
+  RunResult result;
+  result.summary = run(spec, recorder, request.progress);
+  write_postprocess_files(folder, result.summary);
+  const auto summary_doc = summary_json(result.summary, spec, prepared.loaded.effective, prepared.case_name);
+  write_json(folder.file("summary.json"), summary_doc);
+  if (h5) {
+    h5->write_summary(summary_doc.dump(2));
+    h5->close();
+  }
+  folder.commit();
+  result.warnings = run_warnings(result.summary);
+  result.output = request.output;
+  return result;
+}
+
+RunResult run_in_memory(const PreparedRun& prepared, Recorder* recorder, const std::function<void(double)>& progress) {
+  RunResult result;
+  result.summary = run(prepared.loaded.spec, recorder, progress);
+  result.warnings = run_warnings(result.summary);
+  return result;
+}
+
+}  // namespace raildyn
