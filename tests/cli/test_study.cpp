@@ -347,27 +347,59 @@ TEST(Study, CaseFolderIsWhatRaildynRunWrites) {
 
 TEST(Study, FailingCaseIsReportedInItsRowAndTheOthersRun) {
   const fs::path dir = scratch();
-  // postprocess.skip = 17 ms leaves 11 samples of the 18 ms run at 100 km/h
-  // (fewer than 16: the post-processing fails during the run) and 191 of the
-  // 36 ms run at 50 km/h.
-  std::string text = study_head() + kPadScale;
-  text = raildyn::testing::replaced(text, "postprocess.skip = \"0.1 m\"", "postprocess.skip = \"17 ms\"");
+  // A railpad stiffness of 1e300 N/m: the Newmark step fails numerically
+  // (exit 3 of `raildyn run`) in case 1 only.
+  std::string text = study_head();
+  text += "\n[[study.sweep]]\nkey = \"track.pad.stiffness\"\nvalues = [1e300]\n";
   text += "\n[[study.sweep]]\nkey = \"vehicle.speed\"\nvalues = [\"50 km/h\"]\n";
   write_text(dir / "study.toml", text);
   const Result r = raildyn({"study", (dir / "study.toml").string(), "-o", (dir / "out").string(), "-q"}, dir);
   EXPECT_EQ(r.code, 3) << r.err;
-  EXPECT_TRUE(contains(r.err, "raildyn: case 0 (base) failed: input_error: postprocess: only 11 samples")) << r.err;
+  EXPECT_TRUE(contains(r.err, "raildyn: case 1 (track.pad.stiffness = 1e+300) failed: numerical_error: ")) << r.err;
   const json doc = read_json(dir / "out" / "study.json");
-  ASSERT_EQ(doc["cases"].size(), 4u);
-  EXPECT_EQ(doc["counts"]["input_error"], 3);
-  EXPECT_EQ(doc["cases"][3]["status"], "ok");
-  EXPECT_GT(p_max(doc["cases"][3]), p_sta(doc["cases"][3]));
-  EXPECT_EQ(doc["cases"][0]["status"], "input_error");
-  EXPECT_TRUE(fs::is_regular_file(dir / "out" / "cases" / "000" / "failed.json"));
-  EXPECT_FALSE(fs::exists(dir / "out" / "cases" / "000" / "timeseries.csv"));
+  ASSERT_EQ(doc["cases"].size(), 3u);
+  EXPECT_EQ(doc["counts"]["numerical_error"], 1);
+  EXPECT_EQ(doc["cases"][0]["status"], "ok");
+  EXPECT_EQ(doc["cases"][2]["status"], "ok");
+  EXPECT_GT(p_max(doc["cases"][2]), p_sta(doc["cases"][2]));
+  EXPECT_EQ(doc["cases"][1]["status"], "numerical_error");
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / "cases" / "001" / "failed.json"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "cases" / "001" / "timeseries.csv"));
   const std::string csv = read_text(dir / "out" / "study.csv");
-  EXPECT_TRUE(contains(csv, "\n0,input_error,base,1,120000000,27.77777778,,")) << csv;
-  EXPECT_TRUE(contains(csv, "\n3,ok,vehicle.speed = 50 km/h,1,120000000,13.88888889,")) << csv;
+  EXPECT_TRUE(contains(csv, "\n1,numerical_error,track.pad.stiffness = 1e+300,1e+300,27.77777778,,")) << csv;
+  EXPECT_TRUE(contains(csv, "\n2,ok,vehicle.speed = 50 km/h,120000000,13.88888889,")) << csv;
+}
+
+// Too few force samples after postprocess.skip used to fail each case at the
+// end of its run (exit 3, status input_error): the validation finds it now,
+// before anything runs, at the line of the override that causes it.
+TEST(Study, TooShortPostprocessRecordIsAnInputErrorBeforeAnythingRuns) {
+  const fs::path dir = scratch();
+  // postprocess.skip = 17 ms leaves 11 samples of the 18 ms run at 100 km/h.
+  std::string text = study_head() + kPadScale;
+  text = raildyn::testing::replaced(text, "postprocess.skip = \"0.1 m\"", "postprocess.skip = \"17 ms\"");
+  text += "\n[[study.sweep]]\nkey = \"vehicle.speed\"\nvalues = [\"50 km/h\"]\n";
+  const std::string err = input_error(dir, text);
+  EXPECT_TRUE(contains(err, "raildyn: error: study.toml:" + std::to_string(line_of(text, "17 ms")) +
+                                ": [study.set] postprocess.skip = \"17 ms\": leaves only 11 force samples for "
+                                "[postprocess]"))
+      << err;
+}
+
+// A table or array value in [study.set] (here an [[irregularity]] array) with
+// an unknown key: the message names the [study.set] line and the key path,
+// not line 1 of the base file.
+TEST(Study, ErrorInsideATableValueOfAFixedOverrideNamesItsLineAndKey) {
+  const fs::path dir = scratch();
+  const std::string text = study_head() +
+                           "irregularity = [{type = \"cosine_dip\", depht = \"0.1 mm\", length = \"40 mm\", "
+                           "start = \"45.48 m\"}]\n" +
+                           kPadScale;
+  const std::string err = input_error(dir, text);
+  EXPECT_TRUE(contains(err, "raildyn: error: study.toml:" + std::to_string(line_of(text, "depht")) +
+                                ": [study.set] irregularity.0.depht: unknown key"))
+      << err;
+  EXPECT_FALSE(contains(err, kSeed + ":1:")) << err;
 }
 
 // A case that runs but deserves doubt (here a time step far too coarse for the

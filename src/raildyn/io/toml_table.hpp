@@ -165,13 +165,26 @@ class Table {
   /// Location prefix for a key of this table (or the table itself if key empty).
   std::string where(const std::string& key = "") const {
     const std::string full = dotted(key);
+    // The override that gave this value (itself or a table holding it), else one inside this table.
     for (const auto& o : src_.overridden)
-      if (full == o || full.rfind(o + ".", 0) == 0 || o.rfind(full + ".", 0) == 0)
-        return fmt::format("--set {}: ", o);
+      if (full == o || full.rfind(o + ".", 0) == 0) return fmt::format("--set {}: ", o);
+    for (const auto& o : src_.overridden)
+      if (o.rfind(full + ".", 0) == 0) return fmt::format("--set {}: ", o);
     const toml::node* n = key.empty() ? nullptr : t_.get(key);
     const auto line = n ? n->source().begin.line : (path_.empty() ? 0 : t_.source().begin.line);
     if (line > 0) return fmt::format("{}:{}: ", src_.file, line);
     return fmt::format("{}: ", src_.file);
+  }
+  /// Location prefix of a key of this table as written: its line in the file,
+  /// or "--set …: " if it came with an override (a table or array value of
+  /// `--set` / [study.set]: its keys carry the line of the override's own
+  /// text, which is not a line of the file).
+  std::string key_location(const toml::key& k) const {
+    const std::string key(k.str()), full = dotted(key);
+    for (const auto& o : src_.overridden)
+      if (full == o || full.rfind(o + ".", 0) == 0) return where(key);
+    const auto line = k.source().begin.line;
+    return line > 0 ? fmt::format("{}:{}: ", src_.file, line) : where(key);
   }
   std::string dotted(const std::string& key) const {
     if (key.empty()) return path_;
@@ -196,8 +209,7 @@ class Table {
     for (auto&& [k, v] : t_) {
       const std::string key(k.str());
       if (used_.count(key) || known_.count(key) || distance(key, wanted) > 2) continue;
-      const auto line = k.source().begin.line;
-      const std::string loc = line > 0 ? fmt::format("{}:{}: ", src_.file, line) : where(key);
+      const std::string loc = key_location(k);
       throw InputError(fmt::format("{}{}: unknown key (did you mean '{}'? it is required here)", loc, dotted(key),
                                    wanted));
     }
@@ -438,8 +450,7 @@ class Table {
           best = d;
           hint = fmt::format("did you mean '{}'? ", c);
         }
-      const auto line = k.source().begin.line;
-      const std::string loc = line > 0 ? fmt::format("{}:{}: ", src_.file, line) : where(key);
+      const std::string loc = key_location(k);
       throw InputError(fmt::format("{}{}: unknown key ({}valid keys here: {})", loc, dotted(key), hint,
                                    valid.empty() ? "none" : fmt::format("{}", fmt::join(valid, ", "))));
     }

@@ -121,6 +121,10 @@ struct OutputSpec {
   std::vector<ProbeSpec> probes;
 };
 
+/// Fewest force samples after PostprocessSpec::skip that the post-processing
+/// analyses (the case reader refuses fewer, run() throws InputError).
+inline constexpr long kMinPostprocessSamples = 16;
+
 /// Post-processing of each wheel's contact force at the full time-step rate
 /// (the analysis toolkit, docs/analysis.md), reported in summary.json.
 struct PostprocessSpec {
