@@ -75,6 +75,10 @@ struct EnumNames<OutputSpec::Format> {
       {{OutputSpec::Format::csv, "csv"}, {OutputSpec::Format::hdf5, "hdf5"}}};
 };
 
+/// Fewest force samples after PostprocessSpec::skip that the post-processing
+/// analyses (the case reader refuses fewer, run() throws InputError).
+inline constexpr long kMinPostprocessSamples = 16;
+
 /// Post-processing of each wheel's contact force at the full time-step rate
 /// (the analysis toolkit, docs/analysis.md), reported in summary.json.
 struct PostprocessSpec {
