@@ -18,13 +18,13 @@
 
 #include "raildyn/core/error.hpp"
 #include "raildyn/core/interrupt.hpp"
-#include "raildyn/io/analyze_command.hpp"
-#include "raildyn/io/case_reader.hpp"
-#include "raildyn/io/receptance_command.hpp"
-#include "raildyn/io/freq_command.hpp"
-#include "raildyn/io/hdf5_writer.hpp"
-#include "raildyn/io/modes_command.hpp"
+#include "raildyn/commands/analyze.hpp"
+#include "raildyn/commands/freq.hpp"
+#include "raildyn/commands/modes.hpp"
 #include "raildyn/commands/plot.hpp"
+#include "raildyn/commands/receptance.hpp"
+#include "raildyn/io/case_reader.hpp"
+#include "raildyn/io/hdf5_writer.hpp"
 #include "raildyn/io/result_writer.hpp"
 #include "raildyn/io/study_command.hpp"
 #include "raildyn/io/study_mpi.hpp"
@@ -189,24 +189,23 @@ int freq_cli(const std::string& case_file, const std::string& out, const std::ve
              bool quiet, int threads) {
   const raildyn::LoadedFreqCase loaded = raildyn::load_freq_case(case_file, sets);
   for (const auto& note : loaded.notes) fmt::print(stderr, "raildyn: note: {}\n", note);
-  const auto s = raildyn::freq_command(loaded, case_file, out, force, threads);
+  const raildyn::FreqResult r = raildyn::freq_command(loaded, case_file, out, force, threads);
   if (quiet) return 0;
-  for (const auto& w : s["wheels"]) {
+  for (std::size_t j = 0; j < r.wheels.size(); ++j) {
+    const raildyn::FreqWheelResult& w = r.wheels[j];
     std::vector<std::string> peaks;
-    for (const auto& p : w["peaks"])
-      if (peaks.size() < 6) peaks.push_back(fmt::format("{:.4g} Hz", p["f_Hz"].get<double>()));
+    for (const auto& p : w.peaks)
+      if (peaks.size() < 6) peaks.push_back(fmt::format("{:.4g} Hz", p.f));
     std::string coupling;
-    if (w.contains("coupling_peaks") && w["coupling_peaks"].contains("median_spacing_Hz"))
-      coupling = fmt::format("; coupling peaks every {:.3g} Hz (V/a = {:.3g} Hz)",
-                             w["coupling_peaks"]["median_spacing_Hz"].get<double>(),
-                             w["coupling_peaks"]["V_over_a_Hz"].get<double>());
-    fmt::print("{} at x = {:.6g} m: |dP/r| peaks {}{}\n", w["name"].get<std::string>(), w["x_m"].get<double>(),
+    if (w.coupling && w.coupling->median_spacing_Hz)
+      coupling = fmt::format("; coupling peaks every {:.3g} Hz (V/a = {:.3g} Hz)", *w.coupling->median_spacing_Hz,
+                             w.coupling->V_over_a_Hz.value_or(0.0));
+    fmt::print("{} at x = {:.6g} m: |dP/r| peaks {}{}\n", loaded.spec.vehicle.wheels[j].name, w.x_m,
                peaks.empty() ? std::string("none") : fmt::format("{}", fmt::join(peaks, ", ")), coupling);
   }
-  fmt::print("{} frequencies x {} wheels, {}, {:.3f} s wall on {} thread{}; results in {}\n",
-             s["frequencies"]["count"].get<int>(), s["wheels"].size(),
-             loaded.freq.rail == raildyn::RailRepresentation::infinite ? "infinite rail" : "finite rail",
-             s["wall_s"].get<double>(), threads, threads == 1 ? "" : "s", out);
+  fmt::print("{} frequencies x {} wheels, {}, {:.3f} s wall on {} thread{}; results in {}\n", r.model.f.size(),
+             r.wheels.size(), loaded.freq.rail == raildyn::RailRepresentation::infinite ? "infinite rail" : "finite rail",
+             r.wall_s, threads, threads == 1 ? "" : "s", out);
   return 0;
 }
 
@@ -215,20 +214,22 @@ int receptance_cli(const std::string& case_file, const std::string& out, const s
                    bool force, bool quiet, int threads) {
   const raildyn::LoadedTrackCase loaded = raildyn::load_track_case(case_file, sets);
   for (const auto& note : loaded.notes) fmt::print(stderr, "raildyn: note: {}\n", note);
-  const auto s = raildyn::receptance_command(loaded, case_file, out, force, threads);
+  const raildyn::ReceptanceResult r = raildyn::receptance_command(loaded, case_file, out, force, threads);
   if (quiet) return 0;
-  const std::string q = s["files"][0].get<std::string>();
-  const std::string quantity = q.substr(0, q.size() - 4), unit = raildyn::frf_quantity_unit(loaded.receptance.quantities[0]);
-  for (const auto& frf : s["frfs"]) {
+  // The first quantity asked for is printed.
+  const char* quantity = raildyn::frf_quantity_name(loaded.receptance.quantities[0]);
+  for (const raildyn::FrfCurve& frf : r.frfs) {
     std::vector<std::string> peaks;
-    for (const auto& p : frf["peaks"][quantity])
-      peaks.push_back(fmt::format("{:.4g} Hz ({:.3g})", p["f_Hz"].get<double>(), p["abs_" + unit].get<double>()));
-    fmt::print("{}: {} peaks {}\n", frf["name"].get<std::string>(), quantity,
+    for (const raildyn::FrfExtremum& p : frf.peaks[0]) {
+      std::string peak = fmt::format("{:.4g} Hz ({:.3g})", p.at.f, p.at.magnitude);
+      if (p.kind == raildyn::FrfPeakKind::standing_wave) peak += " standing wave";
+      peaks.push_back(peak);
+    }
+    fmt::print("{}: {} peaks {}\n", raildyn::frf_name(loaded.receptance, frf.pair), quantity,
                peaks.empty() ? std::string("none") : fmt::format("{}", fmt::join(peaks, ", ")));
   }
-  fmt::print("{} frequencies x {} FRFs, {} DOFs, {:.3f} s wall on {} thread{}; results in {}\n",
-             s["frequencies"]["count"].get<int>(), s["frfs"].size(), s["dofs"].get<int>(), s["wall_s"].get<double>(),
-             threads, threads == 1 ? "" : "s", out);
+  fmt::print("{} frequencies x {} FRFs, {} DOFs, {:.3f} s wall on {} thread{}; results in {}\n", r.f.size(),
+             r.frfs.size(), r.dofs, r.wall_s, threads, threads == 1 ? "" : "s", out);
   return 0;
 }
 
@@ -238,23 +239,21 @@ int modes_cli(const std::string& case_file, const std::string& out, const std::v
               bool force, bool quiet, raildyn::ModeOptions options, const raildyn::ComplexModesRequest& complex) {
   const raildyn::LoadedTrackCase c = raildyn::load_track_case(case_file, sets, /*receptance_required=*/false);
   for (const auto& note : c.notes) fmt::print(stderr, "raildyn: note: {}\n", note);
-  const auto s =
-      raildyn::modes_command(c.track, options, complex, c.title, case_file, c.effective, c.notes, out, force);
+  const raildyn::ModesRequest request{c.track, options, complex};
+  const raildyn::ModesResult r =
+      raildyn::modes_command(request, {c.title, case_file, c.effective, c.notes}, out, force);
   if (quiet) return 0;
-  for (const auto& r : s["classic_resonances"])
-    fmt::print("{}: mode {} at {:.4g} Hz\n", r["name"].get<std::string>(), r["mode"].get<int>(),
-               r["f_Hz"].get<double>());
-  if (complex.enabled) {
-    const auto& cm = s["complex_modes"];
+  for (const raildyn::ClassicResonance& cr : r.classic)
+    fmt::print("{}: mode {} at {:.4g} Hz\n", cr.name, cr.mode + 1, cr.f);
+  if (r.complex) {
+    const raildyn::ComplexModes& cm = r.complex->modes;
     fmt::print("complex modes: {} pairs, {} over-damped real, max backward error {:.1e}, {:.3f} s wall\n",
-               cm["pairs"].get<int>(), cm["real"].get<int>(), cm["max_backward_error"].get<double>(),
-               cm["wall_s"].get<double>());
-    if (cm["deeper_pairs_seen"].get<int>() > 0)
+               cm.pairs.size(), cm.real.size(), cm.max_backward_error, r.complex->wall_s);
+    if (cm.deeper_pairs_seen > 0)
       fmt::print(stderr, "raildyn: note: {} eigenvalues in the band are deeper than --decay-max\n",
-                 cm["deeper_pairs_seen"].get<int>());
+                 cm.deeper_pairs_seen);
   }
-  fmt::print("{} modes, {} DOFs, {:.3f} s wall; results in {}\n", s["count"].get<int>(), s["dofs"].get<int>(),
-             s["wall_s"].get<double>(), out);
+  fmt::print("{} modes, {} DOFs, {:.3f} s wall; results in {}\n", r.participation.size(), r.dofs, r.wall_s, out);
   return 0;
 }
 
@@ -404,24 +403,21 @@ int analyze_command(AnalyzeCli& a) {
   if (a.o_onset->count()) o.indicators.onset = a.onset;
   if (a.o_p2_cutoff->count()) o.indicators.p2_cutoff = a.p2_cutoff;
 
-  const auto summary = raildyn::analyze(o);
-  for (const auto& note : summary["notes"]) fmt::print(stderr, "raildyn: note: {}\n", note.get<std::string>());
+  const raildyn::AnalyzeResult r = raildyn::analyze(o);
+  for (const auto& note : r.notes) fmt::print(stderr, "raildyn: note: {}\n", note);
   if (!a.quiet) {
-    const std::string u = summary["unit"].get<std::string>();
-    fmt::print("{} [{}]: {} samples at {:.6g} Hz; rms {:.6g}, peak {:.6g}\n", o.column, u,
-               summary["samples"].get<std::size_t>(), summary["sample_rate_Hz"].get<double>(),
-               summary["statistics"]["rms_" + u].get<double>(), summary["statistics"]["peak_" + u].get<double>());
-    if (summary.contains("psd"))
-      fmt::print("psd: peak at {:.6g} Hz (resolution {:.4g} Hz)\n", summary["psd"]["peak_frequency_Hz"].get<double>(),
-                 summary["psd"]["resolution_Hz"].get<double>());
-    if (summary.contains("indicators")) {
-      const auto& i = summary["indicators"];
+    const raildyn::AnalyzeSignal& s = r.signal;
+    fmt::print("{} [{}]: {} samples at {:.6g} Hz; rms {:.6g}, peak {:.6g}\n", o.column, s.unit, s.x.size(), s.fs,
+               r.statistics.rms, r.statistics.peak);
+    if (r.psd_file)
+      fmt::print("psd: peak at {:.6g} Hz (resolution {:.4g} Hz)\n", r.psd->psd.frequency[r.psd->peak_index],
+                 r.psd->psd.resolution);
+    if (r.indicators) {
+      const raildyn::analysis::ImpactIndicators& i = r.indicators->indicators;
       fmt::print("indicators: static {:.6g}, max {:.6g} at {:.6g} s, impact factor {:.4f}, contact loss {:.3g} ms\n",
-                 i["static_level_" + u].get<double>(), i["max_" + u].get<double>(), i["t_max_s"].get<double>(),
-                 i["impact_factor"].get<double>(), 1e3 * i["contact_loss_s"].get<double>());
+                 i.static_level, i.max_value, i.t_max, i.impact_factor, 1e3 * i.contact_loss_duration);
     }
-    std::vector<std::string> files;
-    for (const auto& f : summary["files"]) files.push_back(f.get<std::string>());
+    std::vector<std::string> files = r.files;
     files.push_back("summary.json");
     fmt::print("wrote {} in {}\n", fmt::join(files, ", "), o.output);
   }

@@ -36,9 +36,9 @@
 #include "raildyn/analysis/statistics.hpp"
 #include "raildyn/analysis/wavelet.hpp"
 #include "raildyn/analysis/wavelet_peaks.hpp"
+#include "raildyn/commands/receptance.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/io/case_reader.hpp"
-#include "raildyn/io/receptance_command.hpp"
 #include "raildyn/io/result_writer.hpp"
 #include "raildyn/io/signal_csv.hpp"
 #include "raildyn/io/study_command.hpp"
@@ -386,13 +386,13 @@ py::dict receptance(py::object case_, py::object set, int threads) {
   });
   TempDir tmp;
   const fs::path out = tmp.path() / "out";
-  nlohmann::ordered_json summary;
+  raildyn::ReceptanceResult computed;
   {
     py::gil_scoped_release release;
-    summary = with_case_errors(name, [&] { return raildyn::receptance_command(loaded, name, out.string(), true, threads); });
+    computed = with_case_errors(name, [&] { return raildyn::receptance_command(loaded, name, out.string(), true, threads); });
   }
   py::dict result;
-  result["summary"] = to_python(summary);
+  result["summary"] = to_python(raildyn::receptance_summary(loaded, name, computed));
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(out))
     if (e.path().extension() == ".csv") files.push_back(e.path());

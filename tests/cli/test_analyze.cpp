@@ -1,4 +1,4 @@
-// Tests of `raildyn analyze` (src/raildyn/io/analyze_command.hpp), run through
+// Tests of `raildyn analyze` (src/raildyn/commands/analyze.hpp), run through
 // the binary as a user would: synthetic CSV signals with known answers (a tone
 // of known amplitude and frequency, a Gaussian pulse, a force with an impact),
 // raildyn's own timeseries.csv end to end, and bad inputs (exit code 2, a
@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "raildyn/io/analyze_command.hpp"
+#include "raildyn/commands/analyze.hpp"
 
 #include "../support/cli.hpp"
 

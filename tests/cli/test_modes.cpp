@@ -3,13 +3,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "raildyn/commands/modes.hpp"
+#include "raildyn/core/error.hpp"
+
 #include "../support/cli.hpp"
+#include "../support/track_b.hpp"
 
 namespace {
 
@@ -97,6 +102,42 @@ TEST(ModesCli, RejectsBadOptions) {
                                  "track.pad.stiffness=-1"}, dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(raildyn::testing::partial_folders(dir).empty());
+}
+
+TEST(ModesCommand, WritesTheComplexModes) {
+  using namespace raildyn;
+  ModesRequest request;
+  request.track = raildyn::testing::diff_track_b(6);
+  request.options.f_max = 2000;
+  request.complex.enabled = true;
+  request.complex.options.real_max = 1e4;
+  request.complex.shapes = true;
+  const fs::path dir = raildyn::testing::scratch("cm_");
+  const ModesResult r = modes_command(request, {"t", "case.toml", {}, {}}, (dir / "out").string(), false);
+  ComplexModeOptions co = request.complex.options;
+  co.f_max = 2000;
+  const ComplexModes cm = complex_modes(Track(request.track), co);
+  ASSERT_TRUE(r.complex.has_value());
+  EXPECT_EQ(r.complex->modes.pairs.size(), cm.pairs.size());
+  EXPECT_EQ(r.complex->modes.real.size(), cm.real.size());
+  EXPECT_GT(cm.real.size(), 0u);
+  const json s = json::parse(raildyn::testing::read_text(dir / "out" / "summary.json"));
+  EXPECT_EQ(s["complex_modes"]["pairs"].get<std::size_t>(), cm.pairs.size());
+  EXPECT_EQ(s["complex_modes"]["real"].get<std::size_t>(), cm.real.size());
+  const std::string csv = raildyn::testing::read_text(dir / "out" / "complex_modes.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(1 + cm.pairs.size() + cm.real.size()));
+  EXPECT_NE(csv.find(",real,"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "out" / "complex_mode_shapes.csv"));
+  // --complex needs a finite band; the complex options need --complex.
+  ModesRequest counted = request;
+  counted.options = ModeOptions{};
+  counted.options.count = 5;
+  EXPECT_THROW(modes_command(counted, {}, (dir / "o2").string(), false), InputError);
+  ModesRequest stray = request;
+  stray.complex = ComplexModesRequest{};
+  stray.complex.shapes = true;
+  EXPECT_THROW(modes_command(stray, {}, (dir / "o3").string(), false), InputError);
+  EXPECT_FALSE(fs::exists(dir / "o3"));
 }
 
 }  // namespace

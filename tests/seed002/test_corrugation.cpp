@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "../support/cli.hpp"
-#include "raildyn/io/freq_command.hpp"
+#include "raildyn/commands/freq.hpp"
 #include "seed002.hpp"
 
 namespace {
@@ -132,18 +132,19 @@ TEST(Seed002Corrugation, P2ResonanceBelowThePapers100Hz) {
   //    separate peak at 60-70 Hz for both wheels.
   const fs::path dir = raildyn::testing::scratch("seed002_");
   const std::string file = (kExamples / "seed002_corrugation_160.toml").string();
-  const nlohmann::ordered_json sum =
+  const raildyn::FreqResult sum =
       raildyn::freq_command(raildyn::load_freq_case(file), file, (dir / "freq").string(), true, 2);
-  ASSERT_EQ(sum["wheels"].size(), 2u);
-  for (const auto& w : sum["wheels"]) {
+  ASSERT_EQ(sum.wheels.size(), 2u);
+  for (std::size_t j = 0; j < sum.wheels.size(); ++j) {
+    const raildyn::FreqWheelResult& w = sum.wheels[j];
     for (const char* key : {"peaks", "single_peaks"}) {
       double f_best = 0, a_best = 0;
-      for (const auto& p : w[key])
-        if (p["f_Hz"].get<double>() < 150 && p["abs_N_per_m"].get<double>() > a_best) {
-          a_best = p["abs_N_per_m"].get<double>();
-          f_best = p["f_Hz"].get<double>();
+      for (const auto& p : std::string(key) == "peaks" ? w.peaks : w.single_peaks)
+        if (p.f < 150 && p.magnitude > a_best) {
+          a_best = p.magnitude;
+          f_best = p.f;
         }
-      std::cout << w["name"].get<std::string>() << " " << key << ": P2 at " << f_best << " Hz\n";
+      std::cout << "w" << j + 1 << " " << key << ": P2 at " << f_best << " Hz\n";
       EXPECT_GE(f_best, 60.0) << key;
       EXPECT_LE(f_best, 68.0) << key;
     }

@@ -12,7 +12,6 @@
 #include <stdexcept>
 
 #include "raildyn/core/error.hpp"
-#include "raildyn/io/modes_command.hpp"
 #include "raildyn/solver/complex_modes.hpp"
 #include "raildyn/solver/modes.hpp"
 
@@ -290,37 +289,6 @@ TEST(ComplexModes, ModalSuperpositionOfAllModesIsTheDirectReceptance) {
   ASSERT_EQ(cm.real.size() + 2 * cm.pairs.size(), 24u);
   for (double f : {1.0, 30.0, 50.0, 500.0})
     EXPECT_LE(superposition_error(s.M, s.C, s.K, cm, {0, 1, 6, 7, 15}, f), 1e-9) << f << " Hz";
-}
-
-TEST(ComplexModes, ModesCommandWritesTheComplexModes) {
-  const TrackSpec spec = raildyn::testing::diff_track_b(6);
-  const auto dir = raildyn::testing::scratch("cm_");
-  ModeOptions o;
-  o.f_max = 2000;
-  ComplexModesRequest c;
-  c.enabled = true;
-  c.options.real_max = 1e4;
-  c.shapes = true;
-  const auto s = modes_command(spec, o, c, "t", "case.toml", nlohmann::ordered_json::object(), {},
-                               (dir / "out").string(), false);
-  ComplexModeOptions co = c.options;
-  co.f_max = 2000;
-  const ComplexModes cm = complex_modes(Track(spec), co);
-  EXPECT_EQ(s["complex_modes"]["pairs"].get<std::size_t>(), cm.pairs.size());
-  EXPECT_EQ(s["complex_modes"]["real"].get<std::size_t>(), cm.real.size());
-  EXPECT_GT(cm.real.size(), 0u);
-  const std::string csv = raildyn::testing::read_text(dir / "out" / "complex_modes.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(1 + cm.pairs.size() + cm.real.size()));
-  EXPECT_NE(csv.find(",real,"), std::string::npos);
-  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "complex_mode_shapes.csv"));
-  // --complex needs a finite band; the complex options need --complex.
-  ModeOptions counted;
-  counted.count = 5;
-  EXPECT_THROW(modes_command(spec, counted, c, "t", "case.toml", {}, {}, (dir / "o2").string(), false), InputError);
-  ComplexModesRequest stray;
-  stray.shapes = true;
-  EXPECT_THROW(modes_command(spec, o, stray, "t", "case.toml", {}, {}, (dir / "o3").string(), false), InputError);
-  EXPECT_FALSE(std::filesystem::exists(dir / "o3"));
 }
 
 TEST(ComplexModes, RejectsBadOptions) {

@@ -49,4 +49,27 @@ Vertex parabola_vertex(double x0, double y0, double x1, double y1, double x2, do
   return {xv, yv};
 }
 
+std::vector<SpectrumExtremum> spectrum_extremes(std::span<const double> f, std::span<const double> level_dB,
+                                                bool logarithmic, double min_prominence_dB, int sign) {
+  std::vector<double> y(level_dB.size());
+  for (std::size_t i = 0; i < level_dB.size(); ++i) y[i] = sign * level_dB[i];
+  std::vector<SpectrumExtremum> list;
+  for (const CurvePeak& p : find_peaks(y, min_prominence_dB)) {
+    const std::size_t i = p.index;
+    auto x = [&](std::size_t k) { return logarithmic ? std::log(f[k]) : f[k]; };
+    const Vertex v = parabola_vertex(x(i - 1), y[i - 1], x(i), y[i], x(i + 1), y[i + 1]);
+    SpectrumExtremum e;
+    e.index = i;
+    e.f = logarithmic ? std::exp(v.x) : v.x;
+    e.magnitude = std::pow(10.0, sign * v.y / 20);
+    e.prominence_dB = p.prominence;
+    e.f_grid = f[i];
+    e.grid_magnitude = std::pow(10.0, level_dB[i] / 20);
+    list.push_back(e);
+  }
+  return list;
+}
+
+double decibel(double m) { return m > 0 ? std::max(20 * std::log10(m), -400.0) : -400.0; }
+
 }  // namespace raildyn::analysis

@@ -37,4 +37,28 @@ struct Vertex {
 };
 Vertex parabola_vertex(double x0, double y0, double x1, double y1, double x2, double y2);
 
+/// A resonance (peak) or antiresonance (trough) of a spectrum level L(f) [dB]
+/// located between the grid points: the vertex of the parabola through the
+/// three samples around the extreme, in L vs ln f on a logarithmic grid and
+/// L vs f on a linear one.
+struct SpectrumExtremum {
+  std::size_t index = 0;       ///< grid sample of the extreme
+  double f = 0;                ///< vertex frequency [Hz]
+  double magnitude = 0;        ///< 10^(L_vertex/20) [unit of the spectrum]
+  double prominence_dB = 0;    ///< topographic prominence (find_peaks) [dB]
+  double f_grid = 0;           ///< f[index] [Hz]
+  double grid_magnitude = 0;   ///< 10^(L[index]/20) [unit of the spectrum]
+};
+
+/// Peaks (sign = +1) or troughs (sign = −1) of the level curve `level_dB` on
+/// the frequencies `f` (same size, increasing) with prominence ≥
+/// `min_prominence_dB`, in order of frequency. Used by `raildyn receptance` and
+/// `raildyn freq`. @throws std::invalid_argument as find_peaks.
+std::vector<SpectrumExtremum> spectrum_extremes(std::span<const double> f, std::span<const double> level_dB,
+                                                bool logarithmic, double min_prominence_dB, int sign);
+
+/// 20 log10 m [dB] of a magnitude m ≥ 0, floored at −400 dB (m = 0, e.g. a
+/// mobility at 0 Hz, has no logarithm).
+double decibel(double magnitude);
+
 }  // namespace raildyn::analysis

@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "raildyn/io/case_sections.hpp"
-#include "raildyn/io/freq_command.hpp"
+#include "raildyn/io/read_freq.hpp"
 #include "raildyn/solver/periodic_track.hpp"
 
 namespace raildyn {

@@ -1,10 +1,10 @@
 #pragma once
 /// @file
-/// `raildyn analyze`: the signal-analysis toolkit of raildyn/analysis applied
-/// to one column of a CSV file — raildyn's own timeseries.csv or any measured
-/// signal (accelerations, forces, roughness). The command line (app/main.cpp)
-/// only fills an AnalyzeOptions and calls analyze(); the Python bindings can do
-/// the same. User documentation: docs/analysis.md §4.
+/// The input side of `raildyn analyze` (docs/analysis.md §4): the options
+/// (AnalyzeOptions, filled by app/main.cpp or a caller) and the signal read
+/// from one column of a CSV file — raildyn's own timeseries.csv or any
+/// measured signal (accelerations, forces, roughness). The analyses are in
+/// commands/analyze.hpp, the files written in io/analyze_writer.hpp.
 ///
 /// Conventions
 ///   - The signal x_n, n = 0 … N−1, is column `column` of `signal_file`
@@ -15,20 +15,8 @@
 ///     (`psd_N2_per_Hz`, `max_N`): from `unit` if given, else from a
 ///     raildyn-style column-name suffix (…_N, …_m, …_m_per_s, …_m_per_s2,
 ///     …_Pa), else "unit". No value is ever converted.
-///   - Every analysis is computed before anything is written; the output folder
-///     (result_writer.hpp, OutputFolder) is written under a temporary name and
-///     renamed into place at the end, so an error never leaves a partial result.
-///
-/// Errors: every bad input — unreadable or malformed file, unknown column
-/// (the message lists the available ones), non-uniform time column, signal
-/// shorter than 16 samples, a frequency at or above the Nyquist frequency fs/2,
-/// an existing output folder without `overwrite` — throws InputError with a
-/// message naming the file and the option (e.g. "sig.csv: column 'F_N':
-/// --cutoffs: 6000 Hz must be below the Nyquist frequency fs/2 = 5000 Hz").
-/// Failure to write the results throws std::runtime_error.
 
 #include <cstddef>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
@@ -109,14 +97,32 @@ struct AnalyzeOptions {
   AnalyzeIndicatorOptions indicators;
 };
 
-/// Reads the signal, runs the requested analyses (at least one) and writes the
-/// output folder: summary.json always, and psd.csv, octave.csv, cwt_*.csv,
-/// lowpass_max.csv as requested (columns: docs/analysis.md §4). Returns the
-/// summary document as written. Notes for the user (e.g. a CWT above fs/4) are
-/// in its "notes" array.
-/// @throws InputError on bad input (nothing is written), std::runtime_error if
-///         writing fails.
-nlohmann::ordered_json analyze(const AnalyzeOptions& options);
+/// The signal to analyse, on its time axis.
+struct AnalyzeSignal {
+  std::vector<double> x;    ///< samples [unit]
+  double fs = 0;            ///< sample rate [Hz]
+  double t0 = 0;            ///< time of sample 0 [s]
+  std::string time_source;  ///< "column 't_s'" or "--fs"
+  std::string time_column;  ///< empty with --fs
+  std::string unit;         ///< unit name for headers
+  std::string context;      ///< "file: column 'name'" for messages
+  double t_end() const { return t0 + static_cast<double>(x.size() - 1) / fs; }
+};
+
+/// Shortest signal accepted [samples].
+inline constexpr std::size_t kAnalyzeMinSamples = 16;
+
+/// Reads column `o.column` (and the time column) of `o.signal_file`; a note
+/// is appended to `notes` if --unit contradicts the column name.
+/// @throws InputError: unreadable or malformed file, unknown column (the
+/// message lists the available ones), both --fs and --time-column, bad --fs,
+/// no time column, the time column analysed, non-uniform time column, fewer
+/// than kAnalyzeMinSamples samples, a bad --unit.
+AnalyzeSignal read_analyze_signal(const AnalyzeOptions& o, std::vector<std::string>& notes);
+
+/// Refuses an output folder that is empty or contains (or is) the signal file
+/// (committing it would delete the input). @throws InputError.
+void check_analyze_output(const AnalyzeOptions& o);
 
 /// Unit from a raildyn-style column-name suffix: "F_w1_N" → "N",
 /// "rail_dip_a_m_per_s2" → "m_per_s2", "x_m" → "m"; "" if none matches.
