@@ -19,7 +19,7 @@
 #include "raildyn/commands/run.hpp"
 #include "raildyn/commands/study.hpp"
 #include "raildyn/io/case_reader.hpp"
-#include "raildyn/io/receptance_command.hpp"
+#include "raildyn/commands/receptance.hpp"
 #include "raildyn/io/result_writer.hpp"
 
 namespace raildyn::python {
@@ -116,13 +116,13 @@ py::dict receptance(py::object case_, py::object set, int threads) {
   });
   TempDir tmp;
   const fs::path out = tmp.path() / "out";
-  nlohmann::ordered_json summary;
+  raildyn::ReceptanceResult computed;
   {
     py::gil_scoped_release release;
-    summary = with_case_errors(name, [&] { return raildyn::receptance_command(loaded, name, out.string(), true, threads); });
+    computed = with_case_errors(name, [&] { return raildyn::receptance_command(loaded, name, out.string(), true, threads); });
   }
   py::dict result;
-  result["summary"] = to_python(summary);
+  result["summary"] = to_python(raildyn::receptance_summary(loaded, name, computed));
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(out))
     if (e.path().extension() == ".csv") files.push_back(e.path());
