@@ -186,7 +186,7 @@ TEST(PeriodicTrack, FloquetMultipliersComeInPairsAndTheBoundaryStiffnessIsSymmet
       }
       EXPECT_LE(std::abs(w.lambda[0]), 1 + 1e-12);
       EXPECT_LE(std::abs(w.lambda[1]), std::abs(w.lambda[0]));
-      for (const Eigen::Matrix2cd& z : {w.right_stiffness, w.left_stiffness})
+      for (const Eigen::MatrixXcd& z : {w.right_stiffness, w.left_stiffness})
         EXPECT_LT((z - z.transpose()).norm(), 1e-10 * z.norm()) << f << " Hz";
     }
   }
