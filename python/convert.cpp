@@ -1,5 +1,6 @@
 #include "convert.hpp"
 
+#include <pybind11/stl.h>
 #include <stdlib.h>
 
 #include <cmath>

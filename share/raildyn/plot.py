@@ -167,6 +167,13 @@ def case_title(fig, summary):
         fig.suptitle(summary["title"], fontsize=8.5, color="0.25")
 
 
+def interrupted_mark(summary):
+    """'interrupted at t = … s' for a run stopped by SIGINT/SIGTERM (summary.json "status"), else None."""
+    if summary.get("status") != "interrupted":
+        return None
+    return f"interrupted at t = {summary.get('interrupted_at_s', float('nan')):.6g} s"
+
+
 def kilo(x):
     return np.asarray(x) / 1e3
 
@@ -298,10 +305,21 @@ def plot_run(out, figs, summary):
     axes[-1, 0].set_xlabel("time t [s]")
     axes[-1, 0].set_xlim(t[0], t[-1])
     title = summary.get("title") or "contact force"
+    notes = None
+    mark = interrupted_mark(summary)
+    if mark:
+        # An interrupted run (SIGINT/SIGTERM): the record ends early; say so on the figure.
+        title = f"{title} — {mark}"
+        for ax in axes[:, 0]:
+            ax.text(0.01, 0.04, mark.upper(), transform=ax.transAxes, fontsize=8, color="#b00000",
+                    fontweight="bold", va="bottom")
+        values["interrupted_at_s"] = summary["interrupted_at_s"]
+        keys += ["status", "interrupted_at_s"]
+        notes = f"{mark}: the run stopped early; the record ends there"
     fig.suptitle(title, fontsize=9.5)
     figs.save(fig, "contact_force", "Contact force per wheel with the static load and P_max",
               [{"file": ts_name, "columns": ["t_s"] + [f"F_{w}_N" for w in wheels]},
-               {"file": "summary.json", "keys": keys}], values)
+               {"file": "summary.json", "keys": keys}], values, notes)
 
     # Probe channels (rail, sleeper, ballast responses), if any.
     wheel_cols = {"t_s"} | {f"{q}_{w}_{u}" for w in wheels for q, u in
@@ -576,10 +594,18 @@ def plot_study(out, figs):
         ax.set_xlabel(label)
         values[f"{key}_points"] = int(len(xv))
     axes[0, 0].set_ylabel(f"P_max of {first} [kN]")
-    fig.suptitle(doc.get("title") or "parameter study", fontsize=9.5)
+    title = doc.get("title") or "parameter study"
+    stopped = int(sum(1 for s in d["status"] if s == "interrupted"))
+    notes = None
+    if stopped:  # an interrupted study: its figure shows the finished cases only
+        title = f"{title} — interrupted: {stopped} of {len(d['status'])} cases not run"
+        notes = f"interrupted study: {stopped} cases not run (raildyn study --resume completes it)"
+        values["cases_interrupted"] = stopped
+    fig.suptitle(title, fontsize=9.5)
     values["cases_ok"] = int(ok.sum())
     figs.save(fig, "study_pmax", "Peak contact force of the leading wheel vs each varied parameter",
-              [{"file": "study.csv", "columns": used}, {"file": "study.json", "keys": ["variations", "mode"]}], values)
+              [{"file": "study.csv", "columns": used}, {"file": "study.json", "keys": ["variations", "mode"]}], values,
+              notes)
 
     if any(c.endswith("_impact_factor") for c in header) and nv >= 1 and doc["mode"] == "one_at_a_time" and nv > 2:
         # Sensitivity bars (seed 001 §4 style): impact factor per case.

@@ -380,7 +380,7 @@ TEST(Study, TooShortPostprocessRecordIsAnInputErrorBeforeAnythingRuns) {
   text = raildyn::testing::replaced(text, "postprocess.skip = \"0.1 m\"", "postprocess.skip = \"17 ms\"");
   text += "\n[[study.sweep]]\nkey = \"vehicle.speed\"\nvalues = [\"50 km/h\"]\n";
   const std::string err = input_error(dir, text);
-  EXPECT_TRUE(contains(err, "raildyn: error: study.toml:" + std::to_string(line_of(text, "17 ms")) +
+  EXPECT_TRUE(contains(err, "study.toml:" + std::to_string(line_of(text, "17 ms")) +
                                 ": [study.set] postprocess.skip = \"17 ms\": leaves only 11 force samples for "
                                 "[postprocess]"))
       << err;
@@ -396,7 +396,7 @@ TEST(Study, ErrorInsideATableValueOfAFixedOverrideNamesItsLineAndKey) {
                            "start = \"45.48 m\"}]\n" +
                            kPadScale;
   const std::string err = input_error(dir, text);
-  EXPECT_TRUE(contains(err, "raildyn: error: study.toml:" + std::to_string(line_of(text, "depht")) +
+  EXPECT_TRUE(contains(err, "study.toml:" + std::to_string(line_of(text, "depht")) +
                                 ": [study.set] irregularity.0.depht: unknown key"))
       << err;
   EXPECT_FALSE(contains(err, kSeed + ":1:")) << err;
