@@ -140,4 +140,67 @@ TEST(ModesCommand, WritesTheComplexModes) {
   EXPECT_FALSE(fs::exists(dir / "o3"));
 }
 
+// Issue 21 §6: the seed-001 track has ballast masses on a subgrade. Its
+// lowest band (59 Hz, most energy in the ballast) is the ballast resonance and
+// the band at 166 Hz (rail and sleepers in phase above the ballast share) the
+// sleeper resonance, not "full track on ballast".
+TEST(ModesCli, SeedOneTrackNamesTheBallastAndSleeperResonancesFromTheEnergyShares) {
+  const fs::path dir = raildyn::testing::scratch("modes_");
+  const std::string seed001 = std::string(RAILDYN_SOURCE_DIR) + "/examples/seed001_track_receptance.toml";
+  const auto r = raildyn::testing::run_cli({"modes", seed001, "-o", (dir / "out").string(), "--fmax", "1200"}, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json s = json::parse(raildyn::testing::read_text(dir / "out/summary.json"));
+  const json& c = s["classic_resonances"];
+  ASSERT_EQ(c.size(), 4u) << c.dump();
+  const auto share = [&](const json& res, const char* key) {
+    return s["modes"][res["mode"].get<int>() - 1][key].get<double>();
+  };
+  EXPECT_EQ(c[0]["name"], "ballast_on_subgrade");
+  EXPECT_EQ(c[0]["mode"], 1);
+  EXPECT_NEAR(c[0]["f_Hz"].get<double>(), 59.3, 0.3);  // docs/validation.md "Seed 001": band from 59.3 Hz
+  EXPECT_GE(share(c[0], "ballast_energy_share"), 0.5);
+  EXPECT_EQ(c[1]["name"], "sleeper_on_ballast");
+  EXPECT_NEAR(c[1]["f_Hz"].get<double>(), 166.0, 1.0);
+  EXPECT_GT(share(c[1], "sleeper_energy_share"), share(c[1], "ballast_energy_share"));
+  EXPECT_EQ(c[2]["name"], "rail_on_pads");
+  EXPECT_NEAR(c[2]["f_Hz"].get<double>(), 328.8, 0.5);
+  EXPECT_EQ(c[3]["name"], "pinned_pinned");
+  EXPECT_NEAR(c[3]["f_Hz"].get<double>(), 1056.0, 5.0);
+  EXPECT_NE(r.out.find("ballast_on_subgrade: mode 1 at"), std::string::npos) << r.out;
+}
+
+TEST(ClassicResonances, BallastMassesGiveTheBallastBandAndTheSleeperMode) {
+  using raildyn::ModeParticipation;
+  // Synthetic shares: {rail, sleeper, ballast, midspan, correlation}.
+  auto mode = [](double r, double s, double b, double mid, double corr) {
+    ModeParticipation p;
+    p.rail_energy = r;
+    p.sleeper_energy = s;
+    p.ballast_energy = b;
+    p.midspan_share = mid;
+    p.rail_sleeper_correlation = corr;
+    return p;
+  };
+  const std::vector<ModeParticipation> three = {mode(0.08, 0.19, 0.73, 0.5, 1), mode(0.0, 0.13, 0.87, 0.1, 1),
+                                                mode(0.36, 0.38, 0.26, 0.5, 1), mode(0.56, 0.43, 0.01, 0.5, -1),
+                                                mode(1.0, 0.0, 0.0, 0.96, -1)};
+  Eigen::VectorXd f(5);
+  f << 59, 134, 166, 329, 1056;
+  auto c = raildyn::classic_resonances(f, three);
+  ASSERT_EQ(c.size(), 4u);
+  EXPECT_EQ(c[0].name, "ballast_on_subgrade");
+  EXPECT_EQ(c[0].mode, 0);
+  EXPECT_EQ(c[1].name, "sleeper_on_ballast");
+  EXPECT_EQ(c[1].mode, 2);
+  EXPECT_EQ(c[2].name, "rail_on_pads");
+  EXPECT_EQ(c[3].name, "pinned_pinned");
+  // Without ballast masses the in-phase mode is the full track on the ballast (unchanged).
+  const std::vector<ModeParticipation> two = {mode(0.3, 0.7, 0, 0.5, 1), mode(0.6, 0.4, 0, 0.5, -1),
+                                              mode(1.0, 0.0, 0, 0.95, -1)};
+  c = raildyn::classic_resonances(f.head(3), two);
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_EQ(c[0].name, "full_track_on_ballast");
+  EXPECT_EQ(c[1].name, "rail_on_pads");
+}
+
 }  // namespace

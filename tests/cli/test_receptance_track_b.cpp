@@ -4,6 +4,7 @@
 // a regression (docs/validation.md "Track model B"), and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <map>
@@ -12,6 +13,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "raildyn/commands/receptance.hpp"
 
 #include "../support/cli.hpp"
 
@@ -115,6 +118,68 @@ TEST(ReceptanceTrackB, SupportStiffnessIsOffByDefaultAndMustBeABoolean) {
   EXPECT_NE(r.err.find("receptance.support_stiffness"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("expected true or false"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "bad"));
+}
+
+// Issue 21 §6: on a finite track the peaks of end reflections are standing
+// waves, not resonances; the infinite periodic track is the reference.
+TEST(FrfPeakKinds, EachReferencePeakClaimsTheNearestFinitePeakWithinTheWindow) {
+  using raildyn::FrfPeakKind;
+  const std::vector<double> finite = {100, 300, 940, 960, 1500, 2120};
+  const std::vector<double> reference = {101, 950, 2000};  // 2120 Hz is 6 % above 2000 Hz: outside 5 %
+  const std::vector<FrfPeakKind> k = raildyn::classify_frf_peaks(finite, reference);
+  ASSERT_EQ(k.size(), finite.size());
+  EXPECT_EQ(k[0], FrfPeakKind::resonance);
+  EXPECT_EQ(k[1], FrfPeakKind::standing_wave);  // no counterpart
+  EXPECT_EQ(k[2], FrfPeakKind::standing_wave);  // 950 Hz claims 960 Hz (nearer in ln f), not both
+  EXPECT_EQ(k[3], FrfPeakKind::resonance);
+  EXPECT_EQ(k[4], FrfPeakKind::standing_wave);
+  EXPECT_EQ(k[5], FrfPeakKind::standing_wave);
+  EXPECT_EQ(raildyn::classify_frf_peaks(finite, {2000}, 0.07)[5], FrfPeakKind::resonance);
+  EXPECT_TRUE(raildyn::classify_frf_peaks({}, reference).empty());
+}
+
+TEST(ReceptanceTrackB, FinitePeaksWithoutAnInfiniteTrackCounterpartAreStandingWaves) {
+  const fs::path dir = raildyn::testing::scratch("rb_kind_");
+  const Result fin = raildyn::testing::run_cli({"receptance", kExampleB, "-o", (dir / "fin").string(), "--threads", "2"}, dir);
+  ASSERT_EQ(fin.code, 0) << fin.err;
+  const Result inf = raildyn::testing::run_cli({"receptance", kExampleB, "-o", (dir / "inf").string(), "-q",
+                                                "--set", "receptance.rail=infinite", "--set",
+                                                "receptance.peak_prominence=0.1"},
+                                               dir);
+  ASSERT_EQ(inf.code, 0) << inf.err;
+  const json f = json::parse(read_text(dir / "fin" / "summary.json"));
+  const json i = json::parse(read_text(dir / "inf" / "summary.json"));
+  EXPECT_TRUE(f["conventions"].contains("peak_kind"));
+  EXPECT_FALSE(i["conventions"].contains("peak_kind"));
+  ASSERT_EQ(f["frfs"].size(), i["frfs"].size());
+  int standing = 0, resonances_above_1k = 0;
+  for (std::size_t j = 0; j < f["frfs"].size(); ++j) {
+    const json& ip = i["frfs"][j]["peaks"]["receptance"];
+    for (const auto& p : ip) EXPECT_FALSE(p.contains("kind"));  // the reference itself has no ends
+    for (const auto& p : f["frfs"][j]["peaks"]["receptance"]) {
+      const double fp = p["f_Hz"].get<double>();
+      double nearest = HUGE_VAL;
+      for (const auto& q : ip) nearest = std::min(nearest, std::abs(std::log(fp / q["f_Hz"].get<double>())));
+      const std::string kind = p["kind"].get<std::string>();
+      if (kind == "resonance") {
+        EXPECT_LE(nearest, std::log(1.05)) << fp;
+        if (fp > 1000) ++resonances_above_1k;
+      } else {
+        ASSERT_EQ(kind, "standing_wave");
+        ++standing;
+        EXPECT_GT(fp, 850.0);  // end reflections are damped out below the pinned-pinned band
+      }
+    }
+    // The two support resonances (about 120 and 350 Hz) are resonances on every FRF.
+    const json& fp = f["frfs"][j]["peaks"]["receptance"];
+    ASSERT_GE(fp.size(), 2u);
+    EXPECT_EQ(fp[0]["kind"], "resonance");
+    EXPECT_EQ(fp[1]["kind"], "resonance");
+  }
+  // Track B (72 m, lightly damped pads) shows the rail ends above 1 kHz: most peaks there are standing waves.
+  EXPECT_GE(standing, 20);
+  EXPECT_LE(resonances_above_1k, 8);
+  EXPECT_NE(fin.out.find("standing wave"), std::string::npos) << fin.out;
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
+#include <stdexcept>
 
 #include "raildyn/analysis/octave.hpp"
 #include "raildyn/analysis/peaks.hpp"
@@ -19,6 +21,12 @@ namespace raildyn {
 namespace {
 
 using Complex = std::complex<double>;
+
+/// Prominence [dB] above which a maximum of the infinite track's FRF counts as
+/// a peak of the reference: low, so that a resonance the finite track shows
+/// with the requested prominence is not missed where the smooth infinite-track
+/// curve has it flatter.
+constexpr double kReferenceProminence_dB = 0.1;
 
 /// The FRF value of quantity q from the receptance a at ω (exact products).
 Complex convert(FrfQuantity q, Complex a, double w) {
@@ -98,7 +106,76 @@ std::vector<FrfExtremum> unclassified(const std::vector<analysis::SpectrumExtrem
   return out;
 }
 
+/// The level 20 log10 |H| [dB] of quantity q of the FRF (col_e, col_r) of α.
+std::vector<double> level_dB(FrfQuantity q, const std::vector<Eigen::MatrixXcd>& alpha, int col_e, int col_r,
+                             const std::vector<double>& f) {
+  std::vector<double> db(f.size());
+  for (std::size_t k = 0; k < f.size(); ++k)
+    db[k] = analysis::decibel(std::abs(convert(q, alpha[k](col_e, col_r), 2 * std::numbers::pi * f[k])));
+  return db;
+}
+
+/// Marks the peaks of the finite track's FRFs in r as resonances or standing
+/// waves against the same FRFs of the infinite periodic track continuing it
+/// (classify_frf_peaks). A track that is not periodic has no such reference:
+/// its peaks stay unclassified.
+void classify_peaks(const LoadedTrackCase& c, const std::vector<double>& xe, const std::vector<double>& xr,
+                    const std::vector<int>& col_e, const std::vector<int>& col_r, ReceptanceResult& r) {
+  std::optional<PeriodicTrack> infinite;
+  try {
+    infinite.emplace(periodic_cell(c.track));
+  } catch (const std::invalid_argument&) {
+    return;  // not a uniform track
+  }
+  const ReceptanceSpec& spec = c.receptance;
+  // The infinite track has no static receptance: compare on the frequencies > 0.
+  const std::vector<double> f(std::upper_bound(r.f.begin(), r.f.end(), 0.0), r.f.end());
+  if (f.size() < 3) return;
+  const double x0 = c.track.supports.front().position;  // the infinite track has its sleepers at x = j L
+  std::vector<double> responses;
+  for (double x : xr) responses.push_back(x - x0);
+  std::vector<Eigen::MatrixXcd> alpha(f.size(), Eigen::MatrixXcd(xe.size(), xr.size()));
+  for (std::size_t e = 0; e < xe.size(); ++e) {
+    const Eigen::MatrixXcd a = infinite->receptances(xe[e] - x0, responses, f);  // f × responses
+    for (std::size_t k = 0; k < f.size(); ++k)
+      alpha[k].row(static_cast<Eigen::Index>(e)) = a.row(static_cast<Eigen::Index>(k));
+  }
+  for (FrfCurve& curve : r.frfs)
+    for (std::size_t q = 0; q < spec.quantities.size(); ++q) {
+      const std::vector<double> db =
+          level_dB(spec.quantities[q], alpha, col_e[curve.pair.excitation], col_r[curve.pair.response], f);
+      std::vector<double> reference, finite;
+      for (const auto& p : analysis::spectrum_extremes(f, db, spec.grid.logarithmic, kReferenceProminence_dB, +1))
+        reference.push_back(p.f);
+      for (const FrfExtremum& p : curve.peaks[q]) finite.push_back(p.at.f);
+      const std::vector<FrfPeakKind> kinds = classify_frf_peaks(finite, reference);
+      for (std::size_t i = 0; i < kinds.size(); ++i) curve.peaks[q][i].kind = kinds[i];
+    }
+  r.peaks_classified = true;
+  r.peak_match_window = kPeakMatchWindow;
+  r.reference_prominence_dB = kReferenceProminence_dB;
+}
+
 }  // namespace
+
+std::vector<FrfPeakKind> classify_frf_peaks(const std::vector<double>& finite_f,
+                                            const std::vector<double>& reference_f, double window) {
+  std::vector<FrfPeakKind> kinds(finite_f.size(), FrfPeakKind::standing_wave);
+  const double limit = std::log1p(window);
+  for (double fr : reference_f) {
+    std::size_t best = finite_f.size();
+    double distance = limit;
+    for (std::size_t i = 0; i < finite_f.size(); ++i) {
+      const double d = std::abs(std::log(finite_f[i] / fr));
+      if (d <= distance) {
+        distance = d;
+        best = i;
+      }
+    }
+    if (best < finite_f.size()) kinds[best] = FrfPeakKind::resonance;
+  }
+  return kinds;
+}
 
 ReceptanceResult compute_receptance(const LoadedTrackCase& c, int threads) {
   if (threads < 1) throw InputError(fmt::format("--threads {}: must be >= 1", threads));
@@ -142,6 +219,7 @@ ReceptanceResult compute_receptance(const LoadedTrackCase& c, int threads) {
     r.frfs.push_back(std::move(curve));
   }
 
+  if (!spec.infinite) classify_peaks(c, xe, xr, col_e, col_r, r);
   if (spec.decay.enabled) r.decay_rate = decay_rate(c, track, threads);
   if (spec.support_stiffness) r.support_stiffness = support_stiffness(c.track, f);
 

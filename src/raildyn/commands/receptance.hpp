@@ -15,7 +15,9 @@
 /// positive downwards (docs/theory.md §0), so α(f → 0) is the (positive)
 /// static deflection per unit force. Per FRF and quantity, the resonances
 /// (peaks) and antiresonances (troughs) of |H| with prominence ≥
-/// receptance.peak_prominence [dB] (analysis::spectrum_extremes). Optionally the EN 15461 decay
+/// receptance.peak_prominence [dB] (analysis::spectrum_extremes); the peaks
+/// of a finite track are classified as resonances or standing waves
+/// (classify_frf_peaks, docs/theory.md §9.2). Optionally the EN 15461 decay
 /// rate (solver/decay_rate.hpp) and the dynamic support stiffness.
 ///
 /// Threads: `threads` ≥ 1 workers share the frequencies; the results are
@@ -28,6 +30,20 @@
 #include "raildyn/io/receptance_writer.hpp"
 
 namespace raildyn {
+
+/// Relative frequency window within which a peak of the infinite periodic
+/// track is the counterpart of a finite-track peak: |ln(f / f_ref)| ≤ ln(1 + w).
+inline constexpr double kPeakMatchWindow = 0.05;
+
+/// Kinds of the peaks `finite_f` [Hz] of one finite-track FRF, given the peaks
+/// `reference_f` [Hz] of the same FRF of the infinite periodic track
+/// continuing it (docs/theory.md §9.2): every reference peak claims the
+/// finite peak nearest to it in ln f, if that lies within `window`
+/// (kPeakMatchWindow); a claimed peak is a resonance, every other peak a
+/// standing wave between the track's ends (the infinite track has no ends).
+std::vector<FrfPeakKind> classify_frf_peaks(const std::vector<double>& finite_f,
+                                            const std::vector<double>& reference_f,
+                                            double window = kPeakMatchWindow);
 
 /// Computes everything `raildyn receptance` reports for `c` (no files).
 /// @throws InputError (bad thread count), NumericalError (singular dynamic stiffness).

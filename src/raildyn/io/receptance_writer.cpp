@@ -236,6 +236,12 @@ json receptance_summary(const LoadedTrackCase& c, const std::string& case_file, 
       {"supports", "pad and ballast values are per rail seat (per sleeper, one rail); nothing is divided"},
       {"peaks", "local maxima (troughs: minima) of 20 log10|H| with prominence >= peak_prominence_dB, placed "
                 "by a parabola through three grid points; curve ends are never peaks"}};
+  if (r.peaks_classified)
+    s["conventions"]["peak_kind"] = fmt::format(
+        "finite track: a peak is a resonance if the same FRF of the infinite periodic track continuing [track] has "
+        "a peak (prominence >= {:g} dB) within {:g} % in frequency (each such peak claims the nearest one), "
+        "otherwise a standing wave between the rail ends (docs/theory.md 9.2)",
+        r.reference_prominence_dB, 100 * r.peak_match_window);
   s["notes"] = c.notes;
   s["input"] = c.effective;
   return s;

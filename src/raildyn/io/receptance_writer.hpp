@@ -17,7 +17,9 @@
 ///     `<part>_abs_N_per_m`, `_phase_rad`, `_loss_factor`, `_re_N_per_m`,
 ///     `_im_N_per_m`) with receptance.support_stiffness = true;
 ///   - `summary.json`: points, grid, DOFs, wall time, per FRF and quantity the
-///     peaks and troughs of |H|, conventions, notes and the input echo.
+///     peaks and troughs of |H| (on a finite periodic track each peak with its
+///     `kind`: "resonance" or "standing_wave"), conventions, notes and the
+///     input echo.
 /// Writing throws std::runtime_error (OutputFolder, write_text_file).
 
 #include <array>
@@ -72,6 +74,11 @@ struct SupportStiffnessResult {
 struct ReceptanceResult {
   std::vector<double> f;          ///< the grid [Hz]
   std::vector<FrfCurve> frfs;     ///< in ReceptanceSpec::pairs order
+  /// The peaks carry a kind (finite periodic track: compared with the infinite
+  /// track continuing it); false for the infinite track and a non-periodic one.
+  bool peaks_classified = false;
+  double peak_match_window = 0;        ///< relative window of the comparison (commands/receptance.hpp)
+  double reference_prominence_dB = 0;  ///< prominence of the infinite track's peaks [dB]
   std::optional<DecayRateResult> decay_rate;
   std::optional<SupportStiffnessResult> support_stiffness;
   int dofs = 0, supports = 0, massless_dofs = 0, rail_elements = 0;

@@ -374,22 +374,42 @@ ModeParticipation mode_participation(const Track& track, const Eigen::VectorXd& 
 std::vector<ClassicResonance> classic_resonances(const Eigen::VectorXd& f, const std::vector<ModeParticipation>& p) {
   std::vector<ClassicResonance> out;
   const int n = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(f.size()), p.size()));
-  int full = -1, pads = -1, pp = -1;
-  for (int j = 0; j < n && full < 0; ++j)
-    if (p[j].rail_sleeper_correlation > 0.5 && p[j].sleeper_energy >= 0.3) full = j;
-  if (full >= 0)
-    out.push_back({"full_track_on_ballast", full, f(full),
-                   fmt::format("lowest mode with rail and sleepers in phase (correlation {:.2f}) and a high "
-                               "sleeper share of the kinetic energy ({:.0f} %): rail and sleepers bounce together "
-                               "on the ballast",
-                               p[full].rail_sleeper_correlation, 100 * p[full].sleeper_energy)});
-  for (int j = full + 1; j < n && pads < 0; ++j)
+  int ballast = -1, full = -1, pads = -1, pp = -1;
+  // With ballast masses: the lowest band, in which the ballast blocks carry most of the energy.
+  for (int j = 0; j < n && ballast < 0; ++j)
+    if (p[j].rail_sleeper_correlation > 0.5 && p[j].ballast_energy >= 0.5) ballast = j;
+  if (ballast >= 0)
+    out.push_back({"ballast_on_subgrade", ballast, f(ballast),
+                   fmt::format("lowest mode with rail and sleepers in phase (correlation {:.2f}) and most of the "
+                               "kinetic energy in the ballast masses ({:.0f} %): rail, sleepers and ballast bounce "
+                               "together on the subgrade",
+                               p[ballast].rail_sleeper_correlation, 100 * p[ballast].ballast_energy)});
+  for (int j = ballast + 1; j < n && full < 0; ++j)
+    if (p[j].rail_sleeper_correlation > 0.5 && p[j].sleeper_energy >= 0.3 && p[j].sleeper_energy > p[j].ballast_energy)
+      full = j;
+  if (full >= 0) {
+    if (p[full].ballast_energy >= kBallastShareNamed)
+      out.push_back({"sleeper_on_ballast", full, f(full),
+                     fmt::format("lowest mode{} with rail and sleepers in phase (correlation {:.2f}), a high sleeper "
+                                 "share of the kinetic energy ({:.0f} %) above the ballast share ({:.0f} %): rail and "
+                                 "sleepers bounce together on the ballast, the ballast masses against them",
+                                 ballast >= 0 ? " above the ballast band" : "", p[full].rail_sleeper_correlation,
+                                 100 * p[full].sleeper_energy, 100 * p[full].ballast_energy)});
+    else
+      out.push_back({"full_track_on_ballast", full, f(full),
+                     fmt::format("lowest mode with rail and sleepers in phase (correlation {:.2f}) and a high "
+                                 "sleeper share of the kinetic energy ({:.0f} %): rail and sleepers bounce together "
+                                 "on the ballast",
+                                 p[full].rail_sleeper_correlation, 100 * p[full].sleeper_energy)});
+  }
+  for (int j = std::max(ballast, full) + 1; j < n && pads < 0; ++j)
     if (p[j].rail_sleeper_correlation < -0.5 && p[j].rail_energy >= 0.5) pads = j;
   if (pads >= 0)
     out.push_back({"rail_on_pads", pads, f(pads),
-                   fmt::format("lowest mode above the full-track mode with the rail in anti-phase with the "
+                   fmt::format("lowest mode above the {} mode with the rail in anti-phase with the "
                                "sleepers (correlation {:.2f}), rail energy share {:.0f} %: the rail bounces on "
                                "the pads",
+                               full >= 0 && p[full].ballast_energy >= kBallastShareNamed ? "sleeper" : "full-track",
                                p[pads].rail_sleeper_correlation, 100 * p[pads].rail_energy)});
   double best = 0.9;
   for (int j = std::max(pads, full) + 1; j < n; ++j)

@@ -82,16 +82,30 @@ ModeParticipation mode_participation(const Track& track, const Eigen::VectorXd& 
 
 /// One classic track resonance named among the computed modes.
 struct ClassicResonance {
-  std::string name;  ///< "full_track_on_ballast", "rail_on_pads", "pinned_pinned"
+  std::string name;  ///< "ballast_on_subgrade", "full_track_on_ballast" or "sleeper_on_ballast", "rail_on_pads", "pinned_pinned"
   int mode = -1;     ///< index into the modes (0-based)
   double f = 0;      ///< [Hz]
   std::string reason;
 };
 
-/// Names the classic resonances (any not found is omitted):
-///  - full_track_on_ballast: the lowest mode with rail and sleepers in phase
-///    (correlation > 0.5) and sleeper energy share ≥ 0.3 (cut-on of the band in
-///    which rail and sleepers bounce together on the ballast);
+/// Ballast energy share [–] from which the in-phase rail–sleeper mode is
+/// named sleeper_on_ballast instead of full_track_on_ballast: the ballast
+/// masses then take part in it (against the sleepers), so it is not the whole
+/// track moving on the ballast.
+inline constexpr double kBallastShareNamed = 0.05;
+
+/// Names the classic resonances from the energy shares (any not found is
+/// omitted; docs/theory.md §9):
+///  - ballast_on_subgrade (tracks with ballast masses): the lowest mode with
+///    rail and sleepers in phase (correlation > 0.5) and ballast energy share
+///    ≥ 0.5 (cut-on of the band in which rail, sleepers and ballast bounce
+///    together on the subgrade);
+///  - full_track_on_ballast or sleeper_on_ballast: the lowest mode above it
+///    (or from the first mode) with rail and sleepers in phase (correlation
+///    > 0.5), sleeper energy share ≥ 0.3 and above the ballast share (cut-on
+///    of the band in which rail and sleepers bounce together on the ballast);
+///    named sleeper_on_ballast if its ballast share is ≥ kBallastShareNamed,
+///    full_track_on_ballast otherwise (no ballast masses);
 ///  - rail_on_pads: the lowest mode above it with the rail in anti-phase with
 ///    the sleepers (correlation < −0.5) and rail energy share ≥ 0.5;
 ///  - pinned_pinned: among the modes above rail_on_pads with rail energy share
