@@ -1,9 +1,13 @@
 /// raildyn command line: a thin layer over the library.
 ///
-/// Exit codes: 0 success, 2 bad input (message names file:line and key) or a
-/// case beyond the resource limits without --allow-large, 3 numerical failure,
-/// 1 internal error, 130 / 143 interrupted by SIGINT / SIGTERM (the results so
-/// far are written; docs/errors.md).
+/// Exit codes (docs/errors.md), chosen by the exception's type in main(), never
+/// by its message: 0 success, 2 bad input (InputError: message names
+/// file:line and key; a case beyond the resource limits without --allow-large;
+/// an output folder --force may not replace), 3 numerical failure
+/// (NumericalError), 4 system fault (EnvironmentError, filesystem_error,
+/// bad_alloc: disk full, a folder that cannot be created, Python missing for
+/// `plot`), 1 internal error (std::logic_error and anything else: a bug),
+/// 130 / 143 interrupted by SIGINT / SIGTERM (the results so far are written).
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -13,7 +17,10 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <filesystem>
 #include <memory>
+#include <new>
+#include <optional>
 #include <thread>
 
 #include "raildyn/core/error.hpp"
@@ -179,6 +186,8 @@ int study_mpi_cli(const std::string& study_file, const std::string& out, const s
     return 2;
   } catch (const raildyn::NumericalError&) {
     return 3;
+  } catch (const raildyn::EnvironmentError&) {
+    return 4;
   } catch (const std::exception&) {
     return 1;
   }
@@ -559,13 +568,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(50, 1200));
   plot->add_flag("-q,--quiet", plot_options.quiet, "No list of the figures written");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
-  try {
+  // --force-delete-foreign on every command that writes a result folder.
+  bool force_foreign = false;
+  for (CLI::App* cmd : {run, receptance, modes, study, freq, analyze})
+    cmd->add_flag("--force-delete-foreign", force_foreign,
+                  "DANGER: replace the output folder even if raildyn did not write it (it is deleted)");
+
+  const auto dispatch = [&]() -> int {
     if (*run) return run_command(case_file, out, sets, force, quiet, allow_large);
     if (*analyze) return analyze_command(analyze_cli);
     if (*plot) return raildyn::plot_command(plot_options);
@@ -579,16 +588,50 @@ int main(int argc, char** argv) {
       if (o_fmax->count() == 0 && o_count->count() == 0) mode_options.f_max = 1500;
       return modes_cli(case_file, out, sets, force, quiet, mode_options, complex_request);
     }
+    return 0;
+  };
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    // --force-delete-foreign: the existing -o folder, whoever wrote it, is moved
+    // aside and deleted only once the command has written its results there.
+    std::optional<raildyn::ForeignFolderAside> aside;
+    if (force_foreign) {
+      const std::string& target = *analyze ? analyze_cli.options.output : out;
+      if (!*analyze && !*plot) raildyn::check_not_holding(target, case_file, *study ? "study file" : "case file");
+      aside.emplace(target);
+      force = analyze_cli.options.overwrite = true;
+    } else if (force && !*analyze && !*plot) {
+      raildyn::check_not_holding(out, case_file, *study ? "study file" : "case file");  // before anything is touched
+    }
+    const int code = dispatch();
+    if (aside) aside->finish();
+    return code;
   } catch (const raildyn::InputError& e) {
     fmt::print(stderr, "raildyn: error: {}\n", e.what());
     return 2;
   } catch (const std::invalid_argument& e) {
+    // Transitional (issue 15 §5): the lower layers' std::invalid_argument becomes
+    // InputError (helper h4); this branch goes once none is thrown for user input.
     fmt::print(stderr, "raildyn: error: {}: {}\n", *analyze ? analyze_cli.options.signal_file : case_file, e.what());
     return 2;
   } catch (const raildyn::NumericalError& e) {
     fmt::print(stderr, "raildyn: numerical failure: {}\n", e.what());
     return 3;
-  } catch (const std::exception& e) {
+  } catch (const raildyn::EnvironmentError& e) {
+    fmt::print(stderr, "raildyn: system error: {}\n", e.what());
+    return 4;
+  } catch (const std::filesystem::filesystem_error& e) {  // an OS call refused (permission, disk full, ...)
+    fmt::print(stderr, "raildyn: system error: {}\n", e.what());
+    return 4;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "raildyn: system error: out of memory (see the estimate of --allow-large in docs/errors.md)\n");
+    return 4;
+  } catch (const std::exception& e) {  // std::logic_error and anything else: a bug
     fmt::print(stderr, "raildyn: internal error: {}\n", e.what());
     return 1;
   }

@@ -100,7 +100,7 @@ def compare_trees(a, b, renames, label):
         for f in files:
             files_b.add(os.path.relpath(os.path.join(root, f), b))
     marker = {".raildyn-output"}  # written by NEW only (the --force marker)
-    for f in sorted((files_a ^ files_b) - marker):
+    for f in sorted(f for f in files_a ^ files_b if os.path.basename(f) not in marker):  # also cases/NNN/, figures/
         problems.append(f"{label}: {f} only in {'base' if f in files_a else 'new'}")
     for f in sorted(files_a & files_b):
         pa, pb = os.path.join(a, f), os.path.join(b, f)

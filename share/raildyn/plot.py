@@ -28,12 +28,20 @@ time equals wavelet_local.csv (index.json: "local_spectrum_check"); with
 every > 1 the series is decimated and the map is limited to f <= fs/4 of
 the decimated series.
 
-Exit codes: 0 figures written, 2 not a result folder or unreadable data,
-4 matplotlib or NumPy cannot be imported (raildyn then tries another python3).
+OUT/figures/ holds a marker file .raildyn-output listing the files written
+(as every raildyn result folder does); an existing OUT/figures/ is replaced
+only if its marker lists everything in it, so that nothing a user put there
+is ever deleted.
+
+Exit codes: 0 figures written, 2 not a result folder, unreadable data or a
+figures/ folder not written by raildyn plot, 4 matplotlib or NumPy cannot be
+imported (raildyn then tries another python3), 5 the system refused to write
+(disk full, read-only or unwritable folder; raildyn exits 4).
 """
 
 import argparse
 import csv
+import errno
 import json
 import math
 import os
@@ -749,6 +757,34 @@ def plot_analyze(out, figs, summary):
 
 # ---------------------------------------------------------------------------
 
+MARKER = ".raildyn-output"  # raildyn's result-folder marker (src/raildyn/io/result_writer.hpp)
+# OSError numbers that mean the system refused to write, not bad data: exit 5.
+SYSTEM_FAULTS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EFBIG, errno.EIO}
+
+
+def write_marker(folder):
+    """The marker of a figures folder: the files raildyn plot wrote in it."""
+    names = sorted(n for n in os.listdir(folder) if n != MARKER and os.path.isfile(os.path.join(folder, n)))
+    with open(os.path.join(folder, MARKER), "w") as f:
+        f.write("# raildyn result folder. `raildyn plot` replaces it only while it holds nothing but the\n"
+                "# files listed here (docs/errors.md, \"--force\").\n")
+        f.writelines(n + "\n" for n in names)
+
+
+def foreign_in(folder):
+    """Why `folder` may not be replaced ("" if raildyn plot wrote everything in it)."""
+    marker = os.path.join(folder, MARKER)
+    if not os.path.isfile(marker) or os.path.islink(marker):
+        return f"has no {MARKER} marker"
+    with open(marker) as f:
+        listed = {line.rstrip("\n") for line in f if line.strip() and not line.startswith("#")}
+    foreign = sorted(n for n in os.listdir(folder) if n != MARKER and
+                     (n not in listed or os.path.islink(os.path.join(folder, n)) or
+                      not os.path.isfile(os.path.join(folder, n))))
+    return f"holds {', '.join(foreign[:3])}{' and more' if len(foreign) > 3 else ''}, which raildyn did not write" \
+        if foreign else ""
+
+
 def detect(out):
     has = lambda name: os.path.isfile(os.path.join(out, name))
     if has("study.csv") and has("study.json"):
@@ -796,13 +832,21 @@ def main():
         with open(os.path.join(tmp, "index.json"), "w") as f:
             json.dump({"folder_kind": kind, "format": a.format, "figures": figs.entries}, f, indent=2)
             f.write("\n")
+        write_marker(tmp)
         final = os.path.join(out, "figures")
-        if os.path.isdir(final):
+        if os.path.lexists(final):
+            why = foreign_in(final) if os.path.isdir(final) and not os.path.islink(final) else "is not a folder"
+            if why:
+                raise PlotError(f"{final} exists and {why}; raildyn plot replaces only a figures folder it wrote: "
+                                "move it away")
             shutil.rmtree(final)
         os.rename(tmp, final)
     except (PlotError, KeyError, ValueError, OSError) as e:
         shutil.rmtree(tmp, ignore_errors=True)
         what = f"missing key {e}" if isinstance(e, KeyError) else str(e)
+        if isinstance(e, OSError) and e.errno in SYSTEM_FAULTS:
+            print(f"raildyn: system error: raildyn plot {out}: {what}", file=sys.stderr)
+            return 5
         print(f"raildyn: error: raildyn plot {out}: {what}", file=sys.stderr)
         return 2
     except BaseException:

@@ -580,10 +580,10 @@ TEST(AnalyzeOutput, ExistingFolderNeedsForce) {
   EXPECT_TRUE(fs::exists(out / "marker.txt"));
   EXPECT_FALSE(fs::exists(out / "octave.csv"));
 
+  fs::remove(out / "marker.txt");  // --force never deletes a file raildyn did not write (test_force_safety.cpp)
   const Result forced =
       raildyn({"analyze", tone.string(), "--column", kToneColumn, "--octave", "-o", out.string(), "--force"}, dir);
   ASSERT_EQ(forced.code, 0) << forced.err;
-  EXPECT_FALSE(fs::exists(out / "marker.txt"));
   EXPECT_FALSE(fs::exists(out / "psd.csv"));  // replaced, not merged
   EXPECT_TRUE(fs::exists(out / "octave.csv"));
   EXPECT_TRUE(partial_folders(dir).empty());

@@ -165,10 +165,10 @@ TEST(Plot, RunFolder) {
       if (!p["in_coi"].get<bool>()) peaks.push_back(p["f_Hz"].get<double>());
     EXPECT_EQ((*wf)["values"]["peaks_Hz"].get<std::vector<double>>(), peaks) << w;
   }
-  // Plotting again replaces figures/ as a whole.
+  // Plotting again replaces figures/ as a whole, but never a file plot did not write (its .raildyn-output marker).
   write_text(out / "figures/stale.txt", "x");
-  EXPECT_EQ(raildyn({"plot", out.string(), "--dpi", "60", "-q"}, dir).code, 0);
-  EXPECT_FALSE(fs::exists(out / "figures/stale.txt"));
+  EXPECT_EQ(raildyn({"plot", out.string(), "--dpi", "60", "-q"}, dir).code, 2);
+  EXPECT_TRUE(fs::exists(out / "figures/stale.txt"));
 }
 
 TEST(Plot, ReceptanceFolderWithDecayRate) {
@@ -280,8 +280,37 @@ TEST(Plot, BadFolderAndMissingPythonExit2) {
   ::setenv("RAILDYN_PYTHON", "/nonexistent/python3", 1);
   r = raildyn({"plot", (dir / "empty").string()}, dir);
   ::unsetenv("RAILDYN_PYTHON");
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.code, 4);  // a system fault (docs/errors.md), not bad input
   EXPECT_NE(r.err.find("needs Python 3 with matplotlib"), std::string::npos) << r.err;
+}
+
+// OUT/figures/ carries the result-folder marker (docs/errors.md "--force"), so
+// `--force` on a plotted folder still works, and plot never deletes a
+// figures/ folder holding a file it did not write.
+TEST(Plot, RefusesToReplaceAForeignFiguresFolder) {
+  if (std::system("python3 -c 'import matplotlib, numpy' >/dev/null 2>&1") != 0 &&
+      std::system("/usr/bin/python3 -c 'import matplotlib, numpy' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3 with matplotlib and numpy not available";
+  const fs::path dir = raildyn::testing::scratch("plot_");
+  const fs::path out = dir / "out";
+  const std::vector<std::string> run = {"run", kExamples + "flagship_diff_dip.toml", "-o", out.string(), "-q",
+                                        "--set", "solver.distance=0.05 m"};
+  ASSERT_EQ(raildyn(run, dir).code, 0);
+  ASSERT_EQ(raildyn({"plot", out.string(), "--dpi", "50", "-q"}, dir).code, 0);
+  EXPECT_NE(read_text(out / "figures/.raildyn-output").find("\nindex.json\n"), std::string::npos);
+  ASSERT_EQ(raildyn({"plot", out.string(), "--dpi", "50", "-q"}, dir).code, 0);  // its own: replaced
+  write_text(out / "figures/mine.txt", "keep");
+  const Result r = raildyn({"plot", out.string(), "--dpi", "50", "-q"}, dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("figures exists and holds mine.txt, which raildyn did not write; raildyn plot replaces only "
+                       "a figures folder it wrote: move it away"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(read_text(out / "figures/mine.txt"), "keep");
+  fs::remove(out / "figures/mine.txt");
+  std::vector<std::string> forced = run;
+  forced.push_back("--force");
+  EXPECT_EQ(raildyn(forced, dir).code, 0);  // figures/ with its marker does not block --force
 }
 
 }  // namespace

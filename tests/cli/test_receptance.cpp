@@ -122,7 +122,7 @@ TEST(Receptance, SeedExampleWritesTheRequestedFilesAndColumns) {
   EXPECT_NE(r.out.find("midspan: receptance peaks"), std::string::npos) << r.out;
   std::set<std::string> files;
   for (const auto& e : fs::directory_iterator(dir / "out")) files.insert(e.path().filename().string());
-  EXPECT_EQ(files, (std::set<std::string>{"summary.json", "receptance.csv", "accelerance.csv"}));
+  EXPECT_EQ(files, (std::set<std::string>{"summary.json", "receptance.csv", "accelerance.csv", ".raildyn-output"}));
 
   const Csv c = read_csv(dir / "out" / "receptance.csv");
   ASSERT_EQ(c.rows, 400u);
@@ -393,7 +393,9 @@ TEST(Receptance, ExistingOutputFolderNeedsForceAndBadThreadsAreRejected) {
   const Result t = raildyn({"receptance", kExample, "-o", (dir / "t").string(), "--threads", "0"}, dir);
   EXPECT_EQ(t.code, 2) << t.err;
   EXPECT_FALSE(fs::exists(dir / "t"));
-  const Result f = raildyn({"receptance", kExample, "-o", (dir / "out").string(), "--force", "-q"}, dir);
+  // A folder not written by raildyn (no .raildyn-output marker) needs the loud flag (docs/errors.md "--force").
+  const Result f =
+      raildyn({"receptance", kExample, "-o", (dir / "out").string(), "--force-delete-foreign", "-q"}, dir);
   EXPECT_EQ(f.code, 0) << f.err;
   EXPECT_TRUE(fs::exists(dir / "out" / "receptance.csv"));
 }

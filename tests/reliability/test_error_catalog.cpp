@@ -258,4 +258,27 @@ TEST(ErrorCatalog, ImpactFactorWarning) {
         {{"p.csv", "x_m,height_m\n29.99,0\n29.995,0\n30,0.01\n30.005,0\n30.01,0\n"}});
 }
 
+// --- Encoding (issue 21 §5) ----------------------------------------------------
+
+// Windows editors may start a UTF-8 file with a byte-order mark: accepted.
+TEST(ErrorCatalog, Utf8ByteOrderMarkIsAccepted) {
+  check({"# Flagship:", "\xEF\xBB\xBF# Flagship:", {"--set", "solver.distance=0.1 m"}, 0, ""});
+  // And an error in such a file still names the right line (as ErrorCatalog.InvalidToml).
+  const fs::path dir = raildyn::testing::scratch("catalog_");
+  write_text(dir / "bom.toml",
+             "\xEF\xBB\xBF" + replaced(read_text(kFlagship), "spacing = \"0.65 m\"", "spacing = 0.65 m"));
+  const Result r = raildyn::testing::run_cli({"run", (dir / "bom.toml").string(), "-o", (dir / "out").string()}, dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "raildyn: error: " + (dir / "bom.toml").string() +
+                       ":8: invalid TOML: Error while parsing key-value pair: expected a comment or whitespace, saw "
+                       "'m'\n");
+}
+
+// A UTF-16 file (another choice of those editors) is named, not "non-ASCII character".
+TEST(ErrorCatalog, Utf16FileIsNamed) {
+  check({"# Flagship:", "\xFF\xFE# Flagship:", {}, 2,
+         "raildyn: error: {case}:1: invalid TOML: the file is UTF-16 (it starts with a UTF-16 byte-order mark); "
+         "save it as UTF-8\n"});
+}
+
 }  // namespace

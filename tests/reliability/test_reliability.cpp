@@ -203,7 +203,12 @@ TEST(OutputFolder, ExistingFolderIsKeptWithoutForceAndReplacedWithIt) {
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, "the output folder exists; choose another -o or pass --force to replace it")) << r.err;
   EXPECT_EQ(read_text(out / "mine.txt"), "keep");
+  // --force replaces only a folder raildyn wrote (test_force_safety.cpp); this one needs the loud flag.
   r = raildyn({"run", kFlagship, "-o", out.string(), "--set", "solver.distance=0.1 m", "-q", "--force"}, dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(read_text(out / "mine.txt"), "keep");
+  r = raildyn({"run", kFlagship, "-o", out.string(), "--set", "solver.distance=0.1 m", "-q", "--force-delete-foreign"},
+              dir);
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(fs::exists(out / "mine.txt"));
   EXPECT_TRUE(fs::exists(out / "summary.json"));

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <cerrno>
@@ -22,6 +23,16 @@ namespace fs = std::filesystem;
 
 /// Exit code of plot.py when it cannot import matplotlib or NumPy.
 constexpr int kNoMatplotlib = 4;
+/// Exit code of plot.py when the system refused to write (disk full, permission).
+constexpr int kPlotSystemFault = 5;
+
+/// Identity (device, inode) of `file`, or {0, 0} if it does not exist: a new
+/// OUT/figures/index.json has a new one (plot.py renames a new folder into place).
+std::pair<dev_t, ino_t> file_identity(const fs::path& file) {
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0) return {0, 0};
+  return {st.st_dev, st.st_ino};
+}
 
 /// Runs `argv` (argv[0] looked up on the PATH); returns its exit code, or 127
 /// if it cannot be started.
@@ -73,22 +84,37 @@ int plot_command(const PlotOptions& o) {
     pythons = {"python3", "/usr/bin/python3"};
   }
   ::setenv("RAILDYN_PLOT_CALLER", "raildyn", 1);  // plot.py: no message of its own on a failed import
+  const fs::path index = fs::path(o.folder) / "figures" / "index.json";
   std::vector<std::string> why;
   for (const auto& python : pythons) {
     std::vector<std::string> args = {python, script, o.folder, "--format", o.format, "--dpi", std::to_string(o.dpi)};
     if (o.quiet) args.push_back("--quiet");
+    const auto before = file_identity(index);
     const int code = spawn_and_wait(args);
     if (code == 127) {
       why.push_back(fmt::format("{}: not found", python));
     } else if (code == kNoMatplotlib) {
       why.push_back(fmt::format("{}: cannot import matplotlib and numpy", python));
+    } else if (code == 2) {
+      return 2;  // not a result folder, bad data: plot.py said why
+    } else if (code == kPlotSystemFault) {
+      return 4;  // disk full, permission: plot.py said why (raildyn: system error: ...)
+    } else if (code == 0) {
+      const auto after = file_identity(index);
+      if (after.second == 0 || after == before)
+        throw EnvironmentError(fmt::format("raildyn plot: {} {} exited with code 0 but wrote no figures ({} is not "
+                                           "new): is {} a Python 3 interpreter? (set RAILDYN_PYTHON)",
+                                           python, script, index.string(), python));
+      return 0;
     } else {
-      return code;
+      throw EnvironmentError(fmt::format("raildyn plot: {} {} failed with exit code {} and wrote no figures: is {} a "
+                                         "working Python 3 interpreter? (set RAILDYN_PYTHON)",
+                                         python, script, code, python));
     }
   }
-  throw InputError(fmt::format("raildyn plot needs Python 3 with matplotlib and NumPy (Debian: apt-get install "
-                               "python3-matplotlib python3-numpy; or set RAILDYN_PYTHON): {}",
-                               fmt::join(why, "; ")));
+  throw EnvironmentError(fmt::format("raildyn plot needs Python 3 with matplotlib and NumPy (Debian: apt-get install "
+                                     "python3-matplotlib python3-numpy; or set RAILDYN_PYTHON): {}",
+                                     fmt::join(why, "; ")));
 }
 
 }  // namespace raildyn

@@ -26,10 +26,14 @@ struct PlotOptions {
 std::string plot_script_path();
 
 /// Runs plot.py on `options.folder`; it writes OUT/figures/ (replacing an
-/// older one) with the figures and index.json (which figure shows which data).
-/// Returns the script's exit code: 0, or 2 (not a result folder, bad data:
-/// the script prints why). @throws InputError if no Python 3 with matplotlib
-/// and NumPy is found or the script is missing.
+/// older one that it wrote: marker .raildyn-output) with the figures,
+/// index.json (which figure shows which data) and the marker.
+/// Returns 0, 2 (not a result folder, bad data, a figures/ folder not written
+/// by raildyn plot: the script prints why) or 4 (the system refused to write:
+/// the script prints why). @throws InputError if the folder or the script is
+/// missing; EnvironmentError if no Python 3 with matplotlib and NumPy is found,
+/// or the interpreter fails (any other exit code) or exits 0 without writing
+/// figures/index.json (e.g. RAILDYN_PYTHON=/bin/true).
 int plot_command(const PlotOptions& options);
 
 }  // namespace raildyn

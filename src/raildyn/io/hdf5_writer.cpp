@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "raildyn/core/error.hpp"
+
 #if defined(RAILDYN_HAVE_HDF5)
 #include <hdf5.h>
 #endif
@@ -69,10 +71,10 @@ struct Hdf5Recorder::Impl {
   hsize_t written = 0;                      // rows in the datasets
 
   void check(herr_t status, const char* what) const {
-    if (status < 0) throw std::runtime_error(fmt::format("writing {} failed ({}; disk full?)", name, what));
+    if (status < 0) throw EnvironmentError(fmt::format("writing {} failed ({}; disk full?)", name, what));
   }
   hid_t check_id(hid_t id, const char* what) const {
-    if (id < 0) throw std::runtime_error(fmt::format("writing {} failed ({}; disk full?)", name, what));
+    if (id < 0) throw EnvironmentError(fmt::format("writing {} failed ({}; disk full?)", name, what));
     return id;
   }
 
@@ -127,7 +129,7 @@ Hdf5Recorder::Hdf5Recorder(const fs::path& file) : impl_(std::make_unique<Impl>(
       H5Pset_libver_bounds(fapl.id, H5F_LIBVER_V18, H5F_LIBVER_V18) < 0)
     throw std::runtime_error(fmt::format("cannot create {} (HDF5 property lists)", file.string()));
   impl_->file = H5Fcreate(file.c_str(), H5F_ACC_TRUNC, fcpl.id, fapl.id);
-  if (impl_->file < 0) throw std::runtime_error(fmt::format("cannot create {}", file.string()));
+  if (impl_->file < 0) throw EnvironmentError(fmt::format("cannot create {}", file.string()));
 }
 
 Hdf5Recorder::~Hdf5Recorder() {
@@ -183,7 +185,7 @@ void Hdf5Recorder::write_summary(const std::string& json_text) {
 void Hdf5Recorder::close() {
   QuietErrors quiet;
   impl_->flush();
-  if (!impl_->close_all()) throw std::runtime_error(fmt::format("writing {} failed (disk full?)", impl_->name));
+  if (!impl_->close_all()) throw EnvironmentError(fmt::format("writing {} failed (disk full?)", impl_->name));
 }
 
 #else  // built without HDF5
@@ -193,7 +195,7 @@ bool hdf5_available() { return false; }
 struct Hdf5Recorder::Impl {};
 
 Hdf5Recorder::Hdf5Recorder(const fs::path& file) {
-  throw std::runtime_error(fmt::format("{}: this raildyn was built without HDF5 (install libhdf5-dev and rebuild)",
+  throw EnvironmentError(fmt::format("{}: this raildyn was built without HDF5 (install libhdf5-dev and rebuild)",
                                        file.string()));
 }
 Hdf5Recorder::~Hdf5Recorder() = default;

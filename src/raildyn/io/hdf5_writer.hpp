@@ -38,7 +38,7 @@ std::string channel_unit(const std::string& channel);
 /// one chunk of rows.
 class Hdf5Recorder final : public Recorder {
  public:
-  /// Creates (truncates) `file`. @throws std::runtime_error if it cannot be
+  /// Creates (truncates) `file`. @throws EnvironmentError if it cannot be
   /// created or if raildyn was built without HDF5.
   explicit Hdf5Recorder(const std::filesystem::path& file);
   ~Hdf5Recorder() override;
@@ -52,7 +52,7 @@ class Hdf5Recorder final : public Recorder {
   /// Stores the summary document as the root attribute summary_json.
   void write_summary(const std::string& json_text);
   /// Flushes and closes the file; called by the destructor if not before.
-  /// @throws std::runtime_error if writing fails.
+  /// @throws EnvironmentError if writing fails (disk full).
   void close();
   long rows() const { return rows_; }
 

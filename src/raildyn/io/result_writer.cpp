@@ -3,9 +3,13 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <set>
 #include <stdexcept>
 
 #include "raildyn/core/error.hpp"
@@ -14,9 +18,17 @@ namespace raildyn {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+/// The system's reason for the last failed call (errno), e.g. "No space left on device".
+std::string os_reason() { return errno ? std::strerror(errno) : "unknown reason"; }
+
+}  // namespace
+
 CsvRecorder::CsvRecorder(const fs::path& file) : name_(file.filename().string()) {
+  errno = 0;
   f_ = std::fopen(file.c_str(), "wb");
-  if (!f_) throw std::runtime_error(fmt::format("cannot create {}", file.string()));
+  if (!f_) throw EnvironmentError(fmt::format("cannot create {}: {}", name_, os_reason()));
   buf_.reserve(1 << 16);
 }
 
@@ -39,31 +51,162 @@ void CsvRecorder::record(const std::vector<double>& row) {
 }
 
 void CsvRecorder::flush() {
+  errno = 0;
   if (!buf_.empty() && std::fwrite(buf_.data(), 1, buf_.size(), f_) != buf_.size())
-    throw std::runtime_error(fmt::format("writing {} failed (disk full?)", name_));
+    throw EnvironmentError(fmt::format("writing {} failed: {}", name_, os_reason()));
   buf_.clear();
 }
 
 void CsvRecorder::end() {
   flush();
-  if (std::fflush(f_) != 0) throw std::runtime_error(fmt::format("writing {} failed (disk full?)", name_));
+  errno = 0;
+  if (std::fflush(f_) != 0) throw EnvironmentError(fmt::format("writing {} failed: {}", name_, os_reason()));
+}
+
+void mark_output_folder(const fs::path& dir) {
+  std::vector<std::string> files;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name == kOutputMarker) continue;
+    const fs::file_status st = e.symlink_status();
+    if (fs::is_directory(st))
+      mark_output_folder(e.path());
+    else if (fs::is_regular_file(st))
+      files.push_back(name);
+  }
+  std::sort(files.begin(), files.end());
+  std::string text =
+      "# raildyn result folder. `raildyn ... --force` replaces it only while it holds nothing but the\n"
+      "# files listed here and subfolders with a marker of their own (docs/errors.md, \"--force\").\n";
+  for (const std::string& f : files) text += f + '\n';
+  write_text_file(dir / kOutputMarker, text);
+}
+
+namespace {
+
+/// Collects into `foreign` (at most `limit`, then stops) the entries of `dir`
+/// that raildyn did not write, as paths relative to `root`.
+void collect_foreign(const fs::path& root, const fs::path& dir, std::vector<std::string>& foreign,
+                     std::size_t limit) {
+  const std::string rel = dir == root ? std::string() : fs::relative(dir, root).string() + "/";
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(dir / kOutputMarker, ec))) {
+    foreign.push_back(rel.empty() ? std::string() : rel);  // the folder itself: no marker
+    return;
+  }
+  std::set<std::string> listed;
+  {
+    std::ifstream in(dir / kOutputMarker, std::ios::binary);
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty() && line[0] != '#') listed.insert(line);
+  }
+  fs::directory_iterator it(dir, ec), end;
+  if (ec) {
+    foreign.push_back(rel + " (unreadable)");
+    return;
+  }
+  for (; it != end && foreign.size() < limit; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name == kOutputMarker) continue;
+    const fs::file_status st = it->symlink_status(ec);
+    if (fs::is_directory(st))
+      collect_foreign(root, it->path(), foreign, limit);
+    else if (!(fs::is_regular_file(st) && listed.count(name)))
+      foreign.push_back(rel + name);
+  }
+  if (ec) foreign.push_back(rel + " (unreadable)");
+}
+
+/// True if `a` is `b` or one of its parents (both absolute, lexically normal).
+bool is_same_or_parent(const fs::path& a, const fs::path& b) {
+  auto ia = a.begin(), ib = b.begin();
+  for (; ia != a.end(); ++ia, ++ib) {
+    if (ia->empty()) continue;  // a trailing separator
+    if (ib == b.end() || *ia != *ib) return false;
+  }
+  return true;
+}
+
+/// Absolute, symlink-resolved form of `p` (as far as it exists).
+fs::path resolved(const fs::path& p) {
+  std::error_code ec;
+  fs::path r = fs::weakly_canonical(fs::absolute(p, ec), ec);
+  if (ec) r = fs::absolute(p, ec).lexically_normal();
+  if (r.filename().empty()) r = r.parent_path();
+  return r;
+}
+
+}  // namespace
+
+std::string raildyn_output_folder_problem(const fs::path& dir) {
+  try {
+    std::vector<std::string> foreign;
+    collect_foreign(dir, dir, foreign, 4);
+    if (foreign.empty()) return "";
+    if (foreign.front().empty()) return fmt::format("has no {} marker", kOutputMarker);
+    for (auto& f : foreign)
+      if (!f.empty() && f.back() == '/') f += fmt::format(" (a subfolder without {})", kOutputMarker);
+    const std::size_t shown = std::min<std::size_t>(foreign.size(), 3);
+    return fmt::format("holds {}{}, which raildyn did not write",
+                       fmt::join(foreign.begin(), foreign.begin() + static_cast<std::ptrdiff_t>(shown), ", "),
+                       foreign.size() > shown ? " and more" : "");
+  } catch (const std::exception& e) {
+    return fmt::format("cannot be read ({})", e.what());
+  }
+}
+
+void check_replaceable(const fs::path& target, bool delete_foreign) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(target, ec);
+  if (!fs::exists(st)) return;
+  const std::string t = target.string();
+  if (fs::is_symlink(st))
+    throw InputError(fmt::format("{}: is a symbolic link; --force never replaces one: remove the link yourself or "
+                                 "choose another -o",
+                                 t));
+  if (!fs::is_directory(st))
+    throw InputError(fmt::format("{}: is a file, not a result folder; --force never replaces a file: choose another "
+                                 "-o or remove the file yourself",
+                                 t));
+  const fs::path cwd = resolved(fs::current_path(ec));
+  if (!ec && is_same_or_parent(resolved(target), cwd))
+    throw InputError(fmt::format("{}: is the working directory or one of its parents; --force never replaces it: "
+                                 "choose another -o (e.g. -o out)",
+                                 t));
+  if (delete_foreign) return;
+  if (const std::string why = raildyn_output_folder_problem(target); !why.empty())
+    throw InputError(fmt::format("{}: --force replaces only a result folder written by raildyn, and this folder {}: "
+                                 "move it away or choose another -o (--force-delete-foreign would delete it)",
+                                 t, why));
+}
+
+void check_not_holding(const fs::path& target, const fs::path& input, const std::string& kind) {
+  if (target.empty() || input.empty()) return;
+  if (is_same_or_parent(resolved(target), resolved(input)))
+    throw InputError(fmt::format("{}: holds the {} {}; the output folder must not contain the input: choose another -o",
+                                 target.string(), kind, input.string()));
 }
 
 OutputFolder::OutputFolder(fs::path target, bool overwrite) : target_(std::move(target)), overwrite_(overwrite) {
+  if (target_.empty())
+    throw InputError("-o \"\": the output folder name is empty; give a folder, e.g. -o out");
   if (target_.filename().empty()) target_ = target_.parent_path();  // "out/" → "out"
   std::error_code ec;
-  if (fs::exists(target_, ec) && !overwrite_)
+  if (fs::exists(fs::symlink_status(target_, ec)) && !overwrite_)
     throw InputError(fmt::format("{}: the output folder exists; choose another -o or pass --force to replace it",
                                  target_.string()));
+  if (overwrite_) check_replaceable(target_);  // before anything is touched
   tmp_ = target_;
   tmp_ += fmt::format(".partial-{}", ::getpid());
   fs::remove_all(tmp_, ec);
+  ec.clear();
   fs::create_directories(tmp_, ec);
-  if (ec) throw InputError(fmt::format("{}: cannot create the output folder: {}", target_.string(), ec.message()));
+  if (ec)
+    throw EnvironmentError(fmt::format("{}: cannot create the output folder: {}", target_.string(), ec.message()));
 }
 
 OutputFolder::~OutputFolder() {
-  if (!committed_) {
+  if (!committed_ && !keep_tmp_) {
     std::error_code ec;
     fs::remove_all(tmp_, ec);
   }
@@ -71,24 +214,67 @@ OutputFolder::~OutputFolder() {
 
 void OutputFolder::commit() {
   std::error_code ec;
+  mark_output_folder(tmp_);
   // An existing target (--force) is moved aside first and removed only once
   // the new folder is in place: at every moment one complete folder exists.
   fs::path old;
-  if (fs::exists(target_, ec)) {
+  if (fs::exists(fs::symlink_status(target_, ec))) {
+    if (!overwrite_) {  // appeared while running
+      keep_tmp_ = true;
+      throw InputError(fmt::format("{}: the output folder appeared while running; the results are in {}",
+                                   target_.string(), tmp_.string()));
+    }
+    try {
+      check_replaceable(target_);  // again: something may have been added during the run
+    } catch (const InputError& e) {
+      keep_tmp_ = true;
+      throw InputError(fmt::format("{}; the new results are in {}", e.what(), tmp_.string()));
+    }
     old = target_;
     old += fmt::format(".old-{}", ::getpid());
     fs::remove_all(old, ec);
+    ec.clear();
     fs::rename(target_, old, ec);
-    if (ec) throw std::runtime_error(fmt::format("cannot replace {}: {}", target_.string(), ec.message()));
+    if (ec) throw EnvironmentError(fmt::format("cannot replace {}: {}", target_.string(), ec.message()));
   }
   fs::rename(tmp_, target_, ec);
   if (ec) {
     std::error_code ignored;
     if (!old.empty()) fs::rename(old, target_, ignored);  // put the previous results back
-    throw std::runtime_error(fmt::format("cannot move the results into {}: {}", target_.string(), ec.message()));
+    throw EnvironmentError(
+        fmt::format("cannot move the results into {}: {}", target_.string(), ec.message()));
   }
   committed_ = true;
   if (!old.empty()) fs::remove_all(old, ec);
+}
+
+ForeignFolderAside::ForeignFolderAside(fs::path target) : target_(std::move(target)) {
+  if (target_.filename().empty()) target_ = target_.parent_path();
+  std::error_code ec;
+  if (target_.empty() || !fs::exists(fs::symlink_status(target_, ec))) return;
+  check_replaceable(target_, /*delete_foreign=*/true);
+  aside_ = target_;
+  aside_ += fmt::format(".foreign-{}", ::getpid());
+  fs::rename(target_, aside_, ec);
+  if (ec) {
+    aside_.clear();
+    throw EnvironmentError(fmt::format("cannot move {} aside: {}", target_.string(), ec.message()));
+  }
+}
+
+ForeignFolderAside::~ForeignFolderAside() {
+  if (aside_.empty()) return;
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(target_, ec))) fs::rename(aside_, target_, ec);  // nothing written: put it back
+}
+
+void ForeignFolderAside::finish() {
+  if (aside_.empty()) return;
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(target_, ec))) {
+    fs::remove_all(aside_, ec);
+    aside_.clear();
+  }
 }
 
 std::vector<std::string> run_warnings(const RunSummary& s) {
@@ -253,10 +439,7 @@ void write_wavelet_file(const fs::path& dir, const RunSummary& s) {
       for (const auto& cf : w.wavelet) fmt::format_to(std::back_inserter(buf), ",{:.10g}", cf.power[j]);
     buf += '\n';
   }
-  std::FILE* f = std::fopen((dir / "wavelet_local.csv").c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot create wavelet_local.csv");
-  const bool ok = std::fwrite(buf.data(), 1, buf.size(), f) == buf.size();
-  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("writing wavelet_local.csv failed (disk full?)");
+  write_text_file(dir / "wavelet_local.csv", buf);
 }
 
 }  // namespace
@@ -267,8 +450,6 @@ void write_postprocess_files(const fs::path& dir, const RunSummary& s) {
   for (std::size_t k = 0; k < s.postprocess.size(); ++k)
     if (s.postprocess[k].psd) with.push_back(k);
   if (with.empty()) return;
-  std::FILE* f = std::fopen((dir / "psd.csv").c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot create psd.csv");
   std::string buf = "f_Hz";
   for (std::size_t k : with) buf += fmt::format(",psd_F_{}_N2_per_Hz", s.wheels[k].name);
   buf += '\n';
@@ -278,22 +459,25 @@ void write_postprocess_files(const fs::path& dir, const RunSummary& s) {
     for (std::size_t k : with) fmt::format_to(std::back_inserter(buf), ",{:.10g}", s.postprocess[k].psd->value[i]);
     buf += '\n';
   }
-  const bool ok = std::fwrite(buf.data(), 1, buf.size(), f) == buf.size();
-  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("writing psd.csv failed (disk full?)");
+  write_text_file(dir / "psd.csv", buf);
 }
 
 void write_text_file(const fs::path& file, const std::string& text) {
+  errno = 0;
   std::FILE* out = std::fopen(file.c_str(), "wb");
-  if (!out) throw std::runtime_error(fmt::format("cannot create {}", file.string()));
-  const bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
-  if (std::fclose(out) != 0 || !ok)
-    throw std::runtime_error(fmt::format("writing {} failed (disk full?)", file.string()));
+  if (!out) throw EnvironmentError(fmt::format("cannot create {}: {}", file.string(), os_reason()));
+  errno = 0;
+  bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
+  std::string why = ok ? std::string() : os_reason();
+  if (std::fclose(out) != 0 && ok) {
+    ok = false;
+    why = os_reason();
+  }
+  if (!ok) throw EnvironmentError(fmt::format("writing {} failed: {}", file.string(), why));
 }
 
 void write_json(const fs::path& file, const nlohmann::ordered_json& doc) {
-  std::ofstream out(file, std::ios::binary);
-  out << doc.dump(2) << '\n';
-  if (!out) throw std::runtime_error(fmt::format("cannot write {}", file.string()));
+  write_text_file(file, doc.dump(2) + '\n');
 }
 
 }  // namespace raildyn

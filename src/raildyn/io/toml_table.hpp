@@ -65,11 +65,18 @@ inline void check_ascii_outside_strings(const std::string& text, const std::stri
 }
 
 /// toml::parse after check_ascii_outside_strings, with parse errors as
-/// InputError "name:line: invalid TOML: ...".
+/// InputError "name:line: invalid TOML: ...". A UTF-8 byte-order mark at the
+/// start (written by some Windows editors) is skipped; a UTF-16 one is named.
 inline toml::table parse_toml_text(const std::string& text, const std::string& name) {
-  check_ascii_outside_strings(text, name);
+  const bool bom = text.compare(0, 3, "\xEF\xBB\xBF") == 0;
+  if (text.compare(0, 2, "\xFF\xFE") == 0 || text.compare(0, 2, "\xFE\xFF") == 0)
+    throw InputError(fmt::format("{}:1: invalid TOML: the file is UTF-16 (it starts with a UTF-16 byte-order mark); "
+                                 "save it as UTF-8",
+                                 name));
+  const std::string body = bom ? text.substr(3) : text;
+  check_ascii_outside_strings(body, name);
   try {
-    return toml::parse(text, name);
+    return toml::parse(body, name);
   } catch (const toml::parse_error& e) {
     throw InputError(fmt::format("{}:{}: invalid TOML: {}", name, e.source().begin.line, e.description()));
   }
