@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "../support/cases.hpp"
+#include "../support/diff_track.hpp"
 #include "raildyn/solver/banded.hpp"
 
 namespace raildyn {

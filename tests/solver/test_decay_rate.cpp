@@ -16,7 +16,7 @@
 #include "raildyn/solver/decay_rate.hpp"
 #include "raildyn/solver/periodic_track.hpp"
 
-#include "../support/cases.hpp"
+#include "../support/diff_track.hpp"
 
 namespace {
 

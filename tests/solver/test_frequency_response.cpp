@@ -11,7 +11,7 @@
 #include <cstring>
 #include <numbers>
 
-#include "../support/cases.hpp"
+#include "../support/diff_track.hpp"
 #include "raildyn/solver/frequency_response.hpp"
 
 namespace raildyn {

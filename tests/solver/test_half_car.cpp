@@ -6,7 +6,8 @@
 
 #include <stdexcept>
 
-#include "../support/seed001.hpp"
+#include "../support/seed001_track.hpp"
+#include "../support/seed001_vehicle.hpp"
 #include "raildyn/solver/static_equilibrium.hpp"
 
 namespace raildyn {

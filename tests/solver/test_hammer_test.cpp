@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <numbers>
 
-#include "../support/cases.hpp"
+#include "../support/diff_track.hpp"
 #include "raildyn/solver/frequency_response.hpp"
 #include "raildyn/solver/hammer_test.hpp"
 

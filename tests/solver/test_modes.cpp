@@ -12,7 +12,7 @@
 
 #include "raildyn/solver/modes.hpp"
 
-#include "../support/cases.hpp"
+#include "../support/diff_track.hpp"
 
 namespace {
 

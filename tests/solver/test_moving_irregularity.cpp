@@ -13,7 +13,7 @@
 #include <numbers>
 #include <numeric>
 
-#include "../support/cases.hpp"
+#include "../support/diff_track.hpp"
 #include "raildyn/analysis/peaks.hpp"
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/solver/moving_irregularity.hpp"

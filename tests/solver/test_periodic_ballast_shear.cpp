@@ -7,7 +7,8 @@
 
 #include <cmath>
 
-#include "../support/seed001.hpp"
+#include "../support/seed001_track.hpp"
+#include "../support/seed001_vehicle.hpp"
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/solver/decay_rate.hpp"
 #include "raildyn/solver/frequency_response.hpp"

@@ -9,7 +9,7 @@
 #include <limits>
 #include <numbers>
 
-#include "../support/cases.hpp"
+#include "../support/diff_track.hpp"
 #include "raildyn/solver/frequency_response.hpp"
 #include "raildyn/solver/periodic_track.hpp"
 

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "../support/cases.hpp"
+#include "../support/diff_track.hpp"
 #include "raildyn/solver/frequency_response.hpp"
 #include "raildyn/track/track.hpp"
 

@@ -4,43 +4,11 @@
 
 #include <cmath>
 
+#include "diff_track.hpp"
+#include "diff_vehicle.hpp"
 #include "raildyn/simulation/case.hpp"
 
 namespace raildyn::testing {
-
-inline RailSection uic60_timoshenko() { return RailSection{6.4e6, 60.0, 250e6, 0.24}; }
-
-inline SupportSpec diff_support_a() {
-  SupportSpec s;
-  s.pad = {120e6, 25e3};
-  s.sleeper_mass = 125.0;
-  s.ballast = {100e6, 82e3};
-  return s;
-}
-
-inline TrackSpec diff_track_a(int bays = 100, int elements_per_bay = 6,
-                              RailModel model = RailModel::timoshenko) {
-  TrackSpec t;
-  t.rail_model = model;
-  t.section = uic60_timoshenko();
-  t.length = bays * 0.65;
-  t.supports = uniform_supports(bays, 0.65, diff_support_a());
-  t.elements_per_bay = elements_per_bay;
-  return t;
-}
-
-inline WheelSpec diff_wheel_b(const std::string& name = "w1", double offset = 0) {
-  WheelSpec w;
-  w.name = name;
-  w.offset = offset;
-  w.model = WheelModel::contact_spring;
-  w.mass = 1135.0 / 2;
-  w.static_load = 66.2e3;
-  w.contact_mass = 3.0;
-  w.contact_stiffness = 3500e6;
-  w.contact_damping = 155e3;
-  return w;
-}
 
 /// Track A, vehicle B at `speed` [m/s] from x = 20 m for `duration` [s].
 inline CaseSpec diff_case(double speed, double duration, double dt = 2e-5) {

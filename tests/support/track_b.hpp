@@ -3,7 +3,7 @@
 // pad and the four-parameter ballast, on the same rail and sleepers as track A
 // (tests/support/cases.hpp).
 
-#include "cases.hpp"
+#include "diff_track.hpp"
 
 namespace raildyn::testing {
 

@@ -5,7 +5,7 @@
 
 #include <stdexcept>
 
-#include "../support/seed001.hpp"
+#include "../support/seed001_track.hpp"
 
 namespace raildyn {
 namespace {

@@ -8,7 +8,7 @@
 #include <functional>
 #include <vector>
 
-#include "../support/seed001.hpp"
+#include "../support/seed001_track.hpp"
 #include "raildyn/simulation/window.hpp"
 #include "raildyn/solver/periodic_track.hpp"
 #include "raildyn/track/track.hpp"
