@@ -46,7 +46,7 @@ void FlagshipStep(benchmark::State& state) {
   raildyn::CaseSpec spec = flagship();
   spec.track.elements_per_bay = static_cast<int>(state.range(0));
   const raildyn::CoupledModel model = raildyn::assemble(spec);
-  raildyn::NewmarkSolver solver(model, spec.newmark);
+  raildyn::NewmarkSolver solver(model, spec.time);
   const raildyn::CoupledState start = raildyn::static_equilibrium(model);
   solver.start(start);
   long n = 0;

@@ -23,7 +23,7 @@ const TrackMatrices& matrices(int which) {
   static const auto make = [](const char* file) {
     const raildyn::CaseSpec spec = raildyn::load_case(std::string(RAILDYN_SOURCE_DIR "/examples/") + file).spec;
     const raildyn::CoupledModel model = raildyn::assemble(spec);
-    const double dt = spec.newmark.time_step, b = spec.newmark.beta, g = spec.newmark.gamma;
+    const double dt = spec.time.time_step, b = spec.time.beta, g = spec.time.gamma;
     const raildyn::Track& t = model.track;
     TrackMatrices m;
     m.khat = t.stiffness() + g / (b * dt) * t.damping() + 1.0 / (b * dt * dt) * t.mass();

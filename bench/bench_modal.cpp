@@ -25,7 +25,7 @@ const raildyn::CoupledModel& flagship_model() {
 
 raildyn::ModalSettings settings(double cutoff) {
   raildyn::ModalSettings s;
-  s.newmark = flagship().newmark;
+  s.time = flagship().time;
   s.cutoff = cutoff;
   return s;
 }
@@ -55,7 +55,7 @@ void steps(benchmark::State& state, Solver& solver) {
 
 /// One Newmark step of the flagship (the reference).
 void NewmarkStep(benchmark::State& state) {
-  raildyn::NewmarkSolver solver(flagship_model(), flagship().newmark);
+  raildyn::NewmarkSolver solver(flagship_model(), flagship().time);
   steps(state, solver);
 }
 BENCHMARK(NewmarkStep)->Unit(benchmark::kMicrosecond);

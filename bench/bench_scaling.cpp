@@ -80,7 +80,7 @@ struct Point {
 Point measure(int bays, int elements_per_bay) {
   const raildyn::CaseSpec spec = raildyn::load_case_text(case_text(bays, elements_per_bay), "scaling.toml").spec;
   const raildyn::CoupledModel model = raildyn::assemble(spec);
-  raildyn::NewmarkSolver solver(model, spec.newmark);
+  raildyn::NewmarkSolver solver(model, spec.time);
   const raildyn::CoupledState start = raildyn::static_equilibrium(model);
   std::vector<double> t;
   for (int r = 0; r < kRepeats; ++r) {

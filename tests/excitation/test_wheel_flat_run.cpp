@@ -64,7 +64,7 @@ TEST(WheelFlatRun, ImpactRecursEveryRevolutionFromThePhase) {
     }
   ASSERT_LT(first, a.f.size());
   EXPECT_GE(b.t[first], t_edge - 1e-9);
-  EXPECT_LE(b.t[first], t_edge + 2 * flat.newmark.time_step);
+  EXPECT_LE(b.t[first], t_edge + 2 * flat.time.time_step);
 
   // Impact peaks, one per revolution: the maximum force within each passage of the flat.
   std::vector<double> t_peak, p_peak;
@@ -124,7 +124,7 @@ TEST(WheelFlatRun, PhaseOfAFlatOnTheTrailingWheel) {
     }
   ASSERT_LT(first, a.f.size());
   EXPECT_GE(b.t[first], t_edge - 1e-9);
-  EXPECT_LE(b.t[first], t_edge + 2 * flat.newmark.time_step);
+  EXPECT_LE(b.t[first], t_edge + 2 * flat.time.time_step);
 }
 
 }  // namespace

@@ -131,7 +131,7 @@ TEST(CaseReader, LoadsFlagshipExampleInSiUnits) {
   EXPECT_DOUBLE_EQ(s.vehicle.wheels[0].static_load, 66.2e3);
   EXPECT_EQ(s.vehicle.wheels[0].model, WheelModel::contact_spring);
   EXPECT_NEAR(s.duration, 5.0 / (100 / 3.6), 1e-15);
-  EXPECT_DOUBLE_EQ(s.newmark.time_step, 2e-5);
+  EXPECT_DOUBLE_EQ(s.time.time_step, 2e-5);
   ASSERT_EQ(s.irregularities.size(), 1u);
   EXPECT_DOUBLE_EQ(std::get<CosineDipSpec>(s.irregularities[0]).depth, 1e-4);
   EXPECT_EQ(s.output.probes.size(), 2u);

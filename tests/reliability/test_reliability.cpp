@@ -311,7 +311,7 @@ TEST(NumericalGuard, ContactNewtonFailureMidRunNamesTheStepTimeAndASuggestion) {
   raildyn::CaseSpec spec = raildyn::load_case(kFlagship, {"solver.distance=4 m", "irregularity.0.depth=3 mm"}).spec;
   const int needed = raildyn::run(spec, nullptr).max_contact_iterations;
   ASSERT_GE(needed, 2);
-  spec.newmark.contact_iterations = needed - 1;
+  spec.time.contact_iterations = needed - 1;
   const long steps = raildyn::step_count(spec);
   try {
     (void)raildyn::run(spec, nullptr);
@@ -324,7 +324,7 @@ TEST(NumericalGuard, ContactNewtonFailureMidRunNamesTheStepTimeAndASuggestion) {
     ASSERT_EQ(std::sscanf(m.c_str(), "step %ld of %*d (t = %lf s): %63[^;]", &n, &t, what), 3) << m;
     EXPECT_GT(n, 1) << m;
     EXPECT_LT(n, steps) << m;
-    EXPECT_NEAR(t, static_cast<double>(n) * spec.newmark.time_step, 1e-12) << m;
+    EXPECT_NEAR(t, static_cast<double>(n) * spec.time.time_step, 1e-12) << m;
     EXPECT_TRUE(contains(m, fmt::format("step {} of {} (t = ", n, steps))) << m;
     EXPECT_TRUE(contains(m, "contact Newton iteration did not converge at t = ")) << m;
     EXPECT_TRUE(contains(m, "halve solver.time_step (now 2e-05 s)")) << m;

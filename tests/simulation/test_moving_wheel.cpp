@@ -24,8 +24,8 @@ std::vector<double> smooth_force(CaseSpec c, int bays, int skip) {
   MemoryRecorder rec;
   run(c, &rec);
   std::vector<double> f = rec.column("F_w1_N");
-  const auto first = static_cast<std::size_t>(std::lround(skip * kBay / c.vehicle.speed / c.newmark.time_step));
-  const auto count = static_cast<std::size_t>(std::lround(bays * kBay / c.vehicle.speed / c.newmark.time_step));
+  const auto first = static_cast<std::size_t>(std::lround(skip * kBay / c.vehicle.speed / c.time.time_step));
+  const auto count = static_cast<std::size_t>(std::lround(bays * kBay / c.vehicle.speed / c.time.time_step));
   return {f.begin() + static_cast<long>(first), f.begin() + static_cast<long>(first + count)};
 }
 
@@ -38,7 +38,7 @@ TEST(MovingWheel, SmoothTrackForceAveragesStaticLoadWithRippleAtSleeperPassing) 
   for (double v : f) mean += v;
   mean /= static_cast<double>(f.size());
   EXPECT_NEAR(mean, 66.2e3, 0.002 * 66.2e3);
-  const double dt = c.newmark.time_step, fs = kSpeed / kBay;
+  const double dt = c.time.time_step, fs = kSpeed / kBay;
   const double a1 = amplitude_at(f, dt, fs);
   EXPECT_GT(a1, 100.0) << "sleeper-passing ripple must be visible";
   EXPECT_GT(a1, 2 * amplitude_at(f, dt, 2 * fs)) << "v/L dominates";
@@ -57,7 +57,7 @@ TEST(MovingWheel, NoNodePassingRippleAtSpeedOverElementLength) {
       const std::vector<double> coarse = smooth_force(c, 8, 3);
       c.track.elements_per_bay = 2 * n;
       const std::vector<double> fine = smooth_force(c, 8, 3);
-      const double dt = c.newmark.time_step, fs = kSpeed / kBay;
+      const double dt = c.time.time_step, fs = kSpeed / kBay;
       const double a1 = amplitude_at(fine, dt, fs);
       const double spurious = std::abs(amplitude_at(coarse, dt, n * fs) - amplitude_at(fine, dt, n * fs));
       EXPECT_LT(spurious, 0.015 * a1) << n << " elements per bay";
@@ -157,7 +157,7 @@ TEST(MovingWheel, LossOfContactGivesExactlyZeroForceAndTheRunRecovers) {
       ++zero;
     }
   }
-  EXPECT_NEAR(zero * c.newmark.time_step, s.wheels[0].contact_loss, 1.5 * c.newmark.time_step);
+  EXPECT_NEAR(zero * c.time.time_step, s.wheels[0].contact_loss, 1.5 * c.time.time_step);
   EXPECT_NEAR(f.back(), 66.2e3, 0.1 * 66.2e3) << "contact is regained after the dip";
 }
 

@@ -36,7 +36,7 @@ CaseSpec bogie(int bays, double back, double v, double distance, double dt) {
   c.vehicle.position = back + kWheelbase;
   c.vehicle.wheels = {diff_wheel_b("w1", 0.0), diff_wheel_b("w2", -kWheelbase)};
   c.contact.coefficient = 9.3e10;
-  c.newmark.time_step = dt;
+  c.time.time_step = dt;
   c.duration = distance / v;
   return c;
 }

@@ -58,7 +58,7 @@ TEST(Postprocess, LowPassMaximaFilterTheWholeRecordAndLookAfterTheSkip) {
   EXPECT_LT(s.postprocess[0].lowpass[0].max, s.wheels[0].static_force + 0.5 * (s.wheels[0].max_force - s.wheels[0].static_force))
       << "a 100 Hz low-pass removes most of the dip's impact peak";
   const auto f = rec.column("F_w1_N");
-  const double fs = 1 / c.newmark.time_step;
+  const double fs = 1 / c.time.time_step;
   const auto first = static_cast<std::size_t>(std::ceil(c.postprocess.skip * fs - 1e-9));
   const auto& l = s.postprocess[0].lowpass;
   ASSERT_EQ(l.size(), 2u);
@@ -83,8 +83,8 @@ TEST(Postprocess, PsdIntegratesToTheVarianceOfTheForce) {
   const RunSummary s = run(c, &rec);
   const auto& p = *s.postprocess[0].psd;
   const auto f = rec.column("F_w1_N");
-  const std::size_t first = static_cast<std::size_t>(std::lround(0.05 / c.newmark.time_step));
-  const std::size_t n = static_cast<std::size_t>(std::lround(0.25 / c.newmark.time_step));
+  const std::size_t first = static_cast<std::size_t>(std::lround(0.05 / c.time.time_step));
+  const std::size_t n = static_cast<std::size_t>(std::lround(0.25 / c.time.time_step));
   double mean = 0, var = 0;
   for (std::size_t i = first; i < first + n; ++i) mean += f[i];
   mean /= static_cast<double>(n);

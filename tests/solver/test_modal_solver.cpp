@@ -76,7 +76,7 @@ double force_error(const std::vector<std::vector<double>>& p, const std::vector<
 
 ModalSettings modal(double dt, double cutoff, bool residual = true) {
   ModalSettings s;
-  s.newmark.time_step = dt;
+  s.time.time_step = dt;
   s.cutoff = cutoff;
   s.residual = residual;
   return s;
@@ -164,7 +164,7 @@ TEST(ModalSolver, ContactForceConvergesToNewmarkWithTheCutoff) {
   const CaseSpec c = short_dip_case(24, false);
   const CoupledModel m = assemble(c);
   const long steps = step_count(c);
-  NewmarkSolver direct(m, c.newmark);
+  NewmarkSolver direct(m, c.time);
   const auto ref = forces(direct, m, steps);
   const double ps = static_equilibrium(m, 0.0).force[0];
   const ComplexModes& modes = track24_modes(m.track);
@@ -192,7 +192,7 @@ TEST(ModalSolver, VehicleDMatchesNewmark) {
   const CaseSpec c = short_dip_case(24, true);
   const CoupledModel m = assemble(c);
   const long steps = step_count(c);
-  NewmarkSolver direct(m, c.newmark);
+  NewmarkSolver direct(m, c.time);
   const auto ref = forces(direct, m, steps);
   const double ps = static_equilibrium(m, 0.0).force[0];
   const ComplexModes& modes = track24_modes(m.track);
@@ -215,7 +215,7 @@ TEST(ModalSolver, RunWithModalSchemeAndStrictInput) {
                      ProbeSpec{"sl", ProbeTarget::sleeper, 0.65 * 6.5, {ProbeQuantity::displacement}}};
   raildyn::testing::MemoryRecorder rn, rm;
   const RunSummary sn = run(c, &rn);
-  c.scheme.kind = SchemeSpec::Kind::modal;
+  c.scheme.kind = Scheme::modal;
   c.scheme.modal_cutoff = 4000;
   const RunSummary sm = run(c, &rm);
   // summary.json says how the run was integrated.
@@ -272,7 +272,7 @@ time_step = "2e-5 s"
 distance = "1 m"
 )";
   const LoadedCase ok = load_case_text(base + "scheme = \"modal\"\nmodal_cutoff = \"5 kHz\"\nmodal_count = 50\n", "m.toml");
-  EXPECT_EQ(ok.spec.scheme.kind, SchemeSpec::Kind::modal);
+  EXPECT_EQ(ok.spec.scheme.kind, Scheme::modal);
   EXPECT_DOUBLE_EQ(ok.spec.scheme.modal_cutoff, 5000.0);
   EXPECT_EQ(ok.spec.scheme.modal_count, 50);
   auto message = [&](const std::string& extra) {

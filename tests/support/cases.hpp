@@ -50,7 +50,7 @@ inline CaseSpec diff_case(double speed, double duration, double dt = 2e-5) {
   c.vehicle.position = 20.0;
   c.vehicle.wheels = {diff_wheel_b()};
   c.contact.coefficient = 9.3e10;
-  c.newmark.time_step = dt;
+  c.time.time_step = dt;
   c.duration = duration;
   return c;
 }

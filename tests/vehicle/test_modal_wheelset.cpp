@@ -411,7 +411,7 @@ ModelRun run_model(const WheelSpec& w) {
   analysis::WelchOptions o;
   o.segment_length = 1024;  // Δf = 48.8 Hz
   const analysis::Psd p =
-      analysis::welch_psd(std::span<const double>(f.data() + skip, f.size() - skip), 1 / c.newmark.time_step, o);
+      analysis::welch_psd(std::span<const double>(f.data() + skip, f.size() - skip), 1 / c.time.time_step, o);
   r.band_low = analysis::integrate_psd(p.frequency, p.value, 20, 1000);
   r.band_high = analysis::integrate_psd(p.frequency, p.value, 1000, 2000);
   return r;

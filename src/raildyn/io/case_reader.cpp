@@ -17,11 +17,13 @@ using namespace reader;
 
 void read_solver(Table& t, CaseSpec& c) {
   t.keys({"scheme", "time_step", "duration", "distance", "beta", "gamma", "modal_cutoff", "modal_count",
-          "modal_residual", "window", "window_shift"});
-  const bool modal = t.choice("scheme", {"newmark", "modal"}, "newmark") == "modal";
+          "modal_residual", "spectral_radius", "window", "window_shift"});
+  std::vector<std::string> schemes;
+  for (std::string_view name : scheme_names()) schemes.emplace_back(name);
+  SchemeSettings& m = c.scheme;
+  m.kind = scheme_from_name(t.choice("scheme", schemes, "newmark"));
+  const bool modal = m.kind == Scheme::modal, alpha = m.kind == Scheme::generalized_alpha;
   if (modal) {
-    SchemeSpec& m = c.scheme;
-    m.kind = SchemeSpec::Kind::modal;
     if (!t.has("modal_cutoff") && !t.has("modal_count"))
       throw InputError(fmt::format("{}[solver]: scheme = \"modal\" needs 'modal_cutoff' (frequency, e.g. "
                                    "\"5 kHz\") and/or 'modal_count' (number of modes)",
@@ -34,12 +36,24 @@ void read_solver(Table& t, CaseSpec& c) {
     for (const char* k : {"modal_cutoff", "modal_count", "modal_residual"})
       if (t.has(k)) t.fail(k, "is used only with scheme = \"modal\"");
   }
+  if (alpha) {
+    // ρ∞ of Chung–Hulbert (docs/theory.md §6.3); β and γ follow from it.
+    m.spectral_radius = t.quantity_or("spectral_radius", dim::dimensionless, 1.0, Check::any);
+    if (!(m.spectral_radius >= 0 && m.spectral_radius <= 1))
+      t.fail("spectral_radius", "must be in [0, 1] (1: no numerical dissipation, 0: the most)");
+    for (const char* k : {"beta", "gamma"})
+      if (t.has(k))
+        t.fail(k, "is not used with scheme = \"generalized_alpha\" (its beta and gamma follow from spectral_radius)");
+  } else if (t.has("spectral_radius")) {
+    t.fail("spectral_radius", "is used only with scheme = \"generalized_alpha\"");
+  }
   // Moving track window (docs/input.md §4.7, docs/theory.md §6.1).
   c.window.moving = t.choice("window", {"fixed", "moving"}, "fixed") == "moving";
   if (c.window.moving) {
     if (modal)
       t.fail("window", "is available with scheme = \"newmark\" only (the modal state does not carry every track DOF "
                        "across a shift)");
+    if (alpha) t.fail("window", "is available with scheme = \"newmark\" only");
     c.window.shift = static_cast<int>(t.integer_or("window_shift", 1, 1, 100000));
     if (c.window.shift + 2 > static_cast<int>(c.track.supports.size()))
       t.fail("window_shift", fmt::format("the track of {} bays is too short to move by {} bays (give track.bays >= {})",
@@ -51,16 +65,18 @@ void read_solver(Table& t, CaseSpec& c) {
   } else if (t.has("window_shift")) {
     t.fail("window_shift", "is only used with window = \"moving\"");
   }
-  c.newmark.time_step = t.quantity("time_step", dim::time);
-  c.newmark.beta = t.quantity_or("beta", dim::dimensionless, 0.25, Check::any);
-  if (!(c.newmark.beta > 0 && c.newmark.beta <= 0.5)) t.fail("beta", "must be in (0, 0.5]");
-  c.newmark.gamma = t.quantity_or("gamma", dim::dimensionless, 0.5, Check::any);
-  if (!(c.newmark.gamma >= 0.5 && c.newmark.gamma <= 1.0)) t.fail("gamma", "must be in [0.5, 1]");
-  if (!(2 * c.newmark.beta >= c.newmark.gamma))
-    t.fail(t.has("beta") ? "beta" : "gamma",
-           fmt::format("Newmark with beta = {} and gamma = {} is only conditionally stable; raildyn accepts the "
-                       "unconditionally stable range 2 beta >= gamma >= 0.5 (e.g. beta = {:.4g} for this gamma)",
-                       c.newmark.beta, c.newmark.gamma, (c.newmark.gamma + 0.5) * (c.newmark.gamma + 0.5) / 4));
+  c.time.time_step = t.quantity("time_step", dim::time);
+  if (!alpha) {
+    c.time.beta = t.quantity_or("beta", dim::dimensionless, 0.25, Check::any);
+    if (!(c.time.beta > 0 && c.time.beta <= 0.5)) t.fail("beta", "must be in (0, 0.5]");
+    c.time.gamma = t.quantity_or("gamma", dim::dimensionless, 0.5, Check::any);
+    if (!(c.time.gamma >= 0.5 && c.time.gamma <= 1.0)) t.fail("gamma", "must be in [0.5, 1]");
+    if (!(2 * c.time.beta >= c.time.gamma))
+      t.fail(t.has("beta") ? "beta" : "gamma",
+             fmt::format("Newmark with beta = {} and gamma = {} is only conditionally stable; raildyn accepts the "
+                         "unconditionally stable range 2 beta >= gamma >= 0.5 (e.g. beta = {:.4g} for this gamma)",
+                         c.time.beta, c.time.gamma, (c.time.gamma + 0.5) * (c.time.gamma + 0.5) / 4));
+  }
   const bool has_dur = t.has("duration"), has_dist = t.has("distance");
   if (has_dur == has_dist)
     throw InputError(fmt::format("{}[solver]: give exactly one of 'duration' (simulated time [s]) or 'distance' "
@@ -71,9 +87,9 @@ void read_solver(Table& t, CaseSpec& c) {
   } else {
     c.duration = t.quantity("distance", dim::length) / c.vehicle.speed;
   }
-  if (c.duration / c.newmark.time_step > 1e9)
+  if (c.duration / c.time.time_step > 1e9)
     t.fail("time_step", fmt::format("{:.3g} steps: too many for one run (limit 1e9)",
-                                    c.duration / c.newmark.time_step));
+                                    c.duration / c.time.time_step));
   t.finish();
 }
 
@@ -111,7 +127,7 @@ void read_postprocess_wavelet(Table& t, CaseSpec& c) {
         t.fail(kTime, fmt::format("{} s lies outside the analysed record [skip, duration] = [{:.6g}, {:.6g}] s", v,
                                   p.skip, c.duration));
   }
-  const double quarter = 0.25 / c.newmark.time_step;
+  const double quarter = 0.25 / c.time.time_step;
   p.wavelet_f_min = t.quantity_or("wavelet_f_min", dim::frequency, 20.0);
   p.wavelet_f_max = t.quantity_or("wavelet_f_max", dim::frequency, std::min(2000.0, quarter));
   if (p.wavelet_f_max > quarter * (1 + 1e-12))
@@ -141,7 +157,7 @@ void read_postprocess(Table& t, CaseSpec& c) {
       t.fail("skip", fmt::format("must be shorter than the run ({:.6g} s)", c.duration));
   }
   p.indicators = t.boolean_or("indicators", false);
-  const double nyquist = 0.5 / c.newmark.time_step;
+  const double nyquist = 0.5 / c.time.time_step;
   if (t.has("lowpass_max")) {
     p.lowpass_cutoffs = t.quantities("lowpass_max", dim::frequency);
     for (double f : p.lowpass_cutoffs)
@@ -572,7 +588,7 @@ double floor_to_2_digits(double x) {
 }
 
 void time_step_warnings(CaseSpec& c) {
-  const double dx = c.vehicle.speed * c.newmark.time_step;  // distance per step [m]
+  const double dx = c.vehicle.speed * c.time.time_step;  // distance per step [m]
   for (std::size_t i = 0; i < c.irregularities.size(); ++i) {
     std::string what;
     double length = 0;
@@ -591,7 +607,7 @@ void time_step_warnings(CaseSpec& c) {
           "solver.time_step = {:.3g} s: the wheels cross irregularity.{} ({} {:.3g} mm) in {:.3g} steps at {:.4g} m/s; "
           "at least {:g} are needed to resolve the force it causes (about 2 % error there, 1 % at 15; at 1.4 steps the "
           "flagship dip's peak force is 15 % low): use solver.time_step <= {:.2g} s",
-          c.newmark.time_step, i, what, length * 1e3, length / dx, c.vehicle.speed, kStepsPerFeature,
+          c.time.time_step, i, what, length * 1e3, length / dx, c.vehicle.speed, kStepsPerFeature,
           floor_to_2_digits(length / (kStepsPerFeature * c.vehicle.speed))));
   }
 }
@@ -634,10 +650,10 @@ LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::
 
   // Cross-checks that need several sections.
   const double len = c.track.length;
-  double travelled = c.vehicle.speed * static_cast<double>(step_count(c)) * c.newmark.time_step;
+  double travelled = c.vehicle.speed * static_cast<double>(step_count(c)) * c.time.time_step;
   if (c.window.moving)  // the leading wheel runs k bays (and one step) on the window before it moves
     travelled = std::min(travelled, c.window.shift * (c.track.supports[1].position - c.track.supports[0].position) +
-                                        c.vehicle.speed * c.newmark.time_step);
+                                        c.vehicle.speed * c.time.time_step);
   for (const WheelSpec& w : c.vehicle.wheels) {
     const double x0 = c.vehicle.position + w.offset, x1 = x0 + travelled;
     if (x0 < 0 || x1 > len) {

@@ -142,8 +142,8 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const CaseSpec& spec, c
   j["max_contact_iterations"] = s.max_contact_iterations;
   {  // How the run was integrated ([solver] scheme, window).
     auto& o = j["solver"];
-    o["scheme"] = spec.scheme.kind == SchemeSpec::Kind::modal ? "modal" : "newmark";
-    if (spec.scheme.kind == SchemeSpec::Kind::modal) {
+    o["scheme"] = std::string(scheme_name(spec.scheme.kind));
+    if (spec.scheme.kind == Scheme::modal) {
       o["modes"] = s.modal_modes;
       o["highest_mode_Hz"] = s.modal_highest_frequency;
       o["residual_correction"] = spec.scheme.modal_residual;
@@ -164,8 +164,12 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const CaseSpec& spec, c
       {"supports", "pad and ballast values are per rail seat (per sleeper, one rail); nothing is divided"},
       {"static_load", "static wheel-rail contact force W, including the wheel's own weight"},
       {"track_self_weight", "not modelled; displacements are measured from the unloaded track"},
-      {"time_integration", fmt::format("Newmark beta = {}, gamma = {}; contact solved at the new time level",
-                                       spec.newmark.beta, spec.newmark.gamma)},
+      {"time_integration", spec.scheme.kind == Scheme::generalized_alpha
+                               ? fmt::format("generalized-alpha (Chung-Hulbert) spectral radius rho_inf = {}; "
+                                             "contact solved at the new time level",
+                                             spec.scheme.spectral_radius)
+                               : fmt::format("Newmark beta = {}, gamma = {}; contact solved at the new time level",
+                                             spec.time.beta, spec.time.gamma)},
   };
   if (!s.postprocess.empty()) {
     auto& pp = j["postprocess"];

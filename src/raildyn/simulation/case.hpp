@@ -4,7 +4,7 @@
 /// describes), its assembly into a CoupledModel, and the time-domain run.
 ///
 /// The run: static equilibrium at t = 0 (no drop onto the rail), then
-/// Newmark steps; every `output.every`-th step is passed to a Recorder as
+/// time steps of the scheme; every `output.every`-th step is passed to a Recorder as
 /// one row of named channels (SI units in the names), and per-wheel extremes
 /// are tracked over *all* steps.
 
@@ -149,24 +149,14 @@ struct WindowSpec {
   int shift = 1;        ///< bays per shift, ≥ 1
 };
 
-/// [solver] scheme (docs/input.md §4.7): direct Newmark, or the track by
-/// complex modal superposition (ModalSolver, docs/theory.md §6.1).
-struct SchemeSpec {
-  enum class Kind { newmark, modal };
-  Kind kind = Kind::newmark;
-  double modal_cutoff = 0;     ///< [Hz], 0 = not given
-  int modal_count = 0;         ///< 0 = not given
-  bool modal_residual = true;  ///< static correction of the truncated modes
-};
-
 struct CaseSpec {
   std::string title;
   TrackSpec track;
   VehicleSpec vehicle;
   ContactSpec contact;
   std::vector<IrregularitySpec> irregularities;
-  NewmarkSettings newmark;
-  SchemeSpec scheme;
+  TimeSettings time;     ///< [solver] time step, Newmark β, γ (solver/time_integrator.hpp)
+  SchemeSettings scheme; ///< [solver] scheme and its settings (docs/input.md §4.7)
   WindowSpec window;
   double duration = 0;  ///< simulated time [s]
   OutputSpec output;

@@ -27,7 +27,7 @@ std::string duration(double s) {
 
 ResourceEstimate estimate_resources(const CaseSpec& spec) {
   ResourceEstimate e;
-  const double dt = spec.newmark.time_step;
+  const double dt = spec.time.time_step;
   e.steps = dt > 0 ? std::ceil(spec.duration / dt - 1e-9) : 0;
   const double supports = static_cast<double>(spec.track.supports.size());
   const double elements = supports * std::max(spec.track.elements_per_bay, 1) +
@@ -53,12 +53,12 @@ ResourceEstimate estimate_resources(const CaseSpec& spec) {
 void check_resources(const CaseSpec& spec, const std::string& what, const ResourceLimits& limits) {
   const ResourceEstimate e = estimate_resources(spec);
   const std::string size = fmt::format("{:.4g} steps of {:.3g} s, about {:.3g} DOFs", e.steps,
-                                       spec.newmark.time_step, e.dofs);
+                                       spec.time.time_step, e.dofs);
   const std::string insist = "or pass --allow-large to run it anyway";
   if (e.steps > limits.steps)
     throw InputError(fmt::format("{}: {} steps (duration {:.4g} s / time_step {:.3g} s) exceed the limit {:.3g}; "
                                  "check solver.duration / solver.distance and solver.time_step, {}",
-                                 what, e.steps, spec.duration, spec.newmark.time_step, limits.steps, insist));
+                                 what, e.steps, spec.duration, spec.time.time_step, limits.steps, insist));
   if (e.memory_bytes > limits.memory_bytes)
     throw InputError(fmt::format("{}: the run would need about {} of memory ({}{}), above the limit {}; shorten "
                                  "the track or lower track.elements_per_bay{}, {}",

@@ -60,15 +60,15 @@ ComplexModes modes_below(const Track& t, double fc) {
 namespace {
 
 void check_settings(const ModalSettings& set) {
-  const double dt = set.newmark.time_step, b = set.newmark.beta, g = set.newmark.gamma;
-  if (!(dt > 0)) throw std::invalid_argument("modal solver: time step must be > 0");
+  const double dt = set.time.time_step, b = set.time.beta, g = set.time.gamma;
+  if (!(dt > 0)) throw InputError("modal solver: time step must be > 0");
   if (!(b > 0 && b <= 0.5) || !(g >= 0.5 && g <= 1.0) || !(2 * b >= g))
-    throw std::invalid_argument("modal solver: the vehicle's Newmark parameters need 2 beta >= gamma >= 0.5");
+    throw InputError("modal solver: the vehicle's Newmark parameters need 2 beta >= gamma >= 0.5");
   if (!(set.cutoff >= 0) || !std::isfinite(set.cutoff))
-    throw std::invalid_argument("modal solver: cutoff must be >= 0 and finite");
-  if (set.count < 0) throw std::invalid_argument("modal solver: count must be >= 0");
+    throw InputError("modal solver: cutoff must be >= 0 and finite");
+  if (set.count < 0) throw InputError("modal solver: count must be >= 0");
   if (set.cutoff == 0 && set.count == 0)
-    throw std::invalid_argument("modal solver: give a cut-off frequency or a mode count");
+    throw InputError("modal solver: give a cut-off frequency or a mode count");
 }
 
 }  // namespace
@@ -95,7 +95,7 @@ ModalSolver::ModalSolver(const CoupledModel& model, const ModalSettings& setting
 }
 
 void ModalSolver::init(const ComplexModes& cm) {
-  const double dt = set_.newmark.time_step;
+  const double dt = set_.time.time_step;
   const Track& t = m_.track;
   // 1. The modes inside the cut-off, then the `count` of lowest |λ|.
   const double wc = set_.cutoff > 0 ? two_pi * set_.cutoff : HUGE_VAL;
@@ -150,7 +150,7 @@ void ModalSolver::init(const ComplexModes& cm) {
   }
 
   // 2. Vehicle: Newmark as in NewmarkSolver.
-  nc_ = NewmarkConstants(set_.newmark);
+  nc_ = NewmarkConstants(set_.time);
   const Vehicle& v = m_.vehicle;
   const int nw = m_.wheels();
   kv_.compute(v.stiffness + nc_.a1 * v.damping + nc_.a0 * v.mass);
@@ -171,9 +171,15 @@ void ModalSolver::init(const ComplexModes& cm) {
   dhat_.resize(nw);
 }
 
+double ModalSolver::highest_mode_frequency() const {
+  double f = 0;
+  for (const ComplexMode& m : modes_) f = std::max(f, m.natural_frequency());
+  return f;
+}
+
 void ModalSolver::set_output_dofs(std::vector<int> dofs) {
   for (int d : dofs)
-    if (d < 0 || d >= m_.track.dofs()) throw std::invalid_argument("ModalSolver::set_output_dofs: DOF out of range");
+    if (d < 0 || d >= m_.track.dofs()) throw std::logic_error("ModalSolver::set_output_dofs: DOF out of range");
   std::sort(dofs.begin(), dofs.end());
   dofs.erase(std::unique(dofs.begin(), dofs.end()), dofs.end());
   out_ = std::move(dofs);
@@ -203,7 +209,7 @@ void ModalSolver::start(const CoupledState& initial) {
       initial.track_a.size() != t.dofs() || initial.vehicle_u.size() != m_.vehicle.dofs() ||
       initial.vehicle_v.size() != m_.vehicle.dofs() || initial.vehicle_a.size() != m_.vehicle.dofs() ||
       initial.force.size() != nw || initial.compression.size() != nw)
-    throw std::invalid_argument("ModalSolver::start: the initial state does not match the model's sizes");
+    throw std::logic_error("ModalSolver::start: the initial state does not match the model's sizes");
   started_ = true;
   s_ = initial;
   t_start_ = initial.time;
@@ -260,7 +266,7 @@ void ModalSolver::fill_track(const Eigen::VectorXd& P) {
     for (int j = 0; j < nw; ++j) s += zs_[j].row(d).dot(at_[j].w) * P[j];
     return s;
   };
-  const double dt = set_.newmark.time_step;
+  const double dt = set_.time.time_step;
   if (all_dofs_) {
     const int n = t.dofs();
     res_now_ = (phi_ * xr).real();
@@ -302,7 +308,7 @@ void ModalSolver::step() {
   const Track& t = m_.track;
   const Vehicle& v = m_.vehicle;
   const int nw = m_.wheels();
-  const double t1 = t_start_ + static_cast<double>(++steps_) * set_.newmark.time_step;
+  const double t1 = t_start_ + static_cast<double>(++steps_) * set_.time.time_step;
 
   // Track entries of the previous wheel elements that are not output DOFs: no longer computed.
   if (!all_dofs_)
@@ -342,7 +348,7 @@ void ModalSolver::step() {
     }
   }
   delta_ = s_.compression;
-  const ContactSolveResult cr = solve_contact(compliance_, dhat_, hertz_, delta_, set_.newmark.contact_iterations);
+  const ContactSolveResult cr = solve_contact(compliance_, dhat_, hertz_, delta_, set_.time.contact_iterations);
   iterations_ = cr.iterations;
   if (!cr.converged)
     throw NumericalError(fmt::format("contact Newton iteration did not converge at t = {} s", t1));
@@ -355,7 +361,7 @@ void ModalSolver::step() {
   eta_ = hat_ + c1_.cwiseProduct(p1_);
   qhat_.noalias() -= hv_ * P;
   work_v_ = nc_.a0 * (qhat_ - s_.vehicle_u) - nc_.a2 * s_.vehicle_v - nc_.a3 * s_.vehicle_a;
-  s_.vehicle_v += set_.newmark.time_step * ((1.0 - set_.newmark.gamma) * s_.vehicle_a + set_.newmark.gamma * work_v_);
+  s_.vehicle_v += set_.time.time_step * ((1.0 - set_.time.gamma) * s_.vehicle_a + set_.time.gamma * work_v_);
   s_.vehicle_a.swap(work_v_);
   s_.vehicle_u.swap(qhat_);
   s_.time = t1;

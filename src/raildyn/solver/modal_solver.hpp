@@ -25,11 +25,12 @@
 #include "raildyn/solver/complex_modes.hpp"
 #include "raildyn/solver/coupled_model.hpp"
 #include "raildyn/solver/newmark.hpp"
+#include "raildyn/solver/time_integrator.hpp"
 
 namespace raildyn {
 
 struct ModalSettings {
-  NewmarkSettings newmark;  ///< time_step Δt [s]; β, γ of the vehicle's Newmark integration
+  TimeSettings time;  ///< time_step Δt [s]; β, γ of the vehicle's Newmark integration
   /// Cut-off frequency f_c [Hz]: the pairs with damped frequency Im λ/2π ≤ f_c
   /// (and decay rate −Re λ ≤ 2000 1/s, deepened up to 2π f_c while deeper pairs
   /// are seen) and the real modes with |λ| ≤ 2π f_c are kept.
@@ -40,11 +41,12 @@ struct ModalSettings {
   bool residual = true;  ///< static (residual-flexibility) correction of the truncated modes
 };
 
-class ModalSolver {
+/// The modal scheme (scheme = "modal").
+class ModalSolver final : public TimeIntegrator {
  public:
   /// Computes the complex modes of the track and factorises K (residual) and
   /// the vehicle's Newmark matrix. The model must outlive the solver.
-  /// @throws std::invalid_argument for invalid settings, NumericalError (modes, singular K).
+  /// @throws InputError for invalid settings, NumericalError (modes, singular K).
   ModalSolver(const CoupledModel& model, const ModalSettings& settings);
   ModalSolver(CoupledModel&&, const ModalSettings&) = delete;  // would dangle
   /// Same with the track's modes given (e.g. track_modes() computed once for
@@ -58,17 +60,22 @@ class ModalSolver {
 
   /// Sets the initial state (usually static_equilibrium()): the modal
   /// coordinates are its projection η_k = φ_kᵀ(C u₀ + M v₀ + λ_k M u₀).
-  void start(const CoupledState& initial);
+  /// @throws std::logic_error if its sizes do not match the model.
+  void start(const CoupledState& initial) override;
 
-  /// Advances one time step. @throws NumericalError if the contact does not
-  /// converge or the state is not finite.
-  void step();
+  /// Advances one time step. @throws std::logic_error before start(),
+  /// NumericalError if the contact does not converge or the state is not finite.
+  void step() override;
 
   /// The state. Track entries: only the `output_dofs` (all DOFs if none were
   /// set) are computed after each step; the others are NaN.
-  const CoupledState& state() const { return s_; }
-  const std::vector<RailInterpolation>& wheel_points() const { return at_; }
-  int contact_iterations() const { return iterations_; }
+  const CoupledState& state() const override { return s_; }
+  const std::vector<RailInterpolation>& wheel_points() const override { return at_; }
+  int contact_iterations() const override { return iterations_; }
+  std::string_view scheme() const override { return scheme_name(Scheme::modal); }
+  bool full_track_state() const override { return all_dofs_; }
+  int mode_count() const override { return static_cast<int>(modes_.size()); }
+  double highest_mode_frequency() const override;
 
   /// Restricts the track DOFs of state() computed every step to `dofs` (the
   /// probes): each costs O(modes) per step, the full vectors O(n·modes).

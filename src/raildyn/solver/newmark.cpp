@@ -11,8 +11,9 @@
 
 namespace raildyn {
 
-NewmarkConstants::NewmarkConstants(const NewmarkSettings& s) {
-  const double dt = s.time_step, b = s.beta, g = s.gamma;
+NewmarkConstants::NewmarkConstants(const TimeSettings& s) : NewmarkConstants(s.time_step, s.beta, s.gamma) {}
+
+NewmarkConstants::NewmarkConstants(double dt, double b, double g) {
   a0 = 1.0 / (b * dt * dt);
   a1 = g / (b * dt);
   a2 = 1.0 / (b * dt);
@@ -21,16 +22,16 @@ NewmarkConstants::NewmarkConstants(const NewmarkSettings& s) {
   a5 = dt / 2.0 * (g / b - 2.0);
 }
 
-NewmarkSolver::NewmarkSolver(const CoupledModel& model, const NewmarkSettings& settings)
+NewmarkSolver::NewmarkSolver(const CoupledModel& model, const TimeSettings& settings)
     : m_(model), set_(settings) {
   const double dt = set_.time_step, b = set_.beta, g = set_.gamma;
-  if (!(dt > 0)) throw std::invalid_argument("Newmark: time step must be > 0");
-  if (!(b > 0 && b <= 0.5)) throw std::invalid_argument("Newmark: beta must be in (0, 0.5]");
-  if (!(g >= 0.5 && g <= 1.0)) throw std::invalid_argument("Newmark: gamma must be in [0.5, 1]");
+  if (!(dt > 0)) throw InputError("Newmark: time step must be > 0");
+  if (!(b > 0 && b <= 0.5)) throw InputError("Newmark: beta must be in (0, 0.5]");
+  if (!(g >= 0.5 && g <= 1.0)) throw InputError("Newmark: gamma must be in [0.5, 1]");
   if (!(2 * b >= g))
-    throw std::invalid_argument(fmt::format("Newmark: beta = {} with gamma = {} is only conditionally stable; use "
-                                            "2 beta >= gamma (unconditionally stable), e.g. beta = {}",
-                                            b, g, (g + 0.5) * (g + 0.5) / 4));
+    throw InputError(fmt::format("Newmark: beta = {} with gamma = {} is only conditionally stable; use "
+                                 "2 beta >= gamma (unconditionally stable), e.g. beta = {}",
+                                 b, g, (g + 0.5) * (g + 0.5) / 4));
   nc_ = NewmarkConstants(set_);
 
   const Track& t = m_.track;
@@ -70,7 +71,7 @@ void NewmarkSolver::start(const CoupledState& initial) {
       initial.track_a.size() != m_.track.dofs() || initial.vehicle_u.size() != m_.vehicle.dofs() ||
       initial.vehicle_v.size() != m_.vehicle.dofs() || initial.vehicle_a.size() != m_.vehicle.dofs() ||
       initial.force.size() != nw || initial.compression.size() != nw)
-    throw std::invalid_argument("NewmarkSolver::start: the initial state does not match the model's sizes");
+    throw std::logic_error("NewmarkSolver::start: the initial state does not match the model's sizes");
   started_ = true;
   s_ = initial;
   t_start_ = initial.time;

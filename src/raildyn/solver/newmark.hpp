@@ -21,54 +21,49 @@
 
 #include "raildyn/solver/banded.hpp"
 #include "raildyn/solver/coupled_model.hpp"
+#include "raildyn/solver/time_integrator.hpp"
 
 namespace raildyn {
 
-struct NewmarkSettings {
-  double time_step = 0;   ///< Δt [s], > 0
-  double beta = 0.25;     ///< β, 0 < β ≤ 1/2, with 2β ≥ γ (unconditional stability)
-  double gamma = 0.5;     ///< γ ∈ [1/2, 1] (γ > 1/2 adds numerical damping)
-  /// Newton iterations allowed per contact solve (solve_contact); a step that
-  /// needs more throws NumericalError. Library-level: the default converges in
-  /// a few iterations on every valid case we know.
-  int contact_iterations = 100;
-};
-
-/// Newmark's integration constants for Δt, β, γ, shared by NewmarkSolver and
-/// the vehicle part of ModalSolver:
+/// Newmark's integration constants for Δt, β, γ, shared by NewmarkSolver,
+/// the vehicle part of ModalSolver and GeneralizedAlphaSolver:
 ///   a0 = 1/(βΔt²), a1 = γ/(βΔt), a2 = 1/(βΔt), a3 = 1/(2β) − 1,
 ///   a4 = γ/β − 1,  a5 = Δt/2 (γ/β − 2).
 struct NewmarkConstants {
   double a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0;
   NewmarkConstants() = default;
-  explicit NewmarkConstants(const NewmarkSettings& s);
+  explicit NewmarkConstants(const TimeSettings& s);
+  NewmarkConstants(double time_step, double beta, double gamma);
 };
 
-class NewmarkSolver {
+/// The direct Newmark scheme (scheme = "newmark"), β and γ from TimeSettings.
+class NewmarkSolver final : public TimeIntegrator {
  public:
   /// Factorises K̂ of track and vehicle. The model must outlive the solver.
   /// Only unconditionally stable parameters are accepted (2β ≥ γ ≥ ½): there
   /// is no time-step limit to check.
-  /// @throws std::invalid_argument for invalid settings, NumericalError if K̂ is singular.
-  NewmarkSolver(const CoupledModel& model, const NewmarkSettings& settings);
-  NewmarkSolver(CoupledModel&&, const NewmarkSettings&) = delete;  // would dangle
+  /// @throws InputError for invalid settings, NumericalError if K̂ is singular.
+  NewmarkSolver(const CoupledModel& model, const TimeSettings& settings);
+  NewmarkSolver(CoupledModel&&, const TimeSettings&) = delete;  // would dangle
 
   /// Sets the initial state (usually static_equilibrium()).
-  void start(const CoupledState& initial);
+  /// @throws std::logic_error if its sizes do not match the model.
+  void start(const CoupledState& initial) override;
 
-  /// Advances one time step. @throws NumericalError if the contact does not converge
-  /// or the state is not finite.
-  void step();
+  /// Advances one time step. @throws std::logic_error before start(),
+  /// NumericalError if the contact does not converge or the state is not finite.
+  void step() override;
 
-  const CoupledState& state() const { return s_; }
+  const CoupledState& state() const override { return s_; }
   /// Rail interpolation at each wheel for the current state.
-  const std::vector<RailInterpolation>& wheel_points() const { return at_; }
+  const std::vector<RailInterpolation>& wheel_points() const override { return at_; }
   /// Newton iterations of the last contact solve.
-  int contact_iterations() const { return iterations_; }
+  int contact_iterations() const override { return iterations_; }
+  std::string_view scheme() const override { return scheme_name(Scheme::newmark); }
 
  private:
   const CoupledModel& m_;
-  NewmarkSettings set_;
+  TimeSettings set_;
   NewmarkConstants nc_;
   // DOFs are numbered along x, so K̂ is banded: band LDLᵀ, no fill-in beyond the band.
   BandedCholesky kt_;

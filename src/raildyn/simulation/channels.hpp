@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// The names of the time-series channels of a run (timeseries.csv / .h5
+/// columns, Recorder::begin), spelled here only. SI unit as the suffix:
+///   t_s                                  time [s]
+///   x_<wheel>_m                          contact position, global x [m]
+///   F_<wheel>_N                          contact force P [N]
+///   zw_<wheel>_m                         wheel displacement (downwards) [m]
+///   zr_<wheel>_m                         rail displacement under the wheel [m]
+///   delta_<wheel>_m                      contact compression δ [m]
+///   <probe>_u_m, _v_m_per_s, _a_m_per_s2 probe displacement, velocity, acceleration
+/// Column order: t_s; the five wheel channels of each wheel in the order above;
+/// each probe's quantities in the order given.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "raildyn/simulation/case.hpp"
+
+namespace raildyn {
+
+/// The time channel, "t_s".
+inline constexpr std::string_view kTimeChannel = "t_s";
+
+/// The channels of one wheel, in column order.
+enum class WheelChannel { position, force, wheel_displacement, rail_displacement, compression };
+inline constexpr WheelChannel kWheelChannels[] = {WheelChannel::position, WheelChannel::force,
+                                                  WheelChannel::wheel_displacement, WheelChannel::rail_displacement,
+                                                  WheelChannel::compression};
+
+/// "<prefix>_<wheel>_<unit>", e.g. "F_w1_N".
+std::string wheel_channel(WheelChannel c, std::string_view wheel);
+/// The unit suffix of a probe quantity: "u_m", "v_m_per_s", "a_m_per_s2".
+std::string_view probe_suffix(ProbeQuantity q);
+/// "<probe>_<suffix>", e.g. "rail_dip_a_m_per_s2".
+std::string probe_channel(std::string_view probe, ProbeQuantity q);
+/// Every channel of a run with these wheels and probes, in column order.
+std::vector<std::string> channel_names(const std::vector<std::string>& wheels, const std::vector<ProbeSpec>& probes);
+
+/// The track DOF a sleeper or ballast probe reads: that of the support
+/// nearest to its x (−1 if there is none, e.g. no ballast mass).
+int probe_support_dof(const Track& track, const ProbeSpec& probe);
+
+/// The rows of a run's time series: the channels of channel_names() for the
+/// model's wheels and spec.output.probes, evaluated from a state. The rail
+/// under a wheel, zr_j = rail_value(u, at_j) + Σ_i bubble(at_j, at_i) P_i,
+/// includes the local deflection of the loaded element (docs/theory.md §1.3).
+class TimeSeriesRow {
+ public:
+  /// `model` must outlive the object. @throws InputError for a ballast probe
+  /// on a track without ballast mass.
+  TimeSeriesRow(const CaseSpec& spec, const CoupledModel& model);
+  const std::vector<std::string>& names() const { return names_; }
+  /// The row at state s, with the rail interpolation `at` at each wheel
+  /// (TimeIntegrator::wheel_points()); valid until the next call.
+  const std::vector<double>& operator()(const CoupledState& s, const std::vector<RailInterpolation>& at);
+
+ private:
+  struct Probe {
+    ProbeQuantity quantity;
+    bool rail;
+    RailInterpolation at;  // rail
+    int dof = -1;          // sleeper/ballast
+  };
+  const CoupledModel& m_;
+  std::vector<std::string> names_;
+  std::vector<Probe> probes_;
+  std::vector<double> row_;
+};
+
+}  // namespace raildyn

@@ -1,0 +1,138 @@
+#include "raildyn/simulation/postprocess.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "raildyn/core/error.hpp"
+
+namespace raildyn {
+
+namespace {
+
+/// First rail position x ≥ x0 at which wheel `j` (at x0 at t = 0) meets the
+/// irregularity (the impact onset for the indicators); nullopt if it does not
+/// begin ahead of the wheel (e.g. roughness under it from the start).
+std::optional<double> onset_position(const IrregularitySpec& irr, int j, double x0) {
+  auto ahead = [&](double x) { return x >= x0 ? std::optional<double>(x) : std::nullopt; };
+  return std::visit(
+      [&](const auto& s) -> std::optional<double> {
+        using T = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<T, WheelFlatSpec>) {
+          if (s.wheel != j) return std::nullopt;
+          const double c = 2 * std::numbers::pi * s.radius;
+          return s.start + std::ceil((x0 - s.start) / c) * c;  // first contact of the leading edge at x ≥ x0
+        } else if constexpr (std::is_same_v<T, ProfileSpec>) {
+          return ahead(s.x.front());
+        } else {
+          return ahead(s.start);
+        }
+      },
+      irr);
+}
+
+
+}  // namespace
+
+ForceHistory::ForceHistory(const PostprocessSpec& pp, double time_step, int wheels)
+    : enabled_(pp.enabled),
+      first_(pp.enabled ? static_cast<long>(std::ceil(pp.skip / time_step - 1e-9)) : 0),
+      force_(pp.enabled ? static_cast<std::size_t>(wheels) : 0),
+      lead_(pp.enabled && !pp.lowpass_cutoffs.empty() ? static_cast<std::size_t>(wheels) : 0) {}
+
+void ForceHistory::record(long n, const Eigen::VectorXd& force) {
+  if (!enabled_) return;
+  for (std::size_t j = 0; j < force_.size(); ++j) {
+    if (n >= first_) force_[j].push_back(force[static_cast<Eigen::Index>(j)]);
+    else if (!lead_.empty()) lead_[j].push_back(force[static_cast<Eigen::Index>(j)]);
+  }
+}
+
+const std::vector<double>& ForceHistory::lead(std::size_t j) const {
+  static const std::vector<double> none;
+  return j < lead_.size() ? lead_[j] : none;
+}
+
+std::optional<double> impact_onset(const CaseSpec& spec, int wheel) {
+  const double x0 = spec.vehicle.position + spec.vehicle.wheels[wheel].offset;
+  double onset = std::numeric_limits<double>::infinity();
+  for (const IrregularitySpec& irr : spec.irregularities)
+    if (const auto x = onset_position(irr, wheel, x0)) onset = std::min(onset, (*x - x0) / spec.vehicle.speed);
+  if (std::isinf(onset)) return std::nullopt;
+  return onset;
+}
+
+std::vector<WheelPostprocess> postprocess(const CaseSpec& spec, const RunSummary& sum, const ForceHistory& history) {
+  const PostprocessSpec& pp = spec.postprocess;
+  const double fs = 1.0 / spec.time.time_step, t0 = static_cast<double>(history.first()) * spec.time.time_step;
+  std::vector<WheelPostprocess> out(history.wheels());
+  for (std::size_t j = 0; j < history.wheels(); ++j) {
+    const std::vector<double>& f = history.kept(j);
+    if (f.size() < 16)
+      throw InputError(fmt::format("postprocess: only {} samples after postprocess.skip; run longer or skip less",
+                                   f.size()));
+    if (pp.indicators) {
+      analysis::ImpactOptions o;
+      o.t0 = t0;
+      o.static_level = sum.wheels[j].static_force;
+      const double t_end = t0 + static_cast<double>(f.size() - 1) / fs;
+      const std::optional<double> onset = impact_onset(spec, static_cast<int>(j));
+      if (onset && *onset >= t0 && *onset < t_end) o.onset_time = *onset;
+      out[j].indicators = analysis::impact_indicators(f, fs, o);
+    }
+    if (!pp.lowpass_cutoffs.empty()) {
+      analysis::LowpassExtremaOptions o;
+      o.order = pp.lowpass_order;
+      // Filter the whole record from t = 0; the extremes after the skip.
+      std::vector<double> whole = history.lead(j);
+      o.first = whole.size();
+      o.t0 = t0 - static_cast<double>(whole.size()) / fs;
+      whole.insert(whole.end(), f.begin(), f.end());
+      out[j].lowpass = analysis::lowpass_extrema(whole, fs, pp.lowpass_cutoffs, o);
+    }
+    if (pp.psd) {
+      analysis::WelchOptions o;
+      o.window = pp.psd_window;
+      o.overlap_fraction = pp.psd_overlap;
+      std::size_t seg = 2;
+      if (pp.psd_segment > 0) {
+        seg = static_cast<std::size_t>(std::lround(pp.psd_segment * fs));
+      } else {
+        while (seg * 2 <= f.size() / 4) seg *= 2;
+      }
+      if (seg < 2 || seg > f.size())
+        throw InputError(fmt::format("postprocess.psd_segment = {} s: must lie between 2 time steps and the "
+                                     "analysed duration {} s",
+                                     pp.psd_segment, static_cast<double>(f.size()) / fs));
+      o.segment_length = seg;
+      out[j].psd = analysis::welch_psd(f, fs, o);
+    }
+    if (pp.wavelet) {
+      // Local wavelet power spectra (analysis/wavelet_peaks.hpp) at the asked
+      // times; NaN = the time of this wheel's largest force in the analysed record.
+      std::vector<double> at;
+      for (double t : pp.wavelet_times) {
+        if (std::isnan(t)) {
+          const auto imax = std::max_element(f.begin(), f.end()) - f.begin();
+          at.push_back(static_cast<double>(imax) / fs);
+        } else {
+          at.push_back(std::clamp(t - t0, 0.0, static_cast<double>(f.size() - 1) / fs));
+        }
+      }
+      analysis::CwtOptions co;
+      co.omega0 = pp.wavelet_omega0;
+      analysis::SpectrumPeakOptions po;
+      po.min_prominence_dB = pp.wavelet_prominence;
+      const std::vector<double> freq =
+          analysis::log_spaced_frequencies(pp.wavelet_f_min, pp.wavelet_f_max, static_cast<std::size_t>(pp.wavelet_count));
+      out[j].wavelet = analysis::characteristic_frequencies(f, fs, freq, at, co, po);
+      for (auto& r : out[j].wavelet) r.time += t0;  // on the run's time axis
+    }
+  }
+  return out;
+}
+
+}  // namespace raildyn

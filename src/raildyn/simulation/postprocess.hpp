@@ -1,0 +1,57 @@
+#pragma once
+/// @file
+/// Post-processing of a run ([postprocess], docs/input.md §4.10,
+/// docs/analysis.md): each wheel's contact force at the full time-step rate,
+/// collected while the run steps (ForceHistory), then analysed once at the
+/// end (postprocess()) into the WheelPostprocess results of the summary.
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "raildyn/simulation/case.hpp"
+
+namespace raildyn {
+
+/// The contact force of every wheel at every step n ≥ first (first = the
+/// step of postprocess.skip), and, for the low-pass maxima only, the steps
+/// before it (their filter needs a lead-in: else its start-up edge can set
+/// the maximum at the first analysed sample). 8 bytes per step and wheel;
+/// nothing is kept unless postprocess.enabled.
+class ForceHistory {
+ public:
+  ForceHistory(const PostprocessSpec& pp, double time_step, int wheels);
+  /// Keeps the forces P_j [N] of step n (0: the static state at t = 0).
+  void record(long n, const Eigen::VectorXd& force);
+
+  long first() const { return first_; }
+  /// Wheel j's forces from step first() on.
+  const std::vector<double>& kept(std::size_t j) const { return force_[j]; }
+  /// Wheel j's forces before step first() (empty unless low-pass maxima are asked for).
+  const std::vector<double>& lead(std::size_t j) const;
+  std::size_t wheels() const { return force_.size(); }
+
+ private:
+  bool enabled_ = false;
+  long first_ = 0;
+  std::vector<std::vector<double>> force_, lead_;
+};
+
+/// The time [s] at which wheel `wheel` (at x_j(0) = vehicle.position + offset)
+/// reaches the first irregularity that begins ahead of it: a wheel flat on
+/// this wheel at its first contact at x ≥ x_j(0), else the start of a rail
+/// irregularity. nullopt if there is none (e.g. roughness under the wheel from
+/// the start). It is the impact onset of the indicators (automatic detection
+/// would take another wheel's disturbance, felt through the rail, for this
+/// wheel's impact).
+std::optional<double> impact_onset(const CaseSpec& spec, int wheel);
+
+/// The analyses asked for in spec.postprocess on each wheel's force history
+/// (indicators with the static force of `sum` as static level, low-pass
+/// maxima, Welch PSD, local wavelet spectra), times on the run's axis.
+/// @throws InputError if fewer than 16 samples follow postprocess.skip, or
+/// for a psd_segment outside [2 Δt, analysed duration].
+std::vector<WheelPostprocess> postprocess(const CaseSpec& spec, const RunSummary& sum, const ForceHistory& history);
+
+}  // namespace raildyn
