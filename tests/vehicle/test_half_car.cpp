@@ -111,8 +111,8 @@ TEST(HalfCar, RejectsNonPhysicalValues) {
   h.bogie_centre_distance = 2.0;
   EXPECT_THROW(assemble_half_car(h), raildyn::InputError);
   VehicleSpec v = testing::seed001_vehicle();
-  v.wheels.pop_back();
-  EXPECT_THROW(assemble_vehicle(v), raildyn::InputError);
+  v.wheels.pop_back();  // wheels that are not half_car_wheels(): the calling code's mistake
+  EXPECT_THROW(assemble_vehicle(v), std::logic_error);
 }
 
 }  // namespace
