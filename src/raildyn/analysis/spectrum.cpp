@@ -15,6 +15,14 @@ namespace raildyn::analysis {
 
 namespace {
 
+/// parse_name without its "did you mean" (which would offer "hamming" for
+/// "hanning"): the messages of the analysis toolkit list the valid names only.
+template <class E>
+E parse_listed(std::string_view name, std::string_view what) {
+  if (const auto v = find_name<E>(name)) return *v;
+  throw InputError(fmt::format("unknown {} '{}' (valid: {})", what, name, enum_name_list<E>()));
+}
+
 void check_rate(const char* fn, double fs) {
   if (!(std::isfinite(fs) && fs > 0))
     throw InputError(fmt::format("{}: sample rate fs = {} must be finite and > 0 [Hz]", fn, fs));
@@ -30,11 +38,11 @@ double one_sided_gain(std::size_t k, std::size_t n) {
 // ---------------------------------------------------------------- windows --
 
 std::string_view to_string(Window window) { return name_of(window); }
-Window parse_window(std::string_view name) { return parse_name<Window>(name, "window"); }
+Window parse_window(std::string_view name) { return parse_listed<Window>(name, "window"); }
 std::string_view to_string(Detrend detrend) { return name_of(detrend); }
-Detrend parse_detrend(std::string_view name) { return parse_name<Detrend>(name, "detrend"); }
+Detrend parse_detrend(std::string_view name) { return parse_listed<Detrend>(name, "detrend"); }
 std::string_view to_string(PsdScaling scaling) { return name_of(scaling); }
-PsdScaling parse_psd_scaling(std::string_view name) { return parse_name<PsdScaling>(name, "PSD scaling"); }
+PsdScaling parse_psd_scaling(std::string_view name) { return parse_listed<PsdScaling>(name, "PSD scaling"); }
 
 std::vector<double> window_values(Window window, std::size_t length, bool periodic) {
   if (length == 0) throw InputError("window_values: length 0 must be >= 1");
