@@ -336,7 +336,7 @@ TEST(Cli, NumericalFailureExitsWith3AndLeavesNoOutputFolder) {
   args.insert(args.end(), kUnstable.begin(), kUnstable.end());
   const Result r = raildyn(args, dir);
   EXPECT_EQ(r.code, 3) << r.err;
-  EXPECT_TRUE(starts_with(r.err, "raildyn: numerical failure: ")) << r.err;
+  EXPECT_NE(r.err.find("\nraildyn: numerical failure: "), std::string::npos) << r.err;  // after the warning on 1e300 N/m
   EXPECT_FALSE(fs::exists(out));
   EXPECT_TRUE(partial_folders(dir).empty());
 }

@@ -218,7 +218,10 @@ TEST(ErrorCatalog, ResourceDisk) {
 // --- Numerical failure (exit 3) ------------------------------------------
 
 TEST(ErrorCatalog, NumericalNotFinite) {
+  // The absurd value is named before the run (simulation/plausibility.hpp), then the run fails.
   check({"", "", {"--set", "solver.distance=0.5 m", "--set", "track.pad.stiffness=1e300"}, 3,
+         "raildyn: warning: --set track.pad.stiffness: track.pad.stiffness = 1e+294 MN/m: outside the plausible "
+         "1–10000 MN/m of a rail pad stiffness; no power of 1000 brings it into the range\n"
          "raildyn: numerical failure: Newmark: the track effective stiffness K + a1 C + a0 M is not positive "
          "definite or numerically singular (check for non-physical or extremely disparate stiffness values)\n"});
 }
@@ -279,6 +282,26 @@ TEST(ErrorCatalog, Utf16FileIsNamed) {
   check({"# Flagship:", "\xFF\xFE# Flagship:", {}, 2,
          "raildyn: error: {case}:1: invalid TOML: the file is UTF-16 (it starts with a UTF-16 byte-order mark); "
          "save it as UTF-8\n"});
+}
+
+// --- Plausibility (issue 21 §2, simulation/plausibility.hpp) --------------------
+
+TEST(ErrorCatalog, TooFewSteps) {
+  check({"time_step = \"2e-5 s\"", "time_step = \"0.01 s\"", {}, 2,
+         "raildyn: error: {case}:55: solver.time_step = 0.01 s gives only 18 steps over the run (0.18 s); at least 30 "
+         "are needed for a time-domain result: use solver.time_step <= 0.006 s (1e-5 to 1e-4 s is usual) or a "
+         "longer run\n"});
+}
+
+TEST(ErrorCatalog, WheelLoadUnitSlip) {
+  check({"static_load = \"66.2 kN\"", "static_load = \"66.2 MN\"", {"--set", "solver.distance=0.1 m"}, 0,
+         "raildyn: warning: {case}:37: vehicle.wheel.static_load = 6.62e+04 kN: outside the plausible 1–500 kN of a "
+         "static wheel load; a factor 1000 too large — a unit slip by 1 SI prefix (e.g. \"MN\" for \"kN\")?\n"
+         "raildyn: warning: the static rail deflection under wheel 'w1' would be about 531 mm (beam on elastic "
+         "foundation: load 6.62e+04 kN, rail EI 6.4 MN m^2, support stiffness 83.92 MN/m per metre of track), "
+         "outside the plausible 0.01–10 mm of a railway track; a factor 1000 too large — a unit slip by 1 SI "
+         "prefix (e.g. \"MN\" for \"kN\")?; check the units of vehicle.wheel.static_load, track.rail.bending_stiffness and "
+         "the support stiffnesses (track.pad, track.ballast, track.subgrade)\n"});
 }
 
 }  // namespace

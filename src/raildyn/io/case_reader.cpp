@@ -655,6 +655,7 @@ LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::
     }
   }
   time_step_warnings(c);
+  apply_plausibility(c, reader::locator(root, src));  // unit slips, too few steps (simulation/plausibility.hpp)
   return out;
 }
 

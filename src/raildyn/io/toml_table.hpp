@@ -20,6 +20,7 @@
 
 #include "raildyn/core/error.hpp"
 #include "raildyn/core/units.hpp"
+#include "raildyn/simulation/plausibility.hpp"
 
 namespace raildyn::reader {
 
@@ -87,6 +88,23 @@ struct Source {
   std::string file;
   std::set<std::string> overridden;  // dotted paths set on the command line
 };
+
+/// Where the keys of a case document were given (for simulation/plausibility.hpp):
+/// "--set KEY: " for an overridden key, else "file:line: " ("file: " if not
+/// found); and whether a key's value is a bare number (no unit). `root` and
+/// `src` must outlive the result.
+inline InputLocator locator(const toml::table& root, const Source& src) {
+  InputLocator loc;
+  loc.where = [&root, &src](const std::string& key) {
+    for (const auto& o : src.overridden)
+      if (key == o || key.rfind(o + ".", 0) == 0) return fmt::format("--set {}: ", o);
+    const toml::node* n = root.at_path(key).node();
+    const auto line = n ? n->source().begin.line : 0;
+    return line > 0 ? fmt::format("{}:{}: ", src.file, line) : fmt::format("{}: ", src.file);
+  };
+  loc.bare_number = [&root](const std::string& key) { return root.at_path(key).is_number(); };
+  return loc;
+}
 
 inline std::string example_of(const Dimension& d) {
   static const std::vector<std::pair<Dimension, const char*>> table = {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "raildyn/core/error.hpp"
+#include "raildyn/simulation/plausibility.hpp"
 
 namespace raildyn {
 
@@ -46,8 +47,15 @@ ResourceEstimate estimate_resources(const CaseSpec& spec) {
     return n;
   }();
   e.disk_bytes = 18 * channels * (e.steps / std::max(spec.output.every, 1) + 1);
-  e.wall_s = e.steps * (15e-9 * e.dofs + 2e-6 * wheels);
+  e.wall_s = e.steps * (wall_per_dof_and_step(e.dofs) * e.dofs + 2e-6 * wheels);
   return e;
+}
+
+double wall_per_dof_and_step(double dofs) {
+  constexpr double small = 2e4, large = 2e5, fast = 15e-9, slow = 45e-9;
+  if (dofs <= small) return fast;
+  if (dofs >= large) return slow;
+  return fast * std::pow(slow / fast, std::log(dofs / small) / std::log(large / small));
 }
 
 void check_resources(const CaseSpec& spec, const std::string& what, const ResourceLimits& limits) {
@@ -74,9 +82,12 @@ void check_resources(const CaseSpec& spec, const std::string& what, const Resour
                                  bytes(limits.disk_bytes),
                                  std::ceil(std::max(spec.output.every, 1) * e.disk_bytes / limits.disk_bytes), insist));
   if (e.wall_s > limits.wall_s)
-    throw InputError(fmt::format("{}: the run would take about {} ({}; estimate 15 ns per DOF and step), above the "
-                                 "limit {}; use a larger solver.time_step, a shorter duration or a shorter track, {}",
-                                 what, duration(e.wall_s), size, duration(limits.wall_s), insist));
+    throw InputError(fmt::format("{}: the run would take about {} ({}; estimate {:.3g} ns per DOF and step), above "
+                                 "the limit {}; use a larger solver.time_step, a shorter duration or a shorter track, "
+                                 "{}",
+                                 what, duration(e.wall_s), size, 1e9 * wall_per_dof_and_step(e.dofs),
+                                 duration(limits.wall_s), insist));
+  check_critical_speed(spec, what);
 }
 
 }  // namespace raildyn

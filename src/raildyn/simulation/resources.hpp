@@ -22,10 +22,16 @@ struct ResourceEstimate {
 
 /// Estimate from the spec. Memory: ~1 kB per DOF (sparse M, C, K, the band
 /// factor, state vectors), plus 8 B per step and wheel with [postprocess];
-/// disk: 18 B per number of each recorded row; wall: 15 ns per DOF and step
-/// plus 2 µs per wheel and step (the flagship case measures 12.6 ns per DOF
-/// and step, README), so the estimate errs on the long side.
+/// disk: 18 B per number of each recorded row; wall:
+/// wall_per_dof_and_step(DOFs) per DOF and step plus 2 µs per wheel and step.
 ResourceEstimate estimate_resources(const CaseSpec& spec);
+
+/// Wall time per DOF and time step [s]: 15 ns up to 2·10⁴ DOFs (the flagship,
+/// 1.3·10³ DOFs, measures 12.6 ns, README), 45 ns from 2·10⁵ DOFs on (the
+/// flagship with elements_per_bay = 1000, 2·10⁵ DOFs: 79 s measured for 9000
+/// steps, issue 21 §2 — the model no longer fits in the caches), log-linear
+/// in between, so that the estimate is within 2x of a run on an idle machine.
+double wall_per_dof_and_step(double dofs);
 
 struct ResourceLimits {
   double memory_bytes = 8.0 * (1ull << 30);  ///< 8 GiB
@@ -35,8 +41,9 @@ struct ResourceLimits {
 };
 
 /// @throws InputError naming the estimate, the limit and what to change (and
-/// `--allow-large` to run anyway) if an estimate exceeds its limit; `what`
-/// prefixes the message (e.g. the case file).
+/// `--allow-large` to run anyway) if an estimate exceeds its limit, or if the
+/// speed is above the track's critical speed (check_critical_speed(),
+/// simulation/plausibility.hpp); `what` prefixes the message (e.g. the case file).
 void check_resources(const CaseSpec& spec, const std::string& what, const ResourceLimits& limits = {});
 
 }  // namespace raildyn
