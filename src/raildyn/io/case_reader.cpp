@@ -183,22 +183,22 @@ void read_postprocess(Table& t, CaseSpec& c) {
   // first_kept … steps): checked here, so that a study finds it before any
   // case runs instead of failing the case at its end.
   const long steps = step_count(c);
-  const long first_kept = static_cast<long>(std::ceil(p.skip / c.newmark.time_step - 1e-9));
+  const long first_kept = static_cast<long>(std::ceil(p.skip / c.time.time_step - 1e-9));
   const long samples = steps - first_kept + 1;
   if (samples < kMinPostprocessSamples) {
     const std::string what = fmt::format("leaves only {} force samples for [postprocess] ({} steps of {:.6g} s after "
                                          "the skip); at least {} are needed: run longer or skip less",
-                                         samples, steps - first_kept, c.newmark.time_step, kMinPostprocessSamples);
+                                         samples, steps - first_kept, c.time.time_step, kMinPostprocessSamples);
     if (t.has("skip")) t.fail("skip", what);
     throw InputError(fmt::format("{}[postprocess]: the run {}", t.where(), what));
   }
   if (p.psd && p.psd_segment > 0) {
-    const long seg = std::lround(p.psd_segment / c.newmark.time_step);
+    const long seg = std::lround(p.psd_segment / c.time.time_step);
     if (seg < 2 || seg > samples)
       t.fail("psd_segment", fmt::format("must lie between 2 time steps and the analysed duration {:.6g} s ({} "
                                         "samples of {:.6g} s)",
-                                        static_cast<double>(samples) * c.newmark.time_step, samples,
-                                        c.newmark.time_step));
+                                        static_cast<double>(samples) * c.time.time_step, samples,
+                                        c.time.time_step));
   }
   t.finish();
 }

@@ -148,7 +148,7 @@ double critical_speed(const TrackSpec& track) {
 Plausibility check_plausibility(const CaseSpec& c, const InputLocator& loc) {
   Plausibility p;
   auto at = [&](const char* key) { return loc.where ? loc.where(key) : std::string(); };
-  const double dt = c.newmark.time_step, v = c.vehicle.speed;
+  const double dt = c.time.time_step, v = c.vehicle.speed;
 
   // --- Steps and distance ------------------------------------------------------
   const long steps = dt > 0 ? step_count(c) : 0;
