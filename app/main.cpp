@@ -16,15 +16,13 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <iostream>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <new>
 #include <optional>
 #include <thread>
 
-#include "raildyn/core/error.hpp"
-#include "raildyn/core/interrupt.hpp"
 #include "raildyn/commands/analyze.hpp"
 #include "raildyn/commands/freq.hpp"
 #include "raildyn/commands/modes.hpp"
@@ -33,6 +31,8 @@
 #include "raildyn/commands/run.hpp"
 #include "raildyn/commands/study.hpp"
 #include "raildyn/commands/study_mpi.hpp"
+#include "raildyn/core/error.hpp"
+#include "raildyn/core/interrupt.hpp"
 #include "raildyn/io/case_reader.hpp"
 
 #if defined(__GLIBC__)
@@ -47,8 +47,8 @@ int interrupted_exit_code() {
   return 128 + (sig > 0 ? sig : SIGINT);
 }
 
-int run_command(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets,
-                bool force, bool quiet, bool allow_large) {
+int run_command(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets, bool force,
+                bool quiet, bool allow_large) {
   raildyn::RunRequest request;
   request.case_file = case_file;
   request.sets = sets;
@@ -76,7 +76,8 @@ int run_command(const std::string& case_file, const std::string& out, const std:
   const raildyn::RunSummary& summary = result.summary;
   if (result.interrupted()) {
     // The data up to the last step are complete and loadable (docs/errors.md).
-    fmt::print(stderr, "raildyn: interrupted at t = {:.6g} s after {} steps; the results so far are in {} "
+    fmt::print(stderr,
+               "raildyn: interrupted at t = {:.6g} s after {} steps; the results so far are in {} "
                "(summary.json: \"status\": \"interrupted\")\n",
                summary.interrupted_at, summary.steps, result.output);
     return interrupted_exit_code();
@@ -96,8 +97,8 @@ int run_command(const std::string& case_file, const std::string& out, const std:
 /// Exit 0 if every case ran, 3 if some failed (their rows say so; the tables
 /// are written anyway). With `mpi` (started by mpirun) the cases are spread
 /// over the ranks (commands/study_mpi.hpp) and only rank 0 prints.
-int study_cli(const std::string& study_file, const std::string& out, const std::vector<std::string>& sets,
-              bool force, bool quiet, int threads, bool dry_run, bool allow_large, const std::string& resume = "",
+int study_cli(const std::string& study_file, const std::string& out, const std::vector<std::string>& sets, bool force,
+              bool quiet, int threads, bool dry_run, bool allow_large, const std::string& resume = "",
               const raildyn::MpiSession* mpi = nullptr) {
   const auto start = std::chrono::steady_clock::now();
   raildyn::StudyRequest request;
@@ -112,8 +113,7 @@ int study_cli(const std::string& study_file, const std::string& out, const std::
     throw raildyn::InputError("raildyn study: the study file is required (or --resume OUT)");
   const raildyn::StudySpec study = raildyn::prepare_study(request);
   if (dry_run) {
-    for (std::size_t i = 0; i < study.cases.size(); ++i)
-      fmt::print("case {}: {}\n", i, study.cases[i].label);
+    for (std::size_t i = 0; i < study.cases.size(); ++i) fmt::print("case {}: {}\n", i, study.cases[i].label);
     fmt::print("{} cases of {} ({}) are valid; nothing run\n", study.cases.size(), study.base_file, study.mode);
     return 0;
   }
@@ -152,10 +152,11 @@ int study_cli(const std::string& study_file, const std::string& out, const std::
                mpi ? fmt::format("{} MPI ranks x ", mpi->size()) : std::string(), threads, threads == 1 ? "" : "s",
                wall, result.output);
   if (result.interrupted()) {
-    fmt::print(stderr, "raildyn: interrupted: {} of {} cases finished, {} interrupted; their results are in {} "
+    fmt::print(stderr,
+               "raildyn: interrupted: {} of {} cases finished, {} interrupted; their results are in {} "
                "(study.json: \"status\": \"interrupted\"); `raildyn study --resume {}` runs the rest\n",
-               result.count(raildyn::CaseStatus::ok) + result.failed(), result.cases.size(), interrupted,
-               result.output, result.output);
+               result.count(raildyn::CaseStatus::ok) + result.failed(), result.cases.size(), interrupted, result.output,
+               result.output);
     return interrupted_exit_code();
   }
   return result.failed() ? 3 : 0;
@@ -206,8 +207,9 @@ int freq_cli(const std::string& case_file, const std::string& out, const std::ve
                peaks.empty() ? std::string("none") : fmt::format("{}", fmt::join(peaks, ", ")), coupling);
   }
   fmt::print("{} frequencies x {} wheels, {}, {:.3f} s wall on {} thread{}; results in {}\n", r.model.f.size(),
-             r.wheels.size(), loaded.freq.rail == raildyn::RailRepresentation::infinite ? "infinite rail" : "finite rail",
-             r.wall_s, threads, threads == 1 ? "" : "s", out);
+             r.wheels.size(),
+             loaded.freq.rail == raildyn::RailRepresentation::infinite ? "infinite rail" : "finite rail", r.wall_s,
+             threads, threads == 1 ? "" : "s", out);
   return 0;
 }
 
@@ -237,8 +239,8 @@ int receptance_cli(const std::string& case_file, const std::string& out, const s
 
 /// `raildyn modes`: any case file with a [track] (track-only, receptance or
 /// `raildyn run` case); only its [track] is used.
-int modes_cli(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets,
-              bool force, bool quiet, raildyn::ModeOptions options, const raildyn::ComplexModesRequest& complex) {
+int modes_cli(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets, bool force,
+              bool quiet, raildyn::ModeOptions options, const raildyn::ComplexModesRequest& complex) {
   const raildyn::LoadedTrackCase c = raildyn::load_track_case(case_file, sets, /*receptance_required=*/false);
   for (const auto& note : c.notes) fmt::print(stderr, "raildyn: note: {}\n", note);
   const raildyn::ModesRequest request{c.track, options, complex};
@@ -263,23 +265,20 @@ int modes_cli(const std::string& case_file, const std::string& out, const std::v
 struct AnalyzeCli {
   raildyn::AnalyzeOptions options;
   bool quiet = false;
-  double fs = 0, segment = 0, reference = 0, f_min = 0, f_max = 0, at = 0, static_level = 0, onset = 0,
-         p2_cutoff = 0;
+  double fs = 0, segment = 0, reference = 0, f_min = 0, f_max = 0, at = 0, static_level = 0, onset = 0, p2_cutoff = 0;
   std::size_t segment_samples = 0, decimate = 0;
   std::string time_column, unit;
   std::vector<double> cutoffs, window_static;
-  CLI::Option *o_fs = nullptr, *o_time = nullptr, *o_unit = nullptr, *o_segment = nullptr,
-              *o_segment_samples = nullptr, *o_overlap = nullptr, *o_window = nullptr, *o_detrend = nullptr,
-              *o_reference = nullptr, *o_from_psd = nullptr, *o_fmin = nullptr, *o_fmax = nullptr, *o_nfreq = nullptr,
-              *o_omega0 = nullptr, *o_at = nullptr, *o_decimate = nullptr, *o_cutoffs = nullptr, *o_order = nullptr,
-              *o_causal = nullptr, *o_static = nullptr, *o_window_static = nullptr, *o_onset = nullptr,
-              *o_p2_cutoff = nullptr;
+  CLI::Option *o_fs = nullptr, *o_time = nullptr, *o_unit = nullptr, *o_segment = nullptr, *o_segment_samples = nullptr,
+              *o_overlap = nullptr, *o_window = nullptr, *o_detrend = nullptr, *o_reference = nullptr,
+              *o_from_psd = nullptr, *o_fmin = nullptr, *o_fmax = nullptr, *o_nfreq = nullptr, *o_omega0 = nullptr,
+              *o_at = nullptr, *o_decimate = nullptr, *o_cutoffs = nullptr, *o_order = nullptr, *o_causal = nullptr,
+              *o_static = nullptr, *o_window_static = nullptr, *o_onset = nullptr, *o_p2_cutoff = nullptr;
 };
 
 void add_analyze_options(CLI::App* cmd, AnalyzeCli& a) {
   raildyn::AnalyzeOptions& o = a.options;
-  cmd->add_option("signal", o.signal_file, "CSV file: header row, then numbers (e.g. OUT/timeseries.csv)")
-      ->required();
+  cmd->add_option("signal", o.signal_file, "CSV file: header row, then numbers (e.g. OUT/timeseries.csv)")->required();
   cmd->add_option("--column", o.column, "Column to analyse")->required();
   a.o_fs = cmd->add_option("--fs", a.fs, "Sample rate [Hz]; then no time column is read and t starts at 0");
   a.o_time = cmd->add_option("--time-column", a.time_column,
@@ -311,10 +310,13 @@ void add_analyze_options(CLI::App* cmd, AnalyzeCli& a) {
                                         "Segment length [samples] (default: largest power of two <= N/8, >= 8)")
                             ->group(g_psd);
   a.o_segment->excludes(a.o_segment_samples);
-  a.o_overlap = cmd->add_option("--overlap", o.psd.overlap, "Overlap fraction in [0, 1)")->capture_default_str()->group(g_psd);
-  a.o_window =
-      cmd->add_option("--window", o.psd.window, "Window: rectangular, hann, hamming, blackman")->capture_default_str()->group(g_psd);
-  a.o_detrend = cmd->add_option("--detrend", o.psd.detrend, "Per-segment detrend: none, mean, linear")->capture_default_str()
+  a.o_overlap =
+      cmd->add_option("--overlap", o.psd.overlap, "Overlap fraction in [0, 1)")->capture_default_str()->group(g_psd);
+  a.o_window = cmd->add_option("--window", o.psd.window, "Window: rectangular, hann, hamming, blackman")
+                   ->capture_default_str()
+                   ->group(g_psd);
+  a.o_detrend = cmd->add_option("--detrend", o.psd.detrend, "Per-segment detrend: none, mean, linear")
+                    ->capture_default_str()
                     ->group(g_psd);
 
   const std::string g_oct = "One-third-octave options (--octave)";
@@ -322,9 +324,9 @@ void add_analyze_options(CLI::App* cmd, AnalyzeCli& a) {
                                   "Level reference in SI [unit] (default: N 1e-6, m 1e-12, m_per_s 1e-9, m_per_s2 "
                                   "1e-6, Pa 20e-6, else 1)")
                       ->group(g_oct);
-  a.o_from_psd = cmd->add_flag("--from-psd", o.octave.from_psd,
-                               "Integrate the Welch PSD instead of one FFT of the whole record")
-                     ->group(g_oct);
+  a.o_from_psd =
+      cmd->add_flag("--from-psd", o.octave.from_psd, "Integrate the Welch PSD instead of one FFT of the whole record")
+          ->group(g_oct);
 
   const std::string g_f = "Frequency range (--octave: nominal band centres; --cwt: wavelet frequencies)";
   a.o_fmin = cmd->add_option("--fmin", a.f_min,
@@ -336,8 +338,11 @@ void add_analyze_options(CLI::App* cmd, AnalyzeCli& a) {
                  ->group(g_f);
 
   const std::string g_cwt = "Wavelet options (--cwt)";
-  a.o_nfreq = cmd->add_option("--nfreq", o.cwt.n_frequencies, "Number of log-spaced frequencies")->capture_default_str()->group(g_cwt);
-  a.o_omega0 = cmd->add_option("--omega0", o.cwt.omega0, "Morlet omega0, in [5, 1000]")->capture_default_str()->group(g_cwt);
+  a.o_nfreq = cmd->add_option("--nfreq", o.cwt.n_frequencies, "Number of log-spaced frequencies")
+                  ->capture_default_str()
+                  ->group(g_cwt);
+  a.o_omega0 =
+      cmd->add_option("--omega0", o.cwt.omega0, "Morlet omega0, in [5, 1000]")->capture_default_str()->group(g_cwt);
   a.o_at = cmd->add_option("--at", a.at, "Time [s] of a local wavelet spectrum -> cwt_local.csv")->group(g_cwt);
   a.o_decimate = cmd->add_option("--decimate", a.decimate,
                                  "Keep every M-th time column (default: ceil(N/8192), at most 8192 rows)")
@@ -350,12 +355,12 @@ void add_analyze_options(CLI::App* cmd, AnalyzeCli& a) {
                     ->delimiter(',')
                     ->group(g_lp);
   a.o_order = cmd->add_option("--order", o.lowpass.order, "Butterworth order")->capture_default_str()->group(g_lp);
-  a.o_causal = cmd->add_flag("--causal", o.lowpass.causal, "Causal filter (default: zero-phase, forward-backward)")
-                   ->group(g_lp);
+  a.o_causal =
+      cmd->add_flag("--causal", o.lowpass.causal, "Causal filter (default: zero-phase, forward-backward)")->group(g_lp);
 
   const std::string g_ind = "Indicator options (--indicators)";
-  a.o_static = cmd->add_option("--static", a.static_level, "Quasi-static level [unit] (default: estimated)")
-                   ->group(g_ind);
+  a.o_static =
+      cmd->add_option("--static", a.static_level, "Quasi-static level [unit] (default: estimated)")->group(g_ind);
   a.o_window_static = cmd->add_option("--window-static", a.window_static,
                                       "T0,T1 [s]: quasi-static level = median over this window (default: median "
                                       "before the onset)")
@@ -364,8 +369,8 @@ void add_analyze_options(CLI::App* cmd, AnalyzeCli& a) {
                           ->group(g_ind);
   a.o_static->excludes(a.o_window_static);
   a.o_onset = cmd->add_option("--onset", a.onset, "Onset time of the impact [s] (default: detected)")->group(g_ind);
-  a.o_p2_cutoff = cmd->add_option("--p2-cutoff", a.p2_cutoff, "Low-pass cut-off [Hz] for P2 (default 200)")
-                      ->group(g_ind);
+  a.o_p2_cutoff =
+      cmd->add_option("--p2-cutoff", a.p2_cutoff, "Low-pass cut-off [Hz] for P2 (default 200)")->group(g_ind);
 }
 
 int analyze_command(AnalyzeCli& a) {
@@ -379,7 +384,8 @@ int analyze_command(AnalyzeCli& a) {
   for (const CLI::Option* opt : {a.o_segment, a.o_segment_samples, a.o_overlap, a.o_window, a.o_detrend})
     needs(opt, psd_used, "--psd or --octave --from-psd");
   for (const CLI::Option* opt : {a.o_reference, a.o_from_psd}) needs(opt, o.octave.enabled, "--octave");
-  for (const CLI::Option* opt : {a.o_fmin, a.o_fmax}) needs(opt, o.octave.enabled || o.cwt.enabled, "--octave or --cwt");
+  for (const CLI::Option* opt : {a.o_fmin, a.o_fmax})
+    needs(opt, o.octave.enabled || o.cwt.enabled, "--octave or --cwt");
   for (const CLI::Option* opt : {a.o_nfreq, a.o_omega0, a.o_at, a.o_decimate}) needs(opt, o.cwt.enabled, "--cwt");
   for (const CLI::Option* opt : {a.o_cutoffs, a.o_order, a.o_causal}) needs(opt, o.lowpass.enabled, "--lowpass-max");
   for (const CLI::Option* opt : {a.o_static, a.o_window_static, a.o_onset, a.o_p2_cutoff})
@@ -399,7 +405,8 @@ int analyze_command(AnalyzeCli& a) {
   if (a.o_static->count()) o.indicators.static_level = a.static_level;
   if (a.o_window_static->count()) {
     if (a.window_static.size() != 2)
-      throw raildyn::InputError(fmt::format("--window-static: expected T0,T1 [s], got {} values", a.window_static.size()));
+      throw raildyn::InputError(
+          fmt::format("--window-static: expected T0,T1 [s], got {} values", a.window_static.size()));
     o.indicators.static_window = std::pair{a.window_static[0], a.window_static[1]};
   }
   if (a.o_onset->count()) o.indicators.onset = a.onset;
@@ -446,7 +453,10 @@ int main(int argc, char** argv) {
   bool force = false, quiet = false, allow_large = false;
   CLI::App* run = app.add_subcommand("run", "Time-domain simulation of a case (docs/input.md §1-7)");
   run->add_option("case", case_file, "Case file (TOML), see docs/input.md")->required();
-  run->add_option("-o,--output", out, "Output folder (summary.json, timeseries.csv or .h5 ([output] format); psd.csv / wavelet_local.csv with [postprocess] psd / wavelet = true)")->required();
+  run->add_option("-o,--output", out,
+                  "Output folder (summary.json, timeseries.csv or .h5 ([output] format); psd.csv / wavelet_local.csv "
+                  "with [postprocess] psd / wavelet = true)")
+      ->required();
   run->add_option("--set", sets, "Override an input value: --set track.pad.stiffness=\"150 MN/m\"")
       ->type_name("KEY=VALUE")
       ->expected(1)
@@ -461,9 +471,10 @@ int main(int argc, char** argv) {
   CLI::App* receptance = app.add_subcommand(
       "receptance", "Track receptance, mobility, accelerance at rail points vs frequency (docs/input.md §8)");
   receptance->add_option("case", case_file, "Case file (TOML) with [track] and [receptance]")->required();
-  receptance->add_option("-o,--output", out,
-                         "Output folder (summary.json, receptance.csv / mobility.csv / accelerance.csv; decay_rate.csv, "
-                         "support_stiffness.csv if asked for)")
+  receptance
+      ->add_option("-o,--output", out,
+                   "Output folder (summary.json, receptance.csv / mobility.csv / accelerance.csv; decay_rate.csv, "
+                   "support_stiffness.csv if asked for)")
       ->required();
   receptance->add_option("--set", sets, "Override an input value: --set receptance.f_max=\"3 kHz\"")
       ->type_name("KEY=VALUE")
@@ -480,12 +491,12 @@ int main(int argc, char** argv) {
   CLI::App* modes = app.add_subcommand("modes", "Natural frequencies and mode shapes of the track (docs/input.md §9)");
   modes->add_option("case", case_file, "Case file (TOML); only its [track] is used")->required();
   modes->add_option("-o,--output", out, "Output folder (modes.csv, mode_shapes.csv, summary.json)")->required();
-  CLI::Option* o_count =
-      modes->add_option("--count", mode_options.count, "Only the N lowest modes at or above --fmin")
-          ->check(CLI::Range(1, 100000000));
+  CLI::Option* o_count = modes->add_option("--count", mode_options.count, "Only the N lowest modes at or above --fmin")
+                             ->check(CLI::Range(1, 100000000));
   modes->add_option("--fmin", mode_options.f_min, "Lowest frequency [Hz]")->capture_default_str();
-  CLI::Option* o_fmax = modes->add_option("--fmax", mode_options.f_max, "Highest frequency [Hz] (default 1500 Hz "
-                                                                        "without --count, none with it)");
+  CLI::Option* o_fmax = modes->add_option("--fmax", mode_options.f_max,
+                                          "Highest frequency [Hz] (default 1500 Hz "
+                                          "without --count, none with it)");
   modes->add_option("--set", sets, "Override an input value: --set track.pad.stiffness=\"150 MN/m\"")
       ->type_name("KEY=VALUE")
       ->expected(1)
@@ -503,13 +514,14 @@ int main(int argc, char** argv) {
   modes->add_flag("-q,--quiet", quiet, "No result lines");
 
   bool dry_run = false;
-  CLI::App* study = app.add_subcommand("study", "Parameter study: a base case and variations, run in parallel threads "
-                                                "or over MPI ranks under mpirun (docs/input.md §10)");
+  CLI::App* study = app.add_subcommand("study",
+                                       "Parameter study: a base case and variations, run in parallel threads "
+                                       "or over MPI ranks under mpirun (docs/input.md §10)");
   study->add_option("study", case_file,
                     "Study file (TOML) with a [study] table; with --resume, default: the one recorded in OUT");
-  CLI::Option* o_study_out =
-      study->add_option("-o,--output", out, "Output folder (study.csv, study.json, cases/NNN/); required unless "
-                                            "--dry-run or --resume");
+  CLI::Option* o_study_out = study->add_option("-o,--output", out,
+                                               "Output folder (study.csv, study.json, cases/NNN/); required unless "
+                                               "--dry-run or --resume");
   std::string resume;
   CLI::Option* o_resume = study->add_option(
       "--resume", resume,
@@ -521,11 +533,12 @@ int main(int argc, char** argv) {
       ->expected(1)
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  CLI::Option* o_study_threads = study->add_option(
-      "--threads", threads,
-      "Worker threads, one case each (results do not depend on it); under mpirun: per rank, default 1")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1024));
+  CLI::Option* o_study_threads =
+      study
+          ->add_option("--threads", threads,
+                       "Worker threads, one case each (results do not depend on it); under mpirun: per rank, default 1")
+          ->capture_default_str()
+          ->check(CLI::Range(1, 1024));
   study->add_flag("--dry-run", dry_run, "Validate every case and list them; run and write nothing")->excludes(o_resume);
   study->add_flag("--force", force, "Replace the output folder if it exists")->excludes(o_resume);
   study->add_flag("-q,--quiet", quiet, "No progress and no result lines");
@@ -533,7 +546,8 @@ int main(int argc, char** argv) {
                   "Run even if a case's estimate exceeds 8 GiB of memory, 20 GiB of time series, 1e9 steps or 1 h");
 
   CLI::App* freq = app.add_subcommand(
-      "freq", "Moving-irregularity model: contact force per unit roughness of each wheel vs frequency (docs/input.md §11)");
+      "freq",
+      "Moving-irregularity model: contact force per unit roughness of each wheel vs frequency (docs/input.md §11)");
   freq->add_option("case", case_file, "Case file (TOML) with [track], [vehicle], [contact] and [freq]")->required();
   freq->add_option("-o,--output", out, "Output folder (contact_force.csv, rail_receptance.csv, summary.json)")
       ->required();
@@ -549,14 +563,15 @@ int main(int argc, char** argv) {
   freq->add_flag("-q,--quiet", quiet, "No result lines");
 
   AnalyzeCli analyze_cli;
-  CLI::App* analyze = app.add_subcommand(
-      "analyze", "Analyse one column of a CSV signal, measured or simulated (docs/analysis.md §4)");
+  CLI::App* analyze =
+      app.add_subcommand("analyze", "Analyse one column of a CSV signal, measured or simulated (docs/analysis.md §4)");
   add_analyze_options(analyze, analyze_cli);
 
   raildyn::PlotOptions plot_options;
-  CLI::App* plot = app.add_subcommand(
-      "plot", "Figures of a result folder of run, receptance, modes, study, freq or analyze -> OUT/figures/ "
-              "(python3 + matplotlib; docs/guide.md)");
+  CLI::App* plot =
+      app.add_subcommand("plot",
+                         "Figures of a result folder of run, receptance, modes, study, freq or analyze -> OUT/figures/ "
+                         "(python3 + matplotlib; docs/guide.md)");
   plot->add_option("folder", plot_options.folder, "Result folder written by another raildyn command")->required();
   plot->add_option("--format", plot_options.format, "Figure file format: png or pdf")
       ->capture_default_str()

@@ -49,8 +49,7 @@ const std::vector<double>& frequencies() {
 void set_counters(benchmark::State& state, const an::CwtResult& r) {
   state.counters["N_pad"] = static_cast<double>(r.padded_length);
   state.counters["stored_MB"] =
-      static_cast<double>(r.power.size() * sizeof(double) + r.coefficients.size() * sizeof(std::complex<double>)) /
-      1e6;
+      static_cast<double>(r.power.size() * sizeof(double) + r.coefficients.size() * sizeof(std::complex<double>)) / 1e6;
 }
 
 /// 10^6 × 100, power only, every sample kept: 800 MB of double power.

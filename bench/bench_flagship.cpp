@@ -11,8 +11,7 @@
 namespace {
 
 const raildyn::CaseSpec& flagship() {
-  static const raildyn::CaseSpec spec =
-      raildyn::load_case(RAILDYN_SOURCE_DIR "/examples/flagship_diff_dip.toml").spec;
+  static const raildyn::CaseSpec spec = raildyn::load_case(RAILDYN_SOURCE_DIR "/examples/flagship_diff_dip.toml").spec;
   return spec;
 }
 
@@ -33,9 +32,8 @@ void FlagshipRun(benchmark::State& state) {
   }
   state.counters["steps"] = static_cast<double>(s.steps);
   state.counters["dofs"] = s.dofs;
-  state.counters["us_per_step"] =
-      benchmark::Counter(static_cast<double>(s.steps) * 1e-6, benchmark::Counter::kIsIterationInvariantRate |
-                                                               benchmark::Counter::kInvert);
+  state.counters["us_per_step"] = benchmark::Counter(
+      static_cast<double>(s.steps) * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(s.steps), benchmark::Counter::kIsIterationInvariantRate);
 }

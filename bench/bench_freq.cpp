@@ -38,12 +38,19 @@ void TwoWheels(benchmark::State& state) {
   auto gw = [](double w) { return rigid_wheel_receptance({750, 750}, w); };
   for (auto _ : state) benchmark::DoNotOptimize(moving_irregularity(track, s, gw, f, threads).force.data());
   state.counters["frequencies"] = static_cast<double>(f.size());
-  state.counters["us_per_frequency"] = benchmark::Counter(
-      static_cast<double>(f.size()) * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["us_per_frequency"] =
+      benchmark::Counter(static_cast<double>(f.size()) * 1e-6,
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 // Arguments: rail (0 finite 100 bays, 1 infinite), threads.
-BENCHMARK(TwoWheels)->ArgNames({"infinite", "threads"})->Args({0, 1})->Args({0, 2})->Args({1, 1})->Args({1, 2})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(TwoWheels)
+    ->ArgNames({"infinite", "threads"})
+    ->Args({0, 1})
+    ->Args({0, 2})
+    ->Args({1, 1})
+    ->Args({1, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -38,9 +38,8 @@ const TrackMatrices& matrices(int which) {
 void set_counters(benchmark::State& state, const TrackMatrices& m, int bandwidth) {
   state.counters["dofs"] = m.dofs;
   state.counters["bandwidth"] = bandwidth;
-  state.counters["ns_per_dof"] = benchmark::Counter(static_cast<double>(m.dofs) * 1e-9,
-                                                    benchmark::Counter::kIsIterationInvariantRate |
-                                                        benchmark::Counter::kInvert);
+  state.counters["ns_per_dof"] = benchmark::Counter(
+      static_cast<double>(m.dofs) * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 /// One forward and backward substitution with the band LDLᵀ factor of K̂.
@@ -78,7 +77,7 @@ void HertzNewton(benchmark::State& state) {
   const int nw = static_cast<int>(state.range(0));
   const double ch = 9.3e10;  // C_H of the seed-002 wheel on UIC60 [N/m^1.5]
   Eigen::MatrixXd A = Eigen::MatrixXd::Constant(nw, nw, 1e-10);
-  A.diagonal().setConstant(3.0e-9);   // compliance of the rail and the wheel [m/N]
+  A.diagonal().setConstant(3.0e-9);  // compliance of the rail and the wheel [m/N]
   // δ̂ for P ≈ 66 kN per wheel (δ ≈ 80 µm); the start is 5 µm off.
   const Eigen::VectorXd dhat = Eigen::VectorXd::Constant(nw, 2.8e-4);
   const Eigen::VectorXd hertz = Eigen::VectorXd::Constant(nw, ch);

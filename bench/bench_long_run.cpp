@@ -42,9 +42,8 @@ void LongRun(benchmark::State& state) {
   state.counters["shifts"] = static_cast<double>(s.window_shifts);
   state.counters["roughness_points"] = static_cast<double>(s.window_roughness_points);
   state.counters["peak_rss_MB"] = peak_rss_mb();
-  state.counters["us_per_step"] =
-      benchmark::Counter(static_cast<double>(s.steps) * 1e-6, benchmark::Counter::kIsIterationInvariantRate |
-                                                               benchmark::Counter::kInvert);
+  state.counters["us_per_step"] = benchmark::Counter(
+      static_cast<double>(s.steps) * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(s.steps), benchmark::Counter::kIsIterationInvariantRate);
 }

@@ -13,8 +13,7 @@
 namespace {
 
 const raildyn::CaseSpec& flagship() {
-  static const raildyn::CaseSpec spec =
-      raildyn::load_case(RAILDYN_SOURCE_DIR "/examples/flagship_diff_dip.toml").spec;
+  static const raildyn::CaseSpec spec = raildyn::load_case(RAILDYN_SOURCE_DIR "/examples/flagship_diff_dip.toml").spec;
   return spec;
 }
 
@@ -75,14 +74,13 @@ void ModalStep(benchmark::State& state) {
   state.counters["modes"] = static_cast<double>(solver.modes().size());
   steps(state, solver);
 }
-BENCHMARK(ModalStep)->Args({1000, 1})->Args({2000, 1})->Args({5000, 1})->Args({5000, 0})
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(ModalStep)->Args({1000, 1})->Args({2000, 1})->Args({5000, 1})->Args({5000, 0})->Unit(benchmark::kMicrosecond);
 
 /// The complex modes of the flagship track up to the cut-off (once per run).
 void ModalModes(benchmark::State& state) {
   raildyn::ComplexModes cm;
-  for (auto _ : state) cm = raildyn::ModalSolver::track_modes(flagship_model().track,
-                                                              settings(static_cast<double>(state.range(0))));
+  for (auto _ : state)
+    cm = raildyn::ModalSolver::track_modes(flagship_model().track, settings(static_cast<double>(state.range(0))));
   state.counters["modes"] = static_cast<double>(cm.pairs.size() + cm.real.size());
 }
 BENCHMARK(ModalModes)->Arg(2000)->Arg(5000)->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -14,8 +14,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -113,9 +113,10 @@ int main(int argc, char** argv) {
   const double c1 = (m * snt - sn * st) / (m * snn - sn * sn), c0 = (st - c1 * sn) / m;
   if (json) {
     for (const Point& p : points)
-      fmt::print("{{\"name\": \"scaling/bays={}/elements_per_bay={}\", \"wall_s\": {:.6g}, \"steps\": {}, \"dofs\": {}, "
-                 "\"steps_per_s\": {:.6g}}}\n",
-                 p.bays, p.elements_per_bay, p.seconds_per_step * kSteps, kSteps, p.dofs, 1.0 / p.seconds_per_step);
+      fmt::print(
+          "{{\"name\": \"scaling/bays={}/elements_per_bay={}\", \"wall_s\": {:.6g}, \"steps\": {}, \"dofs\": {}, "
+          "\"steps_per_s\": {:.6g}}}\n",
+          p.bays, p.elements_per_bay, p.seconds_per_step * kSteps, kSteps, p.dofs, 1.0 / p.seconds_per_step);
     return 0;
   }
   fmt::print("{:>6} {:>8} {:>7} {:>12} {:>16} {:>10}\n", "bays", "el/bay", "DOFs", "us/step", "ns/(DOF step)",
@@ -127,8 +128,9 @@ int main(int argc, char** argv) {
     fmt::print("{:>6} {:>8} {:>7} {:>12.3f} {:>16.2f} {:>+9.1f}%\n", p.bays, p.elements_per_bay, p.dofs,
                p.seconds_per_step * 1e6, p.seconds_per_step * 1e9 / p.dofs, 100 * dev);
   }
-  fmt::print("least squares: t = {:.3f} us + {:.3f} ns x DOF per step (largest deviation {:.1f} %), median of {} x {} "
-             "steps\n",
-             c0 * 1e6, c1 * 1e9, 100 * worst, kRepeats, kSteps);
+  fmt::print(
+      "least squares: t = {:.3f} us + {:.3f} ns x DOF per step (largest deviation {:.1f} %), median of {} x {} "
+      "steps\n",
+      c0 * 1e6, c1 * 1e9, 100 * worst, kRepeats, kSteps);
   return 0;
 }

@@ -19,8 +19,8 @@
 #include "raildyn/excitation/profile.hpp"
 #include "raildyn/excitation/roughness.hpp"
 #include "raildyn/io/case_reader.hpp"
-#include "raildyn/io/signal_csv.hpp"
 #include "raildyn/io/csv.hpp"
+#include "raildyn/io/signal_csv.hpp"
 
 namespace raildyn::fuzz {
 

@@ -16,10 +16,10 @@
 
 #include "bindings.hpp"
 #include "convert.hpp"
+#include "raildyn/commands/receptance.hpp"
 #include "raildyn/commands/run.hpp"
 #include "raildyn/commands/study.hpp"
 #include "raildyn/io/case_reader.hpp"
-#include "raildyn/commands/receptance.hpp"
 #include "raildyn/io/result_writer.hpp"
 
 namespace raildyn::python {
@@ -28,7 +28,6 @@ namespace fs = std::filesystem;
 using namespace pybind11::literals;
 
 namespace {
-
 
 /// Keeps the recorded channels in memory, one vector per channel.
 class MemoryRecorder final : public Recorder {
@@ -119,7 +118,8 @@ py::dict receptance(py::object case_, py::object set, int threads) {
   raildyn::ReceptanceResult computed;
   {
     py::gil_scoped_release release;
-    computed = with_case_errors(name, [&] { return raildyn::receptance_command(loaded, name, out.string(), true, threads); });
+    computed =
+        with_case_errors(name, [&] { return raildyn::receptance_command(loaded, name, out.string(), true, threads); });
   }
   py::dict result;
   result["summary"] = to_python(raildyn::receptance_summary(loaded, name, computed));
@@ -218,7 +218,6 @@ Returns a dict: "table" = study.csv as {column: values} (numbers as float64
 arrays with NaN for empty cells, true/false as bool arrays, text as lists of
 str) and "study" = the study.json document with every case's results.
 A failing case does not raise: its row has status != "ok".)");
-
 }
 
 }  // namespace raildyn::python

@@ -3,11 +3,11 @@
 #include <pybind11/stl.h>
 #include <stdlib.h>
 
+#include <toml++/toml.h>
 #include <cmath>
 #include <fstream>
 #include <regex>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "raildyn/io/signal_csv.hpp"
 
@@ -45,7 +45,8 @@ void emit(py::handle v, const std::string& path, Target& target, const std::stri
     try {
       x = v.cast<long long>();
     } catch (const py::cast_error&) {
-      throw raildyn::InputError(fmt::format("<dict>: {} = {}: integer out of range", path, py::str(v).cast<std::string>()));
+      throw raildyn::InputError(
+          fmt::format("<dict>: {} = {}: integer out of range", path, py::str(v).cast<std::string>()));
     }
     return add(target, key, toml::value<int64_t>(x));
   }
@@ -57,8 +58,10 @@ void emit(py::handle v, const std::string& path, Target& target, const std::stri
     const py::object o = py::reinterpret_borrow<py::object>(v);
     if (py::isinstance(v, np.attr("ndarray"))) return emit(o.attr("tolist")(), path, target, key);
     if (py::isinstance(v, np.attr("bool_"))) return add(target, key, toml::value<bool>(o.cast<bool>()));
-    if (py::isinstance(v, np.attr("integer"))) return add(target, key, toml::value<int64_t>(py::int_(o).cast<long long>()));
-    if (py::isinstance(v, np.attr("floating"))) return add(target, key, toml::value<double>(py::float_(o).cast<double>()));
+    if (py::isinstance(v, np.attr("integer")))
+      return add(target, key, toml::value<int64_t>(py::int_(o).cast<long long>()));
+    if (py::isinstance(v, np.attr("floating")))
+      return add(target, key, toml::value<double>(py::float_(o).cast<double>()));
   }
   if (py::hasattr(v, "__fspath__"))
     return add(target, key, toml::value<std::string>(py::module_::import("os").attr("fspath")(v).cast<std::string>()));
@@ -87,7 +90,6 @@ toml::table dict_to_table(py::handle d, const std::string& path) {
   return t;
 }
 
-
 /// RFC 4180 fields of a CSV text (quoted fields may hold commas, "" and newlines).
 std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   std::vector<std::vector<std::string>> rows(1);
@@ -96,9 +98,12 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (quoted) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') field += '"', ++i;
-      else if (c == '"') quoted = false;
-      else field += c;
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"')
+        field += '"', ++i;
+      else if (c == '"')
+        quoted = false;
+      else
+        field += c;
     } else if (c == '"') {
       quoted = any = true;
     } else if (c == ',') {
@@ -115,7 +120,6 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   (void)any;
   return rows;
 }
-
 
 std::string read_text(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -137,9 +141,7 @@ std::span<const double> span_of(const Array& a, const char* name) {
 }
 
 /// A JSON document as Python objects (dict, list, float, int, str, bool, None).
-py::object to_python(const nlohmann::ordered_json& j) {
-  return py::module_::import("json").attr("loads")(j.dump());
-}
+py::object to_python(const nlohmann::ordered_json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
 /// TOML text of a case given as a dict (arrays of dicts become [[arrays of tables]]).
 std::string dict_to_toml(py::handle d) {
@@ -190,7 +192,6 @@ TempDir::~TempDir() {
   std::error_code ec;
   fs::remove_all(path_, ec);
 }
-
 
 /// A numeric CSV file written by raildyn as {column: array}, in column order.
 py::dict numeric_csv(const fs::path& file) {

@@ -25,7 +25,9 @@ using raildyn::testing::expect_throw_with;
 
 constexpr double pi = std::numbers::pi;
 
-double gain_dB(const Sos& sos, double f, double fs) { return 20 * std::log10(std::abs(frequency_response(sos, f, fs))); }
+double gain_dB(const Sos& sos, double f, double fs) {
+  return 20 * std::log10(std::abs(frequency_response(sos, f, fs)));
+}
 
 /// Exact |H|² of a digital Butterworth designed by the pre-warped bilinear transform:
 /// 1/(1 + r^{2N}) with r = the prototype frequency of f (tan mapping).
@@ -107,7 +109,8 @@ TEST(Butterworth, BandPassIsMinus3dBAtBothEdgesAndHasNPolesPerEdge) {
 TEST(Butterworth, InvalidArgumentsAreRejectedWithTheValidRange) {
   expect_throw_with([] { butterworth_lowpass(4, 6000, 10000); },
                     "butterworth_lowpass: cut-off 6000 Hz must be in (0, fs/2 = 5000 Hz)");
-  expect_throw_with([] { butterworth_highpass(4, 0, 10000); }, "butterworth_highpass: cut-off 0 Hz must be in (0, fs/2");
+  expect_throw_with([] { butterworth_highpass(4, 0, 10000); },
+                    "butterworth_highpass: cut-off 0 Hz must be in (0, fs/2");
   expect_throw_with([] { butterworth_lowpass(0, 100, 10000); }, "butterworth_lowpass: order 0 must be >= 1");
   expect_throw_with([] { butterworth_lowpass(2, 100, -1); }, "sampling rate fs = -1 Hz must be finite and > 0");
   expect_throw_with([] { butterworth_bandpass(2, 800, 200, 10000); },
@@ -376,8 +379,11 @@ TEST(LowpassExtrema, ConstantSignalStaysConstantInBothModes) {
   }
   expect_throw_with([&] { lowpass_extrema(x, 10e3, std::vector<double>{6000.0}); },
                     "lowpass_extrema: cut-off 6000 Hz must be in (0, fs/2 = 5000 Hz)");
-  expect_throw_with([&] { lowpass_extrema(std::vector<double>{1.0, NAN}, 10e3, std::vector<double>{100.0}); },
-                    "lowpass_extrema: sample 1 = nan is not finite");
+  expect_throw_with(
+      [&] {
+        lowpass_extrema(std::vector<double>{1.0, NAN}, 10e3, std::vector<double>{100.0});
+      },
+      "lowpass_extrema: sample 1 = nan is not finite");
 }
 
 }  // namespace

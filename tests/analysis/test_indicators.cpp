@@ -208,8 +208,11 @@ TEST(SpectrumComparison, DifferencesInDecibels) {
   const auto l = spectrum_difference_dB(std::vector<double>{80.0, 70.5}, std::vector<double>{77.0, 71.0});
   EXPECT_DOUBLE_EQ(l[0], 3.0);
   EXPECT_DOUBLE_EQ(l[1], -0.5);
-  expect_throw_with([&] { spectrum_difference_dB(std::vector<double>{1.0, 0.0}, std::vector<double>{1.0, 1.0}, SpectrumQuantity::power); },
-                    "spectrum_difference_dB: band 1: values 0 and 1 must be finite and > 0 for a power quantity");
+  expect_throw_with(
+      [&] {
+        spectrum_difference_dB(std::vector<double>{1.0, 0.0}, std::vector<double>{1.0, 1.0}, SpectrumQuantity::power);
+      },
+      "spectrum_difference_dB: band 1: values 0 and 1 must be finite and > 0 for a power quantity");
   expect_throw_with([&] { spectrum_difference_dB(a, std::vector<double>{1.0}); }, "spectra have 3 and 1 bands");
 }
 

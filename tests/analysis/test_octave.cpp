@@ -49,12 +49,11 @@ TEST(ThirdOctaveBands, CentresAndEdgesFollowIec61260Base10) {
 }
 
 TEST(ThirdOctaveBands, NominalLabelsAreTheIso266Series) {
-  const std::vector<std::string> expected{"0.8", "1",   "1.25", "1.6",  "2",    "2.5",  "3.15", "4",
-                                          "5",   "6.3", "8",    "10",   "12.5", "16",   "20",   "25",
-                                          "31.5", "40", "50",   "63",   "80",   "100",  "125",  "160",
-                                          "200", "250", "315",  "400",  "500",  "630",  "800",  "1000",
-                                          "1250", "1600", "2000", "2500", "3150", "4000", "5000", "6300",
-                                          "8000", "10000", "12500", "16000", "20000"};
+  const std::vector<std::string> expected{"0.8",  "1",    "1.25", "1.6",  "2",    "2.5",   "3.15",  "4",     "5",
+                                          "6.3",  "8",    "10",   "12.5", "16",   "20",    "25",    "31.5",  "40",
+                                          "50",   "63",   "80",   "100",  "125",  "160",   "200",   "250",   "315",
+                                          "400",  "500",  "630",  "800",  "1000", "1250",  "1600",  "2000",  "2500",
+                                          "3150", "4000", "5000", "6300", "8000", "10000", "12500", "16000", "20000"};
   const auto bands = third_octave_bands(0.8, 20000);
   ASSERT_EQ(bands.size(), expected.size());
   for (std::size_t i = 0; i < bands.size(); ++i) {
@@ -81,7 +80,7 @@ TEST(ThirdOctaveBands, RejectsBadRangesAndNames) {
 
 TEST(ThirdOctaveLevels, PureToneAt1kHzIsExactlyItsRmsLevelInThe1kHzBandOnly) {
   const double fs = 8192.0, a = 0.35, ref = level_reference::acceleration;  // [m/s²], dB re 1e-6 m/s²
-  const auto x = tone(16384, fs, a, 1000.0);                                   // Δf = 0.5 Hz, on a bin
+  const auto x = tone(16384, fs, a, 1000.0);                                // Δf = 0.5 Hz, on a bin
   const auto bands = third_octave_bands(25, 3150);
   for (BinSplit split : {BinSplit::proportional, BinSplit::whole}) {
     SCOPED_TRACE(std::string(to_string(split)));

@@ -120,8 +120,7 @@ TEST(AmplitudeSpectrum, ParsevalHoldsForTheRectangularWindowEvenAndOddLengths) {
 }
 
 TEST(AmplitudeSpectrum, RejectsEmptySignalAndBadRate) {
-  EXPECT_EQ(message_of([] { amplitude_spectrum({}, 1.0); }),
-            "amplitude_spectrum: signal is empty (need >= 1 sample)");
+  EXPECT_EQ(message_of([] { amplitude_spectrum({}, 1.0); }), "amplitude_spectrum: signal is empty (need >= 1 sample)");
   const std::vector<double> x{1, 2, 3};
   EXPECT_EQ(message_of([&] { amplitude_spectrum(x, 0.0); }),
             "amplitude_spectrum: sample rate fs = 0 must be finite and > 0 [Hz]");
@@ -148,7 +147,7 @@ TEST(WelchPsd, SinusoidPeaksAtItsFrequencyAndIntegratesToItsMeanSquare) {
   double sum = 0;
   for (double v : p.value) sum += v * p.resolution;
   EXPECT_NEAR(sum, A * A / 2, 1e-9 * A * A / 2);  // on a bin, every segment holds exactly A²/2
-  EXPECT_NEAR(p.enbw, 1.5 * fs / 256, 1e-12);      // hann: ENBW = 1.5 bins
+  EXPECT_NEAR(p.enbw, 1.5 * fs / 256, 1e-12);     // hann: ENBW = 1.5 bins
 
   opt.scaling = PsdScaling::spectrum;  // power spectrum: the peak bin holds A²/2
   const Psd s = welch_psd(x, fs, opt);
@@ -219,14 +218,12 @@ TEST(WelchPsd, RejectsBadArgumentsWithMessagesNamingThem) {
             "welch_psd: segment length 1001 must be <= the signal length 1000");
   EXPECT_EQ(with([](WelchOptions& o) { o.overlap_samples = 256; }),
             "welch_psd: overlap 256 samples must be < the segment length 256");
-  EXPECT_EQ(with([](WelchOptions& o) { o.overlap_fraction = 1.0; }),
-            "welch_psd: overlap fraction 1 must be in [0, 1)");
+  EXPECT_EQ(with([](WelchOptions& o) { o.overlap_fraction = 1.0; }), "welch_psd: overlap fraction 1 must be in [0, 1)");
   EXPECT_EQ(with([](WelchOptions& o) { o.overlap_fraction = -0.1; }),
             "welch_psd: overlap fraction -0.1 must be in [0, 1)");
   EXPECT_EQ(with([](WelchOptions& o) { o.fft_length = 128; }),
             "welch_psd: FFT length 128 must be >= the segment length 256");
-  EXPECT_EQ(message_of([&] { welch_psd(x, -1.0); }),
-            "welch_psd: sample rate fs = -1 must be finite and > 0 [Hz]");
+  EXPECT_EQ(message_of([&] { welch_psd(x, -1.0); }), "welch_psd: sample rate fs = -1 must be finite and > 0 [Hz]");
 }
 
 // ---------------------------------------------------------- scipy fixtures --
@@ -306,8 +303,8 @@ TEST_P(WelchMatchesScipy, ToTenDigits) {
 
 INSTANTIATE_TEST_SUITE_P(Fixtures, WelchMatchesScipy,
                          ::testing::Values("hann_none", "hann_constant", "hann_linear", "hamming_none",
-                                           "hamming_constant", "hamming_linear", "hann_spectrum",
-                                           "hann_overlap75", "hann_nfft512", "blackman_odd", "rectangular"),
+                                           "hamming_constant", "hamming_linear", "hann_spectrum", "hann_overlap75",
+                                           "hann_nfft512", "blackman_odd", "rectangular"),
                          [](const auto& info) { return info.param; });
 
 // ----------------------------------------------------------- integrate_psd --

@@ -56,8 +56,8 @@ TEST(SignalStatistics, PercentilesMatchNumpyLinearInterpolation) {
   // np.percentile(a, [0, 10, 25, 33.3, 50, 75, 90, 99, 100]).
   const std::vector<double> a{3.5, -1.25, 7.0, 2.0, 0.5, 9.75, -4.0};
   const std::vector<double> q{0, 10, 25, 33.3, 50, 75, 90, 99, 100};
-  const std::vector<double> numpy{-4.0, -2.3499999999999996, -0.375, 0.4964999999999996, 2.0,
-                                  5.25, 8.100000000000001,   9.584999999999999, 9.75};
+  const std::vector<double> numpy{
+      -4.0, -2.3499999999999996, -0.375, 0.4964999999999996, 2.0, 5.25, 8.100000000000001, 9.584999999999999, 9.75};
   const auto p = percentiles(a, q);
   ASSERT_EQ(p.size(), q.size());
   for (std::size_t i = 0; i < q.size(); ++i) {

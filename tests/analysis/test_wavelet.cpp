@@ -36,8 +36,7 @@ Cplx morlet_conj(double eta, double omega0) {
 
 /// Direct (time-domain) T&C Eq. (2) at scale s [s]: linear sum over the record
 /// (x = 0 outside) or, with `period` > 0, circular with that period.
-std::vector<Cplx> direct_row(const std::vector<double>& x, double fs, double s, double omega0,
-                             std::size_t period = 0) {
+std::vector<Cplx> direct_row(const std::vector<double>& x, double fs, double s, double omega0, std::size_t period = 0) {
   const std::size_t n = x.size();
   double mean = 0;
   for (double v : x) mean += v;
@@ -72,7 +71,8 @@ std::vector<double> tapered_signal(std::size_t n, double fs) {
     const double w = std::pow(std::sin(kPi * static_cast<double>(i) / static_cast<double>(n - 1)), 2);
     const double burst = 1.5 * std::exp(-std::pow((t - 0.35) / 0.012, 2)) * std::cos(2 * kPi * 120.0 * t);
     x[i] = w * (std::sin(2 * kPi * 37.0 * t) + 0.6 * std::cos(2 * kPi * 91.3 * t + 0.4) +
-                0.3 * std::sin(2 * kPi * 160.0 * t)) + burst;
+                0.3 * std::sin(2 * kPi * 160.0 * t)) +
+           burst;
   }
   return x;
 }
@@ -251,7 +251,7 @@ TEST(Wavelet, PeriodicToneHasTheClosedFormPowerAtEveryScaleAndTime) {
   const CwtResult r = cwt(x, fs, f, {.padding = CwtPadding::fast});
   ASSERT_EQ(r.padded_length, 1024u);
   EXPECT_NEAR(r.variance, A * A / 2 * 1024.0 / 1023.0, 1e-12);  // sample variance, 1/(N − 1)
-  const double sigma2 = A * A / 2;                               // of the endless tone
+  const double sigma2 = A * A / 2;                              // of the endless tone
   const double peak = tone_power(A, f0, fs, morlet_scale(f0), 6.0);
   for (std::size_t j = 0; j < f.size(); ++j) {
     const double expected = tone_power(A, f0, fs, r.scales[j], 6.0);
@@ -428,9 +428,9 @@ TEST(Wavelet, ConeOfInfluenceIsZeroAtTheEdgesAndHalfTheRecordInTheMiddle) {
     }
     EXPECT_EQ(count, outside) << "f = " << f[j];
   }
-  EXPECT_EQ(mask[0], 1);                     // an edge is always inside the COI
+  EXPECT_EQ(mask[0], 1);                         // an edge is always inside the COI
   EXPECT_EQ(mask[(f.size() - 1) * n + 500], 0);  // 50 Hz in the middle is clean
-  EXPECT_EQ(mask[0 * n + 500], 1);           // 0.1 Hz (λ ≈ 10 s > record) is never clean
+  EXPECT_EQ(mask[0 * n + 500], 1);               // 0.1 Hz (λ ≈ 10 s > record) is never clean
 }
 
 TEST(Wavelet, ConeOfInfluenceOfADecimatedResultUsesInputSampleIndices) {
@@ -517,15 +517,15 @@ TEST(Wavelet, RemovesTheMeanAndAcceptsASingleSample) {
 TEST(Wavelet, InvalidInputThrowsNamingTheArgumentAndTheValidRange) {
   const std::vector<double> x(64, 1.0), f{10.0};
   const std::vector<double> empty;
-  auto has = [](const std::string& msg, const std::string& part) {
-    return msg.find(part) != std::string::npos;
-  };
+  auto has = [](const std::string& msg, const std::string& part) { return msg.find(part) != std::string::npos; };
   EXPECT_TRUE(has(message_of([&] { cwt(empty, 100.0, f); }), "signal x is empty"));
   EXPECT_TRUE(has(message_of([&] { cwt(x, 0.0, f); }), "sample rate fs = 0 Hz: must be finite and > 0"));
   EXPECT_TRUE(has(message_of([&] { cwt(x, -5.0, f); }), "fs = -5"));
   EXPECT_TRUE(has(message_of([&] { cwt(x, std::nan(""), f); }), "fs = nan"));
   EXPECT_TRUE(has(message_of([&] { cwt(x, 100.0, empty); }), "frequencies is empty"));
-  EXPECT_TRUE(has(message_of([&] { cwt(x, 100.0, std::vector<double>{10.0, 0.0}); }),
+  EXPECT_TRUE(has(message_of([&] {
+                    cwt(x, 100.0, std::vector<double>{10.0, 0.0});
+                  }),
                   "frequencies[1] = 0 Hz: must lie in (0, fs/2] = (0, 50] Hz"));
   EXPECT_TRUE(has(message_of([&] { cwt(x, 100.0, std::vector<double>{-3.0}); }), "frequencies[0] = -3 Hz"));
   EXPECT_TRUE(has(message_of([&] { cwt(x, 100.0, std::vector<double>{50.5}); }), "(0, 50] Hz"));

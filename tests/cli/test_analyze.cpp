@@ -119,7 +119,8 @@ fs::path write_tone(const fs::path& dir) {
 TEST(AnalyzePsd, PeaksAtTheToneAndIntegratesToTheMeanSquare) {
   const fs::path dir = scratch();
   const fs::path out = dir / "out";
-  const Result r = raildyn({"analyze", write_tone(dir).string(), "--column", kToneColumn, "--psd", "-o", out.string()}, dir);
+  const Result r =
+      raildyn({"analyze", write_tone(dir).string(), "--column", kToneColumn, "--psd", "-o", out.string()}, dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(partial_folders(dir).empty());
   const Csv psd = read_csv(out / "psd.csv");
@@ -145,8 +146,8 @@ TEST(AnalyzePsd, PeaksAtTheToneAndIntegratesToTheMeanSquare) {
 TEST(AnalyzePsd, SegmentOptionSetsTheResolution) {
   const fs::path dir = scratch();
   const fs::path tone = write_tone(dir);
-  const Result r = raildyn({"analyze", tone.string(), "--column", kToneColumn, "--psd", "--segment", "0.5",
-                            "--window", "hamming", "--overlap", "0.25", "-o", (dir / "a").string()},
+  const Result r = raildyn({"analyze", tone.string(), "--column", kToneColumn, "--psd", "--segment", "0.5", "--window",
+                            "hamming", "--overlap", "0.25", "-o", (dir / "a").string()},
                            dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto a = read_json(dir / "a" / "summary.json")["psd"];
@@ -154,7 +155,7 @@ TEST(AnalyzePsd, SegmentOptionSetsTheResolution) {
   EXPECT_DOUBLE_EQ(a["resolution_Hz"].get<double>(), 2.0);
   EXPECT_EQ(a["window"].get<std::string>(), "hamming");
   EXPECT_EQ(a["overlap_samples"].get<int>(), 1250);
-  EXPECT_EQ(a["segments"].get<int>(), 5);  // ⌊(20000 − 1250)/3750⌋
+  EXPECT_EQ(a["segments"].get<int>(), 5);                       // ⌊(20000 − 1250)/3750⌋
   EXPECT_DOUBLE_EQ(a["peak_frequency_Hz"].get<double>(), kF0);  // on a bin now
 
   const Result b = raildyn({"analyze", tone.string(), "--column", kToneColumn, "--psd", "--segment-samples", "1000",
@@ -198,8 +199,8 @@ TEST(AnalyzeOctave, ToneBandLevelIsRmsReReference) {
   }
   // An explicit reference and unit.
   const fs::path out = dir / "ref";
-  const Result r = raildyn({"analyze", tone.string(), "--column", kToneColumn, "--unit", "g", "--octave",
-                            "--reference", "0.5", "--fmin", "100", "--fmax", "1000", "-o", out.string()},
+  const Result r = raildyn({"analyze", tone.string(), "--column", kToneColumn, "--unit", "g", "--octave", "--reference",
+                            "0.5", "--fmin", "100", "--fmax", "1000", "-o", out.string()},
                            dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const Csv oct = read_csv(out / "octave.csv");
@@ -300,9 +301,8 @@ TEST(AnalyzeLowpassMax, GrowsWithTheCutoffAndReachesTheRawMaximum) {
   for (double t : lp["t_max_s"]) EXPECT_NEAR(t, t_pulse, 1.5 / fs);  // zero phase: no delay
 
   // Causal filtering delays the peak; the default cut-offs are 100 … 2000 Hz.
-  const Result c = raildyn({"analyze", file.string(), "--column", "F_N", "--lowpass-max", "--causal", "-o",
-                            (dir / "causal").string()},
-                           dir);
+  const Result c = raildyn(
+      {"analyze", file.string(), "--column", "F_N", "--lowpass-max", "--causal", "-o", (dir / "causal").string()}, dir);
   ASSERT_EQ(c.code, 0) << c.err;
   const Csv lc = read_csv(dir / "causal" / "lowpass_max.csv");
   EXPECT_EQ(lc["f_cut_Hz"], (std::vector<double>{100, 200, 500, 1000, 2000}));
@@ -352,8 +352,8 @@ TEST(AnalyzeIndicators, SyntheticImpactGivesStaticLevelAndPmax) {
   EXPECT_NEAR(ind["t_contact_loss_start_s"].get<double>(), 0.051 + 2e-3 * std::asin(66.2 / 80) / pi, 1 / fs);
 
   // A given static level, and one from a window.
-  const Result g = raildyn({"analyze", file.string(), "--column", "F_w1_N", "--indicators", "--static", "70000",
-                            "-o", (dir / "given").string()},
+  const Result g = raildyn({"analyze", file.string(), "--column", "F_w1_N", "--indicators", "--static", "70000", "-o",
+                            (dir / "given").string()},
                            dir);
   ASSERT_EQ(g.code, 0) << g.err;
   const auto ig = read_json(dir / "given" / "summary.json")["indicators"];
@@ -375,21 +375,20 @@ TEST(AnalyzeEndToEnd, ContactForceOfAFlagshipRun) {
   const fs::path dir = scratch();
   const fs::path run = dir / "run";
   // 1 m of the flagship case, started 0.58 m before the dip (at 29.88 m) so that the wheel passes it.
-  const Result r = raildyn({"run", kFlagship, "-o", run.string(), "--set", "solver.distance=1 m", "--set",
-                            "vehicle.position=29.3 m", "-q"},
-                           dir);
+  const Result r = raildyn(
+      {"run", kFlagship, "-o", run.string(), "--set", "solver.distance=1 m", "--set", "vehicle.position=29.3 m", "-q"},
+      dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto wheel = read_json(run / "summary.json")["wheels"]["w1"];
   const fs::path out = dir / "analysis";
-  const Result a = raildyn({"analyze", (run / "timeseries.csv").string(), "--column", "F_w1_N", "--indicators",
-                            "--psd", "--lowpass-max", "--octave", "--cwt", "--fmin", "100", "-o", out.string()},
+  const Result a = raildyn({"analyze", (run / "timeseries.csv").string(), "--column", "F_w1_N", "--indicators", "--psd",
+                            "--lowpass-max", "--octave", "--cwt", "--fmin", "100", "-o", out.string()},
                            dir);
   ASSERT_EQ(a.code, 0) << a.err;
   const auto summary = read_json(out / "summary.json");
   EXPECT_EQ(summary["unit"].get<std::string>(), "N");
   EXPECT_EQ(summary["time_source"].get<std::string>(), "column 't_s'");
-  EXPECT_NEAR(summary["sample_rate_Hz"].get<double>(), 1 / read_json(run / "summary.json")["dt_s"].get<double>(),
-              1e-6);
+  EXPECT_NEAR(summary["sample_rate_Hz"].get<double>(), 1 / read_json(run / "summary.json")["dt_s"].get<double>(), 1e-6);
   const auto& ind = summary["indicators"];
   // The same maximum as the run's own summary (the CSV keeps 10 significant digits).
   const double pmax = wheel["max_contact_force_N"].get<double>();
@@ -411,8 +410,8 @@ TEST(AnalyzeEndToEnd, ContactForceOfAFlagshipRun) {
   EXPECT_EQ(psd.names[1], "psd_N2_per_Hz");
   EXPECT_EQ(read_csv(out / "octave.csv").names[5], "mean_square_N2");
   EXPECT_EQ(read_csv(out / "cwt_global.csv").names[2], "power_N2");
-  EXPECT_EQ(summary["files"], (nlohmann::json{"psd.csv", "octave.csv", "cwt_power.csv", "cwt_coi.csv",
-                                               "cwt_global.csv", "lowpass_max.csv"}));
+  EXPECT_EQ(summary["files"], (nlohmann::json{"psd.csv", "octave.csv", "cwt_power.csv", "cwt_coi.csv", "cwt_global.csv",
+                                              "lowpass_max.csv"}));
 }
 
 // ---------------------------------------------------------------------------
@@ -452,8 +451,9 @@ TEST(AnalyzeBadInput, UnknownColumnListsTheAvailableOnes) {
   const fs::path tone = write_tone(dir), out = dir / "out";
   const Result r = raildyn({"analyze", tone.string(), "--column", "F_w9_N", "--psd", "-o", out.string()}, dir);
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_TRUE(starts_with(r.err, "raildyn: error: " + tone.string() + ": no column 'F_w9_N' (columns: t_s, "
-                                  "a_m_per_s2)"))
+  EXPECT_TRUE(starts_with(r.err, "raildyn: error: " + tone.string() +
+                                     ": no column 'F_w9_N' (columns: t_s, "
+                                     "a_m_per_s2)"))
       << r.err;
   expect_nothing_written(dir, out);
 }
@@ -540,14 +540,13 @@ TEST(AnalyzeBadInput, TooShortSignalAndMissingTimeColumn) {
 TEST(AnalyzeBadInput, SubOptionWithoutItsAnalysisIsRefused) {
   const fs::path dir = scratch();
   const fs::path tone = write_tone(dir), out = dir / "out";
-  const Result r =
-      raildyn({"analyze", tone.string(), "--column", kToneColumn, "--psd", "--cutoffs", "100", "-o", out.string()}, dir);
+  const Result r = raildyn(
+      {"analyze", tone.string(), "--column", kToneColumn, "--psd", "--cutoffs", "100", "-o", out.string()}, dir);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_TRUE(starts_with(r.err, "raildyn: error: --cutoffs applies only to --lowpass-max")) << r.err;
   expect_nothing_written(dir, out);
-  const Result s = raildyn({"analyze", tone.string(), "--column", kToneColumn, "--cwt", "--segment", "0.1", "-o",
-                            out.string()},
-                           dir);
+  const Result s = raildyn(
+      {"analyze", tone.string(), "--column", kToneColumn, "--cwt", "--segment", "0.1", "-o", out.string()}, dir);
   EXPECT_EQ(s.code, 2) << s.err;
   EXPECT_TRUE(starts_with(s.err, "raildyn: error: --segment applies only to --psd or --octave --from-psd")) << s.err;
   expect_nothing_written(dir, out);
@@ -594,8 +593,8 @@ TEST(AnalyzeOutput, RefusesToReplaceTheFolderHoldingTheSignal) {
   const fs::path dir = scratch();
   const fs::path tone = write_tone(dir);
   const std::string before = read_text(tone);
-  const Result r = raildyn(
-      {"analyze", tone.string(), "--column", kToneColumn, "--psd", "-o", dir.string(), "--force"}, dir);
+  const Result r =
+      raildyn({"analyze", tone.string(), "--column", kToneColumn, "--psd", "-o", dir.string(), "--force"}, dir);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_TRUE(contains(r.err, "would replace the signal file")) << r.err;
   EXPECT_EQ(read_text(tone), before);
@@ -605,11 +604,14 @@ TEST(AnalyzeOutput, HelpListsEveryOption) {
   const fs::path dir = scratch();
   const Result r = raildyn({"analyze", "--help"}, dir);
   EXPECT_EQ(r.code, 0) << r.err;
-  for (const char* opt : {"--column", "--fs", "--time-column", "--unit", "--output", "--force", "--psd", "--cwt",
-                          "--octave", "--lowpass-max", "--indicators", "--segment", "--segment-samples", "--overlap",
-                          "--window", "--detrend", "--reference", "--from-psd", "--fmin", "--fmax", "--nfreq",
-                          "--omega0", "--at", "--decimate", "--cutoffs", "--order", "--causal", "--static",
-                          "--window-static", "--onset", "--p2-cutoff"})
+  for (const char* opt : {"--column",          "--fs",          "--time-column", "--unit",
+                          "--output",          "--force",       "--psd",         "--cwt",
+                          "--octave",          "--lowpass-max", "--indicators",  "--segment",
+                          "--segment-samples", "--overlap",     "--window",      "--detrend",
+                          "--reference",       "--from-psd",    "--fmin",        "--fmax",
+                          "--nfreq",           "--omega0",      "--at",          "--decimate",
+                          "--cutoffs",         "--order",       "--causal",      "--static",
+                          "--window-static",   "--onset",       "--p2-cutoff"})
     EXPECT_TRUE(contains(r.out, opt)) << opt << " missing in\n" << r.out;
 }
 

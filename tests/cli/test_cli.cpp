@@ -268,7 +268,8 @@ TEST(Cli, PrintsNoteForIgnoredInputAndSucceeds) {
 TEST(Cli, TwoWheelsetCaseRunsAndReportsBothWheels) {
   const fs::path dir = scratch();
   const fs::path two = dir / "two.toml";
-  write_text(two, replaced(read_text(kFlagship), "model = \"B\"", "model = \"D\"\nwheelset = \"B\"\nwheelbase = \"2.5 m\""));
+  write_text(two,
+             replaced(read_text(kFlagship), "model = \"B\"", "model = \"D\"\nwheelset = \"B\"\nwheelbase = \"2.5 m\""));
   const fs::path out = dir / "out";
   const Result r = raildyn({"run", two.string(), "-o", out.string(), "--set", kShort, "-q"}, dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -289,8 +290,7 @@ TEST(Cli, RefusesExistingOutputWithoutForceAndKeepsPreviousResults) {
   const std::string csv_before = read_text(out / "timeseries.csv");
   write_text(out / "marker.txt", "previous run");
 
-  const Result again =
-      raildyn({"run", kFlagship, "-o", out.string(), "--set", "solver.distance=0.1 m", "-q"}, dir);
+  const Result again = raildyn({"run", kFlagship, "-o", out.string(), "--set", "solver.distance=0.1 m", "-q"}, dir);
   EXPECT_EQ(again.code, 2) << again.err;
   EXPECT_TRUE(starts_with(again.err, "raildyn: error: " + out.string() + ": ")) << again.err;
   EXPECT_NE(again.err.find("--force"), std::string::npos) << again.err;
@@ -310,7 +310,7 @@ TEST(Cli, ForceReplacesExistingOutput) {
       raildyn({"run", kFlagship, "-o", out.string(), "--set", "solver.distance=0.1 m", "--force", "-q"}, dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const long steps_after = nlohmann::json::parse(read_text(out / "summary.json"))["steps"].get<long>();
-  EXPECT_LT(steps_after, steps_before);             // the new, shorter run
+  EXPECT_LT(steps_after, steps_before);  // the new, shorter run
   EXPECT_TRUE(partial_folders(dir).empty());
 }
 
@@ -336,7 +336,8 @@ TEST(Cli, NumericalFailureExitsWith3AndLeavesNoOutputFolder) {
   args.insert(args.end(), kUnstable.begin(), kUnstable.end());
   const Result r = raildyn(args, dir);
   EXPECT_EQ(r.code, 3) << r.err;
-  EXPECT_NE(r.err.find("\nraildyn: numerical failure: "), std::string::npos) << r.err;  // after the warning on 1e300 N/m
+  EXPECT_NE(r.err.find("\nraildyn: numerical failure: "), std::string::npos)
+      << r.err;  // after the warning on 1e300 N/m
   EXPECT_FALSE(fs::exists(out));
   EXPECT_TRUE(partial_folders(dir).empty());
 }

@@ -172,7 +172,8 @@ TEST(FreqCli, BadInputIsRejectedWithFileLineAndNothingWritten) {
       {"at = \"midspan 50\"", "at = \"middle 50\"", "freq.at = \"middle 50\": expected \"sleeper K\""},
       {"f_min = \"2 Hz\"", "f_min = 0", "freq.f_min = 0: must be > 0 [Hz]"},
       {"f_min = \"2 Hz\"", "f_min = \"3 kHz\"", "freq.f_min = \"3 kHz\": must be below f_max = 2000 Hz"},
-      {"rail = \"infinite\"", "rail = \"periodic\"", "freq.rail = \"periodic\": unknown value (valid: infinite, finite)"},
+      {"rail = \"infinite\"", "rail = \"periodic\"",
+       "freq.rail = \"periodic\": unknown value (valid: infinite, finite)"},
       {"at = \"midspan 50\"", "x = \"60.5 m\"\nrail2 = 1", "freq.rail2: unknown key"},
       {"f_max = \"2 kHz\"", "f_max = \"9 kHz\"", "freq.f_max = \"9 kHz\": the rail mesh cannot resolve this frequency"},
   };

@@ -89,7 +89,8 @@ TEST(ModesCli, SeedOneTrackWithAnIsolatedClusterIsComplete) {
 
 TEST(ModesCli, RejectsBadOptions) {
   const fs::path dir = raildyn::testing::scratch("modes_");
-  auto r = raildyn::testing::run_cli({"modes", kExample, "-o", (dir / "a").string(), "--fmin", "500", "--fmax", "400"}, dir);
+  auto r =
+      raildyn::testing::run_cli({"modes", kExample, "-o", (dir / "a").string(), "--fmin", "500", "--fmax", "400"}, dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("fmax must be > fmin"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "a"));
@@ -98,8 +99,8 @@ TEST(ModesCli, RejectsBadOptions) {
   EXPECT_FALSE(fs::exists(dir / "b"));
   r = raildyn::testing::run_cli({"modes", kExample, "-o", (dir / "c").string(), "--count", "0"}, dir);
   EXPECT_EQ(r.code, 2);
-  r = raildyn::testing::run_cli({"modes", kExample, "-o", (dir / "d").string(), "--fmax", "200", "--set",
-                                 "track.pad.stiffness=-1"}, dir);
+  r = raildyn::testing::run_cli(
+      {"modes", kExample, "-o", (dir / "d").string(), "--fmax", "200", "--set", "track.pad.stiffness=-1"}, dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(raildyn::testing::partial_folders(dir).empty());
 }

@@ -124,11 +124,11 @@ const json* figure(const json& index, const std::string& file) {
 /// indicators, PSD and the local wavelet spectrum.
 fs::path seed001_run(const fs::path& dir) {
   const fs::path out = dir / "run";
-  const Result r = raildyn({"run", kExamples + "seed001_singular_defect.toml", "-o", out.string(), "-q", "--set",
-                            "vehicle.position=\"45.2 m\"", "--set", "solver.distance=\"0.5 m\"", "--set",
-                            "postprocess.skip=\"0.1 m\"", "--set", "postprocess.wavelet=true", "--set",
-                            "postprocess.psd=true", "--set", "postprocess.indicators=true"},
-                           dir);
+  const Result r = raildyn(
+      {"run", kExamples + "seed001_singular_defect.toml", "-o", out.string(), "-q", "--set",
+       "vehicle.position=\"45.2 m\"", "--set", "solver.distance=\"0.5 m\"", "--set", "postprocess.skip=\"0.1 m\"",
+       "--set", "postprocess.wavelet=true", "--set", "postprocess.psd=true", "--set", "postprocess.indicators=true"},
+      dir);
   EXPECT_EQ(r.code, 0) << r.err;
   return out;
 }
@@ -136,9 +136,8 @@ fs::path seed001_run(const fs::path& dir) {
 TEST(Plot, RunFolder) {
   const fs::path dir = raildyn::testing::scratch("plot_");
   const fs::path out = seed001_run(dir);
-  const json index = plot_and_check(out, dir, "run",
-                                    {"contact_force", "probes", "psd", "wavelet_w1", "wavelet_w2", "wavelet_w3",
-                                     "wavelet_w4"});
+  const json index = plot_and_check(
+      out, dir, "run", {"contact_force", "probes", "psd", "wavelet_w1", "wavelet_w2", "wavelet_w3", "wavelet_w4"});
   const json summary = json::parse(read_text(out / "summary.json"));
   // The contact-force figure marks P_max and the static load of each wheel:
   // the maxima of the F_<w>_N columns (every step written) equal summary.json.
@@ -174,10 +173,10 @@ TEST(Plot, RunFolder) {
 TEST(Plot, ReceptanceFolderWithDecayRate) {
   const fs::path dir = raildyn::testing::scratch("plot_");
   const fs::path out = dir / "rec";
-  const Result r = raildyn({"receptance", kExamples + "seed002_track_receptance.toml", "-o", out.string(), "-q",
-                            "--threads", "1", "--set", "receptance.count=60", "--set", "receptance.f_max=\"2 kHz\"",
-                            "--set", "receptance.decay_rate=true"},
-                           dir);
+  const Result r = raildyn(
+      {"receptance", kExamples + "seed002_track_receptance.toml", "-o", out.string(), "-q", "--threads", "1", "--set",
+       "receptance.count=60", "--set", "receptance.f_max=\"2 kHz\"", "--set", "receptance.decay_rate=true"},
+      dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const json index = plot_and_check(out, dir, "receptance", {"receptance", "accelerance", "decay_rate"});
   const json* rf = figure(index, "receptance.png");
@@ -293,8 +292,8 @@ TEST(Plot, RefusesToReplaceAForeignFiguresFolder) {
     GTEST_SKIP() << "python3 with matplotlib and numpy not available";
   const fs::path dir = raildyn::testing::scratch("plot_");
   const fs::path out = dir / "out";
-  const std::vector<std::string> run = {"run", kExamples + "flagship_diff_dip.toml", "-o", out.string(), "-q",
-                                        "--set", "solver.distance=0.05 m"};
+  const std::vector<std::string> run = {
+      "run", kExamples + "flagship_diff_dip.toml", "-o", out.string(), "-q", "--set", "solver.distance=0.05 m"};
   ASSERT_EQ(raildyn(run, dir).code, 0);
   ASSERT_EQ(raildyn({"plot", out.string(), "--dpi", "50", "-q"}, dir).code, 0);
   EXPECT_NE(read_text(out / "figures/.raildyn-output").find("\nindex.json\n"), std::string::npos);

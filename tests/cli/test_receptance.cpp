@@ -161,9 +161,8 @@ TEST(Receptance, SeedExampleResonancesAreStable) {
   const fs::path dir = scratch();
   const json s = run_ok(kExample, dir, "out");
   ASSERT_FALSE(s.is_null());
-  const std::map<std::string, std::vector<double>> expected{{"sleeper", {107.3, 306.9, 1138.7}},
-                                                             {"midspan", {106.6, 307.0, 945.5}},
-                                                             {"sleeper_to_midspan", {108.7, 316.1}}};
+  const std::map<std::string, std::vector<double>> expected{
+      {"sleeper", {107.3, 306.9, 1138.7}}, {"midspan", {106.6, 307.0, 945.5}}, {"sleeper_to_midspan", {108.7, 316.1}}};
   for (const auto& [name, fe] : expected) {
     const auto got = peak_frequencies(s, name);
     ASSERT_EQ(got.size(), fe.size()) << name;
@@ -220,8 +219,10 @@ TEST(Receptance, MobilityAndAccelerancesAreExactMultiplesOfTheReceptance) {
 
 TEST(Receptance, LinearGridFromZeroStartsAtTheStaticDeflection) {
   const fs::path dir = scratch();
-  const std::vector<std::string> sets{"--set", "receptance.spacing=linear", "--set", "receptance.f_min=0",
-                                      "--set", "receptance.f_max=100",      "--set", "receptance.count=11",
+  const std::vector<std::string> sets{"--set", "receptance.spacing=linear",
+                                      "--set", "receptance.f_min=0",
+                                      "--set", "receptance.f_max=100",
+                                      "--set", "receptance.count=11",
                                       "--set", kAll};
   ASSERT_FALSE(run_ok(kExample, dir, "out", sets).is_null());
   const Csv r = read_csv(dir / "out" / "receptance.csv"), m = read_csv(dir / "out" / "mobility.csv");
@@ -307,15 +308,15 @@ TEST(Receptance, VehicleSectionsAreIgnoredWithANoteAndRunIgnoresReceptance) {
   EXPECT_TRUE(s["input"].contains("receptance"));
   EXPECT_EQ(read_csv(dir / "out" / "receptance.csv").rows, 50u);
 
-  const Result run = raildyn({"run", both.string(), "-o", (dir / "run").string(), "-q", "--set", "solver.distance=0.1 m"}, dir);
+  const Result run =
+      raildyn({"run", both.string(), "-o", (dir / "run").string(), "-q", "--set", "solver.distance=0.1 m"}, dir);
   ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_NE(run.err.find("raildyn: note: [receptance] is used by `raildyn receptance` only"), std::string::npos)
       << run.err;
 
   // ... but `run` still checks it.
-  const Result bad = raildyn({"run", both.string(), "-o", (dir / "bad").string(), "-q", "--set",
-                              "receptance.excitation=[\"nowhere\"]"},
-                             dir);
+  const Result bad = raildyn(
+      {"run", both.string(), "-o", (dir / "bad").string(), "-q", "--set", "receptance.excitation=[\"nowhere\"]"}, dir);
   EXPECT_EQ(bad.code, 2) << bad.err;
   EXPECT_NE(bad.err.find("unknown value 'nowhere' (valid: dip)"), std::string::npos) << bad.err;
 }
@@ -336,8 +337,7 @@ TEST(Receptance, BadInputExitsWith2NamingFileAndLine) {
       {"f_min = \"10 Hz\"", "f_min = \"5 kHz\"", "receptance.f_min = \"5 kHz\": must be below f_max = 3000 Hz"},
       {"count = 400", "count = 0", "receptance.count = 0: must be an integer in [2, 1000000]"},
       {"count = 400", "count = 1", "receptance.count = 1: must be an integer in [2, 1000000]"},
-      {"at = \"midspan 50\"", "x = \"65.5 m\"",
-       "receptance.point.1.x = \"65.5 m\": must lie on the rail [0, 65] m"},
+      {"at = \"midspan 50\"", "x = \"65.5 m\"", "receptance.point.1.x = \"65.5 m\": must lie on the rail [0, 65] m"},
       {"at = \"midspan 50\"", "x = -1", "receptance.point.1.x = -1: must lie on the rail [0, 65] m"},
       {"at = \"midspan 50\"", "at = \"sleeper 101\"", "sleeper 101 does not exist: the track has 100 sleepers"},
       {"at = \"midspan 50\"", "at = \"midspan 100\"", "midspan 100 does not exist"},
@@ -394,8 +394,7 @@ TEST(Receptance, ExistingOutputFolderNeedsForceAndBadThreadsAreRejected) {
   EXPECT_EQ(t.code, 2) << t.err;
   EXPECT_FALSE(fs::exists(dir / "t"));
   // A folder not written by raildyn (no .raildyn-output marker) needs the loud flag (docs/errors.md "--force").
-  const Result f =
-      raildyn({"receptance", kExample, "-o", (dir / "out").string(), "--force-delete-foreign", "-q"}, dir);
+  const Result f = raildyn({"receptance", kExample, "-o", (dir / "out").string(), "--force-delete-foreign", "-q"}, dir);
   EXPECT_EQ(f.code, 0) << f.err;
   EXPECT_TRUE(fs::exists(dir / "out" / "receptance.csv"));
 }
@@ -438,10 +437,19 @@ TEST(Receptance, DecayRateCsvFiniteAndInfiniteTrack) {
 // track gives the frequency-domain decay rate to within Newmark's period error.
 TEST(Receptance, DecayRateRovingHammerMatchesFiniteTrack) {
   const fs::path dir = scratch();
-  const std::vector<std::string> common{
-      "--set", "track.bays=56", "--set", "receptance.f_max=\"1 kHz\"", "--set", "receptance.decay_rate=true",
-      "--set", "receptance.decay_f_min=\"200 Hz\"", "--set", "receptance.decay_f_max=\"800 Hz\"",
-      "--set", "receptance.decay_positions=[\"0 m\", \"0.325 m\", \"0.65 m\", \"1.3 m\", \"2.6 m\", \"3.9 m\", \"5.2 m\", \"7.8 m\"]"};
+  const std::vector<std::string> common{"--set",
+                                        "track.bays=56",
+                                        "--set",
+                                        "receptance.f_max=\"1 kHz\"",
+                                        "--set",
+                                        "receptance.decay_rate=true",
+                                        "--set",
+                                        "receptance.decay_f_min=\"200 Hz\"",
+                                        "--set",
+                                        "receptance.decay_f_max=\"800 Hz\"",
+                                        "--set",
+                                        "receptance.decay_positions=[\"0 m\", \"0.325 m\", \"0.65 m\", \"1.3 m\", "
+                                        "\"2.6 m\", \"3.9 m\", \"5.2 m\", \"7.8 m\"]"};
   auto with = [&](std::vector<std::string> extra) {
     extra.insert(extra.begin(), common.begin(), common.end());
     return extra;
@@ -461,15 +469,15 @@ TEST(Receptance, DecayRateRovingHammerMatchesFiniteTrack) {
     EXPECT_NEAR(db, da, 0.01 * da) << "band " << a.col.at("f_nominal_Hz")[k] << " Hz";  // 0.5 % measured
   }
   // The hammer keys belong to the roving test only, and the step must resolve the top band.
-  const Result r1 = raildyn({"receptance", kExample, "-o", (dir / "bad1").string(), "--set", "receptance.decay_rate=true",
-                             "--set", "receptance.decay_hammer_duration=\"0.1 s\""},
+  const Result r1 = raildyn({"receptance", kExample, "-o", (dir / "bad1").string(), "--set",
+                             "receptance.decay_rate=true", "--set", "receptance.decay_hammer_duration=\"0.1 s\""},
                             dir);
   EXPECT_EQ(r1.code, 2);
   EXPECT_NE(r1.err.find("is used only with receptance.decay_track = \"roving\""), std::string::npos) << r1.err;
-  const Result r2 = raildyn(
-      {"receptance", kExample, "-o", (dir / "bad2").string(), "--set", "receptance.decay_rate=true", "--set",
-       "receptance.decay_track=\"roving\"", "--set", "receptance.decay_hammer_time_step=\"1 ms\""},
-      dir);
+  const Result r2 =
+      raildyn({"receptance", kExample, "-o", (dir / "bad2").string(), "--set", "receptance.decay_rate=true", "--set",
+               "receptance.decay_track=\"roving\"", "--set", "receptance.decay_hammer_time_step=\"1 ms\""},
+              dir);
   EXPECT_EQ(r2.code, 2);
   EXPECT_NE(r2.err.find("receptance.decay_hammer_time_step = \"1 ms\": must resolve the top band"), std::string::npos)
       << r2.err;
@@ -487,8 +495,10 @@ TEST(Receptance, DecayRateBadInputExitsWith2) {
       {"count = 400\ndecay_rate = true\ndecay_at = \"midspan 60\"",
        "receptance.decay_at = \"midspan 60\": the decay positions reach 42.9 m from the excitation at x = 39 m, "
        "beyond the rail end at 65 m: use a mid-span K ≤ 33 or a longer track"},
-      {"count = 400\ndecay_f_min = \"200 Hz\"", "receptance.decay_f_min = \"200 Hz\": is used only with receptance.decay_rate = true"},
-      {"count = 400\ndecay_rate = true\ndecay_track = \"semi-infinite\"", "receptance.decay_track = \"semi-infinite\": unknown value"},
+      {"count = 400\ndecay_f_min = \"200 Hz\"",
+       "receptance.decay_f_min = \"200 Hz\": is used only with receptance.decay_rate = true"},
+      {"count = 400\ndecay_rate = true\ndecay_track = \"semi-infinite\"",
+       "receptance.decay_track = \"semi-infinite\": unknown value"},
       {"count = 400\ndecay_rate = true\ndecay_f_max = \"4 kHz\"", "must not exceed receptance.f_max = 3000 Hz"},
       {"count = 400\ndecay_rate = true\ndecay_positions = [\"0 m\", \"2 m\", \"1 m\"]", "the distances must increase"},
   };
@@ -538,10 +548,10 @@ TEST(ReceptanceCli, InfiniteRailMatchesTheLibraryAndTheLongFiniteTrack) {
     EXPECT_LT(std::abs(ai - bi), tol * std::abs(ai)) << f[k];
   }
   // 0 Hz is not available on the infinite track.
-  const Result r = raildyn({"receptance", kExample, "-o", (dir / "zero").string(), "--set",
-                            "receptance.rail=\"infinite\"", "--set", "receptance.spacing=\"linear\"", "--set",
-                            "receptance.f_min=0"},
-                           dir);
+  const Result r =
+      raildyn({"receptance", kExample, "-o", (dir / "zero").string(), "--set", "receptance.rail=\"infinite\"", "--set",
+               "receptance.spacing=\"linear\"", "--set", "receptance.f_min=0"},
+              dir);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("receptance.rail"), std::string::npos) << r.err;
 }

@@ -107,7 +107,8 @@ TEST(ReceptanceTrackB, WritesTheSupportStiffnessOfTheClosedForms) {
 TEST(ReceptanceTrackB, SupportStiffnessIsOffByDefaultAndMustBeABoolean) {
   const fs::path dir = raildyn::testing::scratch("receptance_b_");
   Result r = raildyn::testing::run_cli(
-      {"receptance", kExampleB, "-o", (dir / "out").string(), "-q", "--set", "receptance.support_stiffness=false"}, dir);
+      {"receptance", kExampleB, "-o", (dir / "out").string(), "-q", "--set", "receptance.support_stiffness=false"},
+      dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out" / "support_stiffness.csv"));
   EXPECT_FALSE(json::parse(read_text(dir / "out" / "summary.json")).contains("support_stiffness"));
@@ -140,11 +141,11 @@ TEST(FrfPeakKinds, EachReferencePeakClaimsTheNearestFinitePeakWithinTheWindow) {
 
 TEST(ReceptanceTrackB, FinitePeaksWithoutAnInfiniteTrackCounterpartAreStandingWaves) {
   const fs::path dir = raildyn::testing::scratch("rb_kind_");
-  const Result fin = raildyn::testing::run_cli({"receptance", kExampleB, "-o", (dir / "fin").string(), "--threads", "2"}, dir);
+  const Result fin =
+      raildyn::testing::run_cli({"receptance", kExampleB, "-o", (dir / "fin").string(), "--threads", "2"}, dir);
   ASSERT_EQ(fin.code, 0) << fin.err;
-  const Result inf = raildyn::testing::run_cli({"receptance", kExampleB, "-o", (dir / "inf").string(), "-q",
-                                                "--set", "receptance.rail=infinite", "--set",
-                                                "receptance.peak_prominence=0.1"},
+  const Result inf = raildyn::testing::run_cli({"receptance", kExampleB, "-o", (dir / "inf").string(), "-q", "--set",
+                                                "receptance.rail=infinite", "--set", "receptance.peak_prominence=0.1"},
                                                dir);
   ASSERT_EQ(inf.code, 0) << inf.err;
   const json f = json::parse(read_text(dir / "fin" / "summary.json"));

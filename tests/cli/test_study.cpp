@@ -51,7 +51,8 @@ Result raildyn(const std::vector<std::string>& args, const fs::path& dir) {
 std::string study_head(const std::string& extra = "") {
   return "[study]\n"
          "title = \"test\"\n"
-         "base = \"" + kSeed + "\"\n" + extra +
+         "base = \"" +
+         kSeed + "\"\n" + extra +
          "\n[study.set]\n"
          "vehicle.position = \"45.2 m\"   # the dip starts at 45.48 m\n"
          "solver.distance = \"0.5 m\"\n"
@@ -141,11 +142,10 @@ TEST(Study, BadFactorsAreRejectedWithTheirLine) {
   const fs::path dir = scratch();
   for (const std::string bad : {"-1", "0", "\"1/0\"", "\"abc\"", "true"}) {
     SCOPED_TRACE(bad);
-    const std::string text = study_head() + "\n[[study.scale]]\nkey = \"track.pad.stiffness\"\nfactors = [3,\n  " +
-                             bad + "]\n";
+    const std::string text =
+        study_head() + "\n[[study.scale]]\nkey = \"track.pad.stiffness\"\nfactors = [3,\n  " + bad + "]\n";
     const std::string err = input_error(dir, text);
-    EXPECT_TRUE(contains(err, "study.toml:" + std::to_string(line_of(text, "  " + bad)) +
-                                  ": study.scale.0.factors = "))
+    EXPECT_TRUE(contains(err, "study.toml:" + std::to_string(line_of(text, "  " + bad)) + ": study.scale.0.factors = "))
         << err;
   }
   const std::string text = study_head() + "\n[[study.scale]]\nkey = \"track.pad.stiffness\"\nfactors = [3, 3.0]\n";
@@ -296,23 +296,26 @@ TEST(Study, ScaleOfAUnitStringGivesTheSIValue) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
 
   // A default value (not in the file) is scaled in SI; an integer stays one.
-  const json g = run_study(dir, study_head("write_timeseries = false\n") +
-                                    "\n[[study.scale]]\nkey = \"postprocess.psd_overlap\"\nfactors = [1.2]\n"
-                                    "\n[[study.scale]]\nkey = \"postprocess.lowpass_order\"\nfactors = [2]\n",
+  const json g = run_study(dir,
+                           study_head("write_timeseries = false\n") +
+                               "\n[[study.scale]]\nkey = \"postprocess.psd_overlap\"\nfactors = [1.2]\n"
+                               "\n[[study.scale]]\nkey = \"postprocess.lowpass_order\"\nfactors = [2]\n",
                            "out2");
   ASSERT_FALSE(g.is_null());
   EXPECT_DOUBLE_EQ(g["cases"][1]["variation"]["postprocess.psd_overlap"]["value"].get<double>(), 0.6);
   EXPECT_EQ(g["variations"][0]["column"], "postprocess.psd_overlap_SI");
   EXPECT_EQ(g["cases"][2]["variation"]["postprocess.lowpass_order"]["value"], 8);
   EXPECT_EQ(g["variations"][1]["column"], "postprocess.lowpass_order");
-  const std::string third = study_head() + "\n[[study.scale]]\nkey = \"postprocess.lowpass_order\"\nfactors = [\"1/3\"]\n";
-  EXPECT_TRUE(contains(input_error(dir, third), "postprocess.lowpass_order = 4 is an integer, 4 x 1/3 = 1.3333333333333333 is not"));
+  const std::string third =
+      study_head() + "\n[[study.scale]]\nkey = \"postprocess.lowpass_order\"\nfactors = [\"1/3\"]\n";
+  EXPECT_TRUE(contains(input_error(dir, third),
+                       "postprocess.lowpass_order = 4 is an integer, 4 x 1/3 = 1.3333333333333333 is not"));
 }
 
 TEST(Study, TablesAreByteIdenticalForOneAndTwoThreads) {
   const fs::path dir = scratch();
-  const std::string text = study_head() + kPadScale +
-                           "\n[[study.sweep]]\nkey = \"vehicle.speed\"\nvalues = [\"60 km/h\", \"140 km/h\"]\n";
+  const std::string text =
+      study_head() + kPadScale + "\n[[study.sweep]]\nkey = \"vehicle.speed\"\nvalues = [\"60 km/h\", \"140 km/h\"]\n";
   run_study(dir, text, "t1", {"--threads", "1"});
   run_study(dir, text, "t2", {"--threads", "2"});
   for (const char* f : {"study.csv", "study.json", "cases/003/timeseries.csv"}) {
@@ -325,16 +328,17 @@ TEST(Study, TablesAreByteIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(doc["counts"]["cases"], 5);
   EXPECT_EQ(doc["counts"]["ok"], 5);
   EXPECT_FALSE(contains(read_text(dir / "t2" / "study.json"), "wall"));
-  for (int i = 0; i < 5; ++i) EXPECT_TRUE(fs::is_regular_file(dir / "t2" / "cases" / fmt::format("{:03}", i) / "summary.json"));
+  for (int i = 0; i < 5; ++i)
+    EXPECT_TRUE(fs::is_regular_file(dir / "t2" / "cases" / fmt::format("{:03}", i) / "summary.json"));
 }
 
 TEST(Study, CaseFolderIsWhatRaildynRunWrites) {
   const fs::path dir = scratch();
   run_study(dir, study_head() + kPadScale);
-  const Result r = raildyn({"run", kSeed, "-o", (dir / "run").string(), "-q", "--set", "vehicle.position=45.2 m",
-                            "--set", "solver.distance=0.5 m", "--set", "postprocess.skip=0.1 m", "--set",
-                            "track.pad.stiffness=3.6e8"},
-                           dir);
+  const Result r =
+      raildyn({"run", kSeed, "-o", (dir / "run").string(), "-q", "--set", "vehicle.position=45.2 m", "--set",
+               "solver.distance=0.5 m", "--set", "postprocess.skip=0.1 m", "--set", "track.pad.stiffness=3.6e8"},
+              dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(read_text(dir / "run" / "timeseries.csv") == read_text(dir / "out" / "cases" / "002" / "timeseries.csv"));
   json a = read_json(dir / "run" / "summary.json"), b = read_json(dir / "out" / "cases" / "002" / "summary.json");
@@ -396,8 +400,8 @@ TEST(Study, ErrorInsideATableValueOfAFixedOverrideNamesItsLineAndKey) {
                            "start = \"45.48 m\"}]\n" +
                            kPadScale;
   const std::string err = input_error(dir, text);
-  EXPECT_TRUE(contains(err, "study.toml:" + std::to_string(line_of(text, "depht")) +
-                                ": [study.set] irregularity.0.depht: unknown key"))
+  EXPECT_TRUE(contains(
+      err, "study.toml:" + std::to_string(line_of(text, "depht")) + ": [study.set] irregularity.0.depht: unknown key"))
       << err;
   EXPECT_FALSE(contains(err, kSeed + ":1:")) << err;
 }
@@ -411,16 +415,16 @@ TEST(Study, WarningsOfACaseReachTheTablesAndStderr) {
   write_text(dir / "study.toml", text);
   const Result r = raildyn({"study", (dir / "study.toml").string(), "-o", (dir / "out").string(), "-q"}, dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(contains(r.err, "raildyn: warning: case 1 (solver.time_step = 5e-4 s): solver.time_step = 0.0005 s: "
-                              "the wheels cross irregularity.0 (cosine_dip, length 40 mm) in 2.88 steps"))
+  EXPECT_TRUE(contains(r.err,
+                       "raildyn: warning: case 1 (solver.time_step = 5e-4 s): solver.time_step = 0.0005 s: "
+                       "the wheels cross irregularity.0 (cosine_dip, length 40 mm) in 2.88 steps"))
       << r.err;
   EXPECT_FALSE(contains(r.err, "case 0 (base)")) << r.err;
   const json doc = read_json(dir / "out" / "study.json");
   ASSERT_EQ(doc["cases"].size(), 2u);
   EXPECT_EQ(doc["cases"][0]["warnings"].size(), 0u);
   ASSERT_EQ(doc["cases"][1]["warnings"].size(), 1u);
-  EXPECT_EQ(doc["cases"][1]["warnings"],
-            read_json(dir / "out" / "cases" / "001" / "summary.json")["warnings"]);
+  EXPECT_EQ(doc["cases"][1]["warnings"], read_json(dir / "out" / "cases" / "001" / "summary.json")["warnings"]);
   const std::string csv = read_text(dir / "out" / "study.csv");
   EXPECT_TRUE(contains(csv.substr(0, csv.find('\n')), ",dofs,warnings")) << csv;
   std::istringstream rows(csv);
@@ -480,10 +484,9 @@ TEST(Seed001Study, ImpactForceGrowsNearlyLinearlyWithDefectDepth) {
   // Paper Fig. 3b: P_max almost linear in the depth. Here the dynamic
   // increment P_max - P_sta per mm of depth stays within a stated band.
   const fs::path dir = scratch();
-  const json doc =
-      run_study(dir, study_head("write_timeseries = false\n") +
-                         "\n[[study.sweep]]\nkey = \"irregularity.0.depth\"\n"
-                         "values = [\"0.05 mm\", \"0.15 mm\", \"0.2 mm\"]\n");
+  const json doc = run_study(dir, study_head("write_timeseries = false\n") +
+                                      "\n[[study.sweep]]\nkey = \"irregularity.0.depth\"\n"
+                                      "values = [\"0.05 mm\", \"0.15 mm\", \"0.2 mm\"]\n");
   ASSERT_EQ(doc["cases"].size(), 4u);
   std::vector<std::pair<double, double>> points;  // depth [m], increment [N]
   for (const json& c : doc["cases"])
@@ -504,12 +507,14 @@ TEST(Seed001Study, ImpactForceGrowsNearlyLinearlyWithSpeed) {
   // 0.92, 1.11, 1.16, 1.06, 0.91 at 50, 150, 200, 250, 300 km/h (P_max 140.1 …
   // 227.5 kN): asserted within ±20 %, and P_max rising with the speed.
   const fs::path dir = scratch();
-  const json doc = run_study(dir, study_head("write_timeseries = false\n") + "solver.time_step = \"2e-5 s\"\n" +
-                                      "\n[[study.sweep]]\nkey = \"vehicle.speed\"\n"
-                                      "values = [\"50 km/h\", \"150 km/h\", \"200 km/h\", \"250 km/h\", \"300 km/h\"]\n");
+  const json doc =
+      run_study(dir, study_head("write_timeseries = false\n") + "solver.time_step = \"2e-5 s\"\n" +
+                         "\n[[study.sweep]]\nkey = \"vehicle.speed\"\n"
+                         "values = [\"50 km/h\", \"150 km/h\", \"200 km/h\", \"250 km/h\", \"300 km/h\"]\n");
   ASSERT_EQ(doc["cases"].size(), 6u);
   std::vector<std::pair<double, double>> points;  // speed [m/s], P_max [N]
-  for (const json& c : doc["cases"]) points.emplace_back(c["variation"]["vehicle.speed"]["value"].get<double>(), p_max(c));
+  for (const json& c : doc["cases"])
+    points.emplace_back(c["variation"]["vehicle.speed"]["value"].get<double>(), p_max(c));
   std::sort(points.begin(), points.end());
   const double sta = p_sta(doc["cases"][0]);
   const double ref = (p_max(doc["cases"][0]) - sta) / (100 / 3.6);
@@ -529,10 +534,10 @@ TEST(Seed002Study, WheelFlatImpactHasALocalMaximumNear35KmPerHour) {
   // shallow maximum at 35 km/h (the force rises again above 50 km/h). One
   // revolution (the first impact at x = 21.08 m) is enough here.
   const fs::path dir = scratch();
-  const std::string study = "[study]\ntitle = \"wheel flat\"\nbase = \"" +
-                            (kExamples / "seed002_wheelflat.toml").string() +
-                            "\"\nwrite_timeseries = false\n[study.set]\nsolver.distance = \"1.5 m\"\n"
-                            "[[study.sweep]]\nkey = \"vehicle.speed\"\nvalues = [\"30 km/h\", \"35 km/h\", \"45 km/h\"]\n";
+  const std::string study =
+      "[study]\ntitle = \"wheel flat\"\nbase = \"" + (kExamples / "seed002_wheelflat.toml").string() +
+      "\"\nwrite_timeseries = false\n[study.set]\nsolver.distance = \"1.5 m\"\n"
+      "[[study.sweep]]\nkey = \"vehicle.speed\"\nvalues = [\"30 km/h\", \"35 km/h\", \"45 km/h\"]\n";
   const json doc = run_study(dir, study);
   ASSERT_EQ(doc["cases"].size(), 4u);
   const double p40 = p_max(doc["cases"][0]), p30 = p_max(doc["cases"][1]), p35 = p_max(doc["cases"][2]),

@@ -35,8 +35,9 @@ struct MpiRun {
 
 /// `mpirun --oversubscribe -np N raildyn args...` (as root with --allow-run-as-root).
 MpiRun mpirun(int ranks, const std::vector<std::string>& args, const fs::path& dir) {
-  std::string cmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
-                    "mpirun --oversubscribe";
+  std::string cmd =
+      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
+      "mpirun --oversubscribe";
   if (::geteuid() == 0) cmd += " --allow-run-as-root";
   cmd += " -np " + std::to_string(ranks) + " " + shell_quote(RAILDYN_CLI);
   for (const auto& a : args) cmd += ' ' + shell_quote(a);
@@ -57,7 +58,9 @@ bool have_mpirun() { return std::system("command -v mpirun >/dev/null 2>&1") == 
 std::string study_text() {
   return "[study]\n"
          "title = \"mpi\"\n"
-         "base = \"" + kSeed + "\"\n"
+         "base = \"" +
+         kSeed +
+         "\"\n"
          "[study.set]\n"
          "vehicle.position = \"45.2 m\"\n"
          "solver.distance = \"0.5 m\"\n"
@@ -100,8 +103,7 @@ TEST_F(StudyMpi, TwoRanksByteIdenticalToOneThread) {
   ASSERT_EQ(doc["cases"].size(), 5u);
   for (std::size_t i = 0; i < 5; ++i) {
     const fs::path c = fs::path("cases") / ("00" + std::to_string(i));
-    EXPECT_EQ(read_text(dir_ / "threads" / c / "timeseries.csv"), read_text(dir_ / "mpi" / c / "timeseries.csv"))
-        << c;
+    EXPECT_EQ(read_text(dir_ / "threads" / c / "timeseries.csv"), read_text(dir_ / "mpi" / c / "timeseries.csv")) << c;
     const json s = json::parse(read_text(dir_ / "mpi" / c / "summary.json"));
     EXPECT_EQ(s["study"]["mpi_rank"].get<int>(), static_cast<int>(i % 2)) << c << ": round-robin over 2 ranks";
     EXPECT_EQ(s["study"]["mpi_ranks"].get<int>(), 2);

@@ -46,7 +46,8 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 /// A study of `levels` + 1 short cases of the flagship (the base, then a sweep of the pad stiffness).
 std::string short_study(int levels, const std::string& distance = "0.3 m") {
   std::string values;
-  for (int k = 0; k < levels; ++k) values += (k ? ", " : "") + std::string("\"") + std::to_string(100 + 20 * k) + " MN/m\"";
+  for (int k = 0; k < levels; ++k)
+    values += (k ? ", " : "") + std::string("\"") + std::to_string(100 + 20 * k) + " MN/m\"";
   return "[study]\nbase = \"" + kFlagship + "\"\nwrite_timeseries = false\n[study.set]\nsolver.distance = \"" +
          distance + "\"\n[[study.sweep]]\nkey = \"track.pad.stiffness\"\nvalues = [" + values + "]\n";
 }

@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <initializer_list>
+#include <iomanip>
 #include <iostream>
 #include <limits>
 #include <numbers>

@@ -29,9 +29,7 @@ std::string error_of(const std::string& text) {
   return {};
 }
 
-TEST(Units, ParsesStiffnessInMegaNewtonPerMetre) {
-  expect_quantity("120 MN/m", 120e6, dim::stiffness);
-}
+TEST(Units, ParsesStiffnessInMegaNewtonPerMetre) { expect_quantity("120 MN/m", 120e6, dim::stiffness); }
 
 TEST(Units, ParsesDampingInKiloNewtonSecondPerMetre) {
   expect_quantity("25 kN s/m", 25e3, dim::damping);
@@ -58,9 +56,7 @@ TEST(Units, ParsesTimeWithExponentNumber) {
   expect_quantity("4 ms", 4e-3, dim::time);
 }
 
-TEST(Units, ParsesBendingStiffness) {
-  expect_quantity("6.4 MN m^2", 6.4e6, dim::bending_stiffness);
-}
+TEST(Units, ParsesBendingStiffness) { expect_quantity("6.4 MN m^2", 6.4e6, dim::bending_stiffness); }
 
 TEST(Units, ParsesHertzCoefficientWithFractionalExponent) {
   expect_quantity("9.3e10 N/m^1.5", 9.3e10, dim::hertz_coefficient);
@@ -72,9 +68,7 @@ TEST(Units, ParsesRotaryInertiaAndMassPerLength) {
   expect_quantity("60 kg/m", 60.0, dim::mass_per_length);
 }
 
-TEST(Units, ParsesPressureInGigaPascal) {
-  expect_quantity("210 GPa", 210e9, dim::pressure);
-}
+TEST(Units, ParsesPressureInGigaPascal) { expect_quantity("210 GPa", 210e9, dim::pressure); }
 
 TEST(Units, ParsesMassInKilogramsAndTonnes) {
   expect_quantity("1135 kg", 1135.0, dim::mass);
@@ -176,9 +170,7 @@ TEST(Units, RejectsMalformedAndNonFiniteNumbers) {
   EXPECT_NE(error_of("1e999 m").find("out of range"), std::string::npos);
 }
 
-TEST(Units, ErrorIsARuntimeError) {
-  EXPECT_THROW(parse_quantity("12 apples"), std::runtime_error);
-}
+TEST(Units, ErrorIsARuntimeError) { EXPECT_THROW(parse_quantity("12 apples"), std::runtime_error); }
 
 TEST(Units, DimensionEqualityUsesTolerance) {
   EXPECT_EQ((Dimension{1, -0.5 + 1e-12, -2}), dim::hertz_coefficient);

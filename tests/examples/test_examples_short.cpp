@@ -54,8 +54,7 @@ bool has_table(const std::string& text, const std::string& table) {
 /// The value of `distance = "X m"` in [solver] (the first such line), in metres; NaN if none.
 double distance_of(const std::string& text) {
   std::smatch m;
-  if (std::regex_search(text, m, std::regex("(^|\n)distance *= *\"([0-9.eE+-]+) *m\"")))
-    return std::stod(m[2].str());
+  if (std::regex_search(text, m, std::regex("(^|\n)distance *= *\"([0-9.eE+-]+) *m\""))) return std::stod(m[2].str());
   return std::nan("");
 }
 
@@ -120,9 +119,8 @@ TEST_P(ShortExample, RunsShortenedWithSaneResults) {
     std::smatch m;
     ASSERT_TRUE(std::regex_search(text, m, std::regex("(^|\n)base *= *\"([^\"]+)\""))) << "no study.base";
     const std::string base = read_text(kExamples / m[2].str());
-    const auto r = run_cli(with_sets({"study", example, "-o", (dir / "study").string(), "-q", "--threads", "2"},
-                                     shortening(base)),
-                           dir);
+    const auto r = run_cli(
+        with_sets({"study", example, "-o", (dir / "study").string(), "-q", "--threads", "2"}, shortening(base)), dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const json st = summary_of(dir / "study", "study.json");
     ASSERT_TRUE(st.contains("cases") && !st["cases"].empty());
@@ -139,9 +137,8 @@ TEST_P(ShortExample, RunsShortenedWithSaneResults) {
     }
     if (has_table(text, "freq")) {
       ++commands;
-      const auto r = run_cli({"freq", example, "-o", (dir / "freq").string(), "-q", "--threads", "2", "--set",
-                              "freq.count=24"},
-                             dir);
+      const auto r = run_cli(
+          {"freq", example, "-o", (dir / "freq").string(), "-q", "--threads", "2", "--set", "freq.count=24"}, dir);
       ASSERT_EQ(r.code, 0) << r.err;
       const json s = summary_of(dir / "freq");
       ASSERT_TRUE(s.contains("wheels") && !s["wheels"].empty()) << s.dump();

@@ -71,7 +71,8 @@ TEST(ContactFilter, CosineDipIntegralIsExact) {
   EXPECT_NEAR(f.depth(30.02), 0.5e-4, 1e-18);
   // Wavelength L component: the dip's centre filtered by b: A/2 + (A/2) sinc(πb/L).
   const MovingAverage g(dip, 0.01);
-  EXPECT_NEAR(g.depth(30.02), 0.5e-4 * (1 + moving_average_gain(0.04, 0.01)), 1e-15);  // round-off of the primitive at x = 30 m
+  EXPECT_NEAR(g.depth(30.02), 0.5e-4 * (1 + moving_average_gain(0.04, 0.01)),
+              1e-15);  // round-off of the primitive at x = 30 m
 }
 
 TEST(ContactFilter, RoughnessComponentsAreScaledBySinc) {

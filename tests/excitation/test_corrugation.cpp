@@ -56,8 +56,7 @@ TEST(Corrugation, TaperRampsTheAmplitude) {
   EXPECT_NEAR(c.depth(5.37), a * std::sin(2 * kPi * 0.37 / lambda), 1e-18);
   EXPECT_EQ(c.depth(5.0), 0.0);
   EXPECT_NEAR(c.depth(6.0), 0.0, 1e-20);
-  EXPECT_NEAR(c.depth(6.0 - 0.01), 0.5 * (1 - std::cos(kPi * 0.01 / T)) * a * std::sin(2 * kPi * 0.99 / lambda),
-              1e-18);
+  EXPECT_NEAR(c.depth(6.0 - 0.01), 0.5 * (1 - std::cos(kPi * 0.01 / T)) * a * std::sin(2 * kPi * 0.99 / lambda), 1e-18);
   EXPECT_THROW(Corrugation(lambda, a, 5.0, 6.0, 0.6), raildyn::InputError);
   EXPECT_THROW(Corrugation(lambda, -a, 5.0, 6.0), raildyn::InputError);
   EXPECT_THROW(Corrugation(lambda, a, 6.0, 5.0), raildyn::InputError);
@@ -78,8 +77,8 @@ TEST(Corrugation, IntegralMatchesQuadrature) {
           if (q > p) num += gauss3([&](double x) { return c.depth(x); }, p, q, 2000);
           p = std::max(p, q);
         }
-        EXPECT_NEAR(exact, num, 1e-9 * a * (x1 - x0) + 1e-16) << "T " << T << " λ " << lambda << " [" << x0 << ", "
-                                                              << x1 << "]";
+        EXPECT_NEAR(exact, num, 1e-9 * a * (x1 - x0) + 1e-16)
+            << "T " << T << " λ " << lambda << " [" << x0 << ", " << x1 << "]";
       }
     }
   }

@@ -67,8 +67,7 @@ TEST(WheelFlat, RoundedFlatIsTheCosineOfLengthAndDepth) {
   EXPECT_NEAR(f.depth(l / 2), d, 1e-18);
   EXPECT_NEAR(f.depth(l / 4), d / 2, 1e-15);
   EXPECT_NEAR(f.depth(3 * l / 4), d / 2, 1e-15);
-  for (double u : {0.013, 0.031, 0.077})
-    EXPECT_NEAR(f.depth(u), 0.5 * d * (1 - std::cos(2 * kPi * u / l)), 1e-18) << u;
+  for (double u : {0.013, 0.031, 0.077}) EXPECT_NEAR(f.depth(u), 0.5 * d * (1 - std::cos(2 * kPi * u / l)), 1e-18) << u;
   EXPECT_EQ(f.depth(0.0), 0.0);
   EXPECT_EQ(f.depth(l + 1e-9), 0.0);
   EXPECT_EQ(f.depth(0.5), 0.0);

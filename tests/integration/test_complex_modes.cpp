@@ -223,8 +223,8 @@ TEST(ComplexModes, MasslessMaxwellArmGivesTheOverdampedRealRootOfTheCubic) {
     double best = HUGE_VAL;
     for (std::size_t i = 0; i < 8; ++i) {
       const cd l = pm.lambda;
-      const cd v = ((s.m[i] * s.c[i] * l + s.m[i] * s.k2[i]) * l + s.c[i] * (s.k1[i] + s.k2[i])) * l +
-                   s.k1[i] * s.k2[i];
+      const cd v =
+          ((s.m[i] * s.c[i] * l + s.m[i] * s.k2[i]) * l + s.c[i] * (s.k1[i] + s.k2[i])) * l + s.k1[i] * s.k2[i];
       best = std::min(best, std::abs(v) / (s.k1[i] * s.k2[i]));
     }
     EXPECT_LE(best, 1e-9) << pm.lambda;
@@ -260,7 +260,8 @@ double superposition_error(const SpMat& M, const SpMat& C, const SpMat& K, const
     Eigen::VectorXcd e = Eigen::VectorXcd::Zero(K.rows());
     e(dofs[j]) = 1;
     const Eigen::VectorXcd u = lu.solve(e);
-    for (std::size_t i = 0; i < dofs.size(); ++i) direct(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = u(dofs[i]);
+    for (std::size_t i = 0; i < dofs.size(); ++i)
+      direct(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = u(dofs[i]);
   }
   const Eigen::MatrixXcd modal = modal_receptance(modes, w, dofs);
   return (modal - direct).cwiseAbs().maxCoeff() / direct.cwiseAbs().maxCoeff();

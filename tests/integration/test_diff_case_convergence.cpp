@@ -77,8 +77,9 @@ TEST(DiffCase, ContactForceIsConvergedInTheTimeStep) {
     // interpolated (theory §3.4): its kinks enter the stiff Hertz contact
     // directly. Asserted: the ratio exceeds 1.5.
     EXPECT_GT(e_coarse / e_mid, 1.5) << "wheel " << w + 1;
-    std::printf("wheel %d: dynamic rms %.1f N, rms diff (dt vs dt/2) %.2f N = %.3f %%, ratio %.2f, Pmax %.1f vs %.1f N\n",
-                w + 1, dyn, e_mid, 100 * e_mid / dyn, e_coarse / e_mid, pmax_m, pmax_f);
+    std::printf(
+        "wheel %d: dynamic rms %.1f N, rms diff (dt vs dt/2) %.2f N = %.3f %%, ratio %.2f, Pmax %.1f vs %.1f N\n",
+        w + 1, dyn, e_mid, 100 * e_mid / dyn, e_coarse / e_mid, pmax_m, pmax_f);
   }
 }
 

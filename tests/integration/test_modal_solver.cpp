@@ -133,7 +133,7 @@ TEST(ModalSolver, ResidualCorrectionKeepsTheStaticEquilibrium) {
   CaseSpec c = short_dip_case(12, false);
   c.irregularities.clear();
   c.vehicle.position = 3.9 - 0.1;  // 0.1 m off the mid-span: inside an element
-  c.vehicle.speed = 1e-6;  // at rest (speed must be > 0)
+  c.vehicle.speed = 1e-6;          // at rest (speed must be > 0)
   const CoupledModel m = assemble(c);
   const CoupledState s0 = static_equilibrium(m, 0.0);
   const double p0 = s0.force[0];
@@ -172,8 +172,8 @@ TEST(ModalSolver, ContactForceConvergesToNewmarkWithTheCutoff) {
   for (double fc : {1000.0, 2000.0, 4000.0}) {
     ModalSolver s(m, modal(2e-5, fc), modes);
     err.push_back(force_error(forces(s, m, steps), ref, ps));
-    std::printf("  vehicle B, cut-off %5.0f Hz (%d modes): max |P_modal - P_newmark| / max |P - P_static| = %.3g\n",
-                fc, static_cast<int>(s.modes().size()), err.back());
+    std::printf("  vehicle B, cut-off %5.0f Hz (%d modes): max |P_modal - P_newmark| / max |P - P_static| = %.3g\n", fc,
+                static_cast<int>(s.modes().size()), err.back());
   }
   for (std::size_t i = 1; i < err.size(); ++i) EXPECT_LT(err[i], err[i - 1]) << "cut-off step " << i;
   EXPECT_LE(err[1], 0.03);  // 2 kHz: within 3 % of the dynamic force range
@@ -271,7 +271,8 @@ coefficient = 9.3e10
 time_step = "2e-5 s"
 distance = "1 m"
 )";
-  const LoadedCase ok = load_case_text(base + "scheme = \"modal\"\nmodal_cutoff = \"5 kHz\"\nmodal_count = 50\n", "m.toml");
+  const LoadedCase ok =
+      load_case_text(base + "scheme = \"modal\"\nmodal_cutoff = \"5 kHz\"\nmodal_count = 50\n", "m.toml");
   EXPECT_EQ(ok.spec.scheme.kind, Scheme::modal);
   EXPECT_DOUBLE_EQ(ok.spec.scheme.modal_cutoff, 5000.0);
   EXPECT_EQ(ok.spec.scheme.modal_count, 50);
@@ -288,8 +289,7 @@ distance = "1 m"
   EXPECT_NE(message("scheme = \"modal\"\nmodal_cutoff = \"5 m\"\n").find("solver.modal_cutoff"), std::string::npos);
   EXPECT_NE(message("scheme = \"modal\"\nmodal_count = 0\n").find("solver.modal_count"), std::string::npos);
   EXPECT_NE(message("modal_cutoff = \"5 kHz\"\n").find("only with scheme = \"modal\""), std::string::npos);
-  EXPECT_NE(message("scheme = \"modal\"\nmodal_cutoff = \"-1 kHz\"\n").find("solver.modal_cutoff"),
-            std::string::npos);
+  EXPECT_NE(message("scheme = \"modal\"\nmodal_cutoff = \"-1 kHz\"\n").find("solver.modal_cutoff"), std::string::npos);
 }
 
 }  // namespace

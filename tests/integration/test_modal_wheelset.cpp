@@ -15,9 +15,9 @@
 #include "../support/cases.hpp"
 #include "raildyn/analysis/spectrum.hpp"
 #include "raildyn/core/error.hpp"
+#include "raildyn/io/csv.hpp"
 #include "raildyn/solver/static_equilibrium.hpp"
 #include "raildyn/track/beam_element.hpp"
-#include "raildyn/io/csv.hpp"
 
 namespace raildyn {
 namespace {
@@ -34,18 +34,20 @@ const std::string kModesFile = std::string(RAILDYN_SOURCE_DIR) + "/examples/data
 // All dimensions are ASSUMED for an X2-like trailer wheelset of 1135 kg
 // (seed 002); see the header of examples/data/wheelset_modes.csv.
 struct BeamWheelset {
-  struct Segment { double y0, y1, diameter; };
+  struct Segment {
+    double y0, y1, diameter;
+  };
   std::vector<Segment> axle{{0, 0.65, 0.165}, {0.65, 0.82, 0.195}, {0.82, 0.98, 0.165}, {0.98, 1.10, 0.130}};
   double youngs = 210e9, shear = 81e9, density = 7850, kappa = 0.9;
-  double half_mass = 1135.0 / 2;           // seed 002: Mw = 1135/2 kg
+  double half_mass = 1135.0 / 2;  // seed 002: Mw = 1135/2 kg
   double wheel_y = 0.75, wheel_mass = 290, wheel_inertia = 20;
   double disc_y = 0.35, disc_outer = 0.32, disc_inner = 0.10;  // disc mass = the rest of half_mass
 };
 
 struct BeamModes {
-  double rigid_mass = 0;             // 1/φ₀² of the rigid-body mode
-  std::vector<WheelMode> modes;      // elastic, f ≤ f_max, |φ| at the contact point
-  double next_frequency = 0;         // first mode above f_max [Hz]
+  double rigid_mass = 0;         // 1/φ₀² of the rigid-body mode
+  std::vector<WheelMode> modes;  // elastic, f ≤ f_max, |φ| at the contact point
+  double next_frequency = 0;     // first mode above f_max [Hz]
   double next_shape = 0;
 };
 
@@ -294,7 +296,8 @@ TEST(WheelReceptance, ModelDWheelsAreUncoupledAndHalfCarIsSymmetric) {
     const Eigen::MatrixXcd gc = wheel_receptance(car, om);
     ASSERT_EQ(gc.rows(), 4);
     // Reciprocity from an independent solve (no symmetrisation): Bᵀ D⁻¹ B.
-    Eigen::MatrixXcd dyn = car.stiffness.cast<cd>() - om * om * car.mass.cast<cd>() + cd(0, om) * car.damping.cast<cd>();
+    Eigen::MatrixXcd dyn =
+        car.stiffness.cast<cd>() - om * om * car.mass.cast<cd>() + cd(0, om) * car.damping.cast<cd>();
     Eigen::MatrixXcd b(car.dofs(), 4);
     for (int j = 0; j < 4; ++j) b.col(j) = car.wheels[j].contact.cast<cd>();
     const Eigen::MatrixXcd raw = b.transpose() * dyn.fullPivLu().solve(b);
@@ -391,7 +394,6 @@ TEST(ModalWheelsetOnTrack, OneVeryStiffModeIsAlmostModelA) {
   EXPECT_LT(diff, 2e-3 * peak);
   EXPECT_GT(diff, 0.0);  // it is a different model
 }
-
 
 // Seed 002 target (4): "Vehicle model A generates the highest contact forces
 // at frequencies above 1000 Hz." Checked on the flagship dip (the paper uses a

@@ -9,12 +9,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "../support/cases.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/io/case_reader.hpp"
 #include "raildyn/io/result_writer.hpp"
 #include "raildyn/simulation/case.hpp"
 #include "raildyn/simulation/window.hpp"
-#include "../support/cases.hpp"
 
 namespace raildyn {
 namespace {
@@ -154,8 +154,8 @@ TEST(MovingWindow, SmoothTrackGivesPeriodicSteadyStateAcrossShifts) {
     swing = std::max(swing, std::abs(fw.f1[k] - fw.f1[n - 1]));
   }
   std::printf("periodic steady state: max |F(t + T) - F(t)| = %.3g N, sleeper-passing swing %.3g N\n", periodic, swing);
-  EXPECT_GT(swing, 50.0);                // the parametric excitation is there …
-  EXPECT_LT(periodic, 1e-3 * swing);     // … and repeats from bay to bay
+  EXPECT_GT(swing, 50.0);             // the parametric excitation is there …
+  EXPECT_LT(periodic, 1e-3 * swing);  // … and repeats from bay to bay
   // No jump at a shift (steps k·300 → k·300 + 1): the step change there is no
   // larger than the largest step change elsewhere in the period.
   double at_shift = 0, elsewhere = 0;

@@ -32,7 +32,7 @@ TEST(Roughness, BandIndicesOfNominalWavelengths) {
   // Nominal labels (R10 series) of every ISO 3095 band, and beyond.
   for (const RoughnessBand& b : iso3095_limit_spectrum())
     EXPECT_NEAR(roughness_band_nominal_wavelength(*roughness_band_index(b.wavelength)), b.wavelength, 1e-15);
-  EXPECT_NEAR(roughness_band_nominal_wavelength(3), 0.5e-3, 1e-18);    // 10^{-0.3} mm
+  EXPECT_NEAR(roughness_band_nominal_wavelength(3), 0.5e-3, 1e-18);  // 10^{-0.3} mm
   EXPECT_NEAR(roughness_band_nominal_wavelength(-30), 1.0, 1e-15);
 }
 
@@ -44,7 +44,8 @@ TEST(Roughness, Iso3095LimitSpectrum) {
   EXPECT_DOUBLE_EQ(s.back().wavelength, 0.00315);
   EXPECT_DOUBLE_EQ(s.back().level, -11.0);
   // Contiguous one-third-octave bands, k = −26 … −5.
-  for (std::size_t i = 0; i < s.size(); ++i) EXPECT_EQ(roughness_band_index(s[i].wavelength), -26 + static_cast<int>(i));
+  for (std::size_t i = 0; i < s.size(); ++i)
+    EXPECT_EQ(roughness_band_index(s[i].wavelength), -26 + static_cast<int>(i));
   const auto levels = roughness_band_levels(s, 0, 0.00315, 0.4);
   EXPECT_EQ(levels.size(), 22u);
 }
@@ -61,7 +62,7 @@ TEST(Roughness, BandLevelsInterpolateAndSelect) {
   const auto sub = roughness_band_levels(table, 0, 0.04, 0.063);
   ASSERT_EQ(sub.size(), 3u);
   EXPECT_EQ(sub.front().first, -18);
-  EXPECT_THROW(roughness_band_levels(table, 0, 0.01, 0.1), raildyn::InputError);   // beyond the table
+  EXPECT_THROW(roughness_band_levels(table, 0, 0.01, 0.1), raildyn::InputError);            // beyond the table
   EXPECT_THROW(roughness_band_levels({{0.045, 1.0}}, 0, 0.04, 0.05), raildyn::InputError);  // not a centre
   EXPECT_THROW(roughness_band_levels({{0.1, 1.0}, {0.1, 2.0}}, 0, 0.1, 0.1), raildyn::InputError);
 }
@@ -114,7 +115,7 @@ TEST(Roughness, SameSeedSameProfileOtherSeedOtherProfile) {
     rms += a.depth(x) * a.depth(x);
   }
   rms = std::sqrt(rms / 20000);
-  EXPECT_GT(diff, rms);          // another seed: a different profile
+  EXPECT_GT(diff, rms);  // another seed: a different profile
   // Same function of x whatever the stretch tabulated: the components are
   // identical; the values differ only by the interpolation error on the other grid.
   ASSERT_EQ(a.components().size(), d.components().size());

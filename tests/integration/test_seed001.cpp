@@ -18,8 +18,8 @@ namespace {
 
 using testing::MemoryRecorder;
 
-constexpr double kSpeed = 100 / 3.6;                 // [m/s]
-constexpr double kOnset = (45.48 - 45.0) / kSpeed;   // wheel 1 reaches the dip [s]
+constexpr double kSpeed = 100 / 3.6;                // [m/s]
+constexpr double kOnset = (45.48 - 45.0) / kSpeed;  // wheel 1 reaches the dip [s]
 
 CaseSpec seed001(const std::string& dt = "1e-4 s") {
   const std::string path = std::string(RAILDYN_SOURCE_DIR) + "/examples/seed001_singular_defect.toml";

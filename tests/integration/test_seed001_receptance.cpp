@@ -94,9 +94,9 @@ TEST(Seed001Receptance, PeaksAtSixtyCentimetreSpacing) {
   // Zhai's usual 0.6 m: the pinned–pinned peak moves to 1442 Hz, 35 % above
   // the paper's 1070 Hz, so the example uses 0.7 m (SPEC §2).
   const fs::path dir = testing::scratch("seed001_");
-  const json s = receptance(dir, {"--set", "track.bays=120", "--set", "track.spacing=\"0.6 m\"", "--set",
-                                  "receptance.point.0.at=\"sleeper 60\"", "--set",
-                                  "receptance.point.1.at=\"midspan 60\""});
+  const json s =
+      receptance(dir, {"--set", "track.bays=120", "--set", "track.spacing=\"0.6 m\"", "--set",
+                       "receptance.point.0.at=\"sleeper 60\"", "--set", "receptance.point.1.at=\"midspan 60\""});
   ASSERT_FALSE(s.is_null());
   expect_peaks(s, {{"sleeper", {50.88, 154.1}}, {"midspan", {50.80, 153.7, 1441.1}}});
   EXPECT_GT(std::abs(peaks(s, "midspan").back() - 1070.0), 0.3 * 1070);
@@ -119,7 +119,8 @@ TEST(Seed001Receptance, RailOnPadModeExistsButIsNoReceptancePeak) {
   ASSERT_EQ(m.omega.size(), 3);
   const double f_rp = m.frequencies()[0];
   EXPECT_NEAR(f_rp, 328.8, 0.005 * 328.8);
-  EXPECT_EQ(modes_below(track.mass(), track.stiffness(), 300.0), modes_below(track.mass(), track.stiffness(), f_rp - 0.5));
+  EXPECT_EQ(modes_below(track.mass(), track.stiffness(), 300.0),
+            modes_below(track.mass(), track.stiffness(), f_rp - 0.5));
   const ModeParticipation p = mode_participation(track, m.shapes.col(0));
   EXPECT_LT(p.rail_sleeper_correlation, -0.5);
   EXPECT_GT(p.rail_energy, 0.5);

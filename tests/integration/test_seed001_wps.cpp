@@ -71,7 +71,8 @@ TEST(Seed001Wps, FreeVibrationShowsFourCharacteristicFrequencies) {
   // the 1059 Hz receptance peak. At 4 and 10 ms the middle two are at
   // 114/322 and 102/227 Hz: they drift (decaying, not stationary components).
   const double t0 = testing::seed001_wavelet_onset();
-  const RunSummary s = run(testing::seed001_wavelet_case(0.040, {"postprocess.wavelet_time=" + std::to_string(t0 + 7e-3)}), nullptr);
+  const RunSummary s =
+      run(testing::seed001_wavelet_case(0.040, {"postprocess.wavelet_time=" + std::to_string(t0 + 7e-3)}), nullptr);
   const auto peaks = reliable_peaks(s);
   const std::vector<double> expected{39.8, 106.7, 254.6, 1191.5};
   ASSERT_EQ(peaks.size(), expected.size());
@@ -84,9 +85,9 @@ TEST(Seed001Wps, FreeVibrationShowsFourCharacteristicFrequencies) {
 TEST(Seed001Wps, LowestCharacteristicFrequencyIsTheSleeperPassingFrequency) {
   // f1 follows v/d with the sleeper spacing d: 39.7 Hz at 0.7 m, 46.3 Hz at
   // 0.6 m (the paper's f1 = 45 Hz is within 3 % of v/0.6 m).
-  const RunSummary s = run(testing::seed001_wavelet_case(0.040, {"track.bays=120", "track.spacing=0.6",
-                                                                  "irregularity.0.start=45.58"}),
-                           nullptr);
+  const RunSummary s =
+      run(testing::seed001_wavelet_case(0.040, {"track.bays=120", "track.spacing=0.6", "irregularity.0.start=45.58"}),
+          nullptr);
   const auto peaks = reliable_peaks(s);
   ASSERT_GE(peaks.size(), 2u);
   EXPECT_NEAR(peaks[0].frequency, kSpeed / 0.6, 0.02 * kSpeed / 0.6);
@@ -127,8 +128,9 @@ TEST(Seed001Wps, PostprocessWritesTheLocalSpectrumFile) {
   std::size_t rows = 0;
   for (std::string line; std::getline(in, line);) ++rows;
   EXPECT_EQ(rows, 50u);
-  const nlohmann::ordered_json j = summary_json(s, testing::seed001_wavelet_case(0.040, {"postprocess.wavelet_count=50"}),
-                                                nlohmann::ordered_json::object(), "seed001.toml");
+  const nlohmann::ordered_json j =
+      summary_json(s, testing::seed001_wavelet_case(0.040, {"postprocess.wavelet_count=50"}),
+                   nlohmann::ordered_json::object(), "seed001.toml");
   const auto& w = j["postprocess"]["w1"]["wavelet"];
   ASSERT_EQ(w.size(), 1u);
   EXPECT_EQ(w[0]["at"], "peak");

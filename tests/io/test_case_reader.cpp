@@ -463,8 +463,8 @@ TEST(CaseReader, RejectsDipOffTheRail) {
 }
 
 TEST(CaseReader, RejectsProbeOffTheRail) {
-  const std::string text =
-      replaced(flagship(), "name = \"rail_dip\"\non = \"rail\"\nx = \"29.9 m\"", "name = \"rail_dip\"\non = \"rail\"\nx = \"70 m\"");
+  const std::string text = replaced(flagship(), "name = \"rail_dip\"\non = \"rail\"\nx = \"29.9 m\"",
+                                    "name = \"rail_dip\"\non = \"rail\"\nx = \"70 m\"");
   const std::string msg = error_of(text);
   EXPECT_TRUE(StartsWith(msg, at(line_of(text, "x = \"70 m\"")) + "output.probe.0.x = \"70 m\": "));
   EXPECT_TRUE(Contains(msg, "must lie on the rail [0, 65] m"));
@@ -537,8 +537,9 @@ TEST(CaseReader, RejectsUnknownProbeQuantityListingValidOnes) {
                                     "quantities = [\"displacement\", \"accel\"]");
   const std::string msg = error_of(text);
   EXPECT_TRUE(StartsWith(msg, at(line_of(text, "\"accel\"]"))));
-  EXPECT_TRUE(Contains(msg, "output.probe.0.quantities: unknown value 'accel' (valid: displacement, velocity, "
-                            "acceleration)"));
+  EXPECT_TRUE(Contains(msg,
+                       "output.probe.0.quantities: unknown value 'accel' (valid: displacement, velocity, "
+                       "acceleration)"));
 }
 
 TEST(CaseReader, RejectsContactMassWithRigidWheelModelA) {

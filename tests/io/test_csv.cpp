@@ -57,8 +57,9 @@ TEST(Csv, SignalTableRecordsTheLineOfEachDataRow) {
 }
 
 TEST(Csv, DataFilesNameWhatIsExpected) {
-  EXPECT_EQ(error_of([] { (void)read_data_file(RAILDYN_SOURCE_DIR, "a modal data file (CSV)", "the modal data file"); }),
-            std::string(RAILDYN_SOURCE_DIR) + ": is a folder; expected a modal data file (CSV)");
+  EXPECT_EQ(
+      error_of([] { (void)read_data_file(RAILDYN_SOURCE_DIR, "a modal data file (CSV)", "the modal data file"); }),
+      std::string(RAILDYN_SOURCE_DIR) + ": is a folder; expected a modal data file (CSV)");
   EXPECT_EQ(error_of([] { (void)read_modal_wheelset("/nonexistent/m.csv"); }),
             "/nonexistent/m.csv: cannot open the modal data file");
   EXPECT_EQ(error_of([] { (void)read_signal_csv("/nonexistent/s.csv"); }),

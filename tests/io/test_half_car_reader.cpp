@@ -59,7 +59,8 @@ TEST(HalfCarReader, ReadsTheSeed001Example) {
 }
 
 TEST(HalfCarReader, RejectsStaticLoadBecauseItFollowsFromTheMasses) {
-  const std::string e = error_of(replace(seed001_text(), "mass = \"1350 kg\"", "mass = \"1350 kg\"\nstatic_load = \"110 kN\""));
+  const std::string e =
+      error_of(replace(seed001_text(), "mass = \"1350 kg\"", "mass = \"1350 kg\"\nstatic_load = \"110 kN\""));
   EXPECT_NE(e.find("vehicle.wheel.static_load"), std::string::npos) << e;
   EXPECT_NE(e.find("zhai_half_car"), std::string::npos) << e;
 }

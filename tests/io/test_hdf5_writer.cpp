@@ -23,12 +23,12 @@ namespace raildyn {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::read_text;
-using testing::run_cli;
-using testing::scratch;
 using testing::diff_case;
 using testing::flagship_dip;
 using testing::MemoryRecorder;
+using testing::read_text;
+using testing::run_cli;
+using testing::scratch;
 
 TEST(Hdf5Writer, ChannelUnitFromTheNameSuffix) {
   EXPECT_EQ(channel_unit("t_s"), "s");
@@ -121,9 +121,10 @@ CaseSpec flagship_with_probe() {
   CaseSpec c = diff_case(100 / 3.6, 0.18);
   c.vehicle.position = 27.0;
   c.irregularities = {flagship_dip()};
-  c.output.probes = {ProbeSpec{"rail_dip", ProbeTarget::rail, 29.9, {ProbeQuantity::displacement,
-                                                                      ProbeQuantity::velocity,
-                                                                      ProbeQuantity::acceleration}}};
+  c.output.probes = {ProbeSpec{"rail_dip",
+                               ProbeTarget::rail,
+                               29.9,
+                               {ProbeQuantity::displacement, ProbeQuantity::velocity, ProbeQuantity::acceleration}}};
   return c;
 }
 
@@ -171,8 +172,8 @@ TEST(Hdf5Writer, DatasetsEqualTheRecordedValuesExactlyAndTheCsvToItsDigits) {
 TEST(Hdf5Writer, RaildynRunWritesTimeseriesH5WithTheSummary) {
   const fs::path dir = scratch("h5_");
   const std::string flagship = std::string(RAILDYN_SOURCE_DIR) + "/examples/flagship_diff_dip.toml";
-  const auto r = run_cli({"run", flagship, "-o", (dir / "out").string(), "-q", "--set", "output.format=hdf5",
-                          "--set", "solver.distance=1 m"},
+  const auto r = run_cli({"run", flagship, "-o", (dir / "out").string(), "-q", "--set", "output.format=hdf5", "--set",
+                          "solver.distance=1 m"},
                          dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir / "out" / "timeseries.h5"));

@@ -133,8 +133,9 @@ TEST(IrregularityReader, ChordalWheelFlatDepthFollowsFromTheGeometry) {
 }
 
 TEST(IrregularityReader, WheelFlatNeedsTheWheelRadius) {
-  std::string text = with_irregularity("[[irregularity]]\ntype = \"wheel_flat\"\nshape = \"rounded\"\nlength = "
-                                       "\"100 mm\"\ndepth = \"0.9 mm\"\nstart = \"29 m\"\n");
+  std::string text = with_irregularity(
+      "[[irregularity]]\ntype = \"wheel_flat\"\nshape = \"rounded\"\nlength = "
+      "\"100 mm\"\ndepth = \"0.9 mm\"\nstart = \"29 m\"\n");
   text.replace(text.find("radius = \"0.44 m\""), std::string("radius = \"0.44 m\"").size(), "");
   text.replace(text.find("[contact]"), std::string("[contact]").size(), "[contact]\ncoefficient = \"9.3e10 N/m^1.5\"");
   for (const char* k : {"rail_transverse_radius = \"0.3 m\"", "youngs_modulus = \"210 GPa\"", "poisson_ratio = 0.3"})
@@ -150,11 +151,12 @@ TEST(IrregularityReader, WheelFlatRejectsBadValues) {
                              extra);
   };
   std::string text = flat("length = \"3 m\"\nstart = \"29 m\"\n");
-  EXPECT_TRUE(Contains(error_of(text), at(line_of(text, "\"3 m\"")) + "irregularity.0.length = \"3 m\": must be shorter "
-                                                                       "than the wheel circumference"));
+  EXPECT_TRUE(Contains(error_of(text), at(line_of(text, "\"3 m\"")) +
+                                           "irregularity.0.length = \"3 m\": must be shorter "
+                                           "than the wheel circumference"));
   text = flat("length = \"0.1 m\"\nstart = \"70 m\"\n");
   EXPECT_TRUE(Contains(error_of(text), at(line_of(text, "\"70 m\"")) + "irregularity.0.start = \"70 m\": must lie on "
-                                                                        "the rail"));
+                                                                       "the rail"));
   text = flat("length = \"0.1 m\"\nstart = \"29 m\"\nwheel = \"w2\"\n");
   EXPECT_TRUE(Contains(error_of(text), "irregularity.0.wheel = \"w2\": unknown value (valid: w1)"));
   text = with_irregularity("[[irregularity]]\ntype = \"wheel_flat\"\nshape = \"square\"\n");
@@ -185,11 +187,13 @@ TEST(IrregularityReader, CorrugationAmplitudeIsPeakOrPeakToPeak) {
 }
 
 TEST(IrregularityReader, CorrugationExtentAndTaper) {
-  std::string text = with_irregularity("[[irregularity]]\ntype = \"corrugation\"\nwavelength = \"50 mm\"\namplitude = "
-                                       "\"10 um\"\nstart = \"28 m\"\nend = \"27 m\"\n");
+  std::string text = with_irregularity(
+      "[[irregularity]]\ntype = \"corrugation\"\nwavelength = \"50 mm\"\namplitude = "
+      "\"10 um\"\nstart = \"28 m\"\nend = \"27 m\"\n");
   EXPECT_TRUE(Contains(error_of(text), at(line_of(text, "end = ")) + "irregularity.0.end = \"27 m\": must be after"));
-  text = with_irregularity("[[irregularity]]\ntype = \"corrugation\"\nwavelength = \"50 mm\"\namplitude = \"10 um\"\n"
-                           "start = \"28 m\"\nend = \"29 m\"\ntaper = \"0.6 m\"\n");
+  text = with_irregularity(
+      "[[irregularity]]\ntype = \"corrugation\"\nwavelength = \"50 mm\"\namplitude = \"10 um\"\n"
+      "start = \"28 m\"\nend = \"29 m\"\ntaper = \"0.6 m\"\n");
   EXPECT_TRUE(Contains(error_of(text), "irregularity.0.taper = \"0.6 m\": at most half the corrugated length"));
   // A stretch that is not a whole number of wavelengths, without taper: a note about the step.
   const auto c = load_case_text(with_irregularity("[[irregularity]]\ntype = \"corrugation\"\nwavelength = \"60 mm\"\n"
@@ -203,8 +207,10 @@ TEST(IrregularityReader, CorrugationExtentAndTaper) {
 
 TEST(IrregularityReader, ContactFilterOptions) {
   auto corr = [](const std::string& filter) {
-    return with_irregularity("[[irregularity]]\ntype = \"corrugation\"\nwavelength = \"50 mm\"\namplitude = \"10 um\"\n"
-                             "start = \"28 m\"\nend = \"31 m\"\n" + filter);
+    return with_irregularity(
+        "[[irregularity]]\ntype = \"corrugation\"\nwavelength = \"50 mm\"\namplitude = \"10 um\"\n"
+        "start = \"28 m\"\nend = \"31 m\"\n" +
+        filter);
   };
   auto c = load_case_text(corr("contact_filter = \"12 mm\"\n"), kName);
   auto f = std::get<CorrugationSpec>(c.spec.irregularities[0]).filter;
@@ -212,7 +218,8 @@ TEST(IrregularityReader, ContactFilterOptions) {
   EXPECT_DOUBLE_EQ(f.length, 0.012);
   c = load_case_text(corr("contact_filter = 0.01\n"), kName);  // a plain number: metres
   EXPECT_DOUBLE_EQ(std::get<CorrugationSpec>(c.spec.irregularities[0]).filter.length, 0.01);
-  EXPECT_TRUE(Contains(error_of(corr("contact_filter = -0.01\n")), "irregularity.0.contact_filter = -0.01: must be > 0"));
+  EXPECT_TRUE(
+      Contains(error_of(corr("contact_filter = -0.01\n")), "irregularity.0.contact_filter = -0.01: must be > 0"));
   c = load_case_text(corr("contact_filter = \"hertz\"\n"), kName);
   f = std::get<CorrugationSpec>(c.spec.irregularities[0]).filter;
   EXPECT_EQ(f.kind, ContactFilterSpec::Kind::hertz);
@@ -222,7 +229,7 @@ TEST(IrregularityReader, ContactFilterOptions) {
   EXPECT_TRUE(any_note_contains(c.spec.notes, fmt::format("{:.4g} mm for w1 (W = 66.2 kN)", b * 1e3)));
   std::string text = corr("contact_filter = \"wide\"\n");
   EXPECT_TRUE(Contains(error_of(text), at(line_of(text, "\"wide\"")) + "irregularity.0.contact_filter = \"wide\": "
-                                                                        "expected \"none\", \"hertz\""));
+                                                                       "expected \"none\", \"hertz\""));
   text = corr("contact_filter = \"12 kg\"\n");
   EXPECT_TRUE(Contains(error_of(text), "irregularity.0.contact_filter = \"12 kg\""));
   // hertz needs C_H from the curvatures.
@@ -265,31 +272,34 @@ TEST(IrregularityReader, RoughnessFromATableOrAFile) {
   EXPECT_DOUBLE_EQ(r.wavelength_max, 0.1);
   EXPECT_EQ(r.seed, 1u);  // default
   const fs::path csv = write_file("spectrum.csv", "# measured\nwavelength_m,level_dB\n0.1,10\n0.08,8\n\n0.063,6\n");
-  c = load_case_text(with_irregularity("[[irregularity]]\ntype = \"roughness\"\nspectrum_file = \"" + csv.string() +
-                                       "\"\nseed = 7\n"),
-                     kName);
+  c = load_case_text(
+      with_irregularity("[[irregularity]]\ntype = \"roughness\"\nspectrum_file = \"" + csv.string() + "\"\nseed = 7\n"),
+      kName);
   r = std::get<RoughnessSpec>(c.spec.irregularities[0]);
   ASSERT_EQ(r.spectrum.size(), 3u);
   EXPECT_DOUBLE_EQ(r.spectrum[2].level, 6.0);
   // A wavelength that is not a band centre, with its line in the file.
   const fs::path bad = write_file("spectrum_bad.csv", "wavelength_m,level_dB\n0.1,10\n\n0.07,8\n");
-  EXPECT_TRUE(Contains(error_of(with_irregularity("[[irregularity]]\ntype = \"roughness\"\nspectrum_file = \"" +
-                                                  bad.string() + "\"\n")),
-                       bad.string() + ":4: wavelength_m = 0.07: not the centre wavelength"));
+  EXPECT_TRUE(Contains(
+      error_of(with_irregularity("[[irregularity]]\ntype = \"roughness\"\nspectrum_file = \"" + bad.string() + "\"\n")),
+      bad.string() + ":4: wavelength_m = 0.07: not the centre wavelength"));
 }
 
 TEST(IrregularityReader, RoughnessRejectsBadSpectra) {
-  std::string text = with_irregularity("[[irregularity]]\ntype = \"roughness\"\nspectrum = \"iso3095\"\nwavelengths = "
-                                       "[0.1]\nlevels = [1]\n");
+  std::string text = with_irregularity(
+      "[[irregularity]]\ntype = \"roughness\"\nspectrum = \"iso3095\"\nwavelengths = "
+      "[0.1]\nlevels = [1]\n");
   EXPECT_TRUE(Contains(error_of(text), "give exactly one spectrum"));
   text = with_irregularity("[[irregularity]]\ntype = \"roughness\"\nwavelengths = [0.1, 0.07]\nlevels = [1, 2]\n");
   EXPECT_TRUE(Contains(error_of(text), at(line_of(text, "wavelengths")) + "irregularity.0.wavelengths: 0.07 m is not "
                                                                           "the centre wavelength"));
   text = with_irregularity("[[irregularity]]\ntype = \"roughness\"\nwavelengths = [0.1, 0.08]\nlevels = [1]\n");
   EXPECT_TRUE(Contains(error_of(text), "1 levels for 2 wavelengths"));
-  text = with_irregularity("[[irregularity]]\ntype = \"roughness\"\nspectrum = \"iso3095\"\nwavelength_min = \"1 mm\"\n");
-  EXPECT_TRUE(Contains(error_of(text), at(line_of(text, "wavelength_min")) + "irregularity.0.wavelength_min = \"1 mm\": "
-                                                                             "roughness: the wavelength range"));
+  text =
+      with_irregularity("[[irregularity]]\ntype = \"roughness\"\nspectrum = \"iso3095\"\nwavelength_min = \"1 mm\"\n");
+  EXPECT_TRUE(Contains(error_of(text), at(line_of(text, "wavelength_min")) +
+                                           "irregularity.0.wavelength_min = \"1 mm\": "
+                                           "roughness: the wavelength range"));
   text = with_irregularity("[[irregularity]]\ntype = \"roughness\"\nspectrum = \"iso3095\"\nseed = -1\n");
   EXPECT_TRUE(Contains(error_of(text), "irregularity.0.seed = -1: must be an integer in [0,"));
 }
@@ -325,7 +335,8 @@ TEST(IrregularityReader, ProfileRelativeToTheCaseFile) {
 TEST(IrregularityReader, ProfileRejectsBadDataWithFileAndLine) {
   // NaN / text cell.
   fs::path csv = write_file("nan.csv", "x_m,height_m\n28,0\n28.001,nan\n");
-  EXPECT_TRUE(Contains(error_of(profile_case(csv)), csv.string() + ":3: column 'height_m': 'nan' is not a finite number"));
+  EXPECT_TRUE(
+      Contains(error_of(profile_case(csv)), csv.string() + ":3: column 'height_m': 'nan' is not a finite number"));
   // x not increasing (a blank line in between shifts the line numbers).
   csv = write_file("order.csv", "x_m,height_m\n28,0\n\n28.002,0\n28.002,1e-6\n");
   EXPECT_TRUE(Contains(error_of(profile_case(csv)), csv.string() + ":5: x_m = 28.002 m does not increase (previous "
@@ -350,8 +361,8 @@ TEST(IrregularityReader, ProfileRejectsBadDataWithFileAndLine) {
 TEST(IrregularityReader, UnknownTypeListsTheValidOnes) {
   const std::string text = with_irregularity("[[irregularity]]\ntype = \"squat\"\n");
   EXPECT_TRUE(Contains(error_of(text), at(line_of(text, "\"squat\"")) + "irregularity.0.type = \"squat\": unknown "
-                                                                         "value (valid: cosine_dip, wheel_flat, "
-                                                                         "corrugation, roughness, profile)"));
+                                                                        "value (valid: cosine_dip, wheel_flat, "
+                                                                        "corrugation, roughness, profile)"));
 }
 
 }  // namespace

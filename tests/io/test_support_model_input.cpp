@@ -103,11 +103,13 @@ TEST(SupportModelInput, KeysOfTheOtherPadModelAreRejectedNamingTheModel) {
       << msg;
   EXPECT_TRUE(contains(msg, "three-parameter pad (model = \"three_parameter\")")) << msg;
   // A missing key of the chosen model.
-  const std::string c = replaced(example("seed002_track_b_dip.toml"), "stiffness_1 = \"240 MN/m\"   # kp1, series spring\n", "");
+  const std::string c =
+      replaced(example("seed002_track_b_dip.toml"), "stiffness_1 = \"240 MN/m\"   # kp1, series spring\n", "");
   msg = error_of(c);
   EXPECT_TRUE(contains(msg, "[track.pad]: missing required key 'stiffness_1'")) << msg;
   // An unknown model.
-  const std::string d = replaced(example("seed002_track_b_dip.toml"), "model = \"three_parameter\"", "model = \"zener\"");
+  const std::string d =
+      replaced(example("seed002_track_b_dip.toml"), "model = \"three_parameter\"", "model = \"zener\"");
   msg = error_of(d);
   EXPECT_TRUE(contains(msg, "track.pad.model = \"zener\": unknown value (valid: kelvin, three_parameter)")) << msg;
 }
@@ -123,19 +125,22 @@ TEST(SupportModelInput, KeysOfTheOtherBallastModelAreRejectedNamingTheModel) {
   msg = error_of(b);
   EXPECT_TRUE(contains(msg, "track.ballast.damping = \"82 kN s/m\": not a key of the four-parameter ballast")) << msg;
   // Negative values are checked as for any quantity.
-  const std::string c = replaced(example("seed002_track_b_dip.toml"), "stiffness_2 = \"150 MN/m\"", "stiffness_2 = \"-150 MN/m\"");
+  const std::string c =
+      replaced(example("seed002_track_b_dip.toml"), "stiffness_2 = \"150 MN/m\"", "stiffness_2 = \"-150 MN/m\"");
   msg = error_of(c);
   EXPECT_TRUE(contains(msg, "track.ballast.stiffness_2 = \"-150 MN/m\": must be > 0 [N/m]")) << msg;
   // A misspelled key lists the valid keys of the chosen model.
-  const std::string d = replaced(example("seed002_track_b_dip.toml"), "damping_1 = \"6 kN s/m\"", "dampin_1 = \"6 kN s/m\"");
+  const std::string d =
+      replaced(example("seed002_track_b_dip.toml"), "damping_1 = \"6 kN s/m\"", "dampin_1 = \"6 kN s/m\"");
   msg = error_of(d);
   EXPECT_TRUE(contains(msg, "track.ballast.dampin_1: unknown key (did you mean 'damping_1'?")) << msg;
 }
 
 TEST(SupportModelInput, FourParameterBallastCombinesWithABallastMass) {
-  std::string t = replaced(example("seed002_track_b_dip.toml"), "damping_2 = \"190 kN s/m\"",
-                           "damping_2 = \"190 kN s/m\"\nmass = \"300 kg\"\n\n[track.subgrade]\nstiffness = \"80 MN/m\"\n"
-                           "damping = \"60 kN s/m\"");
+  std::string t =
+      replaced(example("seed002_track_b_dip.toml"), "damping_2 = \"190 kN s/m\"",
+               "damping_2 = \"190 kN s/m\"\nmass = \"300 kg\"\n\n[track.subgrade]\nstiffness = \"80 MN/m\"\n"
+               "damping = \"60 kN s/m\"");
   const LoadedCase c = load_case_text(t, "case.toml");
   EXPECT_EQ(c.spec.track.supports.front().ballast_mass, 300.0);
   EXPECT_EQ(c.spec.track.supports.front().ballast_model, BallastModel::four_parameter);

@@ -127,7 +127,9 @@ TEST(VehicleReader, BadModalDataNamesTheDataFileAndLine) {
     return std::make_pair(error_of(path), (path.parent_path() / "data" / "modes.csv").string());
   };
   const std::string head = "# c\nrigid_mass_kg, 500\nfrequency_Hz, damping_ratio, shape_per_sqrt_kg\n";
-  struct Case { std::string modes, expect; };
+  struct Case {
+    std::string modes, expect;
+  };
   const Case cases[] = {
       {head + "0, 0.01, 0.02\n", ":4: frequency_Hz = 0: must be > 0 [Hz]"},
       {head + "-5, 0.01, 0.02\n", ":4: frequency_Hz = -5: must be > 0 [Hz]"},
@@ -138,8 +140,7 @@ TEST(VehicleReader, BadModalDataNamesTheDataFileAndLine) {
       {"rigid_mass_kg, 500\nfrequency_Hz, shape_per_sqrt_kg\n", ":2: missing column 'damping_ratio' in the header"},
       {"frequency_Hz, damping_ratio, shape_per_sqrt_kg\n", ":1: expected the row 'rigid_mass_kg, <mass in kg>'"},
       {"rigid_mass_kg, -1\n", ":1: rigid_mass_kg = -1: must be > 0 [kg]"},
-      {"rigid_mass_kg, 500\nfrequency_Hz, damping_ratio, shape_left, shape_right\n",
-       ":2: unknown column 'shape_left'"},
+      {"rigid_mass_kg, 500\nfrequency_Hz, damping_ratio, shape_left, shape_right\n", ":2: unknown column 'shape_left'"},
   };
   for (const Case& c : cases) {
     const auto [msg, file] = data_error(c.modes);

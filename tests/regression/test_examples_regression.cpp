@@ -107,14 +107,17 @@ RunResult run_example(const fs::path& example, const fs::path& dir) {
                           shell_quote(out.string()) + " -q </dev/null >/dev/null 2>" + shell_quote(err.string());
   const int status = std::system(cmd.c_str());
   RunResult r;
-  if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
-  else if (status != -1 && WIFSIGNALED(status)) r.code = 128 + WTERMSIG(status);
+  if (status != -1 && WIFEXITED(status))
+    r.code = WEXITSTATUS(status);
+  else if (status != -1 && WIFSIGNALED(status))
+    r.code = 128 + WTERMSIG(status);
   r.err = read_text(err);
   if (r.code == 0) {
     try {
       r.summary = json::parse(read_text(out / "summary.json"));
     } catch (const std::exception& e) {
-      ADD_FAILURE() << out / "summary.json" << ": cannot parse: " << e.what();
+      ADD_FAILURE() << out / "summary.json"
+                    << ": cannot parse: " << e.what();
     }
   }
   return r;
@@ -224,8 +227,8 @@ TEST_P(ExampleRegression, MatchesItsReference) {
   ASSERT_EQ(r.code, 0) << "raildyn run failed:\n" << r.err;
   ASSERT_FALSE(r.summary.is_null());
   if (r.summary.contains("wall_s"))
-    std::cout << "[ example  ] " << name << ": " << r.summary.value("steps", 0) << " steps, wall " << r.summary["wall_s"]
-              << " s\n";
+    std::cout << "[ example  ] " << name << ": " << r.summary.value("steps", 0) << " steps, wall "
+              << r.summary["wall_s"] << " s\n";
 
   check_sanity(r.summary);
 
@@ -267,8 +270,7 @@ TEST(Examples, EveryReferenceHasAnExample) {
   const std::string suffix = ".summary.json";
   for (const auto& e : fs::directory_iterator(kReferences)) {
     const std::string file = e.path().filename().string();
-    if (file.size() <= suffix.size() || file.compare(file.size() - suffix.size(), suffix.size(), suffix) != 0)
-      continue;
+    if (file.size() <= suffix.size() || file.compare(file.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
     const std::string name = file.substr(0, file.size() - suffix.size());
     EXPECT_TRUE(fs::is_regular_file(kExamples / (name + ".toml")))
         << e.path() << " has no example examples/" << name

@@ -8,8 +8,8 @@
 
 #include "raildyn/core/error.hpp"
 #include "raildyn/excitation/roughness.hpp"
-#include "raildyn/io/signal_csv.hpp"
 #include "raildyn/io/csv.hpp"
+#include "raildyn/io/signal_csv.hpp"
 
 namespace {
 

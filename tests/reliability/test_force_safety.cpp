@@ -43,7 +43,8 @@ Result run_in(const std::vector<std::string>& args, const fs::path& cwd, const f
   using raildyn::testing::shell_quote;
   std::string cmd = "cd " + shell_quote(cwd.string()) + " && " + shell_quote(RAILDYN_CLI);
   for (const auto& a : args) cmd += ' ' + shell_quote(a);
-  cmd += " </dev/null >" + shell_quote((io / "stdout.txt").string()) + " 2>" + shell_quote((io / "stderr.txt").string());
+  cmd +=
+      " </dev/null >" + shell_quote((io / "stdout.txt").string()) + " 2>" + shell_quote((io / "stderr.txt").string());
   const int status = std::system(cmd.c_str());
   Result r;
   if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
@@ -82,7 +83,8 @@ TEST(ForceSafety, StudyCaseFoldersAndAnalyzeFoldersHoldTheMarker) {
   const fs::path dir = scratch();
   write_text(dir / "s.toml", "[study]\nbase = \"" + std::string(RAILDYN_SOURCE_DIR) +
                                  "/examples/seed001_singular_defect.toml\"\n[study.set]\nvehicle.position = \"45.2 "
-                                 "m\"\nsolver.distance = \"0.5 m\"\npostprocess.skip = \"0.1 m\"\n[[study.scale]]\nkey = \"track.pad.stiffness\"\n"
+                                 "m\"\nsolver.distance = \"0.5 m\"\npostprocess.skip = \"0.1 m\"\n[[study.scale]]\nkey "
+                                 "= \"track.pad.stiffness\"\n"
                                  "factors = [0.5, 2]\n");
   const Result st = raildyn::testing::run_cli(
       {"study", (dir / "s.toml").string(), "-o", (dir / "st").string(), "-q", "--threads", "1"}, dir);
@@ -165,9 +167,10 @@ TEST(ForceSafety, RefusesAFolderWithoutMarkerUnlessForceDeleteForeign) {
   write_text(dir / "mine/sub/data.csv", "1,2");
   Result r = run_flagship(dir / "mine", dir, {"--force"});
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_TRUE(contains(r.err, "mine: --force replaces only a result folder written by raildyn, and this folder has "
-                              "no .raildyn-output marker: move it away or choose another -o "
-                              "(--force-delete-foreign would delete it)"))
+  EXPECT_TRUE(contains(r.err,
+                       "mine: --force replaces only a result folder written by raildyn, and this folder has "
+                       "no .raildyn-output marker: move it away or choose another -o "
+                       "(--force-delete-foreign would delete it)"))
       << r.err;
   EXPECT_EQ(read_text(dir / "mine/summary.json"), "{}");
   // --force-delete-foreign with bad input: nothing written, the folder is put back.
@@ -247,8 +250,8 @@ TEST(ForceSafety, ForeignFileAddedDuringTheRunIsKeptAndTheResultsToo) {
 /// A random name: letters, digits, spaces, dots, unicode, sometimes one of
 /// raildyn's own file names.
 std::string random_name(std::mt19937& rng) {
-  static const std::vector<std::string> special = {"summary.json", "timeseries.csv", "figures",
-                                                   "cases", "case.toml", ".hidden", "a b", "ü€.txt", "-o"};
+  static const std::vector<std::string> special = {
+      "summary.json", "timeseries.csv", "figures", "cases", "case.toml", ".hidden", "a b", "ü€.txt", "-o"};
   if (rng() % 4 == 0) return special[rng() % special.size()];
   static const std::string chars = "abcdefghijklmnopqrstuvwxyzABC0123456789 ._-";
   std::string s;

@@ -77,16 +77,18 @@ TEST(Plausibility, StaticDeflectionAndCriticalSpeedFollowTheWinklerBeam) {
 
 TEST(Plausibility, StepLongerThanTheRunIsAnInputError) {
   const std::string e = load_error({"solver.time_step=\"1 s\""});
-  EXPECT_EQ(e, "--set solver.time_step: solver.time_step = 1 s is longer than the whole run (0.18 s, 5 m at 100 "
-               "km/h): the wheels would travel 27.78 m in one step; a time step of 1e-5 to 1e-4 s is usual (was \"1 "
-               "ms\" or \"1 µs\" meant?)");
+  EXPECT_EQ(e,
+            "--set solver.time_step: solver.time_step = 1 s is longer than the whole run (0.18 s, 5 m at 100 "
+            "km/h): the wheels would travel 27.78 m in one step; a time step of 1e-5 to 1e-4 s is usual (was \"1 "
+            "ms\" or \"1 µs\" meant?)");
 }
 
 TEST(Plausibility, FewerThanTheMinimumStepsIsAnInputError) {
   const std::string e = load_error({"solver.time_step=\"0.01 s\""});
-  EXPECT_EQ(e, "--set solver.time_step: solver.time_step = 0.01 s gives only 18 steps over the run (0.18 s); at least "
-               "30 are needed for a time-domain result: use solver.time_step <= 0.006 s (1e-5 to 1e-4 s is usual) or "
-               "a longer run");
+  EXPECT_EQ(e,
+            "--set solver.time_step: solver.time_step = 0.01 s gives only 18 steps over the run (0.18 s); at least "
+            "30 are needed for a time-domain result: use solver.time_step <= 0.006 s (1e-5 to 1e-4 s is usual) or "
+            "a longer run");
   EXPECT_NO_THROW(flagship({"solver.time_step=\"0.006 s\""}));  // exactly 30 steps
 }
 
@@ -94,8 +96,9 @@ TEST(Plausibility, ARunLongerThanAskedSaysByHowMuch) {
   // 0.18 s / 0.0029 s = 62.07: 63 steps, 1.5 % longer.
   const raildyn::CaseSpec c = flagship({"solver.time_step=\"0.0029 s\""});
   const std::string n = find(c.notes, "the run lasts");
-  EXPECT_EQ(n, "the run lasts 63 steps of 0.0029 s = 0.1827 s, 0.0027 s more than the 0.18 s asked for (a whole "
-               "number of steps): the wheels travel 5.075 m, 75 mm more than 5 m");
+  EXPECT_EQ(n,
+            "the run lasts 63 steps of 0.0029 s = 0.1827 s, 0.0027 s more than the 0.18 s asked for (a whole "
+            "number of steps): the wheels travel 5.075 m, 75 mm more than 5 m");
   EXPECT_TRUE(flagship().notes.empty());  // 5 m = 9000 steps exactly: nothing
   // Less than 0.5 % longer (the examples): nothing.
   for (const auto& note : flagship({"solver.distance=\"5.0001 m\""}).notes)
@@ -107,8 +110,9 @@ TEST(Plausibility, ARunLongerThanAskedSaysByHowMuch) {
 TEST(Plausibility, WheelLoadInMegaNewtonWarnsWithTheSlip) {
   const raildyn::CaseSpec c = flagship({"vehicle.wheel.static_load=\"66.2 MN\""});
   const std::string w = find(c.warnings, "vehicle.wheel.static_load = 6.62e+04 kN");
-  EXPECT_TRUE(contains(w, "outside the plausible 1–500 kN of a static wheel load; a factor 1000 too large — a unit "
-                          "slip by 1 SI prefix (e.g. \"MN\" for \"kN\")?"))
+  EXPECT_TRUE(contains(w,
+                       "outside the plausible 1–500 kN of a static wheel load; a factor 1000 too large — a unit "
+                       "slip by 1 SI prefix (e.g. \"MN\" for \"kN\")?"))
       << w;
   const std::string d = find(c.warnings, "the static rail deflection under wheel 'w1' would be about 531 mm");
   EXPECT_TRUE(contains(d, "outside the plausible 0.01–10 mm of a railway track")) << d;
@@ -165,8 +169,9 @@ TEST(Plausibility, SpeedNearTheCriticalWarnsAndAboveIsRefused) {
     raildyn::check_resources(fast, "case.toml");
     ADD_FAILURE() << "not refused";
   } catch (const raildyn::InputError& e) {
-    EXPECT_TRUE(contains(e.what(), "case.toml: vehicle.speed = 1e+06 km/h is above the critical speed 1543 km/h of "
-                                   "this track"))
+    EXPECT_TRUE(contains(e.what(),
+                         "case.toml: vehicle.speed = 1e+06 km/h is above the critical speed 1543 km/h of "
+                         "this track"))
         << e.what();
     EXPECT_TRUE(contains(e.what(), "or pass --allow-large to run it anyway")) << e.what();
   }

@@ -161,8 +161,10 @@ TEST(Interrupt, SigintStopsAStudyKeepingTheFinishedCasesExit130) {
   // 41 short cases (base + 40 levels) in one thread: the first finish, the interrupt stops the rest.
   std::string levels;
   for (int k = 0; k < 40; ++k) levels += fmt::format("{}\"{} MN/m\"", k ? ", " : "", 100 + k);
-  write_text(file, "[study]\nbase = \"" + kFlagship + "\"\n[study.set]\nsolver.distance = \"0.6 m\"\n"
-                   "[[study.sweep]]\nkey = \"track.pad.stiffness\"\nvalues = [" + levels + "]\n");
+  write_text(file, "[study]\nbase = \"" + kFlagship +
+                       "\"\n[study.set]\nsolver.distance = \"0.6 m\"\n"
+                       "[[study.sweep]]\nkey = \"track.pad.stiffness\"\nvalues = [" +
+                       levels + "]\n");
   const pid_t pid = spawn_cli({"study", file.string(), "-o", out.string(), "--threads", "1", "-q"}, dir);
   ASSERT_GT(pid, 0);
   fs::path partial = out;
@@ -223,9 +225,8 @@ TEST(ResourceGuard, RefusesARunOfHoursWithTheEstimateAndTheLimit) {
   const fs::path dir = scratch();
   const fs::path out = dir / "out";
   // 1 ns steps over 5 m: 1.8e8 steps of ~1300 DOFs ≈ 65 min estimated (every 100th row: no disk limit).
-  const Result r = raildyn({"run", kFlagship, "-o", out.string(), "--set", "solver.time_step=1 ns", "--set",
-                            "output.every=100", "-q"},
-                           dir);
+  const Result r = raildyn(
+      {"run", kFlagship, "-o", out.string(), "--set", "solver.time_step=1 ns", "--set", "output.every=100", "-q"}, dir);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_TRUE(contains(r.err, "the run would take about ")) << r.err;
   EXPECT_TRUE(contains(r.err, "above the limit 60 min")) << r.err;
@@ -363,8 +364,8 @@ TEST(NumericalGuard, TimeStepTooCoarseForTheDipIsAWarningInTheSummary) {
   const fs::path dir = scratch();
   for (const char* dt : {"1e-3 s", "1e-4 s"}) {  // 1.4 and 14 steps across the 40 mm dip at 100 km/h
     const fs::path out = dir / (std::string("out") + dt[3]);
-    const Result r = raildyn({"run", kFlagship, "-o", out.string(), "-q", "--set", std::string("solver.time_step=") + dt},
-                             dir);
+    const Result r =
+        raildyn({"run", kFlagship, "-o", out.string(), "-q", "--set", std::string("solver.time_step=") + dt}, dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const json s = json::parse(read_text(out / "summary.json"));
     if (std::string(dt) == "1e-3 s") {
@@ -400,8 +401,9 @@ TEST(Determinism, SameInputGivesBitIdenticalOutputs) {
 TEST(Determinism, RoughnessSeedIsInTheSummaryAndFixesTheProfile) {
   const fs::path dir = scratch();
   const fs::path file = dir / "rough.toml";
-  write_text(file, read_text(kFlagship) + "\n[[irregularity]]\ntype = \"roughness\"\nspectrum = \"iso3095\"\n"
-                                          "seed = 42\nstart = \"27 m\"\nend = \"28 m\"\n");
+  write_text(file, read_text(kFlagship) +
+                       "\n[[irregularity]]\ntype = \"roughness\"\nspectrum = \"iso3095\"\n"
+                       "seed = 42\nstart = \"27 m\"\nend = \"28 m\"\n");
   std::string ts[3];
   for (int k = 0; k < 3; ++k) {
     const fs::path out = dir / fmt::format("out{}", k);

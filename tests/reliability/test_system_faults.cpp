@@ -37,8 +37,8 @@ Result run_with_file_limit(const std::vector<std::string>& args, const fs::path&
   std::string inner = "ulimit -f " + std::to_string(kib) + "; trap '' XFSZ; exec " + shell_quote(RAILDYN_CLI);
   for (const auto& a : args) inner += ' ' + shell_quote(a);
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = "sh -c " + shell_quote(inner) + " </dev/null >" + shell_quote(out.string()) + " 2>" +
-                          shell_quote(err.string());
+  const std::string cmd =
+      "sh -c " + shell_quote(inner) + " </dev/null >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string());
   const int status = std::system(cmd.c_str());
   Result r;
   if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
@@ -50,9 +50,8 @@ Result run_with_file_limit(const std::vector<std::string>& args, const fs::path&
 TEST(SystemFaults, FullDiskIsASystemErrorAndLeavesNothing) {
   const fs::path dir = scratch();
   // 1 m at 100 km/h: the time series is a few MB, far above 64 KiB.
-  const Result r =
-      run_with_file_limit({"run", kFlagship, "-o", (dir / "out").string(), "-q", "--set", "solver.distance=1 m"},
-                          dir, 64);
+  const Result r = run_with_file_limit(
+      {"run", kFlagship, "-o", (dir / "out").string(), "-q", "--set", "solver.distance=1 m"}, dir, 64);
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_EQ(r.err, "raildyn: system error: writing timeseries.csv failed: File too large\n");
   EXPECT_FALSE(fs::exists(dir / "out"));
@@ -101,8 +100,9 @@ TEST(SystemFaults, BrokenPythonForPlotIsNamed) {
   Result r = raildyn::testing::run_cli({"plot", (dir / "out").string()}, dir);
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_TRUE(starts_with(r.err, "raildyn: system error: raildyn plot: /bin/false ")) << r.err;
-  EXPECT_TRUE(contains(r.err, "failed with exit code 1 and wrote no figures: is /bin/false a working Python 3 "
-                              "interpreter? (set RAILDYN_PYTHON)\n"))
+  EXPECT_TRUE(contains(r.err,
+                       "failed with exit code 1 and wrote no figures: is /bin/false a working Python 3 "
+                       "interpreter? (set RAILDYN_PYTHON)\n"))
       << r.err;
   ::setenv("RAILDYN_PYTHON", "/bin/true", 1);
   r = raildyn::testing::run_cli({"plot", (dir / "out").string()}, dir);

@@ -71,9 +71,8 @@ inline std::vector<analysis::SpectrumPeak> psd_peaks(const analysis::Psd& p, dou
 /// Peaks of the smoothed ratio R(f_k) = Σ_{|i−k|≤half} P_a(f_i) / Σ_{|i−k|≤half} P_b(f_i)
 /// of two PSDs on the same grid (two runs over the same roughness sample: the
 /// ratio cancels most of the randomness of the excitation), prominence ≥ prominence_dB.
-inline std::vector<analysis::SpectrumPeak> ratio_peaks(const analysis::Psd& a, const analysis::Psd& b,
-                                                       std::size_t half, double prominence_dB, double f_min,
-                                                       double f_max) {
+inline std::vector<analysis::SpectrumPeak> ratio_peaks(const analysis::Psd& a, const analysis::Psd& b, std::size_t half,
+                                                       double prominence_dB, double f_min, double f_max) {
   if (a.frequency != b.frequency) throw std::runtime_error("ratio_peaks: different frequency grids");
   const std::size_t n = a.frequency.size();
   std::vector<double> f, r;

@@ -61,8 +61,8 @@ TEST(Seed002VehicleModels, RigidWheelGivesTheHighestForcesAbove1kHz) {
   for (int c = 0; c < 4; ++c) {
     b[c] = bands(psd_of(runs[c], 0));
     pmax[c] = runs[c].wheels[0].max_force;
-    std::cout << names[c] << ": 20-500 Hz " << db(b[c].low) << " dB, 500-1000 Hz " << db(b[c].mid)
-              << " dB, 1-2 kHz " << db(b[c].high) << " dB re 1 N^2; P_max " << pmax[c] / 1e3 << " kN\n";
+    std::cout << names[c] << ": 20-500 Hz " << db(b[c].low) << " dB, 500-1000 Hz " << db(b[c].mid) << " dB, 1-2 kHz "
+              << db(b[c].high) << " dB re 1 N^2; P_max " << pmax[c] / 1e3 << " kN\n";
   }
   for (int c : {0, 2, 3}) {
     SCOPED_TRACE(names[c]);

@@ -21,9 +21,9 @@ TEST(Channels, NamesInColumnOrderWithUnitSuffixes) {
   ProbeSpec rail{"rail_dip", ProbeTarget::rail, 3.0, {ProbeQuantity::displacement, ProbeQuantity::acceleration}};
   ProbeSpec sl{"sl", ProbeTarget::sleeper, 3.0, {ProbeQuantity::velocity}};
   EXPECT_EQ(channel_names({"w1", "w2"}, {rail, sl}),
-            (std::vector<std::string>{"t_s", "x_w1_m", "F_w1_N", "zw_w1_m", "zr_w1_m", "delta_w1_m", "x_w2_m",
-                                      "F_w2_N", "zw_w2_m", "zr_w2_m", "delta_w2_m", "rail_dip_u_m",
-                                      "rail_dip_a_m_per_s2", "sl_v_m_per_s"}));
+            (std::vector<std::string>{"t_s", "x_w1_m", "F_w1_N", "zw_w1_m", "zr_w1_m", "delta_w1_m", "x_w2_m", "F_w2_N",
+                                      "zw_w2_m", "zr_w2_m", "delta_w2_m", "rail_dip_u_m", "rail_dip_a_m_per_s2",
+                                      "sl_v_m_per_s"}));
   EXPECT_EQ(wheel_channel(WheelChannel::force, "front"), "F_front_N");
   EXPECT_EQ(probe_suffix(ProbeQuantity::velocity), "v_m_per_s");
 }

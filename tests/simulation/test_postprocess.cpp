@@ -55,7 +55,8 @@ TEST(Postprocess, LowPassMaximaFilterTheWholeRecordAndLookAfterTheSkip) {
   c.postprocess.lowpass_cutoffs = {100, 500};
   testing::MemoryRecorder rec;
   const RunSummary s = run(c, &rec);
-  EXPECT_LT(s.postprocess[0].lowpass[0].max, s.wheels[0].static_force + 0.5 * (s.wheels[0].max_force - s.wheels[0].static_force))
+  EXPECT_LT(s.postprocess[0].lowpass[0].max,
+            s.wheels[0].static_force + 0.5 * (s.wheels[0].max_force - s.wheels[0].static_force))
       << "a 100 Hz low-pass removes most of the dip's impact peak";
   const auto f = rec.column("F_w1_N");
   const double fs = 1 / c.time.time_step;

@@ -17,8 +17,8 @@ TEST(StaticEquilibrium, ContactForceIsTheStaticLoadAndCompressionIsHertz) {
     EXPECT_NEAR(s.force[0], 66.2e3, 1e-9 * 66.2e3);
     EXPECT_NEAR(s.compression[0], std::pow(66.2e3 / 9.3e10, 2.0 / 3.0), 1e-12);
     // The vehicle is in equilibrium: K q + B P = f.
-    const Eigen::VectorXd r = model.vehicle.stiffness * s.vehicle_u + model.vehicle.wheels[0].contact * s.force[0] -
-                              model.vehicle.load;
+    const Eigen::VectorXd r =
+        model.vehicle.stiffness * s.vehicle_u + model.vehicle.wheels[0].contact * s.force[0] - model.vehicle.load;
     EXPECT_LT(r.norm(), 1e-6);
   }
 }

@@ -94,10 +94,10 @@ TEST(DecayRate, FiniteLongTrackMatchesInfiniteTrack) {
   // rail is held by the pads, falling through the propagating region, a
   // minimum in the 1 kHz band (pinned–pinned: the wave hardly moves the
   // supports), higher again just above it.
-  EXPECT_GT(inf.rate[0], 6.5);         // 100 Hz
-  EXPECT_GT(inf.rate[4], 8.0);         // 250 Hz
+  EXPECT_GT(inf.rate[0], 6.5);            // 100 Hz
+  EXPECT_GT(inf.rate[4], 8.0);            // 250 Hz
   EXPECT_NEAR(inf.rate[10], 0.40, 0.05);  // 1 kHz
-  EXPECT_GT(inf.rate[11], 1.8);        // 1.25 kHz
+  EXPECT_GT(inf.rate[11], 1.8);           // 1.25 kHz
 }
 
 /// Far from the load only the least attenuated Floquet wave is left (the other
@@ -157,14 +157,14 @@ TEST(DecayRate, RovingHammerTestMatchesFrequencyDomain) {
   const TrackSpec spec = raildyn::testing::diff_track_a(60, 4);
   const Track track(spec);
   std::vector<double> d = en15461_distances(kSpacing);
-  d.resize(17);                                // 0 … 16 L (10.4 m): the range fits on the 39 m track
-  const auto bands = third_octaves(-10, 1);    // 100 Hz … 1.25 kHz
-  const double x0 = 10.5 * kSpacing;           // a mid-span 6.8 m from the left end
+  d.resize(17);                              // 0 … 16 L (10.4 m): the range fits on the 39 m track
+  const auto bands = third_octaves(-10, 1);  // 100 Hz … 1.25 kHz
+  const double x0 = 10.5 * kSpacing;         // a mid-span 6.8 m from the left end
   const DecayRate direct = track_decay_rate(track, x0, d, bands, 10, 2);
 
   HammerOptions h;
-  h.duration = 0.1;                            // long enough: the records have decayed (truncation error < dt error)
-  h.pulse_duration = 2e-4;                     // valid band (|F| ≥ 0.1 |F(0)|) up to ≈ 6.5 kHz
+  h.duration = 0.1;         // long enough: the records have decayed (truncation error < dt error)
+  h.pulse_duration = 2e-4;  // valid band (|F| ≥ 0.1 |F(0)|) up to ≈ 6.5 kHz
   h.time_step = 4e-5;
   const DecayRate coarse = roving_decay_rate(track, x0, d, bands, 10, h, 2);
   h.time_step = 2e-5;
@@ -183,6 +183,6 @@ TEST(DecayRate, RovingHammerTestMatchesFrequencyDomain) {
               err_fine);
 
   // A band above the pulse's valid band is refused, not silently wrong.
-  h.pulse_duration = 2e-3;                     // valid band only up to ≈ 650 Hz
+  h.pulse_duration = 2e-3;  // valid band only up to ≈ 650 Hz
   EXPECT_THROW(roving_decay_rate(track, x0, d, bands, 10, h, 2), raildyn::InputError);
 }

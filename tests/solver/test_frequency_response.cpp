@@ -71,8 +71,8 @@ TEST(TrackReceptances, StaticLimitIsTheStaticDeflection) {
     for (int j = 0; j < 5; ++j) {
       const double st = static_receptance(t, kPoints[i], kPoints[j]);
       EXPECT_NEAR(a[0](i, j).real(), st, 1e-10 * std::abs(st));
-      EXPECT_EQ(a[0](i, j).imag(), 0.0);                          // K is real
-      EXPECT_NEAR(a[1](i, j).real(), st, 1e-6 * std::abs(st));    // continuous at f -> 0
+      EXPECT_EQ(a[0](i, j).imag(), 0.0);                        // K is real
+      EXPECT_NEAR(a[1](i, j).real(), st, 1e-6 * std::abs(st));  // continuous at f -> 0
       if (i == j) {
         EXPECT_GT(st, 0.0);                 // downward force, downward deflection
         EXPECT_LT(a[1](i, j).imag(), 0.0);  // damping: the displacement lags the force

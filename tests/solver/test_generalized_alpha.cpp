@@ -337,8 +337,9 @@ distance = "1 m"
   EXPECT_NE(range.find("solver.spectral_radius = 1.5: must be in [0, 1]"), std::string::npos) << range;
   EXPECT_NE(message("scheme = \"generalized_alpha\"\nspectral_radius = -0.1\n").find("must be in [0, 1]"),
             std::string::npos);
-  EXPECT_NE(message("spectral_radius = 0.5\n").find("solver.spectral_radius = 0.5: is used only with scheme = "
-                                                    "\"generalized_alpha\""),
+  EXPECT_NE(message("spectral_radius = 0.5\n")
+                .find("solver.spectral_radius = 0.5: is used only with scheme = "
+                      "\"generalized_alpha\""),
             std::string::npos);
   EXPECT_NE(message("scheme = \"generalized_alpha\"\nbeta = 0.3\n").find("solver.beta = 0.3: is not used"),
             std::string::npos);

@@ -76,7 +76,7 @@ TEST(HalfCar, UnitCarPitchMovesFrontSecondarySuspensionByPlusLeverArm) {
   // front secondary element by +9 (front of the car moves down) and the rear by −9.
   Eigen::VectorXd q = Eigen::VectorXd::Zero(10);
   q[bc] = 1.0;
-  const Eigen::VectorXd f = v.stiffness * q;  // elastic forces
+  const Eigen::VectorXd f = v.stiffness * q;              // elastic forces
   EXPECT_DOUBLE_EQ(-f[t1], h.secondary_stiffness * 9.0);  // pushes the front bogie down
   EXPECT_DOUBLE_EQ(-f[t2], -h.secondary_stiffness * 9.0);
   EXPECT_TRUE(v.stiffness.isApprox(v.stiffness.transpose()));
@@ -85,8 +85,8 @@ TEST(HalfCar, UnitCarPitchMovesFrontSecondarySuspensionByPlusLeverArm) {
 TEST(HalfCar, SymmetricCarLoadsEveryWheelWithItsShareOfTheWeight) {
   // Static equilibrium on the seed-001 track: by statics each wheel carries
   // (Mc/4 + Mt/2 + Mw) g = 122.28 kN (not the paper's 110 kN, see docs/validation.md).
-  CoupledModel m{Track(testing::seed001_track()), assemble_vehicle(testing::seed001_vehicle()), {}, {}, 100 / 3.6,
-                 44.0};
+  CoupledModel m{
+      Track(testing::seed001_track()), assemble_vehicle(testing::seed001_vehicle()), {}, {}, 100 / 3.6, 44.0};
   m.excitation.wheel.resize(4);
   m.hertz_coefficient.assign(4, zhai_hertz_coefficient(0.43));
   const CoupledState s = static_equilibrium(m, 0.0);
@@ -99,8 +99,8 @@ TEST(HalfCar, SymmetricCarLoadsEveryWheelWithItsShareOfTheWeight) {
   EXPECT_NEAR(s.vehicle_u[dof(v, "car.beta")], 0.0, 1e-9);
   EXPECT_NEAR(s.vehicle_u[dof(v, "bogie1.z")], s.vehicle_u[dof(v, "bogie2.z")], 1e-9);
   // Primary deflection = (Mc/4 + Mt/2) g / Ks1 above the wheel's own displacement.
-  const double primary = s.vehicle_u[dof(v, "bogie1.z")] + 1.2 * s.vehicle_u[dof(v, "bogie1.beta")] -
-                         s.vehicle_u[dof(v, "w1.wheel")];
+  const double primary =
+      s.vehicle_u[dof(v, "bogie1.z")] + 1.2 * s.vehicle_u[dof(v, "bogie1.beta")] - s.vehicle_u[dof(v, "w1.wheel")];
   EXPECT_NEAR(primary, (38500.0 / 4 + 2980.0 / 2) * kGravity / 2.53e6, 1e-6);
 }
 

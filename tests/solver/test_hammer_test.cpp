@@ -55,7 +55,7 @@ Errors compare(const Track& t, double x_f, double x_r, const HammerTestResult& h
 TEST(HammerTest, AgreesWithDirectSolveInTheValidBand) {
   const Track t(diff_track_a());
   const double x_f = kSleeper50, x_t = kSleeper50 + 1.3;  // direct above a sleeper, transfer 2 bays away
-  HammerOptions o;  // 0.2 s record, 0.2 ms half-sine of 1 kN
+  HammerOptions o;                                        // 0.2 s record, 0.2 ms half-sine of 1 kN
   // Δt = 4 µs: the transfer FRF has a deep antiresonance at ≈ 945 Hz where
   // Newmark's frequency shift of (ωΔt)²/12 ≈ 5e-5 still gives ≈ 1 % (8 % with Δt = 10 µs).
   o.time_step = 4e-6;

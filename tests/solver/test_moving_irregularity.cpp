@@ -37,11 +37,11 @@ TrackSpec seed004_track(int bays = 100) {
   return t;
 }
 
-constexpr double kSpeed = 120 / 3.6;   // [m/s], seed 004
-constexpr double kWheelbase = 1.8;     // [m], seed 004 (3 bays)
-constexpr double kWheelMass = 750;     // [kg], seed 004
-constexpr double kMidspan = 30.0;      // a mid-span of the 100-bay track (sleepers at 0.3 + 0.6 k)
-constexpr double kSleeper = 29.7;      // sleeper 50
+constexpr double kSpeed = 120 / 3.6;  // [m/s], seed 004
+constexpr double kWheelbase = 1.8;    // [m], seed 004 (3 bays)
+constexpr double kWheelMass = 750;    // [kg], seed 004
+constexpr double kMidspan = 30.0;     // a mid-span of the 100-bay track (sleepers at 0.3 + 0.6 k)
+constexpr double kSleeper = 29.7;     // sleeper 50
 
 double hertz_stiffness() { return hertz_linear_stiffness(9.3e10, 98.1e3); }  // C_H of seed 002, P0 = 20 t axle / 2
 
@@ -71,8 +71,12 @@ MovingIrregularityResult seed004_two_wheels(double x1, double speed, RailReprese
   s.speed = speed;
   s.hertz_stiffness = {hertz_stiffness(), hertz_stiffness()};
   s.rail = rail;
-  return moving_irregularity(seed004_track(bays), s,
-                             [](double w) { return rigid_wheel_receptance({kWheelMass, kWheelMass}, w); }, f, threads);
+  return moving_irregularity(
+      seed004_track(bays), s,
+      [](double w) {
+        return rigid_wheel_receptance({kWheelMass, kWheelMass}, w);
+      },
+      f, threads);
 }
 
 // ---------------------------------------------------------------------------
@@ -112,7 +116,7 @@ TEST(MovingIrregularity, TrailingWheelSeesTheRoughnessLater) {
   const Eigen::VectorXcd r = roughness_at_wheels({10.0, 10.0 - kWheelbase}, kSpeed, w);
   EXPECT_EQ(r[0], Complex(1, 0));
   for (double t : {0.0, 0.0123, 0.5}) {
-    const double r1_earlier = std::cos(w * (t - tau));      // Re r_1 e^{iω(t − τ)}
+    const double r1_earlier = std::cos(w * (t - tau));  // Re r_1 e^{iω(t − τ)}
     const double r2_now = (r[1] * std::polar(1.0, w * t)).real();
     EXPECT_NEAR(r2_now, r1_earlier, 1e-12);
   }
@@ -141,7 +145,8 @@ TEST(MovingIrregularity, OneWheelEqualsItsSingleWheelResult) {
   s.x = {kMidspan};
   s.speed = kSpeed;
   s.hertz_stiffness = {hertz_stiffness()};
-  const auto r = moving_irregularity(seed004_track(), s, [](double w) { return rigid_wheel_receptance({750}, w); }, f);
+  const auto r = moving_irregularity(
+      seed004_track(), s, [](double w) { return rigid_wheel_receptance({750}, w); }, f);
   for (std::size_t k = 0; k < f.size(); ++k) EXPECT_EQ(r.force[k][0], r.single[k][0]);
 }
 
@@ -180,7 +185,8 @@ TEST(MovingIrregularitySeed004, RailReceptanceTwoResonancesAntiresonanceAndPinne
 
 TEST(MovingIrregularitySeed004, TransferReceptanceAt1p8mHasStopZones) {
   const std::vector<double> f = grid(5, 1500, 1);
-  const auto g = rail_receptance_matrices(seed004_track(), RailRepresentation::infinite, {kMidspan, kMidspan - 1.8}, f, 2);
+  const auto g =
+      rail_receptance_matrices(seed004_track(), RailRepresentation::infinite, {kMidspan, kMidspan - 1.8}, f, 2);
   const PeriodicTrack periodic(periodic_cell(seed004_track()));
   const auto zones = stop_zones(periodic.propagation_constants(f), 0.5);  // both waves lose > 4.3 dB per bay
   // Measured: 5 (grid start) … 124 Hz and 179 … 310 Hz (paper: 0–20, 60–100, ≈ 300 Hz).
@@ -286,8 +292,8 @@ TEST(MovingIrregularitySeed004, SingleWheelResonanceAndRailAntiresonanceMaximum)
   for (std::size_t k = 0; k < f.size(); ++k) y.push_back(db(r.single[k][0]));
   const auto peaks = peak_frequencies(f, y, 1.0);
   ASSERT_GE(peaks.size(), 2u);
-  EXPECT_NEAR(peaks[0], 58, 4);    // measured 58 Hz
-  EXPECT_NEAR(peaks[1], 222, 8);   // measured at the antiresonance of G_r (221 Hz)
+  EXPECT_NEAR(peaks[0], 58, 4);   // measured 58 Hz
+  EXPECT_NEAR(peaks[1], 222, 8);  // measured at the antiresonance of G_r (221 Hz)
 }
 
 TEST(MovingIrregularity, ResultsDoNotDependOnTheThreadCount) {

@@ -48,7 +48,7 @@ TEST(PeriodicBallastShear, LongFiniteTrackConvergesToTheInfiniteTrack) {
   const PropagationConstants mu = PeriodicTrack(periodic_cell(seed001_track(10))).propagation_constants(f);
   ASSERT_EQ(mu.mu.size(), f.size());
   for (const auto& m : mu.mu) ASSERT_EQ(m.size(), 3u);  // rail: two wave types; the coupled ballast masses: one
-  for (double offset : {0.0, kBay / 2}) {  // at mid-span, above a sleeper
+  for (double offset : {0.0, kBay / 2}) {               // at mid-span, above a sleeper
     std::vector<double> previous(f.size(), 1.0);
     for (int bays : {50, 100, 200, 400}) {
       const TrackSpec spec = seed001_track(bays);

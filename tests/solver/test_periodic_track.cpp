@@ -144,7 +144,8 @@ TEST(PeriodicTrack, ReceptanceIsPeriodicWithTheSleeperSpacing) {
   const PeriodicTrack t(cell_a());
   const std::vector<double> f = {10, 120, 480, 950, 1100, 3000};
   for (double x : {0.0, 0.11, 0.325}) {
-    const auto a = t.receptance(x, x, f), b = t.receptance(x + kBay, x + kBay, f), c = t.receptance(x - 7 * kBay, x - 7 * kBay, f);
+    const auto a = t.receptance(x, x, f), b = t.receptance(x + kBay, x + kBay, f),
+               c = t.receptance(x - 7 * kBay, x - 7 * kBay, f);
     const auto ta = t.receptance(x, x + 1.8, f), tb = t.receptance(x + kBay, x + kBay + 1.8, f);
     for (std::size_t i = 0; i < f.size(); ++i) {
       EXPECT_LT(rel(b[i], a[i]), 1e-10) << x << ", " << f[i] << " Hz";
@@ -252,20 +253,20 @@ TEST(PeriodicTrack, EulerBeamOnRigidSupportsStartsToPropagateAtThePinnedPinnedFr
     EXPECT_LT(error, previous_error);
     previous_error = error;
     const PropagationConstants p = t.propagation_constants({0.5 * pp, 0.999 * edge, 1.0001 * edge, 1.5 * pp});
-    EXPECT_GT(p.mu[0][0].real(), 0.5);                          // stop band: both waves attenuated
+    EXPECT_GT(p.mu[0][0].real(), 0.5);  // stop band: both waves attenuated
     EXPECT_GT(p.mu[1][0].real(), 0.0);
     EXPECT_NEAR(std::abs(p.mu[1][0].imag()), std::numbers::pi, 1e-9);  // μ = a + iπ just below the edge
     EXPECT_NEAR(std::abs(p.mu[2][0].imag()), std::numbers::pi, 0.05);  // μ → iπ just above it
     EXPECT_LT(std::abs(p.mu[2][0].real()), 1e-9);
-    EXPECT_LT(std::abs(p.mu[3][0].real()), 1e-9);                 // pass band
+    EXPECT_LT(std::abs(p.mu[3][0].real()), 1e-9);  // pass band
   }
   // The pass band ends where λ = +1 at the clamped–clamped frequency of one
   // span, (4.730/L)² √(EI/m) / 2π = 2752.6 Hz (Mead 1970). Unlike the
   // pinned–pinned mode, this one loads the supports: 1e14 N/m for rigid.
   PeriodicCell stiff = euler_on_rigid_supports(16);
   stiff.support.pad.stiffness = stiff.support.ballast.stiffness = 1e14;
-  const double cc = std::pow(4.730040745 / kBay, 2) * std::sqrt(s.bending_stiffness / s.mass_per_length) /
-                    (2 * std::numbers::pi);
+  const double cc =
+      std::pow(4.730040745 / kBay, 2) * std::sqrt(s.bending_stiffness / s.mass_per_length) / (2 * std::numbers::pi);
   const PeriodicTrack t(stiff);
   double lo = 0.95 * cc, hi = 1.05 * cc;  // lo propagates, hi does not
   for (int i = 0; i < 60; ++i) {
@@ -286,7 +287,8 @@ TEST(PeriodicTrack, PinnedPinnedFrequencyOfTrackAIsAStopBandEdge) {
   const RailSection s = testing::uic60_timoshenko();
   const double k = std::numbers::pi / kBay;
   const double a = s.rotary_inertia * s.mass_per_length / s.shear_stiffness;
-  const double b = s.mass_per_length + k * k * s.rotary_inertia + k * k * s.bending_stiffness * s.mass_per_length / s.shear_stiffness;
+  const double b = s.mass_per_length + k * k * s.rotary_inertia +
+                   k * k * s.bending_stiffness * s.mass_per_length / s.shear_stiffness;
   const double c = s.bending_stiffness * std::pow(k, 4);
   const double pp = std::sqrt((b - std::sqrt(b * b - 4 * a * c)) / (2 * a)) / (2 * std::numbers::pi);
   const PeriodicTrack t(undamped(cell_a(12)));

@@ -237,7 +237,8 @@ TEST(SupportModelsSolver, TrackModelsAAndBGiveNearlyTheSameImpactForce) {
   // Ringing 5–25 ms after the peak (250 steps = 5 ms).
   auto ringing = [&](const std::vector<double>& f) {
     double m = 0;
-    for (auto k = ia + 250; k < ia + 1250 && k < static_cast<long>(f.size()); ++k) m = std::max(m, std::abs(f[k] - 66.2e3));
+    for (auto k = ia + 250; k < ia + 1250 && k < static_cast<long>(f.size()); ++k)
+      m = std::max(m, std::abs(f[k] - 66.2e3));
     return m;
   };
   std::printf("ringing 5-25 ms after the peak: A %.1f N, B %.1f N\n", ringing(a), ringing(b));

@@ -44,7 +44,9 @@ TEST(Track, StaticDeflectionMatchesWinklerBeamForCloseSupports) {
   t.elements_per_bay = 2;
   const Track track(t);
   const double kf = 20e6 / 0.1, beta = std::pow(kf / (4 * 6.4e6), 0.25), p = 100e3;
-  auto winkler = [&](double x) { return p * beta / (2 * kf) * std::exp(-beta * x) * (std::cos(beta * x) + std::sin(beta * x)); };
+  auto winkler = [&](double x) {
+    return p * beta / (2 * kf) * std::exp(-beta * x) * (std::cos(beta * x) + std::sin(beta * x));
+  };
   for (double x0 : {20.05, 20.0}) {  // above a support, at mid-span
     EXPECT_NEAR(static_deflection(track, x0, x0, p), winkler(0), 0.005 * winkler(0)) << "load at " << x0;
     EXPECT_NEAR(static_deflection(track, x0, x0 + 1.0, p), winkler(1.0), 0.01 * winkler(0)) << "load at " << x0;
@@ -83,7 +85,6 @@ TEST(Track, ExtraNodesAreMeshNodes) {
   EXPECT_EQ(found, 2);
   EXPECT_EQ(track.supports(), 10);
 }
-
 
 // The readers check the mesh against the bending wavelength without assembling
 // a Track (rail_mesh_nodes / RailMeshSegments): both must give what Track builds.

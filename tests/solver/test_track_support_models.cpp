@@ -156,9 +156,8 @@ TEST(SupportModels, WholeSupportStiffnessFromTheAssembledMatricesEqualsTheClosed
     s->ballast_mass = 300;
     s->subgrade = {80e6, 60e3};
   }
-  const std::vector<std::pair<SupportSpec, SupportSpec>> pairs = {{diff_support_b(), diff_support_a()},
-                                                                  {b_mass, a_mass},
-                                                                  {b_mass, diff_support_b()}};
+  const std::vector<std::pair<SupportSpec, SupportSpec>> pairs = {
+      {diff_support_b(), diff_support_a()}, {b_mass, a_mass}, {b_mass, diff_support_b()}};
   for (const auto& [p, q] : pairs) {
     const Track tp(with_support(diff_track_a(4, 3), p)), tq(with_support(diff_track_a(4, 3), q));
     for (double w : kOmega) {

@@ -79,8 +79,10 @@ inline Result run_cli(const std::vector<std::string>& args, const std::filesyste
   cmd += " </dev/null >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string());
   const int status = std::system(cmd.c_str());
   Result r;
-  if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
-  else if (status != -1 && WIFSIGNALED(status)) r.code = 128 + WTERMSIG(status);
+  if (status != -1 && WIFEXITED(status))
+    r.code = WEXITSTATUS(status);
+  else if (status != -1 && WIFSIGNALED(status))
+    r.code = 128 + WTERMSIG(status);
   r.out = read_text(out);
   r.err = read_text(err);
   return r;

@@ -16,8 +16,7 @@ inline SupportSpec diff_support_a() {
   return s;
 }
 
-inline TrackSpec diff_track_a(int bays = 100, int elements_per_bay = 6,
-                              RailModel model = RailModel::timoshenko) {
+inline TrackSpec diff_track_a(int bays = 100, int elements_per_bay = 6, RailModel model = RailModel::timoshenko) {
   TrackSpec t;
   t.rail_model = model;
   t.section = uic60_timoshenko();

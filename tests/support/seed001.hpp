@@ -15,7 +15,9 @@
 namespace raildyn::testing {
 
 /// examples/seed001_singular_defect.toml.
-inline std::string seed001_example() { return std::string(RAILDYN_SOURCE_DIR) + "/examples/seed001_singular_defect.toml"; }
+inline std::string seed001_example() {
+  return std::string(RAILDYN_SOURCE_DIR) + "/examples/seed001_singular_defect.toml";
+}
 
 /// The example for the wavelet analysis of wheel 1's impact: the leading wheel
 /// from 40 m over 7 m (0.252 s, 2520 steps of 1e-4 s; wheel 1 reaches the dip at
@@ -24,9 +26,11 @@ inline std::string seed001_example() { return std::string(RAILDYN_SOURCE_DIR) + 
 /// centred on the mid-span at 45.5 m, [postprocess] with wavelet = true plus
 /// `extra` overrides.
 inline CaseSpec seed001_wavelet_case(double length = 0.040, const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> o{"vehicle.position=\"40 m\"", "solver.distance=\"7 m\"",
+  std::vector<std::string> o{"vehicle.position=\"40 m\"",
+                             "solver.distance=\"7 m\"",
                              "irregularity.0.length=" + std::to_string(length),
-                             "irregularity.0.start=" + std::to_string(45.5 - length / 2), "postprocess.skip=0",
+                             "irregularity.0.start=" + std::to_string(45.5 - length / 2),
+                             "postprocess.skip=0",
                              "postprocess.wavelet=true"};
   o.insert(o.end(), extra.begin(), extra.end());
   return load_case(seed001_example(), o).spec;

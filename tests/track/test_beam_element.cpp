@@ -67,7 +67,8 @@ TEST(BeamElement, BubbleComplianceGivesClampedClampedCentreDeflection) {
   EXPECT_NEAR(beam_bubble_compliance(kTim, l, 1.0), 0.0, 1e-20);
   // Off centre, Euler: P a³ b³ / (3 EI L³).
   const double a = 0.3 * l, b = 0.7 * l;
-  EXPECT_NEAR(beam_bubble_compliance(kEuler, l, 0.3), a * a * a * b * b * b / (3 * kEuler.bending_stiffness * l * l * l),
+  EXPECT_NEAR(beam_bubble_compliance(kEuler, l, 0.3),
+              a * a * a * b * b * b / (3 * kEuler.bending_stiffness * l * l * l),
               1e-9 * a * a * a * b * b * b / (3 * kEuler.bending_stiffness * l * l * l));
 }
 

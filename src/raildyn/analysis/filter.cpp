@@ -35,16 +35,14 @@ void check_fs(const char* who, double fs) {
 
 void check_edge(const char* who, const char* what, double f, double fs) {
   if (!(std::isfinite(f) && f > 0 && f < fs / 2))
-    throw InputError(
-        fmt::format("{}: {} {} Hz must be in (0, fs/2 = {} Hz)", who, what, f, fs / 2));
+    throw InputError(fmt::format("{}: {} {} Hz must be in (0, fs/2 = {} Hz)", who, what, f, fs / 2));
 }
 
 void check_sos(const char* who, const Sos& sos) {
   if (sos.sections.empty()) throw InputError(fmt::format("{}: sos has no section", who));
   for (std::size_t s = 0; s < sos.sections.size(); ++s)
     if (sos.sections[s][3] != 1.0)
-      throw InputError(
-          fmt::format("{}: section {} has a0 = {}, expected 1", who, s, sos.sections[s][3]));
+      throw InputError(fmt::format("{}: section {} has a0 = {}, expected 1", who, s, sos.sections[s][3]));
 }
 
 /// Analog Butterworth prototype (scipy.signal.buttap): unit cut-off, no zeros, k = 1.
@@ -140,8 +138,7 @@ std::vector<cd> cplxreal(std::vector<cd> v) {
     else
       neg.push_back(x);
   }
-  if (pos.size() != neg.size())
-    throw std::logic_error("butterworth: complex pole or zero without its conjugate");
+  if (pos.size() != neg.size()) throw std::logic_error("butterworth: complex pole or zero without its conjugate");
   std::vector<cd> out;
   for (std::size_t i = 0; i < pos.size(); ++i) {
     if (std::abs(pos[i] - std::conj(neg[i])) > tol * std::abs(neg[i]))
@@ -388,8 +385,7 @@ std::vector<double> sosfiltfilt(const Sos& sos, std::span<const double> x) {
   const std::size_t n = x.size();
   if (n <= edge)
     throw InputError(fmt::format(
-        "sosfiltfilt: signal length {} must be > padlen = {} (3·(2·sections + 1 − first-order sections))", n,
-        edge));
+        "sosfiltfilt: signal length {} must be > padlen = {} (3·(2·sections + 1 − first-order sections))", n, edge));
   // Odd extension.
   std::vector<double> ext;
   ext.reserve(n + 2 * edge);
@@ -417,8 +413,7 @@ std::vector<LowpassExtremum> lowpass_extrema(std::span<const double> x, double f
   check_fs(who, fs);
   if (x.empty()) throw InputError("lowpass_extrema: empty signal");
   for (std::size_t i = 0; i < x.size(); ++i)
-    if (!std::isfinite(x[i]))
-      throw InputError(fmt::format("lowpass_extrema: sample {} = {} is not finite", i, x[i]));
+    if (!std::isfinite(x[i])) throw InputError(fmt::format("lowpass_extrema: sample {} = {} is not finite", i, x[i]));
   if (!std::isfinite(options.t0))
     throw InputError(fmt::format("lowpass_extrema: t0 = {} s must be finite", options.t0));
   for (const double fc : cutoffs_Hz) check_edge(who, "cut-off", fc, fs);

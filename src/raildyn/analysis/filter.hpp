@@ -57,8 +57,7 @@ std::vector<double> sosfilt(const Sos& sos, std::span<const double> x);
 /// Causal filtering from the given initial state zi (one [z0, z1] per section, the
 /// DF-II-transposed delay registers, as scipy.signal.sosfilt(sos, x, zi=zi)).
 /// Throws if zi.size() ≠ number of sections.
-std::vector<double> sosfilt(const Sos& sos, std::span<const double> x,
-                            std::span<const std::array<double, 2>> zi);
+std::vector<double> sosfilt(const Sos& sos, std::span<const double> x, std::span<const std::array<double, 2>> zi);
 
 /// Steady-state initial state of the cascade for a unit-step input
 /// (scipy.signal.sosfilt_zi); multiply by x[0] to start without a transient.
@@ -81,10 +80,10 @@ std::vector<double> sosfiltfilt(const Sos& sos, std::span<const double> x);
 
 /// Options of lowpass_extrema.
 struct LowpassExtremaOptions {
-  int order = 4;            ///< Butterworth order N (seed 002 uses a fourth-order filter) [-]
-  bool zero_phase = true;   ///< true: sosfiltfilt (no delay, magnitude |H|²); false: causal
-                            ///< sosfilt started from the steady state at x[0] (no start-up transient)
-  double t0 = 0.0;          ///< time of sample 0 [s], for the reported times
+  int order = 4;           ///< Butterworth order N (seed 002 uses a fourth-order filter) [-]
+  bool zero_phase = true;  ///< true: sosfiltfilt (no delay, magnitude |H|²); false: causal
+                           ///< sosfilt started from the steady state at x[0] (no start-up transient)
+  double t0 = 0.0;         ///< time of sample 0 [s], for the reported times
   /// The extremes are taken over samples [first, end) only; the samples before
   /// are a lead-in that moves the filter's start-up edge (the 15-sample odd
   /// padding of sosfiltfilt) out of the analysed part. Must be < the length.
@@ -106,8 +105,7 @@ struct LowpassExtremum {
 /// influence of low-pass filtering with different cut-off frequencies").
 /// Results are in the order of `cutoffs_Hz`. Throws on an empty or non-finite x, a bad
 /// cut-off, order < 1, fs ≤ 0, or (zero-phase) a signal not longer than the padding.
-std::vector<LowpassExtremum> lowpass_extrema(std::span<const double> x, double fs,
-                                             std::span<const double> cutoffs_Hz,
+std::vector<LowpassExtremum> lowpass_extrema(std::span<const double> x, double fs, std::span<const double> cutoffs_Hz,
                                              const LowpassExtremaOptions& options = {});
 
 }  // namespace raildyn::analysis

@@ -71,21 +71,17 @@ ImpactIndicators impact_indicators(std::span<const double> x, double fs, const I
     throw InputError(
         fmt::format("{}: p1_window = {} s must be >= one sample interval 1/fs = {} s", who, o.p1_window, 1.0 / fs));
   if (!(std::isfinite(o.p2_window) && o.p2_window > o.p1_window))
-    throw InputError(
-        fmt::format("{}: p2_window = {} s must be > p1_window = {} s", who, o.p2_window, o.p1_window));
+    throw InputError(fmt::format("{}: p2_window = {} s must be > p1_window = {} s", who, o.p2_window, o.p1_window));
   if (!(std::isfinite(o.p2_cutoff_Hz) && o.p2_cutoff_Hz > 0 && o.p2_cutoff_Hz < fs / 2))
-    throw InputError(
-        fmt::format("{}: p2_cutoff_Hz = {} Hz must be in (0, fs/2 = {} Hz)", who, o.p2_cutoff_Hz, fs / 2));
+    throw InputError(fmt::format("{}: p2_cutoff_Hz = {} Hz must be in (0, fs/2 = {} Hz)", who, o.p2_cutoff_Hz, fs / 2));
   if (o.p2_filter_order < 1)
     throw InputError(fmt::format("{}: p2_filter_order = {} must be >= 1", who, o.p2_filter_order));
   if (!std::isfinite(o.contact_loss_threshold))
-    throw InputError(
-        fmt::format("{}: contact_loss_threshold = {} must be finite", who, o.contact_loss_threshold));
+    throw InputError(fmt::format("{}: contact_loss_threshold = {} must be finite", who, o.contact_loss_threshold));
   if (!std::isnan(o.static_level) && !(std::isfinite(o.static_level) && o.static_level > 0))
     throw InputError(fmt::format("{}: static_level = {} must be > 0 (compression positive)", who, o.static_level));
   if (!std::isnan(o.excitation_duration) && !(std::isfinite(o.excitation_duration) && o.excitation_duration >= 0))
-    throw InputError(
-        fmt::format("{}: excitation_duration = {} s must be >= 0", who, o.excitation_duration));
+    throw InputError(fmt::format("{}: excitation_duration = {} s must be >= 0", who, o.excitation_duration));
 
   const std::size_t n = x.size();
   const double dt = 1.0 / fs;
@@ -108,9 +104,8 @@ ImpactIndicators impact_indicators(std::span<const double> x, double fs, const I
   // --- quasi-static reference for the onset, and P_s when given or from a window -------------
   const bool has_wb = !std::isnan(o.static_window_begin), has_we = !std::isnan(o.static_window_end);
   if (has_wb != has_we)
-    throw InputError(fmt::format(
-        "{}: static_window_begin = {} s and static_window_end = {} s: give both or neither", who,
-        o.static_window_begin, o.static_window_end));
+    throw InputError(fmt::format("{}: static_window_begin = {} s and static_window_end = {} s: give both or neither",
+                                 who, o.static_window_begin, o.static_window_end));
   double ps = nan;
   if (!std::isnan(o.static_level)) {
     ps = o.static_level;
@@ -118,18 +113,18 @@ ImpactIndicators impact_indicators(std::span<const double> x, double fs, const I
   } else if (has_wb) {
     if (!(std::isfinite(o.static_window_begin) && std::isfinite(o.static_window_end) &&
           o.static_window_begin < o.static_window_end))
-      throw InputError(fmt::format("{}: static window [{}, {}] s must have begin < end", who,
-                                              o.static_window_begin, o.static_window_end));
+      throw InputError(fmt::format("{}: static window [{}, {}] s must have begin < end", who, o.static_window_begin,
+                                   o.static_window_end));
     std::vector<double> w;
     for (std::size_t i = 0; i < n; ++i)
       if (t_of(i) >= o.static_window_begin - t_eps && t_of(i) <= o.static_window_end + t_eps) w.push_back(x[i]);
     if (w.empty())
-      throw InputError(fmt::format("{}: static window [{}, {}] s contains no sample of the record [{}, {}] s",
-                                              who, o.static_window_begin, o.static_window_end, o.t0, t_end));
+      throw InputError(fmt::format("{}: static window [{}, {}] s contains no sample of the record [{}, {}] s", who,
+                                   o.static_window_begin, o.static_window_end, o.t0, t_end));
     ps = median(std::move(w));
     if (!(ps > 0))
-      throw InputError(fmt::format(
-          "{}: quasi-static level from the window, {}, must be > 0 (compression positive)", who, ps));
+      throw InputError(
+          fmt::format("{}: quasi-static level from the window, {}, must be > 0 (compression positive)", who, ps));
     r.static_source = StaticLevelSource::window_median;
   } else {
     r.static_source = StaticLevelSource::pre_onset_median;
@@ -140,8 +135,8 @@ ImpactIndicators impact_indicators(std::span<const double> x, double fs, const I
   double t_on = nan;
   if (!std::isnan(o.onset_time)) {
     if (!(std::isfinite(o.onset_time) && o.onset_time >= o.t0 - t_eps && o.onset_time <= t_end + t_eps))
-      throw InputError(fmt::format("{}: onset_time = {} s must be within the record [{}, {}] s", who,
-                                              o.onset_time, o.t0, t_end));
+      throw InputError(
+          fmt::format("{}: onset_time = {} s must be within the record [{}, {}] s", who, o.onset_time, o.t0, t_end));
     t_on = o.onset_time;
     i_on = std::min(n - 1, first_at_or_after(t_on));
   } else {
@@ -183,8 +178,8 @@ ImpactIndicators impact_indicators(std::span<const double> x, double fs, const I
           who, t_on));
     ps = median(std::move(before));
     if (!(ps > 0))
-      throw InputError(fmt::format(
-          "{}: quasi-static level before the onset, {}, must be > 0 (compression positive)", who, ps));
+      throw InputError(
+          fmt::format("{}: quasi-static level before the onset, {}, must be > 0 (compression positive)", who, ps));
   }
   r.static_level = ps;
 
@@ -227,9 +222,9 @@ ImpactIndicators impact_indicators(std::span<const double> x, double fs, const I
   // --- P2: max of the low-pass-filtered signal in [t_P1, t_onset + T2] ------------------------
   const Sos lp = butterworth_lowpass(o.p2_filter_order, o.p2_cutoff_Hz, fs);
   if (n <= sosfiltfilt_padlen(lp))
-    throw InputError(fmt::format(
-        "{}: signal of {} samples is too short for the P2 low-pass (zero-phase padding needs > {})", who, n,
-        sosfiltfilt_padlen(lp)));
+    throw InputError(
+        fmt::format("{}: signal of {} samples is too short for the P2 low-pass (zero-phase padding needs > {})", who, n,
+                    sosfiltfilt_padlen(lp)));
   const std::vector<double> y = sosfiltfilt(lp, x);
   const std::size_t i2_end = std::max(ip1, last_at_or_before(t_on + o.p2_window));
   std::size_t ip2 = ip1;
@@ -280,9 +275,9 @@ std::vector<double> spectrum_difference_dB(std::span<const double> a, std::span<
       d[i] = a[i] - b[i];
     } else {
       if (!(std::isfinite(a[i]) && std::isfinite(b[i]) && a[i] > 0 && b[i] > 0))
-        throw InputError(fmt::format(
-            "spectrum_difference_dB: band {}: values {} and {} must be finite and > 0 for a {} quantity", i, a[i],
-            b[i], quantity == SpectrumQuantity::power ? "power" : "amplitude"));
+        throw InputError(
+            fmt::format("spectrum_difference_dB: band {}: values {} and {} must be finite and > 0 for a {} quantity", i,
+                        a[i], b[i], quantity == SpectrumQuantity::power ? "power" : "amplitude"));
       d[i] = (quantity == SpectrumQuantity::power ? 10.0 : 20.0) * std::log10(a[i] / b[i]);
     }
   }
@@ -300,7 +295,7 @@ SpectrumComparison compare_spectra(const BandValues& a, const BandValues& b, dou
         a.centre_Hz.size(), a.value.size(), b.centre_Hz.size(), b.value.size()));
   if (a.centre_Hz.size() != b.centre_Hz.size())
     throw InputError(fmt::format("compare_spectra: spectra have {} and {} bands, expected the same bands",
-                                            a.centre_Hz.size(), b.centre_Hz.size()));
+                                 a.centre_Hz.size(), b.centre_Hz.size()));
   for (std::size_t i = 0; i < a.centre_Hz.size(); ++i) {
     const double ca = a.centre_Hz[i], cb = b.centre_Hz[i];
     if (!(std::abs(ca - cb) <= 1e-6 * std::max(std::abs(ca), std::abs(cb))))
@@ -324,8 +319,8 @@ SpectrumComparison compare_spectra(const BandValues& a, const BandValues& b, dou
 
 SpectrumComparison compare_spectra(const BandSpectrum& a, const BandSpectrum& b, double tolerance_dB) {
   if (a.reference != b.reference)
-    throw InputError(fmt::format(
-        "compare_spectra: levels are re {} and re {}; expected the same reference", a.reference, b.reference));
+    throw InputError(fmt::format("compare_spectra: levels are re {} and re {}; expected the same reference",
+                                 a.reference, b.reference));
   BandValues va, vb;
   for (const auto& l : a.bands) {
     va.centre_Hz.push_back(l.band.centre);

@@ -44,19 +44,22 @@ namespace raildyn::analysis {
 
 /// Options of impact_indicators. NaN means "not given".
 struct ImpactOptions {
-  double t0 = 0.0;  ///< time of sample 0 [s]
+  double t0 = 0.0;                                                 ///< time of sample 0 [s]
   double static_level = std::numeric_limits<double>::quiet_NaN();  ///< P_s if known [unit of P], > 0
-  double static_window_begin = std::numeric_limits<double>::quiet_NaN();  ///< median window start [s] (give both or neither)
-  double static_window_end = std::numeric_limits<double>::quiet_NaN();    ///< median window end [s]
-  double onset_time = std::numeric_limits<double>::quiet_NaN();  ///< t_onset if known [s] (e.g. defect position / speed)
-  double onset_threshold = 0.05;   ///< δ in (0, 1): onset when |P − P_ref| first exceeds δ·P_ref [-]
-  double p1_window = 2e-3;         ///< T1 > 0: P1 sought in [t_onset, t_onset + T1] [s]
-  double p2_window = 20e-3;        ///< T2 > T1: P2 sought in [t_P1, t_onset + T2] (clipped to the record) [s]
-  double p2_cutoff_Hz = 200.0;     ///< low-pass cut-off for P2, in (0, fs/2) [Hz]
-  int p2_filter_order = 4;         ///< Butterworth order of the P2 low-pass, ≥ 1 [-]
+  double static_window_begin =
+      std::numeric_limits<double>::quiet_NaN();  ///< median window start [s] (give both or neither)
+  double static_window_end = std::numeric_limits<double>::quiet_NaN();  ///< median window end [s]
+  double onset_time =
+      std::numeric_limits<double>::quiet_NaN();  ///< t_onset if known [s] (e.g. defect position / speed)
+  double onset_threshold = 0.05;                 ///< δ in (0, 1): onset when |P − P_ref| first exceeds δ·P_ref [-]
+  double p1_window = 2e-3;                       ///< T1 > 0: P1 sought in [t_onset, t_onset + T1] [s]
+  double p2_window = 20e-3;             ///< T2 > T1: P2 sought in [t_P1, t_onset + T2] (clipped to the record) [s]
+  double p2_cutoff_Hz = 200.0;          ///< low-pass cut-off for P2, in (0, fs/2) [Hz]
+  int p2_filter_order = 4;              ///< Butterworth order of the P2 low-pass, ≥ 1 [-]
   double contact_loss_threshold = 0.0;  ///< contact counted as lost while P ≤ this [unit of P]
-  double settle_band = 0.05;       ///< b in (0, 1): "back at the quasi-static level" means |P − P_s| ≤ b·P_s [-]
-  double excitation_duration = std::numeric_limits<double>::quiet_NaN();  ///< ≥ 0: defect length / speed [s]; NaN: end of forced vibration from the signal
+  double settle_band = 0.05;  ///< b in (0, 1): "back at the quasi-static level" means |P − P_s| ≤ b·P_s [-]
+  double excitation_duration = std::numeric_limits<double>::quiet_NaN();  ///< ≥ 0: defect length / speed [s]; NaN: end
+                                                                          ///< of forced vibration from the signal
 };
 
 /// How P_s was obtained.
@@ -68,26 +71,26 @@ enum class StaticLevelSource {
 
 /// Indicators of one impact. Levels in the unit of the signal, times in s, NaN where undefined.
 struct ImpactIndicators {
-  double static_level;               ///< P_s, quasi-static level [unit of P]
-  StaticLevelSource static_source;   ///< how P_s was obtained
-  double max_value;                  ///< P_max over the record [unit of P]
-  double t_max;                      ///< time of P_max [s]
-  double min_value;                  ///< P_min over the record [unit of P]
-  double t_min;                      ///< time of P_min [s]
-  double impact_factor;              ///< P_max / P_s [-]
-  double max_loading_pct;            ///< (P_max − P_s)/P_s·100 [%]
-  double max_unloading_pct;          ///< (P_s − P_min)/P_s·100 [%]
-  bool impact_detected;              ///< false if the onset was neither given nor detected (then the fields below are NaN)
-  double t_onset;                    ///< start of the forced vibration [s]
-  double p1;                         ///< P1 [unit of P]
-  double t_p1;                       ///< time of P1 [s]
-  double p2;                         ///< P2 (of the low-pass-filtered signal) [unit of P]
-  double t_p2;                       ///< time of P2 [s]
-  double t_forced_end;               ///< end of forced vibration [s] (NaN if the signal never returns)
-  double t_free_end;                 ///< end of free vibration [s] (NaN if not settled by the end of the record)
-  double contact_loss_duration;      ///< total time with P ≤ threshold [s] (independent of the onset)
-  std::size_t contact_loss_episodes; ///< number of separate intervals with P ≤ threshold [-]
-  double t_contact_loss_start;       ///< start of the first such interval [s] (NaN if none)
+  double static_level;              ///< P_s, quasi-static level [unit of P]
+  StaticLevelSource static_source;  ///< how P_s was obtained
+  double max_value;                 ///< P_max over the record [unit of P]
+  double t_max;                     ///< time of P_max [s]
+  double min_value;                 ///< P_min over the record [unit of P]
+  double t_min;                     ///< time of P_min [s]
+  double impact_factor;             ///< P_max / P_s [-]
+  double max_loading_pct;           ///< (P_max − P_s)/P_s·100 [%]
+  double max_unloading_pct;         ///< (P_s − P_min)/P_s·100 [%]
+  bool impact_detected;          ///< false if the onset was neither given nor detected (then the fields below are NaN)
+  double t_onset;                ///< start of the forced vibration [s]
+  double p1;                     ///< P1 [unit of P]
+  double t_p1;                   ///< time of P1 [s]
+  double p2;                     ///< P2 (of the low-pass-filtered signal) [unit of P]
+  double t_p2;                   ///< time of P2 [s]
+  double t_forced_end;           ///< end of forced vibration [s] (NaN if the signal never returns)
+  double t_free_end;             ///< end of free vibration [s] (NaN if not settled by the end of the record)
+  double contact_loss_duration;  ///< total time with P ≤ threshold [s] (independent of the onset)
+  std::size_t contact_loss_episodes;  ///< number of separate intervals with P ≤ threshold [-]
+  double t_contact_loss_start;        ///< start of the first such interval [s] (NaN if none)
 };
 
 /// Impact indicators of the force signal x sampled at fs [Hz] (> 0); x must be non-empty and finite.
@@ -101,9 +104,9 @@ double duration_at_or_below(std::span<const double> x, double fs, double thresho
 
 /// What the values of a spectrum are.
 enum class SpectrumQuantity {
-  level_dB,   ///< levels already in dB (same reference): difference a − b
-  power,      ///< power-like, > 0 (PSD, mean square, energy): 10·log10(a/b)
-  amplitude   ///< amplitude-like, > 0 (rms, magnitude, peak): 20·log10(a/b)
+  level_dB,  ///< levels already in dB (same reference): difference a − b
+  power,     ///< power-like, > 0 (PSD, mean square, energy): 10·log10(a/b)
+  amplitude  ///< amplitude-like, > 0 (rms, magnitude, peak): 20·log10(a/b)
 };
 
 /// Per-band difference of two spectra in dB (a relative to b); a.size() must equal b.size().

@@ -19,16 +19,13 @@ constexpr int kMaxIndex = 300;
 constexpr std::array<int, 10> kR10{100, 125, 160, 200, 250, 315, 400, 500, 630, 800};
 
 /// m · 10^p, correctly rounded for the decimal value (exact powers of ten).
-double decimal(int m, int p) {
-  return p >= 0 ? m * std::pow(10.0, p) : m / std::pow(10.0, -p);
-}
+double decimal(int m, int p) { return p >= 0 ? m * std::pow(10.0, p) : m / std::pow(10.0, -p); }
 
 int floor_div(int a, int b) { return a / b - (a % b != 0 && (a < 0) != (b < 0)); }
 
 void check_reference(const char* fn, double reference) {
   if (!(std::isfinite(reference) && reference > 0))
-    throw InputError(
-        fmt::format("{}: reference {} must be finite and > 0 (in the signal's SI unit)", fn, reference));
+    throw InputError(fmt::format("{}: reference {} must be finite and > 0 (in the signal's SI unit)", fn, reference));
 }
 
 void check_bands(const char* fn, std::span<const ThirdOctaveBand> bands) {
@@ -54,8 +51,7 @@ constexpr std::array<std::pair<std::string_view, BinSplit>, 2> kSplitNames{
 
 ThirdOctaveBand third_octave_band(int index) {
   if (index < -kMaxIndex || index > kMaxIndex)
-    throw InputError(fmt::format("third_octave_band: index {} must be in [{}, {}]", index,
-                                            -kMaxIndex, kMaxIndex));
+    throw InputError(fmt::format("third_octave_band: index {} must be in [{}, {}]", index, -kMaxIndex, kMaxIndex));
   ThirdOctaveBand b;
   b.index = index;
   b.centre = 1000.0 * std::pow(10.0, index / 10.0);
@@ -76,8 +72,8 @@ std::vector<ThirdOctaveBand> third_octave_bands(double f_min, double f_max) {
     throw InputError(
         fmt::format("third_octave_bands: f_max = {} Hz must be finite and >= f_min = {} Hz", f_max, f_min));
   if (f_min < lo_limit || f_max > hi_limit)
-    throw InputError(fmt::format(
-        "third_octave_bands: range [{}, {}] Hz must lie inside [{}, {}] Hz", f_min, f_max, lo_limit, hi_limit));
+    throw InputError(fmt::format("third_octave_bands: range [{}, {}] Hz must lie inside [{}, {}] Hz", f_min, f_max,
+                                 lo_limit, hi_limit));
   const int k0 = std::max(-kMaxIndex, static_cast<int>(std::floor(10.0 * std::log10(f_min / 1000.0))) - 1);
   const int k1 = std::min(kMaxIndex, static_cast<int>(std::ceil(10.0 * std::log10(f_max / 1000.0))) + 1);
   std::vector<ThirdOctaveBand> bands;
@@ -102,8 +98,7 @@ BinSplit parse_bin_split(std::string_view name) {
 
 double level_dB(double mean_square, double reference) {
   check_reference("level_dB", reference);
-  if (!(mean_square >= 0))
-    throw InputError(fmt::format("level_dB: mean square {} must be >= 0", mean_square));
+  if (!(mean_square >= 0)) throw InputError(fmt::format("level_dB: mean square {} must be >= 0", mean_square));
   if (mean_square == 0) return -std::numeric_limits<double>::infinity();
   return 10.0 * std::log10(mean_square / (reference * reference));
 }
@@ -111,8 +106,7 @@ double level_dB(double mean_square, double reference) {
 BandSpectrum third_octave_levels(std::span<const double> x, double fs, std::span<const ThirdOctaveBand> bands,
                                  double reference, BinSplit split) {
   const char* fn = "third_octave_levels";
-  if (x.size() < 2)
-    throw InputError(fmt::format("{}: signal has {} samples; need >= 2", fn, x.size()));
+  if (x.size() < 2) throw InputError(fmt::format("{}: signal has {} samples; need >= 2", fn, x.size()));
   if (!(std::isfinite(fs) && fs > 0))
     throw InputError(fmt::format("{}: sample rate fs = {} must be finite and > 0 [Hz]", fn, fs));
   check_reference(fn, reference);
@@ -120,9 +114,8 @@ BandSpectrum third_octave_levels(std::span<const double> x, double fs, std::span
   const double nyquist = 0.5 * fs;
   for (const ThirdOctaveBand& b : bands)
     if (b.upper > nyquist)
-      throw InputError(fmt::format(
-          "{}: band {} Hz (upper edge {:.6g} Hz) exceeds the Nyquist frequency fs/2 = {} Hz", fn,
-          nominal_label(b), b.upper, nyquist));
+      throw InputError(fmt::format("{}: band {} Hz (upper edge {:.6g} Hz) exceeds the Nyquist frequency fs/2 = {} Hz",
+                                   fn, nominal_label(b), b.upper, nyquist));
 
   const std::vector<double> p = power_spectrum(x);
   const std::size_t n = x.size(), nbins = p.size();
@@ -162,16 +155,15 @@ BandSpectrum third_octave_levels_from_psd(std::span<const double> f, std::span<c
   if (f.size() < 2) throw InputError(fmt::format("{}: {} PSD samples; need >= 2", fn, f.size()));
   for (std::size_t i = 1; i < f.size(); ++i)
     if (!(f[i] > f[i - 1]))
-      throw InputError(fmt::format(
-          "{}: frequency[{}] = {} is not > frequency[{}] = {}; must be strictly increasing", fn, i, f[i], i - 1,
-          f[i - 1]));
+      throw InputError(fmt::format("{}: frequency[{}] = {} is not > frequency[{}] = {}; must be strictly increasing",
+                                   fn, i, f[i], i - 1, f[i - 1]));
   check_reference(fn, reference);
   check_bands(fn, bands);
   for (const ThirdOctaveBand& b : bands)
     if (b.lower < f.front() || b.upper > f.back())
-      throw InputError(fmt::format(
-          "{}: band {} Hz [{:.6g}, {:.6g}] Hz is not inside the PSD's frequency range [{}, {}] Hz", fn,
-          nominal_label(b), b.lower, b.upper, f.front(), f.back()));
+      throw InputError(
+          fmt::format("{}: band {} Hz [{:.6g}, {:.6g}] Hz is not inside the PSD's frequency range [{}, {}] Hz", fn,
+                      nominal_label(b), b.lower, b.upper, f.front(), f.back()));
   const double spacing = (f.back() - f.front()) / static_cast<double>(f.size() - 1);
   std::vector<BandLevel> levels;
   levels.reserve(bands.size());
@@ -191,11 +183,10 @@ BandSpectrum third_octave_levels_from_psd(std::span<const double> f, std::span<c
   return finish(std::move(levels), reference);
 }
 
-BandSpectrum third_octave_levels_from_psd(const Psd& psd, std::span<const ThirdOctaveBand> bands,
-                                          double reference) {
+BandSpectrum third_octave_levels_from_psd(const Psd& psd, std::span<const ThirdOctaveBand> bands, double reference) {
   if (psd.scaling != PsdScaling::density)
-    throw InputError(fmt::format(
-        "third_octave_levels_from_psd: PSD scaling '{}' must be 'density' [unit²/Hz]", to_string(psd.scaling)));
+    throw InputError(fmt::format("third_octave_levels_from_psd: PSD scaling '{}' must be 'density' [unit²/Hz]",
+                                 to_string(psd.scaling)));
   return third_octave_levels_from_psd(psd.frequency, psd.value, bands, reference);
 }
 

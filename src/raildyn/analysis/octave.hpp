@@ -85,7 +85,7 @@ struct BandLevel {
   ThirdOctaveBand band;
   double mean_square = 0;  ///< [unit²] ⟨x²⟩ in the band
   double level = 0;        ///< [dB re reference] 10·log10(mean_square/reference²)
-  double bins = 0;         ///< number of spectral bins in the band, (f_hi − f_lo)/Δf (resolution check; ≲ 5 is coarse)
+  double bins = 0;  ///< number of spectral bins in the band, (f_hi − f_lo)/Δf (resolution check; ≲ 5 is coarse)
 };
 
 /// Levels in a set of bands and their energetic sum.
@@ -128,7 +128,6 @@ BandSpectrum third_octave_levels_from_psd(std::span<const double> frequency, std
 
 /// As above from a welch_psd result.
 /// @throws InputError also if psd.scaling is not PsdScaling::density.
-BandSpectrum third_octave_levels_from_psd(const Psd& psd, std::span<const ThirdOctaveBand> bands,
-                                          double reference);
+BandSpectrum third_octave_levels_from_psd(const Psd& psd, std::span<const ThirdOctaveBand> bands, double reference);
 
 }  // namespace raildyn::analysis

@@ -42,12 +42,12 @@ Vertex parabola_vertex(double x0, double y0, double x1, double y1, double x2, do
 /// three samples around the extreme, in L vs ln f on a logarithmic grid and
 /// L vs f on a linear one.
 struct SpectrumExtremum {
-  std::size_t index = 0;       ///< grid sample of the extreme
-  double f = 0;                ///< vertex frequency [Hz]
-  double magnitude = 0;        ///< 10^(L_vertex/20) [unit of the spectrum]
-  double prominence_dB = 0;    ///< topographic prominence (find_peaks) [dB]
-  double f_grid = 0;           ///< f[index] [Hz]
-  double grid_magnitude = 0;   ///< 10^(L[index]/20) [unit of the spectrum]
+  std::size_t index = 0;      ///< grid sample of the extreme
+  double f = 0;               ///< vertex frequency [Hz]
+  double magnitude = 0;       ///< 10^(L_vertex/20) [unit of the spectrum]
+  double prominence_dB = 0;   ///< topographic prominence (find_peaks) [dB]
+  double f_grid = 0;          ///< f[index] [Hz]
+  double grid_magnitude = 0;  ///< 10^(L[index]/20) [unit of the spectrum]
 };
 
 /// Peaks (sign = +1) or troughs (sign = −1) of the level curve `level_dB` on

@@ -29,9 +29,7 @@ void check_rate(const char* fn, double fs) {
 }
 
 /// One-sided weight g_k: 1 for DC and (n even) Nyquist, 2 otherwise.
-double one_sided_gain(std::size_t k, std::size_t n) {
-  return (k == 0 || (n % 2 == 0 && k == n / 2)) ? 1.0 : 2.0;
-}
+double one_sided_gain(std::size_t k, std::size_t n) { return (k == 0 || (n % 2 == 0 && k == n / 2)) ? 1.0 : 2.0; }
 
 }  // namespace
 
@@ -82,8 +80,8 @@ AmplitudeSpectrum amplitude_spectrum(std::span<const double> x, double fs, Windo
     sum_w += w[i];
   }
   if (!(sum_w > 0))  // only a 1-sample non-rectangular periodic window (w = {0})
-    throw InputError(fmt::format(
-        "amplitude_spectrum: the {} window of length {} sums to 0; use >= 2 samples", to_string(window), n));
+    throw InputError(fmt::format("amplitude_spectrum: the {} window of length {} sums to 0; use >= 2 samples",
+                                 to_string(window), n));
   const std::vector<Complex> X = rfft(xw);
   AmplitudeSpectrum s;
   s.resolution = fs / static_cast<double>(n);
@@ -117,27 +115,21 @@ Psd welch_psd(std::span<const double> x, double fs, const WelchOptions& opt) {
   const std::size_t n = x.size();
   const std::size_t len = opt.segment_length;
   if (len < 2) throw InputError(fmt::format("welch_psd: segment length {} must be >= 2", len));
-  if (len > n)
-    throw InputError(
-        fmt::format("welch_psd: segment length {} must be <= the signal length {}", len, n));
+  if (len > n) throw InputError(fmt::format("welch_psd: segment length {} must be <= the signal length {}", len, n));
   std::size_t overlap = 0;
   if (opt.overlap_samples) {
     overlap = *opt.overlap_samples;
     if (overlap >= len)
-      throw InputError(fmt::format(
-          "welch_psd: overlap {} samples must be < the segment length {}", overlap, len));
+      throw InputError(fmt::format("welch_psd: overlap {} samples must be < the segment length {}", overlap, len));
   } else {
     const double f = opt.overlap_fraction;
-    if (!(f >= 0 && f < 1))
-      throw InputError(fmt::format("welch_psd: overlap fraction {} must be in [0, 1)", f));
+    if (!(f >= 0 && f < 1)) throw InputError(fmt::format("welch_psd: overlap fraction {} must be in [0, 1)", f));
     // ⌊f·L⌋, tolerant to representation error (0.29·100 = 28.999999999999996 → 29).
     overlap = static_cast<std::size_t>(std::floor(f * static_cast<double>(len) * (1 + 1e-12)));
     overlap = std::min(overlap, len - 1);
   }
   const std::size_t nfft = opt.fft_length.value_or(len);
-  if (nfft < len)
-    throw InputError(
-        fmt::format("welch_psd: FFT length {} must be >= the segment length {}", nfft, len));
+  if (nfft < len) throw InputError(fmt::format("welch_psd: FFT length {} must be >= the segment length {}", nfft, len));
 
   const std::vector<double> w = window_values(opt.window, len);
   double s1 = 0, s2 = 0;
@@ -196,28 +188,25 @@ Psd welch_psd(std::span<const double> x, double fs, const WelchOptions& opt) {
 
 double integrate_psd(std::span<const double> f, std::span<const double> s, double f_lo, double f_hi) {
   if (f.size() != s.size())
-    throw InputError(fmt::format(
-        "integrate_psd: {} frequencies but {} density values; sizes must be equal", f.size(), s.size()));
-  if (f.size() < 2)
-    throw InputError(fmt::format("integrate_psd: {} samples; need >= 2", f.size()));
+    throw InputError(
+        fmt::format("integrate_psd: {} frequencies but {} density values; sizes must be equal", f.size(), s.size()));
+  if (f.size() < 2) throw InputError(fmt::format("integrate_psd: {} samples; need >= 2", f.size()));
   for (std::size_t i = 1; i < f.size(); ++i)
     if (!(f[i] > f[i - 1]))
-      throw InputError(fmt::format(
-          "integrate_psd: frequency[{}] = {} is not > frequency[{}] = {}; must be strictly increasing", i, f[i],
-          i - 1, f[i - 1]));
+      throw InputError(
+          fmt::format("integrate_psd: frequency[{}] = {} is not > frequency[{}] = {}; must be strictly increasing", i,
+                      f[i], i - 1, f[i - 1]));
   if (!(f_lo <= f_hi) || !(f_lo >= f.front()) || !(f_hi <= f.back()))
-    throw InputError(fmt::format(
-        "integrate_psd: band [{}, {}] Hz must satisfy f_lo <= f_hi and lie inside the spectrum [{}, {}] Hz",
-        f_lo, f_hi, f.front(), f.back()));
+    throw InputError(
+        fmt::format("integrate_psd: band [{}, {}] Hz must satisfy f_lo <= f_hi and lie inside the spectrum [{}, {}] Hz",
+                    f_lo, f_hi, f.front(), f.back()));
   // Interval index i with f[i] ≤ v ≤ f[i+1].
   auto interval = [&](double v) {
     const auto it = std::upper_bound(f.begin(), f.end(), v);
     const std::size_t i = static_cast<std::size_t>(it - f.begin());
     return i == 0 ? 0 : std::min(i - 1, f.size() - 2);
   };
-  auto value_at = [&](std::size_t i, double v) {
-    return s[i] + (s[i + 1] - s[i]) * (v - f[i]) / (f[i + 1] - f[i]);
-  };
+  auto value_at = [&](std::size_t i, double v) { return s[i] + (s[i + 1] - s[i]) * (v - f[i]) / (f[i + 1] - f[i]); };
   const std::size_t i = interval(f_lo), j = interval(f_hi);
   const double s_lo = value_at(i, f_lo), s_hi = value_at(j, f_hi);
   if (i == j) return 0.5 * (s_lo + s_hi) * (f_hi - f_lo);

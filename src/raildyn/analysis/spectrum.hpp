@@ -80,8 +80,7 @@ struct AmplitudeSpectrum {
 /// Off-bin sinusoids leak (scalloping loss up to 3.9 dB rectangular, 1.4 dB
 /// hann). The phase of bins with negligible magnitude is rounding noise.
 /// @throws InputError if x is empty or fs is not finite and > 0.
-AmplitudeSpectrum amplitude_spectrum(std::span<const double> x, double fs,
-                                     Window window = Window::rectangular);
+AmplitudeSpectrum amplitude_spectrum(std::span<const double> x, double fs, Window window = Window::rectangular);
 
 /// One-sided mean-square (power) spectrum of the whole record, rectangular
 /// window, no detrending [unit²]:
@@ -124,12 +123,12 @@ PsdScaling parse_psd_scaling(std::string_view name);
 /// segment length, which has no good default and must be chosen (L = 256 here
 /// as in scipy).
 struct WelchOptions {
-  Window window = Window::hann;            ///< periodic window of length segment_length
-  std::size_t segment_length = 256;        ///< L [samples], 2 ≤ L ≤ N (scipy nperseg)
-  double overlap_fraction = 0.5;           ///< overlap as a fraction of L, [0, 1); ignored if overlap_samples is set
+  Window window = Window::hann;      ///< periodic window of length segment_length
+  std::size_t segment_length = 256;  ///< L [samples], 2 ≤ L ≤ N (scipy nperseg)
+  double overlap_fraction = 0.5;     ///< overlap as a fraction of L, [0, 1); ignored if overlap_samples is set
   std::optional<std::size_t> overlap_samples;  ///< overlap [samples], < L (scipy noverlap)
-  std::optional<std::size_t> fft_length;   ///< N_fft ≥ L, zero padding (scipy nfft); default L
-  Detrend detrend = Detrend::mean;         ///< per segment, before the window
+  std::optional<std::size_t> fft_length;       ///< N_fft ≥ L, zero padding (scipy nfft); default L
+  Detrend detrend = Detrend::mean;             ///< per segment, before the window
   PsdScaling scaling = PsdScaling::density;
 };
 
@@ -138,10 +137,10 @@ struct Psd {
   std::vector<double> frequency;  ///< [Hz] f_k = k·fs/N_fft, k = 0 … ⌊N_fft/2⌋
   std::vector<double> value;      ///< [unit²/Hz] (density) or [unit²] (spectrum)
   PsdScaling scaling = PsdScaling::density;
-  std::size_t segments = 0;       ///< K, number of averaged segments
-  std::size_t overlap = 0;        ///< [samples] overlap actually used
-  double resolution = 0;          ///< [Hz] bin spacing fs/N_fft
-  double enbw = 0;                ///< [Hz] equivalent noise bandwidth fs·Σw²/(Σw)²
+  std::size_t segments = 0;  ///< K, number of averaged segments
+  std::size_t overlap = 0;   ///< [samples] overlap actually used
+  double resolution = 0;     ///< [Hz] bin spacing fs/N_fft
+  double enbw = 0;           ///< [Hz] equivalent noise bandwidth fs·Σw²/(Σw)²
 };
 
 /// Welch's averaged, modified periodogram (P. D. Welch, IEEE Trans. Audio
@@ -172,8 +171,7 @@ Psd welch_psd(std::span<const double> x, double fs, const WelchOptions& options 
 /// @throws InputError if the sizes differ or are < 2, frequency is
 ///         not strictly increasing, or [f_lo, f_hi] (f_lo ≤ f_hi) is not inside
 ///         [frequency.front(), frequency.back()].
-double integrate_psd(std::span<const double> frequency, std::span<const double> density,
-                     double f_lo, double f_hi);
+double integrate_psd(std::span<const double> frequency, std::span<const double> density, double f_lo, double f_hi);
 
 }  // namespace raildyn::analysis
 

@@ -37,8 +37,7 @@ double sorted_percentile(const std::vector<double>& a, double q) {
 }
 
 void check_q(const char* fn, double q) {
-  if (!(q >= 0 && q <= 100))
-    throw InputError(fmt::format("{}: q = {} must be in [0, 100]", fn, q));
+  if (!(q >= 0 && q <= 100)) throw InputError(fmt::format("{}: q = {} must be in [0, 100]", fn, q));
 }
 
 struct WindowGeometry {
@@ -55,14 +54,13 @@ WindowGeometry window_geometry(const char* fn, std::size_t n, double fs, const R
     throw InputError(fmt::format("{}: start time {} s must be finite", fn, w.start_time));
   const double l = std::round(w.duration * fs), h = std::round(w.hop * fs);
   if (l < 1)
-    throw InputError(fmt::format(
-        "{}: window duration {} s is {} samples at fs = {} Hz; must be >= 1 sample", fn, w.duration, l, fs));
+    throw InputError(fmt::format("{}: window duration {} s is {} samples at fs = {} Hz; must be >= 1 sample", fn,
+                                 w.duration, l, fs));
   if (h < 1)
-    throw InputError(
-        fmt::format("{}: hop {} s is {} samples at fs = {} Hz; must be >= 1 sample", fn, w.hop, h, fs));
+    throw InputError(fmt::format("{}: hop {} s is {} samples at fs = {} Hz; must be >= 1 sample", fn, w.hop, h, fs));
   if (l > static_cast<double>(n))
-    throw InputError(fmt::format(
-        "{}: window duration {} s = {} samples exceeds the signal length {} samples", fn, w.duration, l, n));
+    throw InputError(fmt::format("{}: window duration {} s = {} samples exceeds the signal length {} samples", fn,
+                                 w.duration, l, n));
   const auto len = static_cast<std::size_t>(l), hop = static_cast<std::size_t>(h);
   return {len, hop, 1 + (n - len) / hop};
 }

@@ -31,9 +31,9 @@ double peak(std::span<const double> x);
 
 /// One extreme sample.
 struct Extreme {
-  double value = 0;     ///< [unit] sample value (for Extremes::abs_max: |x|, ≥ 0)
+  double value = 0;       ///< [unit] sample value (for Extremes::abs_max: |x|, ≥ 0)
   std::size_t index = 0;  ///< sample index n (first occurrence on ties)
-  double time = 0;      ///< [s] t_0 + n/fs
+  double time = 0;        ///< [s] t_0 + n/fs
 };
 
 /// Maximum, minimum and maximum absolute value of a record.
@@ -70,8 +70,8 @@ struct RunningWindow {
 
 /// A statistic evaluated over successive windows.
 struct WindowedSeries {
-  std::vector<double> time;   ///< [s] window centres t_0 + (jH + (L−1)/2)/fs
-  std::vector<double> value;  ///< [unit] statistic of window j (samples jH … jH+L−1)
+  std::vector<double> time;        ///< [s] window centres t_0 + (jH + (L−1)/2)/fs
+  std::vector<double> value;       ///< [unit] statistic of window j (samples jH … jH+L−1)
   std::size_t window_samples = 0;  ///< L actually used
   std::size_t hop_samples = 0;     ///< H actually used
 };

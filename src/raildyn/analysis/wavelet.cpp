@@ -25,15 +25,14 @@ constexpr double kLinearPadScales = 8.0;
 
 void check_omega0(const char* func, double omega0) {
   if (!std::isfinite(omega0) || omega0 < 5.0 || omega0 > 1000.0) {
-    throw InputError(fmt::format(
-        "{}: omega0 = {:g}: must lie in [5, 1000] (Morlet admissibility needs omega0 >= 5)", func, omega0));
+    throw InputError(
+        fmt::format("{}: omega0 = {:g}: must lie in [5, 1000] (Morlet admissibility needs omega0 >= 5)", func, omega0));
   }
 }
 
 void check_positive(const char* func, const char* name, double v, const char* unit) {
   if (!std::isfinite(v) || v <= 0.0) {
-    throw InputError(fmt::format("{}: {} = {:g}{}{}: must be finite and > 0", func, name, v,
-                                            *unit ? " " : "", unit));
+    throw InputError(fmt::format("{}: {} = {:g}{}{}: must be finite and > 0", func, name, v, *unit ? " " : "", unit));
   }
 }
 
@@ -54,8 +53,8 @@ void check_inputs(const char* func, std::span<const double> x, double fs, std::s
   for (std::size_t j = 0; j < frequencies.size(); ++j) {
     const double f = frequencies[j];
     if (!std::isfinite(f) || f <= 0.0 || f > fs / 2.0) {
-      throw InputError(fmt::format(
-          "{}: frequencies[{}] = {:g} Hz: must lie in (0, fs/2] = (0, {:g}] Hz", func, j, f, fs / 2.0));
+      throw InputError(
+          fmt::format("{}: frequencies[{}] = {:g} Hz: must lie in (0, fs/2] = (0, {:g}] Hz", func, j, f, fs / 2.0));
     }
   }
   if (options.decimation == 0) {
@@ -97,8 +96,7 @@ std::vector<double> log_spaced_frequencies(double f_min, double f_max, std::size
   check_positive("log_spaced_frequencies", "f_min", f_min, "Hz");
   check_positive("log_spaced_frequencies", "f_max", f_max, "Hz");
   if (f_max <= f_min) {
-    throw InputError(fmt::format(
-        "log_spaced_frequencies: f_max = {:g} Hz: must be > f_min = {:g} Hz", f_max, f_min));
+    throw InputError(fmt::format("log_spaced_frequencies: f_max = {:g} Hz: must be > f_min = {:g} Hz", f_max, f_min));
   }
   if (count < 2) {
     throw InputError(fmt::format("log_spaced_frequencies: count = {}: must be >= 2", count));
@@ -128,12 +126,9 @@ std::vector<double> frequencies_from_scales(std::span<const double> scales, doub
   return f;
 }
 
-bool CwtResult::in_coi(std::size_t j, std::size_t c) const {
-  return std::numbers::sqrt2 * scales[j] > coi_time[c];
-}
+bool CwtResult::in_coi(std::size_t j, std::size_t c) const { return std::numbers::sqrt2 * scales[j] > coi_time[c]; }
 
-void cwt_visit(std::span<const double> x, double fs, std::span<const double> frequencies,
-               const CwtOptions& options,
+void cwt_visit(std::span<const double> x, double fs, std::span<const double> frequencies, const CwtOptions& options,
                const std::function<void(std::size_t, std::span<const std::complex<double>>)>& visit) {
   check_inputs("cwt", x, fs, frequencies, options);
   const std::size_t n = x.size();
@@ -157,7 +152,7 @@ void cwt_visit(std::span<const double> x, double fs, std::span<const double> fre
   y.shrink_to_fit();
 
   const double d_omega = 2.0 * kPi * fs / static_cast<double>(n_pad);  // ω_{k+1} − ω_k [rad/s]
-  const std::size_t k_nyq = n_pad / 2;  // largest "positive" bin (T&C Eq. 5: k ≤ N/2)
+  const std::size_t k_nyq = n_pad / 2;                                 // largest "positive" bin (T&C Eq. 5: k ≤ N/2)
   const double norm0 = std::pow(kPi, -0.25) / static_cast<double>(n_pad);  // π^{-1/4}, and the 1/N of x̂
   std::vector<Complex> z(n_fold);
 
@@ -184,8 +179,7 @@ void cwt_visit(std::span<const double> x, double fs, std::span<const double> fre
   }
 }
 
-CwtResult cwt(std::span<const double> x, double fs, std::span<const double> frequencies,
-              const CwtOptions& options) {
+CwtResult cwt(std::span<const double> x, double fs, std::span<const double> frequencies, const CwtOptions& options) {
   check_inputs("cwt", x, fs, frequencies, options);
   const std::size_t n = x.size();
   const std::size_t m = options.decimation;
@@ -203,8 +197,7 @@ CwtResult cwt(std::span<const double> x, double fs, std::span<const double> freq
   for (double v : x) r.variance += (v - r.mean) * (v - r.mean);
   r.variance = n > 1 ? r.variance / static_cast<double>(n - 1) : 0.0;  // as var() in T&C's and Grinsted's code
   if (options.normalisation == PowerNormalisation::variance && !(r.variance > 0.0)) {
-    throw InputError(
-        "cwt: normalisation = variance but the variance of x is 0: use PowerNormalisation::none");
+    throw InputError("cwt: normalisation = variance but the variance of x is 0: use PowerNormalisation::none");
   }
 
   const double factor = morlet_fourier_factor(options.omega0);
@@ -226,8 +219,7 @@ CwtResult cwt(std::span<const double> x, double fs, std::span<const double> freq
     r.time[c] = static_cast<double>(i) / fs;
     r.coi_time[c] = static_cast<double>(std::min(i, n - 1 - i)) / fs;
     r.coi_period[c] = factor / std::numbers::sqrt2 * r.coi_time[c];
-    r.coi_frequency[c] =
-        r.coi_period[c] > 0.0 ? 1.0 / r.coi_period[c] : std::numeric_limits<double>::infinity();
+    r.coi_frequency[c] = r.coi_period[c] > 0.0 ? 1.0 / r.coi_period[c] : std::numeric_limits<double>::infinity();
   }
 
   // reserve + append rather than resize: each output page is touched once (no zero-fill
@@ -256,8 +248,7 @@ std::vector<double> local_spectrum(const CwtResult& result, double t) {
   if (result.n_times() == 0) throw InputError("local_spectrum: result is empty");
   const double t_end = static_cast<double>(result.n_samples - 1) / result.sample_rate;
   if (!std::isfinite(t) || t < 0.0 || t > t_end) {
-    throw InputError(
-        fmt::format("local_spectrum: time t = {:g} s: must lie in [0, {:g}] s (the record)", t, t_end));
+    throw InputError(fmt::format("local_spectrum: time t = {:g} s: must lie in [0, {:g}] s (the record)", t, t_end));
   }
   const double dt_col = static_cast<double>(result.decimation) / result.sample_rate;
   const std::size_t c = std::min(static_cast<std::size_t>(std::llround(t / dt_col)), result.n_times() - 1);
@@ -284,15 +275,15 @@ std::vector<double> global_spectrum(const CwtResult& result, bool exclude_coi) {
 
 std::vector<double> time_averaged_spectrum(const CwtResult& result, double t_begin, double t_end) {
   if (!std::isfinite(t_begin) || !std::isfinite(t_end) || t_end < t_begin) {
-    throw InputError(fmt::format(
-        "time_averaged_spectrum: window [t_begin, t_end] = [{:g}, {:g}] s: needs finite t_begin <= t_end",
-        t_begin, t_end));
+    throw InputError(
+        fmt::format("time_averaged_spectrum: window [t_begin, t_end] = [{:g}, {:g}] s: needs finite t_begin <= t_end",
+                    t_begin, t_end));
   }
   // Stored times are ascending: the window is the column range [c0, c1).
-  const auto c0 = static_cast<std::size_t>(
-      std::lower_bound(result.time.begin(), result.time.end(), t_begin) - result.time.begin());
-  const auto c1 = static_cast<std::size_t>(
-      std::upper_bound(result.time.begin(), result.time.end(), t_end) - result.time.begin());
+  const auto c0 =
+      static_cast<std::size_t>(std::lower_bound(result.time.begin(), result.time.end(), t_begin) - result.time.begin());
+  const auto c1 =
+      static_cast<std::size_t>(std::upper_bound(result.time.begin(), result.time.end(), t_end) - result.time.begin());
   const std::size_t count = c1 > c0 ? c1 - c0 : 0;
   if (count == 0) {
     throw InputError(fmt::format(

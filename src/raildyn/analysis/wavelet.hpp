@@ -131,9 +131,9 @@ enum class PowerNormalisation {
 
 /// Options of the transform; all have defaults.
 struct CwtOptions {
-  double omega0 = 6.0;                           ///< Morlet ω0 [-], in [5, 1000]
-  CwtPadding padding = CwtPadding::linear;       ///< zero padding, see above
-  std::size_t decimation = 1;                    ///< m ≥ 1: keep samples 0, m, 2m, … [-]
+  double omega0 = 6.0;                      ///< Morlet ω0 [-], in [5, 1000]
+  CwtPadding padding = CwtPadding::linear;  ///< zero padding, see above
+  std::size_t decimation = 1;               ///< m ≥ 1: keep samples 0, m, 2m, … [-]
   CwtOutput output = CwtOutput::coefficients_and_power;
   PowerNormalisation normalisation = PowerNormalisation::none;  ///< of `power` only
 };
@@ -141,23 +141,23 @@ struct CwtOptions {
 /// Result of cwt(). Row j ↔ frequencies[j], column c ↔ input sample n = c·decimation.
 /// 2-D arrays are row-major: element (j, c) at index j·n_times() + c.
 struct CwtResult {
-  double sample_rate = 0.0;        ///< fs of the input [Hz]
-  std::size_t n_samples = 0;       ///< N, input length [-]
-  std::size_t decimation = 1;      ///< m [-]
-  std::size_t padded_length = 0;   ///< N_pad used by the FFT [-]
-  double omega0 = 6.0;             ///< Morlet ω0 [-]
-  double mean = 0.0;               ///< mean of x, removed before the transform [unit]
-  double variance = 0.0;           ///< σ² of x, Σ(x − mean)²/(N − 1) (0 if N = 1) [unit²]
+  double sample_rate = 0.0;       ///< fs of the input [Hz]
+  std::size_t n_samples = 0;      ///< N, input length [-]
+  std::size_t decimation = 1;     ///< m [-]
+  std::size_t padded_length = 0;  ///< N_pad used by the FFT [-]
+  double omega0 = 6.0;            ///< Morlet ω0 [-]
+  double mean = 0.0;              ///< mean of x, removed before the transform [unit]
+  double variance = 0.0;          ///< σ² of x, Σ(x − mean)²/(N − 1) (0 if N = 1) [unit²]
   PowerNormalisation normalisation = PowerNormalisation::none;  ///< unit of `power`
 
-  std::vector<double> time;                ///< t_c = c·m/fs [s], size N_t = ⌈N/m⌉
-  std::vector<double> frequencies;         ///< f_j as given [Hz], size N_f
-  std::vector<double> scales;              ///< s_j = morlet_scale(f_j) [s]
+  std::vector<double> time;                        ///< t_c = c·m/fs [s], size N_t = ⌈N/m⌉
+  std::vector<double> frequencies;                 ///< f_j as given [Hz], size N_f
+  std::vector<double> scales;                      ///< s_j = morlet_scale(f_j) [s]
   std::vector<std::complex<double>> coefficients;  ///< W_n(s_j) [unit]; empty if power_only
-  std::vector<double> power;               ///< |W|² [unit²] or |W|²/σ² [-]
-  std::vector<double> coi_time;            ///< d_n = min(n, N−1−n)/fs, distance to the nearest edge [s]
-  std::vector<double> coi_period;          ///< λ_coi = (λ/s)/√2 · d_n, Fourier period at the COI edge [s]
-  std::vector<double> coi_frequency;       ///< f_coi = 1/λ_coi [Hz] (+inf at the two edge samples)
+  std::vector<double> power;                       ///< |W|² [unit²] or |W|²/σ² [-]
+  std::vector<double> coi_time;                    ///< d_n = min(n, N−1−n)/fs, distance to the nearest edge [s]
+  std::vector<double> coi_period;                  ///< λ_coi = (λ/s)/√2 · d_n, Fourier period at the COI edge [s]
+  std::vector<double> coi_frequency;               ///< f_coi = 1/λ_coi [Hz] (+inf at the two edge samples)
 
   std::size_t n_frequencies() const { return frequencies.size(); }
   std::size_t n_times() const { return time.size(); }
@@ -176,8 +176,7 @@ CwtResult cwt(std::span<const double> x, double fs, std::span<const double> freq
 /// the (decimated) coefficient row W_j of size ⌈N/m⌉ [unit]; the span is valid only
 /// during the call. Nothing N_f × N_t is stored; options.output and
 /// options.normalisation are ignored (rows are always raw coefficients).
-void cwt_visit(std::span<const double> x, double fs, std::span<const double> frequencies,
-               const CwtOptions& options,
+void cwt_visit(std::span<const double> x, double fs, std::span<const double> frequencies, const CwtOptions& options,
                const std::function<void(std::size_t, std::span<const std::complex<double>>)>& visit);
 
 /// Row-major N_f × N_t mask, 1 inside the COI (edge-affected, √2 s_j > d_n), 0 outside.

@@ -16,16 +16,17 @@ namespace raildyn::analysis {
 std::vector<SpectrumPeak> spectrum_peaks(std::span<const double> frequencies, std::span<const double> power,
                                          const SpectrumPeakOptions& options) {
   if (frequencies.size() != power.size())
-    throw InputError(fmt::format("spectrum_peaks: {} frequencies but {} power values: expected the same "
-                                            "number",
-                                            frequencies.size(), power.size()));
-  if (!(options.min_prominence_dB >= 0))
     throw InputError(
-        fmt::format("spectrum_peaks: min_prominence_dB = {}: must be >= 0", options.min_prominence_dB));
+        fmt::format("spectrum_peaks: {} frequencies but {} power values: expected the same "
+                    "number",
+                    frequencies.size(), power.size()));
+  if (!(options.min_prominence_dB >= 0))
+    throw InputError(fmt::format("spectrum_peaks: min_prominence_dB = {}: must be >= 0", options.min_prominence_dB));
   if (!(options.f_min >= 0) || !(options.f_max >= options.f_min))
-    throw InputError(fmt::format("spectrum_peaks: frequency range [{}, {}] Hz: expected 0 <= f_min <= "
-                                            "f_max",
-                                            options.f_min, options.f_max));
+    throw InputError(
+        fmt::format("spectrum_peaks: frequency range [{}, {}] Hz: expected 0 <= f_min <= "
+                    "f_max",
+                    options.f_min, options.f_max));
   const std::size_t n = frequencies.size();
   double p_max = 0;
   for (std::size_t j = 0; j < n; ++j) {
@@ -33,9 +34,10 @@ std::vector<SpectrumPeak> spectrum_peaks(std::span<const double> frequencies, st
       throw InputError(
           fmt::format("spectrum_peaks: frequencies[{}] = {}: must be finite and > 0 [Hz]", j, frequencies[j]));
     if (j > 0 && !(frequencies[j] > frequencies[j - 1]))
-      throw InputError(fmt::format("spectrum_peaks: frequencies[{}] = {} <= frequencies[{}] = {}: the "
-                                              "grid must be strictly ascending",
-                                              j, frequencies[j], j - 1, frequencies[j - 1]));
+      throw InputError(
+          fmt::format("spectrum_peaks: frequencies[{}] = {} <= frequencies[{}] = {}: the "
+                      "grid must be strictly ascending",
+                      j, frequencies[j], j - 1, frequencies[j - 1]));
     if (!(power[j] >= 0) || !std::isfinite(power[j]))
       throw InputError(fmt::format("spectrum_peaks: power[{}] = {}: must be finite and >= 0", j, power[j]));
     p_max = std::max(p_max, power[j]);
@@ -90,9 +92,10 @@ CharacteristicFrequencies characteristic_frequencies(const CwtResult& cwt, doubl
   r.frequencies = cwt.frequencies;
   for (std::size_t j = 1; j < r.frequencies.size(); ++j)
     if (!(r.frequencies[j] > r.frequencies[j - 1]))
-      throw InputError(fmt::format("characteristic_frequencies: CWT frequencies[{}] = {} Hz <= "
-                                              "frequencies[{}] = {} Hz: the CWT must use a strictly ascending grid",
-                                              j, r.frequencies[j], j - 1, r.frequencies[j - 1]));
+      throw InputError(
+          fmt::format("characteristic_frequencies: CWT frequencies[{}] = {} Hz <= "
+                      "frequencies[{}] = {} Hz: the CWT must use a strictly ascending grid",
+                      j, r.frequencies[j], j - 1, r.frequencies[j - 1]));
   find_characteristic_peaks(r, options);
   return r;
 }
@@ -107,9 +110,10 @@ std::vector<CharacteristicFrequencies> characteristic_frequencies(std::span<cons
     throw InputError(fmt::format("characteristic_frequencies: fs = {}: must be finite and > 0 [Hz]", fs));
   for (std::size_t j = 1; j < frequencies.size(); ++j)
     if (!(frequencies[j] > frequencies[j - 1]))
-      throw InputError(fmt::format("characteristic_frequencies: frequencies[{}] = {} Hz <= "
-                                              "frequencies[{}] = {} Hz: the grid must be strictly ascending",
-                                              j, frequencies[j], j - 1, frequencies[j - 1]));
+      throw InputError(
+          fmt::format("characteristic_frequencies: frequencies[{}] = {} Hz <= "
+                      "frequencies[{}] = {} Hz: the grid must be strictly ascending",
+                      j, frequencies[j], j - 1, frequencies[j - 1]));
   const std::size_t n = x.size();
   const double t_end = static_cast<double>(n - 1) / fs;
   std::vector<std::size_t> column(times.size());

@@ -44,8 +44,8 @@ namespace raildyn::analysis {
 
 /// Which peaks spectrum_peaks() reports.
 struct SpectrumPeakOptions {
-  double min_prominence_dB = 1.0;  ///< ≥ 0 [dB]: minimum prominence of 10 log10 P
-  double f_min = 0.0;              ///< only peaks whose sampled frequency is ≥ f_min [Hz]
+  double min_prominence_dB = 1.0;                          ///< ≥ 0 [dB]: minimum prominence of 10 log10 P
+  double f_min = 0.0;                                      ///< only peaks whose sampled frequency is ≥ f_min [Hz]
   double f_max = std::numeric_limits<double>::infinity();  ///< … and ≤ f_max [Hz], f_max ≥ f_min
 };
 

@@ -111,8 +111,7 @@ std::vector<an::ThirdOctaveBand> octave_bands(const AnalyzeOctaveOptions& o, con
   // The search range is widened by 20 % because the selection is by nominal frequency.
   const double lo = o.f_min.value_or(df / 0.2316 / 1.2);
   const double hi = o.f_max.value_or(f_top * 1.2);
-  if (lo > hi)
-    throw InputError(fmt::format("{}: --fmin = {:g} Hz is above --fmax = {:g} Hz", ctx, lo, hi));
+  if (lo > hi) throw InputError(fmt::format("{}: --fmin = {:g} Hz is above --fmax = {:g} Hz", ctx, lo, hi));
   std::vector<an::ThirdOctaveBand> bands;
   for (const auto& b : guarded(ctx, [&] { return an::third_octave_bands(lo, hi); })) {
     const bool too_high = b.upper > f_top * (1 + 1e-12);
@@ -126,10 +125,10 @@ std::vector<an::ThirdOctaveBand> octave_bands(const AnalyzeOctaveOptions& o, con
     bands.push_back(b);
   }
   if (bands.empty())
-    throw InputError(fmt::format(
-        "{}: no one-third-octave band with a nominal centre in [{:g}, {:g}] Hz fits below {:.6g} Hz with a "
-        "resolution of {:.6g} Hz; give --fmin/--fmax, or a longer signal",
-        ctx, lo, hi, f_top, df));
+    throw InputError(
+        fmt::format("{}: no one-third-octave band with a nominal centre in [{:g}, {:g}] Hz fits below {:.6g} Hz with a "
+                    "resolution of {:.6g} Hz; give --fmin/--fmax, or a longer signal",
+                    ctx, lo, hi, f_top, df));
   return bands;
 }
 
@@ -154,21 +153,20 @@ AnalyzeOctaveResult compute_octave(const AnalyzeOctaveOptions& o, const AnalyzeS
     r.method = "fft";
     const double f_top = static_cast<double>(n / 2) * r.resolution;
     const auto bands = octave_bands(o, s, r.resolution, f_top);
-    r.spectrum = guarded(ctx, [&] {
-      return an::third_octave_levels(y, s.fs, bands, ref, an::BinSplit::proportional);
-    });
+    r.spectrum = guarded(ctx, [&] { return an::third_octave_levels(y, s.fs, bands, ref, an::BinSplit::proportional); });
   }
   return r;
 }
 
 /// The note for a one-third-octave band narrower than one spectral bin, if any.
 std::optional<std::string> coarse_band_note(const AnalyzeOctaveResult& r) {
-  const auto coarse = std::find_if(r.spectrum.bands.begin(), r.spectrum.bands.end(),
-                                   [](const an::BandLevel& b) { return b.bins < 1; });
+  const auto coarse =
+      std::find_if(r.spectrum.bands.begin(), r.spectrum.bands.end(), [](const an::BandLevel& b) { return b.bins < 1; });
   if (coarse == r.spectrum.bands.end()) return std::nullopt;
-  return fmt::format("--octave: the {} Hz band (and any below) spans less than one spectral bin ({:.4g} Hz); its "
-                     "level is coarse",
-                     an::nominal_label(coarse->band), r.resolution);
+  return fmt::format(
+      "--octave: the {} Hz band (and any below) spans less than one spectral bin ({:.4g} Hz); its "
+      "level is coarse",
+      an::nominal_label(coarse->band), r.resolution);
 }
 
 // ------------------------------------------------------------------- CWT --
@@ -188,20 +186,21 @@ AnalyzeCwtResult compute_cwt(const AnalyzeCwtOptions& o, const AnalyzeSignal& s,
   if (!(f_min < f_max))
     throw InputError(fmt::format("{}: --fmin = {:g} Hz must be below --fmax = {:g} Hz{}", ctx, f_min, f_max,
                                  o.f_min ? "" : " (the default --fmin is max(fmax/1000, 3/duration)); give --fmin"));
-  if (o.n_frequencies < 2)
-    throw InputError(fmt::format("{}: --nfreq = {}: must be >= 2", ctx, o.n_frequencies));
+  if (o.n_frequencies < 2) throw InputError(fmt::format("{}: --nfreq = {}: must be >= 2", ctx, o.n_frequencies));
   if (o.decimation && *o.decimation == 0) throw InputError(fmt::format("{}: --decimate = 0: must be >= 1", ctx));
   if (o.at && !(std::isfinite(*o.at) && *o.at >= s.t0 && *o.at <= s.t_end()))
-    throw InputError(fmt::format("{}: --at = {:g} s: must lie within the record [{:g}, {:g}] s", ctx, *o.at, s.t0,
-                                 s.t_end()));
+    throw InputError(
+        fmt::format("{}: --at = {:g} s: must lie within the record [{:g}, {:g}] s", ctx, *o.at, s.t0, s.t_end()));
   if (f_max > s.fs / 4 * (1 + 1e-12))
-    notes.push_back(fmt::format("--cwt: above fs/4 = {:g} Hz the Morlet wavelet is cut off by the Nyquist "
-                                "frequency; the power there is underestimated",
-                                s.fs / 4));
+    notes.push_back(
+        fmt::format("--cwt: above fs/4 = {:g} Hz the Morlet wavelet is cut off by the Nyquist "
+                    "frequency; the power there is underestimated",
+                    s.fs / 4));
   if (f_min < 2.74 / duration)
-    notes.push_back(fmt::format("--cwt: below {:.4g} Hz (2.74/duration) every coefficient lies inside the cone of "
-                                "influence; the global spectrum outside the COI is empty (null) there",
-                                2.74 / duration));
+    notes.push_back(
+        fmt::format("--cwt: below {:.4g} Hz (2.74/duration) every coefficient lies inside the cone of "
+                    "influence; the global spectrum outside the COI is empty (null) there",
+                    2.74 / duration));
 
   an::CwtOptions co;
   co.omega0 = o.omega0;
@@ -219,8 +218,8 @@ AnalyzeCwtResult compute_cwt(const AnalyzeCwtOptions& o, const AnalyzeSignal& s,
     const double t_rel = std::clamp(*o.at - s.t0, 0.0, static_cast<double>(n - 1) / s.fs);
     r.local = guarded(ctx + ": --at", [&] { return an::local_spectrum(r.result, t_rel); });
     const double dt_col = static_cast<double>(r.result.decimation) / s.fs;
-    const auto c = std::min<std::size_t>(static_cast<std::size_t>(std::llround(t_rel / dt_col)),
-                                         r.result.n_times() - 1);
+    const auto c =
+        std::min<std::size_t>(static_cast<std::size_t>(std::llround(t_rel / dt_col)), r.result.n_times() - 1);
     r.local_time = s.t0 + r.result.time[c];
   }
   return r;
@@ -243,9 +242,10 @@ AnalyzeLowpassResult compute_lowpass(const AnalyzeLowpassOptions& o, const Analy
     for (double fc : kDefaultCutoffs)
       if (fc < s.fs / 2) cutoffs.push_back(fc);
     if (cutoffs.empty())
-      throw InputError(fmt::format("{}: none of the default cut-offs (100 … 2000 Hz) is below fs/2 = {:g} Hz; "
-                                   "give --cutoffs",
-                                   ctx, s.fs / 2));
+      throw InputError(
+          fmt::format("{}: none of the default cut-offs (100 … 2000 Hz) is below fs/2 = {:g} Hz; "
+                      "give --cutoffs",
+                      ctx, s.fs / 2));
   }
   if (o.order < 1) throw InputError(fmt::format("{}: --order = {}: must be >= 1", ctx, o.order));
   an::LowpassExtremaOptions lo;
@@ -266,8 +266,8 @@ AnalyzeIndicatorsResult compute_indicators(const AnalyzeIndicatorOptions& o, con
   io.t0 = s.t0;
   if (o.static_level) {
     if (!(std::isfinite(*o.static_level) && *o.static_level > 0))
-      throw InputError(fmt::format("{}: --static = {:g} {}: must be > 0 (compression positive)", ctx, *o.static_level,
-                                   s.unit));
+      throw InputError(
+          fmt::format("{}: --static = {:g} {}: must be > 0 (compression positive)", ctx, *o.static_level, s.unit));
     io.static_level = *o.static_level;
   }
   if (o.static_window) {
@@ -281,10 +281,10 @@ AnalyzeIndicatorsResult compute_indicators(const AnalyzeIndicatorOptions& o, con
   if (o.onset) io.onset_time = *o.onset;
   io.p2_cutoff_Hz = o.p2_cutoff.value_or(kDefaultP2Cutoff);
   if (!(io.p2_cutoff_Hz > 0 && io.p2_cutoff_Hz < s.fs / 2))
-    throw InputError(fmt::format("{}: {}P2 low-pass cut-off {:g} Hz must be > 0 and below the Nyquist frequency "
-                                 "fs/2 = {:g} Hz{}",
-                                 ctx, o.p2_cutoff ? "--p2-cutoff: " : "", io.p2_cutoff_Hz, s.fs / 2,
-                                 o.p2_cutoff ? "" : "; give --p2-cutoff"));
+    throw InputError(fmt::format(
+        "{}: {}P2 low-pass cut-off {:g} Hz must be > 0 and below the Nyquist frequency "
+        "fs/2 = {:g} Hz{}",
+        ctx, o.p2_cutoff ? "--p2-cutoff: " : "", io.p2_cutoff_Hz, s.fs / 2, o.p2_cutoff ? "" : "; give --p2-cutoff"));
   AnalyzeIndicatorsResult r;
   r.indicators = guarded(ctx, [&] { return an::impact_indicators(s.x, s.fs, io); });
   r.p2_cutoff_Hz = io.p2_cutoff_Hz;
@@ -316,8 +316,7 @@ AnalyzeResult compute_analyze(const AnalyzeOptions& o, AnalyzeSignal signal, std
 
 AnalyzeResult analyze(const AnalyzeOptions& o) {
   if (!(o.psd.enabled || o.octave.enabled || o.cwt.enabled || o.lowpass.enabled || o.indicators.enabled))
-    throw InputError(
-        "analyze: choose at least one analysis: --psd, --octave, --cwt, --lowpass-max, --indicators");
+    throw InputError("analyze: choose at least one analysis: --psd, --octave, --cwt, --lowpass-max, --indicators");
   if (o.signal_file.empty()) throw InputError("analyze: give the signal file (CSV)");
   check_analyze_output(o);
   std::vector<std::string> notes;

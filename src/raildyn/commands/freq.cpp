@@ -129,8 +129,8 @@ FreqResult compute_freq(const LoadedFreqCase& c, int threads) {
   return r;
 }
 
-FreqResult freq_command(const LoadedFreqCase& c, const std::string& case_file, const std::string& out,
-                        bool overwrite, int threads) {
+FreqResult freq_command(const LoadedFreqCase& c, const std::string& case_file, const std::string& out, bool overwrite,
+                        int threads) {
   if (threads < 1) throw InputError(fmt::format("--threads {}: must be >= 1", threads));
   OutputFolder folder(out, overwrite);  // fails early if OUT exists
   const FreqResult r = compute_freq(c, threads);

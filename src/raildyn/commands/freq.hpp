@@ -35,7 +35,7 @@ FreqResult compute_freq(const LoadedFreqCase& c, int threads);
 /// The command: claims OUT first, computes, writes OUT (temporary name, moved
 /// into place at the end) and returns the result. @throws InputError (OUT
 /// exists without overwrite, bad thread count), NumericalError, std::runtime_error.
-FreqResult freq_command(const LoadedFreqCase& c, const std::string& case_file, const std::string& out,
-                        bool overwrite, int threads);
+FreqResult freq_command(const LoadedFreqCase& c, const std::string& case_file, const std::string& out, bool overwrite,
+                        int threads);
 
 }  // namespace raildyn

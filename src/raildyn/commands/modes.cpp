@@ -20,7 +20,8 @@ ComplexModeOptions checked_options(const ModeOptions& o, const ComplexModesReque
   if (!std::isfinite(o.f_max) && o.count == 0) throw InputError("give --fmax or --count");
   ComplexModeOptions co = complex.options;
   if (complex.enabled) {
-    if (!std::isfinite(o.f_max)) throw InputError("--complex needs a finite --fmax (the band of the damped frequencies)");
+    if (!std::isfinite(o.f_max))
+      throw InputError("--complex needs a finite --fmax (the band of the damped frequencies)");
     if (!std::isnan(co.decay_max) && !(co.decay_max > 0 && std::isfinite(co.decay_max)))
       throw InputError(fmt::format("--decay-max {}: must be > 0 [1/s]", co.decay_max));
     if (!std::isnan(co.real_max) && !(co.real_max >= 0 && std::isfinite(co.real_max)))
@@ -100,8 +101,7 @@ ModesResult compute_modes(const ModesRequest& request) {
   return r;
 }
 
-ModesResult modes_command(const ModesRequest& request, const CaseEcho& echo, const std::string& out,
-                          bool overwrite) {
+ModesResult modes_command(const ModesRequest& request, const CaseEcho& echo, const std::string& out, bool overwrite) {
   checked_options(request.options, request.complex);  // refuse bad options before touching OUT
   OutputFolder folder(out, overwrite);
   const ModesResult r = compute_modes(request);

@@ -39,7 +39,6 @@ ModesResult compute_modes(const ModesRequest& request);
 /// (temporary name, moved into place at the end) and returns the result.
 /// @throws as compute_modes, InputError (OUT exists without overwrite),
 /// std::runtime_error (writing).
-ModesResult modes_command(const ModesRequest& request, const CaseEcho& echo, const std::string& out,
-                          bool overwrite);
+ModesResult modes_command(const ModesRequest& request, const CaseEcho& echo, const std::string& out, bool overwrite);
 
 }  // namespace raildyn

@@ -102,19 +102,22 @@ int plot_command(const PlotOptions& o) {
     } else if (code == 0) {
       const auto after = file_identity(index);
       if (after.second == 0 || after == before)
-        throw EnvironmentError(fmt::format("raildyn plot: {} {} exited with code 0 but wrote no figures ({} is not "
-                                           "new): is {} a Python 3 interpreter? (set RAILDYN_PYTHON)",
-                                           python, script, index.string(), python));
+        throw EnvironmentError(
+            fmt::format("raildyn plot: {} {} exited with code 0 but wrote no figures ({} is not "
+                        "new): is {} a Python 3 interpreter? (set RAILDYN_PYTHON)",
+                        python, script, index.string(), python));
       return 0;
     } else {
-      throw EnvironmentError(fmt::format("raildyn plot: {} {} failed with exit code {} and wrote no figures: is {} a "
-                                         "working Python 3 interpreter? (set RAILDYN_PYTHON)",
-                                         python, script, code, python));
+      throw EnvironmentError(
+          fmt::format("raildyn plot: {} {} failed with exit code {} and wrote no figures: is {} a "
+                      "working Python 3 interpreter? (set RAILDYN_PYTHON)",
+                      python, script, code, python));
     }
   }
-  throw EnvironmentError(fmt::format("raildyn plot needs Python 3 with matplotlib and NumPy (Debian: apt-get install "
-                                     "python3-matplotlib python3-numpy; or set RAILDYN_PYTHON): {}",
-                                     fmt::join(why, "; ")));
+  throw EnvironmentError(
+      fmt::format("raildyn plot needs Python 3 with matplotlib and NumPy (Debian: apt-get install "
+                  "python3-matplotlib python3-numpy; or set RAILDYN_PYTHON): {}",
+                  fmt::join(why, "; ")));
 }
 
 }  // namespace raildyn

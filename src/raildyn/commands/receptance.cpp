@@ -54,8 +54,8 @@ DecayRateResult decay_rate(const LoadedTrackCase& c, const Track& track, int thr
   hammer.duration = d.hammer_duration;
   hammer.pulse_duration = 0.5 / edges.back().second;
   const DecayRate dr =
-      d.infinite ? infinite_track_decay_rate(PeriodicTrack(periodic_cell(c.track)), x_inf, d.distances, edges,
-                                             d.per_band)
+      d.infinite
+          ? infinite_track_decay_rate(PeriodicTrack(periodic_cell(c.track)), x_inf, d.distances, edges, d.per_band)
       : d.roving ? roving_decay_rate(track, d.x_excitation, d.distances, edges, d.per_band, hammer, threads)
                  : track_decay_rate(track, d.x_excitation, d.distances, edges, d.per_band, threads);
   r.rate = dr.rate;
@@ -81,8 +81,7 @@ SupportStiffnessResult support_stiffness(const TrackSpec& track, const std::vect
 
 /// α[k](e, r): receptances at the distinct excitation points xe and response points xr.
 std::vector<Eigen::MatrixXcd> receptances(const LoadedTrackCase& c, const Track& track, const std::vector<double>& xe,
-                                          const std::vector<double>& xr, const std::vector<double>& f,
-                                          int threads) {
+                                          const std::vector<double>& xr, const std::vector<double>& f, int threads) {
   if (!c.receptance.infinite) return track_receptances(track, xe, xr, f, threads);
   // The infinite track has its sleepers at x = j L: shift by the first sleeper of [track].
   const PeriodicTrack infinite(periodic_cell(c.track));
@@ -158,8 +157,8 @@ void classify_peaks(const LoadedTrackCase& c, const std::vector<double>& xe, con
 
 }  // namespace
 
-std::vector<FrfPeakKind> classify_frf_peaks(const std::vector<double>& finite_f,
-                                            const std::vector<double>& reference_f, double window) {
+std::vector<FrfPeakKind> classify_frf_peaks(const std::vector<double>& finite_f, const std::vector<double>& reference_f,
+                                            double window) {
   std::vector<FrfPeakKind> kinds(finite_f.size(), FrfPeakKind::standing_wave);
   const double limit = std::log1p(window);
   for (double fr : reference_f) {
@@ -210,10 +209,10 @@ ReceptanceResult compute_receptance(const LoadedTrackCase& c, int threads) {
         h[k] = convert(q, alpha[k](col_e[p.excitation], col_r[p.response]), 2 * std::numbers::pi * f[k]);
         db[k] = analysis::decibel(std::abs(h[k]));
       }
-      curve.peaks.push_back(unclassified(
-          analysis::spectrum_extremes(f, db, spec.grid.logarithmic, spec.peak_prominence_dB, +1)));
-      curve.troughs.push_back(unclassified(
-          analysis::spectrum_extremes(f, db, spec.grid.logarithmic, spec.peak_prominence_dB, -1)));
+      curve.peaks.push_back(
+          unclassified(analysis::spectrum_extremes(f, db, spec.grid.logarithmic, spec.peak_prominence_dB, +1)));
+      curve.troughs.push_back(
+          unclassified(analysis::spectrum_extremes(f, db, spec.grid.logarithmic, spec.peak_prominence_dB, -1)));
       curve.values.push_back(std::move(h));
     }
     r.frfs.push_back(std::move(curve));

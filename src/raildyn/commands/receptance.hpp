@@ -41,8 +41,7 @@ inline constexpr double kPeakMatchWindow = 0.05;
 /// finite peak nearest to it in ln f, if that lies within `window`
 /// (kPeakMatchWindow); a claimed peak is a resonance, every other peak a
 /// standing wave between the track's ends (the infinite track has no ends).
-std::vector<FrfPeakKind> classify_frf_peaks(const std::vector<double>& finite_f,
-                                            const std::vector<double>& reference_f,
+std::vector<FrfPeakKind> classify_frf_peaks(const std::vector<double>& finite_f, const std::vector<double>& reference_f,
                                             double window = kPeakMatchWindow);
 
 /// Computes everything `raildyn receptance` reports for `c` (no files).

@@ -35,9 +35,10 @@ StudyResult resume_study(const StudySpec& study, const StudyRequest& request) {
   const json stored = read_study_json(out);
   StudyResult result = study_result_of(stored);
   const auto another = [&](const std::string& what) {
-    return InputError(fmt::format("--resume {}: its study.json was not written for the study {} as it is now ({}); "
-                                  "cannot resume: run the study anew (-o {} --force)",
-                                  out.string(), study.file, what, out.string()));
+    return InputError(
+        fmt::format("--resume {}: its study.json was not written for the study {} as it is now ({}); "
+                    "cannot resume: run the study anew (-o {} --force)",
+                    out.string(), study.file, what, out.string()));
   };
   if (result.cases.size() != study.cases.size())
     throw another(fmt::format("{} cases there, {} now", result.cases.size(), study.cases.size()));
@@ -49,8 +50,9 @@ StudyResult resume_study(const StudySpec& study, const StudyRequest& request) {
     const fs::path dir = out / "cases" / case_folder(i, n);
     std::error_code ec;
     const StudyCaseResult& c = result.cases[i];
-    const bool kept = c.status == CaseStatus::ok ? fs::exists(dir / "summary.json", ec)
-                                                 : c.status != CaseStatus::interrupted && fs::exists(dir / "failed.json", ec);
+    const bool kept = c.status == CaseStatus::ok
+                          ? fs::exists(dir / "summary.json", ec)
+                          : c.status != CaseStatus::interrupted && fs::exists(dir / "failed.json", ec);
     // Compared as text: NaN is null in the file.
     if (kept && c.status == CaseStatus::ok &&
         json::parse(read_file(dir / "summary.json"), nullptr, false).value("input", json()).dump() !=
@@ -60,7 +62,8 @@ StudyResult resume_study(const StudySpec& study, const StudyRequest& request) {
   }
   for (std::size_t i : todo) fs::remove_all(out / "cases" / case_folder(i, n));  // a partial or interrupted case
   fs::create_directories(out / "cases");
-  const std::vector<StudyCaseResult> ran = run_study_cases(study, out / "cases", todo, request.threads, request.progress);
+  const std::vector<StudyCaseResult> ran =
+      run_study_cases(study, out / "cases", todo, request.threads, request.progress);
   for (std::size_t k = 0; k < todo.size(); ++k) result.cases[todo[k]] = ran[k];
   result.output = request.output;
   // The tables replace the old ones only when both are complete.
@@ -75,18 +78,20 @@ StudyResult resume_study(const StudySpec& study, const StudyRequest& request) {
 /// --resume: the study file and the `--set` overrides of the study in OUT.
 StudySpec load_resumed_study(const StudyRequest& request) {
   if (!request.sets.empty())
-    throw InputError(fmt::format("--resume {}: --set is not allowed; the study is resumed with the overrides "
-                                 "recorded in its study.json",
-                                 request.output));
+    throw InputError(
+        fmt::format("--resume {}: --set is not allowed; the study is resumed with the overrides "
+                    "recorded in its study.json",
+                    request.output));
   const json doc = read_study_json(request.output);
   const std::string file = request.study_file.empty() ? doc["study_file"].get<std::string>() : request.study_file;
   StudySpec study = load_study(file);
   // study.json "set" is [study.set], then the --set overrides of the first run.
   const std::vector<std::string> set = doc["set"].get<std::vector<std::string>>();
   if (set.size() < study.set.size() || !std::equal(study.set.begin(), study.set.end(), set.begin()))
-    throw InputError(fmt::format("--resume {}: its study.json was not written for the study {} (the [study.set] "
-                                 "overrides differ); cannot resume",
-                                 request.output, file));
+    throw InputError(
+        fmt::format("--resume {}: its study.json was not written for the study {} (the [study.set] "
+                    "overrides differ); cannot resume",
+                    request.output, file));
   if (set.size() > study.set.size())
     study = load_study(file, std::vector<std::string>(set.begin() + static_cast<long>(study.set.size()), set.end()));
   return study;
@@ -98,8 +103,7 @@ StudySpec prepare_study(const StudyRequest& request) {
   StudySpec study = request.resume ? load_resumed_study(request) : load_study(request.study_file, request.sets);
   if (!request.allow_large)
     for (std::size_t i = 0; i < study.cases.size(); ++i)
-      check_resources(study.cases[i].loaded.spec,
-                      fmt::format("{}: case {} ({})", study.file, i, study.cases[i].label));
+      check_resources(study.cases[i].loaded.spec, fmt::format("{}: case {} ({})", study.file, i, study.cases[i].label));
   return study;
 }
 

@@ -69,11 +69,16 @@ namespace {
 json to_json(const StudyCaseResult& r) {
   json wheels = json::array();
   for (const WheelSummary& w : r.wheels)
-    wheels.push_back({w.name, w.static_force, w.max_force, w.min_force, w.time_of_max, w.x_of_max, w.impact_factor,
-                      w.contact_loss});
-  return {{"status", static_cast<int>(r.status)}, {"message", r.message}, {"steps", r.steps},
-          {"dofs", r.dofs}, {"wheels", wheels}, {"warnings", r.warnings},
-          {"wheels_json", r.wheels_json}, {"postprocess_json", r.postprocess_json}};
+    wheels.push_back(
+        {w.name, w.static_force, w.max_force, w.min_force, w.time_of_max, w.x_of_max, w.impact_factor, w.contact_loss});
+  return {{"status", static_cast<int>(r.status)},
+          {"message", r.message},
+          {"steps", r.steps},
+          {"dofs", r.dofs},
+          {"wheels", wheels},
+          {"warnings", r.warnings},
+          {"wheels_json", r.wheels_json},
+          {"postprocess_json", r.postprocess_json}};
 }
 
 StudyCaseResult from_json(const json& j) {
@@ -85,7 +90,7 @@ StudyCaseResult from_json(const json& j) {
   for (const json& w : j["wheels"])
     r.wheels.push_back({w[0].get<std::string>(), w[1].get<double>(), w[2].get<double>(), w[3].get<double>(),
                         w[4].get<double>(), w[5].get<double>(), w[6].get<double>(), w[7].get<double>()});
-  r.warnings = j["warnings"].get<std::vector<std::string>>();
+  r.warnings = j["warnings"].get<std::vector<std::string> >();
   r.wheels_json = j["wheels_json"];
   r.postprocess_json = j["postprocess_json"];
   return r;
@@ -101,7 +106,7 @@ std::string broadcast(std::string text, int rank) {
 }
 
 /// Gathers every rank's byte string on rank 0 (in rank order); empty elsewhere.
-std::vector<std::vector<std::uint8_t>> gather(const std::vector<std::uint8_t>& mine, int rank, int size) {
+std::vector<std::vector<std::uint8_t> > gather(const std::vector<std::uint8_t>& mine, int rank, int size) {
   if (mine.size() > static_cast<std::size_t>(INT32_MAX))
     throw std::runtime_error("raildyn study (MPI): a rank's results exceed 2 GB");
   const int n = static_cast<int>(mine.size());
@@ -118,10 +123,9 @@ std::vector<std::vector<std::uint8_t>> gather(const std::vector<std::uint8_t>& m
     all.resize(static_cast<std::size_t>(total));
   }
   MPI_Gatherv(mine.data(), n, MPI_BYTE, all.data(), counts.data(), offsets.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
-  std::vector<std::vector<std::uint8_t>> parts;
+  std::vector<std::vector<std::uint8_t> > parts;
   if (rank == 0)
-    for (int r = 0; r < size; ++r)
-      parts.emplace_back(all.begin() + offsets[r], all.begin() + offsets[r] + counts[r]);
+    for (int r = 0; r < size; ++r) parts.emplace_back(all.begin() + offsets[r], all.begin() + offsets[r] + counts[r]);
   return parts;
 }
 
@@ -159,9 +163,10 @@ StudyResult execute_study_mpi(const MpiSession& session, const StudySpec& study,
   json mine = {{"rank", rank}, {"fatal", nullptr}, {"cases", json::array()}};
   try {
     if (!fs::is_directory(cases_dir))
-      throw std::runtime_error(fmt::format("rank {} cannot see the output folder {}: the ranks of an MPI study need a "
-                                           "file system they all see",
-                                           rank, tmp.string()));
+      throw std::runtime_error(
+          fmt::format("rank {} cannot see the output folder {}: the ranks of an MPI study need a "
+                      "file system they all see",
+                      rank, tmp.string()));
     std::vector<std::size_t> indices;
     for (std::size_t i = static_cast<std::size_t>(rank); i < study.cases.size(); i += static_cast<std::size_t>(size))
       indices.push_back(i);
@@ -175,7 +180,7 @@ StudyResult execute_study_mpi(const MpiSession& session, const StudySpec& study,
   }
 
   // 3. Rank 0 collects the outcomes (CBOR keeps doubles, NaN and key order exactly) and writes the tables.
-  const std::vector<std::vector<std::uint8_t>> parts = gather(json::to_cbor(mine), rank, size);
+  const std::vector<std::vector<std::uint8_t> > parts = gather(json::to_cbor(mine), rank, size);
   if (rank != 0) return {};
   StudyResult result;
   result.output = request.output;

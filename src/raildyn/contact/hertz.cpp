@@ -54,9 +54,7 @@ double carlson_rd(double x, double y, double z) {
       constexpr double c5 = 0.25 * c3, c6 = 1.5 * c4;
       const double ea = dx * dy, eb = dz * dz, ec = ea - eb, ed = ea - 6.0 * eb, ee = ed + ec + ec;
       return 3.0 * sum +
-             fac *
-                 (1.0 + ed * (-c1 + c5 * ed - c6 * dz * ee) +
-                  dz * (c2 * ee + dz * (-c3 * ec + dz * c4 * ea))) /
+             fac * (1.0 + ed * (-c1 + c5 * ed - c6 * dz * ee) + dz * (c2 * ee + dz * (-c3 * ec + dz * c4 * ea))) /
                  (mu * std::sqrt(mu));
     }
   }
@@ -96,8 +94,8 @@ double solve_axis_ratio(double r) {
     hi = lo;
     lo *= 0.5;
     if (lo < 1e-150) {
-      throw InputError(fmt::format(
-          "Hertz contact: curvature ratio B/A = {:g} is too extreme to resolve the contact ellipse", r));
+      throw InputError(
+          fmt::format("Hertz contact: curvature ratio B/A = {:g} is too extreme to resolve the contact ellipse", r));
     }
   }
   for (int it = 0; it < 200 && hi - lo > 2.0 * std::numeric_limits<double>::epsilon() * hi; ++it) {
@@ -113,19 +111,18 @@ double solve_axis_ratio(double r) {
 
 void check_material(const ElasticMaterial& m, const char* which) {
   if (!(std::isfinite(m.youngs_modulus) && m.youngs_modulus > 0.0)) {
-    throw InputError(fmt::format(
-        "Hertz contact: {} Young's modulus E = {:g} Pa: must be finite and > 0", which, m.youngs_modulus));
+    throw InputError(
+        fmt::format("Hertz contact: {} Young's modulus E = {:g} Pa: must be finite and > 0", which, m.youngs_modulus));
   }
   if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5)) {
-    throw InputError(fmt::format(
-        "Hertz contact: {} Poisson ratio nu = {:g}: must lie in (-1, 0.5)", which, m.poisson_ratio));
+    throw InputError(
+        fmt::format("Hertz contact: {} Poisson ratio nu = {:g}: must lie in (-1, 0.5)", which, m.poisson_ratio));
   }
 }
 
 void check_c_h(double c_h, const char* func) {
   if (!(std::isfinite(c_h) && c_h > 0.0)) {
-    throw InputError(
-        fmt::format("{}: Hertz constant C_H = {:g} N/m^1.5: must be finite and > 0", func, c_h));
+    throw InputError(fmt::format("{}: Hertz constant C_H = {:g} N/m^1.5: must be finite and > 0", func, c_h));
   }
 }
 
@@ -140,8 +137,7 @@ HertzForce hertz_force(double c_h, double delta) noexcept {
 double hertz_compression(double c_h, double force) {
   check_c_h(c_h, "hertz_compression");
   if (!(std::isfinite(force) && force >= 0.0)) {
-    throw InputError(
-        fmt::format("hertz_compression: force P = {:g} N: must be finite and >= 0", force));
+    throw InputError(fmt::format("hertz_compression: force P = {:g} N: must be finite and >= 0", force));
   }
   return std::cbrt((force / c_h) * (force / c_h));
 }
@@ -149,8 +145,7 @@ double hertz_compression(double c_h, double force) {
 double hertz_linear_stiffness(double c_h, double preload) {
   check_c_h(c_h, "hertz_linear_stiffness");
   if (!(std::isfinite(preload) && preload >= 0.0)) {
-    throw InputError(
-        fmt::format("hertz_linear_stiffness: preload P0 = {:g} N: must be finite and >= 0", preload));
+    throw InputError(fmt::format("hertz_linear_stiffness: preload P0 = {:g} N: must be finite and >= 0", preload));
   }
   return 1.5 * std::cbrt(c_h * c_h * preload);
 }
@@ -162,9 +157,7 @@ double zhai_contact_constant(double wheel_radius) {
   return 4.57e-8 * std::pow(wheel_radius, -0.149);
 }
 
-double zhai_hertz_coefficient(double wheel_radius) {
-  return std::pow(zhai_contact_constant(wheel_radius), -1.5);
-}
+double zhai_hertz_coefficient(double wheel_radius) { return std::pow(zhai_contact_constant(wheel_radius), -1.5); }
 
 double hertz_contact_modulus(const ElasticMaterial& wheel, const ElasticMaterial& rail) {
   check_material(wheel, "wheel");
@@ -174,21 +167,20 @@ double hertz_contact_modulus(const ElasticMaterial& wheel, const ElasticMaterial
   return 1.0 / compliance;
 }
 
-HertzEllipse hertz_ellipse(const HertzGeometry& g, const ElasticMaterial& wheel,
-                           const ElasticMaterial& rail, double force) {
+HertzEllipse hertz_ellipse(const HertzGeometry& g, const ElasticMaterial& wheel, const ElasticMaterial& rail,
+                           double force) {
   const double A = 0.5 * (g.wheel_curvature_x + g.rail_curvature_x);
   const double B = 0.5 * (g.wheel_curvature_y + g.rail_curvature_y);
   if (!(std::isfinite(A) && std::isfinite(B) && A > 0.0 && B > 0.0)) {
-    throw InputError(fmt::format(
-        "Hertz contact: relative curvatures A = (wheel_x + rail_x)/2 = {:g} 1/m and "
-        "B = (wheel_y + rail_y)/2 = {:g} 1/m must both be finite and > 0 "
-        "(zero means line contact, negative a non-convex contact)",
-        A, B));
+    throw InputError(
+        fmt::format("Hertz contact: relative curvatures A = (wheel_x + rail_x)/2 = {:g} 1/m and "
+                    "B = (wheel_y + rail_y)/2 = {:g} 1/m must both be finite and > 0 "
+                    "(zero means line contact, negative a non-convex contact)",
+                    A, B));
   }
   const double e_star = hertz_contact_modulus(wheel, rail);
   if (!(std::isfinite(force) && force >= 0.0)) {
-    throw InputError(
-        fmt::format("hertz_ellipse: force P = {:g} N: must be finite and >= 0", force));
+    throw InputError(fmt::format("hertz_ellipse: force P = {:g} N: must be finite and >= 0", force));
   }
 
   const bool along_x = A <= B;
@@ -212,8 +204,7 @@ double hertz_contact_length(const HertzGeometry& g, const ElasticMaterial& wheel
   return 2.0 * (el.major_axis_along_x ? el.a : el.b);
 }
 
-double hertz_coefficient(const HertzGeometry& g, const ElasticMaterial& wheel,
-                         const ElasticMaterial& rail) {
+double hertz_coefficient(const HertzGeometry& g, const ElasticMaterial& wheel, const ElasticMaterial& rail) {
   constexpr double unit_force = 1.0;  // [N]; C_H does not depend on it
   const HertzEllipse el = hertz_ellipse(g, wheel, rail, unit_force);
   return unit_force / (el.delta * std::sqrt(el.delta));

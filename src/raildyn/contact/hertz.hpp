@@ -90,9 +90,10 @@ double zhai_hertz_coefficient(double wheel_radius);
 /// x = rolling direction, y = transverse). Positive = convex towards the other body.
 struct HertzGeometry {
   double wheel_curvature_x = 0;  ///< 1/rolling radius [1/m]
-  double wheel_curvature_y = 0;  ///< transverse curvature of the wheel profile [1/m] (0 = cylindrical tread; negative = concave)
-  double rail_curvature_x = 0;   ///< longitudinal curvature of the rail [1/m] (0 for straight rail)
-  double rail_curvature_y = 0;   ///< 1/transverse radius of the rail head [1/m]
+  double wheel_curvature_y =
+      0;  ///< transverse curvature of the wheel profile [1/m] (0 = cylindrical tread; negative = concave)
+  double rail_curvature_x = 0;  ///< longitudinal curvature of the rail [1/m] (0 for straight rail)
+  double rail_curvature_y = 0;  ///< 1/transverse radius of the rail head [1/m]
 };
 
 /// Isotropic linear-elastic material of one body.
@@ -119,8 +120,8 @@ double hertz_contact_modulus(const ElasticMaterial& wheel, const ElasticMaterial
 /// a = b = δ = 0). Throws InputError if A = (wx + rx)/2 or
 /// B = (wy + ry)/2 is not > 0 (line contact or non-convex contact), if any
 /// curvature is not finite, if the material is invalid, or if force < 0 / not finite.
-HertzEllipse hertz_ellipse(const HertzGeometry& geometry, const ElasticMaterial& wheel,
-                           const ElasticMaterial& rail, double force);
+HertzEllipse hertz_ellipse(const HertzGeometry& geometry, const ElasticMaterial& wheel, const ElasticMaterial& rail,
+                           double force);
 
 /// Length of the contact patch in the rolling direction x [m] under a normal
 /// force P [N] ≥ 0: 2a if the major semi-axis lies along x, else 2b (the
@@ -132,7 +133,6 @@ double hertz_contact_length(const HertzGeometry& geometry, const ElasticMaterial
 /// Throws InputError if the relative curvatures A = (wx + rx)/2 and
 /// B = (wy + ry)/2 are not both > 0 (line contact / non-convex), or if the
 /// material is invalid (E ≤ 0, ν outside (−1, 0.5)).
-double hertz_coefficient(const HertzGeometry& geometry, const ElasticMaterial& wheel,
-                         const ElasticMaterial& rail);
+double hertz_coefficient(const HertzGeometry& geometry, const ElasticMaterial& wheel, const ElasticMaterial& rail);
 
 }  // namespace raildyn

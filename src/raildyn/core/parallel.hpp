@@ -47,7 +47,8 @@ void parallel_workers(std::size_t n, std::size_t chunk, int threads, const Worke
     }
   };
   const std::size_t chunks = (n + chunk - 1) / chunk;
-  const auto workers = std::min<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), std::max<std::size_t>(chunks, 1));
+  const auto workers =
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), std::max<std::size_t>(chunks, 1));
   if (workers <= 1) {
     run();
   } else {

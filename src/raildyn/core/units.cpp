@@ -16,8 +16,7 @@ namespace raildyn {
 
 bool Dimension::operator==(const Dimension& o) const {
   constexpr double tol = 1e-9;
-  return std::abs(mass - o.mass) <= tol && std::abs(length - o.length) <= tol &&
-         std::abs(time - o.time) <= tol;
+  return std::abs(mass - o.mass) <= tol && std::abs(length - o.length) <= tol && std::abs(time - o.time) <= tol;
 }
 
 namespace {
@@ -51,10 +50,9 @@ struct Prefix {
 };
 
 constexpr Prefix kPrefixes[] = {
-    {"G", 1e9},          {"M", 1e6},  {"k", 1e3},
-    {"c", 1e-2},         {"m", 1e-3}, {"u", 1e-6},
-    {"\xC2\xB5", 1e-6},  // U+00B5 MICRO SIGN
-    {"\xCE\xBC", 1e-6},  // U+03BC GREEK SMALL LETTER MU
+    {"G", 1e9},         {"M", 1e6},  {"k", 1e3},         {"c", 1e-2},
+    {"m", 1e-3},        {"u", 1e-6}, {"\xC2\xB5", 1e-6},  // U+00B5 MICRO SIGN
+    {"\xCE\xBC", 1e-6},                                   // U+03BC GREEK SMALL LETTER MU
     {"n", 1e-9},
 };
 
@@ -109,8 +107,7 @@ std::optional<double> parse_full_double(std::string_view s) {
   if (s.size() > 1 && s.front() == '+' && s[1] != '-') s.remove_prefix(1);
   double v = 0;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc{} || ptr != s.data() + s.size() || !std::isfinite(v))
-    return std::nullopt;
+  if (s.empty() || ec != std::errc{} || ptr != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
   return v;
 }
 
@@ -131,8 +128,7 @@ std::optional<Quantity> lookup_symbol(std::string_view sym) {
 std::string known_units() {
   std::string list;
   for (const auto& u : kUnits) list += fmt::format("{}{}", list.empty() ? "" : ", ", u.symbol);
-  return fmt::format("known units: {}; SI prefixes G, M, k, c, m, u or \xC2\xB5, n except on h, min, t",
-                     list);
+  return fmt::format("known units: {}; SI prefixes G, M, k, c, m, u or \xC2\xB5, n except on h, min, t", list);
 }
 
 /// Parses one quantity string; `text` is the original input, quoted in errors.
@@ -142,26 +138,22 @@ class QuantityParser {
 
   Quantity parse() const {
     const std::string_view s = trim(text_);
-    if (s.empty())
-      throw UnitError(fmt::format("empty value: expected a number followed by a unit, {}", kExample));
+    if (s.empty()) throw UnitError(fmt::format("empty value: expected a number followed by a unit, {}", kExample));
 
     // The number: the longest prefix that std::from_chars accepts.
     std::string_view num = s;
-    if (num.size() > 1 && num.front() == '+' && (is_digit(num[1]) || num[1] == '.'))
-      num.remove_prefix(1);
+    if (num.size() > 1 && num.front() == '+' && (is_digit(num[1]) || num[1] == '.')) num.remove_prefix(1);
     double value = 0;
     const auto [ptr, ec] = std::from_chars(num.data(), num.data() + num.size(), value);
-    if (ec == std::errc::invalid_argument)
-      fail(R"(expected a number followed by a unit, e.g. "120 MN/m")");
+    if (ec == std::errc::invalid_argument) fail(R"(expected a number followed by a unit, e.g. "120 MN/m")");
     const std::string_view number_text = s.substr(0, static_cast<std::size_t>(ptr - s.data()));
-    if (ec == std::errc::result_out_of_range)
-      fail(fmt::format("number '{}' is out of range", number_text));
+    if (ec == std::errc::result_out_of_range) fail(fmt::format("number '{}' is out of range", number_text));
     if (!std::isfinite(value)) fail(fmt::format("'{}' is not a finite number", number_text));
 
     std::string_view rest = s.substr(number_text.size());
     // "1.5.3 m", "5e m", "3-4 m": the number continues but is not valid.
-    if (!rest.empty() && (is_digit(rest.front()) || std::string_view(".eE+-").find(rest.front()) !=
-                                                        std::string_view::npos)) {
+    if (!rest.empty() &&
+        (is_digit(rest.front()) || std::string_view(".eE+-").find(rest.front()) != std::string_view::npos)) {
       const auto end = s.find_first_of(" \t");
       fail(fmt::format("malformed number '{}'", s.substr(0, end)));
     }
@@ -172,16 +164,14 @@ class QuantityParser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& what) const {
-    throw UnitError(fmt::format("\"{}\": {}", text_, what));
-  }
+  [[noreturn]] void fail(const std::string& what) const { throw UnitError(fmt::format("\"{}\": {}", text_, what)); }
 
   /// Parses a unit expression (trimmed, non-empty) into its SI factor and dimension.
   Quantity parse_expression(std::string_view expr) const {
     Quantity acc{1.0, dim::dimensionless};
-    int group = 0;             // 0: numerator; every group after a '/' is a denominator
-    bool group_empty = true;   // no factor yet in the current group
-    bool after_star = false;   // a '*' waits for its right-hand factor
+    int group = 0;            // 0: numerator; every group after a '/' is a denominator
+    bool group_empty = true;  // no factor yet in the current group
+    bool after_star = false;  // a '*' waits for its right-hand factor
     std::size_t i = 0;
     while (true) {
       while (i < expr.size() && is_space(expr[i])) ++i;
@@ -190,8 +180,7 @@ class QuantityParser {
         if (after_star) fail(fmt::format("misplaced '*' in '{}' (write e.g. \"kN*s/m\")", expr));
         if (group > 0 && group_empty)
           fail(at_end ? fmt::format("nothing after '/' in '{}'", expr)
-                      : fmt::format("two '/' with nothing between them in '{}' (write e.g. \"kN/m\")",
-                                    expr));
+                      : fmt::format("two '/' with nothing between them in '{}' (write e.g. \"kN/m\")", expr));
         if (at_end) return acc;
         ++group;
         group_empty = true;
@@ -199,8 +188,7 @@ class QuantityParser {
         continue;
       }
       if (expr[i] == '*') {
-        if (group_empty || after_star)
-          fail(fmt::format("misplaced '*' in '{}' (write e.g. \"kN*s/m\")", expr));
+        if (group_empty || after_star) fail(fmt::format("misplaced '*' in '{}' (write e.g. \"kN*s/m\")", expr));
         after_star = true;
         ++i;
         continue;
@@ -215,8 +203,10 @@ class QuantityParser {
         std::size_t k = i;
         while (k < expr.size() && is_space(expr[k])) ++k;
         if (group != 0 || !group_empty || k == expr.size() || expr[k] != '/')
-          fail(fmt::format("unexpected number '1' in '{}' (a '1' must be the whole numerator, as in "
-                           "\"1/s\")", expr));
+          fail(
+              fmt::format("unexpected number '1' in '{}' (a '1' must be the whole numerator, as in "
+                          "\"1/s\")",
+                          expr));
         group_empty = false;
         continue;
       }
@@ -241,18 +231,20 @@ class QuantityParser {
       const std::string_view exp_text = token.substr(caret + 1);
       const auto e = parse_full_double(exp_text);
       if (!e)
-        fail(fmt::format("bad exponent '{}' in '{}' (expected a number, e.g. 'm^2', 's^-1', "
-                         "'m^1.5')",
-                         exp_text, token));
+        fail(
+            fmt::format("bad exponent '{}' in '{}' (expected a number, e.g. 'm^2', 's^-1', "
+                        "'m^1.5')",
+                        exp_text, token));
       exponent = *e;
     }
 
     const auto unit = lookup_symbol(sym);
     if (!unit) {
       if (is_digit(sym.front()) || sym.front() == '.' || sym.front() == '+' || sym.front() == '-')
-        fail(fmt::format("unexpected number '{}'{} (only the leading number and a '1' before '/' "
-                         "are allowed, as in \"1/s\")",
-                         sym, where));
+        fail(
+            fmt::format("unexpected number '{}'{} (only the leading number and a '1' before '/' "
+                        "are allowed, as in \"1/s\")",
+                        sym, where));
       const auto last_alpha = sym.find_last_not_of("0123456789");
       if (last_alpha + 1 < sym.size() && lookup_symbol(sym.substr(0, last_alpha + 1)))
         fail(fmt::format("unknown unit '{}'{}: write exponents with '^', e.g. '{}^{}'", sym, where,
@@ -260,8 +252,7 @@ class QuantityParser {
       fail(fmt::format("unknown unit '{}'{} ({}; {})", sym, where, known_units(), kExample));
     }
     return Quantity{std::pow(unit->value, exponent),
-                    Dimension{unit->dim.mass * exponent, unit->dim.length * exponent,
-                              unit->dim.time * exponent}};
+                    Dimension{unit->dim.mass * exponent, unit->dim.length * exponent, unit->dim.time * exponent}};
   }
 
   std::string_view text_;

@@ -32,25 +32,25 @@ struct Dimension {
 
 /// Common dimensions of the vehicle-track model.
 namespace dim {
-inline constexpr Dimension dimensionless{0, 0, 0};               ///< [1], also rad
-inline constexpr Dimension mass{1, 0, 0};                        ///< [kg]
-inline constexpr Dimension length{0, 1, 0};                      ///< [m]
-inline constexpr Dimension time{0, 0, 1};                        ///< [s]
-inline constexpr Dimension velocity{0, 1, -1};                   ///< [m/s]
-inline constexpr Dimension acceleration{0, 1, -2};               ///< [m/s^2]
-inline constexpr Dimension force{1, 1, -2};                      ///< [N]
-inline constexpr Dimension stiffness{1, 0, -2};                  ///< [N/m] = kg s^-2
-inline constexpr Dimension damping{1, 0, -1};                    ///< [N s/m] = kg s^-1
-inline constexpr Dimension mass_per_length{1, -1, 0};            ///< [kg/m]
-inline constexpr Dimension bending_stiffness{1, 3, -2};          ///< [N m^2] (EI)
-inline constexpr Dimension rotary_inertia_per_length{1, 1, 0};   ///< [kg m] (rho I)
-inline constexpr Dimension pressure{1, -1, -2};                  ///< [Pa] (also E, G)
-inline constexpr Dimension frequency{0, 0, -1};                  ///< [Hz] = 1/s
-inline constexpr Dimension hertz_coefficient{1, -0.5, -2};       ///< [N/m^1.5]
-inline constexpr Dimension inertia{1, 2, 0};                     ///< [kg m^2]
-inline constexpr Dimension curvature{0, -1, 0};                  ///< [1/m]
-inline constexpr Dimension rotational_stiffness{1, 2, -2};       ///< [N m/rad] = kg m^2 s^-2
-inline constexpr Dimension rotational_damping{1, 2, -1};         ///< [N m s/rad] = kg m^2 s^-1
+inline constexpr Dimension dimensionless{0, 0, 0};              ///< [1], also rad
+inline constexpr Dimension mass{1, 0, 0};                       ///< [kg]
+inline constexpr Dimension length{0, 1, 0};                     ///< [m]
+inline constexpr Dimension time{0, 0, 1};                       ///< [s]
+inline constexpr Dimension velocity{0, 1, -1};                  ///< [m/s]
+inline constexpr Dimension acceleration{0, 1, -2};              ///< [m/s^2]
+inline constexpr Dimension force{1, 1, -2};                     ///< [N]
+inline constexpr Dimension stiffness{1, 0, -2};                 ///< [N/m] = kg s^-2
+inline constexpr Dimension damping{1, 0, -1};                   ///< [N s/m] = kg s^-1
+inline constexpr Dimension mass_per_length{1, -1, 0};           ///< [kg/m]
+inline constexpr Dimension bending_stiffness{1, 3, -2};         ///< [N m^2] (EI)
+inline constexpr Dimension rotary_inertia_per_length{1, 1, 0};  ///< [kg m] (rho I)
+inline constexpr Dimension pressure{1, -1, -2};                 ///< [Pa] (also E, G)
+inline constexpr Dimension frequency{0, 0, -1};                 ///< [Hz] = 1/s
+inline constexpr Dimension hertz_coefficient{1, -0.5, -2};      ///< [N/m^1.5]
+inline constexpr Dimension inertia{1, 2, 0};                    ///< [kg m^2]
+inline constexpr Dimension curvature{0, -1, 0};                 ///< [1/m]
+inline constexpr Dimension rotational_stiffness{1, 2, -2};      ///< [N m/rad] = kg m^2 s^-2
+inline constexpr Dimension rotational_damping{1, 2, -1};        ///< [N m s/rad] = kg m^2 s^-1
 }  // namespace dim
 
 /// A value in SI units together with its dimension.

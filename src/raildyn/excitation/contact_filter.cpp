@@ -19,13 +19,10 @@ MovingAverage::MovingAverage(std::shared_ptr<const Irregularity> base, double le
   if (!base_) throw InputError("contact filter: no irregularity to filter");
   if (!(std::isfinite(length) && length > 0))
     throw InputError(fmt::format("contact filter: length {} m must be finite and > 0", length));
-  if (!base_->integrable())
-    throw InputError("contact filter: not available for " + base_->describe());
+  if (!base_->integrable()) throw InputError("contact filter: not available for " + base_->describe());
 }
 
-double MovingAverage::depth(double x) const {
-  return base_->integral(x - 0.5 * length_, x + 0.5 * length_) / length_;
-}
+double MovingAverage::depth(double x) const { return base_->integral(x - 0.5 * length_, x + 0.5 * length_) / length_; }
 
 std::string MovingAverage::describe() const {
   return fmt::format("{}; contact filter: moving average over {:.6g} m", base_->describe(), length_);

@@ -34,8 +34,8 @@ Corrugation::Corrugation(double wavelength, double amplitude, double start, doub
   if (!(std::isfinite(start) && std::isfinite(end) && start < end))
     throw InputError(fmt::format("corrugation: start {} m must be before end {} m", start, end));
   if (!(std::isfinite(taper) && taper >= 0 && 2 * taper <= end - start))
-    throw InputError(fmt::format(
-        "corrugation: taper {} m must be >= 0 and at most half the corrugated length {} m", taper, end - start));
+    throw InputError(fmt::format("corrugation: taper {} m must be >= 0 and at most half the corrugated length {} m",
+                                 taper, end - start));
 }
 
 double Corrugation::depth(double x) const {
@@ -43,8 +43,10 @@ double Corrugation::depth(double x) const {
   const double u = x - start_;
   double w = 1.0;
   if (taper_ > 0) {
-    if (u < taper_) w = 0.5 * (1 - std::cos(kPi * u / taper_));
-    else if (end_ - x < taper_) w = 0.5 * (1 - std::cos(kPi * (end_ - x) / taper_));
+    if (u < taper_)
+      w = 0.5 * (1 - std::cos(kPi * u / taper_));
+    else if (end_ - x < taper_)
+      w = 0.5 * (1 - std::cos(kPi * (end_ - x) / taper_));
   }
   return amplitude_ * w * std::sin(2 * kPi * u / wavelength_);
 }

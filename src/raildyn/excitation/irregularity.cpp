@@ -10,8 +10,7 @@
 
 namespace raildyn {
 
-CosineDip::CosineDip(double depth, double length, double start)
-    : depth_(depth), length_(length), start_(start) {
+CosineDip::CosineDip(double depth, double length, double start) : depth_(depth), length_(length), start_(start) {
   if (!(depth > 0)) throw InputError("cosine dip depth must be > 0");
   if (!(length > 0)) throw InputError("cosine dip length must be > 0");
 }

@@ -50,34 +50,33 @@ struct WheelFlatSpec {
 
 /// Sinusoidal corrugation r = a w(x) sin(2π(x − start)/λ) on [start, end].
 struct CorrugationSpec {
-  double wavelength = 0;  ///< λ [m]
-  double amplitude = 0;   ///< a [m], PEAK (half of peak-to-peak)
+  double wavelength = 0;      ///< λ [m]
+  double amplitude = 0;       ///< a [m], PEAK (half of peak-to-peak)
   double start = 0, end = 0;  ///< [m]
-  double taper = 0;       ///< T [m], cosine ramps at both ends
+  double taper = 0;           ///< T [m], cosine ramps at both ends
   ContactFilterSpec filter{};
 };
 
 /// Random roughness from a one-third-octave level spectrum (Roughness).
 struct RoughnessSpec {
-  std::string source;                  ///< "iso3095", "table" or the CSV file (for messages)
-  std::vector<RoughnessBand> spectrum; ///< band levels [dB re 1 µm]
-  double offset = 0;                   ///< [dB] added to every level
+  std::string source;                             ///< "iso3095", "table" or the CSV file (for messages)
+  std::vector<RoughnessBand> spectrum;            ///< band levels [dB re 1 µm]
+  double offset = 0;                              ///< [dB] added to every level
   double wavelength_min = 0, wavelength_max = 0;  ///< [m] bands generated
-  int per_band = 20;                   ///< sinusoids per band
+  int per_band = 20;                              ///< sinusoids per band
   std::uint64_t seed = 1;
-  double start = 0, end = 0;           ///< [m] stretch with roughness
+  double start = 0, end = 0;  ///< [m] stretch with roughness
   ContactFilterSpec filter{};
 };
 
 /// Measured rail profile (MeasuredProfile).
 struct ProfileSpec {
-  std::string file;              ///< for messages
-  std::vector<double> x;         ///< [m], increasing
-  std::vector<double> depth;     ///< r = −height [m]
+  std::string file;           ///< for messages
+  std::vector<double> x;      ///< [m], increasing
+  std::vector<double> depth;  ///< r = −height [m]
   ContactFilterSpec filter{};
 };
 
-using IrregularitySpec =
-    std::variant<CosineDipSpec, WheelFlatSpec, CorrugationSpec, RoughnessSpec, ProfileSpec>;
+using IrregularitySpec = std::variant<CosineDipSpec, WheelFlatSpec, CorrugationSpec, RoughnessSpec, ProfileSpec>;
 
 }  // namespace raildyn

@@ -12,15 +12,16 @@ namespace raildyn {
 MeasuredProfile::MeasuredProfile(std::vector<double> x, std::vector<double> depth, std::string name)
     : x_(std::move(x)), r_(std::move(depth)), name_(std::move(name)) {
   if (x_.size() != r_.size() || x_.size() < 2)
-    throw InputError(fmt::format("measured profile: {} positions and {} depths; need the same number, "
-                                            "at least 2",
-                                            x_.size(), r_.size()));
+    throw InputError(
+        fmt::format("measured profile: {} positions and {} depths; need the same number, "
+                    "at least 2",
+                    x_.size(), r_.size()));
   for (std::size_t i = 0; i < x_.size(); ++i) {
     if (!std::isfinite(x_[i]) || !std::isfinite(r_[i]))
       throw InputError(fmt::format("measured profile: sample {} is not finite", i));
     if (i > 0 && !(x_[i] > x_[i - 1]))
-      throw InputError(fmt::format("measured profile: x must increase (sample {}: {} m after {} m)", i,
-                                              x_[i], x_[i - 1]));
+      throw InputError(
+          fmt::format("measured profile: x must increase (sample {}: {} m after {} m)", i, x_[i], x_[i - 1]));
   }
   cumulative_.assign(x_.size(), 0.0);
   for (std::size_t i = 1; i < x_.size(); ++i)

@@ -9,8 +9,8 @@
 #include <random>
 #include <stdexcept>
 
-#include "raildyn/excitation/contact_filter.hpp"
 #include "raildyn/core/error.hpp"
+#include "raildyn/excitation/contact_filter.hpp"
 
 namespace raildyn {
 
@@ -27,10 +27,10 @@ const std::vector<RoughnessBand>& iso3095_limit_spectrum() {
   // ISO 3095:2013 §6.2.5, Figure 2 (rail roughness limit of a reference track),
   // one-third-octave bands, dB re 1 µm.
   static const std::vector<RoughnessBand> s = {
-      {0.400, 17.1},   {0.315, 15.0},   {0.250, 13.0},  {0.200, 11.0},  {0.160, 9.0},   {0.125, 7.0},
-      {0.100, 4.9},    {0.080, 2.9},    {0.063, 0.9},   {0.050, -1.1},  {0.040, -3.2},  {0.0315, -5.0},
-      {0.025, -5.6},   {0.020, -6.2},   {0.016, -6.8},  {0.0125, -7.4}, {0.010, -8.0},  {0.008, -8.6},
-      {0.0063, -9.2},  {0.005, -9.8},   {0.004, -10.4}, {0.00315, -11.0}};
+      {0.400, 17.1},  {0.315, 15.0}, {0.250, 13.0},  {0.200, 11.0},   {0.160, 9.0},  {0.125, 7.0},
+      {0.100, 4.9},   {0.080, 2.9},  {0.063, 0.9},   {0.050, -1.1},   {0.040, -3.2}, {0.0315, -5.0},
+      {0.025, -5.6},  {0.020, -6.2}, {0.016, -6.8},  {0.0125, -7.4},  {0.010, -8.0}, {0.008, -8.6},
+      {0.0063, -9.2}, {0.005, -9.8}, {0.004, -10.4}, {0.00315, -11.0}};
   return s;
 }
 
@@ -58,8 +58,8 @@ std::vector<std::pair<int, double>> roughness_band_levels(const std::vector<Roug
                                                           double wavelength_min, double wavelength_max) {
   if (spectrum.empty()) throw InputError("roughness spectrum: no bands");
   if (!(wavelength_min > 0 && wavelength_min <= wavelength_max && std::isfinite(wavelength_max)))
-    throw InputError(fmt::format("roughness: wavelength range [{}, {}] m: need 0 < min <= max",
-                                            wavelength_min, wavelength_max));
+    throw InputError(
+        fmt::format("roughness: wavelength range [{}, {}] m: need 0 < min <= max", wavelength_min, wavelength_max));
   std::map<int, double> listed;
   for (const RoughnessBand& b : spectrum) {
     const auto k = roughness_band_index(b.wavelength);
@@ -77,14 +77,15 @@ std::vector<std::pair<int, double>> roughness_band_levels(const std::vector<Roug
   const int k_lo = static_cast<int>(std::ceil(band_index_real(wavelength_max) - kBandSlack));
   const int k_hi = static_cast<int>(std::floor(band_index_real(wavelength_min) + kBandSlack));
   if (k_lo > k_hi)
-    throw InputError(fmt::format("roughness: no one-third-octave band centre lies in [{}, {}] m",
-                                            wavelength_min, wavelength_max));
+    throw InputError(
+        fmt::format("roughness: no one-third-octave band centre lies in [{}, {}] m", wavelength_min, wavelength_max));
   if (k_lo < listed.begin()->first || k_hi > listed.rbegin()->first)
-    throw InputError(fmt::format(
-        "roughness: the wavelength range [{:.4g}, {:.4g}] m reaches beyond the spectrum, which covers {:.4g} … {:.4g} m",
-        roughness_band_nominal_wavelength(k_hi), roughness_band_nominal_wavelength(k_lo),
-        roughness_band_nominal_wavelength(listed.rbegin()->first),
-        roughness_band_nominal_wavelength(listed.begin()->first)));
+    throw InputError(
+        fmt::format("roughness: the wavelength range [{:.4g}, {:.4g}] m reaches beyond the spectrum, which covers "
+                    "{:.4g} … {:.4g} m",
+                    roughness_band_nominal_wavelength(k_hi), roughness_band_nominal_wavelength(k_lo),
+                    roughness_band_nominal_wavelength(listed.rbegin()->first),
+                    roughness_band_nominal_wavelength(listed.begin()->first)));
   std::vector<std::pair<int, double>> out;
   for (int k = k_lo; k <= k_hi; ++k) {
     auto hi = listed.lower_bound(k);  // first listed ≥ k (exists: k ≤ last)

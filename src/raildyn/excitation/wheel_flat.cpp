@@ -39,15 +39,14 @@ WheelFlat WheelFlat::rounded(double length, double depth, double radius, double 
   if (!(depth > 0 && std::isfinite(depth)))
     throw InputError(fmt::format("rounded wheel flat: depth d = {} m must be finite and > 0", depth));
   if (!(length > 0 && length < 2 * kPi * radius))
-    throw InputError(fmt::format(
-        "rounded wheel flat: length l = {} m must be > 0 and shorter than the circumference 2πR = {} m", length,
-        2 * kPi * radius));
+    throw InputError(
+        fmt::format("rounded wheel flat: length l = {} m must be > 0 and shorter than the circumference 2πR = {} m",
+                    length, 2 * kPi * radius));
   return WheelFlat(WheelFlatShape::rounded, length, depth, radius, phase);
 }
 
 WheelFlat::WheelFlat(WheelFlatShape shape, double length, double depth, double radius, double phase)
-    : shape_(shape), length_(length), depth_(depth), radius_(radius), phase_(phase),
-      circumference_(2 * kPi * radius) {
+    : shape_(shape), length_(length), depth_(depth), radius_(radius), phase_(phase), circumference_(2 * kPi * radius) {
   if (!std::isfinite(phase)) throw InputError("wheel flat: the phase must be finite");
   if (shape == WheelFlatShape::chordal) {
     alpha_ = std::asin(0.5 * length / radius);
@@ -71,12 +70,14 @@ double WheelFlat::depth(double s) const {
 
 std::string WheelFlat::describe() const {
   if (shape_ == WheelFlatShape::chordal)
-    return fmt::format("new (chordal) wheel flat: chord {} m, depth {:.6g} m, wheel radius {} m, leading edge at "
-                       "rolled distance {} m + n·{:.6g} m",
-                       length_, depth_, radius_, phase_, circumference_);
-  return fmt::format("rounded wheel flat: length {} m, depth {} m, wheel radius {} m, leading edge at rolled "
-                     "distance {} m + n·{:.6g} m",
-                     length_, depth_, radius_, phase_, circumference_);
+    return fmt::format(
+        "new (chordal) wheel flat: chord {} m, depth {:.6g} m, wheel radius {} m, leading edge at "
+        "rolled distance {} m + n·{:.6g} m",
+        length_, depth_, radius_, phase_, circumference_);
+  return fmt::format(
+      "rounded wheel flat: length {} m, depth {} m, wheel radius {} m, leading edge at rolled "
+      "distance {} m + n·{:.6g} m",
+      length_, depth_, radius_, phase_, circumference_);
 }
 
 }  // namespace raildyn

@@ -30,7 +30,8 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 AnalyzeSignal read_analyze_signal(const AnalyzeOptions& o, std::vector<std::string>& notes) {
   AnalyzeSignal s;
   s.context = fmt::format("{}: column '{}'", o.signal_file, o.column);
-  if (o.column.empty()) throw InputError(fmt::format("{}: --column: give the name of the column to analyse", o.signal_file));
+  if (o.column.empty())
+    throw InputError(fmt::format("{}: --column: give the name of the column to analyse", o.signal_file));
   if (o.sample_rate && o.time_column)
     throw InputError(fmt::format("{}: give either --fs or --time-column, not both", o.signal_file));
 
@@ -76,8 +77,8 @@ AnalyzeSignal read_analyze_signal(const AnalyzeOptions& o, std::vector<std::stri
       throw InputError(fmt::format("--unit '{}': use letters, digits and '_' only (e.g. m_per_s2, kN, g)", *o.unit));
     s.unit = *o.unit;
     if (!from_name.empty() && from_name != s.unit)
-      notes.push_back(fmt::format("column '{}' looks like {}, but --unit {} is used for the headers", o.column,
-                                  from_name, s.unit));
+      notes.push_back(
+          fmt::format("column '{}' looks like {}, but --unit {} is used for the headers", o.column, from_name, s.unit));
   } else {
     s.unit = from_name.empty() ? "unit" : from_name;
   }

@@ -26,50 +26,50 @@ namespace raildyn {
 
 /// --psd: Welch PSD (analysis/spectrum.hpp, welch_psd). Also used by --octave --from-psd.
 struct AnalyzePsdOptions {
-  bool enabled = false;                        ///< write psd.csv
-  std::optional<double> segment_duration;      ///< segment length [s] (--segment); L = round(T·fs)
+  bool enabled = false;                    ///< write psd.csv
+  std::optional<double> segment_duration;  ///< segment length [s] (--segment); L = round(T·fs)
   /// Segment length L [samples] (--segment-samples). Default (neither this nor
   /// segment_duration): the largest power of two ≤ N/8, at least 8, which gives
   /// 15 to 31 half-overlapping segments.
   std::optional<std::size_t> segment_samples;
-  double overlap = 0.5;                        ///< overlap fraction in [0, 1) (--overlap)
-  std::string window = "hann";                 ///< rectangular, hann, hamming, blackman (--window)
-  std::string detrend = "mean";                ///< none, mean (constant), linear (--detrend)
+  double overlap = 0.5;          ///< overlap fraction in [0, 1) (--overlap)
+  std::string window = "hann";   ///< rectangular, hann, hamming, blackman (--window)
+  std::string detrend = "mean";  ///< none, mean (constant), linear (--detrend)
 };
 
 /// --octave: one-third-octave band levels (analysis/octave.hpp).
 struct AnalyzeOctaveOptions {
-  bool enabled = false;              ///< write octave.csv
-  std::optional<double> reference;   ///< level reference [unit] (--reference); default by unit: N 1e-6,
-                                     ///< m 1e-12, m_per_s 1e-9, m_per_s2 1e-6, Pa 20e-6, otherwise 1
-  std::optional<double> f_min;       ///< lowest nominal band centre [Hz] (--fmin); default: the lowest band
-                                     ///< at least one spectral bin wide
-  std::optional<double> f_max;       ///< highest nominal band centre [Hz] (--fmax); default: the highest band
-                                     ///< whose upper edge is ≤ the highest spectral frequency (fs/2)
-  bool from_psd = false;             ///< integrate the Welch PSD (AnalyzePsdOptions) instead of one DFT of the
-                                     ///< whole record (--from-psd)
+  bool enabled = false;             ///< write octave.csv
+  std::optional<double> reference;  ///< level reference [unit] (--reference); default by unit: N 1e-6,
+                                    ///< m 1e-12, m_per_s 1e-9, m_per_s2 1e-6, Pa 20e-6, otherwise 1
+  std::optional<double> f_min;      ///< lowest nominal band centre [Hz] (--fmin); default: the lowest band
+                                    ///< at least one spectral bin wide
+  std::optional<double> f_max;      ///< highest nominal band centre [Hz] (--fmax); default: the highest band
+                                    ///< whose upper edge is ≤ the highest spectral frequency (fs/2)
+  bool from_psd = false;            ///< integrate the Welch PSD (AnalyzePsdOptions) instead of one DFT of the
+                                    ///< whole record (--from-psd)
 };
 
 /// --cwt: Morlet continuous wavelet transform (analysis/wavelet.hpp).
 struct AnalyzeCwtOptions {
-  bool enabled = false;                    ///< write cwt_power.csv, cwt_coi.csv, cwt_global.csv
-  std::optional<double> f_min;             ///< lowest frequency [Hz] (--fmin); default max(f_max/1000, 3/T),
-                                           ///< T = N/fs (below 2.74/T every coefficient is inside the COI)
-  std::optional<double> f_max;             ///< highest frequency [Hz] (--fmax); default fs/4, at most fs/2
-  std::size_t n_frequencies = 64;          ///< number of log-spaced frequencies, ≥ 2 (--nfreq)
-  double omega0 = 6.0;                     ///< Morlet ω0 in [5, 1000] (--omega0)
-  std::optional<double> at;                ///< time of a local spectrum [s] (--at): writes cwt_local.csv
-  std::optional<std::size_t> decimation;   ///< keep every m-th time column (--decimate); default
-                                           ///< ⌈N/8192⌉ (at most 8192 rows in cwt_power.csv)
+  bool enabled = false;                   ///< write cwt_power.csv, cwt_coi.csv, cwt_global.csv
+  std::optional<double> f_min;            ///< lowest frequency [Hz] (--fmin); default max(f_max/1000, 3/T),
+                                          ///< T = N/fs (below 2.74/T every coefficient is inside the COI)
+  std::optional<double> f_max;            ///< highest frequency [Hz] (--fmax); default fs/4, at most fs/2
+  std::size_t n_frequencies = 64;         ///< number of log-spaced frequencies, ≥ 2 (--nfreq)
+  double omega0 = 6.0;                    ///< Morlet ω0 in [5, 1000] (--omega0)
+  std::optional<double> at;               ///< time of a local spectrum [s] (--at): writes cwt_local.csv
+  std::optional<std::size_t> decimation;  ///< keep every m-th time column (--decimate); default
+                                          ///< ⌈N/8192⌉ (at most 8192 rows in cwt_power.csv)
 };
 
 /// --lowpass-max: extremes of the low-pass-filtered signal vs cut-off (analysis/filter.hpp).
 struct AnalyzeLowpassOptions {
-  bool enabled = false;                 ///< write lowpass_max.csv
+  bool enabled = false;                        ///< write lowpass_max.csv
   std::optional<std::vector<double>> cutoffs;  ///< cut-off frequencies [Hz] (--cutoffs), each < fs/2;
-                                        ///< default those of 100, 200, 500, 1000, 2000 Hz below fs/2
-  int order = 4;                        ///< Butterworth order ≥ 1 (--order)
-  bool causal = false;                  ///< causal filter instead of zero-phase (--causal)
+                                               ///< default those of 100, 200, 500, 1000, 2000 Hz below fs/2
+  int order = 4;                               ///< Butterworth order ≥ 1 (--order)
+  bool causal = false;                         ///< causal filter instead of zero-phase (--causal)
 };
 
 /// --indicators: impact indicators (analysis/indicators.hpp) into summary.json.

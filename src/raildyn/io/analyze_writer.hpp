@@ -27,8 +27,8 @@ namespace raildyn {
 struct AnalyzeStatistics {
   double mean = 0, rms = 0, peak = 0;  ///< [unit]
   analysis::Extremes extremes;
-  std::vector<double> percent;         ///< the percentile levels [%]
-  std::vector<double> percentiles;     ///< [unit], per level
+  std::vector<double> percent;      ///< the percentile levels [%]
+  std::vector<double> percentiles;  ///< [unit], per level
 };
 
 /// Welch PSD and the options it was computed with.

@@ -27,9 +27,10 @@ void read_solver(Table& t, CaseSpec& c) {
   const bool modal = m.kind == Scheme::modal, alpha = m.kind == Scheme::generalized_alpha;
   if (modal) {
     if (!t.has("modal_cutoff") && !t.has("modal_count"))
-      throw InputError(fmt::format("{}[solver]: scheme = \"modal\" needs 'modal_cutoff' (frequency, e.g. "
-                                   "\"5 kHz\") and/or 'modal_count' (number of modes)",
-                                   t.where("scheme")));
+      throw InputError(
+          fmt::format("{}[solver]: scheme = \"modal\" needs 'modal_cutoff' (frequency, e.g. "
+                      "\"5 kHz\") and/or 'modal_count' (number of modes)",
+                      t.where("scheme")));
     m.modal_cutoff = t.quantity_or("modal_cutoff", dim::frequency, 0.0);
     if (t.has("modal_cutoff") && !std::isfinite(m.modal_cutoff)) t.fail("modal_cutoff", "must be finite");
     m.modal_count = static_cast<int>(t.integer_or("modal_count", 0, 1, 1000000));
@@ -53,8 +54,9 @@ void read_solver(Table& t, CaseSpec& c) {
   c.window.moving = t.choice("window", {"fixed", "moving"}, "fixed") == "moving";
   if (c.window.moving) {
     if (modal)
-      t.fail("window", "is available with scheme = \"newmark\" only (the modal state does not carry every track DOF "
-                       "across a shift)");
+      t.fail("window",
+             "is available with scheme = \"newmark\" only (the modal state does not carry every track DOF "
+             "across a shift)");
     if (alpha) t.fail("window", "is available with scheme = \"newmark\" only");
     c.window.shift = static_cast<int>(t.integer_or("window_shift", 1, 1, 100000));
     if (c.window.shift + 2 > static_cast<int>(c.track.supports.size()))
@@ -81,17 +83,17 @@ void read_solver(Table& t, CaseSpec& c) {
   }
   const bool has_dur = t.has("duration"), has_dist = t.has("distance");
   if (has_dur == has_dist)
-    throw InputError(fmt::format("{}[solver]: give exactly one of 'duration' (simulated time [s]) or 'distance' "
-                                 "(distance travelled [m])",
-                                 t.where(has_dur ? "distance" : "")));
+    throw InputError(
+        fmt::format("{}[solver]: give exactly one of 'duration' (simulated time [s]) or 'distance' "
+                    "(distance travelled [m])",
+                    t.where(has_dur ? "distance" : "")));
   if (has_dur) {
     c.duration = t.quantity("duration", dim::time);
   } else {
     c.duration = t.quantity("distance", dim::length) / c.vehicle.speed;
   }
   if (c.duration / c.time.time_step > 1e9)
-    t.fail("time_step", fmt::format("{:.3g} steps: too many for one run (limit 1e9)",
-                                    c.duration / c.time.time_step));
+    t.fail("time_step", fmt::format("{:.3g} steps: too many for one run (limit 1e9)", c.duration / c.time.time_step));
   t.finish();
 }
 
@@ -100,8 +102,8 @@ void read_postprocess_wavelet(Table& t, CaseSpec& c) {
   PostprocessSpec& p = c.postprocess;
   p.wavelet = t.boolean_or("wavelet", false);
   if (!p.wavelet) {
-    for (const char* k : {"wavelet_time", "wavelet_f_min", "wavelet_f_max", "wavelet_count", "wavelet_omega0",
-                          "wavelet_prominence"})
+    for (const char* k :
+         {"wavelet_time", "wavelet_f_min", "wavelet_f_max", "wavelet_count", "wavelet_omega0", "wavelet_prominence"})
       if (t.has(k)) t.fail(k, "is used only with wavelet = true");
     return;
   }
@@ -115,8 +117,9 @@ void read_postprocess_wavelet(Table& t, CaseSpec& c) {
     } catch (const InputError&) {  // not a string: a plain number of seconds, read below
     }
     if (word && *word != "peak")
-      t.fail(kTime, "expected \"peak\" (the time of the wheel's largest force), a time of the run such as "
-                    "\"54.4 ms\", or a list of times");
+      t.fail(kTime,
+             "expected \"peak\" (the time of the wheel's largest force), a time of the run such as "
+             "\"54.4 ms\", or a list of times");
     peak = word.has_value();
   }
   if (peak) {
@@ -155,8 +158,7 @@ void read_postprocess(Table& t, CaseSpec& c) {
     const bool is_length = t.dimension_of("skip") == dim::length;
     const double v = t.quantity("skip", is_length ? dim::length : dim::time, Check::non_negative);
     p.skip = is_length ? v / c.vehicle.speed : v;
-    if (!(p.skip < c.duration))
-      t.fail("skip", fmt::format("must be shorter than the run ({:.6g} s)", c.duration));
+    if (!(p.skip < c.duration)) t.fail("skip", fmt::format("must be shorter than the run ({:.6g} s)", c.duration));
   }
   p.indicators = t.boolean_or("indicators", false);
   const double nyquist = 0.5 / c.time.time_step;
@@ -164,8 +166,8 @@ void read_postprocess(Table& t, CaseSpec& c) {
     p.lowpass_cutoffs = t.quantities("lowpass_max", dim::frequency);
     for (double f : p.lowpass_cutoffs)
       if (!(f < nyquist))
-        t.fail("lowpass_max", fmt::format("cut-off {} Hz must be below the Nyquist frequency 1/(2 dt) = {} Hz", f,
-                                          nyquist));
+        t.fail("lowpass_max",
+               fmt::format("cut-off {} Hz must be below the Nyquist frequency 1/(2 dt) = {} Hz", f, nyquist));
   }
   p.lowpass_order = static_cast<int>(t.integer_or("lowpass_order", 4, 1, 20));
   p.psd = t.boolean_or("psd", false);
@@ -176,9 +178,10 @@ void read_postprocess(Table& t, CaseSpec& c) {
   p.psd_window = analysis::parse_window(w);
   read_postprocess_wavelet(t, c);
   if (!p.indicators && p.lowpass_cutoffs.empty() && !p.psd && !p.wavelet)
-    throw InputError(fmt::format("{}[postprocess]: asks for nothing; set indicators = true, psd = true, "
-                                 "wavelet = true or lowpass_max = [cut-offs in Hz]",
-                                 t.where()));
+    throw InputError(
+        fmt::format("{}[postprocess]: asks for nothing; set indicators = true, psd = true, "
+                    "wavelet = true or lowpass_max = [cut-offs in Hz]",
+                    t.where()));
   // The force samples the post-processing gets, as run() keeps them (steps
   // first_kept … steps): checked here, so that a study finds it before any
   // case runs instead of failing the case at its end.
@@ -186,9 +189,10 @@ void read_postprocess(Table& t, CaseSpec& c) {
   const long first_kept = static_cast<long>(std::ceil(p.skip / c.time.time_step - 1e-9));
   const long samples = steps - first_kept + 1;
   if (samples < kMinPostprocessSamples) {
-    const std::string what = fmt::format("leaves only {} force samples for [postprocess] ({} steps of {:.6g} s after "
-                                         "the skip); at least {} are needed: run longer or skip less",
-                                         samples, steps - first_kept, c.time.time_step, kMinPostprocessSamples);
+    const std::string what = fmt::format(
+        "leaves only {} force samples for [postprocess] ({} steps of {:.6g} s after "
+        "the skip); at least {} are needed: run longer or skip less",
+        samples, steps - first_kept, c.time.time_step, kMinPostprocessSamples);
     if (t.has("skip")) t.fail("skip", what);
     throw InputError(fmt::format("{}[postprocess]: the run {}", t.where(), what));
   }
@@ -197,8 +201,7 @@ void read_postprocess(Table& t, CaseSpec& c) {
     if (seg < 2 || seg > samples)
       t.fail("psd_segment", fmt::format("must lie between 2 time steps and the analysed duration {:.6g} s ({} "
                                         "samples of {:.6g} s)",
-                                        static_cast<double>(samples) * c.time.time_step, samples,
-                                        c.time.time_step));
+                                        static_cast<double>(samples) * c.time.time_step, samples, c.time.time_step));
   }
   t.finish();
 }
@@ -225,10 +228,10 @@ void read_output(Table& t, CaseSpec& c) {
     s.target = p.enum_choice("on", std::optional(ProbeTarget::rail));
     s.x = p.quantity("x", dim::length, Check::non_negative);
     if (c.window.moving)
-      p.fail("x", "probes at a fixed x are not available with solver.window = \"moving\" (the track moves with the "
-                  "vehicle); the wheel channels x, F, zw, zr, delta are still recorded");
-    if (s.x > c.track.length)
-      p.fail("x", fmt::format("must lie on the rail [0, {:.6g}] m", c.track.length));
+      p.fail("x",
+             "probes at a fixed x are not available with solver.window = \"moving\" (the track moves with the "
+             "vehicle); the wheel channels x, F, zw, zr, delta are still recorded");
+    if (s.x > c.track.length) p.fail("x", fmt::format("must lie on the rail [0, {:.6g}] m", c.track.length));
     if (s.target == ProbeTarget::ballast && c.track.supports.front().ballast_mass == 0)
       p.fail("on", "the track has no ballast mass (track.ballast.mass)");
     s.quantities = p.enum_choices("quantities", std::vector{ProbeQuantity::displacement});
@@ -301,12 +304,12 @@ void read_decay(Table& t, const TrackSpec& tr, ReceptanceSpec& r) {
   d.f_max = t.quantity_or("decay_f_max", dim::frequency, r.grid.f_max);
   if (!(d.f_min <= d.f_max)) t.fail("decay_f_min", fmt::format("must not exceed decay_f_max = {:.6g} Hz", d.f_max));
   if (d.f_max > r.grid.f_max)
-    t.fail("decay_f_max", fmt::format("must not exceed receptance.f_max = {:.6g} Hz (the mesh is checked up to f_max)",
-                                      r.grid.f_max));
+    t.fail("decay_f_max",
+           fmt::format("must not exceed receptance.f_max = {:.6g} Hz (the mesh is checked up to f_max)", r.grid.f_max));
   const auto bands = analysis::third_octave_bands(d.f_min, d.f_max);
   if (bands.empty())
-    t.fail("decay_f_min", fmt::format("no one-third-octave band has its nominal frequency in [{:.6g}, {:.6g}] Hz",
-                                      d.f_min, d.f_max));
+    t.fail("decay_f_min",
+           fmt::format("no one-third-octave band has its nominal frequency in [{:.6g}, {:.6g}] Hz", d.f_min, d.f_max));
   if (d.roving) {
     // Δt: 40 steps per period of the top band's upper edge (Newmark's period
     // elongation there ≈ (2π/40)²/12 = 0.2 %, which keeps the decay rate within
@@ -327,7 +330,8 @@ void read_decay(Table& t, const TrackSpec& tr, ReceptanceSpec& r) {
                          d.hammer_time_step));
   }
   const auto& sup = tr.supports;
-  if (sup.size() < 2) t.fail("decay_rate", "needs a track with at least 2 sleepers (the positions are in sleeper spacings)");
+  if (sup.size() < 2)
+    t.fail("decay_rate", "needs a track with at least 2 sleepers (the positions are in sleeper spacings)");
   const double L = sup[1].position - sup[0].position;  // the spacing of the first two sleepers
   if (t.is_array("decay_positions")) {
     d.distances = t.quantities("decay_positions", dim::length, Check::non_negative);
@@ -368,7 +372,7 @@ void read_decay(Table& t, const TrackSpec& tr, ReceptanceSpec& r) {
   t.echo("decay_at", d.at);
   if (!d.infinite && !(d.x_excitation + reach < tr.length)) {
     const double need = reach + 1.5 * L;  // from midspan 1 (x = L for a uniform track) to the last position + ½ bay
-    long k_max = 0;  // the last mid-span that still fits
+    long k_max = 0;                       // the last mid-span that still fits
     for (long j = 1; j < n; ++j)
       if (0.5 * (sup[j - 1].position + sup[j].position) + reach < tr.length) k_max = j;
     if (t.has("decay_at") && k_max > 0)
@@ -388,9 +392,27 @@ void read_decay(Table& t, const TrackSpec& tr, ReceptanceSpec& r) {
 /// Reads [receptance] for the track `tr`, adds a rail node at every point
 /// (tr.extra_nodes) and checks that the mesh resolves f_max.
 void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std::string>& notes) {
-  t.keys({"quantity", "f_min", "f_max", "count", "spacing", "point", "excitation", "response", "pairs",
-          "peak_prominence", "decay_rate", "decay_positions", "decay_at", "decay_f_min", "decay_f_max",
-          "decay_track", "decay_per_band", "decay_hammer_time_step", "decay_hammer_duration", "support_stiffness", "rail"});
+  t.keys({"quantity",
+          "f_min",
+          "f_max",
+          "count",
+          "spacing",
+          "point",
+          "excitation",
+          "response",
+          "pairs",
+          "peak_prominence",
+          "decay_rate",
+          "decay_positions",
+          "decay_at",
+          "decay_f_min",
+          "decay_f_max",
+          "decay_track",
+          "decay_per_band",
+          "decay_hammer_time_step",
+          "decay_hammer_duration",
+          "support_stiffness",
+          "rail"});
   r.quantities.clear();
   r.quantities = t.enum_choices("quantity", std::vector{FrfQuantity::receptance});
   FrequencyGrid& g = r.grid;
@@ -400,7 +422,8 @@ void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std
   g.logarithmic = t.choice("spacing", {"log", "linear"}, "log") == "log";
   if (!(g.f_min < g.f_max)) t.fail("f_min", fmt::format("must be below f_max = {:.6g} Hz", g.f_max));
   if (g.logarithmic && !(g.f_min > 0))
-    t.fail("f_min", "a logarithmic grid (spacing = \"log\") needs f_min > 0; use spacing = \"linear\" to start at 0 Hz");
+    t.fail("f_min",
+           "a logarithmic grid (spacing = \"log\") needs f_min > 0; use spacing = \"linear\" to start at 0 Hz");
   r.peak_prominence_dB = t.quantity_or("peak_prominence", dim::dimensionless, 1.0, Check::non_negative);
   r.support_stiffness = t.boolean_or("support_stiffness", false);
   r.infinite = t.choice("rail", {"finite", "infinite"}, "finite") == "infinite";
@@ -430,9 +453,10 @@ void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std
     if (std::find(names.begin(), names.end(), pt.name) != names.end()) p.fail("name", "is used by another point");
     const bool by_x = p.has("x"), by_at = p.has("at");
     if (by_x == by_at)
-      throw InputError(fmt::format("{}[{}]: give exactly one of 'x' (position [m]) or 'at' (\"sleeper K\", "
-                                   "\"midspan K\", \"rail end left\", \"rail end right\")",
-                                   p.where(by_x ? "at" : ""), p.path()));
+      throw InputError(
+          fmt::format("{}[{}]: give exactly one of 'x' (position [m]) or 'at' (\"sleeper K\", "
+                      "\"midspan K\", \"rail end left\", \"rail end right\")",
+                      p.where(by_x ? "at" : ""), p.path()));
     const std::string key = by_x ? "x" : "at";
     if (by_x) {
       pt.x = p.quantity("x", dim::length, Check::any);
@@ -447,8 +471,7 @@ void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std
       p.fail(key, fmt::format("x = {:.6g} m is the {} rail end, which is {} (track.ends): the rail does not move "
                               "there and every FRF of this point is zero; use track.ends = \"free\" for a rail end "
                               "at a joint",
-                              pt.x, left ? "left" : "right",
-                              name_of(left ? tr.left_end : tr.right_end)));
+                              pt.x, left ? "left" : "right", name_of(left ? tr.left_end : tr.right_end)));
     p.finish();
     names.push_back(pt.name);
     r.points.push_back(pt);
@@ -486,11 +509,12 @@ void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std
                                   m.wavelength, m.per_wave, m.element, kMinElementsPerWavelength,
                                   kGoodElementsPerWavelength, m.elements_per_bay_min, m.elements_per_bay_good,
                                   kGoodElementsPerWavelength, std::floor(m.f_min)));
-    notes.push_back(fmt::format("receptance.f_max = {:.6g} Hz: the rail bending wavelength there is {:.3g} m, {:.3g} "
-                                "rail elements; above about {:.0f} Hz (fewer than 6 elements per wavelength) the FRFs "
-                                "may be off by several % up to about 20 %; track.elements_per_bay = {} would give 6 "
-                                "at f_max",
-                                g.f_max, m.wavelength, m.per_wave, std::floor(m.f_good), m.elements_per_bay_good));
+    notes.push_back(
+        fmt::format("receptance.f_max = {:.6g} Hz: the rail bending wavelength there is {:.3g} m, {:.3g} "
+                    "rail elements; above about {:.0f} Hz (fewer than 6 elements per wavelength) the FRFs "
+                    "may be off by several % up to about 20 %; track.elements_per_bay = {} would give 6 "
+                    "at f_max",
+                    g.f_max, m.wavelength, m.per_wave, std::floor(m.f_good), m.elements_per_bay_good));
   }
   read_decay(t, tr, r);
   t.finish();
@@ -580,9 +604,12 @@ void time_step_warnings(CaseSpec& c) {
     std::visit(
         [&](const auto& s) {
           using S = std::decay_t<decltype(s)>;
-          if constexpr (std::is_same_v<S, CosineDipSpec>) what = "cosine_dip, length", length = s.length;
-          else if constexpr (std::is_same_v<S, WheelFlatSpec>) what = "wheel_flat, length", length = s.length;
-          else if constexpr (std::is_same_v<S, CorrugationSpec>) what = "corrugation, wavelength", length = s.wavelength;
+          if constexpr (std::is_same_v<S, CosineDipSpec>)
+            what = "cosine_dip, length", length = s.length;
+          else if constexpr (std::is_same_v<S, WheelFlatSpec>)
+            what = "wheel_flat, length", length = s.length;
+          else if constexpr (std::is_same_v<S, CorrugationSpec>)
+            what = "corrugation, wavelength", length = s.wavelength;
           else if constexpr (std::is_same_v<S, RoughnessSpec>)
             what = "roughness, shortest wavelength", length = s.wavelength_min;
         },
@@ -630,7 +657,7 @@ LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::
   }
   if (auto t = top.table_opt("postprocess")) read_postprocess(*t, c);
   if (auto t = top.table_opt("receptance")) check_receptance_of_run(*t, c);  // for raildyn receptance
-  if (auto t = top.table_opt("freq")) check_freq_of_run(*t, c);               // for raildyn freq (read_freq.cpp)
+  if (auto t = top.table_opt("freq")) check_freq_of_run(*t, c);              // for raildyn freq (read_freq.cpp)
   top.finish();
 
   // Cross-checks that need several sections.

@@ -55,7 +55,6 @@ LoadedTrackCase load_track_case(const std::string& path, const std::vector<std::
 
 /// Same, from TOML text; `name` is used as the file name in messages.
 LoadedTrackCase load_track_case_text(const std::string& text, const std::string& name,
-                                     const std::vector<std::string>& overrides = {},
-                                     bool receptance_required = true);
+                                     const std::vector<std::string>& overrides = {}, bool receptance_required = true);
 
 }  // namespace raildyn

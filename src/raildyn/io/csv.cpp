@@ -14,7 +14,8 @@ namespace raildyn {
 
 std::string read_data_file(const std::string& path, const std::string& expected, const std::string& what) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(fmt::format("{}: is a folder; expected {}", path, expected));
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(fmt::format("{}: is a folder; expected {}", path, expected));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open {}", path, what));
   std::stringstream buf;
@@ -76,9 +77,7 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
   int mass_line = 0;
   std::vector<std::string> header;
   int col_f = -1, col_z = -1, col_s = -1, col_l = -1;
-  auto fail = [&](const std::string& what) -> void {
-    throw InputError(fmt::format("{}:{}: {}", name, line, what));
-  };
+  auto fail = [&](const std::string& what) -> void { throw InputError(fmt::format("{}:{}: {}", name, line, what)); };
   auto number = [&](const std::string& column, const std::string& cell) {
     double v = 0;
     const CsvNumber r = csv_number(cell, v);
@@ -94,8 +93,8 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
     if (cells[0] == kRigidMass) {
       if (mass_line) fail(fmt::format("{} given twice (first on line {})", kRigidMass, mass_line));
       if (!header.empty()) fail(fmt::format("{} must come before the header row", kRigidMass));
-      if (cells.size() != 2) fail(fmt::format("expected '{}, <mass in kg>' (two cells), got {} cells", kRigidMass,
-                                              cells.size()));
+      if (cells.size() != 2)
+        fail(fmt::format("expected '{}, <mass in kg>' (two cells), got {} cells", kRigidMass, cells.size()));
       out.rigid_mass = number(kRigidMass, cells[1]);
       if (!(out.rigid_mass > 0)) fail(fmt::format("{} = {}: must be > 0 [kg]", kRigidMass, cells[1]));
       mass_line = line;
@@ -103,9 +102,10 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
     }
     if (header.empty()) {
       if (!mass_line)
-        fail(fmt::format("expected the row '{}, <mass in kg>' (the wheelset's rigid-body mass at this rail, e.g. "
-                         "half the wheelset) before the header",
-                         kRigidMass));
+        fail(
+            fmt::format("expected the row '{}, <mass in kg>' (the wheelset's rigid-body mass at this rail, e.g. "
+                        "half the wheelset) before the header",
+                        kRigidMass));
       header = cells;
       for (std::size_t c = 0; c < header.size(); ++c) {
         int* slot = header[c] == kFrequency ? &col_f
@@ -116,8 +116,9 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
         if (!slot) {
           std::string hint;
           if (header[c].find("shape") != std::string::npos)
-            hint = " (raildyn is one-rail with symmetric loading: give only the modes symmetric about the track "
-                   "centre line with their value at this rail's contact point, in column shape_per_sqrt_kg)";
+            hint =
+                " (raildyn is one-rail with symmetric loading: give only the modes symmetric about the track "
+                "centre line with their value at this rail's contact point, in column shape_per_sqrt_kg)";
           fail(fmt::format("unknown column '{}' (valid: {}, {}, {}, {}){}", header[c], kLabel, kFrequency, kDamping,
                            kShape, hint));
         }
@@ -140,11 +141,10 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
     out.labels.push_back(col_l >= 0 ? cells[col_l] : "");
   }
   if (header.empty()) {
-    throw InputError(fmt::format("{}: {}", name,
-                                 mass_line ? fmt::format("missing the header row ({}, {}, {})", kFrequency, kDamping,
-                                                         kShape)
-                                           : fmt::format("missing the row '{}, <mass in kg>' and the header row",
-                                                         kRigidMass)));
+    throw InputError(
+        fmt::format("{}: {}", name,
+                    mass_line ? fmt::format("missing the header row ({}, {}, {})", kFrequency, kDamping, kShape)
+                              : fmt::format("missing the row '{}, <mass in kg>' and the header row", kRigidMass)));
   }
   return out;
 }

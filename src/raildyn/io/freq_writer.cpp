@@ -41,9 +41,10 @@ void write_contact_force(const OutputFolder& folder, const LoadedFreqCase& c, co
     fmt::format_to(std::back_inserter(text), "{:.17g}", f[k]);
     for (std::size_t j = 0; j < wheels.size(); ++j) {
       const Complex p = r.model.own(k, static_cast<int>(j)), s = r.model.single[k][static_cast<Eigen::Index>(j)];
-      fmt::format_to(std::back_inserter(text), ",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}",
-                     std::abs(p), std::arg(p), p.real(), p.imag(), std::abs(p) * roughness, std::abs(s),
-                     std::arg(s), std::abs(s) * roughness, r.wheels[j].ratio_dB[k]);
+      fmt::format_to(std::back_inserter(text),
+                     ",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", std::abs(p),
+                     std::arg(p), p.real(), p.imag(), std::abs(p) * roughness, std::abs(s), std::arg(s),
+                     std::abs(s) * roughness, r.wheels[j].ratio_dB[k]);
     }
     text += '\n';
   }
@@ -56,8 +57,8 @@ void write_rail_receptance(const OutputFolder& folder, const LoadedFreqCase& c, 
   std::string text = "f_Hz";
   for (const WheelSpec& a : wheels)
     for (const WheelSpec& b : wheels)
-      text += fmt::format(",G_{0}_{1}_abs_m_per_N,G_{0}_{1}_phase_rad,G_{0}_{1}_re_m_per_N,G_{0}_{1}_im_m_per_N", a.name,
-                          b.name);
+      text += fmt::format(",G_{0}_{1}_abs_m_per_N,G_{0}_{1}_phase_rad,G_{0}_{1}_re_m_per_N,G_{0}_{1}_im_m_per_N",
+                          a.name, b.name);
   text += '\n';
   const std::vector<double>& f = r.model.f;
   for (std::size_t k = 0; k < f.size(); ++k) {
@@ -102,8 +103,9 @@ json freq_summary(const LoadedFreqCase& c, const std::string& case_file, const F
       cp["count"] = w.coupling->count;
       if (w.coupling->median_spacing_Hz) cp["median_spacing_Hz"] = *w.coupling->median_spacing_Hz;
       if (w.coupling->V_over_a_Hz) cp["V_over_a_Hz"] = *w.coupling->V_over_a_Hz;
-      cp["definition"] = "local maxima of 20 log10 |dP_j / dP_j,single| with prominence >= 0.1 dB over the grid; "
-                         "a = distance to the nearest other wheel";
+      cp["definition"] =
+          "local maxima of 20 log10 |dP_j / dP_j,single| with prominence >= 0.1 dB over the grid; "
+          "a = distance to the nearest other wheel";
       o["coupling_peaks"] = cp;
     }
     ws.push_back(o);
@@ -139,14 +141,17 @@ json freq_summary(const LoadedFreqCase& c, const std::string& case_file, const F
   s["threads"] = r.threads;
   s["peak_prominence_dB"] = fs.peak_prominence_dB;
   s["conventions"] = {
-      {"axes", "x along the rail [m]; displacements and forces positive downwards; roughness r > 0 = material "
-               "missing (a dip), opening the contact"},
-      {"model", "moving irregularity: wheels fixed at x_j, roughness drawn under them at speed V; wheel j sees "
-                "r_j = r_1 exp(-i omega (x_1 - x_j)/V); dP = -(G_w + G_r + diag(1/k_H))^-1 r, k_H = 1.5 C_H^(2/3) "
-                "P0^(1/3); harmonic time dependence exp(i omega t)"},
-      {"contact_force", "<w>_abs/phase/re/im: dP_j / r_j [N/m], the dynamic contact force of wheel j per unit "
-                        "roughness under wheel j itself; <w>_N = |dP_j| for the roughness amplitude roughness_m; "
-                        "<w>_single_*: wheel j alone on the rail; <w>_ratio_dB = 20 log10 |dP_j / dP_j,single|"},
+      {"axes",
+       "x along the rail [m]; displacements and forces positive downwards; roughness r > 0 = material "
+       "missing (a dip), opening the contact"},
+      {"model",
+       "moving irregularity: wheels fixed at x_j, roughness drawn under them at speed V; wheel j sees "
+       "r_j = r_1 exp(-i omega (x_1 - x_j)/V); dP = -(G_w + G_r + diag(1/k_H))^-1 r, k_H = 1.5 C_H^(2/3) "
+       "P0^(1/3); harmonic time dependence exp(i omega t)"},
+      {"contact_force",
+       "<w>_abs/phase/re/im: dP_j / r_j [N/m], the dynamic contact force of wheel j per unit "
+       "roughness under wheel j itself; <w>_N = |dP_j| for the roughness amplitude roughness_m; "
+       "<w>_single_*: wheel j alone on the rail; <w>_ratio_dB = 20 log10 |dP_j / dP_j,single|"},
       {"rail_receptance", "G_<a>_<b>: rail displacement at wheel a per unit force at wheel b [m/N]"}};
   s["notes"] = c.notes;
   s["input"] = c.effective;

@@ -42,13 +42,13 @@ struct FreqCouplingPeaks {
 
 /// What `raildyn freq` found for one wheel.
 struct FreqWheelResult {
-  double x_m = 0;                    ///< rail position [m]
-  double from_nearest_sleeper_m = 0; ///< x − nearest sleeper position [m]
-  double hertz_stiffness = 0;        ///< k_H [N/m]
+  double x_m = 0;                                                        ///< rail position [m]
+  double from_nearest_sleeper_m = 0;                                     ///< x − nearest sleeper position [m]
+  double hertz_stiffness = 0;                                            ///< k_H [N/m]
   std::vector<analysis::SpectrumExtremum> peaks, troughs;                ///< of |ΔP_j/r_j| [N/m]
   std::vector<analysis::SpectrumExtremum> single_peaks, single_troughs;  ///< of the wheel alone [N/m]
-  std::vector<double> ratio_dB;                  ///< 20 log10 |ΔP_j / ΔP_j,single| per frequency [dB]
-  std::optional<FreqCouplingPeaks> coupling;     ///< two or more wheels
+  std::vector<double> ratio_dB;               ///< 20 log10 |ΔP_j / ΔP_j,single| per frequency [dB]
+  std::optional<FreqCouplingPeaks> coupling;  ///< two or more wheels
 };
 
 /// Everything `raildyn freq` computed.
@@ -59,7 +59,7 @@ struct FreqResult {
   int elements_per_bay = 0;             ///< infinite rail: of the cell
   double wall_s = 0;                    ///< [s]
   int threads = 1;
-  std::vector<std::string> files;       ///< written besides summary.json
+  std::vector<std::string> files;  ///< written besides summary.json
 };
 
 /// The files `raildyn freq` writes besides summary.json.
@@ -69,7 +69,6 @@ std::vector<std::string> freq_files();
 nlohmann::ordered_json freq_summary(const LoadedFreqCase& c, const std::string& case_file, const FreqResult& r);
 
 /// Writes r.files and summary.json into `folder` (not committed).
-void write_freq(const OutputFolder& folder, const LoadedFreqCase& c, const std::string& case_file,
-                const FreqResult& r);
+void write_freq(const OutputFolder& folder, const LoadedFreqCase& c, const std::string& case_file, const FreqResult& r);
 
 }  // namespace raildyn

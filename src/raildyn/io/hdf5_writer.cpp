@@ -195,8 +195,8 @@ bool hdf5_available() { return false; }
 struct Hdf5Recorder::Impl {};
 
 Hdf5Recorder::Hdf5Recorder(const fs::path& file) {
-  throw EnvironmentError(fmt::format("{}: this raildyn was built without HDF5 (install libhdf5-dev and rebuild)",
-                                       file.string()));
+  throw EnvironmentError(
+      fmt::format("{}: this raildyn was built without HDF5 (install libhdf5-dev and rebuild)", file.string()));
 }
 Hdf5Recorder::~Hdf5Recorder() = default;
 void Hdf5Recorder::begin(const std::vector<std::string>&) {}

@@ -54,7 +54,8 @@ void write_shapes_csv(const OutputFolder& folder, const ModesResult& r) {
 
 void write_complex_csv(const OutputFolder& folder, const ComplexModesResult& c) {
   const std::vector<const ComplexMode*> all = all_modes(c.modes);
-  std::string text = "mode,kind,lambda_re_per_s,lambda_im_per_s,f_natural_Hz,f_damped_Hz,damping_ratio,backward_error\n";
+  std::string text =
+      "mode,kind,lambda_re_per_s,lambda_im_per_s,f_natural_Hz,f_damped_Hz,damping_ratio,backward_error\n";
   for (std::size_t j = 0; j < all.size(); ++j) {
     const ComplexMode& m = *all[j];
     fmt::format_to(std::back_inserter(text), "{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.3e}\n", j + 1,
@@ -64,8 +65,8 @@ void write_complex_csv(const OutputFolder& folder, const ComplexModesResult& c) 
   write_text_file(folder.file(kComplexModesFile), text);
 }
 
-void write_complex_shapes_csv(const OutputFolder& folder, const std::vector<double>& nodes,
-                              const Eigen::MatrixXd& re, const Eigen::MatrixXd& im) {
+void write_complex_shapes_csv(const OutputFolder& folder, const std::vector<double>& nodes, const Eigen::MatrixXd& re,
+                              const Eigen::MatrixXd& im) {
   std::string text = "x_m";
   for (Eigen::Index j = 0; j < re.cols(); ++j)
     fmt::format_to(std::back_inserter(text), ",mode_{}_re,mode_{}_im", j + 1, j + 1);
@@ -83,7 +84,10 @@ void write_complex_shapes_csv(const OutputFolder& folder, const std::vector<doub
 json complex_json(const ComplexModesResult& c) {
   const ComplexModes& cm = c.modes;
   return {{"request",
-           {{"f_min_Hz", c.f_min}, {"f_max_Hz", c.f_max}, {"decay_max_per_s", cm.decay_max}, {"real_max_per_s", cm.real_max}}},
+           {{"f_min_Hz", c.f_min},
+            {"f_max_Hz", c.f_max},
+            {"decay_max_per_s", cm.decay_max},
+            {"real_max_per_s", cm.real_max}}},
           {"pairs", cm.pairs.size()},
           {"real", cm.real.size()},
           {"damping_ratio_min", optional_number(c.damping_ratio_min)},
@@ -137,10 +141,12 @@ json modes_summary(const ModesResult& r, const CaseEcho& echo) {
   s["files"] = r.files;
   s["wall_s"] = r.wall_s;
   s["conventions"] = {
-      {"eigenproblem", "K phi = omega^2 M phi of the undamped finite FE track (C ignored), phi^T M phi = 1, "
-                       "largest entry of phi positive; f = omega / (2 pi)"},
-      {"solver", "Spectra shift-invert Lanczos with a sparse LDL^T of K - sigma M per shift; completeness "
-                 "checked by the Sylvester inertia of K - sigma M"},
+      {"eigenproblem",
+       "K phi = omega^2 M phi of the undamped finite FE track (C ignored), phi^T M phi = 1, "
+       "largest entry of phi positive; f = omega / (2 pi)"},
+      {"solver",
+       "Spectra shift-invert Lanczos with a sparse LDL^T of K - sigma M per shift; completeness "
+       "checked by the Sylvester inertia of K - sigma M"},
       {"energy_shares", "kinetic-energy fractions phi^T M phi in rail, sleeper and ballast DOFs"},
       {"midspan_share", "sum w(mid-span)^2 / (sum w(mid-span)^2 + sum w(above sleeper)^2) of the rail"},
       {"rail_sleeper_correlation", "normalised sum of rail displacement above each sleeper times the sleeper's"},

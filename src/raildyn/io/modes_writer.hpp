@@ -35,7 +35,7 @@ namespace raildyn {
 /// The complex modes found (pairs first, then the over-damped real modes).
 struct ComplexModesResult {
   ComplexModes modes;
-  double f_min = 0, f_max = 0;            ///< the band searched [Hz]
+  double f_min = 0, f_max = 0;                                 ///< the band searched [Hz]
   std::optional<double> damping_ratio_min, damping_ratio_max;  ///< over the pairs (none without pairs)
   /// With shapes requested: rail displacement at every rail node (rows) of
   /// every mode (columns, pairs then real), real and imaginary parts.
@@ -45,17 +45,17 @@ struct ComplexModesResult {
 
 /// Everything `raildyn modes` computed.
 struct ModesResult {
-  ModeOptions request;                      ///< as asked (f_max may be +inf)
-  Eigen::VectorXd f, omega;                 ///< per mode [Hz], [rad/s]
+  ModeOptions request;                           ///< as asked (f_max may be +inf)
+  Eigen::VectorXd f, omega;                      ///< per mode [Hz], [rad/s]
   std::vector<ModeParticipation> participation;  ///< per mode
   std::vector<ClassicResonance> classic;
-  std::vector<double> nodes;                ///< rail node positions [m]
-  Eigen::MatrixXd rail_shapes;              ///< nodes × modes: rail displacement [m/√kg]
+  std::vector<double> nodes;    ///< rail node positions [m]
+  Eigen::MatrixXd rail_shapes;  ///< nodes × modes: rail displacement [m/√kg]
   std::optional<ComplexModesResult> complex;
   int dofs = 0, shifts = 0, supports = 0, rail_elements = 0;
-  double length_m = 0;                      ///< track length [m]
-  double wall_s = 0;                        ///< real modes [s]
-  std::vector<std::string> files;           ///< written besides summary.json, in order
+  double length_m = 0;             ///< track length [m]
+  double wall_s = 0;               ///< real modes [s]
+  std::vector<std::string> files;  ///< written besides summary.json, in order
 };
 
 /// What summary.json echoes of the case.

@@ -22,16 +22,16 @@ double sleeper_or_midspan(Table& t, const std::string& at, const TrackSpec& tr) 
   long k = 0;
   in >> word >> k;
   const long n = static_cast<long>(tr.supports.size());
-  const std::string forms =
-      fmt::format("expected \"sleeper K\" (K = 1 … {}) or \"midspan K\" (K = 1 … {}), the place of the leading wheel", n,
-                  n - 1);
+  const std::string forms = fmt::format(
+      "expected \"sleeper K\" (K = 1 … {}) or \"midspan K\" (K = 1 … {}), the place of the leading wheel", n, n - 1);
   if (in.fail() || (in >> rest) || (word != "sleeper" && word != "midspan")) t.fail("at", forms);
   if (word == "sleeper") {
     if (k < 1 || k > n) t.fail("at", fmt::format("sleeper {} does not exist: {}", k, forms));
     return tr.supports[static_cast<std::size_t>(k - 1)].position;
   }
   if (k < 1 || k > n - 1) t.fail("at", fmt::format("midspan {} does not exist: {}", k, forms));
-  return 0.5 * (tr.supports[static_cast<std::size_t>(k - 1)].position + tr.supports[static_cast<std::size_t>(k)].position);
+  return 0.5 *
+         (tr.supports[static_cast<std::size_t>(k - 1)].position + tr.supports[static_cast<std::size_t>(k)].position);
 }
 
 void read_freq(Table& t, const CaseSpec& c, FreqSpec& f, std::vector<std::string>& notes) {
@@ -56,9 +56,10 @@ void read_freq(Table& t, const CaseSpec& c, FreqSpec& f, std::vector<std::string
 
   // The leading wheel: at = "sleeper K" / "midspan K", x, or vehicle.position.
   if (t.has("at") && t.has("x"))
-    throw InputError(fmt::format("{}[freq]: give at most one of 'at' (\"sleeper K\", \"midspan K\") or 'x' (position "
-                                 "[m]) for the leading wheel",
-                                 t.where("x")));
+    throw InputError(
+        fmt::format("{}[freq]: give at most one of 'at' (\"sleeper K\", \"midspan K\") or 'x' (position "
+                    "[m]) for the leading wheel",
+                    t.where("x")));
   if (auto at = t.string_opt("at")) {
     f.x_leading = sleeper_or_midspan(t, *at, tr);
     f.at = *at;
@@ -76,15 +77,17 @@ void read_freq(Table& t, const CaseSpec& c, FreqSpec& f, std::vector<std::string
     if (f.rail == RailRepresentation::infinite) continue;  // the infinite rail has no ends
     auto fail = [&](const std::string& what) {
       if (key.empty())
-        throw InputError(fmt::format("{}[freq]: the leading wheel stands at vehicle.position = {:.6g} m (no freq.at "
-                                     "or freq.x given): {}",
-                                     t.where(), f.x_leading, what));
+        throw InputError(
+            fmt::format("{}[freq]: the leading wheel stands at vehicle.position = {:.6g} m (no freq.at "
+                        "or freq.x given): {}",
+                        t.where(), f.x_leading, what));
       t.fail(key, what);
     };
     if (!(xw >= 0 && xw <= tr.length))
-      fail(fmt::format("wheel '{}' would stand at x = {:.6g} m, off the finite rail [0, {:.6g}] m; move the wheels or "
-                       "use rail = \"infinite\"",
-                       w.name, xw, tr.length));
+      fail(
+          fmt::format("wheel '{}' would stand at x = {:.6g} m, off the finite rail [0, {:.6g}] m; move the wheels or "
+                      "use rail = \"infinite\"",
+                      w.name, xw, tr.length));
     const bool left = xw == 0, right = xw == tr.length;
     if ((left && tr.left_end != RailEnd::free) || (right && tr.right_end != RailEnd::free))
       fail(fmt::format("wheel '{}' would stand on a fixed rail end (x = {:.6g} m), where the rail does not move",
@@ -97,32 +100,32 @@ void read_freq(Table& t, const CaseSpec& c, FreqSpec& f, std::vector<std::string
   const double element = RailMeshSegments(tr).longest_element(tr.elements_per_bay);
   const double lambda = rail_bending_wavelength(tr, g.f_max);
   const double per_wave = lambda / element;
-  auto epb_for = [&](double need) {
-    return static_cast<int>(std::ceil(tr.elements_per_bay * need / per_wave - 1e-9));
-  };
+  auto epb_for = [&](double need) { return static_cast<int>(std::ceil(tr.elements_per_bay * need / per_wave - 1e-9)); };
   if (per_wave < kMinElementsPerWavelength)
-    t.fail("f_max", fmt::format("the rail mesh cannot resolve this frequency: the bending wavelength at f_max is {:.3g} "
-                                "m, only {:.3g} elements of {:.3g} m (at least {:g} are needed, {:g} for a few % "
-                                "accuracy); raise track.elements_per_bay to about {} ({} for {:g} per wavelength)",
-                                lambda, per_wave, element, kMinElementsPerWavelength, kGoodElementsPerWavelength,
-                                epb_for(kMinElementsPerWavelength), epb_for(kGoodElementsPerWavelength),
-                                kGoodElementsPerWavelength));
+    t.fail("f_max",
+           fmt::format("the rail mesh cannot resolve this frequency: the bending wavelength at f_max is {:.3g} "
+                       "m, only {:.3g} elements of {:.3g} m (at least {:g} are needed, {:g} for a few % "
+                       "accuracy); raise track.elements_per_bay to about {} ({} for {:g} per wavelength)",
+                       lambda, per_wave, element, kMinElementsPerWavelength, kGoodElementsPerWavelength,
+                       epb_for(kMinElementsPerWavelength), epb_for(kGoodElementsPerWavelength),
+                       kGoodElementsPerWavelength));
   if (per_wave < kGoodElementsPerWavelength)
-    notes.push_back(fmt::format("freq.f_max = {:.6g} Hz: the rail bending wavelength there is {:.3g} m, {:.3g} rail "
-                                "elements; the rail receptances may be off by several % near f_max; about "
-                                "track.elements_per_bay = {} gives 6 per wavelength",
-                                g.f_max, lambda, per_wave, epb_for(kGoodElementsPerWavelength)));
+    notes.push_back(
+        fmt::format("freq.f_max = {:.6g} Hz: the rail bending wavelength there is {:.3g} m, {:.3g} rail "
+                    "elements; the rail receptances may be off by several % near f_max; about "
+                    "track.elements_per_bay = {} gives 6 per wavelength",
+                    g.f_max, lambda, per_wave, epb_for(kGoodElementsPerWavelength)));
   // The coupling peaks every V/a must be resolved by a linear grid.
   double a_max = 0;
   for (const WheelSpec& w : c.vehicle.wheels) a_max = std::max(a_max, -w.offset);
   if (a_max > 0 && !g.logarithmic) {
     const double step = (g.f_max - g.f_min) / (g.count - 1), period = c.vehicle.speed / a_max;
     if (step > period / 4)
-      notes.push_back(fmt::format("freq: the grid step {:.3g} Hz is coarse for the coupling peaks of the wheels, which "
-                                  "repeat every V/a = {:.4g} Hz (a = {:.4g} m between the outermost wheels); count = {} "
-                                  "gives 8 points per period",
-                                  step, period, a_max,
-                                  static_cast<long>(std::ceil(8 * (g.f_max - g.f_min) / period)) + 1));
+      notes.push_back(
+          fmt::format("freq: the grid step {:.3g} Hz is coarse for the coupling peaks of the wheels, which "
+                      "repeat every V/a = {:.4g} Hz (a = {:.4g} m between the outermost wheels); count = {} "
+                      "gives 8 points per period",
+                      step, period, a_max, static_cast<long>(std::ceil(8 * (g.f_max - g.f_min) / period)) + 1));
   }
   t.finish();
 }
@@ -160,9 +163,10 @@ LoadedFreqCase load_freq_case_text(const std::string& text, const std::string& n
   const std::vector<std::string> ignored =
       ignore_tables(top, echo, {"irregularity", "solver", "output", "postprocess", "receptance"});
   if (!ignored.empty())
-    c.notes.push_back(fmt::format("raildyn freq uses only [track], [vehicle], [contact] and [freq]; {} ignored (not "
-                                  "checked)",
-                                  fmt::join(ignored, ", ")));
+    c.notes.push_back(
+        fmt::format("raildyn freq uses only [track], [vehicle], [contact] and [freq]; {} ignored (not "
+                    "checked)",
+                    fmt::join(ignored, ", ")));
   top.finish();
   out.notes = c.notes;
   return out;

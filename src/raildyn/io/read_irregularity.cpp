@@ -21,8 +21,8 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 // Measured profile heights: above the limit an input error, above the note a
 // note asking to check the unit (read_profile).
-constexpr double kProfileHeightLimit = 1.0;    // [m]
-constexpr double kProfileHeightNote = 0.025;   // [m]
+constexpr double kProfileHeightLimit = 1.0;   // [m]
+constexpr double kProfileHeightNote = 0.025;  // [m]
 
 /// A data file named in the case: relative paths are relative to the case file's folder.
 std::string resolve_path(const std::string& file, const std::string& case_file) {
@@ -61,28 +61,30 @@ ContactFilterSpec read_filter(Table& t, const CaseSpec& c, std::vector<std::stri
   if (*word == "none") return f;
   f.kind = ContactFilterSpec::Kind::hertz;
   if (!(c.contact.geometry.wheel_curvature_x > 0))
-    t.fail(key, "the Hertz contact length needs C_H computed from the curvatures ([contact] model = \"hertz\" "
-                "without 'coefficient'); give the filter length instead, e.g. contact_filter = \"12 mm\"");
+    t.fail(key,
+           "the Hertz contact length needs C_H computed from the curvatures ([contact] model = \"hertz\" "
+           "without 'coefficient'); give the filter length instead, e.g. contact_filter = \"12 mm\"");
   std::map<double, std::vector<std::string>> by_length;
   for (const WheelSpec& w : c.vehicle.wheels) {
-    const double b = hertz_contact_length(c.contact.geometry, c.contact.wheel_material, c.contact.rail_material,
-                                          w.static_load);
+    const double b =
+        hertz_contact_length(c.contact.geometry, c.contact.wheel_material, c.contact.rail_material, w.static_load);
     by_length[b].push_back(fmt::format("{} (W = {:.6g} kN)", w.name, w.static_load / 1e3));
   }
   std::vector<std::string> parts;
   for (const auto& [b, names] : by_length)
     parts.push_back(fmt::format("{:.4g} mm for {}", b * 1e3, fmt::join(names, ", ")));
-  notes.push_back(fmt::format("{}: contact filter = moving average over the Hertz contact length (rolling direction) "
-                              "under the static wheel load: {}",
-                              what, fmt::join(parts, "; ")));
+  notes.push_back(
+      fmt::format("{}: contact filter = moving average over the Hertz contact length (rolling direction) "
+                  "under the static wheel load: {}",
+                  what, fmt::join(parts, "; ")));
   return f;
 }
 
 /// The x-range [a, b] must lie on the rail.
 void check_on_rail(Table& t, const char* key, double a, double b, const CaseSpec& c, const char* what) {
   if (a < 0 || b > rail_end(c))  // unbounded with a moving track window
-    t.fail(key, fmt::format("the {} [{:.6g}, {:.6g}] m must lie on the rail [0, {:.6g}] m", what, a, b,
-                            c.track.length));
+    t.fail(key,
+           fmt::format("the {} [{:.6g}, {:.6g}] m must lie on the rail [0, {:.6g}] m", what, a, b, c.track.length));
 }
 
 void read_cosine_dip(Table& t, CaseSpec& c, const std::string& what) {
@@ -101,9 +103,10 @@ void read_wheel_flat(Table& t, CaseSpec& c, double radius, Table& wheel_where, c
   WheelFlatSpec f;
   f.shape = t.enum_choice<WheelFlatShape>("shape");
   if (!(radius > 0))
-    throw InputError(fmt::format("{}[vehicle.wheel]: missing key 'radius' (the wheel rolling radius [m], e.g. "
-                                 "\"0.44 m\"), needed by the wheel flat {} (it recurs every 2πR)",
-                                 wheel_where.where(), t.path()));
+    throw InputError(
+        fmt::format("{}[vehicle.wheel]: missing key 'radius' (the wheel rolling radius [m], e.g. "
+                    "\"0.44 m\"), needed by the wheel flat {} (it recurs every 2πR)",
+                    wheel_where.where(), t.path()));
   f.radius = radius;
   const double circumference = 2 * kPi * radius;
   f.length = t.quantity("length", dim::length);
@@ -158,9 +161,10 @@ void read_corrugation(Table& t, CaseSpec& c, const std::string& what) {
   s.wavelength = t.quantity("wavelength", dim::length);
   const bool peak = t.has("amplitude"), p2p = t.has("peak_to_peak");
   if (peak == p2p)
-    throw InputError(fmt::format("{}[{}]: give exactly one of 'amplitude' (peak value a, r = a sin(...)) or "
-                                 "'peak_to_peak' (2a)",
-                                 t.where(peak ? "peak_to_peak" : ""), t.path()));
+    throw InputError(
+        fmt::format("{}[{}]: give exactly one of 'amplitude' (peak value a, r = a sin(...)) or "
+                    "'peak_to_peak' (2a)",
+                    t.where(peak ? "peak_to_peak" : ""), t.path()));
   s.amplitude = peak ? t.quantity("amplitude", dim::length) : 0.5 * t.quantity("peak_to_peak", dim::length);
   s.start = t.quantity("start", dim::length, Check::any);
   s.end = t.quantity("end", dim::length, Check::any);
@@ -171,9 +175,10 @@ void read_corrugation(Table& t, CaseSpec& c, const std::string& what) {
     t.fail("taper", fmt::format("at most half the corrugated length, {:.6g} m", 0.5 * (s.end - s.start)));
   const double cycles = (s.end - s.start) / s.wavelength;
   if (s.taper == 0 && std::abs(cycles - std::round(cycles)) > 1e-6)
-    c.notes.push_back(fmt::format("{}: the corrugated stretch holds {:.6g} wavelengths, not a whole number, and has "
-                                  "no taper: the depth jumps to 0 at end = {:.6g} m",
-                                  what, cycles, s.end));
+    c.notes.push_back(
+        fmt::format("{}: the corrugated stretch holds {:.6g} wavelengths, not a whole number, and has "
+                    "no taper: the depth jumps to 0 at end = {:.6g} m",
+                    what, cycles, s.end));
   s.filter = read_filter(t, c, c.notes, what);
   c.irregularities.emplace_back(s);
 }
@@ -189,9 +194,10 @@ std::vector<RoughnessBand> read_spectrum_file(const std::string& path) {
   for (std::size_t i = 0; i < wl.size(); ++i) {
     const long line = i < lines.size() ? lines[i] : 0;
     if (!roughness_band_index(wl[i]))
-      throw InputError(fmt::format("{}:{}: wavelength_m = {}: not the centre wavelength of a one-third-octave band "
-                                   "(e.g. 0.1, 0.08, 0.063, 0.05, 0.04 m)",
-                                   path, line, wl[i]));
+      throw InputError(
+          fmt::format("{}:{}: wavelength_m = {}: not the centre wavelength of a one-third-octave band "
+                      "(e.g. 0.1, 0.08, 0.063, 0.05, 0.04 m)",
+                      path, line, wl[i]));
     out.push_back({wl[i], level[i]});
   }
   return out;
@@ -203,10 +209,11 @@ void read_roughness(Table& t, CaseSpec& c, const std::string& case_file, const s
   RoughnessSpec s;
   const int given = t.has("spectrum") + (t.has("wavelengths") || t.has("levels")) + t.has("spectrum_file");
   if (given != 1)
-    throw InputError(fmt::format("{}[{}]: give exactly one spectrum: spectrum = \"iso3095\" (built-in), "
-                                 "wavelengths = [...] with levels = [...] (dB re 1 µm), or spectrum_file = \"file.csv\" "
-                                 "(columns wavelength_m, level_dB)",
-                                 t.where(), t.path()));
+    throw InputError(
+        fmt::format("{}[{}]: give exactly one spectrum: spectrum = \"iso3095\" (built-in), "
+                    "wavelengths = [...] with levels = [...] (dB re 1 µm), or spectrum_file = \"file.csv\" "
+                    "(columns wavelength_m, level_dB)",
+                    t.where(), t.path()));
   if (t.has("spectrum")) {
     t.choice("spectrum", {"iso3095"});
     s.source = "ISO 3095 limit";
@@ -221,7 +228,8 @@ void read_roughness(Table& t, CaseSpec& c, const std::string& case_file, const s
     const std::vector<double> wl = t.quantities("wavelengths", dim::length);
     const std::vector<double> lv = t.quantities("levels", dim::dimensionless, Check::any);
     if (wl.size() != lv.size())
-      t.fail("levels", fmt::format("{} levels for {} wavelengths: give one level per wavelength", lv.size(), wl.size()));
+      t.fail("levels",
+             fmt::format("{} levels for {} wavelengths: give one level per wavelength", lv.size(), wl.size()));
     for (std::size_t i = 0; i < wl.size(); ++i) {
       if (!roughness_band_index(wl[i]))
         t.fail("wavelengths", fmt::format("{} m is not the centre wavelength of a one-third-octave band (e.g. 0.1, "
@@ -265,8 +273,7 @@ void read_roughness(Table& t, CaseSpec& c, const std::string& case_file, const s
       "rms {:.4g} µm; the same seed gives the same profile",
       what, s.seed, s.source, s.offset != 0 ? fmt::format(" {:+g} dB", s.offset) : std::string(), levels.size(),
       roughness_band_nominal_wavelength(levels.front().first), roughness_band_nominal_wavelength(levels.back().first),
-      s.per_band,
-      std::sqrt(ms) * 1e6));
+      s.per_band, std::sqrt(ms) * 1e6));
   s.filter = read_filter(t, c, c.notes, what);
   c.irregularities.emplace_back(s);
 }
@@ -296,14 +303,15 @@ void read_profile(Table& t, CaseSpec& c, const std::string& case_file, const std
   if (s.x.size() < 2) throw InputError(fmt::format("{}: a profile needs at least 2 rows, got {}", path, s.x.size()));
   for (std::size_t i = 1; i < s.x.size(); ++i) {
     if (!(s.x[i] > s.x[i - 1]))
-      throw InputError(fmt::format("{}:{}: {} = {} m does not increase (previous row, line {}: {} m); the profile's x "
-                                   "must increase strictly",
-                                   path, line(i), x_col, s.x[i], line(i - 1), s.x[i - 1]));
+      throw InputError(
+          fmt::format("{}:{}: {} = {} m does not increase (previous row, line {}: {} m); the profile's x "
+                      "must increase strictly",
+                      path, line(i), x_col, s.x[i], line(i - 1), s.x[i - 1]));
     if (s.x[i] - s.x[i - 1] > max_gap)
-      throw InputError(fmt::format("{}:{}: gap of {:.6g} m from x = {} m (line {}) to x = {} m exceeds "
-                                   "{}.max_gap = {:.6g} m; fill the gap or raise max_gap",
-                                   path, line(i), s.x[i] - s.x[i - 1], s.x[i - 1], line(i - 1), s.x[i], t.path(),
-                                   max_gap));
+      throw InputError(
+          fmt::format("{}:{}: gap of {:.6g} m from x = {} m (line {}) to x = {} m exceeds "
+                      "{}.max_gap = {:.6g} m; fill the gap or raise max_gap",
+                      path, line(i), s.x[i] - s.x[i - 1], s.x[i - 1], line(i - 1), s.x[i], t.path(), max_gap));
   }
   if (s.x.front() < 0 || s.x.back() > rail_end(c))
     throw InputError(fmt::format("{}: the profile x = {:.6g} … {:.6g} m must lie on the rail [0, {:.6g}] m", path,
@@ -312,22 +320,26 @@ void read_profile(Table& t, CaseSpec& c, const std::string& case_file, const std
   // mix-up) would launch the wheel with forces of 1e10 N and more, which the
   // model would compute without complaint. Rail roughness, squats and joints
   // are below a few mm, track geometry below a few cm.
-  const auto highest = std::max_element(h.begin(), h.end(), [](double a, double b) { return std::abs(a) < std::abs(b); });
+  const auto highest =
+      std::max_element(h.begin(), h.end(), [](double a, double b) { return std::abs(a) < std::abs(b); });
   const std::size_t ih = static_cast<std::size_t>(highest - h.begin());
   if (std::abs(*highest) > kProfileHeightLimit)
-    throw InputError(fmt::format("{}:{}: column '{}': height {} m at x = {} m exceeds {} m in magnitude, which no rail "
-                                 "or track irregularity reaches; heights must be in metres (is the column in mm or "
-                                 "µm?)",
-                                 path, line(ih), h_col, *highest, s.x[ih], kProfileHeightLimit));
+    throw InputError(
+        fmt::format("{}:{}: column '{}': height {} m at x = {} m exceeds {} m in magnitude, which no rail "
+                    "or track irregularity reaches; heights must be in metres (is the column in mm or "
+                    "µm?)",
+                    path, line(ih), h_col, *highest, s.x[ih], kProfileHeightLimit));
   if (std::abs(*highest) > kProfileHeightNote)
-    c.notes.push_back(fmt::format("{}: the measured height reaches {:.4g} mm at x = {:.6g} m ({}:{}); rail roughness "
-                                  "and local defects are usually below a few mm: check that {} is in metres",
-                                  what, *highest * 1e3, s.x[ih], *file, line(ih), h_col));
+    c.notes.push_back(
+        fmt::format("{}: the measured height reaches {:.4g} mm at x = {:.6g} m ({}:{}); rail roughness "
+                    "and local defects are usually below a few mm: check that {} is in metres",
+                    what, *highest * 1e3, s.x[ih], *file, line(ih), h_col));
   s.depth.resize(h.size());
   for (std::size_t i = 0; i < h.size(); ++i) s.depth[i] = -h[i];  // height up → depth r = −height
-  c.notes.push_back(fmt::format("{}: measured profile {}: {} rows, x = {:.6g} … {:.6g} m, depth r = −{} linearly "
-                                "interpolated, 0 outside",
-                                what, *file, s.x.size(), s.x.front(), s.x.back(), h_col));
+  c.notes.push_back(
+      fmt::format("{}: measured profile {}: {} rows, x = {:.6g} … {:.6g} m, depth r = −{} linearly "
+                  "interpolated, 0 outside",
+                  what, *file, s.x.size(), s.x.front(), s.x.back(), h_col));
   s.filter = read_filter(t, c, c.notes, what);
   c.irregularities.emplace_back(s);
 }
@@ -340,11 +352,16 @@ void read_irregularities(std::vector<Table>& list, CaseSpec& c, double wheel_rad
     t.keys({"type"});
     const std::string type = t.choice("type", {"cosine_dip", "wheel_flat", "corrugation", "roughness", "profile"});
     const std::string what = fmt::format("{} ({})", t.path(), type);
-    if (type == "cosine_dip") read_cosine_dip(t, c, what);
-    else if (type == "wheel_flat") read_wheel_flat(t, c, wheel_radius, vehicle_wheel_where, what);
-    else if (type == "corrugation") read_corrugation(t, c, what);
-    else if (type == "roughness") read_roughness(t, c, case_file, what);
-    else read_profile(t, c, case_file, what);
+    if (type == "cosine_dip")
+      read_cosine_dip(t, c, what);
+    else if (type == "wheel_flat")
+      read_wheel_flat(t, c, wheel_radius, vehicle_wheel_where, what);
+    else if (type == "corrugation")
+      read_corrugation(t, c, what);
+    else if (type == "roughness")
+      read_roughness(t, c, case_file, what);
+    else
+      read_profile(t, c, case_file, what);
     t.finish();
   }
 }

@@ -1,6 +1,5 @@
 #include "raildyn/io/case_sections.hpp"
 
-
 namespace raildyn::reader {
 
 Kelvin read_kelvin(Table& t) {
@@ -43,8 +42,8 @@ void read_track(Table& t, CaseSpec& c) {
     rail.echo("shear_stiffness", "ignored (Euler-Bernoulli rail)");
     c.notes.push_back("track.rail.shear_stiffness is ignored: the rail is Euler-Bernoulli (model = \"euler\")");
   }
-  tr.section.rotary_inertia = rail.quantity_or("rotary_inertia", dim::rotary_inertia_per_length, 0.0,
-                                               Check::non_negative);
+  tr.section.rotary_inertia =
+      rail.quantity_or("rotary_inertia", dim::rotary_inertia_per_length, 0.0, Check::non_negative);
   rail.finish();
 
   SupportSpec s;
@@ -56,8 +55,8 @@ void read_track(Table& t, CaseSpec& c) {
   else
     pad.keys({"model", "stiffness_1", "stiffness_2", "damping"});
   if (pad_model == PadModel::kelvin) {
-    reject_other_model(pad, {"stiffness_1", "stiffness_2"}, "the Kelvin pad (model = \"kelvin\")",
-                       "stiffness, damping", "model = \"three_parameter\" (stiffness_1, stiffness_2, damping)");
+    reject_other_model(pad, {"stiffness_1", "stiffness_2"}, "the Kelvin pad (model = \"kelvin\")", "stiffness, damping",
+                       "model = \"three_parameter\" (stiffness_1, stiffness_2, damping)");
     s.pad = read_kelvin(pad);
   } else {  // standard linear solid: k_p1 in series with [k_p2 ‖ c_p]
     reject_other_model(pad, {"stiffness"}, "the three-parameter pad (model = \"three_parameter\")",
@@ -78,8 +77,8 @@ void read_track(Table& t, CaseSpec& c) {
   if (ballast_model == BallastModel::kelvin)
     ballast.keys({"stiffness", "damping", "mass", "shear_stiffness", "shear_damping"});
   else
-    ballast.keys({"model", "stiffness_1", "damping_1", "stiffness_2", "damping_2", "mass", "shear_stiffness",
-                  "shear_damping"});
+    ballast.keys(
+        {"model", "stiffness_1", "damping_1", "stiffness_2", "damping_2", "mass", "shear_stiffness", "shear_damping"});
   if (ballast_model == BallastModel::kelvin) {
     reject_other_model(ballast, {"stiffness_1", "damping_1", "stiffness_2", "damping_2"},
                        "the Kelvin ballast (model = \"kelvin\")", "stiffness, damping",
@@ -106,14 +105,15 @@ void read_track(Table& t, CaseSpec& c) {
   if (auto sub = t.table_opt("subgrade")) {
     sub->keys({"stiffness", "damping"});
     if (s.ballast_mass == 0)
-      throw InputError(fmt::format("{}[{}]: a subgrade needs a ballast mass (track.ballast.mass)", sub->where(),
-                                   sub->path()));
+      throw InputError(
+          fmt::format("{}[{}]: a subgrade needs a ballast mass (track.ballast.mass)", sub->where(), sub->path()));
     s.subgrade = read_kelvin(*sub);
     sub->finish();
   } else if (s.ballast_mass > 0) {
-    throw InputError(fmt::format("{}[track.ballast]: with a ballast mass, a [track.subgrade] table (stiffness, "
-                                 "damping) is required",
-                                 ballast.where()));
+    throw InputError(
+        fmt::format("{}[track.ballast]: with a ballast mass, a [track.subgrade] table (stiffness, "
+                    "damping) is required",
+                    ballast.where()));
   }
   tr.supports = uniform_supports(static_cast<int>(bays), spacing, s);
   t.finish();

@@ -13,8 +13,9 @@ namespace {
 void read_modes(Table& w, WheelSpec& s) {
   const auto name = w.string_opt("modes");
   if (!name)
-    w.missing("modes", "the modal data file of the flexible wheelset (CSV, docs/input.md §4.4.1), relative to the "
-                       "case file, e.g. \"data/wheelset_modes.csv\"");
+    w.missing("modes",
+              "the modal data file of the flexible wheelset (CSV, docs/input.md §4.4.1), relative to the "
+              "case file, e.g. \"data/wheelset_modes.csv\"");
   if (name->empty()) w.fail("modes", "must name a file");
   namespace fs = std::filesystem;
   fs::path path(*name);
@@ -41,8 +42,8 @@ WheelSpec read_wheel(Table& w, const std::string& model, std::optional<double> l
     s.mass = w.quantity("mass", dim::mass);
   }
   s.static_load = load_override ? *load_override : w.quantity("static_load", dim::force);
-  const bool modal_spring = s.model == WheelModel::modal && (w.has("contact_mass") || w.has("contact_stiffness") ||
-                                                              w.has("contact_damping"));
+  const bool modal_spring =
+      s.model == WheelModel::modal && (w.has("contact_mass") || w.has("contact_stiffness") || w.has("contact_damping"));
   if (s.model == WheelModel::contact_spring || modal_spring) {
     s.contact_mass = w.quantity("contact_mass", dim::mass);
     s.contact_stiffness = w.quantity("contact_stiffness", dim::stiffness);
@@ -91,8 +92,9 @@ void read_half_car(Table& t, Table& w, VehicleSpec& v) {
   if (t.has("wheelset")) t.fail("wheelset", "only used by vehicle model D (two wheelsets)");
   for (const char* k : {"static_load", "contact_mass", "contact_stiffness", "contact_damping", "modes"})
     if (w.has(k))
-      w.fail(k, "not used by vehicle model zhai_half_car (rigid wheels; the static loads follow from the masses "
-                "and gravity)");
+      w.fail(k,
+             "not used by vehicle model zhai_half_car (rigid wheels; the static loads follow from the masses "
+             "and gravity)");
   v.half_car = h;
   v.wheels = half_car_wheels(h);
 }
@@ -100,8 +102,8 @@ void read_half_car(Table& t, Table& w, VehicleSpec& v) {
 }  // namespace
 
 double read_vehicle(Table& t, CaseSpec& c) {
-  t.keys({"model", "wheelset", "speed", "position", "wheelbase", "wheel", "bogie_centre_distance", "car_body",
-          "bogie", "primary", "secondary"});
+  t.keys({"model", "wheelset", "speed", "position", "wheelbase", "wheel", "bogie_centre_distance", "car_body", "bogie",
+          "primary", "secondary"});
   VehicleSpec& v = c.vehicle;
   const std::string model = t.choice("model", {"A", "B", "C", "D", "zhai_half_car"});
   v.speed = t.quantity("speed", dim::velocity);
@@ -140,8 +142,8 @@ double read_vehicle(Table& t, CaseSpec& c) {
 }
 
 void read_contact(Table& t, CaseSpec& c, double wheel_radius, Table& vehicle_wheel_where) {
-  t.keys({"model", "coefficient", "wheel_transverse_radius", "rail_radius", "rail_transverse_radius",
-          "youngs_modulus", "poisson_ratio"});
+  t.keys({"model", "coefficient", "wheel_transverse_radius", "rail_radius", "rail_transverse_radius", "youngs_modulus",
+          "poisson_ratio"});
   ContactSpec& k = c.contact;
   // model = "zhai": Zhai's empirical constant G = 4.57 R^-0.149 × 1e-8 m/N^(2/3)
   // from the wheel radius (seed 001 Eq. 1), C_H = G^(-3/2).
@@ -150,9 +152,10 @@ void read_contact(Table& t, CaseSpec& c, double wheel_radius, Table& vehicle_whe
                             "youngs_modulus", "poisson_ratio"})
       if (t.has(key)) t.fail(key, "not used by contact.model = \"zhai\" (C_H follows from the wheel radius)");
     if (!(wheel_radius > 0))
-      throw InputError(fmt::format("{}[vehicle.wheel]: missing key 'radius' (the wheel rolling radius [m], e.g. "
-                                   "\"0.43 m\"), needed by contact.model = \"zhai\"",
-                                   vehicle_wheel_where.where()));
+      throw InputError(
+          fmt::format("{}[vehicle.wheel]: missing key 'radius' (the wheel rolling radius [m], e.g. "
+                      "\"0.43 m\"), needed by contact.model = \"zhai\"",
+                      vehicle_wheel_where.where()));
     k.zhai_wheel_radius = wheel_radius;
     k.coefficient = zhai_hertz_coefficient(wheel_radius);
     t.finish();
@@ -160,8 +163,8 @@ void read_contact(Table& t, CaseSpec& c, double wheel_radius, Table& vehicle_whe
   }
   if (auto ch = t.quantity_opt("coefficient", dim::hertz_coefficient)) {
     k.coefficient = *ch;
-    for (const char* key : {"wheel_transverse_radius", "rail_radius", "rail_transverse_radius", "youngs_modulus",
-                            "poisson_ratio"})
+    for (const char* key :
+         {"wheel_transverse_radius", "rail_radius", "rail_transverse_radius", "youngs_modulus", "poisson_ratio"})
       if (t.has(key))
         t.fail(key, "not used when contact.coefficient is given; give either the coefficient or the geometry");
     t.finish();
@@ -179,10 +182,11 @@ void read_contact(Table& t, CaseSpec& c, double wheel_radius, Table& vehicle_whe
     return std::isinf(*r) ? 0.0 : 1.0 / *r;
   };
   if (!(wheel_radius > 0))
-    throw InputError(fmt::format("{}[vehicle.wheel]: missing key 'radius' (the wheel rolling radius [m], e.g. "
-                                 "\"0.44 m\"), needed to compute the Hertz coefficient from the curvatures; "
-                                 "or give contact.coefficient",
-                                 vehicle_wheel_where.where()));
+    throw InputError(
+        fmt::format("{}[vehicle.wheel]: missing key 'radius' (the wheel rolling radius [m], e.g. "
+                    "\"0.44 m\"), needed to compute the Hertz coefficient from the curvatures; "
+                    "or give contact.coefficient",
+                    vehicle_wheel_where.where()));
   k.geometry.wheel_curvature_x = 1.0 / wheel_radius;
   k.geometry.wheel_curvature_y = curvature("wheel_transverse_radius", std::numeric_limits<double>::infinity());
   k.geometry.rail_curvature_x = curvature("rail_radius", std::numeric_limits<double>::infinity());

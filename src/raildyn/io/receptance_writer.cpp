@@ -11,9 +11,7 @@ namespace {
 using json = nlohmann::ordered_json;
 using Complex = std::complex<double>;
 
-const char* end_name(RailEnd e) {
-  return e == RailEnd::clamped ? "clamped" : e == RailEnd::pinned ? "pinned" : "free";
-}
+const char* end_name(RailEnd e) { return e == RailEnd::clamped ? "clamped" : e == RailEnd::pinned ? "pinned" : "free"; }
 const char* pad_model_name(PadModel m) { return m == PadModel::kelvin ? "kelvin" : "three_parameter"; }
 const char* ballast_model_name(BallastModel m) { return m == BallastModel::kelvin ? "kelvin" : "four_parameter"; }
 
@@ -155,7 +153,9 @@ std::string frf_name(const ReceptanceSpec& spec, const FrfPair& p) {
   return p.excitation == p.response ? e : e + "_to_" + r;
 }
 
-const char* frf_peak_kind_name(FrfPeakKind k) { return k == FrfPeakKind::standing_wave ? "standing_wave" : "resonance"; }
+const char* frf_peak_kind_name(FrfPeakKind k) {
+  return k == FrfPeakKind::standing_wave ? "standing_wave" : "resonance";
+}
 
 std::vector<std::string> receptance_files(const ReceptanceSpec& spec) {
   std::vector<std::string> files;
@@ -209,8 +209,8 @@ json receptance_summary(const LoadedTrackCase& c, const std::string& case_file, 
   s["files"] = r.files;
   s["dofs"] = r.dofs;
   s["track"] = {{"model", spec.infinite ? "infinite periodic track continuing [track] (Floquet waves, docs/theory.md "
-                                         "7.1; rail = \"infinite\")"
-                                       : "finite FE track (not the infinite periodic track)"},
+                                          "7.1; rail = \"infinite\")"
+                                        : "finite FE track (not the infinite periodic track)"},
                 {"length_m", c.track.length},
                 {"supports", r.supports},
                 {"pad_model", pad_model_name(c.track.supports.front().pad_model)},
@@ -228,14 +228,17 @@ json receptance_summary(const LoadedTrackCase& c, const std::string& case_file, 
   if (r.support_stiffness) s["support_stiffness"] = support_json(c.track.supports.front(), *r.support_stiffness);
   s["conventions"] = {
       {"axes", "x along the rail from the left rail end [m]; displacements and forces positive downwards"},
-      {"frf", "receptance alpha = w(x_response)/F(x_excitation) [m/N] for a harmonic force F exp(i omega t) on "
-              "the rail; mobility = i omega alpha [m/(s N)]; accelerance = -omega^2 alpha [m/(s^2 N)]; "
-              "phase = arg in (-pi, pi] [rad]"},
-      {"solution", "(K + i omega C - omega^2 M) u = N(x_excitation), one sparse LU per frequency; every point is "
-                   "a rail node, so values are exact nodal values of the FE model"},
+      {"frf",
+       "receptance alpha = w(x_response)/F(x_excitation) [m/N] for a harmonic force F exp(i omega t) on "
+       "the rail; mobility = i omega alpha [m/(s N)]; accelerance = -omega^2 alpha [m/(s^2 N)]; "
+       "phase = arg in (-pi, pi] [rad]"},
+      {"solution",
+       "(K + i omega C - omega^2 M) u = N(x_excitation), one sparse LU per frequency; every point is "
+       "a rail node, so values are exact nodal values of the FE model"},
       {"supports", "pad and ballast values are per rail seat (per sleeper, one rail); nothing is divided"},
-      {"peaks", "local maxima (troughs: minima) of 20 log10|H| with prominence >= peak_prominence_dB, placed "
-                "by a parabola through three grid points; curve ends are never peaks"}};
+      {"peaks",
+       "local maxima (troughs: minima) of 20 log10|H| with prominence >= peak_prominence_dB, placed "
+       "by a parabola through three grid points; curve ends are never peaks"}};
   if (r.peaks_classified)
     s["conventions"]["peak_kind"] = fmt::format(
         "finite track: a peak is a resonance if the same FRF of the infinite periodic track continuing [track] has "

@@ -66,14 +66,14 @@ struct DecayRateResult {
 
 /// Dynamic stiffness of pad, ballast and whole support on the grid.
 struct SupportStiffnessResult {
-  std::vector<std::array<std::complex<double>, 3>> k;  ///< per frequency: pad, ballast, support [N/m]
+  std::vector<std::array<std::complex<double>, 3>> k;             ///< per frequency: pad, ballast, support [N/m]
   double pad_static = 0, ballast_static = 0, support_static = 0;  ///< [N/m]
 };
 
 /// Everything `raildyn receptance` computed.
 struct ReceptanceResult {
-  std::vector<double> f;          ///< the grid [Hz]
-  std::vector<FrfCurve> frfs;     ///< in ReceptanceSpec::pairs order
+  std::vector<double> f;       ///< the grid [Hz]
+  std::vector<FrfCurve> frfs;  ///< in ReceptanceSpec::pairs order
   /// The peaks carry a kind (finite periodic track: compared with the infinite
   /// track continuing it); false for the infinite track and a non-periodic one.
   bool peaks_classified = false;

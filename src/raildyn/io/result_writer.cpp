@@ -86,8 +86,7 @@ namespace {
 
 /// Collects into `foreign` (at most `limit`, then stops) the entries of `dir`
 /// that raildyn did not write, as paths relative to `root`.
-void collect_foreign(const fs::path& root, const fs::path& dir, std::vector<std::string>& foreign,
-                     std::size_t limit) {
+void collect_foreign(const fs::path& root, const fs::path& dir, std::vector<std::string>& foreign, std::size_t limit) {
   const std::string rel = dir == root ? std::string() : fs::relative(dir, root).string() + "/";
   std::error_code ec;
   if (!fs::is_regular_file(fs::symlink_status(dir / kOutputMarker, ec))) {
@@ -161,23 +160,27 @@ void check_replaceable(const fs::path& target, bool delete_foreign) {
   if (!fs::exists(st)) return;
   const std::string t = target.string();
   if (fs::is_symlink(st))
-    throw InputError(fmt::format("{}: is a symbolic link; --force never replaces one: remove the link yourself or "
-                                 "choose another -o",
-                                 t));
+    throw InputError(
+        fmt::format("{}: is a symbolic link; --force never replaces one: remove the link yourself or "
+                    "choose another -o",
+                    t));
   if (!fs::is_directory(st))
-    throw InputError(fmt::format("{}: is a file, not a result folder; --force never replaces a file: choose another "
-                                 "-o or remove the file yourself",
-                                 t));
+    throw InputError(
+        fmt::format("{}: is a file, not a result folder; --force never replaces a file: choose another "
+                    "-o or remove the file yourself",
+                    t));
   const fs::path cwd = resolved(fs::current_path(ec));
   if (!ec && is_same_or_parent(resolved(target), cwd))
-    throw InputError(fmt::format("{}: is the working directory or one of its parents; --force never replaces it: "
-                                 "choose another -o (e.g. -o out)",
-                                 t));
+    throw InputError(
+        fmt::format("{}: is the working directory or one of its parents; --force never replaces it: "
+                    "choose another -o (e.g. -o out)",
+                    t));
   if (delete_foreign) return;
   if (const std::string why = raildyn_output_folder_problem(target); !why.empty())
-    throw InputError(fmt::format("{}: --force replaces only a result folder written by raildyn, and this folder {}: "
-                                 "move it away or choose another -o (--force-delete-foreign would delete it)",
-                                 t, why));
+    throw InputError(
+        fmt::format("{}: --force replaces only a result folder written by raildyn, and this folder {}: "
+                    "move it away or choose another -o (--force-delete-foreign would delete it)",
+                    t, why));
 }
 
 void check_not_holding(const fs::path& target, const fs::path& input, const std::string& kind) {
@@ -188,13 +191,12 @@ void check_not_holding(const fs::path& target, const fs::path& input, const std:
 }
 
 OutputFolder::OutputFolder(fs::path target, bool overwrite) : target_(std::move(target)), overwrite_(overwrite) {
-  if (target_.empty())
-    throw InputError("-o \"\": the output folder name is empty; give a folder, e.g. -o out");
+  if (target_.empty()) throw InputError("-o \"\": the output folder name is empty; give a folder, e.g. -o out");
   if (target_.filename().empty()) target_ = target_.parent_path();  // "out/" → "out"
   std::error_code ec;
   if (fs::exists(fs::symlink_status(target_, ec)) && !overwrite_)
-    throw InputError(fmt::format("{}: the output folder exists; choose another -o or pass --force to replace it",
-                                 target_.string()));
+    throw InputError(
+        fmt::format("{}: the output folder exists; choose another -o or pass --force to replace it", target_.string()));
   if (overwrite_) check_replaceable(target_);  // before anything is touched
   tmp_ = target_;
   tmp_ += fmt::format(".partial-{}", ::getpid());
@@ -241,8 +243,7 @@ void OutputFolder::commit() {
   if (ec) {
     std::error_code ignored;
     if (!old.empty()) fs::rename(old, target_, ignored);  // put the previous results back
-    throw EnvironmentError(
-        fmt::format("cannot move the results into {}: {}", target_.string(), ec.message()));
+    throw EnvironmentError(fmt::format("cannot move the results into {}: {}", target_.string(), ec.message()));
   }
   committed_ = true;
   if (!old.empty()) fs::remove_all(old, ec);
@@ -281,19 +282,21 @@ std::vector<std::string> run_warnings(const RunSummary& s) {
   std::vector<std::string> out;
   for (const WheelSummary& w : s.wheels)
     if (w.contact_loss > kContactLossWarning)
-      out.push_back(fmt::format("wheel '{}' lost contact with the rail for {:.3g} ms in total (more than {:.3g} ms): "
-                                "the contact force was 0 then and the wheel flew; the results remain valid (the "
-                                "model allows contact loss), but check the irregularity depth, the speed and the "
-                                "static load if this is not expected",
-                                w.name, w.contact_loss * 1e3, kContactLossWarning * 1e3));
+      out.push_back(
+          fmt::format("wheel '{}' lost contact with the rail for {:.3g} ms in total (more than {:.3g} ms): "
+                      "the contact force was 0 then and the wheel flew; the results remain valid (the "
+                      "model allows contact loss), but check the irregularity depth, the speed and the "
+                      "static load if this is not expected",
+                      w.name, w.contact_loss * 1e3, kContactLossWarning * 1e3));
   for (const WheelSummary& w : s.wheels)
     if (w.static_force > 0 && w.max_force > kImpactFactorWarning * w.static_force)
-      out.push_back(fmt::format("wheel '{}': the peak contact force {:.4g} kN at t = {:.6g} s (x = {:.6g} m) is {:.3g} "
-                                "times the static load {:.4g} kN (more than {:g}): far outside the range of elastic "
-                                "Hertzian contact, where the model holds; check the irregularity (depth, units) and "
-                                "the speed",
-                                w.name, w.max_force * 1e-3, w.time_of_max, w.x_of_max, w.impact_factor,
-                                w.static_force * 1e-3, kImpactFactorWarning));
+      out.push_back(
+          fmt::format("wheel '{}': the peak contact force {:.4g} kN at t = {:.6g} s (x = {:.6g} m) is {:.3g} "
+                      "times the static load {:.4g} kN (more than {:g}): far outside the range of elastic "
+                      "Hertzian contact, where the model holds; check the irregularity (depth, units) and "
+                      "the speed",
+                      w.name, w.max_force * 1e-3, w.time_of_max, w.x_of_max, w.impact_factor, w.static_force * 1e-3,
+                      kImpactFactorWarning));
   return out;
 }
 
@@ -343,10 +346,11 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const CaseSpec& spec, c
   j["conventions"] = {
       {"axes", "x along the rail from the left rail end [m]; displacements positive downwards [m]"},
       {"contact", "P = C_H max(delta, 0)^1.5, delta = z_wheel_contact - w_rail(x_wheel) - r(x_wheel) [m]"},
-      {"irregularity", "r = depth of the surface below nominal (a dip or a flat is r > 0), applied as the raw "
-                       "surface profile at the contact point (no wheel-radius filtering); rail irregularities at "
-                       "the contact position x, wheel irregularities at the rolled distance (period 2 pi R); a "
-                       "rail irregularity's contact_filter (moving average) is applied only where asked for"},
+      {"irregularity",
+       "r = depth of the surface below nominal (a dip or a flat is r > 0), applied as the raw "
+       "surface profile at the contact point (no wheel-radius filtering); rail irregularities at "
+       "the contact position x, wheel irregularities at the rolled distance (period 2 pi R); a "
+       "rail irregularity's contact_filter (moving average) is applied only where asked for"},
       {"supports", "pad and ballast values are per rail seat (per sleeper, one rail); nothing is divided"},
       {"static_load", "static wheel-rail contact force W, including the wheel's own weight"},
       {"track_self_weight", "not modelled; displacements are measured from the unloaded track"},
@@ -366,27 +370,36 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const CaseSpec& spec, c
       if (w.indicators) {
         const analysis::ImpactIndicators& i = *w.indicators;
         auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
-        o["indicators"] = {
-            {"static_level_N", num(i.static_level)},       {"max_N", num(i.max_value)},
-            {"t_max_s", num(i.t_max)},                     {"min_N", num(i.min_value)},
-            {"t_min_s", num(i.t_min)},                     {"impact_factor", num(i.impact_factor)},
-            {"max_loading_pct", num(i.max_loading_pct)},   {"max_unloading_pct", num(i.max_unloading_pct)},
-            {"impact_detected", i.impact_detected},        {"t_onset_s", num(i.t_onset)},
-            {"P1_N", num(i.p1)},                           {"t_P1_s", num(i.t_p1)},
-            {"P2_N", num(i.p2)},                           {"t_P2_s", num(i.t_p2)},
-            {"t_forced_end_s", num(i.t_forced_end)},       {"t_free_end_s", num(i.t_free_end)},
-            {"contact_loss_s", num(i.contact_loss_duration)},
-            {"contact_loss_episodes", i.contact_loss_episodes}};
+        o["indicators"] = {{"static_level_N", num(i.static_level)},
+                           {"max_N", num(i.max_value)},
+                           {"t_max_s", num(i.t_max)},
+                           {"min_N", num(i.min_value)},
+                           {"t_min_s", num(i.t_min)},
+                           {"impact_factor", num(i.impact_factor)},
+                           {"max_loading_pct", num(i.max_loading_pct)},
+                           {"max_unloading_pct", num(i.max_unloading_pct)},
+                           {"impact_detected", i.impact_detected},
+                           {"t_onset_s", num(i.t_onset)},
+                           {"P1_N", num(i.p1)},
+                           {"t_P1_s", num(i.t_p1)},
+                           {"P2_N", num(i.p2)},
+                           {"t_P2_s", num(i.t_p2)},
+                           {"t_forced_end_s", num(i.t_forced_end)},
+                           {"t_free_end_s", num(i.t_free_end)},
+                           {"contact_loss_s", num(i.contact_loss_duration)},
+                           {"contact_loss_episodes", i.contact_loss_episodes}};
       }
       if (!w.lowpass.empty()) {
         auto& l = o["lowpass_max"];
         l = nlohmann::ordered_json::array();
         for (const auto& e : w.lowpass)
-          l.push_back({{"f_cut_Hz", e.cutoff_Hz}, {"max_N", e.max}, {"t_max_s", e.t_max}, {"min_N", e.min},
+          l.push_back({{"f_cut_Hz", e.cutoff_Hz},
+                       {"max_N", e.max},
+                       {"t_max_s", e.t_max},
+                       {"min_N", e.min},
                        {"t_min_s", e.t_min}});
       }
-      if (w.psd)
-        o["psd"] = {{"file", "psd.csv"}, {"segments", w.psd->segments}, {"resolution_Hz", w.psd->resolution}};
+      if (w.psd) o["psd"] = {{"file", "psd.csv"}, {"segments", w.psd->segments}, {"resolution_Hz", w.psd->resolution}};
       if (!w.wavelet.empty()) {
         // Local wavelet power spectra and their peaks (characteristic frequencies).
         auto& wl = o["wavelet"];
@@ -395,19 +408,22 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const CaseSpec& spec, c
           const analysis::CharacteristicFrequencies& cf = w.wavelet[i];
           nlohmann::ordered_json peaks = nlohmann::ordered_json::array();
           for (const analysis::SpectrumPeak& p : cf.peaks)
-            peaks.push_back({{"f_Hz", p.frequency}, {"power_N2", p.power}, {"prominence_dB", p.prominence_dB},
+            peaks.push_back({{"f_Hz", p.frequency},
+                             {"power_N2", p.power},
+                             {"prominence_dB", p.prominence_dB},
                              {"in_coi", p.in_coi}});
-          const bool at_peak = i < spec.postprocess.wavelet_times.size() && std::isnan(spec.postprocess.wavelet_times[i]);
-          wl.push_back({{"time_s", cf.time},
-                        {"at", at_peak ? "peak" : "given"},
-                        {"coi_frequency_Hz", std::isfinite(cf.coi_frequency) ? nlohmann::ordered_json(cf.coi_frequency)
-                                                                             : nlohmann::ordered_json()},
-                        {"dominant_f_Hz", cf.dominant < cf.peaks.size()
-                                              ? nlohmann::ordered_json(cf.peaks[cf.dominant].frequency)
-                                              : nlohmann::ordered_json()},
-                        {"peaks", peaks},
-                        {"file", "wavelet_local.csv"},
-                        {"column", fmt::format("wps_F_{}_{}_N2", s.wheels[k].name, i)}});
+          const bool at_peak =
+              i < spec.postprocess.wavelet_times.size() && std::isnan(spec.postprocess.wavelet_times[i]);
+          wl.push_back(
+              {{"time_s", cf.time},
+               {"at", at_peak ? "peak" : "given"},
+               {"coi_frequency_Hz",
+                std::isfinite(cf.coi_frequency) ? nlohmann::ordered_json(cf.coi_frequency) : nlohmann::ordered_json()},
+               {"dominant_f_Hz", cf.dominant < cf.peaks.size() ? nlohmann::ordered_json(cf.peaks[cf.dominant].frequency)
+                                                               : nlohmann::ordered_json()},
+               {"peaks", peaks},
+               {"file", "wavelet_local.csv"},
+               {"column", fmt::format("wps_F_{}_{}_N2", s.wheels[k].name, i)}});
         }
       }
     }
@@ -480,8 +496,6 @@ void write_text_file(const fs::path& file, const std::string& text) {
   if (!ok) throw EnvironmentError(fmt::format("writing {} failed: {}", file.string(), why));
 }
 
-void write_json(const fs::path& file, const nlohmann::ordered_json& doc) {
-  write_text_file(file, doc.dump(2) + '\n');
-}
+void write_json(const fs::path& file, const nlohmann::ordered_json& doc) { write_text_file(file, doc.dump(2) + '\n'); }
 
 }  // namespace raildyn

@@ -67,7 +67,8 @@ void check_replaceable(const std::filesystem::path& target, bool delete_foreign 
 /// Refuses (InputError) an output target that is `input` itself or a folder
 /// holding it (at any depth), e.g. `raildyn run out/case.toml -o out --force`.
 /// `kind` names the input in the message ("case file").
-void check_not_holding(const std::filesystem::path& target, const std::filesystem::path& input, const std::string& kind);
+void check_not_holding(const std::filesystem::path& target, const std::filesystem::path& input,
+                       const std::string& kind);
 
 /// An output folder written under a temporary sibling name and moved into
 /// place by commit(); without commit() the temporary folder is removed.

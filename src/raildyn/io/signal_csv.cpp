@@ -14,7 +14,6 @@
 
 namespace raildyn {
 
-
 std::size_t SignalTable::index(const std::string& name) const {
   for (std::size_t k = 0; k < names.size(); ++k)
     if (names[k] == name) return k;
@@ -58,8 +57,8 @@ SignalTable parse_signal_csv(const std::string& text, const std::string& path, c
     if (s.empty()) continue;
     const auto cells = csv_split(s, sep);
     if (cells.size() != t.names.size())
-      throw InputError(fmt::format("{}:{}: {} cells, expected {} (one per header column)", path, lineno,
-                                   cells.size(), t.names.size()));
+      throw InputError(fmt::format("{}:{}: {} cells, expected {} (one per header column)", path, lineno, cells.size(),
+                                   t.names.size()));
     for (std::size_t k : pick) {
       const std::string& c = cells[k];
       double v = 0;
@@ -84,9 +83,10 @@ double sample_rate_from_time(const std::vector<double>& t, const std::string& wh
     // Tolerance: 1e-6 of the step, plus the round-off of times printed with
     // ~10 significant digits, but never more than 0.1 % of the step.
     if (!(std::abs((t[i] - t[i - 1]) - dt) <= std::min(1e-6 * dt + 1e-9 * std::abs(t[i]), 1e-3 * dt)))
-      throw InputError(fmt::format("{}: row {} of the data: time step {} s differs from the mean {} s; the signal "
-                                   "must be uniformly sampled (resample it first)",
-                                   what, i + 1, t[i] - t[i - 1], dt));
+      throw InputError(
+          fmt::format("{}: row {} of the data: time step {} s differs from the mean {} s; the signal "
+                      "must be uniformly sampled (resample it first)",
+                      what, i + 1, t[i] - t[i - 1], dt));
   return 1.0 / dt;
 }
 

@@ -141,13 +141,15 @@ const toml::node* toml_at(const toml::table& root, const std::string& key) {
 std::string unit_suffix(const std::string& unit) {
   std::string out;
   for (char c : unit) {
-    if (c == '/') out += "_per_";
-    else if (c == ' ' || c == '*') out += '_';
-    else if (c != '^') out += c;
+    if (c == '/')
+      out += "_per_";
+    else if (c == ' ' || c == '*')
+      out += '_';
+    else if (c != '^')
+      out += c;
   }
   return out;
 }
-
 
 std::string read_text_file(const std::string& path, const std::string& what) {
   std::error_code ec;
@@ -184,17 +186,19 @@ class StudyReader {
     reader::Table top(root_, "", src, echo);
     top.keys({"study"});
     if (!root_.contains("study") && (root_.contains("track") || root_.contains("vehicle")))
-      throw InputError(fmt::format("{}: this is a case file (it has [track] or [vehicle]); a study file has a "
-                                   "[study] table naming its base case (docs/input.md §10); run a case with "
-                                   "`raildyn run`",
-                                   name_));
+      throw InputError(
+          fmt::format("{}: this is a case file (it has [track] or [vehicle]); a study file has a "
+                      "[study] table naming its base case (docs/input.md §10); run a case with "
+                      "`raildyn run`",
+                      name_));
     reader::Table t = top.table("study");
     t.keys({"title", "base", "mode", "write_timeseries", "set", "scale", "sweep"});
     s.title = t.string_opt("title").value_or("");
     const auto base = t.string_opt("base");
     if (!base)
-      t.missing("base", "the `raildyn run` case file to vary, relative to this file, e.g. "
-                        "\"seed001_singular_defect.toml\"");
+      t.missing("base",
+                "the `raildyn run` case file to vary, relative to this file, e.g. "
+                "\"seed001_singular_defect.toml\"");
     base_line_ = line_of(study().get("base"));
     if (base->empty()) t.fail("base", "must name a case file");
     s.mode = t.choice("mode", {"one_at_a_time", "grid"}, "one_at_a_time");
@@ -227,8 +231,10 @@ class StudyReader {
       // load() above has reported invalid TOML already
     }
     for (StudyVariation& v : s.variations) {
-      if (v.kind == StudyVariation::Kind::scale) resolve_scale(v, base_case);
-      else resolve_sweep_unit(v);
+      if (v.kind == StudyVariation::Kind::scale)
+        resolve_scale(v, base_case);
+      else
+        resolve_sweep_unit(v);
     }
     make_cases(s);
     return s;
@@ -363,14 +369,14 @@ class StudyReader {
         const char* list_key = scale ? "factors" : "values";
         const toml::node* levels = e.get(list_key);
         if (!levels)
-          fail(line_of(&e), fmt::format("[[study.{}]] {}: missing required key '{}' ({})", kind, v.key, list_key,
-                                        scale ? "the factors, e.g. [\"1/3\", 3]"
-                                              : "the values, e.g. [\"50 km/h\", \"100 km/h\"]"));
+          fail(line_of(&e),
+               fmt::format("[[study.{}]] {}: missing required key '{}' ({})", kind, v.key, list_key,
+                           scale ? "the factors, e.g. [\"1/3\", 3]" : "the values, e.g. [\"50 km/h\", \"100 km/h\"]"));
         const toml::array* arr = levels->as_array();
         if (!arr)
-          fail(line_of(levels), fmt::format("{}.{} = {}: expected an array, e.g. {}", path, list_key,
-                                            reader::show(*levels),
-                                            scale ? "[\"1/3\", 3]" : "[\"50 km/h\", \"100 km/h\"]"));
+          fail(line_of(levels),
+               fmt::format("{}.{} = {}: expected an array, e.g. {}", path, list_key, reader::show(*levels),
+                           scale ? "[\"1/3\", 3]" : "[\"50 km/h\", \"100 km/h\"]"));
         if (arr->empty()) fail(line_of(levels), fmt::format("{}.{}: must not be empty", path, list_key));
         for (const auto& el : *arr) {
           const long line = line_of(&el) > 0 ? line_of(&el) : line_of(levels);
@@ -413,8 +419,8 @@ class StudyReader {
                                    toml_quoted(v.key), key, line));
       for (const auto& key : extra_keys_)
         if (overlaps(v.key, key))
-          throw InputError(fmt::format("--set {}: the study varies {} ({}:{}); a key is either fixed or varied",
-                                       key, v.key, name_, v.line));
+          throw InputError(fmt::format("--set {}: the study varies {} ({}:{}); a key is either fixed or varied", key,
+                                       v.key, name_, v.line));
     }
   }
 
@@ -486,8 +492,8 @@ class StudyReader {
       if (integer) {
         const double r = std::round(x);
         if (std::abs(x - r) > 1e-9 * std::max(1.0, std::abs(x)))
-          fail(v.lines[l], fmt::format("study.scale factor {}: {} = {} is an integer, {} x {} = {} is not",
-                                       v.labels[l], v.key, v.base_value, v.base_value, v.labels[l], x));
+          fail(v.lines[l], fmt::format("study.scale factor {}: {} = {} is an integer, {} x {} = {} is not", v.labels[l],
+                                       v.key, v.base_value, v.base_value, v.labels[l], x));
         text = fmt::format("{}", static_cast<long long>(r));
       } else if (q && !v.unit.empty()) {
         // Keep the dimension (some keys accept several, e.g. postprocess.skip).
@@ -551,13 +557,15 @@ class StudyReader {
           levels.back()[i] = static_cast<int>(l);
         }
     } else {
-      if (nv == 0) fail(line_of(study().get("mode")), "study.mode = \"grid\" needs at least one [[study.scale]] or "
-                                                      "[[study.sweep]]");
+      if (nv == 0)
+        fail(line_of(study().get("mode")),
+             "study.mode = \"grid\" needs at least one [[study.scale]] or "
+             "[[study.sweep]]");
       double count = 1;
       for (const auto& v : s.variations) count *= static_cast<double>(v.values.size());
       if (count > static_cast<double>(kMaxCases))
-        fail(line_of(study().get("mode")), fmt::format("study.mode = \"grid\": {:.0f} cases, more than the limit {}",
-                                                       count, kMaxCases));
+        fail(line_of(study().get("mode")),
+             fmt::format("study.mode = \"grid\": {:.0f} cases, more than the limit {}", count, kMaxCases));
       std::vector<int> cur(nv, 0);
       for (bool more = true; more;) {
         levels.push_back(cur);
@@ -637,7 +645,8 @@ std::string variation_column(const StudyVariation& v) {
   return v.unit.empty() ? v.key : v.key + "_" + unit_suffix(v.unit);
 }
 
-StudySpec load_study_text(const std::string& text, const std::string& name, const std::vector<std::string>& extra_sets) {
+StudySpec load_study_text(const std::string& text, const std::string& name,
+                          const std::vector<std::string>& extra_sets) {
   return StudyReader(text, name, extra_sets).read();
 }
 

@@ -52,12 +52,12 @@ struct StudyCase {
 
 /// A study as read: every case loaded and validated.
 struct StudySpec {
-  std::string file;          ///< the study file as given
+  std::string file;  ///< the study file as given
   std::string title;
-  std::string base_file;     ///< the base case file (resolved against the study file's folder)
-  std::string mode;          ///< "one_at_a_time" or "grid"
+  std::string base_file;  ///< the base case file (resolved against the study file's folder)
+  std::string mode;       ///< "one_at_a_time" or "grid"
   bool write_timeseries = true;
-  std::vector<std::string> set;  ///< the fixed overrides "key=value" ([study.set], then --set)
+  std::vector<std::string> set;            ///< the fixed overrides "key=value" ([study.set], then --set)
   std::vector<StudyVariation> variations;  ///< in the order of the study file
   std::vector<StudyCase> cases;
 };
@@ -70,7 +70,7 @@ StudySpec load_study(const std::string& path, const std::vector<std::string>& ex
 /// Same, from TOML text; `name` is the file name for messages, and relative
 /// `base` paths are resolved against its folder.
 StudySpec load_study_text(const std::string& text, const std::string& name,
-                      const std::vector<std::string>& extra_sets = {});
+                          const std::vector<std::string>& extra_sets = {});
 
 /// Column name of a variation's value in study.csv: `<key>_<SI unit>`
 /// ("track.pad.stiffness_N_per_m"), or the key if it has no unit.

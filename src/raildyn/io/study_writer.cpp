@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <fstream>
-#include <sstream>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "raildyn/core/error.hpp"
@@ -194,9 +194,10 @@ json read_study_json(const fs::path& dir) {
   const fs::path file = dir / "study.json";
   std::error_code ec;
   if (!fs::is_regular_file(file, ec))
-    throw InputError(fmt::format("{}: not found: {} is not the folder of a study that raildyn finished writing "
-                                 "(an interrupted study is resumable once its study.json is written)",
-                                 file.string(), dir.string()));
+    throw InputError(
+        fmt::format("{}: not found: {} is not the folder of a study that raildyn finished writing "
+                    "(an interrupted study is resumable once its study.json is written)",
+                    file.string(), dir.string()));
   std::ifstream in(file, std::ios::binary);
   std::stringstream buf;
   buf << in.rdbuf();
@@ -230,7 +231,9 @@ StudyResult study_result_of(const json& doc) {
       o.wheels_json = c["wheels"];
       if (c.contains("postprocess")) o.postprocess_json = c["postprocess"];
       o.warnings = c.value("warnings", std::vector<std::string>());
-      const auto num = [](const json& w, const char* k) { return w.contains(k) && w[k].is_number() ? w[k].get<double>() : 0.0; };
+      const auto num = [](const json& w, const char* k) {
+        return w.contains(k) && w[k].is_number() ? w[k].get<double>() : 0.0;
+      };
       for (const auto& [name, w] : c["wheels"].items())
         o.wheels.push_back({name, num(w, "static_contact_force_N"), num(w, "max_contact_force_N"),
                             num(w, "min_contact_force_N"), num(w, "time_of_max_s"), num(w, "x_of_max_m"),

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <toml++/toml.h>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -15,7 +16,6 @@
 #include <optional>
 #include <set>
 #include <string>
-#include <toml++/toml.h>
 #include <vector>
 
 #include "raildyn/core/error.hpp"
@@ -59,9 +59,10 @@ inline void check_ascii_outside_strings(const std::string& text, const std::stri
       }
       if (i < text.size() && text[i] == '\n') --i;  // the outer loop counts this newline
     } else if (static_cast<unsigned char>(c) >= 0x80) {
-      throw InputError(fmt::format("{}:{}: invalid TOML: a non-ASCII character outside a quoted string or a comment "
-                                   "(keys, values and spacing must be ASCII; quote text such as \"µm\")",
-                                   name, line));
+      throw InputError(
+          fmt::format("{}:{}: invalid TOML: a non-ASCII character outside a quoted string or a comment "
+                      "(keys, values and spacing must be ASCII; quote text such as \"µm\")",
+                      name, line));
     }
   }
 }
@@ -72,9 +73,10 @@ inline void check_ascii_outside_strings(const std::string& text, const std::stri
 inline toml::table parse_toml_text(const std::string& text, const std::string& name) {
   const bool bom = text.compare(0, 3, "\xEF\xBB\xBF") == 0;
   if (text.compare(0, 2, "\xFF\xFE") == 0 || text.compare(0, 2, "\xFE\xFF") == 0)
-    throw InputError(fmt::format("{}:1: invalid TOML: the file is UTF-16 (it starts with a UTF-16 byte-order mark); "
-                                 "save it as UTF-8",
-                                 name));
+    throw InputError(
+        fmt::format("{}:1: invalid TOML: the file is UTF-16 (it starts with a UTF-16 byte-order mark); "
+                    "save it as UTF-8",
+                    name));
   const std::string body = bom ? text.substr(3) : text;
   check_ascii_outside_strings(body, name);
   try {
@@ -108,14 +110,19 @@ inline InputLocator locator(const toml::table& root, const Source& src) {
 }
 
 inline std::string example_of(const Dimension& d) {
-  static const std::vector<std::pair<Dimension, const char*>> table = {
-      {dim::stiffness, "120 MN/m"},     {dim::damping, "25 kN s/m"},
-      {dim::mass, "125 kg"},            {dim::length, "0.65 m"},
-      {dim::velocity, "100 km/h"},      {dim::time, "2e-5 s"},
-      {dim::force, "66.2 kN"},          {dim::bending_stiffness, "6.4 MN m^2"},
-      {dim::rotary_inertia_per_length, "0.24 kg m"}, {dim::mass_per_length, "60 kg/m"},
-      {dim::pressure, "210 GPa"},       {dim::hertz_coefficient, "9.3e10 N/m^1.5"},
-      {dim::frequency, "100 Hz"}};
+  static const std::vector<std::pair<Dimension, const char*>> table = {{dim::stiffness, "120 MN/m"},
+                                                                       {dim::damping, "25 kN s/m"},
+                                                                       {dim::mass, "125 kg"},
+                                                                       {dim::length, "0.65 m"},
+                                                                       {dim::velocity, "100 km/h"},
+                                                                       {dim::time, "2e-5 s"},
+                                                                       {dim::force, "66.2 kN"},
+                                                                       {dim::bending_stiffness, "6.4 MN m^2"},
+                                                                       {dim::rotary_inertia_per_length, "0.24 kg m"},
+                                                                       {dim::mass_per_length, "60 kg/m"},
+                                                                       {dim::pressure, "210 GPa"},
+                                                                       {dim::hertz_coefficient, "9.3e10 N/m^1.5"},
+                                                                       {dim::frequency, "100 Hz"}};
   for (const auto& [dd, ex] : table)
     if (dd == d) return ex;
   return fmt::format("1 {}", si_unit(d));
@@ -223,8 +230,8 @@ class Table {
       const std::string key(k.str());
       if (used_.count(key) || known_.count(key) || distance(key, wanted) > 2) continue;
       const std::string loc = key_location(k);
-      throw InputError(fmt::format("{}{}: unknown key (did you mean '{}'? it is required here)", loc, dotted(key),
-                                   wanted));
+      throw InputError(
+          fmt::format("{}{}: unknown key (did you mean '{}'? it is required here)", loc, dotted(key), wanted));
     }
   }
 
@@ -253,19 +260,20 @@ class Table {
           fail_value(key, n, what);
         }
         if (!(q.dim == d))
-          fail_value(key, n, fmt::format("has the dimension of {}, expected {}", describe_dimension(q.dim),
-                                         describe_dimension(d)));
+          fail_value(
+              key, n,
+              fmt::format("has the dimension of {}, expected {}", describe_dimension(q.dim), describe_dimension(d)));
         v = q.value;
       }
     } else {
-      fail_value(key, n, fmt::format("expected {} — a number in SI or a string with units such as \"{}\"; got {}",
-                                     describe_dimension(d), example_of(d), type_name(n)));
+      fail_value(key, n,
+                 fmt::format("expected {} — a number in SI or a string with units such as \"{}\"; got {}",
+                             describe_dimension(d), example_of(d), type_name(n)));
     }
     if (std::isnan(v) || (std::isinf(v) && !allow_infinite))
       fail_value(key, n, fmt::format("must be a finite number [{}]", si_unit(d)));
     if (check == Check::positive && !(v > 0)) fail_value(key, n, fmt::format("must be > 0 [{}]", si_unit(d)));
-    if (check == Check::non_negative && !(v >= 0))
-      fail_value(key, n, fmt::format("must be >= 0 [{}]", si_unit(d)));
+    if (check == Check::non_negative && !(v >= 0)) fail_value(key, n, fmt::format("must be >= 0 [{}]", si_unit(d)));
     return v;
   }
 
@@ -467,7 +475,6 @@ class Table {
     for (const std::string& n : choices(key, enum_names<E>(), fallback_names)) out.push_back(*find_name<E>(n));
     return out;
   }
-
 
   /// Throws for keys that were never read.
   void finish() const {

@@ -29,9 +29,9 @@ namespace raildyn {
 
 /// Hertz constant: given directly, from Zhai's G(R), or computed from the curvatures.
 struct ContactSpec {
-  double coefficient = 0;    ///< C_H [N/m^1.5]; 0 = Zhai's G(R) if zhai_wheel_radius > 0, else from geometry
+  double coefficient = 0;        ///< C_H [N/m^1.5]; 0 = Zhai's G(R) if zhai_wheel_radius > 0, else from geometry
   double zhai_wheel_radius = 0;  ///< R [m] > 0: C_H = G^{-3/2}, G = 4.57 R^{-0.149}·1e-8 (zhai_hertz_coefficient)
-  HertzGeometry geometry;    ///< principal curvatures [1/m]
+  HertzGeometry geometry;        ///< principal curvatures [1/m]
   ElasticMaterial wheel_material{210e9, 0.3};
   ElasticMaterial rail_material{210e9, 0.3};
 };
@@ -48,8 +48,8 @@ struct EnumNames<ProbeTarget> {
 template <>
 struct EnumNames<ProbeQuantity> {
   static constexpr std::array<NamedValue<ProbeQuantity>, 3> table{{{ProbeQuantity::displacement, "displacement"},
-                                                                    {ProbeQuantity::velocity, "velocity"},
-                                                                    {ProbeQuantity::acceleration, "acceleration"}}};
+                                                                   {ProbeQuantity::velocity, "velocity"},
+                                                                   {ProbeQuantity::acceleration, "acceleration"}}};
 };
 
 /// A response channel: the rail at x, or the sleeper / ballast mass nearest to x.
@@ -83,21 +83,22 @@ inline constexpr long kMinPostprocessSamples = 16;
 /// (the analysis toolkit, docs/analysis.md), reported in summary.json.
 struct PostprocessSpec {
   bool enabled = false;
-  double skip = 0;                     ///< ignore t < skip [s] (e.g. the start transient)
-  bool indicators = false;             ///< impact indicators (static level = the static contact force)
-  std::vector<double> lowpass_cutoffs; ///< maxima of the low-pass-filtered force at these cut-offs [Hz]
-  int lowpass_order = 4;               ///< Butterworth order (zero-phase)
-  bool psd = false;                    ///< Welch PSD of the force, written to psd.csv
-  double psd_segment = 0;              ///< Welch segment length [s]; 0 = longest power of two ≤ ¼ of the signal
-  double psd_overlap = 0.5;            ///< [-]
+  double skip = 0;                      ///< ignore t < skip [s] (e.g. the start transient)
+  bool indicators = false;              ///< impact indicators (static level = the static contact force)
+  std::vector<double> lowpass_cutoffs;  ///< maxima of the low-pass-filtered force at these cut-offs [Hz]
+  int lowpass_order = 4;                ///< Butterworth order (zero-phase)
+  bool psd = false;                     ///< Welch PSD of the force, written to psd.csv
+  double psd_segment = 0;               ///< Welch segment length [s]; 0 = longest power of two ≤ ¼ of the signal
+  double psd_overlap = 0.5;             ///< [-]
   analysis::Window psd_window = analysis::Window::hann;
-  bool wavelet = false;                ///< local wavelet power spectra and their peaks → wavelet_local.csv
-  std::vector<double> wavelet_times{std::numeric_limits<double>::quiet_NaN()};  ///< [s] of the run; NaN = the wheel's time of P_max
-  double wavelet_f_min = 20;           ///< [Hz]
-  double wavelet_f_max = 2000;         ///< [Hz], ≤ 1/(4 time_step)
-  int wavelet_count = 200;             ///< log-spaced frequencies
-  double wavelet_omega0 = 6;           ///< Morlet ω0 [-]
-  double wavelet_prominence = 1;       ///< minimum peak prominence [dB]
+  bool wavelet = false;  ///< local wavelet power spectra and their peaks → wavelet_local.csv
+  std::vector<double> wavelet_times{
+      std::numeric_limits<double>::quiet_NaN()};  ///< [s] of the run; NaN = the wheel's time of P_max
+  double wavelet_f_min = 20;                      ///< [Hz]
+  double wavelet_f_max = 2000;                    ///< [Hz], ≤ 1/(4 time_step)
+  int wavelet_count = 200;                        ///< log-spaced frequencies
+  double wavelet_omega0 = 6;                      ///< Morlet ω0 [-]
+  double wavelet_prominence = 1;                  ///< minimum peak prominence [dB]
 };
 
 /// The track as a window moving with the vehicle (simulation/window.hpp,
@@ -113,8 +114,8 @@ struct CaseSpec {
   VehicleSpec vehicle;
   ContactSpec contact;
   std::vector<IrregularitySpec> irregularities;
-  TimeSettings time;     ///< [solver] time step, Newmark β, γ (solver/time_integrator.hpp)
-  SchemeSettings scheme; ///< [solver] scheme and its settings (docs/input.md §4.7)
+  TimeSettings time;      ///< [solver] time step, Newmark β, γ (solver/time_integrator.hpp)
+  SchemeSettings scheme;  ///< [solver] scheme and its settings (docs/input.md §4.7)
   WindowSpec window;
   double duration = 0;  ///< simulated time [s]
   OutputSpec output;
@@ -151,7 +152,8 @@ struct WheelPostprocess {
   std::optional<analysis::ImpactIndicators> indicators;
   std::vector<analysis::LowpassExtremum> lowpass;
   std::optional<analysis::Psd> psd;
-  std::vector<analysis::CharacteristicFrequencies> wavelet;  ///< one per PostprocessSpec::wavelet_times (times on the run's axis)
+  std::vector<analysis::CharacteristicFrequencies>
+      wavelet;  ///< one per PostprocessSpec::wavelet_times (times on the run's axis)
 };
 
 struct RunSummary {
@@ -191,7 +193,6 @@ long step_count(const CaseSpec& spec);
 
 /// Runs the case. `progress` (optional) is called now and then with the
 /// fraction done. @throws NumericalError on numerical failure.
-RunSummary run(const CaseSpec& spec, Recorder* recorder,
-               const std::function<void(double)>& progress = {});
+RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<void(double)>& progress = {});
 
 }  // namespace raildyn

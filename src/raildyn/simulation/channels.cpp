@@ -37,7 +37,9 @@ std::string_view probe_suffix(ProbeQuantity q) {
   return "";
 }
 
-std::string probe_channel(std::string_view probe, ProbeQuantity q) { return fmt::format("{}_{}", probe, probe_suffix(q)); }
+std::string probe_channel(std::string_view probe, ProbeQuantity q) {
+  return fmt::format("{}_{}", probe, probe_suffix(q));
+}
 
 std::vector<std::string> channel_names(const std::vector<std::string>& wheels, const std::vector<ProbeSpec>& probes) {
   std::vector<std::string> names{std::string(kTimeChannel)};

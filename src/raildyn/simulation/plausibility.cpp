@@ -20,11 +20,11 @@ namespace {
 /// A plausible range [lo, hi] of one input value, in SI units, with the unit
 /// it is shown in.
 struct Range {
-  const char* key;    ///< dotted input key
-  const char* what;   ///< what it is, for the message
-  double lo, hi;      ///< [SI]
-  const char* unit;   ///< display unit
-  double scale;       ///< SI value / scale = display value
+  const char* key;   ///< dotted input key
+  const char* what;  ///< what it is, for the message
+  double lo, hi;     ///< [SI]
+  const char* unit;  ///< display unit
+  double scale;      ///< SI value / scale = display value
 };
 
 // Railway practice (and the seed papers' values well inside): rail pads
@@ -92,7 +92,8 @@ double moving_mass_per_length(const TrackSpec& t) {
   double seat = 0;
   for (const SupportSpec& s : t.supports) seat += s.sleeper_mass + s.ballast_mass;
   const double a = mean_spacing(t);
-  return t.section.mass_per_length + (t.supports.empty() || a <= 0 ? 0 : seat / static_cast<double>(t.supports.size()) / a);
+  return t.section.mass_per_length +
+         (t.supports.empty() || a <= 0 ? 0 : seat / static_cast<double>(t.supports.size()) / a);
 }
 
 std::string kmh(double v) { return fmt::format("{:.4g} km/h", v * 3.6); }
@@ -200,18 +201,19 @@ Plausibility check_plausibility(const CaseSpec& c, const InputLocator& loc) {
       p.warnings.push_back(fmt::format(
           "the static rail deflection under wheel '{}' would be about {:.3g} mm (beam on elastic foundation: load "
           "{:.4g} kN, rail EI {:.4g} MN m^2, support stiffness {:.4g} MN/m per metre of track), outside the plausible "
-          "{:g}–{:g} mm of a railway track{}; check the units of vehicle.wheel.static_load, track.rail.bending_stiffness "
+          "{:g}–{:g} mm of a railway track{}; check the units of vehicle.wheel.static_load, "
+          "track.rail.bending_stiffness "
           "and the support stiffnesses (track.pad, track.ballast, track.subgrade)",
           name, w0 * 1e3, load * 1e-3, t.section.bending_stiffness * 1e-6, support_stiffness_per_length(t) * 1e-6,
-          kDeflectionMin * 1e3, kDeflectionMax * 1e3,
-          unit_slip(w0, kDeflectionMin, kDeflectionMax)));
+          kDeflectionMin * 1e3, kDeflectionMax * 1e3, unit_slip(w0, kDeflectionMin, kDeflectionMax)));
   }
 
   // --- Speed ---------------------------------------------------------------------
   if (loc.bare_number && loc.bare_number("vehicle.speed"))
-    p.notes.push_back(fmt::format("{}vehicle.speed = {:g} has no unit and is read in m/s: {:g} m/s = {}; write \"{:g} "
-                                  "km/h\" if that was meant",
-                                  at("vehicle.speed"), v, v, kmh(v), v));
+    p.notes.push_back(
+        fmt::format("{}vehicle.speed = {:g} has no unit and is read in m/s: {:g} m/s = {}; write \"{:g} "
+                    "km/h\" if that was meant",
+                    at("vehicle.speed"), v, v, kmh(v), v));
   if (!t.supports.empty()) {
     const double vcr = critical_speed(t);
     if (std::isfinite(vcr) && v > kNearCritical * vcr && v <= vcr)

@@ -34,7 +34,6 @@ std::optional<double> onset_position(const IrregularitySpec& irr, int j, double 
       irr);
 }
 
-
 }  // namespace
 
 ForceHistory::ForceHistory(const PostprocessSpec& pp, double time_step, int wheels)
@@ -46,8 +45,10 @@ ForceHistory::ForceHistory(const PostprocessSpec& pp, double time_step, int whee
 void ForceHistory::record(long n, const Eigen::VectorXd& force) {
   if (!enabled_) return;
   for (std::size_t j = 0; j < force_.size(); ++j) {
-    if (n >= first_) force_[j].push_back(force[static_cast<Eigen::Index>(j)]);
-    else if (!lead_.empty()) lead_[j].push_back(force[static_cast<Eigen::Index>(j)]);
+    if (n >= first_)
+      force_[j].push_back(force[static_cast<Eigen::Index>(j)]);
+    else if (!lead_.empty())
+      lead_[j].push_back(force[static_cast<Eigen::Index>(j)]);
   }
 }
 
@@ -72,8 +73,8 @@ std::vector<WheelPostprocess> postprocess(const CaseSpec& spec, const RunSummary
   for (std::size_t j = 0; j < history.wheels(); ++j) {
     const std::vector<double>& f = history.kept(j);
     if (f.size() < 16)
-      throw InputError(fmt::format("postprocess: only {} samples after postprocess.skip; run longer or skip less",
-                                   f.size()));
+      throw InputError(
+          fmt::format("postprocess: only {} samples after postprocess.skip; run longer or skip less", f.size()));
     if (pp.indicators) {
       analysis::ImpactOptions o;
       o.t0 = t0;
@@ -104,9 +105,10 @@ std::vector<WheelPostprocess> postprocess(const CaseSpec& spec, const RunSummary
         while (seg * 2 <= f.size() / 4) seg *= 2;
       }
       if (seg < 2 || seg > f.size())
-        throw InputError(fmt::format("postprocess.psd_segment = {} s: must lie between 2 time steps and the "
-                                     "analysed duration {} s",
-                                     pp.psd_segment, static_cast<double>(f.size()) / fs));
+        throw InputError(
+            fmt::format("postprocess.psd_segment = {} s: must lie between 2 time steps and the "
+                        "analysed duration {} s",
+                        pp.psd_segment, static_cast<double>(f.size()) / fs));
       o.segment_length = seg;
       out[j].psd = analysis::welch_psd(f, fs, o);
     }
@@ -126,8 +128,8 @@ std::vector<WheelPostprocess> postprocess(const CaseSpec& spec, const RunSummary
       co.omega0 = pp.wavelet_omega0;
       analysis::SpectrumPeakOptions po;
       po.min_prominence_dB = pp.wavelet_prominence;
-      const std::vector<double> freq =
-          analysis::log_spaced_frequencies(pp.wavelet_f_min, pp.wavelet_f_max, static_cast<std::size_t>(pp.wavelet_count));
+      const std::vector<double> freq = analysis::log_spaced_frequencies(pp.wavelet_f_min, pp.wavelet_f_max,
+                                                                        static_cast<std::size_t>(pp.wavelet_count));
       out[j].wavelet = analysis::characteristic_frequencies(f, fs, freq, at, co, po);
       for (auto& r : out[j].wavelet) r.time += t0;  // on the run's time axis
     }

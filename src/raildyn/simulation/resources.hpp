@@ -13,11 +13,11 @@
 namespace raildyn {
 
 struct ResourceEstimate {
-  double steps = 0;          ///< time steps (a double: may exceed any integer type)
-  double dofs = 0;           ///< track + vehicle DOFs
-  double memory_bytes = 0;   ///< model + solver + post-processing history
-  double disk_bytes = 0;     ///< the recorded time series (CSV text)
-  double wall_s = 0;         ///< time stepping on one core of a current PC
+  double steps = 0;         ///< time steps (a double: may exceed any integer type)
+  double dofs = 0;          ///< track + vehicle DOFs
+  double memory_bytes = 0;  ///< model + solver + post-processing history
+  double disk_bytes = 0;    ///< the recorded time series (CSV text)
+  double wall_s = 0;        ///< time stepping on one core of a current PC
 };
 
 /// Estimate from the spec. Memory: ~1 kB per DOF (sparse M, C, K, the band
@@ -37,7 +37,7 @@ struct ResourceLimits {
   double memory_bytes = 8.0 * (1ull << 30);  ///< 8 GiB
   double disk_bytes = 20.0 * (1ull << 30);   ///< 20 GiB
   double steps = 1e9;
-  double wall_s = 3600;                       ///< 1 h
+  double wall_s = 3600;  ///< 1 h
 };
 
 /// @throws InputError naming the estimate, the limit and what to change (and

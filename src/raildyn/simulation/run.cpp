@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
-#include <functional>
-#include <memory>
-#include <optional>
-#include <numbers>
-#include <limits>
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "raildyn/core/error.hpp"
@@ -19,8 +19,8 @@
 #include "raildyn/simulation/channels.hpp"
 #include "raildyn/simulation/postprocess.hpp"
 #include "raildyn/simulation/window.hpp"
-#include "raildyn/solver/time_integrator.hpp"
 #include "raildyn/solver/static_equilibrium.hpp"
+#include "raildyn/solver/time_integrator.hpp"
 
 namespace raildyn {
 
@@ -47,8 +47,8 @@ std::vector<double> filter_lengths(const ContactFilterSpec& f, const CaseSpec& s
           b[j] = hertz_contact_length(spec.contact.geometry, spec.contact.wheel_material, spec.contact.rail_material,
                                       spec.vehicle.wheels[j].static_load);
         } catch (const std::invalid_argument& e) {
-          throw InputError(fmt::format("contact filter over the Hertz contact length needs the contact geometry: {}",
-                                       e.what()));
+          throw InputError(
+              fmt::format("contact filter over the Hertz contact length needs the contact geometry: {}", e.what()));
         }
       }
       return b;
@@ -89,9 +89,8 @@ void add_irregularities(const CaseSpec& spec, CoupledModel& m) {
         [&](const auto& s) {
           using T = std::decay_t<decltype(s)>;
           if constexpr (std::is_same_v<T, CosineDipSpec>) {
-            add_rail(m, filter_lengths(s.filter, spec), [&](double b) {
-              return filtered(std::make_shared<CosineDip>(s.depth, s.length, s.start), b);
-            });
+            add_rail(m, filter_lengths(s.filter, spec),
+                     [&](double b) { return filtered(std::make_shared<CosineDip>(s.depth, s.length, s.start), b); });
           } else if constexpr (std::is_same_v<T, WheelFlatSpec>) {
             // Phase: the rolled distance s = x − x_j(0) at which the leading edge meets the rail at `start`.
             const double phase = s.start - m.wheel_x(s.wheel, 0.0);
@@ -115,9 +114,8 @@ void add_irregularities(const CaseSpec& spec, CoupledModel& m) {
               return std::make_shared<Roughness>(components, s.start, s.end, x_lo - 0.01, x_hi + 0.01, b, label);
             });
           } else if constexpr (std::is_same_v<T, ProfileSpec>) {
-            add_rail(m, filter_lengths(s.filter, spec), [&](double b) {
-              return filtered(std::make_shared<MeasuredProfile>(s.x, s.depth, s.file), b);
-            });
+            add_rail(m, filter_lengths(s.filter, spec),
+                     [&](double b) { return filtered(std::make_shared<MeasuredProfile>(s.x, s.depth, s.file), b); });
           }
         },
         irr);
@@ -174,8 +172,9 @@ void check_wheels_on_rail(const CaseSpec& spec, const CoupledModel& model, const
             "wheel '{}' would run from x = {:.4g} m to x = {:.4g} m on the moving track window [0, {:.4g}] m before "
             "the window moves by {:.4g} m: start the vehicle further back or lengthen the track",
             model.vehicle.wheels[j].name, xa, xb, len, window->shift_length()));
-      throw InputError(fmt::format("wheel '{}' would run from x = {:.4g} m to x = {:.4g} m, outside the rail [0, {:.4g}] m",
-                                   model.vehicle.wheels[j].name, xa, xb, len));
+      throw InputError(
+          fmt::format("wheel '{}' would run from x = {:.4g} m to x = {:.4g} m, outside the rail [0, {:.4g}] m",
+                      model.vehicle.wheels[j].name, xa, xb, len));
     }
   }
 }
@@ -202,9 +201,9 @@ class MovingWindow {
       a = std::min(a, model.global_x(j, t));
       b = std::max(b, model.global_x(j, t));
     }
-    roughness_points_ = std::max(
-        roughness_points_,
-        cover_sliding_roughness(model, a - 0.01, b + window_.shift_length() + 2 * model.speed * dt_ + 0.01));
+    roughness_points_ =
+        std::max(roughness_points_,
+                 cover_sliding_roughness(model, a - 0.01, b + window_.shift_length() + 2 * model.speed * dt_ + 0.01));
   }
   /// Moves the window by k bays and restarts the integrator from the shifted state.
   void shift(CoupledModel& model, TimeIntegrator& solver) {
@@ -282,14 +281,16 @@ std::string step_failure(const std::string& what, long n, long steps, const Case
   if (quantity.empty() && solver.full_track_state() && !s.track_u.allFinite())
     quantity = "; a track displacement is not finite";
   if (what.find("Newton") != std::string::npos)
-    advice = fmt::format("the wheel-rail compression changed too much in one step: halve solver.time_step "
-                         "(now {:.3g} s), or check the irregularity depth and the contact stiffness",
-                         dt);
+    advice = fmt::format(
+        "the wheel-rail compression changed too much in one step: halve solver.time_step "
+        "(now {:.3g} s), or check the irregularity depth and the contact stiffness",
+        dt);
   else
-    advice = fmt::format("check the input for extreme values (stiffness, mass, damping, irregularity depth); with "
-                         "very stiff elements a smaller solver.time_step (now {:.3g} s) helps, and solver.beta = 0.25, "
-                         "gamma = 0.5 (the default) is unconditionally stable",
-                         dt);
+    advice = fmt::format(
+        "check the input for extreme values (stiffness, mass, damping, irregularity depth); with "
+        "very stiff elements a smaller solver.time_step (now {:.3g} s) helps, and solver.beta = 0.25, "
+        "gamma = 0.5 (the default) is unconditionally stable",
+        dt);
   return fmt::format("step {} of {} (t = {:.6g} s): {}{}; {}", n, steps, static_cast<double>(n) * dt, what, quantity,
                      advice);
 }
@@ -300,9 +301,10 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   if (spec.window.moving && !spec.output.probes.empty())
-    throw InputError(fmt::format("probe '{}': probes at a fixed x are not available with solver.window = \"moving\" "
-                                 "(the track moves with the vehicle)",
-                                 spec.output.probes.front().name));
+    throw InputError(
+        fmt::format("probe '{}': probes at a fixed x are not available with solver.window = \"moving\" "
+                    "(the track moves with the vehicle)",
+                    spec.output.probes.front().name));
   // Not const: a moving window advances model.origin (the solver reads it).
   CoupledModel model = assemble(spec);
   const long steps = step_count(spec);

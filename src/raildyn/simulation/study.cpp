@@ -72,7 +72,8 @@ std::vector<CaseResult> run_cases(const std::vector<const CaseSpec*>& cases, int
     }
   };
 
-  const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(cases.size(), 1));
+  const std::size_t n =
+      std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(cases.size(), 1));
   if (n <= 1) {
     worker();
   } else {

@@ -51,7 +51,6 @@ struct CaseHooks {
 /// and returns the results in the order of `cases`.
 /// @throws InputError if threads < 1; rethrows the first exception other
 /// than the per-case failures listed above (the remaining cases are not run).
-std::vector<CaseResult> run_cases(const std::vector<const CaseSpec*>& cases, int threads,
-                                  const CaseHooks& hooks = {});
+std::vector<CaseResult> run_cases(const std::vector<const CaseSpec*>& cases, int threads, const CaseHooks& hooks = {});
 
 }  // namespace raildyn

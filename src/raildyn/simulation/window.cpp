@@ -26,25 +26,26 @@ TrackWindow::TrackWindow(const Track& track, int bays) : bays_(bays) {
   const TrackSpec& spec = track.spec();
   const auto& sup = spec.supports;
   const int ns = static_cast<int>(sup.size());
-  auto reject = [](const std::string& why) {
-    throw InputError(fmt::format("solver.window = \"moving\": {}", why));
-  };
+  auto reject = [](const std::string& why) { throw InputError(fmt::format("solver.window = \"moving\": {}", why)); };
   if (bays < 1) reject(fmt::format("the window must move by at least one bay (shift = {})", bays));
   if (ns < bays + 2)
     reject(fmt::format("the track of {} bays is too short to move by {} bays; give it at least {} bays", ns, bays,
                        bays + 2));
   if (!spec.extra_nodes.empty())
-    reject("the track must be periodic per bay, but it has extra rail nodes (rail probes at fixed x are not "
-           "available with a moving window: remove the [[output.probe]] tables)");
+    reject(
+        "the track must be periodic per bay, but it has extra rail nodes (rail probes at fixed x are not "
+        "available with a moving window: remove the [[output.probe]] tables)");
   if (spec.elements_per_bay % 2 != 0)
-    reject(fmt::format("track.elements_per_bay = {} must be even, so that the half bays at the rail ends are meshed "
-                       "as half of a bay and the mesh is periodic per bay",
-                       spec.elements_per_bay));
+    reject(
+        fmt::format("track.elements_per_bay = {} must be even, so that the half bays at the rail ends are meshed "
+                    "as half of a bay and the mesh is periodic per bay",
+                    spec.elements_per_bay));
   const double spacing = ns > 1 ? sup[1].position - sup[0].position : spec.length;
   for (int i = 0; i < ns; ++i) {
     if (std::abs(sup[i].position - (sup[0].position + i * spacing)) > 1e-9 * spec.length)
       reject(fmt::format("the supports must be equally spaced (support {} at x = {} m)", i, sup[i].position));
-    if (sup[i].model() != sup[0].model()) reject(fmt::format("support {} differs from support 0: the bays must be identical", i));
+    if (sup[i].model() != sup[0].model())
+      reject(fmt::format("support {} differs from support 0: the bays must be identical", i));
   }
   length_ = bays * spacing;
 
@@ -134,7 +135,8 @@ void SlidingRoughness::cover(double a, double b) const {
   while (!chunks_.empty() && first_ + static_cast<long>(chunks_.size()) - 1 > hi) chunks_.pop_back();
   if (chunks_.empty()) first_ = lo;
   while (first_ > lo) chunks_.push_front(make(--first_));
-  while (first_ + static_cast<long>(chunks_.size()) - 1 < hi) chunks_.push_back(make(first_ + static_cast<long>(chunks_.size())));
+  while (first_ + static_cast<long>(chunks_.size()) - 1 < hi)
+    chunks_.push_back(make(first_ + static_cast<long>(chunks_.size())));
 }
 
 std::size_t SlidingRoughness::grid_points() const {
@@ -144,10 +146,11 @@ std::size_t SlidingRoughness::grid_points() const {
 }
 
 std::string SlidingRoughness::describe() const {
-  return fmt::format("random roughness{}{}: {} sinusoids, x = {} … {} m, tabulated ({:.3g} mm grid) in chunks of {} m "
-                     "along the moving window{}",
-                     label_.empty() ? "" : " ", label_, raw_.size(), start_, end_, direct_.grid_spacing() * 1e3,
-                     chunk_, filter_ > 0 ? fmt::format(", contact filter over {:.6g} m", filter_) : std::string());
+  return fmt::format(
+      "random roughness{}{}: {} sinusoids, x = {} … {} m, tabulated ({:.3g} mm grid) in chunks of {} m "
+      "along the moving window{}",
+      label_.empty() ? "" : " ", label_, raw_.size(), start_, end_, direct_.grid_spacing() * 1e3, chunk_,
+      filter_ > 0 ? fmt::format(", contact filter over {:.6g} m", filter_) : std::string());
 }
 
 std::size_t cover_sliding_roughness(const CoupledModel& model, double a, double b) {

@@ -81,7 +81,7 @@ class SlidingRoughness final : public Irregularity {
   std::vector<RoughnessComponent> raw_;
   double start_, end_, filter_, chunk_;
   std::string label_;
-  Roughness direct_;  // no table: sums directly
+  Roughness direct_;        // no table: sums directly
   mutable long first_ = 0;  // index of chunks_.front()
   mutable std::deque<Roughness> chunks_;
 };

@@ -331,8 +331,7 @@ double quadratic_backward_error(const SpMat& M, const SpMat& C, const SpMat& K, 
 
 ComplexModes complex_modes(const SpMat& M, const SpMat& C, const SpMat& K, const ComplexModeOptions& o) {
   check_matrices(M, C, K);
-  if (!(o.f_min >= 0) || !std::isfinite(o.f_min))
-    throw InputError("complex modes: f_min must be >= 0 and finite");
+  if (!(o.f_min >= 0) || !std::isfinite(o.f_min)) throw InputError("complex modes: f_min must be >= 0 and finite");
   if (!(o.f_max > o.f_min) || !std::isfinite(o.f_max))
     throw InputError("complex modes: f_max must be finite and > f_min");
   const double D = std::isnan(o.decay_max) ? 2000.0 : o.decay_max;
@@ -362,9 +361,10 @@ ComplexModes complex_modes(const SpMat& M, const SpMat& C, const SpMat& K, const
   auto run_shift = [&](cd sigma, int nev) {
     if (N <= 8 || nev >= N / 2) {
       // Tiny system or a request for most of the spectrum: take the dense solution.
-      throw NumericalError(fmt::format("complex modes: {} eigenvalues wanted near {:.6g}{:+.6g}i 1/s for a state "
-                                       "of size {}: use dense_complex_modes for so small a system",
-                                       nev, sigma.real(), sigma.imag(), N));
+      throw NumericalError(
+          fmt::format("complex modes: {} eigenvalues wanted near {:.6g}{:+.6g}i 1/s for a state "
+                      "of size {}: use dense_complex_modes for so small a system",
+                      nev, sigma.real(), sigma.imag(), N));
     }
     const int m = std::min(N - 1, std::max(2 * nev + 20, nev + 40));
     const double rho = std::max(std::abs(sigma), 1.0);
@@ -389,9 +389,10 @@ ComplexModes complex_modes(const SpMat& M, const SpMat& C, const SpMat& K, const
   // radius `need` wanted; the count grows like the disc's area.
   auto grow = [&](int nev, cd sigma, double r, double need) {
     if (nev >= nev_cap)
-      throw NumericalError(fmt::format("complex modes: no coverage around {:.6g}{:+.6g}i 1/s even with {} "
-                                       "eigenvalues per shift (decay_max {} 1/s too deep?)",
-                                       sigma.real(), sigma.imag(), nev, D));
+      throw NumericalError(
+          fmt::format("complex modes: no coverage around {:.6g}{:+.6g}i 1/s even with {} "
+                      "eigenvalues per shift (decay_max {} 1/s too deep?)",
+                      sigma.real(), sigma.imag(), nev, D));
     const double area = r > 0 ? std::min(need * need / (r * r), 16.0) : 4.0;
     return std::min({std::max(2 * nev, static_cast<int>(std::ceil(1.2 * last_count * area))), 3 * nev, nev_cap});
   };
@@ -463,15 +464,17 @@ ComplexModes complex_modes(const SpMat& M, const SpMat& C, const SpMat& K, const
       if (!(l.imag() >= wa && l.imag() <= wb && -l.real() <= D)) continue;
     }
     if (!(f.eta <= o.max_backward_error))
-      throw NumericalError(fmt::format("complex modes: the eigenpair at lambda = {:.8g}{:+.8g}i 1/s has the "
-                                       "backward error {:.3g} (limit {:.3g})",
-                                       l.real(), l.imag(), f.eta, o.max_backward_error));
+      throw NumericalError(
+          fmt::format("complex modes: the eigenpair at lambda = {:.8g}{:+.8g}i 1/s has the "
+                      "backward error {:.3g} (limit {:.3g})",
+                      l.real(), l.imag(), f.eta, o.max_backward_error));
     mode.lambda = l;
     mode.shape = f.phi;
     if (!normalise(p, l, mode.shape))
-      throw NumericalError(fmt::format("complex modes: phi^T (2 lambda M + C) phi = 0 at lambda = {:.8g}{:+.8g}i "
-                                       "1/s (defective eigenvalue)",
-                                       l.real(), l.imag()));
+      throw NumericalError(
+          fmt::format("complex modes: phi^T (2 lambda M + C) phi = 0 at lambda = {:.8g}{:+.8g}i "
+                      "1/s (defective eigenvalue)",
+                      l.real(), l.imag()));
     mode.backward_error = f.eta;
     out.max_backward_error = std::max(out.max_backward_error, f.eta);
     (l.imag() == 0 ? out.real : out.pairs).push_back(std::move(mode));
@@ -523,8 +526,7 @@ ComplexModes dense_complex_modes(const SpMat& Ms, const SpMat& Cs, const SpMat& 
     }
     mode.lambda = l;
     mode.backward_error = p.backward_error(l, mode.shape);
-    if (!normalise(p, l, mode.shape))
-      throw NumericalError("complex modes: defective eigenvalue in the dense solution");
+    if (!normalise(p, l, mode.shape)) throw NumericalError("complex modes: defective eigenvalue in the dense solution");
     out.max_backward_error = std::max(out.max_backward_error, mode.backward_error);
     (l.imag() == 0 ? out.real : out.pairs).push_back(std::move(mode));
   }

@@ -31,8 +31,8 @@
 ///     (s² M + s C + K)⁻¹ = Σ φ φᵀ / (s − λ)
 /// (provided every massless DOF is connected to a dashpot, so that the
 /// right-hand side has no polynomial part). Sign: the first entry (lowest DOF
-/// index) with at least half the largest magnitude has a positive real part. A real mode with φᵀ(2λM + C)φ < 0 (for real φ)
-/// has a purely imaginary normalised shape.
+/// index) with at least half the largest magnitude has a positive real part. A real mode with φᵀ(2λM + C)φ < 0 (for
+/// real φ) has a purely imaginary normalised shape.
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
@@ -54,10 +54,10 @@ struct ComplexModeOptions {
   /// decay_max (the region is then one rectangle). Real modes are searched in
   /// [2π f_min, real_max].
   double real_max = std::numeric_limits<double>::quiet_NaN();
-  int nev = 40;                  ///< eigenvalues converged per shift (first try; grows where needed), ≥ 4
-  double tolerance = 1e-12;      ///< Ritz residual ‖T y − θ y‖ ≤ tolerance |θ| ‖y‖
+  int nev = 40;                       ///< eigenvalues converged per shift (first try; grows where needed), ≥ 4
+  double tolerance = 1e-12;           ///< Ritz residual ‖T y − θ y‖ ≤ tolerance |θ| ‖y‖
   double max_backward_error = 1e-10;  ///< a mode is accepted only below this backward error
-  int max_restarts = 200;        ///< Krylov–Schur restarts per shift
+  int max_restarts = 200;             ///< Krylov–Schur restarts per shift
 };
 
 /// One complex mode: for a pair it stands for (λ, φ) and its conjugate (λ̄, φ̄).
@@ -75,9 +75,9 @@ struct ComplexMode {
 struct ComplexModes {
   std::vector<ComplexMode> pairs;  ///< sorted by Im λ
   std::vector<ComplexMode> real;   ///< over-damped real modes, sorted by |λ|
-  double decay_max = 0;  ///< region actually used [1/s]
-  double real_max = 0;   ///< [1/s]
-  int shifts = 0;        ///< Krylov runs (one sparse complex LU each)
+  double decay_max = 0;            ///< region actually used [1/s]
+  double real_max = 0;             ///< [1/s]
+  int shifts = 0;                  ///< Krylov runs (one sparse complex LU each)
   int operator_applications = 0;
   /// Eigenvalues met (converged) with Im λ in the band but −Re λ > decay_max:
   /// if > 0, pairs deeper than the region exist; raise decay_max to get them.

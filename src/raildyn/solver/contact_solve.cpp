@@ -6,8 +6,8 @@
 
 namespace raildyn {
 
-ContactSolveResult solve_contact(const Eigen::MatrixXd& A, const Eigen::VectorXd& dhat,
-                                 const Eigen::VectorXd& hertz, Eigen::VectorXd& delta, int max_iterations) {
+ContactSolveResult solve_contact(const Eigen::MatrixXd& A, const Eigen::VectorXd& dhat, const Eigen::VectorXd& hertz,
+                                 Eigen::VectorXd& delta, int max_iterations) {
   const int n = static_cast<int>(dhat.size());
   ContactSolveResult result;
   if (n == 0) {

@@ -42,11 +42,11 @@ struct CoupledModel {
 /// Displacement, velocity and acceleration of track and vehicle, and the
 /// contact state, at one time.
 struct CoupledState {
-  double time = 0;                       ///< [s]
+  double time = 0;  ///< [s]
   Eigen::VectorXd track_u, track_v, track_a;
   Eigen::VectorXd vehicle_u, vehicle_v, vehicle_a;
-  Eigen::VectorXd force;                 ///< P_j [N]
-  Eigen::VectorXd compression;           ///< δ_j [m] (negative: separated)
+  Eigen::VectorXd force;        ///< P_j [N]
+  Eigen::VectorXd compression;  ///< δ_j [m] (negative: separated)
 };
 
 }  // namespace raildyn

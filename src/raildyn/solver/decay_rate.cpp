@@ -7,9 +7,9 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "raildyn/core/error.hpp"
 #include "raildyn/core/parallel.hpp"
 #include "raildyn/solver/frequency_response.hpp"
-#include "raildyn/core/error.hpp"
 
 namespace raildyn {
 
@@ -20,8 +20,7 @@ void check_distances(const std::vector<double>& d, const char* who) {
   for (std::size_t n = 0; n < d.size(); ++n) {
     if (!std::isfinite(d[n])) throw InputError(fmt::format("{}: distance {} is not finite", who, n));
     if (n > 0 && !(d[n] > d[n - 1]))
-      throw InputError(fmt::format("{}: distances must increase strictly ({} m after {} m)", who, d[n],
-                                              d[n - 1]));
+      throw InputError(fmt::format("{}: distances must increase strictly ({} m after {} m)", who, d[n], d[n - 1]));
   }
 }
 
@@ -61,8 +60,8 @@ std::vector<double> all_frequencies(const std::vector<FrequencyBand>& bands, int
 std::vector<double> en15461_distances(double spacing) {
   if (!(spacing > 0 && std::isfinite(spacing)))
     throw InputError(fmt::format("en15461_distances: spacing = {} must be > 0", spacing));
-  static const double k[] = {0,  0.25, 0.5, 0.75, 1,  1.25, 1.5, 1.75, 2,  3,  4,  5, 6,
-                             8,  10,   12,  16,   20, 24,   30,  36,   42, 48, 54, 66};
+  static const double k[] = {0, 0.25, 0.5, 0.75, 1,  1.25, 1.5, 1.75, 2,  3,  4,  5, 6,
+                             8, 10,   12,  16,   20, 24,   30,  36,   42, 48, 54, 66};
   std::vector<double> d;
   for (double v : k) d.push_back(v * spacing);
   return d;
@@ -80,11 +79,9 @@ std::vector<double> decay_weights(const std::vector<double>& d) {
 
 double decay_rate_from_squares(const std::vector<double>& d, const std::vector<double>& a2) {
   if (a2.size() != d.size())
-    throw InputError(
-        fmt::format("decay_rate_from_squares: {} squares for {} distances", a2.size(), d.size()));
+    throw InputError(fmt::format("decay_rate_from_squares: {} squares for {} distances", a2.size(), d.size()));
   const std::vector<double> w = decay_weights(d);
-  if (!(a2[0] > 0 && std::isfinite(a2[0])))
-    throw InputError("decay_rate_from_squares: |A(x_0)|^2 must be > 0");
+  if (!(a2[0] > 0 && std::isfinite(a2[0]))) throw InputError("decay_rate_from_squares: |A(x_0)|^2 must be > 0");
   double sum = 0;
   for (std::size_t n = 0; n < d.size(); ++n) sum += a2[n] / a2[0] * w[n];
   return 10 * std::log10(std::numbers::e) / sum;  // 10 log10(e) = 4.343 [dB]; Σ ≈ 1/(2β) for one wave

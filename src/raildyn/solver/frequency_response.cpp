@@ -26,7 +26,7 @@ struct DynamicStiffness {
   std::vector<double> k, c, m;
 
   explicit DynamicStiffness(const Track& track) {
-    const Eigen::SparseMatrix<double> &K = track.stiffness(), &C = track.damping(), &M = track.mass();
+    const Eigen::SparseMatrix<double>&K = track.stiffness(), &C = track.damping(), &M = track.mass();
     Eigen::SparseMatrix<double> pattern = K + C + M;  // union pattern (no pruning)
     pattern.makeCompressed();
     d = pattern.cast<Complex>();
@@ -126,8 +126,7 @@ std::vector<double> frequencies(const FrequencyGrid& g) {
   if (!(std::isfinite(g.f_min) && std::isfinite(g.f_max) && g.f_min >= 0 && g.f_max > g.f_min))
     throw InputError(
         fmt::format("frequency grid: need 0 <= f_min < f_max, got f_min = {} Hz, f_max = {} Hz", g.f_min, g.f_max));
-  if (g.logarithmic && !(g.f_min > 0))
-    throw InputError("frequency grid: a logarithmic grid needs f_min > 0");
+  if (g.logarithmic && !(g.f_min > 0)) throw InputError("frequency grid: a logarithmic grid needs f_min > 0");
   std::vector<double> f(static_cast<std::size_t>(g.count));
   const double last = g.count - 1;
   for (int i = 0; i < g.count; ++i)

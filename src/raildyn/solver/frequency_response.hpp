@@ -51,8 +51,8 @@ enum class FrfQuantity { receptance, mobility, accelerance };
 template <>
 struct EnumNames<FrfQuantity> {
   static constexpr std::array<NamedValue<FrfQuantity>, 3> table{{{FrfQuantity::receptance, "receptance"},
-                                                                  {FrfQuantity::mobility, "mobility"},
-                                                                  {FrfQuantity::accelerance, "accelerance"}}};
+                                                                 {FrfQuantity::mobility, "mobility"},
+                                                                 {FrfQuantity::accelerance, "accelerance"}}};
 };
 
 /// Frequencies f_min … f_max [Hz], `count` ≥ 2 of them, both ends included:
@@ -84,23 +84,23 @@ struct FrfPair {
 /// The EN 15461 track decay rate written by `raildyn receptance`
 /// (solver/decay_rate.hpp, docs/input.md §8.2).
 struct DecaySpec {
-  bool enabled = false;             ///< decay_rate = true
-  bool infinite = false;            ///< decay_track = "infinite": the periodic track continuing [track]
-  bool roving = false;              ///< decay_track = "roving": simulated roving-hammer test on the finite track
-  double hammer_time_step = 0;      ///< [s] Δt of the roving hammer tests
-  double hammer_duration = 0.2;     ///< [s] record length of each hit
-  std::vector<double> distances;    ///< [m] from the excitation point, increasing, first 0
-  double x_excitation = 0;          ///< [m] the mid-span loaded on the finite track
-  std::string at;                   ///< "midspan K" of x_excitation
-  double f_min = 100, f_max = 0;    ///< [Hz] range of the bands' nominal frequencies
-  int per_band = 10;                ///< frequencies per band
+  bool enabled = false;           ///< decay_rate = true
+  bool infinite = false;          ///< decay_track = "infinite": the periodic track continuing [track]
+  bool roving = false;            ///< decay_track = "roving": simulated roving-hammer test on the finite track
+  double hammer_time_step = 0;    ///< [s] Δt of the roving hammer tests
+  double hammer_duration = 0.2;   ///< [s] record length of each hit
+  std::vector<double> distances;  ///< [m] from the excitation point, increasing, first 0
+  double x_excitation = 0;        ///< [m] the mid-span loaded on the finite track
+  std::string at;                 ///< "midspan K" of x_excitation
+  double f_min = 100, f_max = 0;  ///< [Hz] range of the bands' nominal frequencies
+  int per_band = 10;              ///< frequencies per band
 };
 
 struct ReceptanceSpec {
   std::vector<FrfQuantity> quantities{FrfQuantity::receptance};
   FrequencyGrid grid;
   std::vector<FrfPoint> points;
-  std::vector<FrfPair> pairs;   ///< in output order
+  std::vector<FrfPair> pairs;       ///< in output order
   double peak_prominence_dB = 1.0;  ///< resonances/antiresonances reported if at least this prominent [dB]
   DecaySpec decay;
   /// support_stiffness = true: also write the dynamic stiffness of the pad,

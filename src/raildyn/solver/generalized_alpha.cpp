@@ -52,10 +52,11 @@ GeneralizedAlphaSolver::GeneralizedAlphaSolver(const CoupledModel& model, const 
   if (!(p.alpha_m <= p.alpha_f + tol && p.alpha_f <= 0.5 + tol) ||
       !(std::abs(p.gamma - (0.5 - p.alpha_m + p.alpha_f)) <= tol) ||
       !(p.beta >= 0.25 + 0.5 * (p.alpha_f - p.alpha_m) - tol))
-    throw InputError(fmt::format("generalized-alpha: alpha_m = {}, alpha_f = {}, beta = {}, gamma = {} are not "
-                                 "unconditionally stable and second order (need alpha_m <= alpha_f <= 1/2, "
-                                 "gamma = 1/2 - alpha_m + alpha_f, beta >= 1/4 + (alpha_f - alpha_m)/2)",
-                                 p.alpha_m, p.alpha_f, p.beta, p.gamma));
+    throw InputError(
+        fmt::format("generalized-alpha: alpha_m = {}, alpha_f = {}, beta = {}, gamma = {} are not "
+                    "unconditionally stable and second order (need alpha_m <= alpha_f <= 1/2, "
+                    "gamma = 1/2 - alpha_m + alpha_f, beta >= 1/4 + (alpha_f - alpha_m)/2)",
+                    p.alpha_m, p.alpha_f, p.beta, p.gamma));
   nc_ = NewmarkConstants(set_.time_step, p.beta, p.gamma);
   cm_ = (1 - p.alpha_m) / (1 - p.alpha_f);
   r_ = p.alpha_f / (1 - p.alpha_f);
@@ -65,8 +66,9 @@ GeneralizedAlphaSolver::GeneralizedAlphaSolver(const CoupledModel& model, const 
   const Eigen::SparseMatrix<double> kt = t.stiffness() + nc_.a1 * t.damping() + (cm_ * nc_.a0) * t.mass();
   kt_.compute(kt);
   if (!kt_.info())
-    throw NumericalError("generalized-alpha: the track effective stiffness K + a1 C + a0 (1 - alpha_m)/(1 - alpha_f) "
-                         "M is not positive definite or numerically singular");
+    throw NumericalError(
+        "generalized-alpha: the track effective stiffness K + a1 C + a0 (1 - alpha_m)/(1 - alpha_f) "
+        "M is not positive definite or numerically singular");
   const Vehicle& v = m_.vehicle;
   const int nw = m_.wheels();
   kv_.compute(v.stiffness + nc_.a1 * v.damping + (cm_ * nc_.a0) * v.mass);

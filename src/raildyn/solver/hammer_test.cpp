@@ -83,8 +83,8 @@ HammerTestResult simulated_hammer_test(const Track& track, double x_force, std::
   }
   for (std::size_t h = 0; h < hits.size(); ++h) {
     require(!hits[h].empty() && hits[h].size() <= samples,
-            "force history " + std::to_string(h) + " must have 1 ... duration/time_step + 1 = " +
-                std::to_string(samples) + " samples");
+            "force history " + std::to_string(h) +
+                " must have 1 ... duration/time_step + 1 = " + std::to_string(samples) + " samples");
     for (double v : hits[h]) require(std::isfinite(v), "force history " + std::to_string(h) + " is not finite");
     hits[h].resize(samples, 0.0);
   }
@@ -104,8 +104,8 @@ HammerTestResult simulated_hammer_test(const Track& track, double x_force, std::
 
   // Newmark, β = 1/4, γ = 1/2 (docs/theory.md §6).
   const double beta = 0.25, gamma = 0.5;
-  const double a0 = 1 / (beta * dt * dt), a1 = gamma / (beta * dt), a2 = 1 / (beta * dt),
-               a3 = 1 / (2 * beta) - 1, a4 = gamma / beta - 1, a5 = dt * (gamma / beta - 2) / 2;
+  const double a0 = 1 / (beta * dt * dt), a1 = gamma / (beta * dt), a2 = 1 / (beta * dt), a3 = 1 / (2 * beta) - 1,
+               a4 = gamma / beta - 1, a5 = dt * (gamma / beta - 2) / 2;
   const auto& M = track.mass();
   const auto& C = track.damping();
   const auto& K = track.stiffness();

@@ -17,15 +17,15 @@
 namespace raildyn {
 
 struct HammerOptions {
-  double time_step = 1e-5;        ///< Δt [s], > 0 (sampling interval of the records)
-  double duration = 0.2;          ///< record length T [s] ≥ Δt: long enough for the response to decay
+  double time_step = 1e-5;  ///< Δt [s], > 0 (sampling interval of the records)
+  double duration = 0.2;    ///< record length T [s] ≥ Δt: long enough for the response to decay
   /// Default pulse (used when `force_histories` is empty): one half-sine hit
   ///     F(t) = F0 sin(π t / T_p) for 0 ≤ t ≤ T_p, 0 afterwards,
   /// whose spectrum |F(f)| = (2 F0 T_p/π) |cos(π f T_p)| / |1 − (2 f T_p)²| is
   /// flat (within 10 %) up to f ≈ 0.33/T_p, falls to 10 % of F(0) at ≈ 1.30/T_p
   /// and has its first zero at 1.5/T_p.
-  double pulse_duration = 2e-4;   ///< T_p [s], > 0
-  double peak_force = 1e3;        ///< F0 [N], ≠ 0
+  double pulse_duration = 2e-4;  ///< T_p [s], > 0
+  double peak_force = 1e3;       ///< F0 [N], ≠ 0
   /// User-given hits: force samples F(t_n), t_n = n Δt, n = 0, 1, … [N], each
   /// of at most duration/Δt + 1 samples (zero afterwards). Several hits are
   /// averaged with the H1 estimator H = Σ conj(F_i) U_i / Σ |F_i|².
@@ -39,9 +39,9 @@ struct HammerOptions {
 };
 
 struct HammerTestResult {
-  double time_step = 0;                  ///< Δt [s]
-  std::size_t fft_length = 0;            ///< N_fft (record zero-padded to a 2^a 3^b 5^c size)
-  std::vector<double> frequency;         ///< f_k = k/(N_fft Δt), k = 0 … N_fft/2 [Hz]
+  double time_step = 0;           ///< Δt [s]
+  std::size_t fft_length = 0;     ///< N_fft (record zero-padded to a 2^a 3^b 5^c size)
+  std::vector<double> frequency;  ///< f_k = k/(N_fft Δt), k = 0 … N_fft/2 [Hz]
   /// frf[s][k]: receptance U_s(f_k)/F(f_k) at sensor s [m/N] (H1 average over hits).
   std::vector<std::vector<std::complex<double>>> frf;
   /// Force spectrum of the (first) hit, F(f_k) = Δt Σ_n F_n w_n e^{−2πi f_k t_n} [N s].

@@ -67,8 +67,7 @@ void check_settings(const ModalSettings& set) {
   if (!(set.cutoff >= 0) || !std::isfinite(set.cutoff))
     throw InputError("modal solver: cutoff must be >= 0 and finite");
   if (set.count < 0) throw InputError("modal solver: count must be >= 0");
-  if (set.cutoff == 0 && set.count == 0)
-    throw InputError("modal solver: give a cut-off frequency or a mode count");
+  if (set.cutoff == 0 && set.count == 0) throw InputError("modal solver: give a cut-off frequency or a mode count");
 }
 
 }  // namespace
@@ -113,9 +112,8 @@ void ModalSolver::init(const ComplexModes& cm) {
   std::stable_partition(all.begin(), all.end(), [](const ComplexMode& m) { return !m.overdamped(); });
   modes_ = std::move(all);
   nm_ = static_cast<int>(modes_.size());
-  pairs_ = static_cast<int>(std::count_if(modes_.begin(), modes_.end(), [](const ComplexMode& m) {
-    return !m.overdamped();
-  }));
+  pairs_ = static_cast<int>(
+      std::count_if(modes_.begin(), modes_.end(), [](const ComplexMode& m) { return !m.overdamped(); }));
   if (nm_ == 0) throw NumericalError(fmt::format("modal solver: no track mode below {} Hz", set_.cutoff));
 
   const int n = t.dofs();
@@ -205,10 +203,9 @@ void ModalSolver::enter_element(int j) {
 void ModalSolver::start(const CoupledState& initial) {
   const int nw = m_.wheels();
   const Track& t = m_.track;
-  if (initial.track_u.size() != t.dofs() || initial.track_v.size() != t.dofs() ||
-      initial.track_a.size() != t.dofs() || initial.vehicle_u.size() != m_.vehicle.dofs() ||
-      initial.vehicle_v.size() != m_.vehicle.dofs() || initial.vehicle_a.size() != m_.vehicle.dofs() ||
-      initial.force.size() != nw || initial.compression.size() != nw)
+  if (initial.track_u.size() != t.dofs() || initial.track_v.size() != t.dofs() || initial.track_a.size() != t.dofs() ||
+      initial.vehicle_u.size() != m_.vehicle.dofs() || initial.vehicle_v.size() != m_.vehicle.dofs() ||
+      initial.vehicle_a.size() != m_.vehicle.dofs() || initial.force.size() != nw || initial.compression.size() != nw)
     throw std::logic_error("ModalSolver::start: the initial state does not match the model's sizes");
   started_ = true;
   s_ = initial;
@@ -350,8 +347,7 @@ void ModalSolver::step() {
   delta_ = s_.compression;
   const ContactSolveResult cr = solve_contact(compliance_, dhat_, hertz_, delta_, set_.time.contact_iterations);
   iterations_ = cr.iterations;
-  if (!cr.converged)
-    throw NumericalError(fmt::format("contact Newton iteration did not converge at t = {} s", t1));
+  if (!cr.converged) throw NumericalError(fmt::format("contact Newton iteration did not converge at t = {} s", t1));
   s_.force.resize(nw);
   for (int j = 0; j < nw; ++j) s_.force[j] = hertz_force(hertz_[j], delta_[j]).force;
   const Eigen::VectorXd& P = s_.force;

@@ -97,19 +97,20 @@ class ModalSolver final : public TimeIntegrator {
   ModalSettings set_;
   std::vector<ComplexMode> modes_;
   int pairs_ = 0;
-  int nm_ = 0;                              // modes kept
-  Eigen::MatrixXcd phi_;                    // n × nm, mode shapes (columns)
+  int nm_ = 0;                                              // modes kept
+  Eigen::MatrixXcd phi_;                                    // n × nm, mode shapes (columns)
   Eigen::VectorXcd lambda_, inv_lambda_, e_, c0_, c1_, g_;  // per mode; g = c1 + 1/λ (or c1)
-  Eigen::VectorXd weight_;                  // 2 for a pair (plus its conjugate), 1 for a real mode
-  Eigen::VectorXcd wc_, wg_;                // weight as complex; weight ∘ g
+  Eigen::VectorXd weight_;                                  // 2 for a pair (plus its conjugate), 1 for a real mode
+  Eigen::VectorXcd wc_, wg_;                                // weight as complex; weight ∘ g
   Eigen::VectorXcd eta_, hat_, p0_, p1_;
-  Eigen::VectorXcd xu_, xv_, xa_, xr_;      // work vectors of fill_track
+  Eigen::VectorXcd xu_, xv_, xa_, xr_;  // work vectors of fill_track
   Eigen::VectorXd ou_, ov_, oa_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> kstat_;  // K (residual correction; used at element changes only)
   std::vector<Eigen::Matrix<double, Eigen::Dynamic, 4>> zs_;  // per wheel: K⁻¹ of its element's unit loads
-  std::vector<Eigen::Matrix<std::complex<double>, Eigen::Dynamic, 4>> phie_;  // per wheel: φ at the element DOFs (nm × 4)
+  std::vector<Eigen::Matrix<std::complex<double>, Eigen::Dynamic, 4>>
+      phie_;  // per wheel: φ at the element DOFs (nm × 4)
   std::vector<int> element_;
-  Eigen::MatrixXcd n_;                      // nm × nw, n_jk = N_jᵀ φ_k at t₁
+  Eigen::MatrixXcd n_;  // nm × nw, n_jk = N_jᵀ φ_k at t₁
   // Vehicle (Newmark, as NewmarkSolver).
   NewmarkConstants nc_;
   Eigen::LDLT<Eigen::MatrixXd> kv_;
@@ -120,8 +121,8 @@ class ModalSolver final : public TimeIntegrator {
   // Output DOFs of the track state.
   std::vector<int> out_;
   bool all_dofs_ = true;
-  Eigen::MatrixXcd phi_out_;                // |out| × nm (rows of phi_ for the output DOFs), only if !all_dofs_
-  Eigen::VectorXd res_prev_, res_now_;      // residual displacement at the output DOFs (previous, current)
+  Eigen::MatrixXcd phi_out_;            // |out| × nm (rows of phi_ for the output DOFs), only if !all_dofs_
+  Eigen::VectorXd res_prev_, res_now_;  // residual displacement at the output DOFs (previous, current)
   std::vector<RailInterpolation> at_;
   CoupledState s_;
   int iterations_ = 0;

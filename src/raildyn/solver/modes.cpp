@@ -2,9 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/SparseCholesky>
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/SymGEigsShiftSolver.h>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -103,9 +103,10 @@ Condensed condense(const SpMat& M, const SpMat& K) {
   std::vector<int> slot(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     if (!zero_row[static_cast<std::size_t>(i)] && !(diagonal[static_cast<std::size_t>(i)] > 0))
-      throw InputError(fmt::format("modes: M is not positive semi-definite (M({0}, {0}) = {1} with a "
-                                              "non-zero row)",
-                                              i, diagonal[static_cast<std::size_t>(i)]));
+      throw InputError(
+          fmt::format("modes: M is not positive semi-definite (M({0}, {0}) = {1} with a "
+                      "non-zero row)",
+                      i, diagonal[static_cast<std::size_t>(i)]));
     auto& list = zero_row[static_cast<std::size_t>(i)] ? c.massless : c.kept;
     slot[static_cast<std::size_t>(i)] = static_cast<int>(list.size());
     list.push_back(i);
@@ -135,8 +136,9 @@ Condensed condense(const SpMat& M, const SpMat& K) {
   c.M.setFromTriplets(mr.begin(), mr.end());
   Eigen::SimplicialLDLT<SpMat> kzz(Kzz);
   if (kzz.info() != Eigen::Success || !(kzz.vectorD().minCoeff() > 0))
-    throw NumericalError("modes: the stiffness of the massless DOFs is not positive definite (a massless node "
-                         "without a spring?)");
+    throw NumericalError(
+        "modes: the stiffness of the massless DOFs is not positive definite (a massless node "
+        "without a spring?)");
   c.X = kzz.solve(Kzr);
   c.X.prune(0.0);
   c.K = Krr - SpMat(Kzr.transpose()) * c.X;
@@ -302,8 +304,8 @@ Modes pencil_modes(const SpMat& M, const SpMat& K, const ModeOptions& o) {
     ++out.shifts;
     const int in_range = op.negative_pivots() - below_min;
     if (in_range != static_cast<int>(lam.size()))
-      throw NumericalError(fmt::format("modes: found {} modes up to {:.6g} Hz but the inertia count is {}",
-                                       lam.size(), std::sqrt(top) / two_pi, in_range));
+      throw NumericalError(fmt::format("modes: found {} modes up to {:.6g} Hz but the inertia count is {}", lam.size(),
+                                       std::sqrt(top) / two_pi, in_range));
   }
   return out;
 }

@@ -32,7 +32,7 @@ namespace raildyn {
 
 /// Which modes to compute.
 struct ModeOptions {
-  double f_min = 0;  ///< lowest frequency [Hz], ≥ 0
+  double f_min = 0;                                        ///< lowest frequency [Hz], ≥ 0
   double f_max = std::numeric_limits<double>::infinity();  ///< highest frequency [Hz], > f_min
   /// If > 0: only the `count` lowest modes with f ≥ f_min (and ≤ f_max).
   /// With f_max = inf, count must be > 0.
@@ -43,9 +43,9 @@ struct ModeOptions {
 /// Modes sorted by frequency; shapes are M-normalised columns (sign: the
 /// largest-magnitude entry positive).
 struct Modes {
-  Eigen::VectorXd omega;   ///< [rad/s]
-  Eigen::MatrixXd shapes;  ///< dofs × modes
-  int shifts = 0;          ///< shift-invert factorisations used
+  Eigen::VectorXd omega;                ///< [rad/s]
+  Eigen::MatrixXd shapes;               ///< dofs × modes
+  int shifts = 0;                       ///< shift-invert factorisations used
   Eigen::VectorXd frequencies() const;  ///< [Hz]
 };
 
@@ -83,7 +83,8 @@ ModeParticipation mode_participation(const Track& track, const Eigen::VectorXd& 
 
 /// One classic track resonance named among the computed modes.
 struct ClassicResonance {
-  std::string name;  ///< "ballast_on_subgrade", "full_track_on_ballast" or "sleeper_on_ballast", "rail_on_pads", "pinned_pinned"
+  std::string name;  ///< "ballast_on_subgrade", "full_track_on_ballast" or "sleeper_on_ballast", "rail_on_pads",
+                     ///< "pinned_pinned"
   int mode = -1;     ///< index into the modes (0-based)
   double f = 0;      ///< [Hz]
   std::string reason;
@@ -112,7 +113,6 @@ inline constexpr double kBallastShareNamed = 0.05;
 ///  - pinned_pinned: among the modes above rail_on_pads with rail energy share
 ///    ≥ 0.9, the one with the largest mid-span share (≥ 0.9: nodes above the
 ///    sleepers, bending wavelength twice the sleeper spacing).
-std::vector<ClassicResonance> classic_resonances(const Eigen::VectorXd& f_Hz,
-                                                 const std::vector<ModeParticipation>& p);
+std::vector<ClassicResonance> classic_resonances(const Eigen::VectorXd& f_Hz, const std::vector<ModeParticipation>& p);
 
 }  // namespace raildyn

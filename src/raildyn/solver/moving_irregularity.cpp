@@ -113,7 +113,8 @@ std::vector<Eigen::MatrixXcd> rail_receptance_matrices(const TrackSpec& track, R
   // Each frequency is solved on its own (PeriodicTrack::receptances refills
   // and refactorises the region per frequency), so chunks change nothing.
   parallel_chunks(f.size(), 8, threads, [&](std::size_t begin, std::size_t end) {
-    const std::vector<double> fc(f.begin() + static_cast<std::ptrdiff_t>(begin), f.begin() + static_cast<std::ptrdiff_t>(end));
+    const std::vector<double> fc(f.begin() + static_cast<std::ptrdiff_t>(begin),
+                                 f.begin() + static_cast<std::ptrdiff_t>(end));
     for (Eigen::Index k = 0; k < n; ++k) {
       const Eigen::MatrixXcd col = periodic.receptances(xr[static_cast<std::size_t>(k)], xr, fc);  // rows: f
       for (std::size_t i = 0; i < fc.size(); ++i)
@@ -129,8 +130,7 @@ Complex MovingIrregularityResult::own(std::size_t k, int j) const {
 }
 
 MovingIrregularityResult moving_irregularity(const TrackSpec& track, const MovingIrregularitySpec& spec,
-                                             const WheelReceptance& wheel, const std::vector<double>& f,
-                                             int threads) {
+                                             const WheelReceptance& wheel, const std::vector<double>& f, int threads) {
   const std::size_t n = spec.x.size();
   require(n >= 1, "moving irregularity: no wheels");
   require(spec.hertz_stiffness.size() == n,
@@ -140,7 +140,8 @@ MovingIrregularityResult moving_irregularity(const TrackSpec& track, const Movin
   for (double fi : f)
     require(std::isfinite(fi) && fi > 0, fmt::format("moving irregularity: frequency {} Hz must be > 0", fi));
   require(static_cast<bool>(wheel), "moving irregularity: no wheel receptance");
-  const Eigen::VectorXd kh = Eigen::Map<const Eigen::VectorXd>(spec.hertz_stiffness.data(), static_cast<Eigen::Index>(n));
+  const Eigen::VectorXd kh =
+      Eigen::Map<const Eigen::VectorXd>(spec.hertz_stiffness.data(), static_cast<Eigen::Index>(n));
 
   MovingIrregularityResult out;
   out.f = f;

@@ -98,12 +98,12 @@ struct MovingIrregularitySpec {
 
 /// Results per frequency (index k ↔ f[k]).
 struct MovingIrregularityResult {
-  std::vector<double> f;                  ///< [Hz]
-  std::vector<Eigen::MatrixXcd> rail;     ///< G_r [m/N]
-  std::vector<Eigen::MatrixXcd> wheel;    ///< G_w [m/N]
-  std::vector<Eigen::VectorXcd> force;    ///< ΔP_j / r_1 [N/m] (per unit roughness under wheel 1)
-  std::vector<Eigen::VectorXcd> single;   ///< ΔP_j / r_j of wheel j alone [N/m]
-  std::vector<double> delay;              ///< τ_j = (x_1 − x_j)/V [s], per wheel
+  std::vector<double> f;                 ///< [Hz]
+  std::vector<Eigen::MatrixXcd> rail;    ///< G_r [m/N]
+  std::vector<Eigen::MatrixXcd> wheel;   ///< G_w [m/N]
+  std::vector<Eigen::VectorXcd> force;   ///< ΔP_j / r_1 [N/m] (per unit roughness under wheel 1)
+  std::vector<Eigen::VectorXcd> single;  ///< ΔP_j / r_j of wheel j alone [N/m]
+  std::vector<double> delay;             ///< τ_j = (x_1 − x_j)/V [s], per wheel
   /// ΔP_j / r_j [N/m]: the coupled force per unit roughness under wheel j itself.
   std::complex<double> own(std::size_t k, int j) const;
 };

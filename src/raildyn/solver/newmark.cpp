@@ -22,22 +22,23 @@ NewmarkConstants::NewmarkConstants(double dt, double b, double g) {
   a5 = dt / 2.0 * (g / b - 2.0);
 }
 
-NewmarkSolver::NewmarkSolver(const CoupledModel& model, const TimeSettings& settings)
-    : m_(model), set_(settings) {
+NewmarkSolver::NewmarkSolver(const CoupledModel& model, const TimeSettings& settings) : m_(model), set_(settings) {
   const double dt = set_.time_step, b = set_.beta, g = set_.gamma;
   if (!(dt > 0)) throw InputError("Newmark: time step must be > 0");
   if (!(b > 0 && b <= 0.5)) throw InputError("Newmark: beta must be in (0, 0.5]");
   if (!(g >= 0.5 && g <= 1.0)) throw InputError("Newmark: gamma must be in [0.5, 1]");
   if (!(2 * b >= g))
-    throw InputError(fmt::format("Newmark: beta = {} with gamma = {} is only conditionally stable; use "
-                                 "2 beta >= gamma (unconditionally stable), e.g. beta = {}",
-                                 b, g, (g + 0.5) * (g + 0.5) / 4));
+    throw InputError(
+        fmt::format("Newmark: beta = {} with gamma = {} is only conditionally stable; use "
+                    "2 beta >= gamma (unconditionally stable), e.g. beta = {}",
+                    b, g, (g + 0.5) * (g + 0.5) / 4));
   nc_ = NewmarkConstants(set_);
 
   const Track& t = m_.track;
   const Eigen::SparseMatrix<double> kt = t.stiffness() + nc_.a1 * t.damping() + nc_.a0 * t.mass();
   kt_.compute(kt);
-  if (!kt_.info()) throw NumericalError(
+  if (!kt_.info())
+    throw NumericalError(
         "Newmark: the track effective stiffness K + a1 C + a0 M is not positive definite or numerically singular "
         "(check for non-physical or extremely disparate stiffness values)");
   mass_ = SymmetricBand(t.mass());
@@ -145,8 +146,7 @@ void NewmarkSolver::step() {
   delta_ = s_.compression;
   const ContactSolveResult cr = solve_contact(compliance_, dhat_, hertz_, delta_, set_.contact_iterations);
   iterations_ = cr.iterations;
-  if (!cr.converged)
-    throw NumericalError(fmt::format("contact Newton iteration did not converge at t = {} s", t1));
+  if (!cr.converged) throw NumericalError(fmt::format("contact Newton iteration did not converge at t = {} s", t1));
   s_.force.resize(nw);
   for (int j = 0; j < nw; ++j) s_.force[j] = hertz_force(hertz_[j], delta_[j]).force;
   const Eigen::VectorXd& P = s_.force;

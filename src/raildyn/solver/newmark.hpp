@@ -67,23 +67,23 @@ class NewmarkSolver final : public TimeIntegrator {
   NewmarkConstants nc_;
   // DOFs are numbered along x, so K̂ is banded: band LDLᵀ, no fill-in beyond the band.
   BandedCholesky kt_;
-  SymmetricBand mass_;        // the track mass matrix, same band
+  SymmetricBand mass_;  // the track mass matrix, same band
   // The track damping matrix as (row, column, value) triplets: it has entries
   // only at the supports, so a list beats a column loop over every DOF.
   std::vector<Eigen::Triplet<double>> damping_;
   // p = a0 u + a2 v + a3 a of the track at the current state: the mass part of
   // the history load, M p, and the new acceleration a₁ = a0 u₁ − p.
   Eigen::VectorXd p_;
-  Eigen::VectorXd uhat_;      // the track response to the history load, then u₁
+  Eigen::VectorXd uhat_;  // the track response to the history load, then u₁
   // The vehicle (a few DOFs) through precomputed matrices: q̂ = r + Hu u + Hv v + Ha a,
   // with r = K̂_v⁻¹ f and H· = K̂_v⁻¹ (M a· + C a·).
   Eigen::VectorXd rv_, qhat_, pv_;
   Eigen::MatrixXd hu_, hvel_, ha_;
-  Eigen::MatrixXd hv_;        // K̂_v⁻¹ B
-  Eigen::MatrixXd vv_;        // Bᵀ K̂_v⁻¹ B
-  Eigen::VectorXd delta_;     // compressions being solved for
+  Eigen::MatrixXd hv_;                                       // K̂_v⁻¹ B
+  Eigen::MatrixXd vv_;                                       // Bᵀ K̂_v⁻¹ B
+  Eigen::VectorXd delta_;                                    // compressions being solved for
   std::vector<Eigen::Matrix<double, Eigen::Dynamic, 4>> z_;  // per wheel: K̂⁻¹ of its element's unit loads
-  std::vector<int> element_;                           // per wheel: element of z_ (−1: none yet)
+  std::vector<int> element_;                                 // per wheel: element of z_ (−1: none yet)
   Eigen::MatrixXd compliance_;
   Eigen::VectorXd dhat_, hertz_;
   std::vector<RailInterpolation> at_;

@@ -94,8 +94,8 @@ std::vector<std::array<int, N>> pairings() {
 PeriodicCell periodic_cell(const TrackSpec& track) {
   const auto& s = track.supports;
   require(!s.empty(), "periodic cell: the track has no supports");
-  const double spacing = s.size() > 1 ? (s.back().position - s.front().position) / static_cast<double>(s.size() - 1)
-                                      : track.length;
+  const double spacing =
+      s.size() > 1 ? (s.back().position - s.front().position) / static_cast<double>(s.size() - 1) : track.length;
   for (std::size_t i = 1; i < s.size(); ++i) {
     const double expected = s.front().position + static_cast<double>(i) * spacing;
     require(std::abs(s[i].position - expected) <= 1e-9 * spacing,
@@ -193,8 +193,8 @@ Eigen::Matrix<Complex, N, N> condensed_stiffness(const Eigen::MatrixXd& K_, cons
                                                  const Eigen::MatrixXd& M_, int interior, double omega) {
   constexpr int m = N / 2;
   const int nd = static_cast<int>(K_.rows()), ni = interior;
-  const Eigen::MatrixXcd D = K_.cast<Complex>() + Complex(0, omega) * C_.cast<Complex>() -
-                             Complex(omega * omega, 0) * M_.cast<Complex>();
+  const Eigen::MatrixXcd D =
+      K_.cast<Complex>() + Complex(0, omega) * C_.cast<Complex>() - Complex(omega * omega, 0) * M_.cast<Complex>();
   std::array<int, N> b{};
   for (int r = 0; r < m; ++r) {
     b[r] = r;
@@ -324,9 +324,10 @@ FloquetWaves floquet_waves(const Eigen::Matrix<Complex, N, N>& B, double f, doub
     const Matm Vu = V.template topRows<m>(), Vf = V.template bottomRows<m>();
     const Matm Z = sign * s * unscale.asDiagonal() * (Vf * Vu.inverse()) * unscale.asDiagonal();
     if (!Z.allFinite())
-      throw NumericalError(fmt::format("periodic track at f = {} Hz: the Floquet waves cannot be split into the two "
-                                       "directions (band edge of an undamped cell?)",
-                                       f));
+      throw NumericalError(
+          fmt::format("periodic track at f = {} Hz: the Floquet waves cannot be split into the two "
+                      "directions (band edge of an undamped cell?)",
+                      f));
     return Z;
   };
   w.right_stiffness = stiffness(fwd, 1.0);  // f = Z_R u on the track to the right

@@ -83,7 +83,7 @@ struct FloquetWaves {
 /// [Np] (8.686 Re μ / L is the decay rate in dB/m); Im μ ∈ (−π, π] the phase per
 /// cell [rad]. mu[i][0] is the less attenuated wave at f[i].
 struct PropagationConstants {
-  std::vector<double> f;                                 ///< [Hz]
+  std::vector<double> f;  ///< [Hz]
   /// Per frequency, sorted by Re μ: two wave types, three with ballast shear
   /// (the third one mostly a wave of the coupled ballast masses).
   std::vector<std::vector<std::complex<double>>> mu;
@@ -140,9 +140,9 @@ class PeriodicTrack {
 
   PeriodicCell cell_;
   double cut_ = 0;
-  bool shear_ = false;                  // ballast shear: the ballast mass is a boundary DOF too
-  int interior_ = 0;                    // interior DOFs of the cell
-  Eigen::MatrixXd K_, C_, M_;           // cell, DOFs ordered [w_L θ_L (z_b) | interior | w_R θ_R (z_b next)]
+  bool shear_ = false;         // ballast shear: the ballast mass is a boundary DOF too
+  int interior_ = 0;           // interior DOFs of the cell
+  Eigen::MatrixXd K_, C_, M_;  // cell, DOFs ordered [w_L θ_L (z_b) | interior | w_R θ_R (z_b next)]
 };
 
 /// Receptance of the infinite track that continues the uniform finite track

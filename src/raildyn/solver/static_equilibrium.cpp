@@ -39,7 +39,7 @@ CoupledState static_equilibrium(const CoupledModel& m, double time) {
     r[j] = m.irregularity(j, time);
     C[j] = m.hertz_coefficient[j];
   }
-  const Eigen::MatrixXd G = kt.solve(N);      // track response to unit contact forces
+  const Eigen::MatrixXd G = kt.solve(N);  // track response to unit contact forces
   Eigen::MatrixXd H = N.transpose() * G;  // rail compliance at the contacts
   for (int i = 0; i < nw; ++i)
     for (int j = 0; j < nw; ++j) H(i, j) += track.bubble(at[i], at[j]);

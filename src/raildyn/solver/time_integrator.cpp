@@ -33,8 +33,8 @@ std::unique_ptr<TimeIntegrator> make_modal(const CoupledModel& m, const Integrat
 }
 
 std::unique_ptr<TimeIntegrator> make_generalized_alpha(const CoupledModel& m, const IntegratorSettings& s) {
-  return std::make_unique<GeneralizedAlphaSolver>(m, s.time, GeneralizedAlphaParameters::chung_hulbert(
-                                                                 s.scheme.spectral_radius));
+  return std::make_unique<GeneralizedAlphaSolver>(m, s.time,
+                                                  GeneralizedAlphaParameters::chung_hulbert(s.scheme.spectral_radius));
 }
 
 struct Entry {

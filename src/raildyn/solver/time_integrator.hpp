@@ -25,11 +25,11 @@ namespace raildyn {
 /// The time step and the settings shared by every scheme ([solver] of a case,
 /// docs/input.md §4.7).
 struct TimeSettings {
-  double time_step = 0;   ///< Δt [s], > 0
+  double time_step = 0;  ///< Δt [s], > 0
   /// Newmark β (scheme newmark; the vehicle of scheme modal), 0 < β ≤ 1/2,
   /// with 2β ≥ γ (unconditional stability). Not used by generalized_alpha.
   double beta = 0.25;
-  double gamma = 0.5;     ///< Newmark γ ∈ [1/2, 1] (γ > 1/2 adds numerical damping)
+  double gamma = 0.5;  ///< Newmark γ ∈ [1/2, 1] (γ > 1/2 adds numerical damping)
   /// Newton iterations allowed per contact solve (solve_contact); a step that
   /// needs more throws NumericalError. Library-level: the default converges in
   /// a few iterations on every valid case we know.

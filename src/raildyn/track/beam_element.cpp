@@ -15,13 +15,9 @@ BeamShape beam_shape(double xi, double l, double phi) {
   const double d = 1.0 / (1.0 + phi);
   const double x2 = xi * xi, x3 = x2 * xi;
   BeamShape n;
-  n.w << d * (2 * x3 - 3 * x2 - phi * xi + 1 + phi),
-      d * l * (x3 - (2 + phi / 2) * x2 + (1 + phi / 2) * xi),
-      d * (-2 * x3 + 3 * x2 + phi * xi),
-      d * l * (x3 - (1 - phi / 2) * x2 - (phi / 2) * xi);
-  n.theta << d * 6.0 / l * (x2 - xi),
-      d * (3 * x2 - (4 + phi) * xi + 1 + phi),
-      -d * 6.0 / l * (x2 - xi),
+  n.w << d * (2 * x3 - 3 * x2 - phi * xi + 1 + phi), d * l * (x3 - (2 + phi / 2) * x2 + (1 + phi / 2) * xi),
+      d * (-2 * x3 + 3 * x2 + phi * xi), d * l * (x3 - (1 - phi / 2) * x2 - (phi / 2) * xi);
+  n.theta << d * 6.0 / l * (x2 - xi), d * (3 * x2 - (4 + phi) * xi + 1 + phi), -d * 6.0 / l * (x2 - xi),
       d * (3 * x2 - (2 - phi) * xi);
   return n;
 }
@@ -30,13 +26,9 @@ BeamShape beam_shape_dx(double xi, double l, double phi) {
   const double d = 1.0 / (1.0 + phi);
   const double x2 = xi * xi;
   BeamShape n;  // d/dx = (1/l) d/dξ
-  n.w << d / l * (6 * x2 - 6 * xi - phi),
-      d * (3 * x2 - (4 + phi) * xi + 1 + phi / 2),
-      d / l * (-6 * x2 + 6 * xi + phi),
+  n.w << d / l * (6 * x2 - 6 * xi - phi), d * (3 * x2 - (4 + phi) * xi + 1 + phi / 2), d / l * (-6 * x2 + 6 * xi + phi),
       d * (3 * x2 - (2 - phi) * xi - phi / 2);
-  n.theta << d * 6.0 / (l * l) * (2 * xi - 1),
-      d / l * (6 * xi - (4 + phi)),
-      -d * 6.0 / (l * l) * (2 * xi - 1),
+  n.theta << d * 6.0 / (l * l) * (2 * xi - 1), d / l * (6 * xi - (4 + phi)), -d * 6.0 / (l * l) * (2 * xi - 1),
       d / l * (6 * xi - (2 - phi));
   return n;
 }
@@ -44,12 +36,10 @@ BeamShape beam_shape_dx(double xi, double l, double phi) {
 BeamElementMatrices beam_element_matrices(const RailSection& s, double l) {
   // 4-point Gauss–Legendre on [0, 1]: exact for polynomials of degree 7;
   // the integrands here are of degree ≤ 6.
-  static constexpr std::array<double, 4> kPoint = {
-      0.5 - 0.4305681557970263, 0.5 - 0.1699905217924281,
-      0.5 + 0.1699905217924281, 0.5 + 0.4305681557970263};
-  static constexpr std::array<double, 4> kWeight = {
-      0.1739274225337269, 0.3260725774662731, 0.3260725774662731,
-      0.1739274225337269};
+  static constexpr std::array<double, 4> kPoint = {0.5 - 0.4305681557970263, 0.5 - 0.1699905217924281,
+                                                   0.5 + 0.1699905217924281, 0.5 + 0.4305681557970263};
+  static constexpr std::array<double, 4> kWeight = {0.1739274225337269, 0.3260725774662731, 0.3260725774662731,
+                                                    0.1739274225337269};
   const double phi = shear_parameter(s, l);
   BeamElementMatrices e;
   e.stiffness.setZero();
@@ -63,8 +53,7 @@ BeamElementMatrices beam_element_matrices(const RailSection& s, double l) {
       const Eigen::Vector4d gamma = dn.w - n.theta;  // shear strain w' − θ
       e.stiffness += wq * s.shear_stiffness * gamma * gamma.transpose();
     }
-    e.mass += wq * (s.mass_per_length * n.w * n.w.transpose() +
-                    s.rotary_inertia * n.theta * n.theta.transpose());
+    e.mass += wq * (s.mass_per_length * n.w * n.w.transpose() + s.rotary_inertia * n.theta * n.theta.transpose());
   }
   return e;
 }

@@ -22,10 +22,10 @@ namespace raildyn {
 
 /// Section properties of the rail (per rail, SI).
 struct RailSection {
-  double bending_stiffness = 0;   ///< EI [N m^2]
-  double mass_per_length = 0;     ///< m = ρA [kg/m]
-  double shear_stiffness = 0;     ///< κGA [N]; 0 means rigid in shear (Euler–Bernoulli)
-  double rotary_inertia = 0;      ///< ρI [kg m]; 0 means no rotary inertia
+  double bending_stiffness = 0;  ///< EI [N m^2]
+  double mass_per_length = 0;    ///< m = ρA [kg/m]
+  double shear_stiffness = 0;    ///< κGA [N]; 0 means rigid in shear (Euler–Bernoulli)
+  double rotary_inertia = 0;     ///< ρI [kg m]; 0 means no rotary inertia
 };
 
 /// Values of the element's displacement and rotation shape functions at a point.

@@ -38,8 +38,8 @@ MeshResolution mesh_resolution(const TrackSpec& track, double f_max) {
   // Smallest elements_per_bay that gives `need` elements per wavelength at f_max.
   auto epb_for = [&](double need) {
     // start a little below the estimate ℓ ∝ 1/elements_per_bay
-    int epb = std::clamp(static_cast<int>(0.8 * track.elements_per_bay * need / r.per_wave), track.elements_per_bay,
-                         1000);
+    int epb =
+        std::clamp(static_cast<int>(0.8 * track.elements_per_bay * need / r.per_wave), track.elements_per_bay, 1000);
     auto enough = [&] { return r.wavelength / mesh.longest_element(epb) >= need; };
     while (epb < 1000 && !enough()) ++epb;
     return enough() ? epb : 1001;  // 1001: not even the largest allowed mesh

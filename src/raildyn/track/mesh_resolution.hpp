@@ -29,10 +29,10 @@ double rail_bending_wavelength(const TrackSpec& track, double f);
 
 /// How well the mesh of `track` resolves the rail's bending wave at f_max [Hz] > 0.
 struct MeshResolution {
-  double f_max = 0;        ///< [Hz]
-  double wavelength = 0;   ///< λ(f_max) [m]
-  double element = 0;      ///< longest rail element [m]
-  double per_wave = 0;     ///< λ(f_max) / element [-]
+  double f_max = 0;       ///< [Hz]
+  double wavelength = 0;  ///< λ(f_max) [m]
+  double element = 0;     ///< longest rail element [m]
+  double per_wave = 0;    ///< λ(f_max) / element [-]
   /// Only when per_wave < kGoodElementsPerWavelength (else 0):
   /// smallest elements_per_bay (≥ the track's) that gives 6 per wavelength
   /// at f_max, 1001 if not even 1000 (the largest allowed) does;

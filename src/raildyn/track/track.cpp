@@ -34,8 +34,8 @@ void validate(const TrackSpec& s) {
   for (std::size_t i = 0; i < s.supports.size(); ++i) {
     const SupportSpec& p = s.supports[i];
     require((i == 0 && p.position > 0) || p.position >= prev + 1e-3,
-            fmt::format("support {} at x = {} m: supports must be inside the rail, sorted and at least 1 mm apart",
-                        i, p.position));
+            fmt::format("support {} at x = {} m: supports must be inside the rail, sorted and at least 1 mm apart", i,
+                        p.position));
     prev = p.position;
     require(p.pad.stiffness > 0 && p.pad.damping >= 0, fmt::format("support {}: pad needs k > 0, c >= 0", i));
     if (p.pad_model == PadModel::three_parameter)
@@ -45,8 +45,7 @@ void validate(const TrackSpec& s) {
       require(p.pad_series_stiffness == 0,
               fmt::format("support {}: a pad series stiffness is only used by the three-parameter pad", i));
     if (p.ballast_model == BallastModel::four_parameter)
-      require(p.ballast_lower.stiffness > 0 && std::isfinite(p.ballast_lower.stiffness) &&
-                  p.ballast_lower.damping >= 0,
+      require(p.ballast_lower.stiffness > 0 && std::isfinite(p.ballast_lower.stiffness) && p.ballast_lower.damping >= 0,
               fmt::format("support {}: the four-parameter ballast needs a second Kelvin set with k > 0, c >= 0", i));
     else
       require(p.ballast_lower.stiffness == 0 && p.ballast_lower.damping == 0,
@@ -67,8 +66,8 @@ void validate(const TrackSpec& s) {
 }
 
 /// Adds a Kelvin element between DOFs a and b (−1 = ground).
-void add_kelvin(std::vector<Eigen::Triplet<double>>& k, std::vector<Eigen::Triplet<double>>& c, int a,
-                int b, const Kelvin& e) {
+void add_kelvin(std::vector<Eigen::Triplet<double>>& k, std::vector<Eigen::Triplet<double>>& c, int a, int b,
+                const Kelvin& e) {
   auto put = [](std::vector<Eigen::Triplet<double>>& t, int i, int j, double v) {
     if (v == 0) return;
     if (i >= 0) t.emplace_back(i, i, v);
@@ -100,7 +99,7 @@ std::complex<double> ballast_dynamic_stiffness(const SupportSpec& s, double omeg
 
 std::complex<double> support_dynamic_stiffness(const SupportSpec& s, double omega) {
   std::complex<double> below = ballast_dynamic_stiffness(s, omega);  // sleeper to ground …
-  if (s.ballast_mass > 0) {                                           // … or through the ballast mass
+  if (s.ballast_mass > 0) {                                          // … or through the ballast mass
     const std::complex<double> mass_on_subgrade =
         std::complex<double>(s.subgrade.stiffness - omega * omega * s.ballast_mass, omega * s.subgrade.damping);
     below = below * mass_on_subgrade / (below + mass_on_subgrade);
@@ -213,9 +212,9 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
     }
   }
   n_dofs_ = next;
-  massless_ = static_cast<int>(std::count_if(pad_node_dof_.begin(), pad_node_dof_.end(), [](int d) { return d >= 0; }) +
-                               std::count_if(ballast_node_dof_.begin(), ballast_node_dof_.end(),
-                                             [](int d) { return d >= 0; }));
+  massless_ =
+      static_cast<int>(std::count_if(pad_node_dof_.begin(), pad_node_dof_.end(), [](int d) { return d >= 0; }) +
+                       std::count_if(ballast_node_dof_.begin(), ballast_node_dof_.end(), [](int d) { return d >= 0; }));
 
   std::vector<Eigen::Triplet<double>> tm, tc, tk;
   phi_.resize(nn - 1);
@@ -265,8 +264,7 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
 
 RailInterpolation Track::rail_at(double x) const {
   const double len = spec_.length;
-  if (!(x >= 0.0 && x <= len))
-    throw std::out_of_range(fmt::format("x = {} m is outside the rail [0, {}] m", x, len));
+  if (!(x >= 0.0 && x <= len)) throw std::out_of_range(fmt::format("x = {} m is outside the rail [0, {}] m", x, len));
   // Element e spans [x_e, x_{e+1}]; pick the last node ≤ x.
   auto it = std::upper_bound(x_.begin(), x_.end(), x);
   int e = static_cast<int>(it - x_.begin()) - 1;

@@ -92,11 +92,11 @@ struct EnumNames<BallastModel> {
 /// have no mass. Which element of a series pair sits on which side does not
 /// change anything but the internal node's own displacement.
 struct SupportModel {
-  Kelvin pad;              ///< rail pad, rail → sleeper
-  double sleeper_mass = 0; ///< rigid (half) sleeper [kg], > 0
-  Kelvin ballast;          ///< sleeper → ground (or → ballast mass)
-  double ballast_mass = 0; ///< [kg]; 0 = no ballast mass
-  Kelvin subgrade;         ///< ballast mass → ground (only with ballast_mass > 0)
+  Kelvin pad;               ///< rail pad, rail → sleeper
+  double sleeper_mass = 0;  ///< rigid (half) sleeper [kg], > 0
+  Kelvin ballast;           ///< sleeper → ground (or → ballast mass)
+  double ballast_mass = 0;  ///< [kg]; 0 = no ballast mass
+  Kelvin subgrade;          ///< ballast mass → ground (only with ballast_mass > 0)
   /// Zhai's ballast shear coupling (seed 001): spring Kw ‖ dashpot Cw between
   /// this support's ballast mass and the next support's (only with
   /// ballast_mass > 0; the last support's value is not used). Force on block i:
@@ -142,11 +142,11 @@ double ballast_static_stiffness(const SupportSpec& s);
 /// Everything needed to assemble a track.
 struct TrackSpec {
   RailModel rail_model = RailModel::timoshenko;
-  RailSection section;              ///< for euler_bernoulli, shear_stiffness is ignored
-  double length = 0;                ///< rail from x = 0 to x = length [m]
+  RailSection section;                ///< for euler_bernoulli, shear_stiffness is ignored
+  double length = 0;                  ///< rail from x = 0 to x = length [m]
   std::vector<SupportSpec> supports;  ///< sorted by position, all inside (0, length), ≥ 1 mm apart
-  std::vector<double> extra_nodes;  ///< additional rail nodes [m] (e.g. at probes), inside (0, length)
-  int elements_per_bay = 6;         ///< rail elements per (typical) support spacing, ≥ 1
+  std::vector<double> extra_nodes;    ///< additional rail nodes [m] (e.g. at probes), inside (0, length)
+  int elements_per_bay = 6;           ///< rail elements per (typical) support spacing, ≥ 1
   RailEnd left_end = RailEnd::clamped;
   RailEnd right_end = RailEnd::clamped;
 };
@@ -179,9 +179,9 @@ class RailMeshSegments {
 /// (DOF index, weight) pairs that evaluate or load the rail at one x.
 struct RailInterpolation {
   int element = -1;
-  Eigen::Vector4i dofs;    ///< global DOFs of [w1 θ1 w2 θ2]; −1 where constrained
-  Eigen::Vector4d w;       ///< displacement weights: w(x) = Σ w_k u[dofs_k]
-  double xi = 0;           ///< local coordinate in the element, [0, 1]
+  Eigen::Vector4i dofs;  ///< global DOFs of [w1 θ1 w2 θ2]; −1 where constrained
+  Eigen::Vector4d w;     ///< displacement weights: w(x) = Σ w_k u[dofs_k]
+  double xi = 0;         ///< local coordinate in the element, [0, 1]
 };
 
 /// Assembled track model (constant once built).
@@ -230,11 +230,11 @@ class Track {
  private:
   TrackSpec spec_;
   int n_dofs_ = 0;
-  std::vector<double> x_;                 // rail nodes
-  std::vector<int> w_dof_, theta_dof_;    // per node, −1 where constrained
-  std::vector<double> phi_;               // per element
-  RailSection section_;                   // as used by the elements
-  std::vector<Eigen::Matrix2d> flex_;     // per element, node-2 flexibility (bubble compliance)
+  std::vector<double> x_;               // rail nodes
+  std::vector<int> w_dof_, theta_dof_;  // per node, −1 where constrained
+  std::vector<double> phi_;             // per element
+  RailSection section_;                 // as used by the elements
+  std::vector<Eigen::Matrix2d> flex_;   // per element, node-2 flexibility (bubble compliance)
   std::vector<int> sleeper_dof_, ballast_dof_, pad_node_dof_, ballast_node_dof_;
   int massless_ = 0;
   Eigen::SparseMatrix<double> M_, C_, K_;

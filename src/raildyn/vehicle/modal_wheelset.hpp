@@ -27,8 +27,8 @@
 namespace raildyn {
 
 struct ModalWheelset {
-  double rigid_mass = 0;          ///< m_r [kg]
-  std::vector<WheelMode> modes;   ///< elastic modes in file order
+  double rigid_mass = 0;            ///< m_r [kg]
+  std::vector<WheelMode> modes;     ///< elastic modes in file order
   std::vector<std::string> labels;  ///< the `mode` column (empty strings if absent)
 };
 

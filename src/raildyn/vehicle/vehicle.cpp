@@ -127,7 +127,7 @@ void check_half_car(const HalfCarSpec& c) {
     throw InputError("half car: suspension damping must be >= 0");
   if (!(c.bogie_centre_distance > c.wheelbase))
     throw InputError(fmt::format("half car: bogie centre distance {} m must exceed the wheelbase {} m",
-                                            c.bogie_centre_distance, c.wheelbase));
+                                 c.bogie_centre_distance, c.wheelbase));
 }
 
 }  // namespace
@@ -179,24 +179,22 @@ Vehicle assemble_vehicle(const VehicleSpec& spec) {
     bool same = spec.wheels.size() == expected.size();
     for (std::size_t j = 0; same && j < expected.size(); ++j)
       same = spec.wheels[j].name == expected[j].name && spec.wheels[j].offset == expected[j].offset;
-    if (!same)
-      throw std::logic_error("half car: VehicleSpec::wheels must be half_car_wheels(*half_car)");
+    if (!same) throw std::logic_error("half car: VehicleSpec::wheels must be half_car_wheels(*half_car)");
     return assemble_half_car(*spec.half_car);
   }
   if (spec.wheels.empty()) throw InputError("the vehicle needs at least one wheel");
   VehicleBuilder b;
   for (const WheelSpec& w : spec.wheels) {
     if (w.offset > 0)
-      throw InputError(fmt::format("wheel '{}': offset {} m must be <= 0 (behind the leading wheel)",
-                                              w.name, w.offset));
-    const bool spring = w.model == WheelModel::contact_spring ||
-                        (w.model == WheelModel::modal && w.contact_stiffness > 0);
+      throw InputError(
+          fmt::format("wheel '{}': offset {} m must be <= 0 (behind the leading wheel)", w.name, w.offset));
+    const bool spring =
+        w.model == WheelModel::contact_spring || (w.model == WheelModel::modal && w.contact_stiffness > 0);
     const double carried = w.mass + (spring ? w.contact_mass : 0.0);
     const double suspended = w.static_load - carried * kGravity;
     if (!(suspended >= 0))
-      throw InputError(fmt::format(
-          "wheel '{}': static load {} N is less than the weight of its own masses {} N", w.name,
-          w.static_load, carried * kGravity));
+      throw InputError(fmt::format("wheel '{}': static load {} N is less than the weight of its own masses {} N",
+                                   w.name, w.static_load, carried * kGravity));
     if (w.model != WheelModel::modal && !w.modes.empty())
       throw InputError(fmt::format("wheel '{}': modes are only used by wheel model C (modal)", w.name));
     const int body = b.add_mass(w.name + ".wheel", w.mass, suspended);
@@ -206,15 +204,14 @@ Vehicle assemble_vehicle(const VehicleSpec& spec) {
       const WheelMode& m = w.modes[k];
       if (!std::isfinite(m.shape))
         throw InputError(fmt::format("wheel '{}': mode {} shape value must be finite", w.name, k + 1));
-      const int eta = b.add_modal_coordinate(fmt::format("{}.mode{}", w.name, k + 1), 2 * std::numbers::pi * m.frequency,
-                                             m.damping_ratio);
+      const int eta = b.add_modal_coordinate(fmt::format("{}.mode{}", w.name, k + 1),
+                                             2 * std::numbers::pi * m.frequency, m.damping_ratio);
       point.emplace_back(eta, m.shape);
     }
     if (spring) {
       if (!(w.contact_stiffness > 0))
         throw InputError(fmt::format("wheel '{}': contact spring stiffness must be > 0", w.name));
-      if (!(w.contact_damping >= 0))
-        throw InputError(fmt::format("wheel '{}': contact damping must be >= 0", w.name));
+      if (!(w.contact_damping >= 0)) throw InputError(fmt::format("wheel '{}': contact damping must be >= 0", w.name));
       const int contact = b.add_mass(w.name + ".contact", w.contact_mass);
       point.emplace_back(contact, -1.0);  // d = z_point − z_contact
       b.add_kelvin(point, w.contact_stiffness, w.contact_damping);
@@ -231,7 +228,8 @@ Eigen::MatrixXcd wheel_receptance(const Vehicle& v, double omega) {
     throw InputError(fmt::format("wheel_receptance: angular frequency {} rad/s must be > 0", omega));
   const int n = v.dofs(), nw = static_cast<int>(v.wheels.size());
   const std::complex<double> i(0.0, 1.0);
-  const Eigen::MatrixXcd d = v.stiffness.cast<std::complex<double>>() - omega * omega * v.mass.cast<std::complex<double>>() +
+  const Eigen::MatrixXcd d = v.stiffness.cast<std::complex<double>>() -
+                             omega * omega * v.mass.cast<std::complex<double>>() +
                              i * omega * v.damping.cast<std::complex<double>>();
   Eigen::MatrixXcd b(n, nw);
   for (int j = 0; j < nw; ++j) b.col(j) = v.wheels[j].contact.cast<std::complex<double>>();
@@ -239,7 +237,8 @@ Eigen::MatrixXcd wheel_receptance(const Vehicle& v, double omega) {
   if (!g.allFinite())
     throw InputError(
         fmt::format("wheel_receptance: the vehicle's dynamic stiffness is singular at {} rad/s (an undamped "
-                    "resonance)", omega));
+                    "resonance)",
+                    omega));
   return 0.5 * (g + g.transpose());  // symmetric up to round-off
 }
 

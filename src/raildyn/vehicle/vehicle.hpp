@@ -37,10 +37,10 @@ inline constexpr double kGravity = 9.81;  ///< [m/s^2]
 
 /// One wheel as it touches the rail.
 struct VehicleWheel {
-  std::string name;        ///< used in output column names, e.g. "w1"
-  double offset = 0;       ///< x of the wheel relative to the leading wheel [m] (≤ 0: behind)
-  Eigen::VectorXd contact; ///< z_contact = contactᵀ q
-  int body_dof = -1;       ///< DOF reported as the wheel displacement
+  std::string name;         ///< used in output column names, e.g. "w1"
+  double offset = 0;        ///< x of the wheel relative to the leading wheel [m] (≤ 0: behind)
+  Eigen::VectorXd contact;  ///< z_contact = contactᵀ q
+  int body_dof = -1;        ///< DOF reported as the wheel displacement
 };
 
 /// Assembled vehicle (constant once built).
@@ -110,8 +110,16 @@ class VehicleBuilder {
   Vehicle build() const;
 
  private:
-  struct Spring { std::vector<std::pair<int, double>> g; double k, c; };  // d = Σ coef·q[dof]
-  struct Wheel { std::string name; double offset; std::vector<std::pair<int, double>> contact; int body; };
+  struct Spring {
+    std::vector<std::pair<int, double>> g;
+    double k, c;
+  };  // d = Σ coef·q[dof]
+  struct Wheel {
+    std::string name;
+    double offset;
+    std::vector<std::pair<int, double>> contact;
+    int body;
+  };
   std::vector<std::string> names_;
   std::vector<double> mass_, force_;
   std::vector<Spring> springs_;
@@ -135,13 +143,13 @@ struct WheelMode {
 /// Parameters of one wheel (one rail, half a wheelset).
 struct WheelSpec {
   std::string name;
-  double offset = 0;              ///< [m] relative to the leading wheel, ≤ 0
+  double offset = 0;  ///< [m] relative to the leading wheel, ≤ 0
   WheelModel model = WheelModel::rigid;
-  double mass = 0;                ///< Mw [kg]
-  double static_load = 0;         ///< W, static wheel–rail contact force [N]
-  double contact_mass = 0;        ///< mw [kg] (model B)
-  double contact_stiffness = 0;   ///< kw [N/m] (model B)
-  double contact_damping = 0;     ///< cw [N s/m] (model B)
+  double mass = 0;               ///< Mw [kg]
+  double static_load = 0;        ///< W, static wheel–rail contact force [N]
+  double contact_mass = 0;       ///< mw [kg] (model B)
+  double contact_stiffness = 0;  ///< kw [N/m] (model B)
+  double contact_damping = 0;    ///< cw [N s/m] (model B)
   /// Model C: `mass` is the rigid-body mass m_r; these are the elastic modes
   /// (docs/theory.md §4.1). A contact spring (contact_mass, contact_stiffness,
   /// contact_damping) between the wheelset's contact point and a contact mass
@@ -158,15 +166,15 @@ struct WheelSpec {
 /// at its centre (no extra moment), so a symmetric car loads all wheels equally
 /// with (Mc/4 + Mt/2 + Mw) g.
 struct HalfCarSpec {
-  double car_mass = 0;              ///< Mc [kg]
-  double car_inertia = 0;           ///< Jc [kg m²] (pitch)
-  double bogie_mass = 0;            ///< Mt [kg], each bogie
-  double bogie_inertia = 0;         ///< Jt [kg m²], each bogie
-  double wheel_mass = 0;            ///< Mw [kg], each wheel(set) on this rail
-  double primary_stiffness = 0;     ///< Ks1 [N/m], per wheel
-  double primary_damping = 0;       ///< Cs1 [N s/m], per wheel
-  double secondary_stiffness = 0;   ///< Ks2 [N/m], per bogie
-  double secondary_damping = 0;     ///< Cs2 [N s/m], per bogie
+  double car_mass = 0;                  ///< Mc [kg]
+  double car_inertia = 0;               ///< Jc [kg m²] (pitch)
+  double bogie_mass = 0;                ///< Mt [kg], each bogie
+  double bogie_inertia = 0;             ///< Jt [kg m²], each bogie
+  double wheel_mass = 0;                ///< Mw [kg], each wheel(set) on this rail
+  double primary_stiffness = 0;         ///< Ks1 [N/m], per wheel
+  double primary_damping = 0;           ///< Cs1 [N s/m], per wheel
+  double secondary_stiffness = 0;       ///< Ks2 [N/m], per bogie
+  double secondary_damping = 0;         ///< Cs2 [N s/m], per bogie
   double bogie_centre_distance = 18.0;  ///< 2 l_c: distance between the bogie centres [m]
   double wheelbase = 2.4;               ///< 2 l_t: distance between the wheels of a bogie [m]
 };
@@ -179,8 +187,8 @@ std::vector<WheelSpec> half_car_wheels(const HalfCarSpec& car);
 /// Vehicle: a set of independent wheels moving together at constant speed,
 /// or (half_car set) Zhai's half car.
 struct VehicleSpec {
-  double speed = 0;       ///< [m/s], > 0, in +x
-  double position = 0;    ///< x of the leading wheel at t = 0 [m]
+  double speed = 0;               ///< [m/s], > 0, in +x
+  double position = 0;            ///< x of the leading wheel at t = 0 [m]
   std::vector<WheelSpec> wheels;  ///< with half_car: must be half_car_wheels(*half_car)
   std::optional<HalfCarSpec> half_car;
 };
