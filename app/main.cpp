@@ -627,11 +627,6 @@ int main(int argc, char** argv) {
   } catch (const raildyn::InputError& e) {
     fmt::print(stderr, "raildyn: error: {}\n", e.what());
     return 2;
-  } catch (const std::invalid_argument& e) {
-    // Transitional (issue 15 §5): the lower layers' std::invalid_argument becomes
-    // InputError (helper h4); this branch goes once none is thrown for user input.
-    fmt::print(stderr, "raildyn: error: {}: {}\n", *analyze ? analyze_cli.options.signal_file : case_file, e.what());
-    return 2;
   } catch (const raildyn::NumericalError& e) {
     fmt::print(stderr, "raildyn: numerical failure: {}\n", e.what());
     return 3;

@@ -4,10 +4,10 @@
 /// shared with the corpus replay test (tests/reliability/test_fuzz_corpus.cpp)
 /// that runs every stored input in the ordinary test suite.
 ///
-/// Only InputError (bad input) may escape the readers. std::invalid_argument
-/// from the library constructors is the documented answer of an object to
-/// values its reader already rejects, so it is accepted only there. Anything
-/// else is a bug: the functions return its description (empty: none).
+/// Only InputError (bad input) may escape the readers; it is also the
+/// documented answer of the library constructors to values their reader
+/// already rejects. Anything else is a bug: the functions return its
+/// description (empty: none).
 
 #include <algorithm>
 #include <exception>
@@ -78,7 +78,7 @@ inline std::string csv_input(const std::string& text) {
             const MeasuredProfile p(x, h, "fuzz.csv");
             (void)p.depth(0.5 * (x.front() + x.back()));
             (void)p.integral(x.front(), x.back());
-          } catch (const std::invalid_argument&) {
+          } catch (const InputError&) {
           }
         }
         // As the roughness spectrum reader: one-third-octave centre wavelengths.
@@ -91,7 +91,7 @@ inline std::string csv_input(const std::string& text) {
           try {
             const auto levels = roughness_band_levels(bands, 0.0, lo, hi);
             (void)roughness_components(levels, 2, 1);
-          } catch (const std::invalid_argument&) {
+          } catch (const InputError&) {
           }
         }
       },

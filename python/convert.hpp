@@ -58,8 +58,7 @@ bool is_path(py::handle c);
 /// os.fspath(c).
 std::string path_of(py::handle c);
 
-/// Calls f(); for a dict case, InputError messages lose the meaningless line numbers;
-/// std::invalid_argument becomes an InputError "<file>: <message>" as the CLI prints it.
+/// Calls f(); for a dict case, InputError messages lose the meaningless line numbers.
 template <class F>
 auto with_case_errors(const std::string& name, F&& f) {
   try {
@@ -67,8 +66,6 @@ auto with_case_errors(const std::string& name, F&& f) {
   } catch (const raildyn::InputError& e) {
     if (name == "<dict>") throw raildyn::InputError(without_dict_lines(e.what()));
     throw;
-  } catch (const std::invalid_argument& e) {
-    throw raildyn::InputError(fmt::format("{}: {}", name, e.what()));
   }
 }
 

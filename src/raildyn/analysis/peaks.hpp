@@ -53,7 +53,7 @@ struct SpectrumExtremum {
 /// Peaks (sign = +1) or troughs (sign = −1) of the level curve `level_dB` on
 /// the frequencies `f` (same size, increasing) with prominence ≥
 /// `min_prominence_dB`, in order of frequency. Used by `raildyn receptance` and
-/// `raildyn freq`. @throws std::invalid_argument as find_peaks.
+/// `raildyn freq`. @throws InputError as find_peaks.
 std::vector<SpectrumExtremum> spectrum_extremes(std::span<const double> f, std::span<const double> level_dB,
                                                 bool logarithmic, double min_prominence_dB, int sign);
 

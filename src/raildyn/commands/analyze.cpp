@@ -20,13 +20,13 @@ constexpr std::size_t kCwtMaxRows = 8192;   ///< default decimation keeps at mos
 constexpr double kDefaultP2Cutoff = 200.0;  ///< [Hz], ImpactOptions' default
 const std::vector<double> kDefaultCutoffs = {100, 200, 500, 1000, 2000};  ///< [Hz]
 
-/// Runs f(); a std::invalid_argument from the analysis library becomes an
-/// InputError prefixed with `context` (file, column, option).
+/// Runs f(); an InputError from the analysis library is prefixed with
+/// `context` (file, column, option).
 template <class F>
 auto guarded(const std::string& context, F&& f) -> decltype(f()) {
   try {
     return f();
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     throw InputError(fmt::format("{}: {}", context, e.what()));
   }
 }

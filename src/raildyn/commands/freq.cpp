@@ -64,7 +64,7 @@ WheelReceptance freq_wheel_receptance(const CaseSpec& c) {
   Vehicle v;
   try {
     v = assembled(c);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     throw InputError(fmt::format("[vehicle]: {}", e.what()));
   }
   if (v.wheels.size() != c.vehicle.wheels.size())
@@ -72,7 +72,7 @@ WheelReceptance freq_wheel_receptance(const CaseSpec& c) {
   return [v = std::move(v)](double omega) {
     try {
       return wheel_receptance(v, omega);
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
       throw NumericalError(e.what());
     }
   };

@@ -123,10 +123,8 @@ void classify_peaks(const LoadedTrackCase& c, const std::vector<double>& xe, con
   std::optional<PeriodicTrack> infinite;
   try {
     infinite.emplace(periodic_cell(c.track));
-  } catch (const std::invalid_argument&) {
-    return;  // not a uniform track
   } catch (const InputError&) {
-    return;  // (the same, should periodic_cell report it as an input error)
+    return;  // not a uniform track
   }
   const ReceptanceSpec& spec = c.receptance;
   // The infinite track has no static receptance: compare on the frequencies > 0.

@@ -23,11 +23,9 @@ namespace raildyn {
 
 /// Bad user input. The message is complete and user-facing, e.g.
 /// `case.toml:14: track.pad.stiffness = -2e8: must be > 0 [N/m]`.
-/// It is a std::invalid_argument, so that code that still catches
-/// std::invalid_argument to add context (file, option) catches it too.
-class InputError : public std::invalid_argument {
+class InputError : public std::runtime_error {
  public:
-  using std::invalid_argument::invalid_argument;
+  using std::runtime_error::runtime_error;
 };
 
 /// A numerical failure during a run (divergence, Newton non-convergence).

@@ -46,7 +46,7 @@ std::vector<double> filter_lengths(const ContactFilterSpec& f, const CaseSpec& s
         try {
           b[j] = hertz_contact_length(spec.contact.geometry, spec.contact.wheel_material, spec.contact.rail_material,
                                       spec.vehicle.wheels[j].static_load);
-        } catch (const std::invalid_argument& e) {
+        } catch (const InputError& e) {
           throw InputError(
               fmt::format("contact filter over the Hertz contact length needs the contact geometry: {}", e.what()));
         }

@@ -58,9 +58,6 @@ std::vector<CaseResult> run_cases(const std::vector<const CaseSpec*>& cases, int
           } catch (const InputError& e) {
             r.status = CaseStatus::input_error;
             r.message = e.what();
-          } catch (const std::invalid_argument& e) {
-            r.status = CaseStatus::input_error;
-            r.message = e.what();
           }
         }
         if (hooks.done) hooks.done(i, r);

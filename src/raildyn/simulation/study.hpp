@@ -10,8 +10,8 @@
 /// not depend on the number of threads (bit for bit).
 ///
 /// A numerical failure of one case (NumericalError), or an input problem that
-/// only shows during its run (InputError, std::invalid_argument, e.g. too few
-/// samples for the post-processing), is recorded in that case's result and
+/// only shows during its run (InputError, e.g. a probe on a moving window
+/// track), is recorded in that case's result and
 /// does not stop the others. Any other exception (e.g. a recorder that cannot
 /// write its file) stops the remaining cases and is rethrown by run_cases().
 
