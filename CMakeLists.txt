@@ -111,7 +111,7 @@ else()
   message(STATUS "raildyn study: threads only (no MPI)")
 endif()
 
-add_executable(raildyn app/main.cpp)
+add_executable(raildyn app/main.cpp app/analyze_cli.cpp)
 target_link_libraries(raildyn PRIVATE raildyn_commands CLI11::CLI11)
 
 # `raildyn plot` runs share/raildyn/plot.py (python3 + matplotlib), found next to

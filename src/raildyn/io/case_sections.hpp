@@ -7,6 +7,7 @@
 
 #include "raildyn/io/toml_table.hpp"
 #include "raildyn/simulation/case.hpp"
+#include "raildyn/solver/frequency_response.hpp"
 
 namespace raildyn::reader {
 
@@ -29,6 +30,14 @@ void read_irregularities(std::vector<Table>& list, CaseSpec& c, double wheel_rad
 /// [freq] in a `raildyn run` case (read_freq.cpp): checked as for `raildyn
 /// freq` (a typo is still an error), then ignored with a note.
 void check_freq_of_run(Table& t, CaseSpec& c);
+
+/// [receptance] (read_receptance.cpp; docs/input.md §8) of the track `tr`
+/// (rail points get mesh nodes: tr.extra_nodes); notes for the user are
+/// appended to `notes`.
+void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std::string>& notes);
+/// [receptance] in a `raildyn run` case: checked as for `raildyn receptance`
+/// (a typo is still an error), then ignored with a note.
+void check_receptance_of_run(Table& t, CaseSpec& c);
 
 /// The TOML document of a case file's text with the overrides "a.b.c=value"
 /// applied (case_reader.cpp; for loaders in other files). src.file names the
