@@ -72,7 +72,7 @@ std::vector<WheelPostprocess> postprocess(const CaseSpec& spec, const RunSummary
   std::vector<WheelPostprocess> out(history.wheels());
   for (std::size_t j = 0; j < history.wheels(); ++j) {
     const std::vector<double>& f = history.kept(j);
-    if (f.size() < 16)
+    if (static_cast<long>(f.size()) < kMinPostprocessSamples)  // (the case reader refuses this first)
       throw InputError(
           fmt::format("postprocess: only {} samples after postprocess.skip; run longer or skip less", f.size()));
     if (pp.indicators) {

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -99,7 +100,9 @@ TEST(GeneralizedAlpha, ChungHulbertParametersFollowFromTheSpectralRadius) {
 
 TEST(GeneralizedAlpha, SpectralRadiusTendsToRhoInfinityAtLargeStep) {
   for (double rho : {0.0, 0.3, 0.6, 0.9}) {
-    EXPECT_NEAR(amplification_spectral_radius(alpha(rho), 1e5), rho, 1e-4) << rho;
+    // (a triple root at infinity: the distance falls as Ω^(−2/3))
+    EXPECT_NEAR(amplification_spectral_radius(alpha(rho), 1e9), rho, 1e-4) << rho;
+    EXPECT_GT(amplification_spectral_radius(alpha(rho), 1e5), rho) << rho;
     // Low frequencies are hardly damped (algorithmic damping ratio O(Ω³)).
     EXPECT_NEAR(amplification_spectral_radius(alpha(rho), 0.01), 1.0, 1e-5) << rho;
     // Monotone in Ω between.
@@ -112,14 +115,15 @@ TEST(GeneralizedAlpha, SpectralRadiusTendsToRhoInfinityAtLargeStep) {
   }
   for (double w : {0.01, 1.0, 100.0, 1e4}) EXPECT_NEAR(amplification_spectral_radius(alpha(1.0), w), 1.0, 1e-9) << w;
   // HHT-α: its principal roots also tend to ρ∞.
-  EXPECT_NEAR(amplification_spectral_radius(GeneralizedAlphaParameters::hht(0.7), 1e5), 0.7, 1e-4);
+  EXPECT_NEAR(amplification_spectral_radius(GeneralizedAlphaParameters::hht(0.7), 1e9), 0.7, 1e-4);
 }
 
 /// The solver, applied to the undamped track released in one mode (ω_k),
 /// keeps that mode's coordinate X = (q, Δt q̇, Δt² q̈), q = φ_kᵀ M u, on the
-/// amplification matrix's orbit X_n = Aⁿ X_0, and the measured decay per step
-/// (envelope of |X| over 50 steps against the 50 before) is the closed-form
-/// spectral radius at Ω = ω_k Δt.
+/// amplification matrix's orbit X_n = Aⁿ X_0, and the dissipation per step
+/// measured from the orbit (the spectral radius of the one-step map fitted to
+/// X_0 … X_3) is the closed-form spectral radius at Ω = ω_k Δt; at ρ∞ = 1
+/// the modal energy is conserved.
 TEST(GeneralizedAlpha, DissipationPerStepMatchesTheAmplificationMatrix) {
   const CaseSpec c = small_case(6, false);
   CoupledModel m = assemble(c);
@@ -148,14 +152,26 @@ TEST(GeneralizedAlpha, DissipationPerStepMatchesTheAmplificationMatrix) {
       const double x0 = x.norm();
       for (int n = 0; n < 10; ++n) x = A * x;
       EXPECT_LT((modal(s[9]) - x).norm(), 1e-9 * x0) << "rho_inf " << rho << ", omega dt " << big_omega;
-      double first = 0, second = 0;
-      for (int n = 0; n < 50; ++n) {
-        first = std::max(first, modal(s[n]).norm());
-        second = std::max(second, modal(s[n + 50]).norm());
+      if (rho == 1.0) {
+        // No dissipation: average acceleration conserves E = ½ (q̇² + ω² q²)
+        // (and a consistent start excites no spurious root, so no fit below).
+        auto energy = [&](const CoupledState& y) {
+          const double q = phi.dot(m.track.mass() * y.track_u), qd = phi.dot(m.track.mass() * y.track_v);
+          return 0.5 * (qd * qd + omega * omega * q * q);
+        };
+        EXPECT_NEAR(energy(s.back()) / energy(s0), 1.0, 1e-9) << "omega dt " << big_omega;
+        continue;
       }
-      const double measured = std::pow(second / first, 1.0 / 50);
+      // The one-step map measured from the solver's orbit, Â = [X1 X2 X3][X0 X1 X2]⁻¹,
+      // and the dissipation per step, its spectral radius.
+      Eigen::Matrix3d before, after;
+      before << modal(s0), modal(s[0]), modal(s[1]);
+      after << modal(s[0]), modal(s[1]), modal(s[2]);
+      const Eigen::Matrix3d fitted = after * before.inverse();
+      const double measured = Eigen::EigenSolver<Eigen::Matrix3d>(fitted, false).eigenvalues().cwiseAbs().maxCoeff();
       const double expected = amplification_spectral_radius(p, big_omega);
-      EXPECT_NEAR(measured, expected, 3e-3 * expected) << "rho_inf " << rho << ", omega dt " << big_omega;
+      EXPECT_NEAR(measured, expected, 1e-4) << "rho_inf " << rho << ", omega dt " << big_omega;
+      EXPECT_LT(expected, 1.0);
     }
   }
 }
@@ -293,12 +309,16 @@ TEST(TimeIntegrator, FactoryTableNamesEveryScheme) {
 }
 
 TEST(GeneralizedAlpha, CaseReaderKeys) {
-  const std::string base = R"([track]
+  const std::string base = R"(
+[track]
 bays = 20
-bay_length = "0.65 m"
-elements_per_bay = 4
+spacing = "0.65 m"
 [track.rail]
-section = "UIC60"
+model = "timoshenko"
+bending_stiffness = "6.4 MN m^2"
+mass_per_length = "60 kg/m"
+shear_stiffness = "250 MN"
+rotary_inertia = "0.24 kg m"
 [track.pad]
 stiffness = "120 MN/m"
 damping = "25 kN s/m"
