@@ -11,6 +11,8 @@
 /// upwards on the vehicle (−P_j bⱼ).
 
 #include <Eigen/Dense>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "raildyn/excitation/irregularity.hpp"
@@ -48,5 +50,15 @@ struct CoupledState {
   Eigen::VectorXd force;        ///< P_j [N]
   Eigen::VectorXd compression;  ///< δ_j [m] (negative: separated)
 };
+
+/// Checks that `s` has the sizes of model `m` (the start of every time
+/// integrator). @throws std::logic_error naming `who` otherwise: a state of
+/// another model is the calling code's mistake.
+inline void check_state_sizes(const CoupledModel& m, const CoupledState& s, const char* who) {
+  const Eigen::Index nt = m.track.dofs(), nv = m.vehicle.dofs(), nw = m.wheels();
+  if (s.track_u.size() != nt || s.track_v.size() != nt || s.track_a.size() != nt || s.vehicle_u.size() != nv ||
+      s.vehicle_v.size() != nv || s.vehicle_a.size() != nv || s.force.size() != nw || s.compression.size() != nw)
+    throw std::logic_error(std::string(who) + ": the initial state does not match the model's sizes");
+}
 
 }  // namespace raildyn

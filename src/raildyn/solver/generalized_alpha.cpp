@@ -86,11 +86,7 @@ GeneralizedAlphaSolver::GeneralizedAlphaSolver(const CoupledModel& model, const 
 
 void GeneralizedAlphaSolver::start(const CoupledState& initial) {
   const int nw = m_.wheels();
-  if (initial.track_u.size() != m_.track.dofs() || initial.track_v.size() != m_.track.dofs() ||
-      initial.track_a.size() != m_.track.dofs() || initial.vehicle_u.size() != m_.vehicle.dofs() ||
-      initial.vehicle_v.size() != m_.vehicle.dofs() || initial.vehicle_a.size() != m_.vehicle.dofs() ||
-      initial.force.size() != nw || initial.compression.size() != nw)
-    throw std::logic_error("GeneralizedAlphaSolver::start: the initial state does not match the model's sizes");
+  check_state_sizes(m_, initial, "GeneralizedAlphaSolver::start");
   started_ = true;
   s_ = initial;
   t_start_ = initial.time;

@@ -203,10 +203,7 @@ void ModalSolver::enter_element(int j) {
 void ModalSolver::start(const CoupledState& initial) {
   const int nw = m_.wheels();
   const Track& t = m_.track;
-  if (initial.track_u.size() != t.dofs() || initial.track_v.size() != t.dofs() || initial.track_a.size() != t.dofs() ||
-      initial.vehicle_u.size() != m_.vehicle.dofs() || initial.vehicle_v.size() != m_.vehicle.dofs() ||
-      initial.vehicle_a.size() != m_.vehicle.dofs() || initial.force.size() != nw || initial.compression.size() != nw)
-    throw std::logic_error("ModalSolver::start: the initial state does not match the model's sizes");
+  check_state_sizes(m_, initial, "ModalSolver::start");
   started_ = true;
   s_ = initial;
   t_start_ = initial.time;

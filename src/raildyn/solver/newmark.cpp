@@ -68,11 +68,7 @@ NewmarkSolver::NewmarkSolver(const CoupledModel& model, const TimeSettings& sett
 
 void NewmarkSolver::start(const CoupledState& initial) {
   const int nw = m_.wheels();
-  if (initial.track_u.size() != m_.track.dofs() || initial.track_v.size() != m_.track.dofs() ||
-      initial.track_a.size() != m_.track.dofs() || initial.vehicle_u.size() != m_.vehicle.dofs() ||
-      initial.vehicle_v.size() != m_.vehicle.dofs() || initial.vehicle_a.size() != m_.vehicle.dofs() ||
-      initial.force.size() != nw || initial.compression.size() != nw)
-    throw std::logic_error("NewmarkSolver::start: the initial state does not match the model's sizes");
+  check_state_sizes(m_, initial, "NewmarkSolver::start");
   started_ = true;
   s_ = initial;
   t_start_ = initial.time;
