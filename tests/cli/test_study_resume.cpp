@@ -21,6 +21,7 @@
 #include "../support/cli.hpp"
 #include "raildyn/commands/study.hpp"
 #include "raildyn/core/interrupt.hpp"
+#include "raildyn/io/result_writer.hpp"
 
 extern char** environ;
 
@@ -101,6 +102,21 @@ TEST(StudyResume, InterruptedCasesHaveTheirOwnStatusAndResumeGivesByteIdenticalT
   EXPECT_FALSE(fs::exists(part / "cases" / "002" / "interrupted.json"));
   for (const auto& e : fs::directory_iterator(part))  // no temporary left
     EXPECT_EQ(e.path().filename().string().find(".resume-"), std::string::npos) << e.path();
+  // The resumed folder is raildyn's again: --force may replace it.
+  EXPECT_EQ(raildyn::raildyn_output_folder_problem(part), "");
+}
+
+TEST(StudyResume, RefusesAFolderWithForeignFiles) {
+  const fs::path dir = scratch();
+  const fs::path file = dir / "study.toml", part = dir / "part";
+  write_text(file, short_study(4));
+  ASSERT_TRUE(run_library(file, part, 2).interrupted());
+  write_text(part / "notes.txt", "mine");
+  const Result r = raildyn({"study", "--resume", part.string()}, dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "notes.txt")) << r.err;
+  EXPECT_TRUE(contains(r.err, "cannot resume into it")) << r.err;
+  EXPECT_EQ(read_text(part / "notes.txt"), "mine");
 }
 
 TEST(StudyResume, KeepsTheOverridesOfTheFirstRun) {

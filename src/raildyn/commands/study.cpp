@@ -32,6 +32,11 @@ std::string read_file(const fs::path& file) {
 /// `raildyn study --resume OUT` (see study.hpp).
 StudyResult resume_study(const StudySpec& study, const StudyRequest& request) {
   const fs::path out = request.output;
+  // Resuming rewrites the markers of OUT (--force replaces what they list):
+  // only a folder that raildyn wrote, with nothing foreign in it, is resumed.
+  if (const std::string why = raildyn_output_folder_problem(out); !why.empty())
+    throw InputError(fmt::format("--resume {}: this folder {}; cannot resume into it (move the foreign files away)",
+                                 out.string(), why));
   const json stored = read_study_json(out);
   StudyResult result = study_result_of(stored);
   const auto another = [&](const std::string& what) {
@@ -72,6 +77,7 @@ StudyResult resume_study(const StudySpec& study, const StudyRequest& request) {
   write_study_tables(tmp, study, result);
   for (const char* f : {"study.csv", "study.json"}) fs::rename(tmp / f, out / f);
   fs::remove_all(tmp);
+  mark_output_folder(out);  // the new case folders and files are raildyn's
   return result;
 }
 
