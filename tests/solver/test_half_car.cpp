@@ -8,6 +8,7 @@
 
 #include "../support/seed001_track.hpp"
 #include "../support/seed001_vehicle.hpp"
+#include "raildyn/contact/hertz.hpp"
 #include "raildyn/solver/static_equilibrium.hpp"
 
 namespace raildyn {
