@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "../support/cases.hpp"
 #include "../support/track_b.hpp"
 #include "raildyn/solver/frequency_response.hpp"
 #include "raildyn/solver/hammer_test.hpp"
