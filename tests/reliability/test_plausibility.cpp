@@ -17,7 +17,7 @@
 
 #include "raildyn/core/error.hpp"
 #include "raildyn/io/case_reader.hpp"
-#include "raildyn/io/study_command.hpp"
+#include "raildyn/io/study_reader.hpp"
 #include "raildyn/simulation/plausibility.hpp"
 #include "raildyn/simulation/resources.hpp"
 
@@ -208,7 +208,7 @@ TEST(Plausibility, NoExampleTriggersAnyCheck) {
     const std::string text = b.str();
     std::vector<raildyn::CaseSpec> specs;
     if (contains(text, "\n[study]")) {
-      const raildyn::Study s = raildyn::load_study(e.path().string());
+      const raildyn::StudySpec s = raildyn::load_study(e.path().string());
       for (const auto& c : s.cases) specs.push_back(c.loaded.spec);
     } else if (contains(text, "\n[vehicle]")) {
       specs.push_back(raildyn::load_case(e.path().string()).spec);
