@@ -27,7 +27,7 @@ foreach(folder ${_layer_tests} ${_program_tests})
   # The full-length example runs carry the label "long" (`ctest -LE long` skips them; CI runs everything).
   set(_labels ${folder})
   if(folder STREQUAL "regression")
-    list(APPEND _labels long)
+    set(_labels long)
   endif()
   gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "RAILDYN_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp" LABELS "${_labels}")
