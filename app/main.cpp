@@ -41,6 +41,10 @@
 
 namespace {
 
+/// --force of every command with -o (docs/errors.md: what --force never replaces).
+constexpr const char* kForceHelp =
+    "Replace the output folder if raildyn wrote it (it holds .raildyn-output and nothing foreign)";
+
 /// Exit code of an interrupted command: 128 + the signal (130 SIGINT, 143 SIGTERM).
 int interrupted_exit_code() {
   const int sig = raildyn::stop_signal();
@@ -290,10 +294,11 @@ int main(int argc, char** argv) {
       ->expected(1)
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  run->add_flag("--force", force, "Replace the output folder if it exists");
+  run->add_flag("--force", force, kForceHelp);
   run->add_flag("-q,--quiet", quiet, "No progress and no result lines");
   run->add_flag("--allow-large", allow_large,
-                "Run even if the estimate exceeds 8 GiB of memory, 20 GiB of time series, 1e9 steps or 1 h");
+                "Run even if the estimate exceeds 8 GiB of memory, 20 GiB of time series, 1e9 steps or 1 h, or the "
+                "speed is above the track's critical speed");
 
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   CLI::App* receptance = app.add_subcommand(
@@ -312,7 +317,7 @@ int main(int argc, char** argv) {
   receptance->add_option("--threads", threads, "Worker threads (results do not depend on it)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
-  receptance->add_flag("--force", force, "Replace the output folder if it exists");
+  receptance->add_flag("--force", force, kForceHelp);
   receptance->add_flag("-q,--quiet", quiet, "No result lines");
 
   raildyn::ModeOptions mode_options;
@@ -338,7 +343,7 @@ int main(int argc, char** argv) {
   modes->add_option("--real-max", complex_request.options.real_max,
                     "With --complex: largest |lambda| of an over-damped real mode [1/s] (default: --decay-max)");
   modes->add_flag("--complex-shapes", complex_request.shapes, "With --complex: also write complex_mode_shapes.csv");
-  modes->add_flag("--force", force, "Replace the output folder if it exists");
+  modes->add_flag("--force", force, kForceHelp);
   modes->add_flag("-q,--quiet", quiet, "No result lines");
 
   bool dry_run = false;
@@ -368,10 +373,11 @@ int main(int argc, char** argv) {
           ->capture_default_str()
           ->check(CLI::Range(1, 1024));
   study->add_flag("--dry-run", dry_run, "Validate every case and list them; run and write nothing")->excludes(o_resume);
-  study->add_flag("--force", force, "Replace the output folder if it exists")->excludes(o_resume);
+  study->add_flag("--force", force, kForceHelp)->excludes(o_resume);
   study->add_flag("-q,--quiet", quiet, "No progress and no result lines");
   study->add_flag("--allow-large", allow_large,
-                  "Run even if a case's estimate exceeds 8 GiB of memory, 20 GiB of time series, 1e9 steps or 1 h");
+                  "Run even if a case's estimate exceeds 8 GiB of memory, 20 GiB of time series, 1e9 steps or 1 h, or "
+                  "the speed is above the track's critical speed");
 
   CLI::App* freq = app.add_subcommand(
       "freq",
@@ -387,7 +393,7 @@ int main(int argc, char** argv) {
   freq->add_option("--threads", threads, "Worker threads (results do not depend on it)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
-  freq->add_flag("--force", force, "Replace the output folder if it exists");
+  freq->add_flag("--force", force, kForceHelp);
   freq->add_flag("-q,--quiet", quiet, "No result lines");
 
   raildyn::cli::AnalyzeCli analyze_cli;
