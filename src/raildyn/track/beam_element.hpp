@@ -26,6 +26,11 @@ struct RailSection {
   double mass_per_length = 0;    ///< m = ρA [kg/m]
   double shear_stiffness = 0;    ///< κGA [N]; 0 means rigid in shear (Euler–Bernoulli)
   double rotary_inertia = 0;     ///< ρI [kg m]; 0 means no rotary inertia
+  /// Elastic section modulus W = I / y_max [m^3] for the bending stress
+  /// σ = M / W (output only; 0 = not given). Does not enter any matrix.
+  double section_modulus = 0;
+
+  bool operator==(const RailSection&) const = default;
 };
 
 /// Values of the element's displacement and rotation shape functions at a point.

@@ -1,5 +1,6 @@
 #include "raildyn/track/track.hpp"
 #include "raildyn/core/error.hpp"
+#include "raildyn/track/support_law.hpp"
 
 #include <fmt/format.h>
 
@@ -50,6 +51,7 @@ void validate(const TrackSpec& s) {
     else
       require(p.ballast_lower.stiffness == 0 && p.ballast_lower.damping == 0,
               fmt::format("support {}: a second ballast Kelvin set is only used by the four-parameter ballast", i));
+    validate_support_law(p, static_cast<int>(i));
     require(p.sleeper_mass > 0, fmt::format("support {}: sleeper mass must be > 0", i));
     require(p.ballast.stiffness > 0 && p.ballast.damping >= 0,
             fmt::format("support {}: ballast needs k > 0, c >= 0", i));
@@ -184,7 +186,7 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
   if (spec_.rail_model == RailModel::euler_bernoulli) section.shear_stiffness = 0;
   section_ = section;
 
-  std::vector<int> node_of_support;
+  std::vector<int>& node_of_support = node_of_support_;
   x_ = rail_mesh_nodes(spec_, &node_of_support);
 
   // DOF numbering along x (banded matrices): node w, θ, then the sleeper and

@@ -20,6 +20,8 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <complex>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,9 +59,11 @@ struct Kelvin {
 
 /// Rail pad model (docs/theory.md §1.6).
 enum class PadModel {
-  kelvin,          ///< `pad` = k_p ‖ c_p (DIFF pad model A)
-  three_parameter  ///< standard linear solid: k_p1 (`pad_series_stiffness`) in series with
-                   ///< [k_p2 ‖ c_p] (`pad`) (DIFF pad model B); one massless internal DOF
+  kelvin,           ///< `pad` = k_p ‖ c_p (DIFF pad model A)
+  three_parameter,  ///< standard linear solid: k_p1 (`pad_series_stiffness`) in series with
+                    ///< [k_p2 ‖ c_p] (`pad`) (DIFF pad model B); one massless internal DOF
+  table,            ///< nonlinear elastic force F(Δ) from `pad_curve` ‖ c_p (stiffening pads)
+  bilinear          ///< k_p up to `pad_knee`, `pad_upper_stiffness` above, ‖ c_p
 };
 
 /// Ballast model (docs/theory.md §1.6).
@@ -110,6 +114,24 @@ struct SupportModel {
   /// Four-parameter ballast only: the second Kelvin set [k_b2 ‖ c_b2], in
   /// series with `ballast` ([k_b1 ‖ c_b1]); must stay zero for the Kelvin ballast.
   Kelvin ballast_lower;
+  /// Table pad only: points (compression Δ [m], force F [N]) of the elastic
+  /// pad force, starting at (0, 0), Δ and F strictly increasing; linear
+  /// between points, the last slope beyond the last point, the first slope in
+  /// tension (Δ < 0: the clips keep the pad on the rail). `pad.stiffness`
+  /// holds the first slope (the linearisation about Δ = 0), `pad.damping` c_p.
+  std::vector<std::array<double, 2>> pad_curve;
+  /// Bilinear pad only: compression [m] at which the stiffness changes from
+  /// `pad.stiffness` to `pad_upper_stiffness` [N/m].
+  double pad_knee = 0;
+  double pad_upper_stiffness = 0;
+  /// Voided (hanging) sleeper: the clearance g [m] ≥ 0 between sleeper and
+  /// ballast. The ballast then pushes only, once the sleeper has moved down by
+  /// more than g: F = max(0, k_b (Δ − g) + c_b Δ̇) for Δ > g, else 0
+  /// (support_law.hpp). nullopt: the ballast is bonded (linear, also in tension).
+  std::optional<double> ballast_gap;
+  /// Area of the sleeper's ballast footprint per rail seat [m^2] (output
+  /// only: ballast pressure = ballast force / area; 0 = not given).
+  double bearing_area = 0;
 
   bool operator==(const SupportModel&) const = default;
 };
@@ -139,6 +161,53 @@ std::complex<double> support_dynamic_stiffness(const SupportSpec& s, double omeg
 double pad_static_stiffness(const SupportSpec& s);
 double ballast_static_stiffness(const SupportSpec& s);
 
+/// Rail joint type (docs/theory.md §1.8).
+enum class JointType {
+  hinge,     ///< rotational and shear springs between the two rail ends
+  fishplate  ///< a joint bar (Euler–Bernoulli beam) bolted to both rail ends, besides the springs
+};
+
+/// A joint in the rail at `position`: the rail is cut into two beams whose
+/// ends (at position ∓ gap/2) are coupled by the joint's elements.
+struct JointSpec {
+  double position = 0;  ///< x of the joint's centre [m]
+  JointType type = JointType::hinge;
+  double gap = 0;  ///< rail-end separation [m] ≥ 0
+  /// Springs between the two rail ends: moment = k_θ (θ_right − θ_left),
+  /// shear = k_s (w_right − w_left). +inf = rigid (the DOF is shared:
+  /// welded), 0 = free.
+  double rotational_stiffness = std::numeric_limits<double>::infinity();  ///< k_θ [N m/rad]
+  double shear_stiffness = std::numeric_limits<double>::infinity();       ///< k_s [N/m]
+  /// Fishplate only: the joint bars (both bars together) as one
+  /// Euler–Bernoulli beam over [position − length/2, position + length/2],
+  /// coupled to the rail by vertical bolt springs at distances
+  /// (k − ½)(length/2)/bolts_per_side from the joint, k = 1 … bolts_per_side.
+  double bending_stiffness = 0;  ///< EI of the bars [N m^2]
+  double mass_per_length = 0;    ///< [kg/m]
+  double length = 0;             ///< [m]
+  double bolt_stiffness = 0;     ///< per bolt [N/m]
+  int bolts_per_side = 2;
+
+  bool operator==(const JointSpec&) const = default;
+};
+
+/// A different rail section over [from, to): the elements whose midpoint
+/// lies inside use `section` (mesh key points at from and to).
+struct RailSectionZone {
+  double from = 0, to = 0;  ///< [m]
+  RailSection section;
+
+  bool operator==(const RailSectionZone&) const = default;
+};
+
+/// Rayleigh damping of the whole track (ROSE): C += α M + β K.
+struct RayleighDamping {
+  double mass = 0;       ///< α [1/s]
+  double stiffness = 0;  ///< β [s]
+
+  bool operator==(const RayleighDamping&) const = default;
+};
+
 /// Everything needed to assemble a track.
 struct TrackSpec {
   RailModel rail_model = RailModel::timoshenko;
@@ -149,6 +218,21 @@ struct TrackSpec {
   int elements_per_bay = 6;           ///< rail elements per (typical) support spacing, ≥ 1
   RailEnd left_end = RailEnd::clamped;
   RailEnd right_end = RailEnd::clamped;
+  std::vector<RailSectionZone> rail_zones;  ///< sorted, non-overlapping, inside (0, length)
+  std::vector<JointSpec> joints;            ///< sorted by position, inside (0, length)
+  /// Structural loss factor η of the rail [-]: in the frequency domain the
+  /// rail's stiffness is K_rail (1 + iη) (Track::structural_damping); in the
+  /// time domain its viscous equivalent η/ω_ref K_rail at ω_ref = 2π
+  /// loss_factor_frequency is part of Track::damping().
+  double rail_loss_factor = 0;
+  double loss_factor_frequency = 1000;  ///< f_ref [Hz] > 0
+  RayleighDamping rayleigh;
+  /// What makes this track non-periodic, one entry per input feature that
+  /// does (a zone, a joint, a void, explicit sleeper positions), each with
+  /// its file:line, e.g. "[[track.joint]] at case.toml:31". Empty for the
+  /// uniform shorthand. The infinite periodic track and the moving window
+  /// refuse a track with entries, naming the first.
+  std::vector<std::string> non_periodic;
 };
 
 /// Uniform track of `bays` identical cells of length `spacing`: rail from 0 to
@@ -214,6 +298,8 @@ class Track {
   /// rail_value(u, r) + Σ_j bubble(r, p_j) P_j (docs/theory.md §1.3).
   double bubble(const RailInterpolation& response, const RailInterpolation& force) const;
 
+  /// Global DOF of the rail displacement w at support i (the rail node the pad acts on).
+  int support_rail_dof(int i) const { return w_dof_[node_of_support_[i]]; }
   /// Global DOF of the sleeper / ballast mass of support i (−1 if none).
   int sleeper_dof(int i) const { return sleeper_dof_[i]; }
   int ballast_dof(int i) const { return ballast_dof_[i]; }
@@ -235,6 +321,7 @@ class Track {
   std::vector<double> phi_;             // per element
   RailSection section_;                 // as used by the elements
   std::vector<Eigen::Matrix2d> flex_;   // per element, node-2 flexibility (bubble compliance)
+  std::vector<int> node_of_support_;
   std::vector<int> sleeper_dof_, ballast_dof_, pad_node_dof_, ballast_node_dof_;
   int massless_ = 0;
   Eigen::SparseMatrix<double> M_, C_, K_;
