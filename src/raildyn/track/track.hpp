@@ -289,6 +289,12 @@ class Track {
   /// element's own shape functions. Throws std::out_of_range outside the rail.
   RailInterpolation rail_at(double x) const;
 
+  /// Rail element e (as in RailInterpolation::element): its length [m], shear
+  /// parameter Φ = 12EI/(κGA ℓ²) and section (a rail zone's, or spec.section).
+  double element_length(int e) const { return x_[e + 1] - x_[e]; }
+  double element_phi(int e) const { return phi_[e]; }
+  const RailSection& element_section(int /*e*/) const { return section_; }
+
   /// Rail displacement w(x) for a track state vector u (same for velocity, acceleration).
   double rail_value(const Eigen::VectorXd& u, const RailInterpolation& p) const;
 
