@@ -13,8 +13,51 @@ namespace raildyn::reader {
 
 /// A Kelvin element from `stiffness` (required) and `damping` (default 0).
 Kelvin read_kelvin(Table& t);
-/// [track] (docs/input.md §4.1).
-void read_track(Table& t, CaseSpec& c);
+/// What read_track leaves for checks that need later sections: the joint gaps
+/// (checked against the Hertz contact patch once [vehicle] and [contact] are read).
+struct TrackReadChecks {
+  struct JointGap {
+    double gap = 0;     ///< [m]
+    std::string where;  ///< "file:line: " of the key
+    std::string key;    ///< "track.joint.N.gap"
+  };
+  std::vector<JointGap> joint_gaps;
+};
+/// [track] (docs/input.md §4.2): rail, support models, damping and the layout.
+void read_track(Table& t, CaseSpec& c, TrackReadChecks* checks = nullptr);
+/// Rejects a joint gap wider than the Hertz contact patch under the smallest
+/// static wheel load of c (c.vehicle and c.contact read): the wheel's
+/// geometric filtering over a gap comes with the seed-000 issue. @throws InputError.
+void check_joint_gaps(const TrackReadChecks& checks, const CaseSpec& c);
+
+/// The readers of the parts of a support model (read_track.cpp), shared by
+/// [track] and [[track.zone]]. `base` null: the track's own table (the usual
+/// required keys); else a zone's table, whose missing keys keep the base's
+/// values when the model is the base's (docs/input.md §4.2.2). They set only
+/// the fields of their part of `s`.
+void read_pad(Table& pad, SupportModel& s, const SupportModel* base);
+void read_sleeper(Table& sleeper, SupportModel& s, const SupportModel* base);
+void read_ballast(Table& ballast, SupportModel& s, const SupportModel* base);
+void read_subgrade(Table& sub, SupportModel& s, const SupportModel* base);
+/// A rail section; `base` as above (the model is the track's).
+RailSection read_rail_section(Table& rail, RailModel model, const RailSection* base, std::vector<std::string>& notes);
+
+/// The sleeper positions as given (read_layout.cpp): the uniform shorthand
+/// (bays, spacing) or explicit positions in the layout coordinate s with the
+/// rail ends rail_start, rail_end (x = s − rail_start).
+struct LayoutPositions {
+  bool shorthand = true;
+  long bays = 0;
+  double spacing = 0;
+  std::vector<double> s;                // explicit positions [m], layout coordinate
+  double rail_start = 0, rail_end = 0;  // [m], layout coordinate
+  std::string where;                    // "file:line" of the explicit positions key
+};
+LayoutPositions read_layout_positions(Table& t);
+/// Zones, voids and joints of [track] on the base support `base`: fills
+/// c.track.length, supports, rail_zones, joints and non_periodic.
+void read_layout(Table& t, CaseSpec& c, const LayoutPositions& layout, const SupportSpec& base,
+                 TrackReadChecks* checks);
 /// [vehicle]; returns the wheel rolling radius [m] (0 if not given).
 double read_vehicle(Table& t, CaseSpec& c);
 /// [contact]; `vehicle_wheel_where` locates messages about the wheel radius.

@@ -194,6 +194,11 @@ void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std
   r.peak_prominence_dB = t.quantity_or("peak_prominence", dim::dimensionless, 1.0, Check::non_negative);
   r.support_stiffness = t.boolean_or("support_stiffness", false);
   r.infinite = t.choice("rail", {"finite", "infinite"}, "finite") == "infinite";
+  if (!r.infinite && !tr.non_periodic.empty())  // commands/receptance.cpp classify_peaks needs the infinite track
+    notes.push_back(
+        fmt::format("the track is not periodic ({}): the FRF peaks are not classified against the "
+                    "infinite periodic track (it has no periodic reference)",
+                    tr.non_periodic.front()));
   if (r.infinite) {
     try {
       (void)periodic_cell(tr);

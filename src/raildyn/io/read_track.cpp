@@ -1,4 +1,12 @@
+// [track]: the rail, the support models (pad, sleeper, ballast, subgrade) and
+// the track's damping (docs/input.md §4.2). The layout — where the sleepers
+// are, zones, joints and voids — is read by read_layout.cpp.
+#include <fmt/ranges.h>
+
 #include "raildyn/io/case_sections.hpp"
+#include "raildyn/io/signal_csv.hpp"
+
+#include <filesystem>
 
 namespace raildyn::reader {
 
@@ -11,111 +19,330 @@ Kelvin read_kelvin(Table& t) {
 
 namespace {
 
-/// Rejects the keys of a table that belong to another model of the element.
-void reject_other_model(const Table& t, std::initializer_list<const char*> foreign, const std::string& model,
-                        const std::string& its_keys, const std::string& other) {
-  for (const char* k : foreign)
-    if (t.has(k))
-      t.fail(k, fmt::format("not a key of {}, whose keys are {}; for this key use {}", model, its_keys, other));
+constexpr Dimension area{0, 2, 0};    // [m^2]
+constexpr Dimension volume{0, 3, 0};  // [m^3]
+
+/// The keys of one model of an element, for the messages that reject keys of another model.
+struct ModelKeys {
+  const char* name;               // value of `model`
+  const char* description;        // "the Kelvin pad (model = \"kelvin\")"
+  const char* key_text;           // its keys, as listed after "whose keys are"
+  std::vector<const char*> keys;  // its keys (besides `model`)
+};
+
+const std::vector<ModelKeys>& pad_models() {
+  static const std::vector<ModelKeys> m = {
+      {"kelvin", "the Kelvin pad (model = \"kelvin\")", "stiffness, damping", {"stiffness", "damping"}},
+      {"three_parameter",
+       "the three-parameter pad (model = \"three_parameter\")",
+       "stiffness_1 = series spring k_p1, stiffness_2 = k_p2 and damping = c_p in parallel",
+       {"stiffness_1", "stiffness_2", "damping"}},
+      {"table",
+       "the table pad (model = \"table\")",
+       "file = force-compression CSV (columns compression_m, force_N) and damping = c_p in parallel",
+       {"file", "damping"}},
+      {"bilinear",
+       "the bilinear pad (model = \"bilinear\")",
+       "stiffness = k_p up to knee, upper_stiffness above it, and damping = c_p in parallel",
+       {"stiffness", "knee", "upper_stiffness", "damping"}},
+  };
+  return m;
+}
+
+const std::vector<ModelKeys>& ballast_models() {
+  static const std::vector<ModelKeys> m = {
+      {"kelvin", "the Kelvin ballast (model = \"kelvin\")", "stiffness, damping", {"stiffness", "damping"}},
+      {"four_parameter",
+       "the four-parameter ballast (model = \"four_parameter\")",
+       "stiffness_1, damping_1 (set 1, sleeper side) and stiffness_2, damping_2 (set 2, ground side)",
+       {"stiffness_1", "damping_1", "stiffness_2", "damping_2"}},
+  };
+  return m;
+}
+
+/// Rejects the keys of a table that belong to another model of the element,
+/// naming the first other model that has the key.
+void reject_other_models(const Table& t, const std::vector<ModelKeys>& models, const std::string& chosen) {
+  const ModelKeys* mine = nullptr;
+  for (const auto& m : models)
+    if (chosen == m.name) mine = &m;
+  for (const auto& other : models) {
+    if (&other == mine) continue;
+    for (const char* k : other.keys) {
+      if (std::find_if(mine->keys.begin(), mine->keys.end(), [&](const char* o) { return std::string(o) == k; }) !=
+              mine->keys.end() ||
+          !t.has(k))
+        continue;
+      // The first other model that has this key.
+      const ModelKeys* first = &other;
+      for (const auto& o : models) {
+        if (&o == mine) continue;
+        if (std::find_if(o.keys.begin(), o.keys.end(), [&](const char* x) { return std::string(x) == k; }) !=
+            o.keys.end()) {
+          first = &o;
+          break;
+        }
+      }
+      t.fail(k, fmt::format("not a key of {}, whose keys are {}; for this key use model = \"{}\" ({})",
+                            mine->description, mine->key_text, first->name, fmt::join(first->keys, ", ")));
+    }
+  }
+}
+
+/// A quantity that defaults to the base value where the zone inherits it.
+double inherit_quantity(Table& t, const std::string& key, const Dimension& d, std::optional<double> base,
+                        Check check = Check::positive, std::optional<double> fallback = std::nullopt) {
+  if (base) return t.quantity_or(key, d, *base, check);
+  if (fallback) return t.quantity_or(key, d, *fallback, check);
+  return t.quantity(key, d, check);
+}
+
+/// The pad force–compression table (docs/input.md §4.2): columns
+/// compression_m and force_N, starting at (0, 0), both strictly increasing.
+std::vector<std::array<double, 2>> read_pad_curve(Table& pad) {
+  const auto file = pad.string_opt("file");
+  if (!file)
+    pad.missing("file",
+                "the force-compression CSV of the table pad (columns compression_m, force_N), relative to the case "
+                "file's folder");
+  std::filesystem::path path(*file);
+  if (path.is_relative()) path = std::filesystem::path(pad.file()).parent_path() / path;
+  SignalTable table;
+  try {
+    table = read_signal_csv(path.lexically_normal().string(), {"compression_m", "force_N"});
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{} (the pad table of {}{})", e.what(), pad.where("file"), pad.dotted("file")));
+  }
+  const auto& d = table.column("compression_m");
+  const auto& f = table.column("force_N");
+  auto line = [&](std::size_t i) { return i < table.lines.size() ? table.lines[i] : 0L; };
+  const std::string name = path.lexically_normal().string();
+  if (d.size() < 2)
+    throw InputError(
+        fmt::format("{}: a pad table needs at least 2 rows (the first 0, 0), got {} (the pad table of "
+                    "{}{})",
+                    name, d.size(), pad.where("file"), pad.dotted("file")));
+  if (d[0] != 0 || f[0] != 0)
+    throw InputError(
+        fmt::format("{}:{}: compression_m = {}, force_N = {}: the pad table must start at compression 0 "
+                    "with force 0 (the unloaded pad)",
+                    name, line(0), d[0], f[0]));
+  std::vector<std::array<double, 2>> curve{{0.0, 0.0}};
+  for (std::size_t i = 1; i < d.size(); ++i) {
+    if (!(d[i] > d[i - 1]))
+      throw InputError(
+          fmt::format("{}:{}: compression_m = {}: the compression must increase strictly (previous row "
+                      "{} m)",
+                      name, line(i), d[i], d[i - 1]));
+    if (!(f[i] > f[i - 1]))
+      throw InputError(
+          fmt::format("{}:{}: force_N = {}: the force must increase strictly with the compression (a "
+                      "monotonic pad law; previous row {} N)",
+                      name, line(i), f[i], f[i - 1]));
+    curve.push_back({d[i], f[i]});
+  }
+  return curve;
+}
+
+void copy_pad(const SupportModel& from, SupportModel& to) {
+  to.pad = from.pad;
+  to.pad_model = from.pad_model;
+  to.pad_series_stiffness = from.pad_series_stiffness;
+  to.pad_curve = from.pad_curve;
+  to.pad_knee = from.pad_knee;
+  to.pad_upper_stiffness = from.pad_upper_stiffness;
 }
 
 }  // namespace
 
-void read_track(Table& t, CaseSpec& c) {
-  t.keys({"bays", "spacing", "elements_per_bay", "ends", "rail", "pad", "sleeper", "ballast", "subgrade"});
-  TrackSpec& tr = c.track;
-  const long bays = t.integer("bays", 1, 100000);
-  const double spacing = t.quantity("spacing", dim::length);
-  tr.elements_per_bay = static_cast<int>(t.integer_or("elements_per_bay", 6, 1, 1000));
-  tr.left_end = tr.right_end = t.enum_choice("ends", std::optional(RailEnd::clamped));
-  tr.length = bays * spacing;
-
-  Table rail = t.table("rail");
-  rail.keys({"model", "bending_stiffness", "mass_per_length", "shear_stiffness", "rotary_inertia"});
-  tr.rail_model = rail.enum_choice<RailModel>("model");
-  tr.section.bending_stiffness = rail.quantity("bending_stiffness", dim::bending_stiffness);
-  tr.section.mass_per_length = rail.quantity("mass_per_length", dim::mass_per_length);
-  if (tr.rail_model == RailModel::timoshenko) {
-    tr.section.shear_stiffness = rail.quantity("shear_stiffness", dim::force);
-  } else if (rail.has("shear_stiffness")) {
-    rail.quantity("shear_stiffness", dim::force);  // still validated
-    rail.echo("shear_stiffness", "ignored (Euler-Bernoulli rail)");
-    c.notes.push_back("track.rail.shear_stiffness is ignored: the rail is Euler-Bernoulli (model = \"euler\")");
-  }
-  tr.section.rotary_inertia =
-      rail.quantity_or("rotary_inertia", dim::rotary_inertia_per_length, 0.0, Check::non_negative);
-  rail.finish();
-
-  SupportSpec s;
-  Table pad = t.table("pad");
+void read_pad(Table& pad, SupportModel& s, const SupportModel* base) {
+  const PadModel model = pad.enum_choice("model", std::optional(base ? base->pad_model : PadModel::kelvin));
   // The valid keys listed in messages are those of the chosen model.
-  const PadModel pad_model = pad.enum_choice("model", std::optional(PadModel::kelvin));
-  if (pad_model == PadModel::kelvin)
+  const std::string name(name_of(model));
+  if (model == PadModel::kelvin) {
     pad.keys({"stiffness", "damping"});
-  else
-    pad.keys({"model", "stiffness_1", "stiffness_2", "damping"});
-  if (pad_model == PadModel::kelvin) {
-    reject_other_model(pad, {"stiffness_1", "stiffness_2"}, "the Kelvin pad (model = \"kelvin\")", "stiffness, damping",
-                       "model = \"three_parameter\" (stiffness_1, stiffness_2, damping)");
-    s.pad = read_kelvin(pad);
-  } else {  // standard linear solid: k_p1 in series with [k_p2 ‖ c_p]
-    reject_other_model(pad, {"stiffness"}, "the three-parameter pad (model = \"three_parameter\")",
-                       "stiffness_1 = series spring k_p1, stiffness_2 = k_p2 and damping = c_p in parallel",
-                       "model = \"kelvin\" (stiffness, damping)");
-    s.pad_model = PadModel::three_parameter;
-    s.pad_series_stiffness = pad.quantity("stiffness_1", dim::stiffness);
-    s.pad.stiffness = pad.quantity("stiffness_2", dim::stiffness);
-    s.pad.damping = pad.quantity_or("damping", dim::damping, 0.0, Check::non_negative);
+  } else {
+    pad.keys({"model"});
+    for (const auto& m : pad_models())
+      if (name == m.name)
+        for (const char* k : m.keys) pad.keys({k});
   }
+  reject_other_models(pad, pad_models(), name);
+  const bool inherit = base && base->pad_model == model;  // a zone keeps the track's values it does not name
+  auto from_base = [&](double v) { return inherit ? std::optional(v) : std::nullopt; };
+  SupportModel p;
+  p.pad_model = model;
+  const double damping_base = base ? base->pad.damping : 0.0;
+  if (model == PadModel::kelvin) {
+    p.pad.stiffness = inherit_quantity(pad, "stiffness", dim::stiffness, from_base(base ? base->pad.stiffness : 0));
+  } else if (model == PadModel::three_parameter) {  // standard linear solid: k_p1 in series with [k_p2 ‖ c_p]
+    p.pad_series_stiffness =
+        inherit_quantity(pad, "stiffness_1", dim::stiffness, from_base(base ? base->pad_series_stiffness : 0));
+    p.pad.stiffness = inherit_quantity(pad, "stiffness_2", dim::stiffness, from_base(base ? base->pad.stiffness : 0));
+  } else if (model == PadModel::table) {
+    if (inherit && !pad.has("file")) {
+      p.pad_curve = base->pad_curve;
+    } else {
+      p.pad_curve = read_pad_curve(pad);
+    }
+    p.pad.stiffness = p.pad_curve[1][1] / p.pad_curve[1][0];  // the reference (first) slope
+  } else {                                                    // bilinear
+    p.pad.stiffness = inherit_quantity(pad, "stiffness", dim::stiffness, from_base(base ? base->pad.stiffness : 0));
+    p.pad_knee = inherit_quantity(pad, "knee", dim::length, from_base(base ? base->pad_knee : 0));
+    p.pad_upper_stiffness =
+        inherit_quantity(pad, "upper_stiffness", dim::stiffness, from_base(base ? base->pad_upper_stiffness : 0));
+  }
+  p.pad.damping = pad.quantity_or("damping", dim::damping, inherit ? damping_base : 0.0, Check::non_negative);
+  copy_pad(p, s);
   pad.finish();
-  Table sleeper = t.table("sleeper");
-  sleeper.keys({"mass"});
-  s.sleeper_mass = sleeper.quantity("mass", dim::mass);
+}
+
+void read_sleeper(Table& sleeper, SupportModel& s, const SupportModel* base) {
+  sleeper.keys({"mass", "bearing_area"});
+  s.sleeper_mass =
+      inherit_quantity(sleeper, "mass", dim::mass, base ? std::optional(base->sleeper_mass) : std::nullopt);
+  // New keys are echoed only when given (the effective input of older cases stays as it was).
+  s.bearing_area = sleeper.quantity_opt("bearing_area", area).value_or(base ? base->bearing_area : 0.0);
   sleeper.finish();
-  Table ballast = t.table("ballast");
-  const BallastModel ballast_model = ballast.enum_choice("model", std::optional(BallastModel::kelvin));
-  if (ballast_model == BallastModel::kelvin)
+}
+
+void read_ballast(Table& ballast, SupportModel& s, const SupportModel* base) {
+  const BallastModel model =
+      ballast.enum_choice("model", std::optional(base ? base->ballast_model : BallastModel::kelvin));
+  if (model == BallastModel::kelvin)
     ballast.keys({"stiffness", "damping", "mass", "shear_stiffness", "shear_damping"});
   else
     ballast.keys(
         {"model", "stiffness_1", "damping_1", "stiffness_2", "damping_2", "mass", "shear_stiffness", "shear_damping"});
-  if (ballast_model == BallastModel::kelvin) {
-    reject_other_model(ballast, {"stiffness_1", "damping_1", "stiffness_2", "damping_2"},
-                       "the Kelvin ballast (model = \"kelvin\")", "stiffness, damping",
-                       "model = \"four_parameter\" (stiffness_1, damping_1, stiffness_2, damping_2)");
-    s.ballast = read_kelvin(ballast);
+  reject_other_models(ballast, ballast_models(), std::string(name_of(model)));
+  const bool inherit = base && base->ballast_model == model;
+  auto stiff = [&](const char* key, double b) {
+    return inherit_quantity(ballast, key, dim::stiffness, inherit ? std::optional(b) : std::nullopt);
+  };
+  auto damp = [&](const char* key, double b) {
+    return ballast.quantity_or(key, dim::damping, inherit ? b : 0.0, Check::non_negative);
+  };
+  s.ballast_model = model;
+  s.ballast_lower = Kelvin{};
+  if (model == BallastModel::kelvin) {
+    s.ballast.stiffness = stiff("stiffness", base ? base->ballast.stiffness : 0);
+    s.ballast.damping = damp("damping", base ? base->ballast.damping : 0);
   } else {  // two Kelvin sets in series: [k_b1 ‖ c_b1] (sleeper side), [k_b2 ‖ c_b2] (ground side)
-    reject_other_model(ballast, {"stiffness", "damping"}, "the four-parameter ballast (model = \"four_parameter\")",
-                       "stiffness_1, damping_1 (set 1, sleeper side) and stiffness_2, damping_2 (set 2, ground side)",
-                       "model = \"kelvin\" (stiffness, damping)");
-    s.ballast_model = BallastModel::four_parameter;
-    s.ballast.stiffness = ballast.quantity("stiffness_1", dim::stiffness);
-    s.ballast.damping = ballast.quantity_or("damping_1", dim::damping, 0.0, Check::non_negative);
-    s.ballast_lower.stiffness = ballast.quantity("stiffness_2", dim::stiffness);
-    s.ballast_lower.damping = ballast.quantity_or("damping_2", dim::damping, 0.0, Check::non_negative);
+    s.ballast.stiffness = stiff("stiffness_1", base ? base->ballast.stiffness : 0);
+    s.ballast.damping = damp("damping_1", base ? base->ballast.damping : 0);
+    s.ballast_lower.stiffness = stiff("stiffness_2", base ? base->ballast_lower.stiffness : 0);
+    s.ballast_lower.damping = damp("damping_2", base ? base->ballast_lower.damping : 0);
   }
-  s.ballast_mass = ballast.quantity_opt("mass", dim::mass).value_or(0.0);  // absent: no ballast mass
+  // Absent: no ballast mass (in a zone: the track's).
+  s.ballast_mass = ballast.quantity_opt("mass", dim::mass).value_or(base ? base->ballast_mass : 0.0);
   // Zhai's shear coupling between neighbouring ballast blocks (seed 001).
-  s.ballast_shear.stiffness = ballast.quantity_or("shear_stiffness", dim::stiffness, 0.0, Check::non_negative);
-  s.ballast_shear.damping = ballast.quantity_or("shear_damping", dim::damping, 0.0, Check::non_negative);
+  s.ballast_shear.stiffness = ballast.quantity_or("shear_stiffness", dim::stiffness,
+                                                  base ? base->ballast_shear.stiffness : 0.0, Check::non_negative);
+  s.ballast_shear.damping =
+      ballast.quantity_or("shear_damping", dim::damping, base ? base->ballast_shear.damping : 0.0, Check::non_negative);
   if (s.ballast_mass == 0)
     for (const char* k : {"shear_stiffness", "shear_damping"})
       if (ballast.has(k)) ballast.fail(k, "the ballast shear coupling needs a ballast mass (track.ballast.mass)");
   ballast.finish();
-  if (auto sub = t.table_opt("subgrade")) {
-    sub->keys({"stiffness", "damping"});
-    if (s.ballast_mass == 0)
+}
+
+void read_subgrade(Table& sub, SupportModel& s, const SupportModel* base) {
+  sub.keys({"stiffness", "damping"});
+  if (s.ballast_mass == 0)
+    throw InputError(
+        fmt::format("{}[{}]: a subgrade needs a ballast mass (track.ballast.mass)", sub.where(), sub.path()));
+  const bool inherit = base && base->ballast_mass > 0;
+  s.subgrade.stiffness = inherit_quantity(sub, "stiffness", dim::stiffness,
+                                          inherit ? std::optional(base->subgrade.stiffness) : std::nullopt);
+  s.subgrade.damping =
+      sub.quantity_or("damping", dim::damping, inherit ? base->subgrade.damping : 0.0, Check::non_negative);
+  sub.finish();
+}
+
+RailSection read_rail_section(Table& rail, RailModel model, const RailSection* base, std::vector<std::string>& notes) {
+  RailSection r;
+  auto q = [&](const char* key, const Dimension& d, double b, Check check = Check::positive) {
+    return inherit_quantity(rail, key, d, base ? std::optional(b) : std::nullopt, check);
+  };
+  r.bending_stiffness = q("bending_stiffness", dim::bending_stiffness, base ? base->bending_stiffness : 0);
+  r.mass_per_length = q("mass_per_length", dim::mass_per_length, base ? base->mass_per_length : 0);
+  if (model == RailModel::timoshenko) {
+    r.shear_stiffness = q("shear_stiffness", dim::force, base ? base->shear_stiffness : 0);
+  } else if (rail.has("shear_stiffness")) {
+    rail.quantity("shear_stiffness", dim::force);  // still validated
+    rail.echo("shear_stiffness", "ignored (Euler-Bernoulli rail)");
+    notes.push_back(
+        fmt::format("{}.shear_stiffness is ignored: the rail is Euler-Bernoulli (model = \"euler\")", rail.path()));
+  }
+  r.rotary_inertia = rail.quantity_or("rotary_inertia", dim::rotary_inertia_per_length,
+                                      base ? base->rotary_inertia : 0.0, Check::non_negative);
+  r.section_modulus = rail.quantity_opt("section_modulus", volume).value_or(base ? base->section_modulus : 0.0);
+  return r;
+}
+
+namespace {
+
+void read_rail(Table& rail, TrackSpec& tr, std::vector<std::string>& notes) {
+  rail.keys({"model", "bending_stiffness", "mass_per_length", "shear_stiffness", "rotary_inertia", "section_modulus",
+             "loss_factor", "loss_factor_frequency"});
+  tr.rail_model = rail.enum_choice<RailModel>("model");
+  tr.section = read_rail_section(rail, tr.rail_model, nullptr, notes);
+  tr.rail_loss_factor = rail.quantity_opt("loss_factor", dim::dimensionless, Check::non_negative).value_or(0.0);
+  tr.loss_factor_frequency = rail.quantity_opt("loss_factor_frequency", dim::frequency).value_or(1000.0);
+  if (tr.rail_loss_factor == 0 && rail.has("loss_factor_frequency"))
+    rail.fail("loss_factor_frequency",
+              "is the reference frequency of the rail loss factor's time-domain equivalent: give "
+              "track.rail.loss_factor > 0 too, or leave it out");
+  rail.finish();
+}
+
+void read_track_damping(Table& damping, TrackSpec& tr) {
+  damping.keys({"rayleigh"});
+  if (auto r = damping.table_opt("rayleigh")) {
+    r->keys({"mass", "stiffness"});
+    if (!r->has("mass") && !r->has("stiffness"))
       throw InputError(
-          fmt::format("{}[{}]: a subgrade needs a ballast mass (track.ballast.mass)", sub->where(), sub->path()));
-    s.subgrade = read_kelvin(*sub);
-    sub->finish();
+          fmt::format("{}[{}]: give mass (alpha [1/s]) and/or stiffness (beta [s]): C += alpha M + "
+                      "beta K",
+                      r->where(), r->path()));
+    tr.rayleigh.mass = r->quantity_or("mass", dim::frequency, 0.0, Check::non_negative);
+    tr.rayleigh.stiffness = r->quantity_or("stiffness", dim::time, 0.0, Check::non_negative);
+    r->finish();
+  }
+  damping.finish();
+}
+
+}  // namespace
+
+void read_track(Table& t, CaseSpec& c, TrackReadChecks* checks) {
+  t.keys({"bays", "spacing", "sleeper_positions", "sleeper_positions_file", "rail_start", "rail_end",
+          "elements_per_bay", "ends", "rail", "pad", "sleeper", "ballast", "subgrade", "damping", "zone", "joint",
+          "void"});
+  TrackSpec& tr = c.track;
+  LayoutPositions layout = read_layout_positions(t);
+  tr.elements_per_bay = static_cast<int>(t.integer_or("elements_per_bay", 6, 1, 1000));
+  tr.left_end = tr.right_end = t.enum_choice("ends", std::optional(RailEnd::clamped));
+
+  Table rail = t.table("rail");
+  read_rail(rail, tr, c.notes);
+
+  SupportSpec s;
+  Table pad = t.table("pad");
+  read_pad(pad, s, nullptr);
+  Table sleeper = t.table("sleeper");
+  read_sleeper(sleeper, s, nullptr);
+  Table ballast = t.table("ballast");
+  read_ballast(ballast, s, nullptr);
+  if (auto sub = t.table_opt("subgrade")) {
+    read_subgrade(*sub, s, nullptr);
   } else if (s.ballast_mass > 0) {
     throw InputError(
         fmt::format("{}[track.ballast]: with a ballast mass, a [track.subgrade] table (stiffness, "
                     "damping) is required",
                     ballast.where()));
   }
-  tr.supports = uniform_supports(static_cast<int>(bays), spacing, s);
+  if (auto d = t.table_opt("damping")) read_track_damping(*d, tr);
+  read_layout(t, c, layout, s, checks);
   t.finish();
 }
 

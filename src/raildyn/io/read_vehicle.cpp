@@ -204,9 +204,10 @@ void read_contact(Table& t, CaseSpec& c, double wheel_radius, Table& vehicle_whe
 }
 
 double read_track_vehicle_contact(Table& top, CaseSpec& c) {
+  TrackReadChecks checks;
   {
     Table t = top.table("track");
-    read_track(t, c);
+    read_track(t, c, &checks);
   }
   double radius = 0;
   std::optional<Table> vehicle;
@@ -218,6 +219,7 @@ double read_track_vehicle_contact(Table& top, CaseSpec& c) {
   Table wheel_where = vehicle->table("wheel");
   Table t = top.table("contact");
   read_contact(t, c, radius, wheel_where);
+  check_joint_gaps(checks, c);  // needs the wheel loads and the contact
   return radius;
 }
 

@@ -177,6 +177,10 @@ class Table {
   /// are relative to its folder).
   const std::string& file() const { return src_.file; }
   bool has(const std::string& key) const { return t_.get(key) != nullptr; }
+  bool is_string(const std::string& key) const {
+    const toml::node* n = t_.get(key);
+    return n && n->is_string();
+  }
   bool is_array(const std::string& key) const {
     const toml::node* n = t_.get(key);
     return n && n->is_array();

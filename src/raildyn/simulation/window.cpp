@@ -27,6 +27,9 @@ TrackWindow::TrackWindow(const Track& track, int bays) : bays_(bays) {
   const auto& sup = spec.supports;
   const int ns = static_cast<int>(sup.size());
   auto reject = [](const std::string& why) { throw InputError(fmt::format("solver.window = \"moving\": {}", why)); };
+  if (!spec.non_periodic.empty())  // a zone, a joint, a void or explicit sleeper positions (docs/input.md §4.2)
+    reject(fmt::format("the moving window needs a periodic track, but {} breaks the periodicity",
+                       spec.non_periodic.front()));
   if (bays < 1) reject(fmt::format("the window must move by at least one bay (shift = {})", bays));
   if (ns < bays + 2)
     reject(fmt::format("the track of {} bays is too short to move by {} bays; give it at least {} bays", ns, bays,

@@ -30,7 +30,8 @@ class TrackWindow {
   /// Builds the map and checks that the track is periodic per bay: uniform
   /// supports (equal spacing, identical properties), an even
   /// elements_per_bay (so that the end half-bays are half a bay's mesh), no
-  /// extra nodes (rail probes), and at least bays + 2 bays.
+  /// extra nodes (rail probes), no entry in spec.non_periodic (zones, joints,
+  /// voids, explicit sleeper positions), and at least bays + 2 bays.
   /// @throws InputError naming what breaks the periodicity.
   TrackWindow(const Track& track, int bays);
 

@@ -92,6 +92,8 @@ std::vector<std::array<int, N>> pairings() {
 }  // namespace
 
 PeriodicCell periodic_cell(const TrackSpec& track) {
+  if (!track.non_periodic.empty())  // a zone, a joint, a void or explicit sleeper positions (docs/input.md §4.2)
+    throw InputError(fmt::format("the track is not periodic: {} breaks the periodicity", track.non_periodic.front()));
   const auto& s = track.supports;
   require(!s.empty(), "periodic cell: the track has no supports");
   const double spacing =

@@ -55,7 +55,8 @@ struct PeriodicCell {
 /// subgrade) and equally spaced
 /// (to 1e-9 L); with a single support, L = track length (as Track does).
 /// Rail ends and extra nodes are ignored. Throws InputError naming
-/// the first support that breaks the periodicity.
+/// the first support that breaks the periodicity, or the first entry of
+/// track.non_periodic (a zone, joint, void or explicit layout of the input).
 PeriodicCell periodic_cell(const TrackSpec& track);
 
 /// The Floquet waves of the cell at one frequency.

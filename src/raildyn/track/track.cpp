@@ -34,7 +34,7 @@ void validate(const TrackSpec& s) {
   double prev = 0;
   for (std::size_t i = 0; i < s.supports.size(); ++i) {
     const SupportSpec& p = s.supports[i];
-    require((i == 0 && p.position > 0) || p.position >= prev + 1e-3,
+    require((i == 0 && p.position >= 0) || p.position >= prev + 1e-3,  // a rail end may sit on a sleeper
             fmt::format("support {} at x = {} m: supports must be inside the rail, sorted and at least 1 mm apart", i,
                         p.position));
     prev = p.position;
@@ -64,7 +64,7 @@ void validate(const TrackSpec& s) {
     if (p.ballast_shear.stiffness > 0 || p.ballast_shear.damping > 0)
       require(p.ballast_mass > 0, fmt::format("support {}: ballast shear coupling needs a ballast mass", i));
   }
-  require(prev < s.length, "the last support must lie inside the rail");
+  require(prev <= s.length, "the last support must lie on the rail");
 }
 
 /// Adds a Kelvin element between DOFs a and b (−1 = ground).
@@ -131,7 +131,8 @@ MeshKeys mesh_keys(const TrackSpec& spec) {
   if (sup.size() > 1) k.spacing = (sup.back().position - sup.front().position) / static_cast<double>(sup.size() - 1);
   std::vector<double>& keys = k.x;
   keys.push_back(0.0);
-  for (const auto& p : sup) keys.push_back(p.position);
+  for (const auto& p : sup)
+    if (p.position > 0 && p.position < spec.length) keys.push_back(p.position);  // else on a rail end
   keys.push_back(spec.length);
   for (double x : spec.extra_nodes) {  // nodes closer than 1 mm to a key point are not added
     if (!(x > 0 && x < spec.length)) continue;
@@ -158,6 +159,7 @@ std::vector<double> rail_mesh_nodes(const TrackSpec& spec, std::vector<int>* nod
   const MeshKeys k = mesh_keys(spec);
   std::vector<double> x{0.0};
   if (node_of_support) node_of_support->clear();
+  if (node_of_support && k.is_support[0]) node_of_support->push_back(0);  // a sleeper at the rail start
   for (std::size_t i = 0; i + 1 < k.x.size(); ++i) {
     const double a = k.x[i], b = k.x[i + 1];
     const int n = segment_elements(spec.elements_per_bay, b - a, k.spacing);

@@ -75,8 +75,10 @@ enum class BallastModel {
 
 template <>
 struct EnumNames<PadModel> {
-  static constexpr std::array<NamedValue<PadModel>, 2> table{
-      {{PadModel::kelvin, "kelvin"}, {PadModel::three_parameter, "three_parameter"}}};
+  static constexpr std::array<NamedValue<PadModel>, 4> table{{{PadModel::kelvin, "kelvin"},
+                                                              {PadModel::three_parameter, "three_parameter"},
+                                                              {PadModel::table, "table"},
+                                                              {PadModel::bilinear, "bilinear"}}};
 };
 template <>
 struct EnumNames<BallastModel> {
