@@ -111,7 +111,9 @@ TEST(SupportModelInput, KeysOfTheOtherPadModelAreRejectedNamingTheModel) {
   const std::string d =
       replaced(example("seed002_track_b_dip.toml"), "model = \"three_parameter\"", "model = \"zener\"");
   msg = error_of(d);
-  EXPECT_TRUE(contains(msg, "track.pad.model = \"zener\": unknown value (valid: kelvin, three_parameter)")) << msg;
+  EXPECT_TRUE(
+      contains(msg, "track.pad.model = \"zener\": unknown value (valid: kelvin, three_parameter, table, bilinear)"))
+      << msg;
 }
 
 TEST(SupportModelInput, KeysOfTheOtherBallastModelAreRejectedNamingTheModel) {

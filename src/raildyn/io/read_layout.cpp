@@ -306,10 +306,11 @@ void check_overlaps(const std::vector<Zone>& zones, const std::vector<double>& x
       bool overlap = lo < hi;
       for (std::size_t k = 0; !overlap && k < x.size(); ++k) overlap = x[k] >= lo && x[k] <= hi;
       if (overlap)
-        throw InputError(fmt::format(
-            "{}: [{}] (x = {} … {} m) overlaps [{}] at {} (x = {} … {} m): give the zones different `priority` "
-            "values (the higher one wins where they overlap), or make them disjoint",
-            b.where, b.path, b.from, b.to, a.path, a.where, a.from, a.to));
+        throw InputError(
+            fmt::format("{}: [{}] (x = {:.6g} … {:.6g} m) overlaps [{}] at {} (x = {:.6g} … {:.6g} m): give the zones "
+                        "different `priority` "
+                        "values (the higher one wins where they overlap), or make them disjoint",
+                        b.where, b.path, b.from, b.to, a.path, a.where, a.from, a.to));
     }
 }
 
@@ -380,25 +381,29 @@ void read_joints(Table& t, TrackSpec& tr, TrackReadChecks* checks) {
     }
     const double reach = std::max(s.gap / 2, s.length / 2);
     if (!(s.position - reach > 0 && s.position + reach < tr.length))
-      j.fail("x", fmt::format("the joint{} must lie inside the rail (0 … {} m)",
+      j.fail("x", fmt::format("the joint{} must lie inside the rail (0 … {:.6g} m)",
                               s.type == JointType::fishplate ? " and its joint bar" : " and its gap", tr.length));
     for (std::size_t i = 0; i < tr.supports.size(); ++i)
       if (std::abs(tr.supports[i].position - s.position) <= s.gap / 2 + 1e-3)
-        j.fail("x", fmt::format("the joint is on sleeper {} (x = {} m): a rail end cannot sit over a joint's sleeper "
-                                "within gap/2 + 1 mm; move the joint into a bay",
-                                i + 1, tr.supports[i].position));
+        j.fail("x",
+               fmt::format("the joint is on sleeper {} (x = {:.6g} m): a rail end cannot sit over a joint's sleeper "
+                           "within gap/2 + 1 mm; move the joint into a bay",
+                           i + 1, tr.supports[i].position));
     const std::string where = at(j.where());
     for (const auto& [o, ow] : joints) {
       const double o_reach = std::max(o.gap / 2, o.length / 2);
       // This joint's gap within the other's bar (or gap), or the other's gap within this one's.
       if (std::abs(o.position - s.position) <= std::max(o_reach + s.gap / 2, reach + o.gap / 2) + 1e-3)
-        j.fail("x", fmt::format("the joint (x = {} m) is inside the {} of [[track.joint]] at {} (x = {} m, {} … {} m)",
-                                s.position, o.type == JointType::fishplate ? "joint bar" : "gap", ow, o.position,
-                                o.position - o_reach, o.position + o_reach));
+        j.fail(
+            "x",
+            fmt::format(
+                "the joint (x = {:.6g} m) is inside the {} of [[track.joint]] at {} (x = {:.6g} m, {:.6g} … {:.6g} m)",
+                s.position, o.type == JointType::fishplate ? "joint bar" : "gap", ow, o.position, o.position - o_reach,
+                o.position + o_reach));
     }
     if (s.gap > 0 && checks) checks->joint_gaps.push_back({s.gap, j.where("gap"), j.dotted("gap")});
     j.finish();
-    tr.non_periodic.push_back(fmt::format("[[track.joint]] at {} (x = {} m)", where, s.position));
+    tr.non_periodic.push_back(fmt::format("[[track.joint]] at {} (x = {:.6g} m)", where, s.position));
     joints.emplace_back(s, where);
   }
   std::sort(joints.begin(), joints.end(),
@@ -448,20 +453,22 @@ void read_layout(Table& t, CaseSpec& c, const LayoutPositions& layout, const Sup
     if (z.to_sleeper) z.to = x[*z.to_sleeper];
     const bool one_sleeper = z.from_sleeper && z.to_sleeper && *z.from_sleeper == *z.to_sleeper;
     if (!(z.from < z.to) && !one_sleeper)
-      throw InputError(
-          fmt::format("{}: [{}]: from (x = {} m) must lie before to (x = {} m)", z.where, z.path, z.from, z.to));
+      throw InputError(fmt::format("{}: [{}]: from (x = {:.6g} m) must lie before to (x = {:.6g} m)", z.where, z.path,
+                                   z.from, z.to));
     if (z.from < 0 || z.to > tr.length)
-      throw InputError(fmt::format("{}: [{}] (x = {} … {} m) lies outside the track: the rail runs from x = 0 to {} m",
-                                   z.where, z.path, z.from, z.to, tr.length));
+      throw InputError(
+          fmt::format("{}: [{}] (x = {:.6g} … {:.6g} m) lies outside the track: the rail runs from x = 0 to {:.6g} m",
+                      z.where, z.path, z.from, z.to, tr.length));
     if (one_sleeper && (z.rail || z.ramp != Ramp::none))
       throw InputError(fmt::format("{}: [{}]: a zone of one sleeper has no length for a {}", z.where, z.path,
                                    z.rail ? "rail section" : "ramp"));
     for (std::size_t k = 0; k < x.size(); ++k)
       if (x[k] >= z.from && x[k] <= z.to) z.sleepers.push_back(k);
     if ((z.pad || z.sleeper || z.ballast || z.subgrade) && z.sleepers.empty())
-      throw InputError(fmt::format("{}: [{}] (x = {} … {} m) holds no sleeper, so its support values apply nowhere",
-                                   z.where, z.path, z.from, z.to));
-    tr.non_periodic.push_back(fmt::format("[[track.zone]] at {} (x = {} … {} m)", z.where, z.from, z.to));
+      throw InputError(
+          fmt::format("{}: [{}] (x = {:.6g} … {:.6g} m) holds no sleeper, so its support values apply nowhere", z.where,
+                      z.path, z.from, z.to));
+    tr.non_periodic.push_back(fmt::format("[[track.zone]] at {} (x = {:.6g} … {:.6g} m)", z.where, z.from, z.to));
   }
   check_overlaps(zones, x);
 
