@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace raildyn {
@@ -20,6 +21,118 @@ namespace {
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw InputError(what);
+}
+
+void validate_section(const RailSection& r, RailModel model, const std::string& what) {
+  require(r.bending_stiffness > 0 && std::isfinite(r.bending_stiffness), what + ": bending stiffness EI must be > 0");
+  require(r.mass_per_length > 0 && std::isfinite(r.mass_per_length), what + ": mass per length must be > 0");
+  require(r.rotary_inertia >= 0 && std::isfinite(r.rotary_inertia), what + ": rotary inertia must be >= 0");
+  if (model == RailModel::timoshenko)
+    require(r.shear_stiffness > 0 && std::isfinite(r.shear_stiffness),
+            what + ": a Timoshenko rail needs shear stiffness kGA > 0");
+}
+
+void validate_damping(const TrackSpec& s) {
+  require(std::isfinite(s.rail_loss_factor) && s.rail_loss_factor >= 0,
+          fmt::format("rail loss factor {} must be >= 0 and finite", s.rail_loss_factor));
+  require(std::isfinite(s.loss_factor_frequency) && s.loss_factor_frequency > 0,
+          fmt::format("loss factor reference frequency {} Hz must be > 0 and finite", s.loss_factor_frequency));
+  require(std::isfinite(s.rayleigh.mass) && s.rayleigh.mass >= 0,
+          fmt::format("Rayleigh damping: mass coefficient {} 1/s must be >= 0 and finite", s.rayleigh.mass));
+  require(std::isfinite(s.rayleigh.stiffness) && s.rayleigh.stiffness >= 0,
+          fmt::format("Rayleigh damping: stiffness coefficient {} s must be >= 0 and finite", s.rayleigh.stiffness));
+}
+
+void validate_zones(const TrackSpec& s) {
+  for (std::size_t i = 0; i < s.rail_zones.size(); ++i) {
+    const RailSectionZone& z = s.rail_zones[i];
+    const std::string name = fmt::format("rail zone {} [{}, {}] m", i, z.from, z.to);
+    require(std::isfinite(z.from) && std::isfinite(z.to) && z.from < z.to, name + ": needs from < to");
+    require(z.from >= 0 && z.to <= s.length, fmt::format("{}: must lie on the rail [0, {}] m", name, s.length));
+    if (i > 0)
+      require(z.from >= s.rail_zones[i - 1].to,
+              fmt::format("{}: overlaps rail zone {} (zones must be sorted and not overlap)", name, i - 1));
+    validate_section(z.section, s.rail_model, name);
+  }
+}
+
+/// How far joint j reaches from its centre: the bar's half length, or half the gap.
+double joint_reach(const JointSpec& j) { return j.type == JointType::fishplate ? 0.5 * j.length : 0.5 * j.gap; }
+
+/// A joint couples its two rail pieces vertically (a shear spring or a bar).
+bool joint_carries_shear(const JointSpec& j) { return j.type == JointType::fishplate || j.shear_stiffness > 0; }
+
+void validate_joints(const TrackSpec& s) {
+  constexpr double kMin = 1e-3;  // [m] the closest a joint end comes to a rail end, support or joint
+  const auto& js = s.joints;
+  for (std::size_t i = 0; i < js.size(); ++i) {
+    const JointSpec& j = js[i];
+    const std::string name = fmt::format("joint {} at x = {} m", i, j.position);
+    require(std::isfinite(j.position), name + ": position must be finite");
+    require(std::isfinite(j.gap) && j.gap >= 0, fmt::format("{}: gap {} m must be >= 0 and finite", name, j.gap));
+    const double xl = j.position - 0.5 * j.gap, xr = j.position + 0.5 * j.gap;
+    require(xl >= kMin && xr <= s.length - kMin,
+            fmt::format("{}: must lie inside the rail (0, {}) m, at least 1 mm from its ends", name, s.length));
+    if (i > 0)
+      require(xl >= js[i - 1].position + 0.5 * js[i - 1].gap + kMin,
+              fmt::format("{}: joints must be sorted by x and at least 1 mm apart", name));
+    require(j.rotational_stiffness >= 0 && j.shear_stiffness >= 0,  // false for NaN too
+            fmt::format("{}: rotational stiffness {} N m/rad and shear stiffness {} N/m must be >= 0 (inf = rigid)",
+                        name, j.rotational_stiffness, j.shear_stiffness));
+    if (j.gap > 0)
+      require(std::isfinite(j.rotational_stiffness) && std::isfinite(j.shear_stiffness),
+              fmt::format("{}: a joint with a gap needs finite rotational and shear stiffnesses (inf shares the DOFs "
+                          "of the two rail ends, which is only a rigid connection without a gap)",
+                          name));
+    for (std::size_t k = 0; k < s.supports.size(); ++k) {
+      const double x = s.supports[k].position;
+      require(!(x > xl - kMin && x < xr + kMin),
+              fmt::format("{}: support {} at x = {} m is on the joint (a rail end of a joint must be at least 1 mm "
+                          "from a support, and no support can be inside its gap)",
+                          name, k, x));
+    }
+    if (j.type == JointType::fishplate) {
+      auto positive = [&](double v, const char* what, const char* unit) {
+        require(v > 0 && std::isfinite(v), fmt::format("{}: fishplate {} {} {} must be > 0", name, what, v, unit));
+      };
+      positive(j.bending_stiffness, "bending stiffness", "N m^2");
+      positive(j.mass_per_length, "mass per length", "kg/m");
+      positive(j.length, "length", "m");
+      positive(j.bolt_stiffness, "bolt stiffness", "N/m");
+      require(j.bolts_per_side >= 1 && j.bolts_per_side <= 100,
+              fmt::format("{}: bolts per side {} must be 1 … 100", name, j.bolts_per_side));
+      require(j.position - 0.5 * j.length > 0 && j.position + 0.5 * j.length < s.length,
+              fmt::format("{}: the fishplate [{}, {}] m must lie inside the rail (0, {}) m", name,
+                          j.position - 0.5 * j.length, j.position + 0.5 * j.length, s.length));
+      const double inner = 0.25 * j.length / j.bolts_per_side;  // (k − ½)(length/2)/n for k = 1
+      require(inner > 0.5 * j.gap, fmt::format("{}: the innermost bolts at ±{} m from the joint lie in the gap ({} m)",
+                                               name, inner, j.gap));
+    }
+    for (std::size_t k = 0; k < i; ++k)
+      require(std::abs(j.position - js[k].position) >= joint_reach(j) + joint_reach(js[k]),
+              fmt::format("{}: overlaps joint {} at x = {} m (a joint may not lie inside another joint's fishplate, "
+                          "nor two fishplates overlap)",
+                          name, k, js[k].position));
+  }
+  // Each group of rail pieces joined by shear-carrying joints must be held by
+  // a support or a constrained rail end, else it falls freely (K singular).
+  const std::size_t pieces = js.size() + 1;
+  std::vector<std::size_t> group(pieces);
+  std::vector<char> held(pieces, 0);
+  for (std::size_t p = 0; p < pieces; ++p) group[p] = p > 0 && joint_carries_shear(js[p - 1]) ? group[p - 1] : p;
+  auto piece_of = [&](double x) {
+    std::size_t p = 0;
+    while (p < js.size() && x > js[p].position) ++p;
+    return p;
+  };
+  for (const SupportSpec& sp : s.supports) held[group[piece_of(sp.position)]] = 1;
+  if (s.left_end != RailEnd::free) held[group.front()] = 1;
+  if (s.right_end != RailEnd::free) held[group.back()] = 1;
+  for (std::size_t p = 0; p < pieces; ++p)
+    require(held[group[p]],
+            fmt::format("the rail piece from x = {} m to {} m is held by no support and no constrained rail end "
+                        "(its joints carry no shear): it would fall freely",
+                        p == 0 ? 0.0 : js[p - 1].position, p == js.size() ? s.length : js[p].position));
 }
 
 void validate(const TrackSpec& s) {
@@ -65,6 +178,9 @@ void validate(const TrackSpec& s) {
       require(p.ballast_mass > 0, fmt::format("support {}: ballast shear coupling needs a ballast mass", i));
   }
   require(prev < s.length, "the last support must lie inside the rail");
+  validate_damping(s);
+  validate_zones(s);
+  validate_joints(s);
 }
 
 /// Adds a Kelvin element between DOFs a and b (−1 = ground).
@@ -116,35 +232,67 @@ double ballast_static_stiffness(const SupportSpec& s) { return ballast_dynamic_s
 
 namespace {
 
-// Key points of the mesh (rail ends, supports, extra nodes more than 1 mm from
-// another key point), the typical spacing, and which key points are supports.
+// Key points of the mesh: rail ends, supports and the two rail ends of each
+// joint (always), then the fishplates' bolts, rail-zone bounds and extra nodes
+// (each only if more than 1 mm from a key point already there and not inside
+// a gap), the typical spacing, which key points are supports, and which are
+// a joint's left rail end (no rail element to the next key point).
+struct Key {
+  double x = 0;
+  bool support = false;
+  int joint_left = -1;
+};
+
 struct MeshKeys {
-  std::vector<double> x;
-  std::vector<char> is_support;
+  std::vector<Key> keys;
   double spacing = 0;
 };
+
+/// Bolt positions of fishplate j, along x.
+std::vector<double> bolt_positions(const JointSpec& j) {
+  std::vector<double> x;
+  const int n = j.bolts_per_side;
+  for (int k = n; k >= 1; --k) x.push_back(j.position - (k - 0.5) * 0.5 * j.length / n);
+  for (int k = 1; k <= n; ++k) x.push_back(j.position + (k - 0.5) * 0.5 * j.length / n);
+  return x;
+}
 
 MeshKeys mesh_keys(const TrackSpec& spec) {
   const auto& sup = spec.supports;
   MeshKeys k;
   k.spacing = sup.empty() ? spec.length : spec.length / static_cast<double>(sup.size());
   if (sup.size() > 1) k.spacing = (sup.back().position - sup.front().position) / static_cast<double>(sup.size() - 1);
-  std::vector<double>& keys = k.x;
-  keys.push_back(0.0);
-  for (const auto& p : sup) keys.push_back(p.position);
-  keys.push_back(spec.length);
-  for (double x : spec.extra_nodes) {  // nodes closer than 1 mm to a key point are not added
-    if (!(x > 0 && x < spec.length)) continue;
-    auto it = std::lower_bound(keys.begin(), keys.end(), x);
-    const bool near = (it != keys.end() && *it - x < 1e-3) || (it != keys.begin() && x - *(it - 1) < 1e-3);
-    if (!near) keys.insert(it, x);
+  std::vector<Key>& keys = k.keys;
+  keys.push_back({0.0});
+  for (const auto& p : sup) keys.push_back({p.position, true});
+  keys.push_back({spec.length});
+  auto after = [&](double x) {
+    return std::upper_bound(keys.begin(), keys.end(), x, [](double v, const Key& q) { return v < q.x; });
+  };
+  for (std::size_t j = 0; j < spec.joints.size(); ++j) {
+    const JointSpec& jt = spec.joints[j];
+    auto it = keys.insert(after(jt.position - 0.5 * jt.gap), Key{jt.position - 0.5 * jt.gap, false, static_cast<int>(j)});
+    keys.insert(it + 1, Key{jt.position + 0.5 * jt.gap});
   }
-  k.is_support.assign(keys.size(), 0);
-  for (std::size_t i = 0, s = 0; i < keys.size() && s < sup.size(); ++i)
-    if (keys[i] == sup[s].position) {
-      k.is_support[i] = 1;
-      ++s;
-    }
+  auto in_gap = [&](double x) {
+    for (const JointSpec& jt : spec.joints)
+      if (std::abs(x - jt.position) < 0.5 * jt.gap) return true;
+    return false;
+  };
+  auto optional = [&](double x) {  // nodes closer than 1 mm to a key point are not added
+    if (!(x > 0 && x < spec.length) || in_gap(x)) return;
+    auto it = std::lower_bound(keys.begin(), keys.end(), x, [](const Key& q, double v) { return q.x < v; });
+    const bool near = (it != keys.end() && it->x - x < 1e-3) || (it != keys.begin() && x - (it - 1)->x < 1e-3);
+    if (!near) keys.insert(it, Key{x});
+  };
+  for (const JointSpec& jt : spec.joints)
+    if (jt.type == JointType::fishplate)
+      for (double x : bolt_positions(jt)) optional(x);
+  for (const RailSectionZone& z : spec.rail_zones) {
+    optional(z.from);
+    optional(z.to);
+  }
+  for (double x : spec.extra_nodes) optional(x);
   return k;
 }
 
@@ -152,25 +300,44 @@ int segment_elements(int elements_per_bay, double segment, double spacing) {
   return std::max(1, static_cast<int>(std::lround(elements_per_bay * segment / spacing)));
 }
 
+struct RailMesh {
+  std::vector<double> x;
+  std::vector<int> node_of_support;
+  std::vector<int> joint_node;  // per joint, its left rail end
+};
+
+RailMesh build_mesh(const TrackSpec& spec) {
+  const MeshKeys k = mesh_keys(spec);
+  RailMesh m;
+  m.x.push_back(0.0);
+  m.joint_node.assign(spec.joints.size(), -1);
+  for (std::size_t i = 0; i + 1 < k.keys.size(); ++i) {
+    const double a = k.keys[i].x, b = k.keys[i + 1].x;
+    if (k.keys[i].joint_left >= 0) {  // the cut: the next rail's first node, no element in between
+      m.joint_node[k.keys[i].joint_left] = static_cast<int>(m.x.size()) - 1;
+      m.x.push_back(b);
+    } else {
+      const int n = segment_elements(spec.elements_per_bay, b - a, k.spacing);
+      for (int e = 1; e <= n; ++e) m.x.push_back(e == n ? b : a + (b - a) * e / n);
+    }
+    if (k.keys[i + 1].support) m.node_of_support.push_back(static_cast<int>(m.x.size()) - 1);
+  }
+  return m;
+}
+
 }  // namespace
 
 std::vector<double> rail_mesh_nodes(const TrackSpec& spec, std::vector<int>* node_of_support) {
-  const MeshKeys k = mesh_keys(spec);
-  std::vector<double> x{0.0};
-  if (node_of_support) node_of_support->clear();
-  for (std::size_t i = 0; i + 1 < k.x.size(); ++i) {
-    const double a = k.x[i], b = k.x[i + 1];
-    const int n = segment_elements(spec.elements_per_bay, b - a, k.spacing);
-    for (int e = 1; e <= n; ++e) x.push_back(e == n ? b : a + (b - a) * e / n);
-    if (node_of_support && k.is_support[i + 1]) node_of_support->push_back(static_cast<int>(x.size()) - 1);
-  }
-  return x;
+  RailMesh m = build_mesh(spec);
+  if (node_of_support) *node_of_support = std::move(m.node_of_support);
+  return std::move(m.x);
 }
 
 RailMeshSegments::RailMeshSegments(const TrackSpec& spec) {
   const MeshKeys k = mesh_keys(spec);
   spacing_ = k.spacing;
-  for (std::size_t i = 0; i + 1 < k.x.size(); ++i) lengths_.push_back(k.x[i + 1] - k.x[i]);
+  for (std::size_t i = 0; i + 1 < k.keys.size(); ++i)
+    if (k.keys[i].joint_left < 0) lengths_.push_back(k.keys[i + 1].x - k.keys[i].x);
 }
 
 double RailMeshSegments::longest_element(int elements_per_bay) const {
@@ -179,19 +346,74 @@ double RailMeshSegments::longest_element(int elements_per_bay) const {
   return longest;
 }
 
+namespace {
+
+using Triplets = std::vector<Eigen::Triplet<double>>;
+
+/// Adds the dense element matrix `m` on the global DOFs `d` (−1: constrained).
+template <int N>
+void add_block(Triplets& t, const int (&d)[N], const Eigen::Matrix<double, N, N>& m) {
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j)
+      if (d[i] >= 0 && d[j] >= 0 && m(i, j) != 0) t.emplace_back(d[i], d[j], m(i, j));
+}
+
+/// Bar nodes of fishplate j along x: its ends, its bolts, the joint's centre.
+std::vector<double> bar_nodes(const JointSpec& j) {
+  std::vector<double> x = bolt_positions(j);
+  x.insert(x.begin() + j.bolts_per_side, j.position);
+  x.insert(x.begin(), j.position - 0.5 * j.length);
+  x.push_back(j.position + 0.5 * j.length);
+  return x;
+}
+
+}  // namespace
+
 Track::Track(const TrackSpec& spec) : spec_(spec) {
   validate(spec_);
   const auto& sup = spec_.supports;
-  RailSection section = spec_.section;
-  if (spec_.rail_model == RailModel::euler_bernoulli) section.shear_stiffness = 0;
-  section_ = section;
+  const auto& joints = spec_.joints;
+  const int nj = static_cast<int>(joints.size());
+  auto as_used = [&](RailSection s) {
+    if (spec_.rail_model == RailModel::euler_bernoulli) s.shear_stiffness = 0;
+    return s;
+  };
+  sections_.push_back(as_used(spec_.section));
+  for (const RailSectionZone& z : spec_.rail_zones) sections_.push_back(as_used(z.section));
+  rail_loss_factor_ = spec_.rail_loss_factor;
 
-  std::vector<int>& node_of_support = node_of_support_;
-  x_ = rail_mesh_nodes(spec_, &node_of_support);
-
-  // DOF numbering along x (banded matrices): node w, θ, then the sleeper and
-  // ballast mass of a support at that node.
+  RailMesh mesh = build_mesh(spec_);
+  x_ = std::move(mesh.x);
+  node_of_support_ = std::move(mesh.node_of_support);
+  joint_node_ = std::move(mesh.joint_node);
+  const std::vector<int>& node_of_support = node_of_support_;
   const int nn = static_cast<int>(x_.size());
+  node_joint_.assign(nn, -1);
+  for (int j = 0; j < nj; ++j) node_joint_[joint_node_[j]] = j;
+  node_elem_.assign(nn, -1);
+  for (int i = 0; i + 1 < nn; ++i)
+    if (node_joint_[i] < 0) {
+      node_elem_[i] = static_cast<int>(elem_node_.size());
+      elem_node_.push_back(i);
+    }
+  for (int a : elem_node_) {  // the zone that holds the element's midpoint, else the track's section
+    const double mid = 0.5 * (x_[a] + x_[a + 1]);
+    int z = 0;
+    for (std::size_t k = 0; k < spec_.rail_zones.size(); ++k)
+      if (mid >= spec_.rail_zones[k].from && mid < spec_.rail_zones[k].to) z = static_cast<int>(k) + 1;
+    elem_section_.push_back(z);
+  }
+  // Fishplate bar nodes, along x (the bars do not overlap): (x, joint).
+  std::vector<std::pair<double, int>> bar;
+  for (int j = 0; j < nj; ++j)
+    if (joints[j].type == JointType::fishplate)
+      for (double x : bar_nodes(joints[j])) bar.emplace_back(x, j);
+  bar_dofs_.assign(nj, {});
+
+  // DOF numbering along x (banded matrices): node w, θ (at a joint's right
+  // rail end shared with the left end where the joint is rigid), then the
+  // pad node, sleeper, ballast node and ballast mass of a support at that
+  // node, then the bar nodes (w, θ) up to the next rail node.
   w_dof_.assign(nn, -1);
   theta_dof_.assign(nn, -1);
   sleeper_dof_.assign(sup.size(), -1);
@@ -199,12 +421,19 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
   pad_node_dof_.assign(sup.size(), -1);
   ballast_node_dof_.assign(sup.size(), -1);
   int next = 0;
-  std::size_t si = 0;
+  std::size_t si = 0, bi = 0;
   for (int i = 0; i < nn; ++i) {
     const RailEnd end = i == 0 ? spec_.left_end : (i == nn - 1 ? spec_.right_end : RailEnd::free);
     const bool edge = i == 0 || i == nn - 1;
-    if (!(edge && end != RailEnd::free)) w_dof_[i] = next++;
-    if (!(edge && end == RailEnd::clamped)) theta_dof_[i] = next++;
+    const int joint = i > 0 ? node_joint_[i - 1] : -1;  // this node is joint's right rail end
+    if (joint >= 0 && std::isinf(joints[joint].shear_stiffness))
+      w_dof_[i] = w_dof_[i - 1];
+    else if (!(edge && end != RailEnd::free))
+      w_dof_[i] = next++;
+    if (joint >= 0 && std::isinf(joints[joint].rotational_stiffness))
+      theta_dof_[i] = theta_dof_[i - 1];
+    else if (!(edge && end == RailEnd::clamped))
+      theta_dof_[i] = next++;
     while (si < sup.size() && node_of_support[si] == i) {  // top-down: pad node, sleeper, ballast node, mass
       if (sup[si].pad_model == PadModel::three_parameter) pad_node_dof_[si] = next++;
       sleeper_dof_[si] = next++;
@@ -212,26 +441,68 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
       if (sup[si].ballast_mass > 0) ballast_dof_[si] = next++;
       ++si;
     }
+    for (; bi < bar.size() && (i == nn - 1 || bar[bi].first < x_[i + 1]); ++bi) {
+      bar_dofs_[bar[bi].second].push_back(next++);
+      bar_dofs_[bar[bi].second].push_back(next++);
+    }
   }
   n_dofs_ = next;
   massless_ =
       static_cast<int>(std::count_if(pad_node_dof_.begin(), pad_node_dof_.end(), [](int d) { return d >= 0; }) +
                        std::count_if(ballast_node_dof_.begin(), ballast_node_dof_.end(), [](int d) { return d >= 0; }));
 
-  std::vector<Eigen::Triplet<double>> tm, tc, tk;
-  phi_.resize(nn - 1);
-  for (int e = 0; e + 1 < nn; ++e) {
-    const double l = x_[e + 1] - x_[e];
-    phi_[e] = shear_parameter(section, l);
+  Triplets tm, tc, tk, tr;  // tr: the rail's beam elements alone (K_rail)
+  const bool loss = rail_loss_factor_ > 0;
+  for (int e = 0; e < elements(); ++e) {
+    const int a = elem_node_[e];
+    const double l = x_[a + 1] - x_[a];
+    const RailSection& section = sections_[elem_section_[e]];
+    phi_.push_back(shear_parameter(section, l));
     flex_.push_back(beam_node2_flexibility(section, l));
     const BeamElementMatrices m = beam_element_matrices(section, l);
-    const int d[4] = {w_dof_[e], theta_dof_[e], w_dof_[e + 1], theta_dof_[e + 1]};
+    const int d[4] = {w_dof_[a], theta_dof_[a], w_dof_[a + 1], theta_dof_[a + 1]};
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j)
         if (d[i] >= 0 && d[j] >= 0) {
           tk.emplace_back(d[i], d[j], m.stiffness(i, j));
           tm.emplace_back(d[i], d[j], m.mass(i, j));
+          if (loss) tr.emplace_back(d[i], d[j], m.stiffness(i, j));
         }
+  }
+  for (int j = 0; j < nj; ++j) {  // joint springs, fishplate bar and bolts (docs/theory.md §1.8)
+    const JointSpec& jt = joints[j];
+    const int a = joint_node_[j], b = a + 1;
+    const int d[4] = {w_dof_[a], theta_dof_[a], w_dof_[b], theta_dof_[b]};
+    Eigen::Matrix4d k = Eigen::Matrix4d::Zero();
+    if (std::isfinite(jt.shear_stiffness) && jt.shear_stiffness > 0) {
+      const Eigen::Vector4d bs(-1.0, -0.5 * jt.gap, 1.0, -0.5 * jt.gap);  // Δw = w_R − w_L − (g/2)(θ_L + θ_R)
+      k += jt.shear_stiffness * bs * bs.transpose();
+    }
+    if (std::isfinite(jt.rotational_stiffness) && jt.rotational_stiffness > 0) {
+      const Eigen::Vector4d bt(0.0, -1.0, 0.0, 1.0);  // Δθ = θ_R − θ_L
+      k += jt.rotational_stiffness * bt * bt.transpose();
+    }
+    add_block(tk, d, k);
+    if (jt.type != JointType::fishplate) continue;
+    const std::vector<double> bx = bar_nodes(jt);
+    const std::vector<int>& bd = bar_dofs_[j];
+    const RailSection bar_section{jt.bending_stiffness, jt.mass_per_length, 0.0, 0.0};
+    for (std::size_t q = 0; q + 1 < bx.size(); ++q) {
+      const BeamElementMatrices m = beam_element_matrices(bar_section, bx[q + 1] - bx[q]);
+      const int dq[4] = {bd[2 * q], bd[2 * q + 1], bd[2 * q + 2], bd[2 * q + 3]};
+      add_block(tk, dq, Eigen::Matrix4d(m.stiffness));
+      add_block(tm, dq, Eigen::Matrix4d(m.mass));
+    }
+    for (std::size_t q = 1; q + 1 < bx.size(); ++q) {  // the bolts: every bar node but the ends and the centre
+      if (static_cast<int>(q) == jt.bolts_per_side + 1) continue;
+      const bool left = bx[q] < jt.position;
+      // The rail node at the bolt (or within 1 mm of it) on the bolt's own rail.
+      const auto first = x_.begin() + (left ? 0 : b), last = x_.begin() + (left ? a + 1 : nn);
+      auto it = std::lower_bound(first, last, bx[q]);
+      if (it == last || (it != first && bx[q] - *(it - 1) < *it - bx[q])) --it;
+      const int node = static_cast<int>(it - x_.begin());
+      add_kelvin(tk, tc, w_dof_[node], bd[2 * q], Kelvin{jt.bolt_stiffness, 0.0});
+    }
   }
   for (std::size_t i = 0; i < sup.size(); ++i) {
     const SupportSpec& p = sup[i];
@@ -262,22 +533,52 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
   M_.setFromTriplets(tm.begin(), tm.end());
   C_.setFromTriplets(tc.begin(), tc.end());
   K_.setFromTriplets(tk.begin(), tk.end());
+
+  // Rail damping (docs/theory.md §1.10): D = η K_rail (frequency domain),
+  // C = C_supports + α M + β K [+ η/ω_ref K_rail in the time domain].
+  // Nothing is added when a coefficient is zero, so the matrices (and what
+  // is computed from them) are bit-identical to an undamped rail's.
+  D_.resize(n_dofs_, n_dofs_);
+  Eigen::SparseMatrix<double> rail(n_dofs_, n_dofs_);
+  if (loss) {
+    rail.setFromTriplets(tr.begin(), tr.end());
+    D_ = rail_loss_factor_ * rail;
+  }
+  if (spec_.rayleigh.mass > 0) C_ = Eigen::SparseMatrix<double>(C_ + spec_.rayleigh.mass * M_);
+  if (spec_.rayleigh.stiffness > 0) C_ = Eigen::SparseMatrix<double>(C_ + spec_.rayleigh.stiffness * K_);
+  if (loss) {
+    Cv_ = C_;
+    const double omega_ref = 2 * std::numbers::pi * spec_.loss_factor_frequency;
+    C_ = Eigen::SparseMatrix<double>(Cv_ + (rail_loss_factor_ / omega_ref) * rail);
+  }
 }
 
 RailInterpolation Track::rail_at(double x) const {
   const double len = spec_.length;
   if (!(x >= 0.0 && x <= len)) throw std::out_of_range(fmt::format("x = {} m is outside the rail [0, {}] m", x, len));
-  // Element e spans [x_e, x_{e+1}]; pick the last node ≤ x.
+  // Elements span [x_a, x_b): the last node ≤ x, and the element beginning there.
   auto it = std::upper_bound(x_.begin(), x_.end(), x);
-  int e = static_cast<int>(it - x_.begin()) - 1;
-  e = std::clamp(e, 0, elements() - 1);
-  const double l = x_[e + 1] - x_[e];
-  const BeamShape n = beam_shape((x - x_[e]) / l, l, phi_[e]);
+  const int i = std::clamp(static_cast<int>(it - x_.begin()) - 1, 0, static_cast<int>(x_.size()) - 1);
   RailInterpolation p;
+  int e = node_elem_[i];
+  if (e < 0) {
+    const int joint = node_joint_[i];
+    if (joint >= 0 && x > x_[i]) {  // inside the gap: linear between the two rail ends (provisional, §1.8)
+      p.element = -2 - joint;  // not −1: solvers use −1 for "no element yet"
+      p.xi = (x - x_[i]) / (x_[i + 1] - x_[i]);
+      p.dofs << w_dof_[i], theta_dof_[i], w_dof_[i + 1], theta_dof_[i + 1];
+      p.w << 1.0 - p.xi, 0.0, p.xi, 0.0;
+      return p;
+    }
+    e = node_elem_[i - 1];  // the rail's right end, or a left rail end at a gap: the element ending there
+  }
+  const int a = elem_node_[e];
+  const double l = x_[a + 1] - x_[a];
+  const BeamShape n = beam_shape((x - x_[a]) / l, l, phi_[e]);
   p.element = e;
-  p.dofs << w_dof_[e], theta_dof_[e], w_dof_[e + 1], theta_dof_[e + 1];
+  p.dofs << w_dof_[a], theta_dof_[a], w_dof_[a + 1], theta_dof_[a + 1];
   p.w = n.w;
-  p.xi = (x - x_[e]) / l;
+  p.xi = (x - x_[a]) / l;
   for (int k = 0; k < 4; ++k)
     if (p.dofs[k] < 0) p.w[k] = 0;
   return p;
@@ -293,8 +594,9 @@ double Track::rail_value(const Eigen::VectorXd& u, const RailInterpolation& p) c
 double Track::bubble(const RailInterpolation& r, const RailInterpolation& f) const {
   if (r.element != f.element || r.element < 0) return 0.0;
   const int e = r.element;
-  return beam_bubble_green(section_, x_[e + 1] - x_[e], r.xi, f.xi, flex_[e]);
+  return beam_bubble_green(element_section(e), element_length(e), r.xi, f.xi, flex_[e]);
 }
+
 
 int Track::nearest_support(double x) const {
   const auto& s = spec_.supports;

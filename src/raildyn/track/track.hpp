@@ -168,20 +168,42 @@ enum class JointType {
 };
 
 /// A joint in the rail at `position`: the rail is cut into two beams whose
-/// ends (at position ∓ gap/2) are coupled by the joint's elements.
+/// ends (at x_L = position − gap/2 and x_R = position + gap/2, both rail
+/// nodes) are coupled by the joint's elements (docs/theory.md §1.8).
+///
+/// Springs between the two rail ends (both joint types), on the relative
+/// rotation Δθ = θ_R − θ_L and the relative displacement across the gap taken
+/// as a rigid link, Δw = w_R − w_L − (gap/2)(θ_L + θ_R) (a rigid rotation of
+/// the whole rail strains neither): moment k_θ Δθ [N m], shear force k_s Δw
+/// [N]. +inf = rigid: the DOF is shared by the two ends (gap = 0 only), so a
+/// welded joint (inf, inf) is the continuous rail exactly; 0 = free. The
+/// struct's defaults are a welded hinge; for a fishplate the input reader sets
+/// k_θ = k_s = 0 unless given (the bar alone carries the joint).
+///
+/// Track throws InputError (naming joint i and its x) for: a joint end closer
+/// than 1 mm to a rail end, a support, or another joint; a support inside a
+/// gap; an infinite stiffness with gap > 0; a negative or NaN stiffness or
+/// gap; and, for a fishplate, EI, mass per length, length or bolt stiffness
+/// not > 0 and finite, bolts_per_side < 1, the bar not inside the rail, the
+/// innermost bolt not on the rail (within the gap), or the bar overlapping
+/// another joint or its bar.
 struct JointSpec {
   double position = 0;  ///< x of the joint's centre [m]
   JointType type = JointType::hinge;
   double gap = 0;  ///< rail-end separation [m] ≥ 0
   /// Springs between the two rail ends: moment = k_θ (θ_right − θ_left),
-  /// shear = k_s (w_right − w_left). +inf = rigid (the DOF is shared:
-  /// welded), 0 = free.
+  /// shear = k_s (w_right − w_left − gap (θ_left + θ_right)/2). +inf = rigid
+  /// (the DOF is shared: welded; gap = 0 only), 0 = free.
   double rotational_stiffness = std::numeric_limits<double>::infinity();  ///< k_θ [N m/rad]
   double shear_stiffness = std::numeric_limits<double>::infinity();       ///< k_s [N/m]
   /// Fishplate only: the joint bars (both bars together) as one
   /// Euler–Bernoulli beam over [position − length/2, position + length/2],
   /// coupled to the rail by vertical bolt springs at distances
   /// (k − ½)(length/2)/bolts_per_side from the joint, k = 1 … bolts_per_side.
+  /// The bar has its own DOFs (w, θ at its ends, the bolts and the joint's
+  /// centre), numbered along x with the rail's; the bolts are rail nodes (a
+  /// bolt within 1 mm of another mesh key point, e.g. a support, is attached
+  /// to that node). Ignored for a hinge.
   double bending_stiffness = 0;  ///< EI of the bars [N m^2]
   double mass_per_length = 0;    ///< [kg/m]
   double length = 0;             ///< [m]
@@ -192,7 +214,10 @@ struct JointSpec {
 };
 
 /// A different rail section over [from, to): the elements whose midpoint
-/// lies inside use `section` (mesh key points at from and to).
+/// lies inside use `section` (mesh key points at from and to, unless within
+/// 1 mm of another key point). Track throws InputError for a zone with
+/// from ≥ to, outside [0, length], overlapping the previous one (zones sorted),
+/// or a section without EI > 0, m > 0, ρI ≥ 0 (and κGA > 0 for Timoshenko).
 struct RailSectionZone {
   double from = 0, to = 0;  ///< [m]
   RailSection section;
@@ -200,7 +225,8 @@ struct RailSectionZone {
   bool operator==(const RailSectionZone&) const = default;
 };
 
-/// Rayleigh damping of the whole track (ROSE): C += α M + β K.
+/// Rayleigh damping of the whole track (ROSE): C += α M + β K, with M and K
+/// the whole track's (rail, joints, supports). α, β ≥ 0 and finite (InputError).
 struct RayleighDamping {
   double mass = 0;       ///< α [1/s]
   double stiffness = 0;  ///< β [s]
@@ -226,6 +252,7 @@ struct TrackSpec {
   /// loss_factor_frequency is part of Track::damping().
   double rail_loss_factor = 0;
   double loss_factor_frequency = 1000;  ///< f_ref [Hz] > 0
+  /// (η ≥ 0 and f_ref > 0 finite, else InputError; docs/theory.md §1.10.)
   RayleighDamping rayleigh;
   /// What makes this track non-periodic, one entry per input feature that
   /// does (a zone, a joint, a void, explicit sleeper positions), each with
@@ -241,8 +268,11 @@ struct TrackSpec {
 std::vector<SupportSpec> uniform_supports(int bays, double spacing, const SupportSpec& support);
 
 /// Rail mesh of a spec (what Track::nodes() will be), without assembling
-/// anything: the key points are the rail ends, the supports and the extra
-/// nodes; each segment between key points gets
+/// anything: the key points are the rail ends, the supports, both rail ends
+/// of each joint (x ∓ gap/2: two nodes, at the same x for gap = 0, with no
+/// element between them), then — unless within 1 mm of a key point already
+/// there or inside a gap — the rail zones' from/to, the fishplates' bolts and
+/// the extra nodes; each rail segment between key points gets
 /// max(1, round(elements_per_bay · length / typical spacing)) equal elements.
 /// `node_of_support`, if given, receives the node index of each support.
 /// Does not validate the spec (Track::Track does).
@@ -261,8 +291,15 @@ class RailMeshSegments {
 };
 
 /// (DOF index, weight) pairs that evaluate or load the rail at one x.
+///
+/// Inside a joint's gap (no rail, x_L < x < x_R) the interpolation is the
+/// provisional linear one between the two rail ends, dofs = [w_L θ_L w_R θ_R],
+/// w = [1 − ξ, 0, ξ, 0], ξ = (x − x_L)/gap, element = −2 − j for joint j (< 0: no
+/// rail element; not −1, which solvers use for "none yet"; a point load there is
+/// shared by the two rail ends; Track::bubble is 0), until the wheel's
+/// geometric contact filtering spans the gap (docs/theory.md §1.8).
 struct RailInterpolation {
-  int element = -1;
+  int element = -1;  ///< rail element (Track::element_length etc.); −2 − j inside joint j's gap
   Eigen::Vector4i dofs;  ///< global DOFs of [w1 θ1 w2 θ2]; −1 where constrained
   Eigen::Vector4d w;     ///< displacement weights: w(x) = Σ w_k u[dofs_k]
   double xi = 0;         ///< local coordinate in the element, [0, 1]
@@ -277,23 +314,49 @@ class Track {
 
   int dofs() const { return n_dofs_; }
   const Eigen::SparseMatrix<double>& mass() const { return M_; }
-  const Eigen::SparseMatrix<double>& damping() const { return C_; }
   const Eigen::SparseMatrix<double>& stiffness() const { return K_; }
+  /// The time-domain viscous damping matrix [N s/m]:
+  ///   C = C_supports + α M + β K + (η/ω_ref) K_rail,   ω_ref = 2π loss_factor_frequency,
+  /// C_supports the pads', ballast's, subgrade's and ballast shear's dashpots,
+  /// K_rail the stiffness of the rail's beam elements alone (not the joint
+  /// springs, joint bars or supports). The last term is the loss factor's
+  /// viscous equivalent, exact at f_ref only (docs/theory.md §1.10).
+  const Eigen::SparseMatrix<double>& damping() const { return C_; }
+  /// The viscous damping of the frequency domain, C without the loss factor's
+  /// equivalent: C_supports + α M + β K [N s/m].
+  const Eigen::SparseMatrix<double>& viscous_damping() const { return rail_loss_factor_ > 0 ? Cv_ : C_; }
+  /// The structural (hysteretic) damping D = η K_rail [N/m]: the frequency
+  /// domain's dynamic stiffness is K + iD + iωC_visc − ω²M. Empty pattern
+  /// (all zero) when η = 0.
+  const Eigen::SparseMatrix<double>& structural_damping() const { return D_; }
   const TrackSpec& spec() const { return spec_; }
 
-  /// Rail node coordinates [m].
+  /// Rail node coordinates [m], increasing; at a joint both rail ends are
+  /// nodes (x ∓ gap/2; the same x twice for gap = 0) with no element between.
   const std::vector<double>& nodes() const { return x_; }
-  int elements() const { return static_cast<int>(x_.size()) - 1; }
+  /// Number of rail elements (nodes − 1 − joints).
+  int elements() const { return static_cast<int>(elem_node_.size()); }
 
   /// Interpolation of the rail displacement at x ∈ [0, length] with the
   /// element's own shape functions. Throws std::out_of_range outside the rail.
+  /// Elements span [x_a, x_b): a node belongs to the element that begins there
+  /// (the last one at x = length); so x exactly at a joint of gap 0 is the
+  /// right-hand rail's end. With a gap, x_L and x_R belong to their own rails
+  /// and x_L < x < x_R is the gap (RailInterpolation).
   RailInterpolation rail_at(double x) const;
 
-  /// Rail element e (as in RailInterpolation::element): its length [m], shear
-  /// parameter Φ = 12EI/(κGA ℓ²) and section (a rail zone's, or spec.section).
-  double element_length(int e) const { return x_[e + 1] - x_[e]; }
+  /// Rail element e (as in RailInterpolation::element, 0 … elements() − 1,
+  /// along x): its length [m], shear parameter Φ = 12EI/(κGA ℓ²), section (a
+  /// rail zone's, or spec.section; κGA = 0 for the Euler–Bernoulli rail) and
+  /// first node (index into nodes(); the element joins it to the next node).
+  double element_length(int e) const { return x_[elem_node_[e] + 1] - x_[elem_node_[e]]; }
   double element_phi(int e) const { return phi_[e]; }
-  const RailSection& element_section(int /*e*/) const { return section_; }
+  const RailSection& element_section(int e) const { return sections_[elem_section_[e]]; }
+  int element_node(int e) const { return elem_node_[e]; }
+  /// Node index of joint j's left rail end (its right rail end is the next node).
+  int joint_node(int j) const { return joint_node_[j]; }
+  /// Global DOFs of the w and θ of fishplate j's bar nodes, along x (empty for a hinge).
+  const std::vector<int>& joint_bar_dofs(int j) const { return bar_dofs_[j]; }
 
   /// Rail displacement w(x) for a track state vector u (same for velocity, acceleration).
   double rail_value(const Eigen::VectorXd& u, const RailInterpolation& p) const;
@@ -324,13 +387,20 @@ class Track {
   int n_dofs_ = 0;
   std::vector<double> x_;               // rail nodes
   std::vector<int> w_dof_, theta_dof_;  // per node, −1 where constrained
+  std::vector<int> elem_node_;          // per element, its first node
+  std::vector<int> node_elem_;          // per node, the element beginning there (−1: rail or joint end)
+  std::vector<int> node_joint_;         // per node, the joint whose left rail end it is (−1 else)
+  std::vector<int> joint_node_;         // per joint, its left rail end's node
+  std::vector<std::vector<int>> bar_dofs_;  // per joint, the fishplate bar's DOFs
   std::vector<double> phi_;             // per element
-  RailSection section_;                 // as used by the elements
+  std::vector<RailSection> sections_;   // as used by the elements: spec.section, then the zones'
+  std::vector<int> elem_section_;       // per element, index into sections_
   std::vector<Eigen::Matrix2d> flex_;   // per element, node-2 flexibility (bubble compliance)
   std::vector<int> node_of_support_;
   std::vector<int> sleeper_dof_, ballast_dof_, pad_node_dof_, ballast_node_dof_;
   int massless_ = 0;
-  Eigen::SparseMatrix<double> M_, C_, K_;
+  double rail_loss_factor_ = 0;
+  Eigen::SparseMatrix<double> M_, C_, K_, Cv_, D_;
 };
 
 }  // namespace raildyn
