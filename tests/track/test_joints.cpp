@@ -225,7 +225,8 @@ TEST(Joints, FishplateMatchesAnIndependentFlexibilityCalculation) {
     for (const double y : {xr + 0.11, xl - 0.3, xr + 0.4}) {
       Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
       Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();
-      for (int k = 0; k < 4; ++k) {  // F_k/k_b + Σ_m (G_rail + G_bar)(x_k, x_m) F_m + a + b (x_k − x_j) = G_rail(x_k, y)
+      for (int k = 0; k < 4;
+           ++k) {  // F_k/k_b + Σ_m (G_rail + G_bar)(x_k, x_m) F_m + a + b (x_k − x_j) = G_rail(x_k, y)
         a(k, k) += 1 / kb;
         for (int m = 0; m < 4; ++m) a(k, m) += rail(bolts[k], bolts[m]) + bar(bolts[k], bolts[m]);
         a(k, 4) = 1;
@@ -350,8 +351,8 @@ TEST(RailZones, ElementsTakeTheZonesSectionAndACantileverMatchesTheClosedForm) {
     EXPECT_EQ(track.element_section(e), mid < a ? s1 : s2) << e;
   }
   const double xp = 2.4, b = xp - a, k = 40e6;
-  const double f = (std::pow(xp, 3) - std::pow(b, 3)) / 3 / s1.bending_stiffness + std::pow(b, 3) / 3 / s2.bending_stiffness +
-                   a / s1.shear_stiffness + b / s2.shear_stiffness;
+  const double f = (std::pow(xp, 3) - std::pow(b, 3)) / 3 / s1.bending_stiffness +
+                   std::pow(b, 3) / 3 / s2.bending_stiffness + a / s1.shear_stiffness + b / s2.shear_stiffness;
   EXPECT_NEAR(deflection(track, xp, xp, 1.0), f / (1 + k * f), 1e-10 * f);
   // The whole rail as one zone is the rail with that section, exactly.
   TrackSpec all = t, plain = t;
@@ -386,17 +387,17 @@ TEST(Joints, RejectsBadJointsAndZones) {
   EXPECT_NO_THROW(Track(with(fish)));
   rejects(with(hinge(13.0, 0, 0)), "inside the rail");
   rejects(with(hinge(-1.0, 0, 0)), "inside the rail");
-  rejects(with(hinge(6.175, 1, 1)), "is on the joint");          // on a sleeper
-  rejects(with(hinge(6.1755, 1, 1)), "is on the joint");         // within 1 mm
-  rejects(with(hinge(6.18, 1, 1, 0.02)), "is on the joint");     // a sleeper inside the gap
+  rejects(with(hinge(6.175, 1, 1)), "is on the joint");       // on a sleeper
+  rejects(with(hinge(6.1755, 1, 1)), "is on the joint");      // within 1 mm
+  rejects(with(hinge(6.18, 1, 1, 0.02)), "is on the joint");  // a sleeper inside the gap
   rejects(with(hinge(6.5, -1, 1)), "must be >= 0");
   rejects(with(hinge(6.5, 1, std::nan(""))), "must be >= 0");
   rejects(with(hinge(6.5, 1, 1, -0.01)), "gap");
   rejects(with(hinge(6.5, kInf, 1e8, 0.005)), "finite rotational and shear");
-  for (auto [field, what] : {std::pair{&JointSpec::bending_stiffness, "bending stiffness"},
-                             std::pair{&JointSpec::mass_per_length, "mass per length"},
-                             std::pair{&JointSpec::length, "length"},
-                             std::pair{&JointSpec::bolt_stiffness, "bolt stiffness"}}) {
+  for (auto [field, what] :
+       {std::pair{&JointSpec::bending_stiffness, "bending stiffness"},
+        std::pair{&JointSpec::mass_per_length, "mass per length"}, std::pair{&JointSpec::length, "length"},
+        std::pair{&JointSpec::bolt_stiffness, "bolt stiffness"}}) {
     JointSpec j = fish;
     j.*field = 0;
     rejects(with(j), what);

@@ -93,7 +93,10 @@ struct ComplexModes {
 ComplexModes complex_modes(const Eigen::SparseMatrix<double>& M, const Eigen::SparseMatrix<double>& C,
                            const Eigen::SparseMatrix<double>& K, const ComplexModeOptions& options);
 
-/// Same for the track's M, C, K.
+/// Same for the track's M, C, K, with C = Track::damping(), the time-domain
+/// viscous model: a rail loss factor η enters as its viscous equivalent
+/// η/ω_ref K_rail (docs/theory.md §1.10), since a hysteretic damper has no
+/// linear state-space form.
 ComplexModes complex_modes(const Track& track, const ComplexModeOptions& options);
 
 /// All finite eigenvalues with Im λ ≥ 0 by the dense state-space eigensolver

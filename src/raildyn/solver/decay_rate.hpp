@@ -60,7 +60,8 @@ struct DecayRate {
 };
 
 /// Finite FE track: force at x_excitation, responses at x_excitation + d_n
-/// (all on the rail, else std::out_of_range). |A|² averaged over per_band
+/// (all on the rail, else std::out_of_range); A from track_receptances (with
+/// the rail's loss factor as structural damping). |A|² averaged over per_band
 /// frequencies per band (band_frequencies), weighted by f (the mean over the
 /// band in Hz). `threads` as for track_receptances.
 DecayRate track_decay_rate(const Track& track, double x_excitation, const std::vector<double>& distances,
@@ -83,7 +84,9 @@ DecayRate infinite_track_decay_rate(const PeriodicTrack& track, double x_excitat
 /// alike. By reciprocity A(d_n) equals the transfer receptance from x_sensor
 /// to x_sensor + d_n, so the result approaches track_decay_rate as Δt → 0 and
 /// the record length grows (Newmark's period elongation (ωΔt)²/12 and the
-/// truncation of the record are the only differences). Hits run in parallel
+/// truncation of the record are the only differences, and, with a rail loss
+/// factor, its viscous equivalent in the time domain, exact at f_ref only,
+/// docs/theory.md §1.10). Hits run in parallel
 /// on `threads`. @throws InputError if a band reaches above the
 /// valid band of the pulse or for the errors of track_decay_rate and
 /// simulated_hammer_test.

@@ -18,22 +18,26 @@ namespace {
 using Complex = std::complex<double>;
 using ComplexSparse = Eigen::SparseMatrix<Complex>;
 
-/// D(ω) = K + iωC − ω²M on the union pattern of K, C and M, with the three
+/// D(ω) = K + iD_s + iωC − ω²M on the union pattern of K, C and M, with the
 /// value arrays aligned to that pattern: D's values are set in place for each
 /// frequency, so its pattern (and the symbolic analysis of the LU) is fixed.
+/// C is the viscous damping without the loss factor's time-domain equivalent
+/// and D_s = η K_rail the rail's structural damping (docs/theory.md §1.10;
+/// empty for η = 0, and then not used at all).
 struct DynamicStiffness {
   ComplexSparse d;
-  std::vector<double> k, c, m;
+  std::vector<double> k, c, m, s;
 
   explicit DynamicStiffness(const Track& track) {
-    const Eigen::SparseMatrix<double>&K = track.stiffness(), &C = track.damping(), &M = track.mass();
-    Eigen::SparseMatrix<double> pattern = K + C + M;  // union pattern (no pruning)
+    const Eigen::SparseMatrix<double>&K = track.stiffness(), &C = track.viscous_damping(), &M = track.mass();
+    Eigen::SparseMatrix<double> pattern = K + C + M;  // union pattern (no pruning); K_rail's is inside K's
     pattern.makeCompressed();
     d = pattern.cast<Complex>();
     d.makeCompressed();
     k = aligned(pattern, K);
     c = aligned(pattern, C);
     m = aligned(pattern, M);
+    if (track.structural_damping().nonZeros() > 0) s = aligned(pattern, track.structural_damping());
   }
 
   /// The values of `a` on the (superset) pattern `p`, zeros elsewhere.
@@ -52,7 +56,10 @@ struct DynamicStiffness {
 
   void set(double w) {
     Complex* v = d.valuePtr();
-    for (std::size_t i = 0; i < k.size(); ++i) v[i] = Complex(k[i] - w * w * m[i], w * c[i]);
+    if (s.empty())
+      for (std::size_t i = 0; i < k.size(); ++i) v[i] = Complex(k[i] - w * w * m[i], w * c[i]);
+    else
+      for (std::size_t i = 0; i < k.size(); ++i) v[i] = Complex(k[i] - w * w * m[i], s[i] + w * c[i]);
   }
 };
 

@@ -1,12 +1,14 @@
 #pragma once
 /// @file
 /// Direct frequency response of the linear track: the receptance
-///     α(x_r, x_f, ω) = w(x_r) / F(x_f) = N(x_r)ᵀ (K + iωC − ω²M)⁻¹ N(x_f)   [m/N]
-/// of the finite FE track (no vehicle), for a harmonic point force F e^{iωt}
+///     α(x_r, x_f, ω) = w(x_r) / F(x_f) = N(x_r)ᵀ (K + iD + iωC − ω²M)⁻¹ N(x_f)   [m/N]
+/// (C = Track::viscous_damping(): supports and Rayleigh; D =
+/// Track::structural_damping() = η K_rail, the rail's loss factor,
+/// docs/theory.md §1.10) of the finite FE track (no vehicle), for a harmonic point force F e^{iωt}
 /// at x_f on the rail. When x_r and x_f lie in the same element, the element's
 /// static Green's function (Track::bubble, beam_element.hpp) is added, as for
 /// a wheel. One sparse complex LU factorisation per frequency; the symbolic
-/// analysis (column ordering, elimination tree) of D(ω) = K + iωC − ω²M is done
+/// analysis (column ordering, elimination tree) of D(ω) = K + iD + iωC − ω²M is done
 /// once, since its sparsity pattern does not depend on ω.
 
 #include <Eigen/Dense>

@@ -60,6 +60,9 @@ struct HammerTestResult {
 /// Simulated hammer test: force at x_force, sensors at x_sensors (all on the
 /// rail). The track starts at rest; K̂ = K + a1 C + a0 M is factorised once
 /// (banded sparse LDLᵀ) and each step is one solve with the load N(x_force)·F(t).
+/// C = Track::damping(), the time-domain model: a rail loss factor η enters as
+/// η/ω_ref K_rail, so the FRF measured here equals the direct receptance only
+/// at f_ref where the rail's damping matters (docs/theory.md §1.10).
 /// @throws InputError for invalid options, std::out_of_range for a
 ///         point off the rail, NumericalError if K̂ or M cannot be factorised.
 HammerTestResult simulated_hammer_test(const Track& track, double x_force, std::vector<double> x_sensors,

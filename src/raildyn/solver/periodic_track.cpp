@@ -112,6 +112,8 @@ PeriodicCell periodic_cell(const TrackSpec& track) {
   c.spacing = spacing;
   c.support = s.front().model();
   c.elements_per_bay = track.elements_per_bay;
+  c.rail_loss_factor = track.rail_loss_factor;
+  c.rayleigh = track.rayleigh;
   return c;
 }
 
@@ -138,7 +140,9 @@ PeriodicTrack::PeriodicTrack(const PeriodicCell& cell) : cell_(cell) {
   spec.supports = {SupportSpec{cell.support, L - cut_}};
   spec.elements_per_bay = n;
   spec.left_end = spec.right_end = RailEnd::free;
-  const Track t(spec);  // validates rail and support
+  spec.rail_loss_factor = cell.rail_loss_factor;
+  spec.rayleigh = cell.rayleigh;
+  const Track t(spec);  // validates rail, support and damping
   if (t.elements() != n) throw std::logic_error("periodic cell: unexpected cell mesh");
 
   // Zhai's shear coupling ties the ballast mass of this cell to the next
@@ -162,11 +166,12 @@ PeriodicTrack::PeriodicTrack(const PeriodicCell& cell) : cell_(cell) {
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(nd, nd), C = Eigen::MatrixXd::Zero(nd, nd),
                   M = Eigen::MatrixXd::Zero(nd, nd);
   K.topLeftCorner(nt, nt) = Eigen::MatrixXd(t.stiffness());
-  C.topLeftCorner(nt, nt) = Eigen::MatrixXd(t.damping());
+  C.topLeftCorner(nt, nt) = Eigen::MatrixXd(t.viscous_damping());
   M.topLeftCorner(nt, nt) = Eigen::MatrixXd(t.mass());
   if (shear_) {  // the shear Kelvin element between this ballast mass and the next one (massless here)
     const Kelvin& w = cell.support.ballast_shear;
-    for (auto [mat, v] : {std::pair{&K, w.stiffness}, std::pair{&C, w.damping}}) {
+    const double c = w.damping + cell.rayleigh.stiffness * w.stiffness;  // β K on the shear element too
+    for (auto [mat, v] : {std::pair{&K, w.stiffness}, std::pair{&C, c}}) {
       (*mat)(own_ballast, own_ballast) += v;
       (*mat)(next_ballast, next_ballast) += v;
       (*mat)(own_ballast, next_ballast) -= v;
@@ -182,19 +187,28 @@ PeriodicTrack::PeriodicTrack(const PeriodicCell& cell) : cell_(cell) {
       C_(i, j) = C(order[i], order[j]);
       M_(i, j) = M(order[i], order[j]);
     }
+  if (cell.rail_loss_factor > 0) {
+    Eigen::MatrixXd S = Eigen::MatrixXd::Zero(nd, nd);
+    S.topLeftCorner(nt, nt) = Eigen::MatrixXd(t.structural_damping());
+    S_.resize(nd, nd);
+    for (int i = 0; i < nd; ++i)
+      for (int j = 0; j < nd; ++j) S_(i, j) = S(order[i], order[j]);
+  }
 }
 
 namespace {
 
-/// The cell's dynamic stiffness D(ω) = K + iωC − ω²M condensed onto its N
-/// boundary DOFs (the first and last N/2 of K, C, M).
+/// The cell's dynamic stiffness D(ω) = K + iS + iωC − ω²M condensed onto its N
+/// boundary DOFs (the first and last N/2 of K, C, M; S empty: no structural damping).
 template <int N>
 Eigen::Matrix<Complex, N, N> condensed_stiffness(const Eigen::MatrixXd& K_, const Eigen::MatrixXd& C_,
-                                                 const Eigen::MatrixXd& M_, int interior, double omega) {
+                                                 const Eigen::MatrixXd& M_, const Eigen::MatrixXd& S_, int interior,
+                                                 double omega) {
   constexpr int m = N / 2;
   const int nd = static_cast<int>(K_.rows()), ni = interior;
-  const Eigen::MatrixXcd D =
+  Eigen::MatrixXcd D =
       K_.cast<Complex>() + Complex(0, omega) * C_.cast<Complex>() - Complex(omega * omega, 0) * M_.cast<Complex>();
+  if (S_.size() > 0) D += Complex(0, 1) * S_.cast<Complex>();
   std::array<int, N> b{};
   for (int r = 0; r < m; ++r) {
     b[r] = r;
@@ -342,8 +356,8 @@ FloquetWaves PeriodicTrack::waves(double f) const { return floquet(f, true); }
 FloquetWaves PeriodicTrack::floquet(double f, bool with_stiffness) const {
   check_frequency(f);
   const double omega = 2 * std::numbers::pi * f, L = cell_.spacing;
-  if (shear_) return floquet_waves<6>(condensed_stiffness<6>(K_, C_, M_, interior_, omega), f, L, with_stiffness);
-  return floquet_waves<4>(condensed_stiffness<4>(K_, C_, M_, interior_, omega), f, L, with_stiffness);
+  if (shear_) return floquet_waves<6>(condensed_stiffness<6>(K_, C_, M_, S_, interior_, omega), f, L, with_stiffness);
+  return floquet_waves<4>(condensed_stiffness<4>(K_, C_, M_, S_, interior_, omega), f, L, with_stiffness);
 }
 
 PropagationConstants PeriodicTrack::propagation_constants(const std::vector<double>& f) const {
@@ -388,6 +402,8 @@ Eigen::MatrixXcd PeriodicTrack::receptances(double x_force, const std::vector<do
   }
   spec.elements_per_bay = cell_.elements_per_bay;
   spec.left_end = spec.right_end = RailEnd::free;
+  spec.rail_loss_factor = cell_.rail_loss_factor;
+  spec.rayleigh = cell_.rayleigh;
   const Track region(spec);
 
   const RailInterpolation pf = region.rail_at(x_force - origin);
@@ -408,18 +424,20 @@ Eigen::MatrixXcd PeriodicTrack::receptances(double x_force, const std::vector<do
 
   // K, C, M on one common sparsity pattern, so that D = K + iωC − ω²M is
   // formed on the values and the symbolic LU analysis is done once.
-  Eigen::SparseMatrix<double> Kt = region.stiffness(), Ct = region.damping(), Mt = region.mass();
+  Eigen::SparseMatrix<double> Kt = region.stiffness(), Ct = region.viscous_damping(), Mt = region.mass();
+  Eigen::SparseMatrix<double> St = region.structural_damping();  // η K_rail (empty for η = 0)
   if (shear_) {
     Kt.conservativeResize(n, n);
     Ct.conservativeResize(n, n);
     Mt.conservativeResize(n, n);
+    St.conservativeResize(n, n);
     const int last = region.ballast_dof(region.supports() - 1);
     const Kelvin& w = cell_.support.ballast_shear;
     std::vector<Eigen::Triplet<double>> tk, tc, tp;
     for (auto [a, b, sign] : {std::tuple{last, last, 1.0}, std::tuple{nt, nt, 1.0}, std::tuple{last, nt, -1.0},
                               std::tuple{nt, last, -1.0}}) {
       tk.emplace_back(a, b, sign * w.stiffness);
-      tc.emplace_back(a, b, sign * w.damping);
+      tc.emplace_back(a, b, sign * (w.damping + cell_.rayleigh.stiffness * w.stiffness));
     }
     for (const std::vector<int>* side : {&left, &right})  // room for Z_L, Z_R
       for (int a : *side)
@@ -433,9 +451,11 @@ Eigen::MatrixXcd PeriodicTrack::receptances(double x_force, const std::vector<do
   }
   const Eigen::SparseMatrix<double> pattern = Kt + Ct + Mt;
   const Eigen::SparseMatrix<double> K = Kt + 0.0 * pattern, C = Ct + 0.0 * pattern, M = Mt + 0.0 * pattern;
+  const bool structural = St.nonZeros() > 0;
+  const Eigen::SparseMatrix<double> S = structural ? Eigen::SparseMatrix<double>(St + 0.0 * pattern) : M;
   Eigen::SparseMatrix<Complex> D = pattern.cast<Complex>();
   D.makeCompressed();
-  for (const Eigen::SparseMatrix<double>* mat : {&K, &C, &M})
+  for (const Eigen::SparseMatrix<double>* mat : {&K, &C, &M, &S})
     if (mat->nonZeros() != D.nonZeros() ||
         !std::equal(mat->innerIndexPtr(), mat->innerIndexPtr() + mat->nonZeros(), D.innerIndexPtr()))
       throw std::logic_error("periodic track: K, C, M do not share one sparsity pattern");
@@ -451,7 +471,8 @@ Eigen::MatrixXcd PeriodicTrack::receptances(double x_force, const std::vector<do
     const double omega = 2 * std::numbers::pi * f[i];
     const FloquetWaves w = waves(f[i]);
     for (Eigen::Index v = 0; v < D.nonZeros(); ++v)
-      D.valuePtr()[v] = Complex(K.valuePtr()[v] - omega * omega * M.valuePtr()[v], omega * C.valuePtr()[v]);
+      D.valuePtr()[v] = Complex(K.valuePtr()[v] - omega * omega * M.valuePtr()[v],
+                                structural ? S.valuePtr()[v] + omega * C.valuePtr()[v] : omega * C.valuePtr()[v]);
     const Eigen::MatrixXcd ZL = 0.5 * (w.left_stiffness + w.left_stiffness.transpose());
     const Eigen::MatrixXcd ZR = 0.5 * (w.right_stiffness + w.right_stiffness.transpose());
     for (int a = 0; a < m; ++a)

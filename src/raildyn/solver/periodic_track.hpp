@@ -12,7 +12,8 @@
 /// and the infinite track are the same discrete physics).
 ///
 /// Method (docs/theory.md §7.1): the cell's dynamic stiffness
-/// D(ω) = K + iωC − ω²M is condensed onto its two boundary rail nodes (w, θ),
+/// D(ω) = K + iD_s + iωC − ω²M (D_s = η K_rail, the rail's loss factor) is
+/// condensed onto its two boundary rail nodes (w, θ),
 /// S(ω) (4×4). Its transfer matrix T maps the state (u, f) at one cell boundary
 /// to the next one (u = (w, θ); f = (F, M) the force and moment that the part
 /// of the rail on the left exerts on the part on the right). T has the Floquet
@@ -47,6 +48,11 @@ struct PeriodicCell {
   double spacing = 0;        ///< support spacing = cell length L [m], > 0
   SupportModel support;      ///< the support of every cell
   int elements_per_bay = 6;  ///< equal rail elements per cell, ≥ 2
+  /// The rail's loss factor η (structural damping η K_rail, TrackSpec) and the
+  /// Rayleigh damping α M + β K of the cell (β also on the ballast shear
+  /// element between cells): D(ω) = K + iη K_rail + iω(C + αM + βK) − ω²M.
+  double rail_loss_factor = 0;
+  RayleighDamping rayleigh;
 };
 
 /// The cell of a uniform finite track: spacing of its supports, its first
@@ -143,6 +149,7 @@ class PeriodicTrack {
   bool shear_ = false;         // ballast shear: the ballast mass is a boundary DOF too
   int interior_ = 0;           // interior DOFs of the cell
   Eigen::MatrixXd K_, C_, M_;  // cell, DOFs ordered [w_L θ_L (z_b) | interior | w_R θ_R (z_b next)]
+  Eigen::MatrixXd S_;          // structural damping η K_rail, same order; empty for η = 0
 };
 
 /// Receptance of the infinite track that continues the uniform finite track

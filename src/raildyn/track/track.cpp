@@ -105,8 +105,8 @@ void validate_joints(const TrackSpec& s) {
               fmt::format("{}: the fishplate [{}, {}] m must lie inside the rail (0, {}) m", name,
                           j.position - 0.5 * j.length, j.position + 0.5 * j.length, s.length));
       const double inner = 0.25 * j.length / j.bolts_per_side;  // (k − ½)(length/2)/n for k = 1
-      require(inner > 0.5 * j.gap, fmt::format("{}: the innermost bolts at ±{} m from the joint lie in the gap ({} m)",
-                                               name, inner, j.gap));
+      require(inner > 0.5 * j.gap,
+              fmt::format("{}: the innermost bolts at ±{} m from the joint lie in the gap ({} m)", name, inner, j.gap));
     }
     for (std::size_t k = 0; k < i; ++k)
       require(std::abs(j.position - js[k].position) >= joint_reach(j) + joint_reach(js[k]),
@@ -271,7 +271,8 @@ MeshKeys mesh_keys(const TrackSpec& spec) {
   };
   for (std::size_t j = 0; j < spec.joints.size(); ++j) {
     const JointSpec& jt = spec.joints[j];
-    auto it = keys.insert(after(jt.position - 0.5 * jt.gap), Key{jt.position - 0.5 * jt.gap, false, static_cast<int>(j)});
+    auto it =
+        keys.insert(after(jt.position - 0.5 * jt.gap), Key{jt.position - 0.5 * jt.gap, false, static_cast<int>(j)});
     keys.insert(it + 1, Key{jt.position + 0.5 * jt.gap});
   }
   auto in_gap = [&](double x) {
@@ -564,7 +565,7 @@ RailInterpolation Track::rail_at(double x) const {
   if (e < 0) {
     const int joint = node_joint_[i];
     if (joint >= 0 && x > x_[i]) {  // inside the gap: linear between the two rail ends (provisional, §1.8)
-      p.element = -2 - joint;  // not −1: solvers use −1 for "no element yet"
+      p.element = -2 - joint;       // not −1: solvers use −1 for "no element yet"
       p.xi = (x - x_[i]) / (x_[i + 1] - x_[i]);
       p.dofs << w_dof_[i], theta_dof_[i], w_dof_[i + 1], theta_dof_[i + 1];
       p.w << 1.0 - p.xi, 0.0, p.xi, 0.0;
@@ -596,7 +597,6 @@ double Track::bubble(const RailInterpolation& r, const RailInterpolation& f) con
   const int e = r.element;
   return beam_bubble_green(element_section(e), element_length(e), r.xi, f.xi, flex_[e]);
 }
-
 
 int Track::nearest_support(double x) const {
   const auto& s = spec_.supports;

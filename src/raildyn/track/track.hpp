@@ -299,7 +299,7 @@ class RailMeshSegments {
 /// shared by the two rail ends; Track::bubble is 0), until the wheel's
 /// geometric contact filtering spans the gap (docs/theory.md §1.8).
 struct RailInterpolation {
-  int element = -1;  ///< rail element (Track::element_length etc.); −2 − j inside joint j's gap
+  int element = -1;      ///< rail element (Track::element_length etc.); −2 − j inside joint j's gap
   Eigen::Vector4i dofs;  ///< global DOFs of [w1 θ1 w2 θ2]; −1 where constrained
   Eigen::Vector4d w;     ///< displacement weights: w(x) = Σ w_k u[dofs_k]
   double xi = 0;         ///< local coordinate in the element, [0, 1]
@@ -385,17 +385,17 @@ class Track {
  private:
   TrackSpec spec_;
   int n_dofs_ = 0;
-  std::vector<double> x_;               // rail nodes
-  std::vector<int> w_dof_, theta_dof_;  // per node, −1 where constrained
-  std::vector<int> elem_node_;          // per element, its first node
-  std::vector<int> node_elem_;          // per node, the element beginning there (−1: rail or joint end)
-  std::vector<int> node_joint_;         // per node, the joint whose left rail end it is (−1 else)
-  std::vector<int> joint_node_;         // per joint, its left rail end's node
+  std::vector<double> x_;                   // rail nodes
+  std::vector<int> w_dof_, theta_dof_;      // per node, −1 where constrained
+  std::vector<int> elem_node_;              // per element, its first node
+  std::vector<int> node_elem_;              // per node, the element beginning there (−1: rail or joint end)
+  std::vector<int> node_joint_;             // per node, the joint whose left rail end it is (−1 else)
+  std::vector<int> joint_node_;             // per joint, its left rail end's node
   std::vector<std::vector<int>> bar_dofs_;  // per joint, the fishplate bar's DOFs
-  std::vector<double> phi_;             // per element
-  std::vector<RailSection> sections_;   // as used by the elements: spec.section, then the zones'
-  std::vector<int> elem_section_;       // per element, index into sections_
-  std::vector<Eigen::Matrix2d> flex_;   // per element, node-2 flexibility (bubble compliance)
+  std::vector<double> phi_;                 // per element
+  std::vector<RailSection> sections_;       // as used by the elements: spec.section, then the zones'
+  std::vector<int> elem_section_;           // per element, index into sections_
+  std::vector<Eigen::Matrix2d> flex_;       // per element, node-2 flexibility (bubble compliance)
   std::vector<int> node_of_support_;
   std::vector<int> sleeper_dof_, ballast_dof_, pad_node_dof_, ballast_node_dof_;
   int massless_ = 0;
