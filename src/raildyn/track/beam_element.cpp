@@ -80,4 +80,26 @@ double beam_bubble_compliance(const RailSection& s, double l, double xi) {
   return c > 0 ? c : 0.0;
 }
 
+BeamShape beam_shape_dx2(double xi, double l, double phi) {
+  const double d = 1.0 / (1.0 + phi);
+  BeamShape n;  // d²/dx² = (1/l²) d²/dξ²
+  n.w << d / (l * l) * (12 * xi - 6), d / l * (6 * xi - (4 + phi)), d / (l * l) * (6 - 12 * xi),
+      d / l * (6 * xi - (2 - phi));
+  n.theta << d * 12.0 / (l * l * l), d * 6.0 / (l * l), -d * 12.0 / (l * l * l), d * 6.0 / (l * l);
+  return n;
+}
+
+BeamSectionForces beam_bubble_section_forces(const RailSection& s, double l, double xi_r, double xi_f) {
+  if (xi_f <= 0 || xi_f >= 1) return {};
+  const double a = xi_f * l, b = l - a, x = xi_r * l;
+  const double c = s.shear_stiffness > 0 ? s.bending_stiffness / s.shear_stiffness : 0.0;  // EI/κGA [m²]
+  // [l, l²/2; l²/2, l³/3 + l c] [M1; Q1] = [b²/2; b³/3 + a b²/2 + b c]
+  const double a11 = l, a12 = l * l / 2, a22 = l * l * l / 3 + l * c;
+  const double r1 = b * b / 2, r2 = b * b * b / 3 + a * b * b / 2 + b * c;
+  const double det = a11 * a22 - a12 * a12;
+  const double m1 = (r1 * a22 - a12 * r2) / det, q1 = (a11 * r2 - a12 * r1) / det;
+  const bool after = xi_r >= xi_f;
+  return {m1 + q1 * x - (after ? x - a : 0.0), q1 - (after ? 1.0 : 0.0)};
+}
+
 }  // namespace raildyn

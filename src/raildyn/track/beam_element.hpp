@@ -86,4 +86,39 @@ Eigen::Matrix2d beam_node2_flexibility(const RailSection& section, double length
 /// Shear parameter Φ = 12 EI/(κGA ℓ²); 0 when shear_stiffness = 0.
 double shear_parameter(const RailSection& section, double length);
 
+// --- Section forces (docs/theory.md §8.1) -----------------------------------
+//
+// Sign convention of the section forces: the bending moment M is positive
+// *sagging* (the railway convention: tension at the rail foot, as under a
+// wheel), the shear force is Q = dM/dx. With w and θ positive downwards this is
+//     M = −EI dθ/dx,   Q = κGA (dw/dx − θ) (Timoshenko),  Q = −EI d³w/dx³ (Euler–Bernoulli),
+// and a downward point force P makes Q drop by P: Q(x_P⁺) − Q(x_P⁻) = −P.
+
+/// Second derivatives d²/dx² of the shape functions (w'' and θ''), [1/m²].
+/// θ'' is constant in an element (θ is quadratic); with Φ = 0, θ = w' and
+/// θ'' = w'''.
+BeamShape beam_shape_dx2(double xi, double length, double phi);
+
+/// Bending moment [N m] and shear force [N] at a point of the rail.
+struct BeamSectionForces {
+  double moment = 0;  ///< M, positive sagging
+  double shear = 0;   ///< Q = dM/dx
+};
+
+/// Section forces at ξ_r of the element clamped at both ends under a unit
+/// downward force at ξ_f (per newton: [m] and [-]), the section-force
+/// counterpart of beam_bubble_green:
+///     M_b(x) = M₁ + Q₁ x − ⟨x − a⟩,   Q_b(x) = Q₁ − [x ≥ a],   x = ξ_r ℓ, a = ξ_f ℓ,
+/// with the end values M₁, Q₁ from the clamp at x = ℓ (θ(ℓ) = w(ℓ) = 0):
+///     ℓ M₁ + ℓ²/2 Q₁ = b²/2,
+///     ℓ²/2 M₁ + (ℓ³/3 + ℓ EI/κGA) Q₁ = b³/3 + a b²/2 + b EI/κGA,   b = ℓ − a
+/// (EI/κGA = 0 for Euler–Bernoulli). Added to the section forces of the
+/// element's shape functions under the nodal values, it makes M and Q exact
+/// for the static beam with a point force inside the element (the shape
+/// functions alone give a moment linear in the element, without the kink
+/// under the force). At ξ_r = ξ_f the shear is the value just after the force
+/// (x_P⁺). Zero when ξ_f is 0 or 1 (a nodal force).
+BeamSectionForces beam_bubble_section_forces(const RailSection& section, double length, double xi_response,
+                                             double xi_force);
+
 }  // namespace raildyn
