@@ -180,9 +180,13 @@ Returns a dict:
   time_series    {column: 1-D float64 array}, the columns of timeseries.csv
                  ("t_s", "x_w1_m", "F_w1_N", "zw_w1_m", "zr_w1_m",
                  "delta_w1_m", probes "<name>_u_m" / "_v_m_per_s" /
-                 "_a_m_per_s2"), every output.every-th step, full precision;
+                 "_a_m_per_s2" / "_pad_force_N" / "_ballast_force_N" /
+                 "_ballast_pressure_Pa" / "_bending_moment_N_m" /
+                 "_bending_stress_Pa" / "_shear_force_N"), every
+                 output.every-th step, full precision;
   summary        the summary.json document as a dict ("wheels",
-                 "max_contact_force_N", ..., "input": the effective input);
+                 "max_contact_force_N", ..., "probes": each probe
+                 channel's max/min, "input": the effective input);
   psd            (with [postprocess] psd = true) the columns of psd.csv;
   wavelet_local  (with [postprocess] wavelet = true) the columns of
                  wavelet_local.csv.

@@ -622,6 +622,7 @@ TEST(AnalyzeUnits, FromColumnSuffixAndSquared) {
   EXPECT_EQ(raildyn::unit_from_column_name("F_w1_N"), "N");
   EXPECT_EQ(raildyn::unit_from_column_name("rail_dip_a_m_per_s2"), "m_per_s2");
   EXPECT_EQ(raildyn::unit_from_column_name("rail_dip_v_m_per_s"), "m_per_s");
+  EXPECT_EQ(raildyn::unit_from_column_name("mid_bending_moment_N_m"), "N_m");
   EXPECT_EQ(raildyn::unit_from_column_name("sleeper_dip_u_m"), "m");
   EXPECT_EQ(raildyn::unit_from_column_name("p_Pa"), "Pa");
   EXPECT_EQ(raildyn::unit_from_column_name("acc"), "");

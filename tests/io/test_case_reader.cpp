@@ -539,7 +539,8 @@ TEST(CaseReader, RejectsUnknownProbeQuantityListingValidOnes) {
   EXPECT_TRUE(StartsWith(msg, at(line_of(text, "\"accel\"]"))));
   EXPECT_TRUE(Contains(msg,
                        "output.probe.0.quantities: unknown value 'accel' (valid: displacement, velocity, "
-                       "acceleration)"));
+                       "acceleration, pad_force, ballast_force, ballast_pressure, bending_moment, bending_stress, "
+                       "shear_force)"));
 }
 
 TEST(CaseReader, RejectsContactMassWithRigidWheelModelA) {

@@ -36,6 +36,9 @@ TEST(Hdf5Writer, ChannelUnitFromTheNameSuffix) {
   EXPECT_EQ(channel_unit("zr_w1_m"), "m");
   EXPECT_EQ(channel_unit("rail_dip_v_m_per_s"), "m/s");
   EXPECT_EQ(channel_unit("rail_dip_a_m_per_s2"), "m/s^2");
+  EXPECT_EQ(channel_unit("mid_bending_moment_N_m"), "N m");
+  EXPECT_EQ(channel_unit("mid_bending_stress_Pa"), "Pa");
+  EXPECT_EQ(channel_unit("mid_pad_force_N"), "N");
   EXPECT_EQ(channel_unit("count"), "");
   EXPECT_EQ(channel_unit("_N"), "");  // a suffix alone is no name
 }

@@ -5,7 +5,9 @@
 
 #include <Eigen/SparseLU>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "raildyn/core/error.hpp"
@@ -190,7 +192,9 @@ struct PinnedSpan {
     return P * delta(c, a) / (delta(c, c) + 1 / k);
   }
   // Simply supported beam: moment and shear at x under F at s (Q = dM/dx, x⁺ at x = s).
-  static double m_ss(double x, double s, double f, double l) { return x < s ? f * (l - s) * x / l : f * s * (l - x) / l; }
+  static double m_ss(double x, double s, double f, double l) {
+    return x < s ? f * (l - s) * x / l : f * s * (l - x) / l;
+  }
   static double q_ss(double x, double s, double f, double l) { return x < s ? f * (l - s) / l : -f * s / l; }
   double moment(double x) const { return m_ss(x, a, P, L) - m_ss(x, L / 2, reaction(), L); }
   double shear(double x) const { return q_ss(x, a, P, L) - q_ss(x, L / 2, reaction(), L); }
@@ -249,6 +253,7 @@ TEST(TrackForces, MomentFromShapeFunctionsAloneConvergesAsTheLoadedElementShrink
     const double err = ref.moment(a) - rail_section_forces(t, at, u).moment;
     EXPECT_NEAR(err, 2 * P * ea * ea * eb * eb / (l * l * l), 1e-9 * P * L) << "n = " << n;
     EXPECT_LE(err, P * l / 8 * (1 + 1e-12));
+    RecordProperty("moment_error_over_exact_n" + std::to_string(n), std::to_string(err / ref.moment(a)));
     EXPECT_LE(P * l / 8, 0.51 * previous);  // the bound halves with n
     previous = P * l / 8;
   }
@@ -287,7 +292,8 @@ TEST(TrackForces, TimoshenkoShearFromShearStrainEqualsMinusEIThetaSecondDerivati
   const Eigen::Vector4d q(1e-3, -2e-3, 0.4e-3, 5e-3);
   for (double xi : {0.0, 0.3, 1.0}) {
     const BeamShape n = beam_shape(xi, l, phi), d1 = beam_shape_dx(xi, l, phi), d2 = beam_shape_dx2(xi, l, phi);
-    EXPECT_NEAR(kGA * (d1.w - n.theta).dot(q), -kEI * d2.theta.dot(q), 1e-8 * kEI * d2.theta.cwiseAbs().dot(q.cwiseAbs()));
+    EXPECT_NEAR(kGA * (d1.w - n.theta).dot(q), -kEI * d2.theta.dot(q),
+                1e-8 * kEI * d2.theta.cwiseAbs().dot(q.cwiseAbs()));
   }
 }
 
@@ -313,6 +319,7 @@ TEST(TrackForces, MomentOnCloselySpacedSupportsApproachesTheWinklerBeam) {
       worst = std::max(worst, std::abs(rail_section_forces(t, t.rail_at(x0 + x), u).moment - exact));
     }
     const double rel = worst / (P / (4 * beta));
+    RecordProperty("rel_error_beta_a_" + std::to_string(beta * spacing), std::to_string(rel));
     EXPECT_LT(rel, 2 * (beta * spacing) * (beta * spacing)) << "spacing " << spacing;
     EXPECT_LT(rel, 0.3 * previous);  // ~ a²: a quarter per halving
     previous = rel;

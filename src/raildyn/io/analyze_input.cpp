@@ -100,8 +100,8 @@ void check_analyze_output(const AnalyzeOptions& o) {
 }
 
 std::string unit_from_column_name(const std::string& column) {
-  // Longest suffix first: "_m_per_s2" before "_m_per_s" before "_m".
-  for (const char* u : {"m_per_s2", "m_per_s", "Pa", "N", "m"})
+  // Longest suffix first: "_m_per_s2" before "_m_per_s" before "_m", "_N_m" before "_m".
+  for (const char* u : {"m_per_s2", "m_per_s", "N_m", "Pa", "N", "m"})
     if (ends_with(column, std::string("_") + u)) return u;
   return "";
 }

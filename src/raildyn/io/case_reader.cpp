@@ -10,6 +10,7 @@
 #include "raildyn/io/hdf5_writer.hpp"
 #include "raildyn/solver/decay_rate.hpp"
 #include "raildyn/track/mesh_resolution.hpp"
+#include "raildyn/track/track_forces.hpp"
 
 namespace raildyn {
 
@@ -235,6 +236,24 @@ void read_output(Table& t, CaseSpec& c) {
     if (s.target == ProbeTarget::ballast && c.track.supports.front().ballast_mass == 0)
       p.fail("on", "the track has no ballast mass (track.ballast.mass)");
     s.quantities = p.enum_choices("quantities", std::vector{ProbeQuantity::displacement});
+    for (ProbeQuantity q : s.quantities) {
+      if (is_rail_force(q) && s.target != ProbeTarget::rail)
+        p.fail("quantities", fmt::format("{} is a quantity of the rail: use on = \"rail\" (the default); the "
+                                         "support forces pad_force, ballast_force, ballast_pressure are those of "
+                                         "the support nearest to x on any target",
+                                         name_of(q)));
+      if (q == ProbeQuantity::ballast_pressure &&
+          !(c.track.supports[nearest_support_index(c.track.supports, s.x)].bearing_area > 0))
+        p.fail("quantities",
+               fmt::format("ballast_pressure needs the sleeper's bearing area at the support nearest to x = {:.6g} m: "
+                           "set [track.sleeper] bearing_area (m^2 per rail seat)",
+                           s.x));
+      if (q == ProbeQuantity::bending_stress && !(rail_section_at(c.track, s.x).section_modulus > 0))
+        p.fail("quantities",
+               fmt::format("bending_stress needs the rail's section modulus at x = {:.6g} m: set [track.rail] "
+                           "section_modulus (m^3)",
+                           s.x));
+    }
     p.finish();
     c.output.probes.push_back(s);
   }

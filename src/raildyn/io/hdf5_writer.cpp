@@ -19,9 +19,11 @@ std::string channel_unit(const std::string& channel) {
     return channel.size() > suffix.size() &&
            channel.compare(channel.size() - suffix.size(), suffix.size(), suffix) == 0;
   };
-  // Longest suffix first: "_m_per_s2" before "_m_per_s" before "_s".
+  // Longest suffix first: "_m_per_s2" before "_m_per_s" before "_s", "_N_m" before "_m".
   if (ends("_m_per_s2")) return "m/s^2";
   if (ends("_m_per_s")) return "m/s";
+  if (ends("_N_m")) return "N m";
+  if (ends("_Pa")) return "Pa";
   if (ends("_N")) return "N";
   if (ends("_m")) return "m";
   if (ends("_s")) return "s";

@@ -31,7 +31,8 @@ namespace raildyn {
 bool hdf5_available();
 
 /// SI unit of a raildyn channel from its name suffix: "t_s" → "s", "F_w1_N" →
-/// "N", "zw_w1_m" → "m", "p_v_m_per_s" → "m/s", "p_a_m_per_s2" → "m/s^2"; "" if none.
+/// "N", "zw_w1_m" → "m", "p_v_m_per_s" → "m/s", "p_a_m_per_s2" → "m/s^2",
+/// "p_bending_moment_N_m" → "N m", "p_bending_stress_Pa" → "Pa"; "" if none.
 std::string channel_unit(const std::string& channel);
 
 /// Streams the recorded rows into an HDF5 file (layout above). Memory use is

@@ -320,6 +320,17 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const CaseSpec& spec, c
     o["time_of_max_s"] = w.time_of_max;
     o["x_of_max_m"] = w.x_of_max;
   }
+  if (!s.probes.empty()) {  // each probe channel's extremes over every step (docs/input.md §6.1)
+    auto& pr = j["probes"];
+    pr = nlohmann::ordered_json::object();
+    for (const ProbeSummary& p : s.probes) {
+      auto& o = pr[p.name];
+      o = nlohmann::ordered_json::object();
+      for (const ProbeChannelSummary& c : p.channels)
+        o[c.channel] = {
+            {"max", c.max}, {"min", c.min}, {"time_of_max_s", c.time_of_max}, {"time_of_min_s", c.time_of_min}};
+    }
+  }
   j["steps"] = s.steps;
   j["dt_s"] = s.time_step;
   j["duration_s"] = s.steps * s.time_step;

@@ -37,7 +37,31 @@ struct ContactSpec {
 };
 
 enum class ProbeTarget { rail, sleeper, ballast };
-enum class ProbeQuantity { displacement, velocity, acceleration };
+/// What a probe records (docs/input.md §4.9). The kinematic quantities are
+/// those of the probe's target (the rail at x, or the sleeper / ballast mass
+/// nearest to x); the support forces are those of the support nearest to x
+/// whatever the target; the rail section forces need on = "rail".
+enum class ProbeQuantity {
+  displacement,
+  velocity,
+  acceleration,
+  pad_force,         ///< [N], compression positive (track_forces.hpp)
+  ballast_force,     ///< [N], compression positive
+  ballast_pressure,  ///< [Pa], ballast force / SupportModel::bearing_area
+  bending_moment,    ///< [N m], sagging positive
+  bending_stress,    ///< [Pa], bending moment / RailSection::section_modulus
+  shear_force        ///< [N], Q = dM/dx
+};
+
+/// True for the quantities of the support nearest to x (pad_force,
+/// ballast_force, ballast_pressure), of the rail at x (bending_moment,
+/// bending_stress, shear_force).
+constexpr bool is_support_force(ProbeQuantity q) {
+  return q == ProbeQuantity::pad_force || q == ProbeQuantity::ballast_force || q == ProbeQuantity::ballast_pressure;
+}
+constexpr bool is_rail_force(ProbeQuantity q) {
+  return q == ProbeQuantity::bending_moment || q == ProbeQuantity::bending_stress || q == ProbeQuantity::shear_force;
+}
 
 /// Input names ([[output.probe]] on, quantities; docs/input.md).
 template <>
@@ -47,9 +71,16 @@ struct EnumNames<ProbeTarget> {
 };
 template <>
 struct EnumNames<ProbeQuantity> {
-  static constexpr std::array<NamedValue<ProbeQuantity>, 3> table{{{ProbeQuantity::displacement, "displacement"},
-                                                                   {ProbeQuantity::velocity, "velocity"},
-                                                                   {ProbeQuantity::acceleration, "acceleration"}}};
+  static constexpr std::array<NamedValue<ProbeQuantity>, 9> table{
+      {{ProbeQuantity::displacement, "displacement"},
+       {ProbeQuantity::velocity, "velocity"},
+       {ProbeQuantity::acceleration, "acceleration"},
+       {ProbeQuantity::pad_force, "pad_force"},
+       {ProbeQuantity::ballast_force, "ballast_force"},
+       {ProbeQuantity::ballast_pressure, "ballast_pressure"},
+       {ProbeQuantity::bending_moment, "bending_moment"},
+       {ProbeQuantity::bending_stress, "bending_stress"},
+       {ProbeQuantity::shear_force, "shear_force"}}};
 };
 
 /// A response channel: the rail at x, or the sleeper / ballast mass nearest to x.
@@ -136,6 +167,20 @@ inline double rail_end(const CaseSpec& c) {
 /// from the components) for non-physical data.
 CoupledModel assemble(const CaseSpec& spec);
 
+/// Extremes of one probe channel over every step of the run (t = 0, the
+/// static state, included; also the steps output.every does not record).
+struct ProbeChannelSummary {
+  std::string channel;  ///< column name, e.g. "mid_bending_moment_N_m"
+  double max = 0, min = 0;
+  double time_of_max = 0, time_of_min = 0;  ///< [s]
+};
+
+/// A probe's channels' extremes, in the order of its quantities.
+struct ProbeSummary {
+  std::string name;
+  std::vector<ProbeChannelSummary> channels;
+};
+
 struct WheelSummary {
   std::string name;
   double static_force = 0;   ///< [N] from the static equilibrium
@@ -172,6 +217,7 @@ struct RunSummary {
   long window_roughness_points = 0;
   double hertz_coefficient = 0;  ///< C_H of the first wheel [N/m^1.5]
   std::vector<WheelSummary> wheels;
+  std::vector<ProbeSummary> probes;           ///< one per [[output.probe]], in input order
   std::vector<WheelPostprocess> postprocess;  ///< per wheel, if asked for
   /// Stopped early by request_stop() (core/interrupt.hpp): `steps` steps were
   /// done, the last at t = interrupted_at [s]; no post-processing.

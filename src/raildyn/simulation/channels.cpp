@@ -33,6 +33,12 @@ std::string_view probe_suffix(ProbeQuantity q) {
     case ProbeQuantity::displacement: return "u_m";
     case ProbeQuantity::velocity: return "v_m_per_s";
     case ProbeQuantity::acceleration: return "a_m_per_s2";
+    case ProbeQuantity::pad_force: return "pad_force_N";
+    case ProbeQuantity::ballast_force: return "ballast_force_N";
+    case ProbeQuantity::ballast_pressure: return "ballast_pressure_Pa";
+    case ProbeQuantity::bending_moment: return "bending_moment_N_m";
+    case ProbeQuantity::bending_stress: return "bending_stress_Pa";
+    case ProbeQuantity::shear_force: return "shear_force_N";
   }
   return "";
 }
@@ -55,23 +61,84 @@ int probe_support_dof(const Track& track, const ProbeSpec& p) {
   return p.target == ProbeTarget::sleeper ? track.sleeper_dof(k) : track.ballast_dof(k);
 }
 
+std::vector<int> probe_dofs(const Track& track, const ProbeSpec& p) {
+  std::vector<int> d;
+  bool rail = false, support = false, body = false;
+  for (ProbeQuantity q : p.quantities) {
+    if (is_support_force(q))
+      support = true;
+    else if (is_rail_force(q) || p.target == ProbeTarget::rail)
+      rail = true;
+    else
+      body = true;
+  }
+  if (rail)
+    for (int k : track.rail_at(p.x).dofs)
+      if (k >= 0) d.push_back(k);
+  if (support)
+    for (int k : support_force_dofs(track, track.nearest_support(p.x))) d.push_back(k);
+  if (body)
+    if (const int k = probe_support_dof(track, p); k >= 0) d.push_back(k);
+  return d;
+}
+
 TimeSeriesRow::TimeSeriesRow(const CaseSpec& spec, const CoupledModel& model) : m_(model) {
   std::vector<std::string> wheels;
   for (const auto& w : model.vehicle.wheels) wheels.push_back(w.name);
   names_ = channel_names(wheels, spec.output.probes);
+  const Track& track = model.track;
   for (const ProbeSpec& p : spec.output.probes) {
     for (ProbeQuantity q : p.quantities) {
-      Probe c{q, p.target == ProbeTarget::rail, {}, -1};
-      if (c.rail) {
-        c.at = model.track.rail_at(p.x);
+      Probe c{q, p.target == ProbeTarget::rail, {}, -1, -1};
+      if (is_support_force(q)) {
+        c.support = track.nearest_support(p.x);
+        if (q == ProbeQuantity::ballast_pressure && !(track.spec().supports[c.support].bearing_area > 0))
+          throw InputError(
+              fmt::format("probe '{}': ballast_pressure needs the bearing area of the sleeper nearest to x = {:.6g} m "
+                          "(track.sleeper.bearing_area)",
+                          p.name, p.x));
+      } else if (is_rail_force(q)) {
+        if (!c.rail)
+          throw InputError(
+              fmt::format("probe '{}': {} is a quantity of the rail: use on = \"rail\"", p.name, name_of(q)));
+        c.at = track.rail_at(p.x);
+        if (q == ProbeQuantity::bending_stress && !(track.element_section(c.at.element).section_modulus > 0))
+          throw InputError(
+              fmt::format("probe '{}': bending_stress needs the rail's section modulus at x = {:.6g} m "
+                          "(track.rail.section_modulus)",
+                          p.name, p.x));
+      } else if (c.rail) {
+        c.at = track.rail_at(p.x);
       } else {
-        c.dof = probe_support_dof(model.track, p);
+        c.dof = probe_support_dof(track, p);
         if (c.dof < 0) throw InputError(fmt::format("probe '{}': the track has no ballast mass", p.name));
       }
       probes_.push_back(c);
     }
   }
+  wheel_forces_.resize(static_cast<std::size_t>(model.wheels()));
   row_.resize(names_.size());
+}
+
+double TimeSeriesRow::probe_value(const Probe& c, const CoupledState& s) const {
+  const Track& t = m_.track;
+  switch (c.quantity) {
+    case ProbeQuantity::displacement:
+    case ProbeQuantity::velocity:
+    case ProbeQuantity::acceleration: {
+      const Eigen::VectorXd& x = c.quantity == ProbeQuantity::displacement ? s.track_u
+                                 : c.quantity == ProbeQuantity::velocity   ? s.track_v
+                                                                           : s.track_a;
+      return c.rail ? t.rail_value(x, c.at) : x[c.dof];
+    }
+    case ProbeQuantity::pad_force: return pad_force(t, c.support, s.track_u, s.track_v);
+    case ProbeQuantity::ballast_force: return ballast_force(t, c.support, s.track_u, s.track_v);
+    case ProbeQuantity::ballast_pressure: return ballast_pressure(t, c.support, s.track_u, s.track_v);
+    case ProbeQuantity::bending_moment: return rail_section_forces(t, c.at, s.track_u, wheel_forces_).moment;
+    case ProbeQuantity::bending_stress: return bending_stress(t, c.at, s.track_u, wheel_forces_);
+    case ProbeQuantity::shear_force: return rail_section_forces(t, c.at, s.track_u, wheel_forces_).shear;
+  }
+  return 0;
 }
 
 const std::vector<double>& TimeSeriesRow::operator()(const CoupledState& s, const std::vector<RailInterpolation>& at) {
@@ -85,13 +152,9 @@ const std::vector<double>& TimeSeriesRow::operator()(const CoupledState& s, cons
     for (int i = 0; i < m_.wheels(); ++i) zr += m_.track.bubble(at[j], at[i]) * s.force[i];
     row_[k++] = zr;
     row_[k++] = s.compression[j];
+    wheel_forces_[static_cast<std::size_t>(j)] = {at[j], s.force[j]};
   }
-  for (const Probe& c : probes_) {
-    const Eigen::VectorXd& x = c.quantity == ProbeQuantity::displacement ? s.track_u
-                               : c.quantity == ProbeQuantity::velocity   ? s.track_v
-                                                                         : s.track_a;
-    row_[k++] = c.rail ? m_.track.rail_value(x, c.at) : x[c.dof];
-  }
+  for (const Probe& c : probes_) row_[k++] = probe_value(c, s);
   return row_;
 }
 

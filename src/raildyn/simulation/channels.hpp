@@ -9,6 +9,11 @@
 ///   zr_<wheel>_m                         rail displacement under the wheel [m]
 ///   delta_<wheel>_m                      contact compression δ [m]
 ///   <probe>_u_m, _v_m_per_s, _a_m_per_s2 probe displacement, velocity, acceleration
+///   <probe>_pad_force_N, _ballast_force_N support forces (compression positive)
+///   <probe>_ballast_pressure_Pa          ballast pressure under the sleeper
+///   <probe>_bending_moment_N_m           rail bending moment (sagging positive)
+///   <probe>_bending_stress_Pa            rail bending stress M / W
+///   <probe>_shear_force_N                rail shear force Q = dM/dx
 /// Column order: t_s; the five wheel channels of each wheel in the order above;
 /// each probe's quantities in the order given.
 
@@ -17,6 +22,7 @@
 #include <vector>
 
 #include "raildyn/simulation/case.hpp"
+#include "raildyn/track/track_forces.hpp"
 
 namespace raildyn {
 
@@ -31,7 +37,9 @@ inline constexpr WheelChannel kWheelChannels[] = {WheelChannel::position, WheelC
 
 /// "<prefix>_<wheel>_<unit>", e.g. "F_w1_N".
 std::string wheel_channel(WheelChannel c, std::string_view wheel);
-/// The unit suffix of a probe quantity: "u_m", "v_m_per_s", "a_m_per_s2".
+/// The unit suffix of a probe quantity: "u_m", "v_m_per_s", "a_m_per_s2",
+/// "pad_force_N", "ballast_force_N", "ballast_pressure_Pa",
+/// "bending_moment_N_m", "bending_stress_Pa", "shear_force_N".
 std::string_view probe_suffix(ProbeQuantity q);
 /// "<probe>_<suffix>", e.g. "rail_dip_a_m_per_s2".
 std::string probe_channel(std::string_view probe, ProbeQuantity q);
@@ -42,30 +50,45 @@ std::vector<std::string> channel_names(const std::vector<std::string>& wheels, c
 /// nearest to its x (−1 if there is none, e.g. no ballast mass).
 int probe_support_dof(const Track& track, const ProbeSpec& probe);
 
+/// Every track DOF the probe's quantities read (the rail element at x, the
+/// support nearest to x, the sleeper or ballast mass), for a solver that
+/// computes only some DOFs (IntegratorSettings::output_dofs).
+std::vector<int> probe_dofs(const Track& track, const ProbeSpec& probe);
+
 /// The rows of a run's time series: the channels of channel_names() for the
 /// model's wheels and spec.output.probes, evaluated from a state. The rail
 /// under a wheel, zr_j = rail_value(u, at_j) + Σ_i bubble(at_j, at_i) P_i,
-/// includes the local deflection of the loaded element (docs/theory.md §1.3).
+/// includes the local deflection of the loaded element (docs/theory.md §1.3);
+/// the rail's bending moment, stress and shear force at a probe include the
+/// clamped-element section forces of the wheels in the same element
+/// (rail_section_forces, docs/theory.md §8.1).
 class TimeSeriesRow {
  public:
-  /// `model` must outlive the object. @throws InputError for a ballast probe
-  /// on a track without ballast mass.
+  /// `model` must outlive the object. @throws InputError (naming the probe)
+  /// for a ballast probe on a track without ballast mass, a rail force on
+  /// on = "sleeper"/"ballast", a ballast pressure without the support's
+  /// bearing_area, a bending stress without the rail's section_modulus.
   TimeSeriesRow(const CaseSpec& spec, const CoupledModel& model);
   const std::vector<std::string>& names() const { return names_; }
   /// The row at state s, with the rail interpolation `at` at each wheel
   /// (TimeIntegrator::wheel_points()); valid until the next call.
   const std::vector<double>& operator()(const CoupledState& s, const std::vector<RailInterpolation>& at);
+  /// Column of the first probe channel (the probes' channels follow in order).
+  std::size_t first_probe_column() const { return names_.size() - probes_.size(); }
 
  private:
   struct Probe {
     ProbeQuantity quantity;
     bool rail;
-    RailInterpolation at;  // rail
+    RailInterpolation at;  // rail (kinematics and section forces)
     int dof = -1;          // sleeper/ballast
+    int support = -1;      // support forces: the support nearest to x
   };
+  double probe_value(const Probe& c, const CoupledState& s) const;
   const CoupledModel& m_;
   std::vector<std::string> names_;
   std::vector<Probe> probes_;
+  std::vector<RailPointForce> wheel_forces_;  // the wheels as point forces on the rail
   std::vector<double> row_;
 };
 

@@ -147,14 +147,8 @@ namespace {
 /// The integrator of the run (make_integrator), told which track DOFs the probes read.
 std::unique_ptr<TimeIntegrator> make_run_integrator(const CaseSpec& spec, const CoupledModel& model) {
   IntegratorSettings s{spec.time, spec.scheme, {}};
-  for (const ProbeSpec& p : spec.output.probes) {
-    if (p.target == ProbeTarget::rail) {
-      for (int d : model.track.rail_at(p.x).dofs)
-        if (d >= 0) s.output_dofs.push_back(d);
-    } else if (const int d = probe_support_dof(model.track, p); d >= 0) {
-      s.output_dofs.push_back(d);
-    }
-  }
+  for (const ProbeSpec& p : spec.output.probes)
+    for (int d : probe_dofs(model.track, p)) s.output_dofs.push_back(d);
   return make_integrator(model, s);
 }
 
@@ -249,6 +243,37 @@ RunSummary initial_summary(const CaseSpec& spec, const CoupledModel& model, cons
   return sum;
 }
 
+/// The probes' summaries, their extremes from the row at t = 0.
+std::vector<ProbeSummary> initial_probe_summary(const CaseSpec& spec, const TimeSeriesRow& row,
+                                                const std::vector<double>& r, double t) {
+  std::vector<ProbeSummary> out;
+  std::size_t k = row.first_probe_column();
+  for (const ProbeSpec& p : spec.output.probes) {
+    ProbeSummary ps{p.name, {}};
+    for (std::size_t q = 0; q < p.quantities.size(); ++q, ++k)
+      ps.channels.push_back({row.names()[k], r[k], r[k], t, t});
+    out.push_back(std::move(ps));
+  }
+  return out;
+}
+
+/// Each probe channel's extremes, over every step.
+void track_probe_extremes(RunSummary& sum, const TimeSeriesRow& row, const std::vector<double>& r, double t) {
+  std::size_t k = row.first_probe_column();
+  for (ProbeSummary& p : sum.probes)
+    for (ProbeChannelSummary& c : p.channels) {
+      const double v = r[k++];
+      if (v > c.max) {
+        c.max = v;
+        c.time_of_max = t;
+      }
+      if (v < c.min) {
+        c.min = v;
+        c.time_of_min = t;
+      }
+    }
+}
+
 /// Each wheel's extremes and time without contact, over every step.
 void track_extremes(RunSummary& sum, const CoupledModel& model, const CoupledState& s, double dt) {
   for (int j = 0; j < model.wheels(); ++j) {
@@ -322,9 +347,16 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
   TimeSeriesRow row(spec, model);
   RunSummary sum = initial_summary(spec, model, *solver, steps);
   const CoupledState& s = solver->state();
-  if (recorder) {
-    recorder->begin(row.names());
-    recorder->record(row(s, solver->wheel_points()));
+  // The row is evaluated every step when there are probes (their extremes in
+  // the summary use every step), else only the recorded steps.
+  const bool probes = !spec.output.probes.empty();
+  if (recorder || probes) {
+    const std::vector<double>& r = row(s, solver->wheel_points());
+    sum.probes = initial_probe_summary(spec, row, r, s.time);
+    if (recorder) {
+      recorder->begin(row.names());
+      recorder->record(r);
+    }
   }
   ForceHistory history(spec.postprocess, spec.time.time_step, model.wheels());
   history.record(0, s.force);
@@ -340,7 +372,12 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
     sum.max_contact_iterations = std::max(sum.max_contact_iterations, solver->contact_iterations());
     track_extremes(sum, model, s, spec.time.time_step);
     history.record(n, s.force);
-    if (recorder && n % every == 0) recorder->record(row(s, solver->wheel_points()));
+    const bool record = recorder && n % every == 0;
+    if (record || probes) {
+      const std::vector<double>& r = row(s, solver->wheel_points());
+      if (probes) track_probe_extremes(sum, row, r, s.time);
+      if (record) recorder->record(r);
+    }
     if (progress && n % report == 0) progress(static_cast<double>(n) / steps);
     if (window && window->due(model, s.time)) window->shift(model, *solver);
     if (stop_requested()) [[unlikely]] {  // SIGINT/SIGTERM: keep what is done (relaxed load)

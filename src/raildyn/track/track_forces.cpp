@@ -33,7 +33,8 @@ const RailSection& rail_section_at(const TrackSpec& spec, double x) {
 double pad_force(const Track& t, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v) {
   const SupportSpec& s = t.spec().supports.at(static_cast<std::size_t>(i));
   const int rail = t.support_rail_dof(i), sleeper = t.sleeper_dof(i);
-  if (s.pad_model == PadModel::three_parameter) return s.pad_series_stiffness * (at_dof(u, rail) - u[t.pad_node_dof(i)]);
+  if (s.pad_model == PadModel::three_parameter)
+    return s.pad_series_stiffness * (at_dof(u, rail) - u[t.pad_node_dof(i)]);
   const double d = at_dof(u, rail) - u[sleeper], r = at_dof(v, rail) - v[sleeper];
   return pad_force_law(s, d, r).force;
 }
@@ -52,9 +53,10 @@ double ballast_force(const Track& t, int i, const Eigen::VectorXd& u, const Eige
 double ballast_pressure(const Track& t, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v) {
   const double area = t.spec().supports.at(static_cast<std::size_t>(i)).bearing_area;
   if (!(area > 0))
-    throw InputError(fmt::format("support {} (x = {:.6g} m): the ballast pressure needs the sleeper's bearing area "
-                                 "(track.sleeper.bearing_area, m^2 per rail seat)",
-                                 i, t.spec().supports[static_cast<std::size_t>(i)].position));
+    throw InputError(
+        fmt::format("support {} (x = {:.6g} m): the ballast pressure needs the sleeper's bearing area "
+                    "(track.sleeper.bearing_area, m^2 per rail seat)",
+                    i, t.spec().supports[static_cast<std::size_t>(i)].position));
   return ballast_force(t, i, u, v) / area;
 }
 
@@ -100,10 +102,10 @@ double bending_stress(const Track& t, const RailInterpolation& at, const Eigen::
                       const std::vector<RailPointForce>& forces) {
   const double w = t.element_section(at.element).section_modulus;
   if (!(w > 0))
-    throw InputError(fmt::format("the rail at x = {:.6g} m: the bending stress needs the rail's section modulus "
-                                 "(track.rail.section_modulus, m^3)",
-                                 t.nodes()[static_cast<std::size_t>(at.element)] +
-                                     at.xi * t.element_length(at.element)));
+    throw InputError(
+        fmt::format("the rail at x = {:.6g} m: the bending stress needs the rail's section modulus "
+                    "(track.rail.section_modulus, m^3)",
+                    t.nodes()[static_cast<std::size_t>(at.element)] + at.xi * t.element_length(at.element)));
   return rail_section_forces(t, at, u, forces).moment / w;
 }
 
