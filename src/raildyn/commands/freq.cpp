@@ -10,6 +10,7 @@
 #include "raildyn/analysis/peaks.hpp"
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/core/error.hpp"
+#include "raildyn/solver/nonlinear_supports.hpp"
 #include "raildyn/solver/periodic_track.hpp"
 #include "raildyn/vehicle/vehicle.hpp"
 
@@ -94,7 +95,8 @@ FreqResult compute_freq(const LoadedFreqCase& c, int threads) {
     spec.hertz_stiffness.push_back(hertz_linear_stiffness(cs.contact.coefficient, w.static_load));
   FreqResult r;
   const std::vector<double> f = frequencies(fs.grid);
-  r.model = moving_irregularity(cs.track, spec, freq_wheel_receptance(cs), f, threads);
+  r.linearisation = linearisation_note(cs.track);  // tangent of the unloaded track (theory §1.9)
+  r.model = moving_irregularity(linearised_track_spec(cs.track), spec, freq_wheel_receptance(cs), f, threads);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   for (std::size_t j = 0; j < n; ++j) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "raildyn/core/error.hpp"
+#include "raildyn/solver/nonlinear_supports.hpp"
 
 namespace raildyn {
 
@@ -73,10 +74,11 @@ ModesResult compute_modes(const ModesRequest& request) {
   const ModeOptions& o = request.options;
   const ComplexModeOptions co = checked_options(o, request.complex);
   const auto start = std::chrono::steady_clock::now();
-  const Track track(request.track);
+  const Track track(linearised_track_spec(request.track));  // tangent of the unloaded track (theory §1.9)
   const Modes modes = sparse_modes(track.mass(), track.stiffness(), o);
   ModesResult r;
   r.request = o;
+  r.linearisation = linearisation_note(request.track);
   r.f = modes.frequencies();
   r.omega = modes.omega;
   for (Eigen::Index j = 0; j < modes.shapes.cols(); ++j)

@@ -14,6 +14,7 @@
 #include "raildyn/core/error.hpp"
 #include "raildyn/solver/decay_rate.hpp"
 #include "raildyn/solver/frequency_response.hpp"
+#include "raildyn/solver/nonlinear_supports.hpp"
 #include "raildyn/solver/periodic_track.hpp"
 
 namespace raildyn {
@@ -180,8 +181,9 @@ ReceptanceResult compute_receptance(const LoadedTrackCase& c, int threads) {
   if (threads < 1) throw InputError(fmt::format("--threads {}: must be >= 1", threads));
   const ReceptanceSpec& spec = c.receptance;
   const auto start = std::chrono::steady_clock::now();
-  const Track track(c.track);
+  const Track track(linearised_track_spec(c.track));  // tangent of the unloaded track (theory §1.9)
   ReceptanceResult r;
+  r.linearisation = linearisation_note(c.track);
   r.f = frequencies(spec.grid);
   const std::vector<double>& f = r.f;
   std::vector<double> xe, xr;  // distinct points used as excitation / response

@@ -136,6 +136,7 @@ json freq_summary(const LoadedFreqCase& c, const std::string& case_file, const F
                  {"supports", tr.supports.size()},
                  {"elements_per_bay", tr.elements_per_bay}};
   }
+  if (!r.linearisation.empty()) s["linearisation"] = r.linearisation;  // a nonlinear track (theory §1.9)
   s["files"] = r.files;
   s["wall_s"] = r.wall_s;
   s["threads"] = r.threads;

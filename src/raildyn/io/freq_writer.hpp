@@ -59,6 +59,8 @@ struct FreqResult {
   int elements_per_bay = 0;             ///< infinite rail: of the cell
   double wall_s = 0;                    ///< [s]
   int threads = 1;
+  /// How a nonlinear track was linearised (linearisation_note); "" for a linear track.
+  std::string linearisation;
   std::vector<std::string> files;  ///< written besides summary.json
 };
 

@@ -132,6 +132,7 @@ json modes_summary(const ModesResult& r, const CaseEcho& echo) {
   s["dofs"] = r.dofs;
   s["shift_factorisations"] = r.shifts;
   s["track"] = {{"length_m", r.length_m}, {"supports", r.supports}, {"rail_elements", r.rail_elements}};
+  if (!r.linearisation.empty()) s["linearisation"] = r.linearisation;  // a nonlinear track (theory §1.9)
   s["modes"] = list;
   json cl = json::array();
   for (const ClassicResonance& c : r.classic)

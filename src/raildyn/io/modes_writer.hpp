@@ -56,6 +56,8 @@ struct ModesResult {
   double length_m = 0;             ///< track length [m]
   double wall_s = 0;               ///< real modes [s]
   std::vector<std::string> files;  ///< written besides summary.json, in order
+  /// How a nonlinear track was linearised (linearisation_note); "" for a linear track.
+  std::string linearisation;
 };
 
 /// What summary.json echoes of the case.

@@ -206,6 +206,7 @@ json receptance_summary(const LoadedTrackCase& c, const std::string& case_file, 
                       {"f_max_Hz", r.f.back()},
                       {"spacing", spec.grid.logarithmic ? "log" : "linear"}};
   s["frfs"] = frfs;
+  if (!r.linearisation.empty()) s["linearisation"] = r.linearisation;  // a nonlinear track (theory §1.9)
   s["files"] = r.files;
   s["dofs"] = r.dofs;
   s["track"] = {{"model", spec.infinite ? "infinite periodic track continuing [track] (Floquet waves, docs/theory.md "

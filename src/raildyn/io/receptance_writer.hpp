@@ -82,6 +82,8 @@ struct ReceptanceResult {
   std::optional<DecayRateResult> decay_rate;
   std::optional<SupportStiffnessResult> support_stiffness;
   int dofs = 0, supports = 0, massless_dofs = 0, rail_elements = 0;
+  /// How a nonlinear track was linearised (linearisation_note); "" for a linear track.
+  std::string linearisation;
   double longest_element_m = 0;
   double elements_per_wavelength_at_f_max = 0;
   double wall_s = 0;  ///< FRFs (without the decay rate) [s]

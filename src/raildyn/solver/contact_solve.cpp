@@ -1,6 +1,8 @@
 #include "raildyn/solver/contact_solve.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "raildyn/contact/hertz.hpp"
 
@@ -52,6 +54,154 @@ ContactSolveResult solve_contact(const Eigen::MatrixXd& A, const Eigen::VectorXd
       alpha *= 0.5;
     }
     delta = trial;
+  }
+  return result;
+}
+
+void ContactSupportSolver::resize(int wheels, std::vector<const SupportModel*> models,
+                                  std::vector<NonlinearKind> kinds) {
+  nw_ = wheels;
+  models_ = std::move(models);
+  kinds_ = std::move(kinds);
+  n_ = nw_ + static_cast<int>(models_.size());
+  llt_ = Eigen::LLT<Eigen::MatrixXd>(n_);
+  ainv_.resize(n_, n_);
+  h_.resize(n_, n_);
+  for (Eigen::VectorXd* v : {&force_, &slope_, &e_, &r_, &g_, &s_, &as_, &trial_, &kink_}) v->resize(n_);
+  side_.assign(static_cast<std::size_t>(n_), 0);
+}
+
+void ContactSupportSolver::law(int k, double yk, int side, double& f, double& d) const {
+  if (k < nw_) {
+    const HertzForce h = hertz_force((*hertz_)[k], yk);
+    f = h.force;
+    d = h.stiffness;
+    return;
+  }
+  const int e = k - nw_;
+  const StepLawValue v = step_correction(*models_[static_cast<std::size_t>(e)], kinds_[static_cast<std::size_t>(e)], a_,
+                                         (*w_)[e], yk, side);
+  f = v.force;
+  d = v.slope;
+}
+
+ContactSolveResult ContactSupportSolver::solve(const Eigen::MatrixXd& A, const Eigen::VectorXd& yhat,
+                                               const Eigen::VectorXd& hertz, double a, const Eigen::VectorXd& w,
+                                               Eigen::VectorXd& y, int max_iterations) {
+  ContactSolveResult result;
+  hertz_ = &hertz;
+  w_ = &w;
+  a_ = a;
+  worst_ = -1;
+  const int n = n_;
+  llt_.compute(A);
+  if (llt_.info() != Eigen::Success) return result;
+  ainv_.setIdentity();
+  llt_.solveInPlace(ainv_);
+  // Kinks of the element laws (constant within the solve: w is).
+  for (int k = 0; k < n; ++k)
+    kink_[k] = k < nw_ ? std::numeric_limits<double>::quiet_NaN()
+                       : step_correction(*models_[static_cast<std::size_t>(k - nw_)],
+                                         kinds_[static_cast<std::size_t>(k - nw_)], a, w[k - nw_], 0.0)
+                             .kink;
+  for (int it = 1; it <= max_iterations; ++it) {
+    result.iterations = it;
+    e_ = y - yhat;
+    r_.noalias() = ainv_ * e_;
+    // Gradient g = A⁻¹ (y − ŷ) + F(y); at a kink, the one-sided values decide
+    // whether the coordinate is held there (0 between them) or which side it
+    // moves into.
+    for (int k = 0; k < n; ++k) {
+      side_[static_cast<std::size_t>(k)] = 0;
+      double f = 0, d = 0;
+      if (y[k] == kink_[k]) {
+        double f_hi = 0, d_hi = 0;
+        law(k, y[k], 0, f, d);
+        law(k, y[k], 1, f_hi, d_hi);
+        if (r_[k] + f <= 0 && r_[k] + f_hi >= 0) {
+          side_[static_cast<std::size_t>(k)] = 2;  // held at the kink
+          f = -r_[k];
+        } else if (r_[k] + f_hi < 0) {
+          side_[static_cast<std::size_t>(k)] = 1;
+          f = f_hi;
+          d = d_hi;
+        }
+      } else {
+        law(k, y[k], 0, f, d);
+      }
+      force_[k] = f;
+      slope_[k] = d;
+      g_[k] = r_[k] + f;
+    }
+    h_ = ainv_;
+    h_.diagonal() += slope_;
+    for (int k = 0; k < n; ++k)
+      if (side_[static_cast<std::size_t>(k)] == 2) {
+        h_.row(k).setZero();
+        h_.col(k).setZero();
+        h_(k, k) = 1;
+        g_[k] = 0;
+      }
+    llt_.compute(h_);
+    if (llt_.info() != Eigen::Success) return result;
+    s_ = -g_;
+    llt_.solveInPlace(s_);
+    Eigen::Index big = 0;
+    const double step_size = s_.cwiseAbs().maxCoeff(&big);
+    worst_ = static_cast<int>(big);
+    if (step_size <= 1e-15 + 1e-13 * y.cwiseAbs().maxCoeff()) {
+      for (int k = 0; k < n; ++k)
+        if (side_[static_cast<std::size_t>(k)] != 2) y[k] += s_[k];
+      // Forces at the solution (a held kink keeps its balancing value).
+      for (int k = 0; k < n; ++k)
+        if (side_[static_cast<std::size_t>(k)] != 2) {
+          double d = 0;
+          law(k, y[k], side_[static_cast<std::size_t>(k)], force_[k], d);
+        }
+      result.converged = true;
+      return result;
+    }
+    // Stop at the first kink the step crosses (a coordinate already on its
+    // kink moves into the side chosen above).
+    double alpha_end = 1.0;
+    int hit = -1;
+    for (int k = nw_; k < n; ++k) {
+      if (!std::isfinite(kink_[k]) || y[k] == kink_[k] || s_[k] == 0) continue;
+      const double t = (kink_[k] - y[k]) / s_[k];
+      if (t > 0 && t < alpha_end) {
+        alpha_end = t;
+        hit = k;
+      }
+    }
+    // Directional derivative φ'(α) = sᵀ (A⁻¹ (y + α s − ŷ) + F(y + α s)), monotone in α.
+    as_.noalias() = ainv_ * s_;
+    const double s_r = s_.dot(r_), s_as = s_.dot(as_);
+    auto dphi = [&](double alpha, int at_kink) {
+      double sum = s_r + alpha * s_as;
+      for (int k = 0; k < n; ++k) {
+        if (s_[k] == 0) continue;
+        double f = 0, d = 0;
+        int side = side_[static_cast<std::size_t>(k)];
+        if (k == at_kink) side = s_[k] < 0 ? 1 : 0;  // the side it comes from
+        law(k, k == at_kink ? kink_[k] : y[k] + alpha * s_[k], side, f, d);
+        sum += s_[k] * f;
+      }
+      return sum;
+    };
+    const double d0 = s_.dot(g_);
+    double alpha = alpha_end;
+    if (dphi(alpha_end, hit) > 1e-10 * std::abs(d0)) {
+      double lo = 0, hi = alpha_end;
+      for (int b = 0; b < 60 && hi - lo > 1e-14 * alpha_end; ++b) {
+        const double mid = 0.5 * (lo + hi);
+        (dphi(mid, -1) > 0 ? hi : lo) = mid;
+      }
+      alpha = lo > 0 ? lo : hi;
+      hit = -1;
+    }
+    for (int k = 0; k < n; ++k)
+      if (side_[static_cast<std::size_t>(k)] != 2) y[k] += alpha * s_[k];
+    if (hit >= 0) y[hit] = kink_[hit];
   }
   return result;
 }

@@ -69,6 +69,7 @@ GeneralizedAlphaSolver::GeneralizedAlphaSolver(const CoupledModel& model, const 
     throw NumericalError(
         "generalized-alpha: the track effective stiffness K + a1 C + a0 (1 - alpha_m)/(1 - alpha_f) "
         "M is not positive definite or numerically singular");
+  supports_.setup(t, kt_, m_.wheels());
   const Vehicle& v = m_.vehicle;
   const int nw = m_.wheels();
   kv_.compute(v.stiffness + nc_.a1 * v.damping + (cm_ * nc_.a0) * v.mass);
@@ -93,6 +94,7 @@ void GeneralizedAlphaSolver::start(const CoupledState& initial) {
   steps_ = 0;
   element_.assign(nw, -1);
   for (int j = 0; j < nw; ++j) at_[j] = m_.track.rail_at(m_.wheel_x(j, s_.time));
+  if (supports_.active()) supports_.set_forces(m_.track, s_.track_u, s_.track_v);
 }
 
 void GeneralizedAlphaSolver::step() {
@@ -116,6 +118,7 @@ void GeneralizedAlphaSolver::step() {
   for (int j = 0; j < nw; ++j)
     for (int k = 0; k < 4; ++k)
       if (at_[j].dofs[k] >= 0) uhat_[at_[j].dofs[k]] += r_ * s_.force[j] * at_[j].w[k];
+  if (supports_.active()) supports_.add_load(uhat_, r_);  // r R_n of the nonlinear supports
   kt_.solve_in_place(uhat_);
 
   // 2. Unit-force responses K̂⁻¹ N_j(x_j(t₁)), recomputed when a wheel enters another element.
@@ -155,11 +158,17 @@ void GeneralizedAlphaSolver::step() {
   for (int i = 0; i < nw; ++i)
     for (int j = 0; j < i; ++j) compliance_(i, j) = compliance_(j, i) = 0.5 * (compliance_(i, j) + compliance_(j, i));
   delta_ = s_.compression;
-  const ContactSolveResult cr = solve_contact(compliance_, dhat_, hertz_, delta_, set_.contact_iterations);
-  iterations_ = cr.iterations;
-  if (!cr.converged) throw NumericalError(fmt::format("contact Newton iteration did not converge at t = {} s", t1));
   force_.resize(nw);
-  for (int j = 0; j < nw; ++j) force_[j] = hertz_force(hertz_[j], delta_[j]).force;
+  if (supports_.active()) {
+    iterations_ = supports_.solve(t, compliance_, dhat_, at_, z_, uhat_, u, vel, acc, nc_.a1, nc_.a4, nc_.a5, hertz_,
+                                  delta_, force_, set_.contact_iterations, t1);
+    supports_.add_response(uhat_);
+  } else {
+    const ContactSolveResult cr = solve_contact(compliance_, dhat_, hertz_, delta_, set_.contact_iterations);
+    iterations_ = cr.iterations;
+    if (!cr.converged) throw NumericalError(fmt::format("contact Newton iteration did not converge at t = {} s", t1));
+    for (int j = 0; j < nw; ++j) force_[j] = hertz_force(hertz_[j], delta_[j]).force;
+  }
 
   // 4. u₁ = û + Σ P_j Z_j N_j, q₁ = q̂ − K̂_v⁻¹ B P; then Newmark's a₁, v₁ (β, γ of the scheme).
   for (int j = 0; j < nw; ++j) {

@@ -26,11 +26,15 @@
 /// contact is then solved as in NewmarkSolver (newmark.hpp, steps 1–4): the
 /// same banded factorisation of K̂, the same compliance A at the wheels and
 /// the same Newton solve of δ + A P(δ) = δ̂ (contact_solve.hpp) with the
-/// Hertz law and the irregularity at t_{n+1}.
+/// Hertz law and the irregularity at t_{n+1}. Nonlinear supports
+/// (support_coupling.hpp, docs/theory.md §1.9): their corrections R are
+/// loads like the contact forces, R_{n+1} solved with the contact (rate from
+/// Newmark's relation with the scheme's β, γ), r R_n in h_n.
 
 #include "raildyn/solver/banded.hpp"
 #include "raildyn/solver/coupled_model.hpp"
 #include "raildyn/solver/newmark.hpp"
+#include "raildyn/solver/support_coupling.hpp"
 #include "raildyn/solver/time_integrator.hpp"
 
 namespace raildyn {
@@ -96,6 +100,7 @@ class GeneralizedAlphaSolver final : public TimeIntegrator {
   Eigen::MatrixXd compliance_;
   Eigen::VectorXd dhat_, delta_, hertz_, force_;
   std::vector<RailInterpolation> at_;
+  SupportCoupling supports_;  // the nonlinear supports (inactive for a linear track)
   CoupledState s_;
   int iterations_ = 0;
   bool started_ = false;

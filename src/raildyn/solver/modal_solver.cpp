@@ -11,6 +11,7 @@
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/solver/contact_solve.hpp"
+#include "raildyn/solver/nonlinear_supports.hpp"
 
 namespace raildyn {
 
@@ -83,13 +84,33 @@ ComplexModes ModalSolver::track_modes(const Track& t, const ModalSettings& set) 
   }
 }
 
+namespace {
+
+// The modal scheme superposes the modes of a linear track: a nonlinear
+// support (its force is not a linear function of the modal coordinates) is
+// refused before any mode is computed.
+void refuse_nonlinear_supports(const Track& t) {
+  const std::vector<NonlinearElement> e = nonlinear_elements(t);
+  if (e.empty()) return;
+  throw InputError(fmt::format(
+      "[solver] scheme = \"modal\": the track has {} nonlinear support element(s) (the first: {}, a "
+      "[[track.void]] or a [track.pad] model = \"table\"/\"bilinear\"); the modal scheme superposes the modes "
+      "of a linear track: use scheme = \"newmark\" or \"generalized_alpha\", which solve the nonlinear supports "
+      "with the contact in every step",
+      e.size(), describe(t, e.front())));
+}
+
+}  // namespace
+
 ModalSolver::ModalSolver(const CoupledModel& model, const ModalSettings& settings) : m_(model), set_(settings) {
+  refuse_nonlinear_supports(model.track);
   init(track_modes(model.track, settings));
 }
 
 ModalSolver::ModalSolver(const CoupledModel& model, const ModalSettings& settings, const ComplexModes& modes)
     : m_(model), set_(settings) {
   check_settings(settings);
+  refuse_nonlinear_supports(model.track);
   init(modes);
 }
 

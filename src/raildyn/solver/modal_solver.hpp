@@ -46,7 +46,9 @@ class ModalSolver final : public TimeIntegrator {
  public:
   /// Computes the complex modes of the track and factorises K (residual) and
   /// the vehicle's Newmark matrix. The model must outlive the solver.
-  /// @throws InputError for invalid settings, NumericalError (modes, singular K).
+  /// @throws InputError for invalid settings or a track with nonlinear
+  /// supports (voids, table/bilinear pads: use newmark or generalized_alpha),
+  /// NumericalError (modes, singular K).
   ModalSolver(const CoupledModel& model, const ModalSettings& settings);
   ModalSolver(CoupledModel&&, const ModalSettings&) = delete;  // would dangle
   /// Same with the track's modes given (e.g. track_modes() computed once for

@@ -41,6 +41,7 @@ NewmarkSolver::NewmarkSolver(const CoupledModel& model, const TimeSettings& sett
     throw NumericalError(
         "Newmark: the track effective stiffness K + a1 C + a0 M is not positive definite or numerically singular "
         "(check for non-physical or extremely disparate stiffness values)");
+  supports_.setup(t, kt_, m_.wheels());
   mass_ = SymmetricBand(t.mass());
   for (int k = 0; k < t.damping().outerSize(); ++k)
     for (Eigen::SparseMatrix<double>::InnerIterator it(t.damping(), k); it; ++it)
@@ -140,11 +141,17 @@ void NewmarkSolver::step() {
   for (int i = 0; i < nw; ++i)  // symmetric up to round-off
     for (int j = 0; j < i; ++j) compliance_(i, j) = compliance_(j, i) = 0.5 * (compliance_(i, j) + compliance_(j, i));
   delta_ = s_.compression;
-  const ContactSolveResult cr = solve_contact(compliance_, dhat_, hertz_, delta_, set_.contact_iterations);
-  iterations_ = cr.iterations;
-  if (!cr.converged) throw NumericalError(fmt::format("contact Newton iteration did not converge at t = {} s", t1));
   s_.force.resize(nw);
-  for (int j = 0; j < nw; ++j) s_.force[j] = hertz_force(hertz_[j], delta_[j]).force;
+  if (supports_.active()) {
+    iterations_ = supports_.solve(t, compliance_, dhat_, at_, z_, uhat_, u, vel, acc, nc_.a1, nc_.a4, nc_.a5, hertz_,
+                                  delta_, s_.force, set_.contact_iterations, t1);
+    supports_.add_response(uhat_);
+  } else {
+    const ContactSolveResult cr = solve_contact(compliance_, dhat_, hertz_, delta_, set_.contact_iterations);
+    iterations_ = cr.iterations;
+    if (!cr.converged) throw NumericalError(fmt::format("contact Newton iteration did not converge at t = {} s", t1));
+    for (int j = 0; j < nw; ++j) s_.force[j] = hertz_force(hertz_[j], delta_[j]).force;
+  }
   const Eigen::VectorXd& P = s_.force;
 
   // 4: displacements u₁ = û + Σ P_j Z_j N_j (in place of û) and q₁ = q̂ − Σ P_j h_j.

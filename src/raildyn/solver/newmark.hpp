@@ -15,12 +15,16 @@
 ///      δ̂_j = bⱼᵀ û_v − N_jᵀ û_t − r_j(t₁) — position and irregularity at t₁;
 ///   4. u_t = û_t + Σ P_j g_j, q = û_v − Σ P_j h_j; then a₁ and v₁.
 /// The result is exactly the Newmark solution of the coupled nonlinear system.
+/// A track with nonlinear supports (table/bilinear pads, voided sleepers)
+/// solves their corrections together with the contact in step 3
+/// (support_coupling.hpp, docs/theory.md §1.9); K̂ stays factorised once.
 /// How the step is evaluated at ≈ 10 ns per track DOF (one band product, one
 /// band solve, one pass for a₁, v₁ and the next history; no allocation) is in
 /// docs/theory.md §6 and docs/performance.md.
 
 #include "raildyn/solver/banded.hpp"
 #include "raildyn/solver/coupled_model.hpp"
+#include "raildyn/solver/support_coupling.hpp"
 #include "raildyn/solver/time_integrator.hpp"
 
 namespace raildyn {
@@ -87,6 +91,7 @@ class NewmarkSolver final : public TimeIntegrator {
   Eigen::MatrixXd compliance_;
   Eigen::VectorXd dhat_, hertz_;
   std::vector<RailInterpolation> at_;
+  SupportCoupling supports_;  // the nonlinear supports (inactive for a linear track)
   CoupledState s_;
   int iterations_ = 0;
   bool started_ = false;

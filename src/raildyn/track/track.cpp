@@ -53,8 +53,8 @@ void validate(const TrackSpec& s) {
               fmt::format("support {}: a second ballast Kelvin set is only used by the four-parameter ballast", i));
     validate_support_law(p, static_cast<int>(i));
     require(p.sleeper_mass > 0, fmt::format("support {}: sleeper mass must be > 0", i));
-    require(p.ballast.stiffness > 0 && p.ballast.damping >= 0,
-            fmt::format("support {}: ballast needs k > 0, c >= 0", i));
+    require(p.ballast.stiffness >= 0 && p.ballast.damping >= 0,
+            fmt::format("support {}: ballast needs k >= 0 (0: no ballast, the sleeper hangs on its pad), c >= 0", i));
     require(p.ballast_mass >= 0, fmt::format("support {}: ballast mass must be >= 0", i));
     if (p.ballast_mass > 0)
       require(p.subgrade.stiffness > 0 && p.subgrade.damping >= 0,

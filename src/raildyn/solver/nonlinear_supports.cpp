@@ -1,0 +1,171 @@
+#include "raildyn/solver/nonlinear_supports.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace raildyn {
+
+std::vector<NonlinearElement> nonlinear_elements(const Track& track) {
+  std::vector<NonlinearElement> out;
+  const auto& sup = track.spec().supports;
+  for (int i = 0; i < track.supports(); ++i) {
+    const SupportModel& s = sup[static_cast<std::size_t>(i)];
+    if (pad_is_nonlinear(s)) out.push_back({i, NonlinearKind::pad, track.support_rail_dof(i), track.sleeper_dof(i)});
+    if (ballast_is_nonlinear(s)) out.push_back({i, NonlinearKind::ballast, track.sleeper_dof(i), track.ballast_dof(i)});
+  }
+  return out;
+}
+
+std::string describe(const Track& track, const NonlinearElement& e) {
+  return fmt::format("support {} (x = {} m) {}", e.support,
+                     track.spec().supports[static_cast<std::size_t>(e.support)].position,
+                     e.kind == NonlinearKind::pad ? "pad" : "ballast");
+}
+
+ElementForce element_force(const Track& track, const NonlinearElement& e, double d, double rate) {
+  const SupportModel& s = track.spec().supports[static_cast<std::size_t>(e.support)];
+  return e.kind == NonlinearKind::pad ? pad_force_law(s, d, rate) : ballast_force_law(s, d, rate);
+}
+
+ElementForce correction_force(const Track& track, const NonlinearElement& e, double d, double rate) {
+  const SupportModel& s = track.spec().supports[static_cast<std::size_t>(e.support)];
+  const Kelvin& ref = e.kind == NonlinearKind::pad ? s.pad : s.ballast;
+  ElementForce f = element_force(track, e, d, rate);
+  f.force -= ref.stiffness * d + ref.damping * rate;
+  f.stiffness -= ref.stiffness;
+  f.damping -= ref.damping;
+  return f;
+}
+
+namespace {
+
+// ∫₀^Δ F_table, the table extended by its first slope below 0 and its last
+// slope beyond its last point (as table_force in support_law.cpp).
+double table_energy(const std::vector<std::array<double, 2>>& c, double d) {
+  const std::size_t n = c.size();
+  std::size_t i = 0;
+  if (d > 0) {
+    auto it =
+        std::upper_bound(c.begin(), c.end(), d, [](double v, const std::array<double, 2>& p) { return v < p[0]; });
+    i = std::min<std::size_t>(static_cast<std::size_t>(it - c.begin()), n - 1) - 1;
+  }
+  double energy = 0;
+  for (std::size_t k = 0; k < i; ++k) energy += 0.5 * (c[k][1] + c[k + 1][1]) * (c[k + 1][0] - c[k][0]);
+  const double slope = (c[i + 1][1] - c[i][1]) / (c[i + 1][0] - c[i][0]), x = d - c[i][0];
+  return energy + c[i][1] * x + 0.5 * slope * x * x;
+}
+
+}  // namespace
+
+StepLawValue step_correction(const SupportModel& s, NonlinearKind kind, double a, double w, double d, int side) {
+  StepLawValue v;
+  v.kink = std::numeric_limits<double>::quiet_NaN();
+  if (kind == NonlinearKind::pad) {
+    // The pad's damping is the reference's: R = F_el(Δ) − k_p Δ.
+    const ElementForce f = pad_force_law(s, d, 0.0);
+    v.force = f.force - s.pad.stiffness * d;
+    v.slope = f.stiffness - s.pad.stiffness;
+    if (s.pad_model == PadModel::table) {
+      v.potential = table_energy(s.pad_curve, d) - 0.5 * s.pad.stiffness * d * d;
+    } else {
+      const double over = std::max(d - s.pad_knee, 0.0);
+      v.potential = 0.5 * (s.pad_upper_stiffness - s.pad.stiffness) * over * over;
+    }
+    return v;
+  }
+  // Voided ballast: F = max(0, k (Δ − g) + c Δ̇) for Δ > g with Δ̇ = aΔ − w, i.e.
+  // F = s (Δ − Δ*) for Δ > Δc = max(g, Δ*), s = k + a c, Δ* = (k g + c w)/s;
+  // reference L = k Δ + c Δ̇ = s Δ − c w.
+  const double k = s.ballast.stiffness, c = s.ballast.damping, g = *s.ballast_gap;
+  const double sl = k + a * c;
+  if (!(sl > 0)) {
+    v.kink = g;
+    return v;  // no ballast stiffness nor damping: nothing to correct
+  }
+  const double dstar = (k * g + c * w) / sl, dc = std::max(g, dstar);
+  v.kink = dc;
+  const double lin = sl * d - c * w;
+  const double lin_energy = 0.5 * sl * d * d - c * w * d;
+  if (d > dc || (d == dc && side > 0)) {
+    v.force = sl * (d - dstar) - lin;
+    v.slope = 0;
+    v.potential = 0.5 * sl * ((d - dstar) * (d - dstar) - (dc - dstar) * (dc - dstar)) - lin_energy;
+  } else {
+    v.force = -lin;
+    v.slope = -sl;
+    v.potential = -lin_energy;
+  }
+  return v;
+}
+
+Kelvin tangent_element(const SupportModel& s, NonlinearKind kind, double d) {
+  if (kind == NonlinearKind::pad) return {pad_force_law(s, d, 0.0).stiffness, s.pad.damping};
+  if (s.ballast_gap && d < *s.ballast_gap) return {0.0, 0.0};
+  return s.ballast;
+}
+
+TrackSpec linearised_track_spec(const Track& track, const Eigen::VectorXd* u) {
+  TrackSpec spec = track.spec();
+  for (const NonlinearElement& e : nonlinear_elements(track)) {
+    SupportSpec& s = spec.supports[static_cast<std::size_t>(e.support)];
+    const double d = u ? element_compression(e, *u) : 0.0;
+    const Kelvin t = tangent_element(s, e.kind, d);
+    if (e.kind == NonlinearKind::pad) {
+      s.pad = t;
+      s.pad_model = PadModel::kelvin;
+      s.pad_curve.clear();
+      s.pad_knee = 0;
+      s.pad_upper_stiffness = 0;
+    } else {
+      s.ballast = t;
+      s.ballast_gap.reset();
+    }
+  }
+  return spec;
+}
+
+TrackSpec linearised_track_spec(const TrackSpec& spec) {
+  TrackSpec out = spec;
+  for (SupportSpec& s : out.supports) {
+    if (pad_is_nonlinear(s)) {
+      s.pad = tangent_element(s, NonlinearKind::pad, 0.0);
+      s.pad_model = PadModel::kelvin;
+      s.pad_curve.clear();
+      s.pad_knee = 0;
+      s.pad_upper_stiffness = 0;
+    }
+    if (ballast_is_nonlinear(s)) {
+      s.ballast = tangent_element(s, NonlinearKind::ballast, 0.0);
+      s.ballast_gap.reset();
+    }
+  }
+  return out;
+}
+
+std::string linearisation_note(const TrackSpec& spec) {
+  int pads = 0, open = 0, closed = 0;
+  for (const SupportSpec& s : spec.supports) {
+    pads += pad_is_nonlinear(s) ? 1 : 0;
+    if (ballast_is_nonlinear(s)) (*s.ballast_gap > 0 ? open : closed) += 1;
+  }
+  if (pads + open + closed == 0) return "";
+  return fmt::format(
+      "linearised about the unloaded track (docs/theory.md §1.9): {} nonlinear pad(s) at their first slope, {} "
+      "voided sleeper(s) with a gap > 0 without ballast (hanging on the pad), {} with gap 0 bonded",
+      pads, open, closed);
+}
+
+std::vector<std::pair<int, bool>> voided_contact_state(const Track& track, const Eigen::VectorXd& u) {
+  std::vector<std::pair<int, bool>> out;
+  for (const NonlinearElement& e : nonlinear_elements(track))
+    if (e.kind == NonlinearKind::ballast) {
+      const SupportModel& s = track.spec().supports[static_cast<std::size_t>(e.support)];
+      out.emplace_back(e.support, element_compression(e, u) >= *s.ballast_gap);
+    }
+  return out;
+}
+
+}  // namespace raildyn

@@ -1,0 +1,98 @@
+#pragma once
+/// @file
+/// The nonlinear support elements of a track (table and bilinear pads,
+/// voided ballast; track/support_law.hpp) as local nonlinearities of the
+/// solvers (docs/theory.md §1.9).
+///
+/// Track's K and C hold each element's reference linear part k_ref Δ + c Δ̇;
+/// a solver adds the *correction* R = F(Δ, Δ̇) − (k_ref Δ + c Δ̇) as a force
+/// −R on the upper DOF and +R on the lower DOF (displacements downwards,
+/// compression Δ = u[upper] − u[lower] positive, R positive in compression
+/// pushes the upper end up), i.e. the load vector −R b with
+/// b = e_upper − e_lower (the ground, DOF −1, has no entry).
+///
+/// Within a time step Newmark's relations make the rate an affine function of
+/// the compression, Δ̇₁ = a Δ₁ − w (a = γ/(βΔt), w = a Δ₀ + a4 Δ̇₀ + a5 Δ̈₀),
+/// so each correction is a function R(Δ) of its own compression only; in
+/// statics a = w = 0. For the pads the damping is the reference's, so R does
+/// not depend on the rate at all.
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "raildyn/track/support_law.hpp"
+#include "raildyn/track/track.hpp"
+
+namespace raildyn {
+
+enum class NonlinearKind { pad, ballast };
+
+/// One nonlinear element: support `support`'s pad (rail → sleeper) or
+/// ballast (sleeper → ballast mass or ground).
+struct NonlinearElement {
+  int support = 0;
+  NonlinearKind kind = NonlinearKind::pad;
+  int upper = -1;  ///< DOF of the upper end (rail at the support / sleeper)
+  int lower = -1;  ///< DOF of the lower end (sleeper / ballast mass; −1: ground)
+};
+
+/// The nonlinear elements of a track, in support order (pad before ballast).
+/// Empty for a linear track.
+std::vector<NonlinearElement> nonlinear_elements(const Track& track);
+
+/// "support 12 (x = 7.5 m) ballast": for messages.
+std::string describe(const Track& track, const NonlinearElement& e);
+
+/// Compression Δ = u[upper] − u[lower] of the element for a track vector u.
+inline double element_compression(const NonlinearElement& e, const Eigen::VectorXd& u) {
+  return (e.upper >= 0 ? u[e.upper] : 0.0) - (e.lower >= 0 ? u[e.lower] : 0.0);
+}
+
+/// The element's full force law F(Δ, Δ̇) (support_law.hpp).
+ElementForce element_force(const Track& track, const NonlinearElement& e, double compression, double rate);
+
+/// The correction R = F − (k_ref Δ + c Δ̇) at (Δ, Δ̇), with its slopes.
+ElementForce correction_force(const Track& track, const NonlinearElement& e, double compression, double rate);
+
+/// The correction along the step's affine rate Δ̇ = a Δ − w, as a function of
+/// Δ alone: value R(Δ) [N], slope dR/dΔ [N/m] (≤ 0: the reference part in K̂
+/// is the stiffest), potential Π(Δ) = ∫ R dΔ [J] (from a fixed origin, for the
+/// line search), and `kink`, the compression at which the law is not smooth
+/// (a voided sleeper: where the ballast closes, max(g, Δ*) with Δ* the
+/// compression at which k_b (Δ − g) + c_b Δ̇ = 0; the force jumps there when the
+/// sleeper arrives with a speed), NaN for a pad.
+struct StepLawValue {
+  double force = 0;
+  double slope = 0;
+  double potential = 0;
+  double kink = 0;
+};
+/// `side` decides the value exactly at the kink: ≤ 0 the open side (the
+/// law's own convention, support_law.hpp), > 0 the closed side.
+StepLawValue step_correction(const SupportModel& s, NonlinearKind kind, double a, double w, double compression,
+                             int side = 0);
+
+/// Tangent (k, c) of the element's full law at compression Δ and zero rate,
+/// the closed side at a kink (Δ ≥ g counts as touching: a void of zero gap is
+/// the bonded support). Used by the linearisation.
+Kelvin tangent_element(const SupportModel& s, NonlinearKind kind, double compression);
+
+/// The linear track that a frequency-domain command uses for a track with
+/// nonlinear elements: each element replaced by its tangent Kelvin element
+/// about the compressions of the track state `u` (nullptr: the unloaded track,
+/// Δ = 0). A table or bilinear pad becomes the Kelvin pad of its tangent
+/// slope; a voided ballast becomes the bonded ballast (k_b, c_b) if the
+/// sleeper touches (Δ ≥ g), else no ballast (k = c = 0: the sleeper hangs on
+/// its pad). `spec` is returned unchanged when nothing is nonlinear.
+TrackSpec linearised_track_spec(const Track& track, const Eigen::VectorXd* u = nullptr);
+
+/// The same about the unloaded track (Δ = 0) from the spec alone, and the
+/// sentence a command's summary.json carries ("" for a linear track).
+TrackSpec linearised_track_spec(const TrackSpec& spec);
+std::string linearisation_note(const TrackSpec& spec);
+
+/// The sleepers that touch their ballast in state u (Δ ≥ g), per voided
+/// support, for summaries: pairs (support index, touching).
+std::vector<std::pair<int, bool>> voided_contact_state(const Track& track, const Eigen::VectorXd& u);
+
+}  // namespace raildyn
