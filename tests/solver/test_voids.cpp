@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "../support/diff_track.hpp"
@@ -164,6 +165,7 @@ TEST(Voids, IntermediateGapLetsSomeSleepersTouchInStatics) {
     const bool touches = i >= 19 && i <= 21;
     EXPECT_EQ(d >= gap, touches) << "sleeper " << i << " at " << d * 1e3 << " mm";
     const double f = ballast_force(t, i, s);
+    std::printf("sleeper %d: deflection %.4g mm, ballast force %.4g N\n", i, d * 1e3, f);
     if (touches) {
       EXPECT_GT(f, 0.0) << i;
     } else {
@@ -212,6 +214,8 @@ TEST(Voids, SleeperImpactsTheBallastInTime) {
       }
       max_force = std::max(max_force, f);
     });
+    std::printf("%s: open %d steps, closed %d, max ballast force %.4g N, impact speed %.3g m/s\n",
+                std::string(scheme_name(k)).c_str(), open_steps, closed_steps, max_force, impact_speed);
     EXPECT_GT(open_steps, 10) << scheme_name(k);
     EXPECT_GT(closed_steps, 10) << scheme_name(k);
     EXPECT_GT(max_force, 5e3) << scheme_name(k);
@@ -234,6 +238,7 @@ TEST(Voids, TimeStepConvergesForAVoidedSleeper) {
   for (double dt : {0.4e-3, 0.2e-3, 0.1e-3}) {
     const auto r = at_T(dt);
     const double err = std::abs(r.first - ref.first) / std::abs(ref.first);
+    std::printf("void, dt = %g s: relative error of the rail displacement %.3g\n", dt, err);
     EXPECT_LT(err, 0.7 * last) << "dt = " << dt;
     last = err;
   }
