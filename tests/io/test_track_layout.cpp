@@ -524,7 +524,7 @@ TEST(TrackLayoutInput, RampZoneReproducesTheTwoUniformTracksFarFromTheRamp) {
   // 50 sleepers (32.5 m) from the ramp, e^(-beta x) < 1e-15: the uniform tracks' deflections.
   EXPECT_NEAR(w_ramp_soft / w_soft, 1.0, 1e-9);
   EXPECT_NEAR(w_ramp_stiff / w_stiff, 1.0, 1e-9);
-  EXPECT_GT(w_soft / w_stiff, 1.3);  // the two tracks differ (≈ 1.9e-9 vs 1.2e-9 m/N)
+  EXPECT_GT(w_soft / w_stiff, 1.3);  // the two tracks differ (beam on elastic supports: w ∝ k^(-3/4))
   // In the middle of the ramp the deflection lies between the two.
   const double w_mid = static_deflection(ramp, 100);
   EXPECT_LT(w_mid, static_deflection(soft, 100));
