@@ -46,7 +46,8 @@ std::string error_of(const std::string& text) {
 }
 
 const std::string kRailProbe = "quantities = [\"displacement\", \"acceleration\"]";
-const std::string kSleeperProbe = "x = \"30.225 m\"             # the sleeper just after the dip\nquantities = [\"displacement\"]";
+const std::string kSleeperProbe =
+    "x = \"30.225 m\"             # the sleeper just after the dip\nquantities = [\"displacement\"]";
 
 TEST(ProbeQuantityInput, ReadsTheForceQuantities) {
   std::string text = replaced(flagship(), kRailProbe,
@@ -54,18 +55,17 @@ TEST(ProbeQuantityInput, ReadsTheForceQuantities) {
   text = replaced(text, kSleeperProbe, "x = \"30.225 m\"\nquantities = [\"pad_force\", \"displacement\"]");
   const LoadedCase c = load_case_text(text, kName, {});
   ASSERT_EQ(c.spec.output.probes.size(), 2u);
-  EXPECT_EQ(c.spec.output.probes[0].quantities,
-            (std::vector{ProbeQuantity::bending_moment, ProbeQuantity::shear_force, ProbeQuantity::pad_force,
-                         ProbeQuantity::ballast_force}));
+  EXPECT_EQ(c.spec.output.probes[0].quantities, (std::vector{ProbeQuantity::bending_moment, ProbeQuantity::shear_force,
+                                                             ProbeQuantity::pad_force, ProbeQuantity::ballast_force}));
   EXPECT_EQ(c.spec.output.probes[1].quantities, (std::vector{ProbeQuantity::pad_force, ProbeQuantity::displacement}));
 }
 
 TEST(ProbeQuantityInput, RefusesARailForceOnASleeperProbe) {
-  const std::string text =
-      replaced(flagship(), kSleeperProbe, "x = \"30.225 m\"\nquantities = [\"bending_moment\"]");
+  const std::string text = replaced(flagship(), kSleeperProbe, "x = \"30.225 m\"\nquantities = [\"bending_moment\"]");
   const std::string msg = error_of(text);
   EXPECT_TRUE(msg.starts_with(std::string(kName) + ":" + std::to_string(line_of(text, "[\"bending_moment\"]")) +
-                          ": output.probe.1.quantities")) << msg;
+                              ": output.probe.1.quantities"))
+      << msg;
   EXPECT_NE(msg.find("bending_moment is a quantity of the rail: use on = \"rail\""), std::string::npos) << msg;
 }
 
@@ -73,7 +73,8 @@ TEST(ProbeQuantityInput, RefusesBallastPressureWithoutBearingArea) {
   const std::string text = replaced(flagship(), kRailProbe, "quantities = [\"ballast_pressure\"]");
   const std::string msg = error_of(text);
   EXPECT_TRUE(msg.starts_with(std::string(kName) + ":" + std::to_string(line_of(text, "[\"ballast_pressure\"]")) +
-                          ": output.probe.0.quantities")) << msg;
+                              ": output.probe.0.quantities"))
+      << msg;
   EXPECT_NE(msg.find("bearing_area"), std::string::npos) << msg;
 }
 
@@ -81,7 +82,8 @@ TEST(ProbeQuantityInput, RefusesBendingStressWithoutSectionModulus) {
   const std::string text = replaced(flagship(), kRailProbe, "quantities = [\"bending_stress\"]");
   const std::string msg = error_of(text);
   EXPECT_TRUE(msg.starts_with(std::string(kName) + ":" + std::to_string(line_of(text, "[\"bending_stress\"]")) +
-                          ": output.probe.0.quantities")) << msg;
+                              ": output.probe.0.quantities"))
+      << msg;
   EXPECT_NE(msg.find("section_modulus"), std::string::npos) << msg;
 }
 

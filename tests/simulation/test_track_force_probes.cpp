@@ -17,9 +17,9 @@
 namespace raildyn {
 namespace {
 
-const std::vector<ProbeQuantity> kForces{ProbeQuantity::pad_force,      ProbeQuantity::ballast_force,
+const std::vector<ProbeQuantity> kForces{ProbeQuantity::pad_force,        ProbeQuantity::ballast_force,
                                          ProbeQuantity::ballast_pressure, ProbeQuantity::bending_moment,
-                                         ProbeQuantity::bending_stress, ProbeQuantity::shear_force};
+                                         ProbeQuantity::bending_stress,   ProbeQuantity::shear_force};
 
 TEST(TrackForceProbes, ChannelNamesCarryTheSIUnit) {
   ProbeSpec p{"mid", ProbeTarget::rail, 3.0, kForces};
@@ -65,9 +65,12 @@ CaseSpec probe_case(int every) {
   c.irregularities = {CosineDipSpec{0.1e-3, 0.04, 5.03}};
   std::vector<ProbeQuantity> q = kForces;
   q.push_back(ProbeQuantity::displacement);
-  c.output.probes = {ProbeSpec{"wheel", ProbeTarget::rail, 5.0, q},
-                     ProbeSpec{"sl", ProbeTarget::sleeper, 5.2,
-                               {ProbeQuantity::pad_force, ProbeQuantity::ballast_pressure, ProbeQuantity::acceleration}}};
+  c.output.probes = {
+      ProbeSpec{"wheel", ProbeTarget::rail, 5.0, q},
+      ProbeSpec{"sl",
+                ProbeTarget::sleeper,
+                5.2,
+                {ProbeQuantity::pad_force, ProbeQuantity::ballast_pressure, ProbeQuantity::acceleration}}};
   c.output.every = every;
   return c;
 }
