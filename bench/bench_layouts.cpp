@@ -8,9 +8,11 @@
 //   voids    — the zoned track with 5 voided sleepers (gaps 0.5–2 mm) around
 //              the wheel's path: the nonlinear supports are solved with the
 //              contact in every step (docs/theory.md §1.9).
-// Issue 16's targets: zones ≤ 1.2 × uniform per step, voids ≤ 1.5 ×. The two
-// rail joints of the issue's benchmark are left to the lead: the joint
-// assembly (h2-joints) is not on this branch.
+//   The zoned track (and the voided one) also has the issue's 2 rail joints
+//   on the wheel's path: an elastic hinge at x = 60.45 m and the insulated
+//   fishplate joint of examples/welded_and_insulated_joint.toml (5 mm gap,
+//   0.6 m bar on 4 bolts) at x = 65 m, both at mid-span.
+// Issue 16's targets: zones + joints ≤ 1.2 × uniform per step, voids ≤ 1.5 ×.
 //
 //   build/bench/bench_layouts [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
@@ -42,6 +44,22 @@ raildyn::CoupledModel layout(int which) {
       t.supports[i].pad.stiffness = base.pad.stiffness * f;
       t.supports[i].ballast.stiffness = base.ballast.stiffness * (2.0 - f);
     }
+  if (which >= 1) {
+    raildyn::JointSpec hinge;
+    hinge.position = 93 * kSpacing;
+    hinge.rotational_stiffness = 5e6;  // [N m/rad]
+    hinge.shear_stiffness = 2e9;       // [N/m]
+    raildyn::JointSpec fish;
+    fish.type = raildyn::JointType::fishplate;
+    fish.position = 100 * kSpacing;
+    fish.gap = 5e-3;
+    fish.rotational_stiffness = fish.shear_stiffness = 0;
+    fish.bending_stiffness = 1.7e6;
+    fish.mass_per_length = 32;
+    fish.length = 0.6;
+    fish.bolt_stiffness = 5e8;
+    t.joints = {hinge, fish};
+  }
   if (which >= 2) {
     const double gaps[5] = {0.5e-3, 1e-3, 1.5e-3, 2e-3, 0.5e-3};
     for (int k = 0; k < 5; ++k) t.supports[95 + 2 * k].ballast_gap = gaps[k];
@@ -72,7 +90,7 @@ void NewmarkStep(benchmark::State& state) {
   }
   state.counters["dofs"] = m.track.dofs();
 }
-BENCHMARK(NewmarkStep)->ArgName("uniform0_zones1_voids2")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(NewmarkStep)->ArgName("uniform0_zones_joints1_voids2")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -17,7 +17,7 @@ TEST(LinearisedCommands, ModesOfAVoidedTrackAreThoseOfTheTrackWithoutThatBallast
   for (ModesRequest* r : {&voided, &hanging, &intact}) r->options.count = 6;
   const ModesResult v = compute_modes(voided), h = compute_modes(hanging), i = compute_modes(intact);
   ASSERT_EQ(v.f.size(), h.f.size());
-  for (std::size_t k = 0; k < v.f.size(); ++k) EXPECT_NEAR(v.f[k], h.f[k], 1e-9 * h.f[k]) << k;
+  for (Eigen::Index k = 0; k < v.f.size(); ++k) EXPECT_NEAR(v.f[k], h.f[k], 1e-9 * h.f[k]) << k;
   EXPECT_NE(v.linearisation.find("unloaded track"), std::string::npos) << v.linearisation;
   EXPECT_TRUE(h.linearisation.empty());
   EXPECT_TRUE(i.linearisation.empty());

@@ -369,6 +369,10 @@ TEST(TrackLayoutInput, BadJointsAreErrors) {
                        "track.joint.0.length = 0.5: only a key of type = \"fishplate\""));
   EXPECT_TRUE(contains(error_of(shorthand("[[track.joint]]\nx = \"64.99 m\"\ngap = \"30 mm\"\n" + hinge)),
                        "must lie inside the rail"));
+  // An infinite (welding) spring leaves no gap.
+  EXPECT_TRUE(contains(error_of(shorthand("[[track.joint]]\nx = \"40 m\"\ntype = \"hinge\"\nrotational_stiffness = 0\n"
+                                          "shear_stiffness = \"inf\"\ngap = \"5 mm\"\n")),
+                       "track.joint.0.shear_stiffness = \"inf\": must be finite with a gap > 0"));
 }
 
 TEST(TrackLayoutInput, JointGapWiderThanTheHertzPatchIsRefusedSayingWhy) {

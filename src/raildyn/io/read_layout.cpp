@@ -8,6 +8,7 @@
 #include "raildyn/io/case_sections.hpp"
 #include "raildyn/io/signal_csv.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -401,6 +402,12 @@ void read_joints(Table& t, TrackSpec& tr, TrackReadChecks* checks) {
                 s.position, o.type == JointType::fishplate ? "joint bar" : "gap", ow, o.position, o.position - o_reach,
                 o.position + o_reach));
     }
+    if (s.gap > 0)  // Track shares a DOF for an infinite spring, which has no meaning across a gap
+      for (const char* k : {"rotational_stiffness", "shear_stiffness"})
+        if (std::isinf(k[0] == 'r' ? s.rotational_stiffness : s.shear_stiffness))
+          j.fail(k,
+                 "must be finite with a gap > 0: an infinite spring welds the rail ends together, which leaves no "
+                 "gap; give a finite stiffness or gap = 0");
     if (s.gap > 0 && checks) checks->joint_gaps.push_back({s.gap, j.where("gap"), j.dotted("gap")});
     j.finish();
     tr.non_periodic.push_back(fmt::format("[[track.joint]] at {} (x = {:.6g} m)", where, s.position));

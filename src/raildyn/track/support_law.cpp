@@ -89,8 +89,7 @@ void validate_support_law(const SupportModel& s, int i) {
   };
   if (s.pad_model == PadModel::table) {
     const auto& c = s.pad_curve;
-    require(c.size() >= 2,
-            fmt::format("support {}: the table pad needs at least two (compression, force) points", i));
+    require(c.size() >= 2, fmt::format("support {}: the table pad needs at least two (compression, force) points", i));
     require(c[0][0] == 0 && c[0][1] == 0,
             fmt::format("support {}: the pad table must start at compression 0 with force 0", i));
     for (std::size_t k = 1; k < c.size(); ++k)
