@@ -29,7 +29,12 @@ namespace {
 constexpr int kBays = 200;
 constexpr double kSpacing = 0.65;
 
+// which: 0 uniform, 1 zones + joints, 2 zones + joints + voids,
+// 3 zones only, 4 zones + voids (no joints): separates what the joints cost
+// (a fishplate widens the band of the whole K̂, solver/banded.hpp).
 raildyn::CoupledModel layout(int which) {
+  const bool joints = which == 1 || which == 2;
+  const bool voids = which == 2 || which == 4;
   raildyn::CaseSpec spec = raildyn::load_case(RAILDYN_SOURCE_DIR "/examples/flagship_diff_dip.toml").spec;
   spec.irregularities.clear();
   raildyn::CoupledModel m = raildyn::assemble(spec);
@@ -44,7 +49,7 @@ raildyn::CoupledModel layout(int which) {
       t.supports[i].pad.stiffness = base.pad.stiffness * f;
       t.supports[i].ballast.stiffness = base.ballast.stiffness * (2.0 - f);
     }
-  if (which >= 1) {
+  if (joints) {
     raildyn::JointSpec hinge;
     hinge.position = 93 * kSpacing;
     hinge.rotational_stiffness = 5e6;  // [N m/rad]
@@ -60,7 +65,7 @@ raildyn::CoupledModel layout(int which) {
     fish.bolt_stiffness = 5e8;
     t.joints = {hinge, fish};
   }
-  if (which >= 2) {
+  if (voids) {
     const double gaps[5] = {0.5e-3, 1e-3, 1.5e-3, 2e-3, 0.5e-3};
     for (int k = 0; k < 5; ++k) t.supports[95 + 2 * k].ballast_gap = gaps[k];
   }
@@ -90,7 +95,7 @@ void NewmarkStep(benchmark::State& state) {
   }
   state.counters["dofs"] = m.track.dofs();
 }
-BENCHMARK(NewmarkStep)->ArgName("uniform0_zones_joints1_voids2")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(NewmarkStep)->ArgName("layout")->DenseRange(0, 4)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
