@@ -257,7 +257,7 @@ TEST(Voids, ModalSchemeRefusesNonlinearSupports) {
   } catch (const InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("scheme = \"modal\""), std::string::npos) << what;
-    EXPECT_NE(what.find("support 12"), std::string::npos) << what;
+    EXPECT_NE(what.find("sleeper 13"), std::string::npos) << what;  // support index 12, counted from 1
     EXPECT_NE(what.find("newmark"), std::string::npos) << what;
   }
 }

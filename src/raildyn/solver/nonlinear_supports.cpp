@@ -20,7 +20,7 @@ std::vector<NonlinearElement> nonlinear_elements(const Track& track) {
 }
 
 std::string describe(const Track& track, const NonlinearElement& e) {
-  return fmt::format("support {} (x = {} m) {}", e.support,
+  return fmt::format("sleeper {} (x = {} m) {}", e.support + 1,  // 1-based, as [[track.void]] sleeper
                      track.spec().supports[static_cast<std::size_t>(e.support)].position,
                      e.kind == NonlinearKind::pad ? "pad" : "ballast");
 }

@@ -40,7 +40,8 @@ struct NonlinearElement {
 /// Empty for a linear track.
 std::vector<NonlinearElement> nonlinear_elements(const Track& track);
 
-/// "support 12 (x = 7.5 m) ballast": for messages.
+/// "sleeper 13 (x = 7.5 m) ballast" (sleepers counted from 1, as the input
+/// counts them: [[track.void]] sleeper, "sleeper K" in zones): for messages.
 std::string describe(const Track& track, const NonlinearElement& e);
 
 /// Compression Δ = u[upper] − u[lower] of the element for a track vector u.

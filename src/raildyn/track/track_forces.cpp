@@ -54,9 +54,9 @@ double ballast_pressure(const Track& t, int i, const Eigen::VectorXd& u, const E
   const double area = t.spec().supports.at(static_cast<std::size_t>(i)).bearing_area;
   if (!(area > 0))
     throw InputError(
-        fmt::format("support {} (x = {:.6g} m): the ballast pressure needs the sleeper's bearing area "
+        fmt::format("sleeper {} (x = {:.6g} m): the ballast pressure needs the sleeper's bearing area "
                     "(track.sleeper.bearing_area, m^2 per rail seat)",
-                    i, t.spec().supports[static_cast<std::size_t>(i)].position));
+                    i + 1, t.spec().supports[static_cast<std::size_t>(i)].position));
   return ballast_force(t, i, u, v) / area;
 }
 
