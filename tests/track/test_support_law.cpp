@@ -30,6 +30,28 @@ TEST(SupportLaw, TablePadInterpolatesAndExtendsBothEnds) {
   EXPECT_EQ(pad_force_law(s, 1e-3, 0).stiffness, 80e6);                     // at a point: the slope to the right
 }
 
+// A nonlinear pad's linearisation at Δ = 0 is its first slope ‖ c_p in every
+// linear use of the support (dynamic stiffness, the critical speed's foundation
+// stiffness): it was once taken for a three-parameter pad without its series
+// spring (stiffness 0, critical speed 0 km/h).
+TEST(SupportLaw, NonlinearPadsLineariseAtTheirFirstSlope) {
+  SupportSpec table;
+  static_cast<SupportModel&>(table) = kelvin();
+  table.pad_model = PadModel::table;
+  table.pad_curve = {{0, 0}, {1e-3, 40e3}, {2e-3, 120e3}};
+  table.pad.stiffness = 40e6;
+  SupportSpec bilinear;
+  static_cast<SupportModel&>(bilinear) = kelvin();
+  bilinear.pad_model = PadModel::bilinear;
+  bilinear.pad_knee = 1e-3;
+  bilinear.pad_upper_stiffness = 300e6;
+  for (const double w : {0.0, 100.0, 5000.0}) {
+    EXPECT_EQ(pad_dynamic_stiffness(table, w), std::complex<double>(40e6, w * 25e3));
+    EXPECT_EQ(pad_dynamic_stiffness(bilinear, w), std::complex<double>(120e6, w * 25e3));
+  }
+  EXPECT_EQ(pad_static_stiffness(table), 40e6);
+}
+
 TEST(SupportLaw, BilinearPadChangesStiffnessAtTheKnee) {
   SupportModel s = kelvin();
   s.pad_model = PadModel::bilinear;

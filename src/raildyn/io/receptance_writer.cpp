@@ -12,7 +12,7 @@ using json = nlohmann::ordered_json;
 using Complex = std::complex<double>;
 
 const char* end_name(RailEnd e) { return e == RailEnd::clamped ? "clamped" : e == RailEnd::pinned ? "pinned" : "free"; }
-const char* pad_model_name(PadModel m) { return m == PadModel::kelvin ? "kelvin" : "three_parameter"; }
+std::string pad_model_name(PadModel m) { return std::string(name_of(m)); }
 const char* ballast_model_name(BallastModel m) { return m == BallastModel::kelvin ? "kelvin" : "four_parameter"; }
 
 constexpr const char* kDecayRateFile = "decay_rate.csv";

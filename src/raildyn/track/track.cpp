@@ -203,7 +203,8 @@ void add_kelvin(std::vector<Eigen::Triplet<double>>& k, std::vector<Eigen::Tripl
 
 std::complex<double> pad_dynamic_stiffness(const SupportSpec& s, double omega) {
   const std::complex<double> parallel(s.pad.stiffness, omega * s.pad.damping);
-  if (s.pad_model == PadModel::kelvin) return parallel;
+  // Kelvin, and the table and bilinear pads linearised at Δ = 0 (first slope ‖ c_p).
+  if (s.pad_model != PadModel::three_parameter) return parallel;
   const double k1 = s.pad_series_stiffness;
   return k1 * parallel / (k1 + parallel);
 }
