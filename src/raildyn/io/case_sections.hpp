@@ -36,6 +36,8 @@ void check_joint_gaps(const TrackReadChecks& checks, const CaseSpec& c);
 /// values when the model is the base's (docs/input.md §4.2.2). They set only
 /// the fields of their part of `s`.
 void read_pad(Table& pad, SupportModel& s, const SupportModel* base);
+/// Copies every field of the pad (its model and all of that model's values).
+void copy_pad(const SupportModel& from, SupportModel& to);
 void read_sleeper(Table& sleeper, SupportModel& s, const SupportModel* base);
 void read_ballast(Table& ballast, SupportModel& s, const SupportModel* base);
 void read_subgrade(Table& sub, SupportModel& s, const SupportModel* base);

@@ -144,14 +144,7 @@ void read_end(Table& z, const char* key, long n, std::optional<long>& sleeper, d
 }
 
 void copy_part(const SupportModel& from, SupportModel& to, const Zone& z) {
-  if (z.pad) {
-    to.pad = from.pad;
-    to.pad_model = from.pad_model;
-    to.pad_series_stiffness = from.pad_series_stiffness;
-    to.pad_curve = from.pad_curve;
-    to.pad_knee = from.pad_knee;
-    to.pad_upper_stiffness = from.pad_upper_stiffness;
-  }
+  if (z.pad) copy_pad(from, to);
   if (z.sleeper) {
     to.sleeper_mass = from.sleeper_mass;
     to.bearing_area = from.bearing_area;

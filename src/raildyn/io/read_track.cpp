@@ -144,6 +144,8 @@ std::vector<std::array<double, 2>> read_pad_curve(Table& pad) {
   return curve;
 }
 
+}  // namespace
+
 void copy_pad(const SupportModel& from, SupportModel& to) {
   to.pad = from.pad;
   to.pad_model = from.pad_model;
@@ -152,8 +154,6 @@ void copy_pad(const SupportModel& from, SupportModel& to) {
   to.pad_knee = from.pad_knee;
   to.pad_upper_stiffness = from.pad_upper_stiffness;
 }
-
-}  // namespace
 
 void read_pad(Table& pad, SupportModel& s, const SupportModel* base) {
   const PadModel model = pad.enum_choice("model", std::optional(base ? base->pad_model : PadModel::kelvin));
