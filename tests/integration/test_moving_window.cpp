@@ -15,6 +15,7 @@
 #include "raildyn/io/result_writer.hpp"
 #include "raildyn/simulation/case.hpp"
 #include "raildyn/simulation/window.hpp"
+#include "raildyn/track/absorbing_layer.hpp"
 
 namespace raildyn {
 namespace {
@@ -130,6 +131,31 @@ TEST(MovingWindow, EqualsLongFixedTrackAndConvergesWithWindowLength) {
   EXPECT_GT(err[0], err[1]);
   EXPECT_GT(err[1], err[2]);
   EXPECT_LT(err[2], 0.03 * dyn);  // 31.2 m window (13.8 m margins): within 3 % of the dynamic force range
+}
+
+// (a') Absorbing window ends (docs/theory.md §1.11): the same 32-bay window
+// with graded damping layers at both ends, clamped behind them, is closer to
+// the long track than with plain clamped ends (measured 3.4 % → 2.1 % of the
+// dynamic force range with a 2.26 m layer; docs/validation.md "Absorbing
+// ends": the pinned–pinned waves, which decay at 0.5–1 dB/m, see the layer's
+// onset too, which limits what any local absorber can do).
+TEST(MovingWindow, AbsorbingEndsBringAShortWindowCloserToTheLongTrack) {
+  const double v = 160 / 3.6, dt = 4e-5, distance = 12.0;
+  CaseSpec w = windowed(32, v, distance, dt);
+  w.irregularities.push_back(iso_roughness());
+  const Forces fl = forces(long_fixed(w));
+  const double clamped = max_difference(forces(w), fl);
+  AbsorbingTarget target;
+  target.spacing = kSpacing;
+  w.track.absorbing = absorbing_layer_design(w.track.section, target);
+  ASSERT_GT(w.track.absorbing.length, 2.0);
+  const Forces fa = forces(w);
+  EXPECT_GE(fa.sum.window_shifts, 18);
+  const double absorbing = max_difference(fa, fl), dyn = max_dynamic(fl);
+  std::printf("32-bay window: max |F_window - F_long| = %.4g N clamped, %.4g N absorbing (dynamic range %.4g N)\n",
+              clamped, absorbing, dyn);
+  EXPECT_LT(absorbing, 0.8 * clamped);
+  EXPECT_LT(absorbing, 0.03 * dyn);
 }
 
 // (b) Smooth track, constant speed with a whole number of steps per bay: the

@@ -400,8 +400,18 @@ LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::
   if (c.window.moving)  // the leading wheel runs k bays (and one step) on the window before it moves
     travelled = std::min(travelled, c.window.shift * (c.track.supports[1].position - c.track.supports[0].position) +
                                         c.vehicle.speed * c.time.time_step);
+  const double layer = c.track.absorbing.length;  // absorbing rail ends: the wheels stay between the layers
   for (const WheelSpec& w : c.vehicle.wheels) {
     const double x0 = c.vehicle.position + w.offset, x1 = x0 + travelled;
+    if (layer > 0 && x0 >= 0 && x1 <= len && (x0 < layer || x1 > len - layer)) {
+      Table vt = top.table("vehicle");
+      throw InputError(fmt::format(
+          "{}vehicle.position: wheel '{}' would run from x = {:.6g} m to x = {:.6g} m{}, into an absorbing layer "
+          "(track.ends = \"absorbing\": x < {:.6g} m and x > {:.6g} m are damping layers, not track): move the "
+          "vehicle, shorten the run, lengthen the track or shorten track.absorbing.length",
+          vt.where("position"), w.name, x0, x1, c.window.moving ? " on the moving track window before it moves" : "",
+          layer, len - layer));
+    }
     if (x0 < 0 || x1 > len) {
       Table vt = top.table("vehicle");
       if (c.window.moving)

@@ -152,6 +152,13 @@ void read_decay(Table& t, const TrackSpec& tr, ReceptanceSpec& r) {
                        reach, d.x_excitation, d.at, tr.length, reach, need, static_cast<long>(std::ceil(need / L)), L,
                        static_cast<long>(std::ceil(3 * reach / L))));
   }
+  const double layer = tr.absorbing.length;  // absorbing rail ends: the positions stay between the layers
+  if (!d.infinite && layer > 0 && (d.x_excitation < layer || d.x_excitation + reach > tr.length - layer))
+    t.fail(t.has("decay_at") ? "decay_at" : "decay_rate",
+           fmt::format("the decay positions run from x = {:.6g} m to {:.6g} m ({}), into an absorbing layer "
+                       "(track.ends = \"absorbing\": x < {:.6g} m and x > {:.6g} m are damping layers, not track): "
+                       "lengthen the track or use decay_track = \"infinite\"",
+                       d.x_excitation, d.x_excitation + reach, d.at, layer, tr.length - layer));
 }
 
 }  // namespace
@@ -238,6 +245,11 @@ void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std
       pt.at = *p.string_opt("at");
       pt.x = named_position(p, pt.at, tr);
     }
+    const double layer = tr.absorbing.length;
+    if (layer > 0 && (pt.x < layer || pt.x > tr.length - layer))
+      p.fail(key, fmt::format("x = {:.6g} m lies in an absorbing layer (track.ends = \"absorbing\": x < {:.6g} m and "
+                              "x > {:.6g} m are damping layers, not track): choose a point between them",
+                              pt.x, layer, tr.length - layer));
     const bool left = pt.x == 0, right = pt.x == tr.length;
     if ((left && tr.left_end != RailEnd::free) || (right && tr.right_end != RailEnd::free))
       p.fail(key, fmt::format("x = {:.6g} m is the {} rail end, which is {} (track.ends): the rail does not move "

@@ -5,6 +5,7 @@
 
 #include "raildyn/io/case_sections.hpp"
 #include "raildyn/io/signal_csv.hpp"
+#include "raildyn/track/absorbing_layer.hpp"
 
 #include <filesystem>
 
@@ -312,16 +313,62 @@ void read_track_damping(Table& damping, TrackSpec& tr) {
   damping.finish();
 }
 
+// [track.absorbing] (optional with ends = "absorbing"): the layer's target,
+// designed by absorbing_layer_design (docs/theory.md §1.11).
+void read_absorbing(Table* layer, Table& t, TrackSpec& tr, std::vector<std::string>& notes) {
+  AbsorbingTarget target;
+  const auto& sup = tr.supports;
+  if (sup.size() >= 2) target.spacing = (sup.back().position - sup.front().position) / (sup.size() - 1);
+  if (layer) {
+    layer->keys({"length", "attenuation", "frequency_range", "power"});
+    target.power = layer->quantity_or("power", dim::dimensionless, target.power);
+    if (!(target.power >= 1)) layer->fail("power", "the profile exponent p of g = r^p must be >= 1");
+    target.length = layer->quantity_or("length", dim::length, 0.0);
+    target.attenuation_db = layer->quantity_or("attenuation", dim::dimensionless, target.attenuation_db);
+    if (layer->has("frequency_range")) {
+      const std::vector<double> band = layer->quantities("frequency_range", dim::frequency);
+      if (band.size() != 2 || !(band[0] < band[1]))
+        layer->fail("frequency_range", "expected [f_low, f_high] with 0 < f_low < f_high");
+      target.f_low = band[0];
+      target.f_high = band[1];
+    }
+  }
+  try {
+    tr.absorbing = absorbing_layer_design(tr.section, target);
+  } catch (const InputError& e) {
+    (layer ? *layer : t).fail(layer ? "" : "ends", e.what());
+  }
+  if (2 * tr.absorbing.length > tr.length) {
+    const std::string why = fmt::format(
+        "the absorbing layers ({:.3g} m at each rail end) need a rail of at least {:.3g} m; the rail is {:.3g} m: "
+        "use more bays or a shorter track.absorbing.length",
+        tr.absorbing.length, 2 * tr.absorbing.length, tr.length);
+    if (layer && layer->has("length")) layer->fail("length", why);
+    t.fail("ends", why);
+  }
+  notes.push_back(fmt::format(
+      "absorbing rail ends: a damping layer of {:.3g} m at each end (x < {:.3g} m and x > {:.3g} m, clamped behind "
+      "it), alpha = {:.4g} 1/s, beta = {:.4g} s at the ends, for >= {:.3g} dB round trip from {:.4g} to {:.4g} Hz "
+      "(free-rail estimate, docs/theory.md 1.11); keep wheels and points of interest out of the layers",
+      tr.absorbing.length, tr.absorbing.length, tr.length - tr.absorbing.length, tr.absorbing.mass,
+      tr.absorbing.stiffness, target.attenuation_db, target.f_low, target.f_high));
+  if (layer) layer->finish();
+}
+
 }  // namespace
 
 void read_track(Table& t, CaseSpec& c, TrackReadChecks* checks) {
   t.keys({"bays", "spacing", "sleeper_positions", "sleeper_positions_file", "rail_start", "rail_end",
           "elements_per_bay", "ends", "rail", "pad", "sleeper", "ballast", "subgrade", "damping", "zone", "joint",
-          "void"});
+          "void", "absorbing"});
   TrackSpec& tr = c.track;
   LayoutPositions layout = read_layout_positions(t);
   tr.elements_per_bay = static_cast<int>(t.integer_or("elements_per_bay", 6, 1, 1000));
-  tr.left_end = tr.right_end = t.enum_choice("ends", std::optional(RailEnd::clamped));
+  std::vector<std::string> end_names = enum_names<RailEnd>();
+  end_names.push_back("absorbing");
+  const std::string ends = t.choice("ends", end_names, std::string("clamped"));
+  const bool absorbing = ends == "absorbing";  // clamped behind the layer
+  tr.left_end = tr.right_end = absorbing ? RailEnd::clamped : *find_name<RailEnd>(ends);
 
   Table rail = t.table("rail");
   read_rail(rail, tr, c.notes);
@@ -343,6 +390,10 @@ void read_track(Table& t, CaseSpec& c, TrackReadChecks* checks) {
   }
   if (auto d = t.table_opt("damping")) read_track_damping(*d, tr);
   read_layout(t, c, layout, s, checks);
+  std::optional<Table> layer = t.table_opt("absorbing");
+  if (layer && !absorbing)
+    layer->fail("", "describes the absorbing rail ends: give track.ends = \"absorbing\" too, or leave it out");
+  if (absorbing) read_absorbing(layer ? &*layer : nullptr, t, tr, c.notes);
   t.finish();
 }
 

@@ -1,5 +1,6 @@
 #include "raildyn/track/track.hpp"
 #include "raildyn/core/error.hpp"
+#include "raildyn/track/absorbing_layer.hpp"
 #include "raildyn/track/support_law.hpp"
 
 #include <fmt/format.h>
@@ -30,6 +31,19 @@ void validate_section(const RailSection& r, RailModel model, const std::string& 
   if (model == RailModel::timoshenko)
     require(r.shear_stiffness > 0 && std::isfinite(r.shear_stiffness),
             what + ": a Timoshenko rail needs shear stiffness kGA > 0");
+}
+
+void validate_absorbing(const TrackSpec& s) {
+  const AbsorbingLayer& a = s.absorbing;
+  require(std::isfinite(a.length) && a.length >= 0 && 2 * a.length <= s.length,
+          fmt::format("absorbing layer length {} m must be >= 0 and at most half the rail ({} m)", a.length,
+                      0.5 * s.length));
+  require(std::isfinite(a.mass) && a.mass >= 0,
+          fmt::format("absorbing layer: mass coefficient {} 1/s must be >= 0 and finite", a.mass));
+  require(std::isfinite(a.stiffness) && a.stiffness >= 0,
+          fmt::format("absorbing layer: stiffness coefficient {} s must be >= 0 and finite", a.stiffness));
+  require(std::isfinite(a.power) && a.power >= 1,
+          fmt::format("absorbing layer: profile exponent {} must be >= 1 and finite", a.power));
 }
 
 void validate_damping(const TrackSpec& s) {
@@ -179,6 +193,7 @@ void validate(const TrackSpec& s) {
   }
   require(prev <= s.length, "the last support must lie on the rail");
   validate_damping(s);
+  validate_absorbing(s);
   validate_zones(s);
   validate_joints(s);
 }
@@ -462,8 +477,9 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
       static_cast<int>(std::count_if(pad_node_dof_.begin(), pad_node_dof_.end(), [](int d) { return d >= 0; }) +
                        std::count_if(ballast_node_dof_.begin(), ballast_node_dof_.end(), [](int d) { return d >= 0; }));
 
-  Triplets tm, tc, tk, tr;  // tr: the rail's beam elements alone (K_rail)
+  Triplets tm, tc, tk, tr, ta;  // tr: the rail's beam elements alone (K_rail); ta: the absorbing layers
   const bool loss = rail_loss_factor_ > 0;
+  const AbsorbingLayer& layer = spec_.absorbing;
   for (int e = 0; e < elements(); ++e) {
     const int a = elem_node_[e];
     const double l = x_[a + 1] - x_[a];
@@ -472,12 +488,14 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
     flex_.push_back(beam_node2_flexibility(section, l));
     const BeamElementMatrices m = beam_element_matrices(section, l);
     const int d[4] = {w_dof_[a], theta_dof_[a], w_dof_[a + 1], theta_dof_[a + 1]};
+    const double g = absorbing_profile(layer, spec_.length, 0.5 * (x_[a] + x_[a + 1]));
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j)
         if (d[i] >= 0 && d[j] >= 0) {
           tk.emplace_back(d[i], d[j], m.stiffness(i, j));
           tm.emplace_back(d[i], d[j], m.mass(i, j));
           if (loss) tr.emplace_back(d[i], d[j], m.stiffness(i, j));
+          if (g > 0) ta.emplace_back(d[i], d[j], g * (layer.mass * m.mass(i, j) + layer.stiffness * m.stiffness(i, j)));
         }
   }
   for (int j = 0; j < nj; ++j) {  // joint springs, fishplate bar and bolts (docs/theory.md §1.8)
@@ -557,6 +575,11 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
   }
   if (spec_.rayleigh.mass > 0) C_ = Eigen::SparseMatrix<double>(C_ + spec_.rayleigh.mass * M_);
   if (spec_.rayleigh.stiffness > 0) C_ = Eigen::SparseMatrix<double>(C_ + spec_.rayleigh.stiffness * K_);
+  if (!ta.empty()) {  // absorbing layers (§1.11): viscous, in both domains
+    Eigen::SparseMatrix<double> absorbing(n_dofs_, n_dofs_);
+    absorbing.setFromTriplets(ta.begin(), ta.end());
+    C_ = Eigen::SparseMatrix<double>(C_ + absorbing);
+  }
   if (loss) {
     Cv_ = C_;
     const double omega_ref = 2 * std::numbers::pi * spec_.loss_factor_frequency;

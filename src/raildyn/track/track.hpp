@@ -236,6 +236,28 @@ struct RayleighDamping {
   bool operator==(const RayleighDamping&) const = default;
 };
 
+/// Absorbing rail ends (docs/theory.md §1.11): a graded viscous damping layer
+/// over the first and last `length` metres of the rail, in front of the
+/// (clamped, pinned or free) ends. A rail element whose midpoint lies at depth
+/// d into a layer (d = L_a − x at the left end, x − (length − L_a) at the
+/// right) gets the damping
+///   C_e += g(r) (α M_e + β K_e),   g(r) = r^p,   r = d / L_a ∈ [0, 1],
+/// M_e, K_e its own mass and stiffness matrices: a loss factor
+/// η(ω) = g (α/ω + βω) rising smoothly from 0, so that waves running into the
+/// layer decay before they reach the end and what the end reflects decays
+/// again on the way back, with little reflection from the gradual change.
+/// absorbing_layer_design chooses α, β. length = 0: no layer (nothing is
+/// added to any matrix). Track checks length ≥ 0, 2 length ≤ rail length,
+/// α, β ≥ 0, p ≥ 1, all finite (InputError).
+struct AbsorbingLayer {
+  double length = 0;     ///< L_a per rail end [m]
+  double mass = 0;       ///< α at the rail end [1/s]
+  double stiffness = 0;  ///< β at the rail end [s]
+  double power = 2;      ///< p of the profile g(r) = r^p [-]
+
+  bool operator==(const AbsorbingLayer&) const = default;
+};
+
 /// Everything needed to assemble a track.
 struct TrackSpec {
   RailModel rail_model = RailModel::timoshenko;
@@ -256,6 +278,7 @@ struct TrackSpec {
   double loss_factor_frequency = 1000;  ///< f_ref [Hz] > 0
   /// (η ≥ 0 and f_ref > 0 finite, else InputError; docs/theory.md §1.10.)
   RayleighDamping rayleigh;
+  AbsorbingLayer absorbing;  ///< absorbing rail ends (none by default)
   /// What makes this track non-periodic, one entry per input feature that
   /// does (a zone, a joint, a void, explicit sleeper positions), each with
   /// its file:line, e.g. "[[track.joint]] at case.toml:31". Empty for the
