@@ -8,18 +8,22 @@
 
 namespace raildyn {
 
-ContactSolveResult solve_contact(const Eigen::MatrixXd& A, const Eigen::VectorXd& dhat, const Eigen::VectorXd& hertz,
-                                 Eigen::VectorXd& delta, int max_iterations) {
-  const int n = static_cast<int>(dhat.size());
+namespace {
+
+/// The Newton iteration of solve_contact for N wheels (Eigen::Dynamic: any
+/// number; 1 and 2 in fixed-size storage, so that a step allocates nothing).
+template <int N>
+ContactSolveResult newton(const Eigen::MatrixXd& A, const Eigen::VectorXd& dhat_in, const Eigen::VectorXd& hertz_in,
+                          Eigen::VectorXd& delta_io, int max_iterations) {
+  using Vec = Eigen::Matrix<double, N, 1>;
+  using Mat = Eigen::Matrix<double, N, N>;
+  const int n = static_cast<int>(dhat_in.size());
   ContactSolveResult result;
-  if (n == 0) {
-    result.converged = true;
-    return result;
-  }
-  const Eigen::MatrixXd Ainv = A.inverse();  // n_w × n_w, tiny
-  Eigen::VectorXd P(n), D(n), g(n), step(n), trial(n);
-  auto potential = [&](const Eigen::VectorXd& d) {
-    const Eigen::VectorXd e = d - dhat;
+  const Mat Ainv = Mat(A).inverse();  // n_w × n_w, tiny
+  const Vec dhat = dhat_in, hertz = hertz_in;
+  Vec delta = delta_io, P(n), D(n), g(n), step(n), trial(n);
+  auto potential = [&](const Vec& d) {
+    const Vec e = d - dhat;
     double phi = 0.5 * e.dot(Ainv * e);
     for (int j = 0; j < n; ++j)
       if (d[j] > 0) phi += 0.4 * hertz[j] * d[j] * d[j] * std::sqrt(d[j]);
@@ -32,9 +36,9 @@ ContactSolveResult solve_contact(const Eigen::MatrixXd& A, const Eigen::VectorXd
       D[j] = h.stiffness;
     }
     g = Ainv * (delta - dhat) + P;
-    Eigen::MatrixXd H = Ainv;
+    Mat H = Ainv;
     H.diagonal() += D;
-    const Eigen::LLT<Eigen::MatrixXd> llt(H);
+    const Eigen::LLT<Mat> llt(H);
     if (llt.info() != Eigen::Success) break;  // not positive definite: reported as not converged
     step = -llt.solve(g);
     result.iterations = it;
@@ -55,7 +59,24 @@ ContactSolveResult solve_contact(const Eigen::MatrixXd& A, const Eigen::VectorXd
     }
     delta = trial;
   }
+  delta_io = delta;
   return result;
+}
+
+}  // namespace
+
+ContactSolveResult solve_contact(const Eigen::MatrixXd& A, const Eigen::VectorXd& dhat, const Eigen::VectorXd& hertz,
+                                 Eigen::VectorXd& delta, int max_iterations) {
+  switch (dhat.size()) {
+    case 0: {
+      ContactSolveResult result;
+      result.converged = true;
+      return result;
+    }
+    case 1: return newton<1>(A, dhat, hertz, delta, max_iterations);
+    case 2: return newton<2>(A, dhat, hertz, delta, max_iterations);
+    default: return newton<Eigen::Dynamic>(A, dhat, hertz, delta, max_iterations);
+  }
 }
 
 void ContactSupportSolver::resize(int wheels, std::vector<const SupportModel*> models,

@@ -27,6 +27,7 @@ struct ContactSolveResult {
 
 /// Solves for δ (in: initial guess, out: solution). `hertz` holds C_j.
 /// Converged when the full Newton update is below 1e-15 m + 1e-13 |δ|.
+/// One and two wheels allocate nothing (fixed-size storage).
 ContactSolveResult solve_contact(const Eigen::MatrixXd& compliance, const Eigen::VectorXd& free_compression,
                                  const Eigen::VectorXd& hertz, Eigen::VectorXd& compression, int max_iterations = 100);
 
