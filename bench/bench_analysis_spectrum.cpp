@@ -4,6 +4,8 @@
 //   build/bench/bench_analysis_spectrum [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
+#include "yardstick.hpp"
+
 #include <random>
 #include <vector>
 
@@ -63,4 +65,4 @@ BENCHMARK(ThirdOctave1e7)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+RAILDYN_BENCHMARK_MAIN()

@@ -6,6 +6,8 @@
 //   build/bench/bench_analysis_wavelet [--benchmark_filter=PowerOnly]
 #include <benchmark/benchmark.h>
 
+#include "yardstick.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -107,4 +109,4 @@ BENCHMARK(CwtCoefficients1e5)->Unit(benchmark::kMillisecond)->Iterations(1)->Rep
 
 }  // namespace
 
-BENCHMARK_MAIN();
+RAILDYN_BENCHMARK_MAIN()

@@ -8,6 +8,8 @@
 //   build/bench/bench_diff_case [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
+#include "yardstick.hpp"
+
 #include "raildyn/io/case_reader.hpp"
 #include "raildyn/simulation/case.hpp"
 
@@ -29,4 +31,4 @@ BENCHMARK(DiffCase)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
-BENCHMARK_MAIN();
+RAILDYN_BENCHMARK_MAIN()

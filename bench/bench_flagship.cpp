@@ -4,8 +4,11 @@
 //   build/bench/bench_flagship [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
+#include "yardstick.hpp"
+
 #include "raildyn/io/case_reader.hpp"
 #include "raildyn/simulation/case.hpp"
+#include "raildyn/solver/newmark.hpp"
 #include "raildyn/solver/static_equilibrium.hpp"
 
 namespace {
@@ -40,11 +43,11 @@ void FlagshipRun(benchmark::State& state) {
 BENCHMARK(FlagshipRun)->Unit(benchmark::kMillisecond);
 
 /// One Newmark step of the flagship model (assembled and started once).
-void FlagshipStep(benchmark::State& state) {
+void step_benchmark(benchmark::State& state, raildyn::NewmarkStep how) {
   raildyn::CaseSpec spec = flagship();
   spec.track.elements_per_bay = static_cast<int>(state.range(0));
   const raildyn::CoupledModel model = raildyn::assemble(spec);
-  raildyn::NewmarkSolver solver(model, spec.time);
+  raildyn::NewmarkSolver solver(model, spec.time, how);
   const raildyn::CoupledState start = raildyn::static_equilibrium(model);
   solver.start(start);
   long n = 0;
@@ -59,8 +62,12 @@ void FlagshipStep(benchmark::State& state) {
   }
   state.counters["dofs"] = model.track.dofs() + model.vehicle.dofs();
 }
+void FlagshipStep(benchmark::State& state) { step_benchmark(state, raildyn::NewmarkStep::classic); }
 BENCHMARK(FlagshipStep)->Arg(6)->Arg(12)->Unit(benchmark::kMicrosecond);
+/// The same with the experimental fused step (docs/theory.md §6.4).
+void FlagshipStepFused(benchmark::State& state) { step_benchmark(state, raildyn::NewmarkStep::fused); }
+BENCHMARK(FlagshipStepFused)->Arg(6)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+RAILDYN_BENCHMARK_MAIN()

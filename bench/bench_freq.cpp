@@ -6,6 +6,8 @@
 //   build/bench/bench_freq [--benchmark_repetitions=5 --benchmark_report_aggregates_only=true]
 #include <benchmark/benchmark.h>
 
+#include "yardstick.hpp"
+
 #include "../tests/support/cases.hpp"
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/solver/moving_irregularity.hpp"
@@ -54,4 +56,4 @@ BENCHMARK(TwoWheels)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+RAILDYN_BENCHMARK_MAIN()

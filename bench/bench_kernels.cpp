@@ -6,6 +6,8 @@
 //   build/bench/bench_kernels [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
+#include "yardstick.hpp"
+
 #include "raildyn/io/case_reader.hpp"
 #include "raildyn/simulation/case.hpp"
 #include "raildyn/solver/banded.hpp"
@@ -94,4 +96,4 @@ BENCHMARK(HertzNewton)->Arg(1)->Arg(2)->Unit(benchmark::kNanosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+RAILDYN_BENCHMARK_MAIN()

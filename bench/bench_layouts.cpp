@@ -17,6 +17,8 @@
 //   build/bench/bench_layouts [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
+#include "yardstick.hpp"
+
 #include <memory>
 
 #include "raildyn/io/case_reader.hpp"
@@ -99,4 +101,4 @@ BENCHMARK(NewmarkStep)->ArgName("layout")->DenseRange(0, 4)->Unit(benchmark::kMi
 
 }  // namespace
 
-BENCHMARK_MAIN();
+RAILDYN_BENCHMARK_MAIN()

@@ -7,6 +7,8 @@
 //
 //   build/bench/bench_long_run [--benchmark_filter=LongRun/1000] [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
+
+#include "yardstick.hpp"
 #include <sys/resource.h>
 
 #include "raildyn/io/case_reader.hpp"
@@ -51,4 +53,4 @@ BENCHMARK(LongRun)->Arg(100)->Arg(1000)->Unit(benchmark::kSecond)->Iterations(1)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+RAILDYN_BENCHMARK_MAIN()

@@ -5,6 +5,8 @@
 //   build/bench/bench_modal [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
+#include "yardstick.hpp"
+
 #include "raildyn/io/case_reader.hpp"
 #include "raildyn/simulation/case.hpp"
 #include "raildyn/solver/modal_solver.hpp"
@@ -87,4 +89,4 @@ BENCHMARK(ModalModes)->Arg(2000)->Arg(5000)->Unit(benchmark::kMillisecond)->Iter
 
 }  // namespace
 
-BENCHMARK_MAIN();
+RAILDYN_BENCHMARK_MAIN()

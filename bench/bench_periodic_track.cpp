@@ -4,6 +4,8 @@
 //   build/bench/bench_periodic_track [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
+#include "yardstick.hpp"
+
 #include "../tests/support/cases.hpp"
 #include "raildyn/solver/frequency_response.hpp"
 #include "raildyn/solver/periodic_track.hpp"
@@ -70,4 +72,4 @@ BENCHMARK(FiniteTrackReceptance)->Arg(100)->Arg(400)->Unit(benchmark::kMilliseco
 
 }  // namespace
 
-BENCHMARK_MAIN();
+RAILDYN_BENCHMARK_MAIN()

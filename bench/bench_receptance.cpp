@@ -11,6 +11,8 @@
 // glibc defaults (about 3x slower per frequency).
 #include <benchmark/benchmark.h>
 
+#include "yardstick.hpp"
+
 #include <cstdlib>
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -78,9 +80,5 @@ int main(int argc, char** argv) {
     mallopt(M_TRIM_THRESHOLD, 512 << 20);
   }
 #endif
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return raildyn::bench::benchmark_main(argc, argv);
 }

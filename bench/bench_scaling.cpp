@@ -23,6 +23,7 @@
 #include "raildyn/simulation/case.hpp"
 #include "raildyn/solver/newmark.hpp"
 #include "raildyn/solver/static_equilibrium.hpp"
+#include "yardstick.hpp"
 
 namespace {
 
@@ -97,6 +98,7 @@ Point measure(int bays, int elements_per_bay) {
 
 int main(int argc, char** argv) {
   const bool json = argc > 1 && std::strcmp(argv[1], "--json") == 0;
+  const raildyn::bench::Yardstick yardstick = raildyn::bench::measure_yardstick();
   std::vector<Point> points;
   for (int bays : {25, 50, 100, 200, 400, 800}) points.push_back(measure(bays, 6));
   for (int e : {2, 4, 8}) points.push_back(measure(100, e));
@@ -115,18 +117,22 @@ int main(int argc, char** argv) {
     for (const Point& p : points)
       fmt::print(
           "{{\"name\": \"scaling/bays={}/elements_per_bay={}\", \"wall_s\": {:.6g}, \"steps\": {}, \"dofs\": {}, "
-          "\"steps_per_s\": {:.6g}}}\n",
-          p.bays, p.elements_per_bay, p.seconds_per_step * kSteps, kSteps, p.dofs, 1.0 / p.seconds_per_step);
+          "\"steps_per_s\": {:.6g}, \"yardstick_us\": {:.6g}, \"yardsticks\": {:.6g}}}\n",
+          p.bays, p.elements_per_bay, p.seconds_per_step * kSteps, kSteps, p.dofs, 1.0 / p.seconds_per_step,
+          yardstick.wall * 1e6, p.seconds_per_step * kSteps / yardstick.wall);
     return 0;
   }
-  fmt::print("{:>6} {:>8} {:>7} {:>12} {:>16} {:>10}\n", "bays", "el/bay", "DOFs", "us/step", "ns/(DOF step)",
-             "fit dev");
+  fmt::print("yardstick (docs/performance.md): {:.2f} us wall, {:.2f} us cpu\n", yardstick.wall * 1e6,
+             yardstick.cpu * 1e6);
+  fmt::print("{:>6} {:>8} {:>7} {:>12} {:>16} {:>10} {:>17}\n", "bays", "el/bay", "DOFs", "us/step", "ns/(DOF step)",
+             "fit dev", "yardsticks/step");
   double worst = 0;
   for (const Point& p : points) {
     const double fit = c0 + c1 * p.dofs, dev = p.seconds_per_step / fit - 1.0;
     worst = std::max(worst, std::abs(dev));
-    fmt::print("{:>6} {:>8} {:>7} {:>12.3f} {:>16.2f} {:>+9.1f}%\n", p.bays, p.elements_per_bay, p.dofs,
-               p.seconds_per_step * 1e6, p.seconds_per_step * 1e9 / p.dofs, 100 * dev);
+    fmt::print("{:>6} {:>8} {:>7} {:>12.3f} {:>16.2f} {:>+9.1f}% {:>17.4f}\n", p.bays, p.elements_per_bay, p.dofs,
+               p.seconds_per_step * 1e6, p.seconds_per_step * 1e9 / p.dofs, 100 * dev,
+               p.seconds_per_step / yardstick.wall);
   }
   fmt::print(
       "least squares: t = {:.3f} us + {:.3f} ns x DOF per step (largest deviation {:.1f} %), median of {} x {} "

@@ -6,6 +6,8 @@
 //   build/bench/bench_study [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
+#include "yardstick.hpp"
+
 #include "raildyn/io/study_reader.hpp"
 #include "raildyn/simulation/study.hpp"
 
@@ -41,4 +43,4 @@ BENCHMARK(SensitivityStudy)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseR
 
 }  // namespace
 
-BENCHMARK_MAIN();
+RAILDYN_BENCHMARK_MAIN()

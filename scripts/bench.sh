@@ -2,13 +2,16 @@
 # Runs every benchmark of a Release build and prints one JSON line per
 # benchmark, so that two versions can be compared with the same command:
 #
-#   {"name": ..., "wall_s": ..., "steps": ..., "dofs": ..., "steps_per_s": ...}
+#   {"name": ..., "wall_s": ..., "steps": ..., "dofs": ..., "steps_per_s": ...,
+#    "yardstick_us": ..., "yardsticks": ...}
 #
 # wall_s is the median over 5 repetitions of the wall time of one iteration
 # (a whole run for the case benchmarks, one step for *Step, one call for the
 # kernels); steps is the number of time steps in it (1 for kernels and single
 # steps), dofs the model's DOFs (null where there is no model), steps_per_s =
-# steps / wall_s. Google Benchmark programs are run with
+# steps / wall_s, yardstick_us the yardstick measured in the same process
+# (bench/yardstick.hpp, docs/performance.md) and yardsticks = wall_s / yardstick.
+# Google Benchmark programs are run with
 # --benchmark_format=json and their median aggregates converted; bench_scaling
 # prints the same lines itself (--json).
 #
@@ -44,7 +47,9 @@ for b in doc.get("benchmarks", []):
     name = sys.argv[1] + "/" + b.get("run_name", b["name"])
     print(json.dumps({"name": name, "wall_s": float("%.6g" % wall), "steps": int(round(steps)),
                       "dofs": None if dofs is None else int(round(dofs)),
-                      "steps_per_s": float("%.6g" % (steps / wall))}))
+                      "steps_per_s": float("%.6g" % (steps / wall)),
+                      "yardstick_us": b.get("yardstick_us"),
+                      "yardsticks": None if b.get("yardsticks") is None else float("%.6g" % b["yardsticks"])}))
 ' "$1"
 }
 
