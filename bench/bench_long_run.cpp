@@ -8,8 +8,8 @@
 //   build/bench/bench_long_run [--benchmark_filter=LongRun/1000] [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
-#include "yardstick.hpp"
 #include <sys/resource.h>
+#include "yardstick.hpp"
 
 #include "raildyn/io/case_reader.hpp"
 #include "raildyn/simulation/case.hpp"

@@ -69,14 +69,13 @@ class WithYardstick final : public Base {
     for (auto& r : out) {
       // Not for the coefficient of variation (a percentage) or errors.
       if (r.error_occurred || r.report_big_o || r.report_rms ||
-          (r.run_type == benchmark::BenchmarkReporter::Run::RT_Aggregate &&
-           r.aggregate_unit == benchmark::kPercentage))
+          (r.run_type == benchmark::BenchmarkReporter::Run::RT_Aggregate && r.aggregate_unit == benchmark::kPercentage))
         continue;
       const double ratio = seconds_per(r, false) / g_yardstick.wall;
       const double ratio_cpu = seconds_per(r, true) / g_yardstick.cpu;
       if (label_) {
-        const std::string text = fmt::format("{:.4g} yardsticks ({:.4g} cpu) of {:.2f} us", ratio, ratio_cpu,
-                                             g_yardstick.wall * 1e6);
+        const std::string text =
+            fmt::format("{:.4g} yardsticks ({:.4g} cpu) of {:.2f} us", ratio, ratio_cpu, g_yardstick.wall * 1e6);
         r.report_label = r.report_label.empty() ? text : r.report_label + "; " + text;
       } else {
         r.counters["yardstick_us"] = g_yardstick.wall * 1e6;
@@ -133,8 +132,9 @@ int benchmark_main(int argc, char** argv) {
   WithYardstick<benchmark::JSONReporter> json_display(false), json_file(false);
   WithYardstick<benchmark::ConsoleReporter> console_file(true);
   benchmark::BenchmarkReporter* display = json ? static_cast<benchmark::BenchmarkReporter*>(&json_display) : &console;
-  benchmark::BenchmarkReporter* out =
-      !file ? nullptr : file_console ? static_cast<benchmark::BenchmarkReporter*>(&console_file) : &json_file;
+  benchmark::BenchmarkReporter* out = !file          ? nullptr
+                                      : file_console ? static_cast<benchmark::BenchmarkReporter*>(&console_file)
+                                                     : &json_file;
   if (out != nullptr)
     benchmark::RunSpecifiedBenchmarks(display, out);
   else
