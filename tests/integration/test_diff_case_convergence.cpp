@@ -70,12 +70,11 @@ TEST(DiffCase, ContactForceIsConvergedInTheTimeStep) {
     // rms (measured 3.0 % and 2.9 %), the maximum by < 1 % (0.4 %, 0.06 %).
     EXPECT_LT(e_mid, 0.04 * dyn) << "wheel " << w + 1;
     EXPECT_LT(std::abs(pmax_m - pmax_f), 0.01 * pmax_f) << "wheel " << w + 1;
-    // Converging: halving Δt divides the difference by ≈ 2 (measured 1.8 and
-    // 2.2 here, 2.0 one halving further), i.e. first order, not the second
-    // order of the smooth cosine-dip case (test_moving_wheel.cpp). The likely
-    // cause is the roughness profile, tabulated on a 1 mm grid and linearly
-    // interpolated (theory §3.4): its kinks enter the stiff Hertz contact
-    // directly. Asserted: the ratio exceeds 1.5.
+    // Converging: halving Δt divides the difference by ≈ 2 here (measured 1.8
+    // and 2.2, 2.0 one halving further): the pre-asymptotic range of a ≈ 9.8
+    // kHz component (ωΔt = 1.2 at 2e-5 s); from Δt = 2.5 µs on the ratio is 4,
+    // second order (test_diff_case_order.cpp, docs/performance.md).
+    // Asserted: the ratio exceeds 1.5.
     EXPECT_GT(e_coarse / e_mid, 1.5) << "wheel " << w + 1;
     std::printf(
         "wheel %d: dynamic rms %.1f N, rms diff (dt vs dt/2) %.2f N = %.3f %%, ratio %.2f, Pmax %.1f vs %.1f N\n",

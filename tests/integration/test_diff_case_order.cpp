@@ -56,8 +56,8 @@ TEST(DiffCase, TimeStepErrorIsSecondOrderOnceTheTenKilohertzComponentIsResolved)
     // Measured: 3.3 / 4.4 (wheel 1 / 2) from 5 to 2.5 µs, then 3.9 / 3.9.
     EXPECT_GT(e[1] / e[2], 3.5) << "wheel " << w + 1;
     EXPECT_LT(e[1] / e[2], 4.5) << "wheel " << w + 1;
-    std::printf("wheel %d: rms differences %.3g %.3g %.3g N, ratios %.2f %.2f\n", w + 1, e[0], e[1], e[2],
-                e[0] / e[1], e[1] / e[2]);
+    std::printf("wheel %d: rms differences %.3g %.3g %.3g N, ratios %.2f %.2f\n", w + 1, e[0], e[1], e[2], e[0] / e[1],
+                e[1] / e[2]);
   }
   // The difference oscillates at ≈ 9.8 kHz (upward zero crossings per second).
   const std::vector<double>& a = runs[2][0];
