@@ -43,11 +43,11 @@ void FlagshipRun(benchmark::State& state) {
 BENCHMARK(FlagshipRun)->Unit(benchmark::kMillisecond);
 
 /// One Newmark step of the flagship model (assembled and started once).
-void step_benchmark(benchmark::State& state, raildyn::NewmarkStep how) {
+void FlagshipStep(benchmark::State& state) {
   raildyn::CaseSpec spec = flagship();
   spec.track.elements_per_bay = static_cast<int>(state.range(0));
   const raildyn::CoupledModel model = raildyn::assemble(spec);
-  raildyn::NewmarkSolver solver(model, spec.time, how);
+  raildyn::NewmarkSolver solver(model, spec.time);
   const raildyn::CoupledState start = raildyn::static_equilibrium(model);
   solver.start(start);
   long n = 0;
@@ -62,11 +62,7 @@ void step_benchmark(benchmark::State& state, raildyn::NewmarkStep how) {
   }
   state.counters["dofs"] = model.track.dofs() + model.vehicle.dofs();
 }
-void FlagshipStep(benchmark::State& state) { step_benchmark(state, raildyn::NewmarkStep::classic); }
 BENCHMARK(FlagshipStep)->Arg(6)->Arg(12)->Unit(benchmark::kMicrosecond);
-/// The same with the experimental fused step (docs/theory.md §6.4).
-void FlagshipStepFused(benchmark::State& state) { step_benchmark(state, raildyn::NewmarkStep::fused); }
-BENCHMARK(FlagshipStepFused)->Arg(6)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
