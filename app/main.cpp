@@ -24,6 +24,7 @@
 #include <thread>
 
 #include "analyze_cli.hpp"
+#include "raildyn/commands/calibrate.hpp"
 #include "raildyn/commands/freq.hpp"
 #include "raildyn/commands/modes.hpp"
 #include "raildyn/commands/plot.hpp"
@@ -241,6 +242,28 @@ int receptance_cli(const std::string& case_file, const std::string& out, const s
   return 0;
 }
 
+/// `raildyn calibrate`: fit track parameters to measured FRFs / decay rates (docs/input.md §12).
+int calibrate_cli(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets,
+                  bool force, bool quiet, int threads) {
+  const raildyn::LoadedCalibrateCase loaded = raildyn::load_calibrate_case(case_file, sets);
+  for (const auto& note : loaded.notes) fmt::print(stderr, "raildyn: note: {}\n", note);
+  const raildyn::CalibrateResult r = raildyn::calibrate_command(loaded, case_file, out, force, threads);
+  for (const auto& w : r.warnings) fmt::print(stderr, "raildyn: warning: {}\n", w);
+  if (quiet) return 0;
+  for (std::size_t i = 0; i < r.parameters.size(); ++i) {
+    const raildyn::CalibrateParameter& q = loaded.calibrate.parameters[i];
+    const raildyn::CalibratedParameter& p = r.parameters[i];
+    fmt::print("{} = {:.6g} {} (1-sigma [{:.6g}, {:.6g}])\n", q.key, p.value, q.unit, p.low, p.high);
+  }
+  for (std::size_t s = 0; s < r.data.size(); ++s)
+    fmt::print("{}: rms residual {:.3g} dB over {} points\n", loaded.calibrate.data[s].name, r.data[s].rms_dB,
+               loaded.calibrate.data[s].f.size());
+  fmt::print("{} of {} starts reached the best optimum, {} evaluations, {:.3f} s wall on {} thread{}; results in {}\n",
+             r.fit.starts_at_best, r.fit.starts.size(), r.fit.evaluations, r.wall_s, threads, threads == 1 ? "" : "s",
+             out);
+  return 0;
+}
+
 /// `raildyn modes`: any case file with a [track] (track-only, receptance or
 /// `raildyn run` case); only its [track] is used.
 int modes_cli(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets, bool force,
@@ -396,6 +419,21 @@ int main(int argc, char** argv) {
   freq->add_flag("--force", force, kForceHelp);
   freq->add_flag("-q,--quiet", quiet, "No result lines");
 
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate", "Fit track parameters to measured receptances / decay rates, with uncertainties (docs/input.md §12)");
+  calibrate->add_option("case", case_file, "Case file (TOML) with [track], [receptance] and [calibrate]")->required();
+  calibrate->add_option("-o,--output", out, "Output folder (calibration.json, fit.csv, fitted.toml)")->required();
+  calibrate->add_option("--set", sets, "Override an input value: --set calibrate.starts=16")
+      ->type_name("KEY=VALUE")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  calibrate->add_option("--threads", threads, "Worker threads, one start each (results do not depend on it)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
+  calibrate->add_flag("--force", force, kForceHelp);
+  calibrate->add_flag("-q,--quiet", quiet, "No result lines");
+
   raildyn::cli::AnalyzeCli analyze_cli;
   CLI::App* analyze =
       app.add_subcommand("analyze", "Analyse one column of a CSV signal, measured or simulated (docs/analysis.md §4)");
@@ -417,7 +455,7 @@ int main(int argc, char** argv) {
 
   // --force-delete-foreign on every command that writes a result folder.
   bool force_foreign = false;
-  for (CLI::App* cmd : {run, receptance, modes, study, freq, analyze})
+  for (CLI::App* cmd : {run, receptance, modes, study, freq, analyze, calibrate})
     cmd->add_flag("--force-delete-foreign", force_foreign,
                   "DANGER: replace the output folder even if raildyn did not write it (it is deleted)");
 
@@ -427,6 +465,7 @@ int main(int argc, char** argv) {
     if (*plot) return raildyn::plot_command(plot_options);
     if (*receptance) return receptance_cli(case_file, out, sets, force, quiet, threads);
     if (*freq) return freq_cli(case_file, out, sets, force, quiet, threads);
+    if (*calibrate) return calibrate_cli(case_file, out, sets, force, quiet, threads);
     if (*study && raildyn::launched_by_mpi())
       return study_mpi_cli(case_file, out, sets, force, quiet, threads, o_study_threads->count() > 0, dry_run,
                            allow_large, resume);

@@ -6,6 +6,7 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libfftw3-dev libspectra-dev
+  libceres-dev               # raildyn calibrate (solver/least_squares.cpp)
   libgtest-dev libgmock-dev libbenchmark-dev
   libhdf5-dev pybind11-dev python3-dev python3-numpy python3-pytest python3-h5py
   python3-matplotlib libopenmpi-dev openmpi-bin
