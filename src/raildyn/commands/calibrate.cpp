@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -42,9 +43,8 @@ std::string separation_hint(const CalibrateSpec& spec) {
     decay = decay || d.kind == CalibrateDataKind::decay_rate;
   }
   if (!transfer && !decay)
-    return "the data hold only direct FRFs: add a transfer FRF (response at another point, e.g. the next sleeper "
-           "or a mid-span a few bays away) or the decay rate, which see how the rail's waves attenuate along the "
-           "track";
+    return "the data hold only direct FRFs: add the decay rate (kind = \"decay_rate\"), which sees how the rail's "
+           "waves attenuate along the track, or a transfer FRF (response at another point)";
   if (!decay)
     return "add the decay rate (kind = \"decay_rate\"), which weighs the support's damping along the track";
   if (!transfer) return "add a transfer FRF (response at another point than the excitation)";
@@ -230,13 +230,31 @@ CalibrateResult compute_calibration(const LoadedCalibrateCase& c, int threads) {
       out.bands.push_back(br);
     }
     out.runs_z = runs_z(out.residual_dB);
-    out.systematic = out.runs_z < kSystematicRunsZ;
+    // Local misfit: a band whose residuals are far larger than the data set's
+    // typical residual (robust scale: the median of r² is 0.455 σ² for noise):
+    // Σ r²/σ² over the band's k points against the χ²_k quantile at z = 4 (Wilson–Hilferty).
+    std::vector<double> r2;
+    for (double v : out.residual_dB) r2.push_back(v * v);
+    std::nth_element(r2.begin(), r2.begin() + static_cast<std::ptrdiff_t>(r2.size() / 2), r2.end());
+    const double scale2 = r2[r2.size() / 2] / 0.4549;
+    for (BandResidual& b : out.bands) {
+      if (b.count < 2 || !(scale2 > 0)) continue;
+      const double k = b.count, q = k * b.rms_dB * b.rms_dB / scale2;
+      const double a = 2 / (9 * k), limit = k * std::pow(1 - a + kMisfitZ * std::sqrt(a), 3);
+      b.misfit = q > limit;
+    }
+    std::string misfits;
+    for (const BandResidual& b : out.bands)
+      if (b.misfit) misfits += fmt::format("{}{:g} Hz", misfits.empty() ? "" : ", ", b.nominal_Hz);
+    out.systematic = out.runs_z < kSystematicRunsZ || !misfits.empty();
     if (out.systematic)
       r.warnings.push_back(fmt::format(
-          "data set '{}': the residuals are systematic, not noise (runs test z = {:.2f} < {:g}; rms {:.3g} dB): the "
-          "model does not reproduce a feature of the measurement (see fit.csv), so the intervals understate the "
-          "uncertainty",
-          d.name, out.runs_z, kSystematicRunsZ, out.rms_dB));
+          "data set '{}': the residuals are systematic, not noise ({}; rms {:.3g} dB): the model does not reproduce "
+          "a feature of the measurement (see fit.csv), so the intervals understate the uncertainty",
+          d.name,
+          misfits.empty() ? fmt::format("runs test z = {:.2f} < {:g}", out.runs_z, kSystematicRunsZ)
+                          : fmt::format("the one-third-octave bands at {} misfit", misfits),
+          out.rms_dB));
     r.data.push_back(std::move(out));
   }
 

@@ -19,9 +19,10 @@
 /// ln p in the bounds by solver/least_squares.hpp (multistart, covariance).
 ///
 /// Pairs of parameters with |ρ| > correlation_limit are listed with a hint:
-/// with only direct FRFs, a transfer FRF (response at another point) or the
-/// decay rate; with FRFs but no decay rate, the decay rate; otherwise an FRF
-/// at another position or over a wider band.
+/// with only direct FRFs, the decay rate or a transfer FRF (response at
+/// another point); with FRFs but no decay rate, the decay rate; with a decay
+/// rate but no transfer FRF, a transfer FRF; otherwise an FRF at another
+/// position or over a wider band.
 
 #include <string>
 

@@ -92,7 +92,7 @@ json calibration_json(const LoadedCalibrateCase& c, const std::string& case_file
     e["rms_dB"] = o.rms_dB;
     json bands = json::array();
     for (const BandResidual& b : o.bands)
-      bands.push_back({{"nominal_Hz", b.nominal_Hz}, {"points", b.count}, {"rms_dB", b.rms_dB}});
+      bands.push_back({{"nominal_Hz", b.nominal_Hz}, {"points", b.count}, {"rms_dB", b.rms_dB}, {"misfit", b.misfit}});
     e["rms_dB_per_band"] = bands;
     e["runs_test_z"] = o.runs_z;
     e["systematic_residuals"] = o.systematic;

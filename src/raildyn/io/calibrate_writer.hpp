@@ -46,7 +46,14 @@ struct BandResidual {
   double nominal_Hz = 0;
   int count = 0;
   double rms_dB = 0;
+  /// Σ r² / σ̃² over the band exceeds the χ²_count quantile at kMisfitZ standard
+  /// deviations (σ̃² = median r² / 0.455 of the data set, a scale that a local
+  /// misfit does not inflate): the model misses something in this band.
+  bool misfit = false;
 };
+
+/// One-sided normal quantile of the band misfit test (p ≈ 3e-5 per band).
+inline constexpr double kMisfitZ = 4.0;
 
 struct CalibratedData {
   std::vector<double> fitted;         ///< |H| or DR at the data's frequencies (same unit as measured)
@@ -55,8 +62,8 @@ struct CalibratedData {
   double rms_dB = 0;                  ///< rms of residual_dB
   std::vector<BandResidual> bands;
   /// Wald–Wolfowitz runs test of the signs of residual_dB: z = (R − E R)/σ_R;
-  /// z < kSystematicRunsZ: the residuals are systematic (the model misses a
-  /// feature of the data), not noise.
+  /// z < kSystematicRunsZ, or any band's misfit: the residuals are systematic
+  /// (the model misses a feature of the data), not noise.
   double runs_z = 0;
   bool systematic = false;
 };
