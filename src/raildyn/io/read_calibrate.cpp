@@ -165,6 +165,7 @@ void read_data(Table& d, const LoadedCalibrateCase& c, const std::string& case_f
   std::vector<long> lines;
   std::string fcol = "f_Hz";
   const ReceptanceSpec& r = c.base.receptance;
+  try {
   if (s.kind == CalibrateDataKind::frf) {
     std::vector<std::string> points;
     for (const FrfPoint& pt : r.points) points.push_back(pt.name);
@@ -217,6 +218,12 @@ void read_data(Table& d, const LoadedCalibrateCase& c, const std::string& case_f
                                  "needs identical, equally spaced sleepers: {}",
                                  e.what()));
     }
+  }
+  } catch (const InputError& e) {
+    // A bad value of the data file: its file:line:column, after the case's file:line:key naming it.
+    const std::string what = e.what();
+    if (what.rfind(csv.file, 0) != 0) throw;
+    throw InputError(fmt::format("{}{}.file: {}", d.where("file"), d.path(), what));
   }
   // The band: inside the data.
   double lo = f.front(), hi = f.back();
