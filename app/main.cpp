@@ -242,7 +242,7 @@ int receptance_cli(const std::string& case_file, const std::string& out, const s
   return 0;
 }
 
-/// `raildyn calibrate`: fit track parameters to measured FRFs / decay rates (docs/input.md §12).
+/// `raildyn calibrate`: fit track parameters to measured FRFs / decay rates (docs/input.md §13).
 int calibrate_cli(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets,
                   bool force, bool quiet, int threads) {
   const raildyn::LoadedCalibrateCase loaded = raildyn::load_calibrate_case(case_file, sets);
@@ -420,7 +420,8 @@ int main(int argc, char** argv) {
   freq->add_flag("-q,--quiet", quiet, "No result lines");
 
   CLI::App* calibrate = app.add_subcommand(
-      "calibrate", "Fit track parameters to measured receptances / decay rates, with uncertainties (docs/input.md §12)");
+      "calibrate",
+      "Fit track parameters to measured receptances / decay rates, with uncertainties (docs/input.md §13)");
   calibrate->add_option("case", case_file, "Case file (TOML) with [track], [receptance] and [calibrate]")->required();
   calibrate->add_option("-o,--output", out, "Output folder (calibration.json, fit.csv, fitted.toml)")->required();
   calibrate->add_option("--set", sets, "Override an input value: --set calibrate.starts=16")

@@ -1,4 +1,4 @@
-// Tests of `raildyn calibrate` through the binary (docs/input.md §12): the
+// Tests of `raildyn calibrate` through the binary (docs/input.md §13): the
 // shipped example (examples/calibrate_synthetic.toml, its synthetic data made
 // from stated true values) recovers them within 2 σ and writes its files;
 // fitted.toml is accepted by `raildyn receptance` and, for a full case, by
@@ -7,11 +7,11 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -35,9 +35,9 @@ const fs::path kData = fs::path(RAILDYN_SOURCE_DIR) / "examples" / "data" / "mea
 // (180 MN/m, 30 kN s/m, 80 MN/m, 60 kN s/m) lie within the 2-σ intervals.
 TEST(CalibrateCli, ExampleRecoversTheStatedTrueValues) {
   const fs::path dir = raildyn::testing::scratch("calibrate_example_");
-  const auto r = run_cli({"calibrate", kExample.string(), "-o", (dir / "out").string(), "--set", "calibrate.starts=2",
-                          "--threads", "2"},
-                         dir);
+  const auto r = run_cli(
+      {"calibrate", kExample.string(), "-o", (dir / "out").string(), "--set", "calibrate.starts=2", "--threads", "2"},
+      dir);
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"calibration.json", "fit.csv", "fitted.toml"}) EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
   const json j = json::parse(read_text(dir / "out" / "calibration.json"));
@@ -72,8 +72,8 @@ TEST(CalibrateCli, ExampleRecoversTheStatedTrueValues) {
 
   // fitted.toml is a case `raildyn receptance` runs as it stands, and its
   // receptance at the fitted values is the fitted curve of fit.csv.
-  const auto rr = run_cli({"receptance", (dir / "out" / "fitted.toml").string(), "-o", (dir / "rec").string(), "-q"},
-                          dir);
+  const auto rr =
+      run_cli({"receptance", (dir / "out" / "fitted.toml").string(), "-o", (dir / "rec").string(), "-q"}, dir);
   ASSERT_EQ(rr.code, 0) << rr.err;
   const std::string rec = read_text(dir / "rec" / "receptance.csv");
   std::istringstream in(rec);
@@ -132,7 +132,8 @@ excitation = "sleeper"
 
 /// `text` with every occurrence of `from` replaced by `to`.
 std::string replaced_all(std::string text, const std::string& from, const std::string& to) {
-  for (auto p = text.find(from); p != std::string::npos; p = text.find(from, p + to.size())) text.replace(p, from.size(), to);
+  for (auto p = text.find(from); p != std::string::npos; p = text.find(from, p + to.size()))
+    text.replace(p, from.size(), to);
   return text;
 }
 
@@ -152,14 +153,15 @@ struct Bad {
 
 TEST(CalibrateCli, BadInputExitsTwoWithFileLineKeyAndWritesNothing) {
   const std::string good = read_text(kData);
-  const std::string header = "f_Hz,sleeper_abs_m_per_N,sleeper_phase_rad,sleeper_to_midspan_abs_m_per_N,"
-                             "sleeper_to_midspan_phase_rad\n";
+  const std::string header =
+      "f_Hz,sleeper_abs_m_per_N,sleeper_phase_rad,sleeper_to_midspan_abs_m_per_N,"
+      "sleeper_to_midspan_phase_rad\n";
   const std::vector<Bad> cases = {
       {"nan", "", "", header + "50,1e-9,0,1e-9,0\n60,nan,0,1e-9,0\n70,1e-9,0,1e-9,0\n", "data.csv:3: "},
       {"unsorted", "", "", header + "50,1e-9,0,1e-9,0\n70,1e-9,0,1e-9,0\n60,1e-9,0,1e-9,0\n", "not sorted"},
       {"duplicated", "", "", header + "50,1e-9,0,1e-9,0\n60,1e-9,0,1e-9,0\n60,1e-9,0,1e-9,0\n", "duplicated"},
-      {"band outside", "band = [\"50 Hz\", \"2 kHz\"]\n\n[[calibrate.data]]", "band = [\"20 Hz\", \"2 kHz\"]\n\n[[calibrate.data]]",
-       "", "calibrate.data.0.band"},
+      {"band outside", "band = [\"50 Hz\", \"2 kHz\"]\n\n[[calibrate.data]]",
+       "band = [\"20 Hz\", \"2 kHz\"]\n\n[[calibrate.data]]", "", "calibrate.data.0.band"},
       {"unknown key", "key = \"track.pad.damping\"", "key = \"track.pad.dampign\"", "", "calibrate.parameter"},
       {"not numeric", "key = \"track.pad.damping\"", "key = \"track.rail.model\"", "", "not a number"},
       {"inverted bounds", "bounds = [\"2 kN s/m\", \"500 kN s/m\"]", "bounds = [\"500 kN s/m\", \"2 kN s/m\"]", "",

@@ -54,7 +54,8 @@ inline const Set kFarTransfer{"far_transfer", "frf", "sleeper", "far"};
 inline const Set kDecay{"decay", "decay_rate", "", "", "[\"100 Hz\", \"2 kHz\"]"};
 
 /// Writes the placeholder data files into `dir` and returns the case text.
-inline std::string case_text(const fs::path& dir, std::size_t parameters, const std::vector<Set>& sets, int frequencies) {
+inline std::string case_text(const fs::path& dir, std::size_t parameters, const std::vector<Set>& sets,
+                             int frequencies) {
   std::string frf = "f_Hz,abs_m_per_N,phase_rad\n";
   for (int k = 0; k < frequencies; ++k)
     frf += fmt::format("{:.17g},1e-9,0\n", 50 * std::pow(40.0, k / (frequencies - 1.0)));
@@ -102,8 +103,8 @@ rail = "infinite"
 starts = 1
 )";
   for (std::size_t i = 0; i < parameters; ++i)
-    t += fmt::format("[[calibrate.parameter]]\nkey = \"{}\"\nstart = {}\nbounds = {}\n", kTruth[i].key,
-                     kTruth[i].start, kTruth[i].bounds);
+    t += fmt::format("[[calibrate.parameter]]\nkey = \"{}\"\nstart = {}\nbounds = {}\n", kTruth[i].key, kTruth[i].start,
+                     kTruth[i].bounds);
   for (const Set& s : sets) {
     t += fmt::format("[[calibrate.data]]\nname = \"{}\"\nkind = \"{}\"\nfile = \"{}\"\nband = {}\n", s.name, s.kind,
                      s.kind == "frf" ? "frf.csv" : "decay.csv", s.band);
@@ -113,7 +114,7 @@ starts = 1
 }
 
 inline LoadedCalibrateCase load(const std::string& prefix, std::size_t parameters, const std::vector<Set>& sets,
-                         int frequencies = 40) {
+                                int frequencies = 40) {
   const fs::path dir = raildyn::testing::scratch(prefix);
   return raildyn::load_calibrate_case_text(case_text(dir, parameters, sets, frequencies), (dir / "case.toml").string());
 }

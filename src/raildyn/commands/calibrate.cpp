@@ -45,8 +45,7 @@ std::string separation_hint(const CalibrateSpec& spec) {
   if (!transfer && !decay)
     return "the data hold only direct FRFs: add the decay rate (kind = \"decay_rate\"), which sees how the rail's "
            "waves attenuate along the track, or a transfer FRF (response at another point)";
-  if (!decay)
-    return "add the decay rate (kind = \"decay_rate\"), which weighs the support's damping along the track";
+  if (!decay) return "add the decay rate (kind = \"decay_rate\"), which weighs the support's damping along the track";
   if (!transfer) return "add a transfer FRF (response at another point than the excitation)";
   return "add an FRF at another position (above a sleeper and at mid-span) or widen the band around the resonances "
          "the two parameters shape";
@@ -193,13 +192,15 @@ CalibrateResult compute_calibration(const LoadedCalibrateCase& c, int threads) {
     q.high = q.value * std::exp(q.log_sigma);
     q.at_bound = fit.at_bound[i];
     if (q.at_bound)
-      r.warnings.push_back(fmt::format("{} = {:.6g} {} ended at a bound: the optimum may lie outside the bounds, and "
-                                       "its interval is not meaningful",
-                                       spec.parameters[i].key, q.value, spec.parameters[i].unit));
+      r.warnings.push_back(
+          fmt::format("{} = {:.6g} {} ended at a bound: the optimum may lie outside the bounds, and "
+                      "its interval is not meaningful",
+                      spec.parameters[i].key, q.value, spec.parameters[i].unit));
     r.parameters.push_back(q);
   }
   r.residual_count = fit.residuals.size();
-  r.residual_rms = std::sqrt(fit.residuals.squaredNorm() / static_cast<double>(std::max<Eigen::Index>(1, fit.residuals.size())));
+  r.residual_rms =
+      std::sqrt(fit.residuals.squaredNorm() / static_cast<double>(std::max<Eigen::Index>(1, fit.residuals.size())));
 
   // Per data set: fitted curve, residuals, bands, runs test.
   const auto model = calibration_model(c, fit.values);
@@ -270,8 +271,9 @@ CalibrateResult compute_calibration(const LoadedCalibrateCase& c, int threads) {
                                      spec.parameters[static_cast<std::size_t>(p.i)].key,
                                      spec.parameters[static_cast<std::size_t>(p.j)].key, p.rho, p.hint));
   if (fit.rank_deficient)
-    r.warnings.push_back("the Jacobian is rank deficient: some combination of the parameters is not determined by "
-                         "the data (its sigma is inf)");
+    r.warnings.push_back(
+        "the Jacobian is rank deficient: some combination of the parameters is not determined by "
+        "the data (its sigma is inf)");
   r.set = parameter_overrides(spec, fit.values);
   std::string header = fmt::format("# raildyn calibrate: {} with the fitted values (without [calibrate]):\n", c.name);
   for (std::size_t i = 0; i < box.size(); ++i)

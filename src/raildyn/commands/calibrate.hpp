@@ -2,7 +2,7 @@
 /// @file
 /// `raildyn calibrate CASE -o OUT`: fits track parameters to measured FRFs
 /// (receptance, mobility, accelerance) and decay rates, with uncertainties
-/// (docs/theory.md §12, docs/input.md §12). The request is the case read by
+/// (docs/theory.md §12, docs/input.md §13). The request is the case read by
 /// load_calibrate_case() (io/read_calibrate.hpp); the result is a
 /// CalibrateResult (io/calibrate_writer.hpp, which lists the files).
 ///

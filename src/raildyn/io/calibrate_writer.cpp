@@ -70,11 +70,11 @@ json calibration_json(const LoadedCalibrateCase& c, const std::string& case_file
   doc["correlation_limit"] = spec.correlation_limit;
   json pairs = json::array();
   for (const CorrelatedPair& p : r.correlated)
-    pairs.push_back({{"parameters",
-                      {spec.parameters[static_cast<std::size_t>(p.i)].key,
-                       spec.parameters[static_cast<std::size_t>(p.j)].key}},
-                     {"rho", number(p.rho)},
-                     {"hint", p.hint}});
+    pairs.push_back(
+        {{"parameters",
+          {spec.parameters[static_cast<std::size_t>(p.i)].key, spec.parameters[static_cast<std::size_t>(p.j)].key}},
+         {"rho", number(p.rho)},
+         {"hint", p.hint}});
   doc["correlated_pairs"] = pairs;
   doc["rank_deficient"] = r.fit.rank_deficient;
   json data = json::array();

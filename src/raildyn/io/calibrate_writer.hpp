@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The result of `raildyn calibrate` (commands/calibrate.hpp computes it) and
-/// how it is written (docs/input.md §12.3). Every output name is spelled here
+/// how it is written (docs/input.md §13.3). Every output name is spelled here
 /// and in calibrate_writer.cpp only.
 ///
 /// Files in OUT:
@@ -35,9 +35,9 @@
 namespace raildyn {
 
 struct CalibratedParameter {
-  double value = 0;                ///< p̂ (SI)
-  double log_sigma = 0;            ///< σ of ln p (inf if not determined)
-  double low = 0, high = 0;        ///< 1-σ interval [p̂ e^{−σ}, p̂ e^{σ}] (SI)
+  double value = 0;          ///< p̂ (SI)
+  double log_sigma = 0;      ///< σ of ln p (inf if not determined)
+  double low = 0, high = 0;  ///< 1-σ interval [p̂ e^{−σ}, p̂ e^{σ}] (SI)
   bool at_bound = false;
 };
 
@@ -56,10 +56,10 @@ struct BandResidual {
 inline constexpr double kMisfitZ = 4.0;
 
 struct CalibratedData {
-  std::vector<double> fitted;         ///< |H| or DR at the data's frequencies (same unit as measured)
-  std::vector<double> fitted_phase;   ///< arg H [rad] (FRFs; empty for decay rates)
-  std::vector<double> residual_dB;    ///< fitted − measured level [dB]
-  double rms_dB = 0;                  ///< rms of residual_dB
+  std::vector<double> fitted;        ///< |H| or DR at the data's frequencies (same unit as measured)
+  std::vector<double> fitted_phase;  ///< arg H [rad] (FRFs; empty for decay rates)
+  std::vector<double> residual_dB;   ///< fitted − measured level [dB]
+  double rms_dB = 0;                 ///< rms of residual_dB
   std::vector<BandResidual> bands;
   /// Wald–Wolfowitz runs test of the signs of residual_dB: z = (R − E R)/σ_R;
   /// z < kSystematicRunsZ, or any band's misfit: the residuals are systematic
@@ -85,7 +85,7 @@ struct CalibrateResult {
   std::vector<std::string> set;  ///< "key=value" of the fitted values (for --set)
   std::string fitted_toml;       ///< fitted.toml
   std::vector<std::string> warnings;
-  double residual_rms = 0;       ///< rms of all weighted residuals (= s for many residuals) [dB]
+  double residual_rms = 0;  ///< rms of all weighted residuals (= s for many residuals) [dB]
   long residual_count = 0;
   double wall_s = 0;
   std::vector<std::string> files;  ///< written into OUT, in order

@@ -1,4 +1,4 @@
-// Reading [calibrate] (`raildyn calibrate`, docs/input.md §12): parameters,
+// Reading [calibrate] (`raildyn calibrate`, docs/input.md §13): parameters,
 // measured data sets and options, and rebuilding the case for given values.
 
 #include "raildyn/io/read_calibrate.hpp"
@@ -90,10 +90,9 @@ struct FrfColumns {
 };
 
 FrfColumns frf_columns(Table& d, const SignalTable& csv, const std::string& prefix) {
-  static const std::vector<std::pair<std::string, FrfQuantity>> units = {
-      {"m_per_N", FrfQuantity::receptance},
-      {"m_per_s_per_N", FrfQuantity::mobility},
-      {"m_per_s2_per_N", FrfQuantity::accelerance}};
+  static const std::vector<std::pair<std::string, FrfQuantity>> units = {{"m_per_N", FrfQuantity::receptance},
+                                                                         {"m_per_s_per_N", FrfQuantity::mobility},
+                                                                         {"m_per_s2_per_N", FrfQuantity::accelerance}};
   std::vector<FrfColumns> found;
   for (const std::string& n : csv.names)
     for (const auto& [u, q] : units) {
@@ -127,13 +126,15 @@ void check_frequencies(const SignalTable& csv, const std::string& column) {
     if (!(f[k] > 0))
       throw InputError(fmt::format("{}:{}: {} = {}: frequencies must be > 0 Hz", csv.file, csv.lines[k], column, f[k]));
     if (k > 0 && f[k] == f[k - 1])
-      throw InputError(fmt::format("{}:{}: {} = {}: duplicated frequency (also on line {}); expected strictly "
-                                   "increasing frequencies",
-                                   csv.file, csv.lines[k], column, f[k], csv.lines[k - 1]));
+      throw InputError(
+          fmt::format("{}:{}: {} = {}: duplicated frequency (also on line {}); expected strictly "
+                      "increasing frequencies",
+                      csv.file, csv.lines[k], column, f[k], csv.lines[k - 1]));
     if (k > 0 && f[k] < f[k - 1])
-      throw InputError(fmt::format("{}:{}: {} = {}: frequencies are not sorted (line {} has {}); expected strictly "
-                                   "increasing frequencies",
-                                   csv.file, csv.lines[k], column, f[k], csv.lines[k - 1], f[k - 1]));
+      throw InputError(
+          fmt::format("{}:{}: {} = {}: frequencies are not sorted (line {} has {}); expected strictly "
+                      "increasing frequencies",
+                      csv.file, csv.lines[k], column, f[k], csv.lines[k - 1], f[k - 1]));
   }
   if (f.size() < 2) throw InputError(fmt::format("{}: needs at least 2 rows of data", csv.file));
 }
@@ -166,59 +167,61 @@ void read_data(Table& d, const LoadedCalibrateCase& c, const std::string& case_f
   std::string fcol = "f_Hz";
   const ReceptanceSpec& r = c.base.receptance;
   try {
-  if (s.kind == CalibrateDataKind::frf) {
-    std::vector<std::string> points;
-    for (const FrfPoint& pt : r.points) points.push_back(pt.name);
-    s.excitation = static_cast<int>(
-        std::find(points.begin(), points.end(), d.choice("excitation", points)) - points.begin());
-    s.response = static_cast<int>(
-        std::find(points.begin(), points.end(), d.choice("response", points, points[s.excitation])) - points.begin());
-    const auto column = d.string_opt("column");
-    const FrfColumns cols = frf_columns(d, csv, column ? *column + "_" : "");
-    s.quantity = cols.quantity;
-    check_frequencies(csv, "f_Hz");
-    f = csv.column("f_Hz");
-    value = csv.column(cols.abs);
-    for (std::size_t k = 0; k < value.size(); ++k)
-      if (!(value[k] > 0))
-        throw InputError(fmt::format("{}:{}: {} = {}: |H| must be > 0", csv.file, csv.lines[k], cols.abs, value[k]));
-    if (!cols.phase.empty()) phase = csv.column(cols.phase);
-    const bool by_coherence = d.boolean_or("coherence_weighting", false);
-    if (by_coherence) {
-      if (cols.coherence.empty())
-        d.fail("coherence_weighting", fmt::format("{} has no column {}coherence (γ², 0 … 1)", csv.file,
-                                                  column ? *column + "_" : ""));
-      coherence = csv.column(cols.coherence);
-      for (std::size_t k = 0; k < coherence.size(); ++k)
-        if (!(coherence[k] > 0 && coherence[k] <= 1))
-          throw InputError(fmt::format("{}:{}: {} = {}: coherence must be in (0, 1]", csv.file, csv.lines[k],
-                                       cols.coherence, coherence[k]));
+    if (s.kind == CalibrateDataKind::frf) {
+      std::vector<std::string> points;
+      for (const FrfPoint& pt : r.points) points.push_back(pt.name);
+      s.excitation =
+          static_cast<int>(std::find(points.begin(), points.end(), d.choice("excitation", points)) - points.begin());
+      s.response = static_cast<int>(
+          std::find(points.begin(), points.end(), d.choice("response", points, points[s.excitation])) - points.begin());
+      const auto column = d.string_opt("column");
+      const FrfColumns cols = frf_columns(d, csv, column ? *column + "_" : "");
+      s.quantity = cols.quantity;
+      check_frequencies(csv, "f_Hz");
+      f = csv.column("f_Hz");
+      value = csv.column(cols.abs);
+      for (std::size_t k = 0; k < value.size(); ++k)
+        if (!(value[k] > 0))
+          throw InputError(fmt::format("{}:{}: {} = {}: |H| must be > 0", csv.file, csv.lines[k], cols.abs, value[k]));
+      if (!cols.phase.empty()) phase = csv.column(cols.phase);
+      const bool by_coherence = d.boolean_or("coherence_weighting", false);
+      if (by_coherence) {
+        if (cols.coherence.empty())
+          d.fail("coherence_weighting",
+                 fmt::format("{} has no column {}coherence (γ², 0 … 1)", csv.file, column ? *column + "_" : ""));
+        coherence = csv.column(cols.coherence);
+        for (std::size_t k = 0; k < coherence.size(); ++k)
+          if (!(coherence[k] > 0 && coherence[k] <= 1))
+            throw InputError(fmt::format("{}:{}: {} = {}: coherence must be in (0, 1]", csv.file, csv.lines[k],
+                                         cols.coherence, coherence[k]));
+      }
+      if (c.calibrate.residual != CalibrateResidual::dB && phase.empty())
+        d.fail("file",
+               fmt::format("calibrate.residual = \"{}\" needs the phase: {} has no column {}phase_rad",
+                           name_of(c.calibrate.residual), csv.file, cols.abs.substr(0, cols.abs.rfind("abs_"))));
+      lines = csv.lines;
+    } else {
+      for (const char* k : {"excitation", "response", "column", "coherence_weighting"})
+        if (d.has(k)) d.fail(k, "is used only with kind = \"frf\"");
+      fcol = std::find(csv.names.begin(), csv.names.end(), "f_nominal_Hz") != csv.names.end() ? "f_nominal_Hz"
+                                                                                              : "f_centre_Hz";
+      check_frequencies(csv, fcol);
+      f = csv.column(fcol);
+      value = csv.column("decay_rate_dB_per_m");
+      for (std::size_t k = 0; k < value.size(); ++k)
+        if (!(value[k] > 0))
+          throw InputError(
+              fmt::format("{}:{}: decay_rate_dB_per_m = {}: must be > 0 dB/m", csv.file, csv.lines[k], value[k]));
+      lines = csv.lines;
+      try {
+        (void)periodic_cell(c.base.track);
+      } catch (const InputError& e) {
+        d.fail("kind",
+               fmt::format("the decay rate is computed on the infinite periodic track continuing [track], which "
+                           "needs identical, equally spaced sleepers: {}",
+                           e.what()));
+      }
     }
-    if (c.calibrate.residual != CalibrateResidual::dB && phase.empty())
-      d.fail("file", fmt::format("calibrate.residual = \"{}\" needs the phase: {} has no column {}phase_rad",
-                                 name_of(c.calibrate.residual), csv.file, cols.abs.substr(0, cols.abs.rfind("abs_"))));
-    lines = csv.lines;
-  } else {
-    for (const char* k : {"excitation", "response", "column", "coherence_weighting"})
-      if (d.has(k)) d.fail(k, "is used only with kind = \"frf\"");
-    fcol =
-        std::find(csv.names.begin(), csv.names.end(), "f_nominal_Hz") != csv.names.end() ? "f_nominal_Hz" : "f_centre_Hz";
-    check_frequencies(csv, fcol);
-    f = csv.column(fcol);
-    value = csv.column("decay_rate_dB_per_m");
-    for (std::size_t k = 0; k < value.size(); ++k)
-      if (!(value[k] > 0))
-        throw InputError(fmt::format("{}:{}: decay_rate_dB_per_m = {}: must be > 0 dB/m", csv.file, csv.lines[k],
-                                     value[k]));
-    lines = csv.lines;
-    try {
-      (void)periodic_cell(c.base.track);
-    } catch (const InputError& e) {
-      d.fail("kind", fmt::format("the decay rate is computed on the infinite periodic track continuing [track], which "
-                                 "needs identical, equally spaced sleepers: {}",
-                                 e.what()));
-    }
-  }
   } catch (const InputError& e) {
     // A bad value of the data file: its file:line:column, after the case's file:line:key naming it.
     const std::string what = e.what();
@@ -296,8 +299,7 @@ LoadedCalibrateCase load_calibrate_case_text(const std::string& text, const std:
   if (!(spec.correlation_limit < 1)) t.fail("correlation_limit", "must be in (0, 1)");
 
   auto params = t.tables("parameter");
-  if (params.empty())
-    t.missing("parameter", "at least one [[calibrate.parameter]] with key, start and bounds");
+  if (params.empty()) t.missing("parameter", "at least one [[calibrate.parameter]] with key, start and bounds");
   for (Table& p : params) {
     CalibrateParameter q;
     read_parameter(p, root, q);
@@ -320,9 +322,10 @@ LoadedCalibrateCase load_calibrate_case_text(const std::string& text, const std:
     const std::string what = e.what();
     for (const CalibrateParameter& q : spec.parameters)
       if (what.rfind("--set " + q.key, 0) == 0)
-        throw InputError(fmt::format("{}calibrate.parameter key = \"{}\": not a valid numeric key of the case at the "
-                                     "start value: {}",
-                                     q.where, q.key, what));
+        throw InputError(
+            fmt::format("{}calibrate.parameter key = \"{}\": not a valid numeric key of the case at the "
+                        "start value: {}",
+                        q.where, q.key, what));
     throw;
   }
   if (!spec.infinite && !out.base.track.non_periodic.empty())

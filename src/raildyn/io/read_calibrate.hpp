@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Reading a case for `raildyn calibrate` (docs/input.md §12): a receptance
+/// Reading a case for `raildyn calibrate` (docs/input.md §13): a receptance
 /// case ([track] and [receptance], read exactly as for `raildyn receptance`;
 /// its [[receptance.point]] names the measurement points) plus a [calibrate]
 /// table — the parameters to fit (any numeric key path of the case, with
@@ -49,11 +49,11 @@ struct EnumNames<CalibrateResidual> {
 
 /// One fitted parameter: a numeric key of the case, in SI.
 struct CalibrateParameter {
-  std::string key;               ///< dotted path as for --set, e.g. "track.pad.stiffness"
-  double start = 0;              ///< SI
-  double lower = 0, upper = 0;   ///< SI, 0 < lower ≤ start ≤ upper
-  std::string unit;              ///< SI unit of the value ("N/m", "" for a plain number)
-  std::string where;             ///< "file:line: " of its [[calibrate.parameter]]
+  std::string key;              ///< dotted path as for --set, e.g. "track.pad.stiffness"
+  double start = 0;             ///< SI
+  double lower = 0, upper = 0;  ///< SI, 0 < lower ≤ start ≤ upper
+  std::string unit;             ///< SI unit of the value ("N/m", "" for a plain number)
+  std::string where;            ///< "file:line: " of its [[calibrate.parameter]]
 };
 
 enum class CalibrateDataKind { frf, decay_rate };
@@ -65,10 +65,10 @@ struct CalibrateData {
   CalibrateDataKind kind = CalibrateDataKind::frf;
   int excitation = 0, response = 0;  ///< frf: indices into receptance.points
   FrfQuantity quantity = FrfQuantity::receptance;
-  std::vector<double> f;             ///< [Hz]: frf the measured frequencies; decay the bands' centres
-  std::vector<double> magnitude;     ///< frf |H| [m/N, m/(s N), m/(s² N)]; decay DR [dB/m]
-  std::vector<double> phase;         ///< frf arg H [rad]; empty if the file has none
-  std::vector<double> weight;        ///< per point: data.weight × coherence weight
+  std::vector<double> f;                         ///< [Hz]: frf the measured frequencies; decay the bands' centres
+  std::vector<double> magnitude;                 ///< frf |H| [m/N, m/(s N), m/(s² N)]; decay DR [dB/m]
+  std::vector<double> phase;                     ///< frf arg H [rad]; empty if the file has none
+  std::vector<double> weight;                    ///< per point: data.weight × coherence weight
   std::vector<analysis::ThirdOctaveBand> bands;  ///< decay only: the band of each value
   double band_min = 0, band_max = 0;             ///< [Hz] as used
 };
@@ -91,7 +91,7 @@ struct LoadedCalibrateCase {
   std::string text, name;              ///< the case file's text and name
   std::vector<std::string> overrides;  ///< --set of the command line
   std::vector<std::string> notes;
-  nlohmann::ordered_json effective;    ///< effective input of [calibrate]
+  nlohmann::ordered_json effective;  ///< effective input of [calibrate]
 };
 
 /// Reads a calibrate case file with the overrides applied. @throws InputError.

@@ -4,8 +4,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <limits>
 
 #include "raildyn/core/error.hpp"
@@ -62,8 +62,8 @@ class LogCost final : public ceres::CostFunction {
     std::copy(r.data(), r.data() + m, residuals);
     if (!jacobians || !jacobians[0]) return true;
     // Row-major m × n.
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(
-        jacobians[0], m, static_cast<Eigen::Index>(n));
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobians[0], m,
+                                                                                         static_cast<Eigen::Index>(n));
     for (std::size_t i = 0; i < n; ++i) {
       std::vector<double> t = theta;
       const double h = theta[i] + step_ <= problem_.upper(i) ? step_ : -step_;  // towards the interior
@@ -107,8 +107,8 @@ void check_parameters(const std::vector<LogParameter>& par, const LeastSquaresOp
   for (std::size_t i = 0; i < par.size(); ++i) {
     const LogParameter& q = par[i];
     if (!(q.lower > 0) || !(q.lower < q.upper) || !std::isfinite(q.upper))
-      throw InputError(fmt::format("least squares: parameter {}: bounds [{}, {}] must satisfy 0 < lower < upper",
-                                   i, q.lower, q.upper));
+      throw InputError(fmt::format("least squares: parameter {}: bounds [{}, {}] must satisfy 0 < lower < upper", i,
+                                   q.lower, q.upper));
     if (!(q.start >= q.lower && q.start <= q.upper))
       throw InputError(fmt::format("least squares: parameter {}: start {} outside the bounds [{}, {}]", i, q.start,
                                    q.lower, q.upper));
@@ -194,9 +194,10 @@ LeastSquaresFit fit_log_parameters(const ResidualFunction& residuals, const std:
   for (std::size_t i = 0; i < n; ++i) theta0[i] = std::log(parameters[i].start);
   const Eigen::Index m = problem(theta0.data()).size();
   if (m < static_cast<Eigen::Index>(n) + 1)
-    throw InputError(fmt::format("least squares: {} residuals for {} parameters: at least {} are needed (the residual "
-                                 "variance needs one more residual than parameters)",
-                                 m, n, n + 1));
+    throw InputError(
+        fmt::format("least squares: {} residuals for {} parameters: at least {} are needed (the residual "
+                    "variance needs one more residual than parameters)",
+                    m, n, n + 1));
 
   std::vector<std::vector<double>> starts{theta0};
   for (const auto& u : halton_points(options.starts - 1, static_cast<int>(n))) {

@@ -48,15 +48,15 @@ struct LogParameter {
 using ResidualFunction = std::function<Eigen::VectorXd(const std::vector<double>& p)>;
 
 struct LeastSquaresOptions {
-  int starts = 8;                    ///< ≥ 1 (start 0 is LogParameter::start)
-  int max_iterations = 100;          ///< per start
-  int threads = 1;                   ///< ≥ 1 workers share the starts (the result does not depend on it)
-  double relative_step = 1e-6;       ///< forward-difference step in θ = ln p
-  double covariance_step = 1e-4;     ///< central-difference step in θ for the covariance Jacobian
-  double same_optimum = 1e-6;        ///< relative cost tolerance of "reached the best optimum"
-  double same_point = 1e-4;          ///< … or this distance max |Δθ_i| from the best end point
-  double function_tolerance = 1e-10; ///< Ceres: relative change of S that stops
-  double parameter_tolerance = 1e-8; ///< Ceres: relative change of θ that stops
+  int starts = 8;                     ///< ≥ 1 (start 0 is LogParameter::start)
+  int max_iterations = 100;           ///< per start
+  int threads = 1;                    ///< ≥ 1 workers share the starts (the result does not depend on it)
+  double relative_step = 1e-6;        ///< forward-difference step in θ = ln p
+  double covariance_step = 1e-4;      ///< central-difference step in θ for the covariance Jacobian
+  double same_optimum = 1e-6;         ///< relative cost tolerance of "reached the best optimum"
+  double same_point = 1e-4;           ///< … or this distance max |Δθ_i| from the best end point
+  double function_tolerance = 1e-10;  ///< Ceres: relative change of S that stops
+  double parameter_tolerance = 1e-8;  ///< Ceres: relative change of θ that stops
 };
 
 /// One start of the multistart.
@@ -64,23 +64,23 @@ struct LeastSquaresStart {
   std::vector<double> start, end;  ///< parameter values (their unit)
   double cost = 0;                 ///< S at the end (NaN if the start point could not be evaluated)
   int iterations = 0;
-  bool converged = false;          ///< Ceres reported CONVERGENCE
-  bool best = false;               ///< reached the best optimum
+  bool converged = false;  ///< Ceres reported CONVERGENCE
+  bool best = false;       ///< reached the best optimum
 };
 
 struct LeastSquaresFit {
-  std::vector<double> values;       ///< p̂ (their unit)
-  std::vector<double> log_sigma;    ///< σ_i of ln p_i (+inf where the data do not determine it)
-  std::vector<bool> at_bound;       ///< p̂_i within 1e-6 (in θ) of a bound
-  Eigen::MatrixXd covariance;       ///< Cov(θ̂), n × n
-  Eigen::MatrixXd correlation;      ///< ρ, n × n (NaN where σ is 0 or inf)
-  double cost = 0;                  ///< S(θ̂) = ½ Σ r²
-  double residual_variance = 0;     ///< s²
-  bool rank_deficient = false;      ///< JᵀJ singular (some combination of parameters is not determined)
-  Eigen::VectorXd residuals;        ///< r(p̂)
+  std::vector<double> values;     ///< p̂ (their unit)
+  std::vector<double> log_sigma;  ///< σ_i of ln p_i (+inf where the data do not determine it)
+  std::vector<bool> at_bound;     ///< p̂_i within 1e-6 (in θ) of a bound
+  Eigen::MatrixXd covariance;     ///< Cov(θ̂), n × n
+  Eigen::MatrixXd correlation;    ///< ρ, n × n (NaN where σ is 0 or inf)
+  double cost = 0;                ///< S(θ̂) = ½ Σ r²
+  double residual_variance = 0;   ///< s²
+  bool rank_deficient = false;    ///< JᵀJ singular (some combination of parameters is not determined)
+  Eigen::VectorXd residuals;      ///< r(p̂)
   std::vector<LeastSquaresStart> starts;
   int starts_at_best = 0;
-  long evaluations = 0;             ///< calls of the residual function in all
+  long evaluations = 0;  ///< calls of the residual function in all
 };
 
 /// The first `count` points (index 1 … count) of the Halton sequence in
