@@ -16,6 +16,7 @@
 
 #include "bindings.hpp"
 #include "convert.hpp"
+#include "raildyn/commands/calibrate.hpp"
 #include "raildyn/commands/receptance.hpp"
 #include "raildyn/commands/run.hpp"
 #include "raildyn/commands/study.hpp"
@@ -131,6 +132,42 @@ py::dict receptance(py::object case_, py::object set, int threads) {
   return result;
 }
 
+py::dict calibrate(py::object case_, py::object set, int threads, py::object output, bool overwrite) {
+  const std::vector<std::string> overrides = overrides_of(set);
+  const bool from_file = is_path(case_);
+  if (!from_file && !py::isinstance<py::dict>(case_))
+    throw py::type_error("raildyn.calibrate: case must be a path to a TOML file or a dict");
+  const std::string name = from_file ? path_of(case_) : "<dict>";
+  const std::string text = from_file ? std::string() : dict_to_toml(case_);
+  const raildyn::LoadedCalibrateCase loaded = with_case_errors(name, [&] {
+    return from_file ? raildyn::load_calibrate_case(name, overrides)
+                     : raildyn::load_calibrate_case_text(text, name, overrides);
+  });
+  raildyn::CalibrateResult r;
+  {
+    py::gil_scoped_release release;
+    r = with_case_errors(name, [&] {
+      return output.is_none() ? raildyn::compute_calibration(loaded, threads)
+                              : raildyn::calibrate_command(loaded, name, path_of(output), overwrite, threads);
+    });
+  }
+  py::dict result;
+  result["calibration"] = to_python(raildyn::calibration_json(loaded, name, r));
+  py::dict fit;
+  for (std::size_t s = 0; s < loaded.calibrate.data.size(); ++s) {
+    const raildyn::CalibrateData& d = loaded.calibrate.data[s];
+    py::dict one;
+    one["f_Hz"] = to_array(d.f);
+    one["measured"] = to_array(d.magnitude);
+    one["fitted"] = to_array(r.data[s].fitted);
+    one["residual_dB"] = to_array(r.data[s].residual_dB);
+    fit[py::str(d.name)] = one;
+  }
+  result["fit"] = fit;
+  result["fitted_toml"] = r.fitted_toml;
+  return result;
+}
+
 py::dict study(py::object study_path, int threads, py::object set, py::object output, bool overwrite) {
   StudyRequest request;
   request.study_file = path_of(study_path);
@@ -208,6 +245,20 @@ its stem ("receptance", "mobility", "accelerance", "decay_rate", ...), each
 "<frf>_abs_<u>", "<frf>_phase_rad", "<frf>_re_<u>", "<frf>_im_<u>" (u =
 m_per_N, m_per_s_per_N, m_per_s2_per_N). Values as written (17 significant
 digits: exact).)");
+
+  m.def("calibrate", &calibrate, "case"_a, "set"_a = py::none(), "threads"_a = default_threads(),
+        "output"_a = py::none(), "overwrite"_a = false,
+        R"(Fit track parameters to measured FRFs / decay rates (`raildyn calibrate`, docs/input.md §13).
+
+case: a TOML path (data files relative to its folder) or dict with [track],
+  [receptance] and [calibrate]. set: overrides as for run(). threads: worker
+  threads, one start each (results do not depend on it).
+output: folder to write calibration.json, fit.csv, fitted.toml into (as the
+  command); None: nothing is written. overwrite: replace `output` (--force).
+Returns a dict: "calibration" (the calibration.json document: fitted values,
+1-sigma intervals, correlation matrix, correlated pairs, residuals, starts),
+"fit" ({data set name: {"f_Hz", "measured", "fitted", "residual_dB"}: arrays;
+|H| in SI or DR in dB/m}) and "fitted_toml" (the text of fitted.toml).)");
 
   m.def("study", &study, "study"_a, "threads"_a = default_threads(), "set"_a = py::none(), "output"_a = py::none(),
         "overwrite"_a = false,

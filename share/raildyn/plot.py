@@ -11,6 +11,7 @@ The kind of folder is told by the files in it:
   study       study.csv + study.json
   freq        summary.json "command" = "freq" (contact_force.csv, rail_receptance.csv)
   analyze     summary.json "command" = "analyze" (psd.csv, octave.csv, cwt_*.csv, lowpass_max.csv)
+  calibrate   calibration.json + fit.csv (measured vs fitted, residuals, correlation matrix)
 
 It writes OUT/figures/ (built under a temporary name, then it replaces an
 older OUT/figures/) with the figures and index.json: per figure its file,
@@ -491,6 +492,51 @@ def plot_receptance(out, figs, summary):
                   [{"file": "support_stiffness.csv", "columns": cols}])
 
 
+def plot_calibrate(out, figs):
+    """`raildyn calibrate`: measured vs fitted level and the residual per data set; the correlation matrix."""
+    doc = read_json(os.path.join(out, "calibration.json"))
+    path = os.path.join(out, "fit.csv")
+    _, d = read_csv(path)
+    sets = [s["name"] for s in doc["data"]]
+    name = np.array(need(d, "dataset", path))
+    f, meas, fit, res = (need(d, c, path) for c in ("f_Hz", "measured_level", "fitted_level", "residual_dB"))
+    unit = need(d, "level_unit", path)
+    fig, (am, ar) = plt.subplots(2, 1, sharex=True, figsize=(WIDTH, 5.0), height_ratios=[2, 1])
+    values = {}
+    for i, s in enumerate(sets):
+        k = name == s
+        c = COLOURS[i % len(COLOURS)]
+        am.semilogx(f[k], meas[k], ".", color=c, markersize=3, label=f"{s} measured")
+        am.semilogx(f[k], fit[k], "-", color=c, label=f"{s} fitted ({doc['data'][i]['rms_dB']:.2g} dB rms)")
+        ar.semilogx(f[k], res[k], ".", color=c, markersize=3)
+        values[f"{s}_rms_dB"] = doc["data"][i]["rms_dB"]
+    units = sorted({u for u in unit})
+    am.set_ylabel(f"level [{', '.join(units)}]")
+    am.legend(loc="best", fontsize="small")
+    am.set_title("Calibration: measured (dots) and fitted (lines)")
+    ar.axhline(0, color="0.5", linewidth=0.8)
+    ar.set_ylabel("fitted − measured [dB]")
+    ar.set_xlabel("frequency f [Hz]")
+    figs.save(fig, "calibration_fit", "Measured and fitted FRF levels / decay rates and the residuals",
+              [{"file": "fit.csv", "columns": ["dataset", "f_Hz", "measured_level", "fitted_level", "residual_dB"]},
+               {"file": "calibration.json", "keys": ["data.rms_dB"]}], values)
+
+    keys = [p["key"] for p in doc["parameters"]]
+    rho = np.array([[math.nan if v is None else v for v in row] for row in doc["correlation"]], dtype=float)
+    fig, ax = plt.subplots(figsize=(WIDTH * 0.75, WIDTH * 0.65))
+    im = ax.imshow(rho, vmin=-1, vmax=1, cmap="RdBu_r")
+    ax.set_xticks(range(len(keys)), keys, rotation=45, ha="right", fontsize="small")
+    ax.set_yticks(range(len(keys)), keys, fontsize="small")
+    for i in range(len(keys)):
+        for j in range(len(keys)):
+            ax.text(j, i, f"{rho[i, j]:.2f}", ha="center", va="center", fontsize="x-small")
+    fig.colorbar(im, ax=ax, label="correlation ρ")
+    ax.set_title("Correlation of the fitted parameters (ln p)")
+    figs.save(fig, "calibration_correlation", "Correlation matrix of the fitted parameters",
+              [{"file": "calibration.json", "keys": ["correlation", "parameters.key"]}],
+              {"max_abs_offdiagonal_rho": float(np.nanmax(np.abs(rho - np.eye(len(keys))))) if len(keys) > 1 else 0.0})
+
+
 def third_octave_bars(ax, f_nominal, value, colour, label):
     """Bars at equal spacing labelled with the nominal band centres."""
     x = np.arange(len(f_nominal))
@@ -817,6 +863,8 @@ def detect(out):
         return "study", None
     if has("modes.csv") and has("mode_shapes.csv"):
         return "modes", None
+    if has("calibration.json") and has("fit.csv"):
+        return "calibrate", None
     if not has("summary.json"):
         raise PlotError(f"{out}: not a raildyn result folder (no summary.json, study.csv or modes.csv)")
     summary = read_json(os.path.join(out, "summary.json"))
@@ -853,6 +901,8 @@ def main():
             plot_freq(out, figs, summary)
         elif kind == "analyze":
             plot_analyze(out, figs, summary)
+        elif kind == "calibrate":
+            plot_calibrate(out, figs)
         if not figs.entries:
             raise PlotError(f"{out}: nothing to plot")
         with open(os.path.join(tmp, "index.json"), "w") as f:

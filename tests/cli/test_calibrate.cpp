@@ -70,6 +70,12 @@ TEST(CalibrateCli, ExampleRecoversTheStatedTrueValues) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 401);
   EXPECT_EQ(csv.rfind("dataset,f_Hz,measured_level,fitted_level,level_unit,residual_dB", 0), 0u);
 
+  // raildyn plot: measured vs fitted with residuals, and the correlation matrix.
+  const auto pl = run_cli({"plot", (dir / "out").string(), "-q"}, dir);
+  ASSERT_EQ(pl.code, 0) << pl.err;
+  EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "calibration_fit.png"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "calibration_correlation.png"));
+
   // fitted.toml is a case `raildyn receptance` runs as it stands, and its
   // receptance at the fitted values is the fitted curve of fit.csv.
   const auto rr =
