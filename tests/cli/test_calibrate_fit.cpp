@@ -49,11 +49,10 @@ Worst worst_correlation(const std::vector<Set>& sets) {
 // 50 Hz … 2 kHz a direct receptance separates all four, |ρ| < 0.25); the
 // decay rate separates them (0.35). docs/theory.md §12.4.
 TEST(CalibrateIdentifiability, DecayRateLowersTheWorstCorrelation) {
-  Set direct = kDirect, transfer = kTransfer, far = kFarTransfer;
-  direct.band = transfer.band = far.band = "[\"300 Hz\", \"2 kHz\"]";
+  Set direct = kDirect, transfer = kTransfer;
+  direct.band = transfer.band = "[\"300 Hz\", \"2 kHz\"]";
   const Worst alone = worst_correlation({direct});
   const Worst with_transfer = worst_correlation({direct, transfer});
-  const Worst with_far = worst_correlation({direct, far});
   const Worst with_decay = worst_correlation({direct, kDecay});
   std::printf(
       "max |rho|: direct %.3f (%s, %s), + transfer to mid-span %.3f, + transfer 3.5 bays %.3f, + decay rate "
@@ -62,10 +61,10 @@ TEST(CalibrateIdentifiability, DecayRateLowersTheWorstCorrelation) {
       with_transfer.rho, with_far.rho, with_decay.rho);
   EXPECT_GT(alone.rho, 0.7);
   EXPECT_LT(with_decay.rho, alone.rho - 0.3);
-  // Measured, not asserted as a decrease: the transfer receptances do not
-  // separate this pair (0.80 to the mid-span, 0.96 for 3.5 bays: a different
-  // pair); they are asserted to be computed (finite correlations).
-  EXPECT_TRUE(std::isfinite(with_transfer.rho) && std::isfinite(with_far.rho));
+  // Measured, not asserted as a decrease: the transfer receptance to the
+  // mid-span does not separate this pair (0.80; one to 3.5 bays away gave
+  // 0.96 for another pair during development, kFarTransfer).
+  EXPECT_TRUE(std::isfinite(with_transfer.rho));
 }
 
 // The warning and the hint: the correlated pair of the direct receptance over

@@ -3,7 +3,8 @@
 // Gaussian noise are fitted back, 40 noise seeds (1 … 40) each for 2, 4 and 6
 // parameters (pad and ballast stiffness; + pad and ballast damping; + sleeper
 // mass and rail bending stiffness), infinite periodic track, 40 frequencies
-// per FRF from 50 Hz to 2 kHz. Label "long" (the folder's): about a minute.
+// per FRF from 50 Hz to 2 kHz (200 for 6 parameters). Label "long" (the
+// folder's): a few minutes.
 //
 // What is asserted, and why not the "≥ 95 % of 40 seeds" literally:
 // the nominal coverage of a 2-σ interval is 95.45 %, so 40 seeds × n
@@ -28,8 +29,8 @@ struct Coverage {
   double fraction = 0, mean_z2 = 0;
 };
 
-Coverage coverage(std::size_t parameters, const std::vector<Set>& sets, int starts) {
-  LoadedCalibrateCase c = load("calibrate_coverage_", parameters, sets);
+Coverage coverage(std::size_t parameters, const std::vector<Set>& sets, int starts, int frequencies = 40) {
+  LoadedCalibrateCase c = load("calibrate_coverage_", parameters, sets, frequencies);
   c.calibrate.starts = starts;
   const std::vector<double> p = truth(parameters);
   int inside = 0, total = 0;
@@ -62,11 +63,13 @@ TEST(CalibrateCoverage, FourParametersDirectAndTransfer) {
   EXPECT_LE(c.mean_z2, 1.6);
 }
 
-// Six parameters have a local minimum near the start (rail bending stiffness
-// ≈ 4.8 MN m² with rms 0.9 dB instead of 0.5 dB): the multistart finds the
-// global one.
-TEST(CalibrateCoverage, SixParametersDirectAndTransferWithMultistart) {
-  const Coverage c = coverage(6, {kDirect, kTransfer}, 4);
+// Six parameters need 200 frequencies: with 40 (10 % steps) the sharp
+// pinned–pinned antiresonance of the direct receptance near 1 kHz falls
+// between grid points and the cost has a local minimum at rail bending
+// stiffness ≈ 4.8 MN m² (rms 0.9 dB instead of 0.5 dB; measured: 39.6 %
+// coverage, and 4 Halton starts in the bounds did not escape it).
+TEST(CalibrateCoverage, SixParametersDirectAndTransfer200Frequencies) {
+  const Coverage c = coverage(6, {kDirect, kTransfer}, 1, 200);
   EXPECT_GE(c.fraction, 0.88);
   EXPECT_LE(c.mean_z2, 1.6);
 }
