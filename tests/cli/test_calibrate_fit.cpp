@@ -54,11 +54,9 @@ TEST(CalibrateIdentifiability, DecayRateLowersTheWorstCorrelation) {
   const Worst alone = worst_correlation({direct});
   const Worst with_transfer = worst_correlation({direct, transfer});
   const Worst with_decay = worst_correlation({direct, kDecay});
-  std::printf(
-      "max |rho|: direct %.3f (%s, %s), + transfer to mid-span %.3f, + transfer 3.5 bays %.3f, + decay rate "
-      "%.3f\n",
-      alone.rho, kTruth[static_cast<std::size_t>(alone.i)].key, kTruth[static_cast<std::size_t>(alone.j)].key,
-      with_transfer.rho, with_far.rho, with_decay.rho);
+  std::printf("max |rho|: direct %.3f (%s, %s), + transfer to mid-span %.3f, + decay rate %.3f\n", alone.rho,
+              kTruth[static_cast<std::size_t>(alone.i)].key, kTruth[static_cast<std::size_t>(alone.j)].key,
+              with_transfer.rho, with_decay.rho);
   EXPECT_GT(alone.rho, 0.7);
   EXPECT_LT(with_decay.rho, alone.rho - 0.3);
   // Measured, not asserted as a decrease: the transfer receptance to the
