@@ -13,6 +13,7 @@
 #include "raildyn/core/error.hpp"
 #include "raildyn/core/interrupt.hpp"
 #include "raildyn/io/result_writer.hpp"
+#include "raildyn/io/study_statistics.hpp"
 #include "raildyn/simulation/resources.hpp"
 
 namespace raildyn {
@@ -47,8 +48,17 @@ StudyResult resume_study(const StudySpec& study, const StudyRequest& request) {
   };
   if (result.cases.size() != study.cases.size())
     throw another(fmt::format("{} cases there, {} now", result.cases.size(), study.cases.size()));
-  if (study_document(study, result).dump(2) + "\n" != read_file(out / "study.json"))
-    throw another("the cases, their overrides or their values differ");
+  // The Monte-Carlo statistics are derived from the cases (and their psd.csv,
+  // which a missing case folder lacks): compared is everything else.
+  json rebuilt = study_document(study, result);
+  json written = json::parse(read_file(out / "study.json"), nullptr, /*allow_exceptions=*/false);
+  if (rebuilt.contains("monte_carlo") && written.is_object()) {
+    rebuilt.erase("monte_carlo");
+    written.erase("monte_carlo");
+  }
+  const bool same = study.samples.count > 0 ? rebuilt.dump(2) == written.dump(2)
+                                            : rebuilt.dump(2) + "\n" == read_file(out / "study.json");
+  if (!same) throw another("the cases, their overrides or their values differ");
   const std::size_t n = study.cases.size();
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < n; ++i) {
@@ -71,11 +81,13 @@ StudyResult resume_study(const StudySpec& study, const StudyRequest& request) {
       run_study_cases(study, out / "cases", todo, request.threads, request.progress);
   for (std::size_t k = 0; k < todo.size(); ++k) result.cases[todo[k]] = ran[k];
   result.output = request.output;
+  read_case_psds(out / "cases", study, result);  // Monte-Carlo: the kept and the new cases alike
   // The tables replace the old ones only when both are complete.
   const fs::path tmp = out / fmt::format(".resume-{}", ::getpid());
   fs::create_directories(tmp);
   write_study_tables(tmp, study, result);
-  for (const char* f : {"study.csv", "study.json"}) fs::rename(tmp / f, out / f);
+  for (const char* f : {"study.csv", "study.json", kMonteCarloCsv, kMonteCarloPsdCsv})
+    if (std::error_code ec; fs::exists(tmp / f, ec)) fs::rename(tmp / f, out / f);
   fs::remove_all(tmp);
   mark_output_folder(out);  // the new case folders and files are raildyn's
   return result;
@@ -182,6 +194,7 @@ StudyResult execute_study(const StudySpec& study, const StudyRequest& request) {
   StudyResult result;
   result.cases = run_study_cases(study, cases_dir, all, request.threads, request.progress);
   result.output = request.output;
+  read_case_psds(cases_dir, study, result);  // Monte-Carlo: the PSDs as written
   write_study_tables(folder.file(""), study, result);
   folder.commit();
   return result;

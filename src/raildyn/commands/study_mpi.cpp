@@ -201,6 +201,7 @@ StudyResult execute_study_mpi(const MpiSession& session, const StudySpec& study,
   if (!fatal.empty()) throw std::runtime_error(fatal);
   for (std::size_t i = 0; i < seen.size(); ++i)
     if (!seen[i]) throw std::logic_error(fmt::format("raildyn study (MPI): no result for case {}", i));
+  read_case_psds(cases_dir, study, result);  // Monte-Carlo: every rank's psd.csv, on the shared file system
   write_study_tables(tmp, study, result);
   folder->commit();
   return result;

@@ -7,10 +7,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
 
+#include "raildyn/excitation/irregularity_spec.hpp"
 #include "raildyn/io/toml_table.hpp"
 
 namespace raildyn {
@@ -21,6 +23,8 @@ namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
 constexpr std::size_t kMaxCases = 100000;
+/// The largest roughness seed (the case reader's range of irregularity.K.seed).
+constexpr std::int64_t kMaxSeed = std::numeric_limits<long>::max();
 
 // ---------------------------------------------------------------------------
 // Small helpers
@@ -192,7 +196,8 @@ class StudyReader {
                       "`raildyn run`",
                       name_));
     reader::Table t = top.table("study");
-    t.keys({"title", "base", "mode", "write_timeseries", "set", "scale", "sweep"});
+    t.keys({"title", "base", "mode", "write_timeseries", "samples", "seed_start", "seed_irregularity", "set", "scale",
+            "sweep"});
     s.title = t.string_opt("title").value_or("");
     const auto base = t.string_opt("base");
     if (!base)
@@ -203,6 +208,7 @@ class StudyReader {
     if (base->empty()) t.fail("base", "must name a case file");
     s.mode = t.choice("mode", {"one_at_a_time", "grid"}, "one_at_a_time");
     s.write_timeseries = t.boolean_or("write_timeseries", true);
+    read_samples(t, s.samples);
     t.table_opt("set");
     t.tables("scale");
     t.tables("sweep");
@@ -236,6 +242,7 @@ class StudyReader {
       else
         resolve_sweep_unit(v);
     }
+    if (s.samples.count > 0) resolve_samples(s, base_case);
     make_cases(s);
     return s;
   }
@@ -265,6 +272,87 @@ class StudyReader {
         }
       fail(static_cast<long>(k.source().begin.line),
            fmt::format("{}.{}: unknown key ({}valid keys here: {})", path, key, hint, fmt::join(valid, ", ")));
+    }
+  }
+
+  /// `samples`, `seed_start`, `seed_irregularity` of [study] (docs/input.md §10.6).
+  void read_samples(reader::Table& t, StudySamples& m) {
+    const toml::node* n = study().get("samples");
+    for (const char* key : {"seed_start", "seed_irregularity"})
+      if (!n && study().get(key))
+        t.fail(key, "only with study.samples (the number of Monte-Carlo samples per point)");
+    if (!n) return;
+    m.line = line_of(n);
+    if (!n->is_integer())
+      t.fail("samples", fmt::format("expected an integer number of Monte-Carlo samples (>= 1), got {}",
+                                    reader::type_name(*n)));
+    if (const std::int64_t v = *n->value<int64_t>(); v < 1 || v > static_cast<std::int64_t>(kMaxCases))
+      t.fail("samples", fmt::format("the number of Monte-Carlo samples per point must be in [1, {}]", kMaxCases));
+    m.count = static_cast<int>(*t.integer_opt("samples", 1, static_cast<long>(kMaxCases)));
+    if (const toml::node* k = study().get("seed_start"); k && !k->is_integer())
+      t.fail("seed_start", fmt::format("expected an integer roughness seed in [0, {}], got {}", kMaxSeed,
+                                       reader::type_name(*k)));
+    m.seed_start = t.integer_or("seed_start", 1, 0, kMaxSeed);
+    seed_start_line_ = line_of(study().get("seed_start"));
+    if (const toml::node* k = study().get("seed_irregularity"); k && !k->is_integer())
+      t.fail("seed_irregularity", fmt::format("expected the index K of an [[irregularity]] of type \"roughness\" "
+                                              "(as in irregularity.K.seed), got {}",
+                                              reader::type_name(*k)));
+    if (const auto k = t.integer_opt("seed_irregularity", 0, std::numeric_limits<int>::max())) {
+      seed_irregularity_ = static_cast<int>(*k);
+      seed_irregularity_line_ = line_of(study().get("seed_irregularity"));
+    }
+  }
+
+  /// The roughness irregularities whose seed the samples vary, the seed range, and the conflicts.
+  void resolve_samples(StudySpec& s, const LoadedCase& base) const {
+    StudySamples& m = s.samples;
+    const auto& irr = base.spec.irregularities;
+    const auto is_roughness = [&](std::size_t k) { return std::holds_alternative<RoughnessSpec>(irr[k]); };
+    if (seed_irregularity_ >= 0) {
+      const auto k = static_cast<std::size_t>(seed_irregularity_);
+      if (k >= irr.size())
+        fail(seed_irregularity_line_,
+             fmt::format("study.seed_irregularity = {}: the base case {} has {} [[irregularity]] table{} "
+                         "(irregularity.0 … irregularity.{}); name the roughness whose seed the samples vary",
+                         k, base_name_, irr.size(), irr.size() == 1 ? "" : "s",
+                         irr.empty() ? std::string("?") : std::to_string(irr.size() - 1)));
+      if (!is_roughness(k))
+        fail(seed_irregularity_line_,
+             fmt::format("study.seed_irregularity = {}: irregularity.{} of the base case {} is not of type "
+                         "\"roughness\", so it has no seed to sample",
+                         k, k, base_name_));
+      m.irregularity.push_back(seed_irregularity_);
+    } else {
+      for (std::size_t k = 0; k < irr.size(); ++k)
+        if (is_roughness(k)) m.irregularity.push_back(static_cast<int>(k));
+      if (m.irregularity.empty())
+        fail(m.line, fmt::format("study.samples = {}: the base case {} has no [[irregularity]] of type "
+                                 "\"roughness\", whose seed the Monte-Carlo samples vary; add one, or vary "
+                                 "something else with [[study.sweep]]",
+                                 m.count, base_name_));
+    }
+    // seed(R − 1, N − 1) = seed_start + R·N − 1 must be a valid seed.
+    const std::int64_t span = static_cast<std::int64_t>(m.irregularity.size()) * m.count - 1;
+    if (span > kMaxSeed - m.seed_start)
+      fail(seed_start_line_ > 0 ? seed_start_line_ : m.line,
+           fmt::format("study.seed_start = {}: the samples need the seeds {} … {} + {} (samples x varied roughness "
+                       "irregularities - 1), beyond the largest seed {}; use a smaller seed_start",
+                       m.seed_start, m.seed_start, m.seed_start, span, kMaxSeed));
+    for (std::size_t r = 0; r < m.irregularity.size(); ++r) {
+      const std::string key = m.key(r);
+      const std::string why = fmt::format("the Monte-Carlo samples vary {} (study.samples, line {}); a key is "
+                                          "either fixed or varied",
+                                          key, m.line);
+      for (const StudyVariation& v : s.variations)
+        if (overlaps(v.key, key)) fail(v.line, fmt::format("key = {}: {}", toml_quoted(v.key), why));
+      for (const auto& [k, item, line] : set_)
+        if (overlaps(k, key)) fail(line, fmt::format("[study.set] {}: {}", k, why));
+      for (const auto& k : extra_keys_)
+        if (overlaps(k, key))
+          throw InputError(fmt::format("--set {}: the Monte-Carlo samples vary {} ({}:{}, study.samples); a key is "
+                                       "either fixed or varied",
+                                       k, key, name_, m.line));
     }
   }
 
@@ -579,11 +667,17 @@ class StudyReader {
         }
       }
     }
-    if (levels.size() > kMaxCases)
-      fail(base_line_, fmt::format("{} cases, more than the limit {}", levels.size(), kMaxCases));
-    for (std::size_t c = 0; c < levels.size(); ++c) {
+    const StudySamples& m = s.samples;
+    const std::size_t per_point = m.count > 0 ? static_cast<std::size_t>(m.count) : 1;
+    if (levels.size() * per_point > kMaxCases)
+      fail(m.count > 0 ? m.line : base_line_,
+           m.count > 0 ? fmt::format("{} points x {} samples = {} cases, more than the limit {}", levels.size(),
+                                     m.count, levels.size() * per_point, kMaxCases)
+                       : fmt::format("{} cases, more than the limit {}", levels.size(), kMaxCases));
+    for (std::size_t c = 0; c < levels.size() * per_point; ++c) {
       StudyCase sc;
-      sc.levels = levels[c];
+      sc.point = static_cast<int>(c / per_point);
+      sc.levels = levels[c / per_point];
       std::vector<std::string> labels;
       std::vector<OverrideSource> more;
       long first_line = 0;
@@ -596,6 +690,21 @@ class StudyReader {
         if (first_line == 0) first_line = v.lines[l];
       }
       sc.label = labels.empty() ? "base" : fmt::format("{}", fmt::join(labels, "; "));
+      if (c % per_point == 0) s.points.push_back(sc.label);
+      if (m.count > 0) {
+        // The sample's seeds come last: "vehicle.speed = 50 km/h; sample 3 (seed 4)".
+        sc.sample = static_cast<int>(c % per_point);
+        std::vector<std::string> seeds;
+        for (std::size_t r = 0; r < m.irregularity.size(); ++r) {
+          sc.seeds.push_back(m.seed(r, sc.sample));
+          seeds.push_back(fmt::format("{}", sc.seeds.back()));
+          more.push_back({m.key(r), fmt::format("{}={}", m.key(r), sc.seeds.back()), at(m.line)});
+        }
+        const std::string sample = fmt::format("sample {} (seed{} {})", sc.sample, seeds.size() == 1 ? "" : "s",
+                                               fmt::join(seeds, ", "));
+        sc.label = s.variations.empty() ? sample : sc.label + "; " + sample;
+        if (first_line == 0) first_line = m.line;
+      }
       for (const auto& o : sources_) sc.overrides.push_back(o.item);
       for (const auto& o : more) sc.overrides.push_back(o.item);
       const std::string context = fmt::format("case {} ({}): ", c, sc.label);
@@ -608,6 +717,8 @@ class StudyReader {
   std::vector<std::string> extra_;
   toml::table root_;
   long base_line_ = 0;
+  int seed_irregularity_ = -1;  // study.seed_irregularity, -1: every roughness
+  long seed_irregularity_line_ = 0, seed_start_line_ = 0;
   std::string base_text_, base_name_;
   toml::table base_doc_;
   struct SetEntry {
@@ -640,6 +751,8 @@ const json* json_at(const json& root, const std::string& key) {
   }
   return cur;
 }
+
+std::string StudySamples::key(std::size_t r) const { return fmt::format("irregularity.{}.seed", irregularity.at(r)); }
 
 std::string variation_column(const StudyVariation& v) {
   return v.unit.empty() ? v.key : v.key + "_" + unit_suffix(v.unit);

@@ -13,12 +13,22 @@
 /// product of all levels. Overrides go through the same reader as `--set`
 /// (case_reader.hpp), so every case is checked exactly like a case file.
 ///
+/// Monte-Carlo samples (docs/input.md §10.6): `samples = N` runs every point
+/// of the study (the cases above, or the base case alone) N times, sample
+/// s = 0 … N−1 with the roughness seeds
+///     seed(r, s) = seed_start + r·N + s
+/// for the r-th varied roughness irregularity (r = 0 … R−1, in file order:
+/// every `type = "roughness"` irregularity of the base case, or the one
+/// `seed_irregularity = K`); with one roughness the seeds are seed_start …
+/// seed_start + N − 1. The cases are point-major: case = point·N + s.
+///
 /// load_study() reads the study file and loads (validates) every case, so
 /// that an input error in any case stops the study before anything runs; its
 /// messages name the study file and line, the case and the key:
 ///     study.toml:12: case 3 (track.pad.stiffness x3): track.pad.stiffness = …: must be …
 /// Running the cases: commands/study.hpp; the tables: io/study_writer.hpp.
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -42,10 +52,27 @@ struct StudyVariation {
   double base_value = 0;            ///< scale: the base case's value in SI
 };
 
+/// `[study] samples`: Monte-Carlo samples over roughness seeds (docs/input.md §10.6).
+struct StudySamples {
+  int count = 0;                  ///< N samples per point; 0: not a Monte-Carlo study
+  std::int64_t seed_start = 1;    ///< the first seed, 0 … 2⁶³ − 1
+  std::vector<int> irregularity;  ///< indices K of the roughness irregularities whose seed varies, increasing
+  long line = 0;                  ///< line of `samples` in the study file
+  /// Seed of sample s of the r-th varied irregularity: seed_start + r·count + s.
+  std::int64_t seed(std::size_t r, int s) const {
+    return seed_start + static_cast<std::int64_t>(r) * count + static_cast<std::int64_t>(s);
+  }
+  /// The case key of the r-th varied seed, "irregularity.K.seed".
+  std::string key(std::size_t r) const;
+};
+
 /// One case of a study.
 struct StudyCase {
-  std::string label;                   ///< "base", "track.pad.stiffness x3", "vehicle.speed = 50 km/h; …"
-  std::vector<int> levels;             ///< per variation: the level, or -1 for the base value
+  std::string label;        ///< "base", "track.pad.stiffness x3", "vehicle.speed = 50 km/h; …", "… sample 3 (seed 4)"
+  std::vector<int> levels;  ///< per variation: the level, or -1 for the base value
+  int point = 0;            ///< index of its point (its levels) in StudySpec::points
+  int sample = -1;          ///< Monte-Carlo: the sample s, 0 … N−1; -1 without samples
+  std::vector<std::int64_t> seeds;     ///< Monte-Carlo: the seed of each varied irregularity (StudySamples::seed)
   std::vector<std::string> overrides;  ///< "key=value", in the order applied ([study.set], --set, variations)
   LoadedCase loaded;                   ///< the validated case
 };
@@ -59,6 +86,10 @@ struct StudySpec {
   bool write_timeseries = true;
   std::vector<std::string> set;            ///< the fixed overrides "key=value" ([study.set], then --set)
   std::vector<StudyVariation> variations;  ///< in the order of the study file
+  StudySamples samples;                    ///< Monte-Carlo samples (count 0: none)
+  /// Labels of the points (the distinct level combinations, in case order):
+  /// without samples one per case (its label), with samples one per N cases.
+  std::vector<std::string> points;
   std::vector<StudyCase> cases;
 };
 

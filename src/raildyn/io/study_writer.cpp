@@ -10,6 +10,7 @@
 
 #include "raildyn/core/error.hpp"
 #include "raildyn/io/result_writer.hpp"
+#include "raildyn/io/study_statistics.hpp"
 
 namespace raildyn {
 
@@ -38,6 +39,10 @@ std::vector<std::pair<std::string, json>> flat_row(const json& c, const json& va
     const json& cv = c["variation"][v["key"].get<std::string>()];
     if (v["kind"] == "scale") row.emplace_back(v["key"].get<std::string>() + StudyColumns::factor_suffix, cv["factor"]);
     row.emplace_back(v["column"].get<std::string>(), cv["value"]);
+  }
+  if (c.contains("sample")) {  // a Monte-Carlo sample: its index and seeds
+    row.emplace_back("sample", c["sample"]);
+    for (const auto& [key, seed] : c["seeds"].items()) row.emplace_back(key, seed);
   }
   if (c.contains("wheels"))
     for (const auto& [w, values] : c["wheels"].items())
@@ -138,6 +143,17 @@ json study_document(const StudySpec& study, const StudyResult& result) {
     }
     doc["variations"].push_back(j);
   }
+  const StudySamples& m = study.samples;
+  if (m.count > 0) {
+    json keys = json::array();
+    for (std::size_t r = 0; r < m.irregularity.size(); ++r) keys.push_back(m.key(r));
+    doc["samples"] = {{"count", m.count},
+                      {"seed_start", m.seed_start},
+                      {"irregularities", m.irregularity},
+                      {"seed_keys", keys},
+                      {"seed_rule", "seed = seed_start + r * count + sample, r = 0 ... the index in seed_keys"},
+                      {"points", study.points.size()}};
+  }
   const auto count = [&](CaseStatus s) { return static_cast<int>(result.count(s)); };
   doc["counts"] = {{"cases", n},
                    {"ok", count(CaseStatus::ok)},
@@ -147,6 +163,7 @@ json study_document(const StudySpec& study, const StudyResult& result) {
     doc["status"] = "interrupted";
     doc["counts"]["interrupted"] = count(CaseStatus::interrupted);
   }
+  if (m.count > 0) doc["monte_carlo"] = monte_carlo_json(study, result);
   doc["cases"] = json::array();
   for (std::size_t i = 0; i < n; ++i) {
     const StudyCase& c = study.cases[i];
@@ -169,6 +186,11 @@ json study_document(const StudySpec& study, const StudyResult& result) {
       e["value"] = value ? *value : json();
       j["variation"][v.key] = e;
     }
+    if (c.sample >= 0) {
+      j["sample"] = c.sample;
+      j["seeds"] = json::object();
+      for (std::size_t r = 0; r < c.seeds.size(); ++r) j["seeds"][m.key(r)] = c.seeds[r];
+    }
     j["overrides"] = c.overrides;
     if (ok) {
       j["steps"] = o.steps;
@@ -186,6 +208,11 @@ json study_document(const StudySpec& study, const StudyResult& result) {
 json write_study_tables(const fs::path& dir, const StudySpec& study, const StudyResult& result) {
   json doc = study_document(study, result);
   write_text_file(dir / "study.csv", study_csv(doc));
+  if (study.samples.count > 0) {
+    write_text_file(dir / kMonteCarloCsv, monte_carlo_csv(doc["monte_carlo"]));
+    if (const std::string psd = monte_carlo_psd_csv(study, result); !psd.empty())
+      write_text_file(dir / kMonteCarloPsdCsv, psd);
+  }
   write_json(dir / "study.json", doc);
   return doc;
 }

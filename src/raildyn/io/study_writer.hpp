@@ -12,6 +12,11 @@
 ///     rows, in order of first appearance (kStudyColumns below);
 ///   - study.json: the study as read, and per case the same values with the
 ///     effective variation and the overrides applied.
+/// A Monte-Carlo study (`samples`, docs/input.md §10.6) adds to both the
+/// sample and its seeds per case (study.csv columns `sample`,
+/// `irregularity.K.seed`), to study.json its `samples` and the statistics
+/// over the samples of each point (`monte_carlo`, io/study_statistics.hpp),
+/// and writes monte_carlo.csv and monte_carlo_psd.csv.
 /// Both hold no wall times: they are byte-identical for any thread count or
 /// MPI rank count, and for a study resumed after an interruption.
 /// Each case's own folder (cases/NNN/) is written by the command
@@ -20,6 +25,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +33,14 @@
 #include "raildyn/simulation/study.hpp"
 
 namespace raildyn {
+
+/// A case's psd.csv (io/result_writer.hpp) as read back: the Welch PSD of
+/// each wheel's contact force at the values written (10 significant digits).
+struct CasePsd {
+  std::vector<double> frequency;            ///< [Hz]
+  std::vector<std::string> wheels;          ///< the wheels with a PSD, in file order
+  std::vector<std::vector<double>> values;  ///< per wheel, per frequency [N²/Hz]
+};
 
 /// What the study tables keep of one case.
 struct StudyCaseResult {
@@ -40,6 +54,8 @@ struct StudyCaseResult {
   /// (io/result_writer.hpp summary_json()), carried into the tables verbatim
   /// (null: no post-processing).
   nlohmann::ordered_json wheels_json, postprocess_json;
+  /// ok, Monte-Carlo study, [postprocess] psd = true: its psd.csv (read_case_psds()).
+  std::optional<CasePsd> psd;
 };
 
 /// The outcome of a study: one result per case, in case order.
@@ -81,6 +97,13 @@ std::string study_csv(const nlohmann::ordered_json& doc);
 /// `dir`; returns the study.json document. @throws std::runtime_error (writing).
 nlohmann::ordered_json write_study_tables(const std::filesystem::path& dir, const StudySpec& study,
                                           const StudyResult& result);
+
+/// Monte-Carlo study (study.samples.count > 0): fills StudyCaseResult::psd of
+/// every ok case of `result` whose folder `cases_dir`/NNN has a psd.csv, from
+/// that file, so that the mean PSD is the same whether the case ran now, on
+/// another MPI rank or before an interruption. Does nothing otherwise.
+/// @throws InputError if a psd.csv is not the table raildyn writes.
+void read_case_psds(const std::filesystem::path& cases_dir, const StudySpec& study, StudyResult& result);
 
 // --- Reading the tables back (`raildyn study --resume OUT`) ---------------
 
