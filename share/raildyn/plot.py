@@ -8,7 +8,7 @@ The kind of folder is told by the files in it:
   run         summary.json with "wheels" + timeseries.csv or timeseries.h5 (psd.csv, wavelet_local.csv)
   receptance  summary.json "command" = "receptance" (receptance.csv, ..., decay_rate.csv)
   modes       modes.csv + mode_shapes.csv
-  study       study.csv + study.json
+  study       study.csv + study.json (Monte-Carlo: monte_carlo_psd.csv)
   freq        summary.json "command" = "freq" (contact_force.csv, rail_receptance.csv)
   analyze     summary.json "command" = "analyze" (psd.csv, octave.csv, cwt_*.csv, lowpass_max.csv)
 
@@ -562,6 +562,9 @@ def plot_study(out, figs):
     path = os.path.join(out, "study.csv")
     header, d = read_csv(path)
     doc = read_json(os.path.join(out, "study.json"))
+    if "monte_carlo" in doc:  # samples over roughness seeds: the distributions (docs/input.md §10.6)
+        plot_monte_carlo(out, figs, doc, header, d)
+        return
     variations = doc["variations"]
     ok = np.array([s == "ok" for s in d["status"]])
     first = next((c[: -len("_max_contact_force_N")] for c in header if c.endswith("_max_contact_force_N")), None)
@@ -630,6 +633,144 @@ def plot_study(out, figs):
         ax.grid(axis="y", visible=False)
         figs.save(fig, "study_impact_factor", "Impact factor of the leading wheel per case",
                   [{"file": "study.csv", "columns": ["label", f"{first}_impact_factor"]}])
+
+
+MC_QUANTITIES = [("max_contact_force_N", "P_max"), ("min_contact_force_N", "P_min")]
+
+
+def plot_monte_carlo(out, figs, doc, header, d):
+    """A Monte-Carlo study: the distribution of P_max and P_min over the samples
+    (one point: histograms of the samples with mean and the 5/50/95 % percentiles
+    of study.json marked; several points: mean with the 5-95 % range per point),
+    and the mean PSD of the contact force with its 95 % confidence band and the
+    5-95 % range of the samples (monte_carlo_psd.csv)."""
+    mc = doc["monte_carlo"]
+    points = [p for p in mc["points"] if p["wheels"]]
+    if not points:
+        raise PlotError(f"{out}: no Monte-Carlo sample ran")
+    wheels = list(points[0]["wheels"].keys())
+    title = doc.get("title") or "Monte-Carlo study"
+    stopped = int(sum(1 for s in d["status"] if s == "interrupted"))
+    notes = None
+    if stopped:
+        title = f"{title} — interrupted: {stopped} of {len(d['status'])} cases not run"
+        notes = f"interrupted study: statistics over the {len(d['status']) - stopped} cases that ran"
+    n_samples = doc["samples"]["count"]
+    ok = np.array([s == "ok" for s in d["status"]])
+    values = {"samples": n_samples, "points": len(mc["points"])}
+    used = ["case", "status"]
+    fig, axes = plt.subplots(1, 2, figsize=(WIDTH, 2.9), squeeze=False)
+    for ax, (q, name) in zip(axes[0], MC_QUANTITIES):
+        if len(mc["points"]) == 1:
+            p = points[0]
+            first, last = p["cases"]
+            rows = np.zeros(len(ok), dtype=bool)
+            rows[first:last + 1] = True
+            for k, w in enumerate(wheels):
+                col = f"{w}_{q}"
+                used.append(col)
+                x = need(d, col, "study.csv")[rows & ok] / 1e3
+                bins = max(5, min(30, int(round(2 * math.sqrt(len(x))))))
+                colour = COLOURS[k % len(COLOURS)]
+                ax.hist(x, bins=bins, histtype="step" if k else "stepfilled", alpha=1.0 if k else 0.35,
+                        color=colour, label=f"{w} ({len(x)} samples)")
+                st = p["wheels"][w][q]
+                for key, style in (("p5", ":"), ("p50", "--"), ("p95", ":")):
+                    ax.axvline(st[key] / 1e3, color=colour, linestyle=style, linewidth=1.0)
+                ax.axvline(st["mean"] / 1e3, color=colour, linewidth=1.4)
+                for key in ("mean", "p5", "p50", "p95"):
+                    values[f"{w}_{name}_{key}_N"] = st[key]
+            # The line styles, once, in black.
+            ax.plot([], [], color="0.2", linewidth=1.4, label="mean")
+            ax.plot([], [], color="0.2", linestyle="--", linewidth=1.0, label="median")
+            ax.plot([], [], color="0.2", linestyle=":", linewidth=1.0, label="5 % and 95 %")
+            ax.set_xlabel(f"{name} [kN]")
+            ax.set_ylabel("samples")
+            ax.set_title(f"{name} of each wheel over the samples", fontsize=8.5)
+            ax.legend(loc="upper right", fontsize=7)
+        else:
+            labels = [p["label"] for p in mc["points"]]
+            xs = np.arange(len(labels))
+            for k, w in enumerate(wheels):
+                m, lo, hi, med = [], [], [], []
+                for p in mc["points"]:
+                    st = p["wheels"].get(w, {}).get(q)
+                    m.append(st["mean"] / 1e3 if st else math.nan)
+                    lo.append(st["p5"] / 1e3 if st else math.nan)
+                    hi.append(st["p95"] / 1e3 if st else math.nan)
+                    med.append(st["p50"] / 1e3 if st else math.nan)
+                m, lo, hi = np.array(m), np.array(lo), np.array(hi)
+                off = (k - (len(wheels) - 1) / 2) * 0.12
+                ax.errorbar(xs + off, m, yerr=[m - lo, hi - m], fmt="o", capsize=3, markersize=4,
+                            color=COLOURS[k % len(COLOURS)], label=f"{w}: mean, 5-95 %")
+                ax.plot(xs + off, med, "_", color=COLOURS[k % len(COLOURS)], markersize=8)
+                values[f"{w}_{name}_mean_N"] = [x * 1e3 for x in m.tolist()]
+            ax.set_xticks(xs)
+            ax.set_xticklabels(labels, rotation=30, ha="right", fontsize=7)
+            ax.set_ylabel(f"{name} [kN] over {n_samples} samples")
+            ax.legend(loc="best")
+    fig.suptitle(title, fontsize=9.5)
+    figs.save(fig, "study_monte_carlo",
+              f"P_max and P_min over {n_samples} roughness samples: distribution, mean and 5/50/95 % percentiles",
+              [{"file": "study.csv", "columns": used}, {"file": "study.json", "keys": ["monte_carlo.points", "samples"]}],
+              values, notes)
+
+    psd_file = os.path.join(out, "monte_carlo_psd.csv")
+    if not os.path.isfile(psd_file):
+        return
+    h, p = read_csv(psd_file)
+    cols = ["point", "wheel", "f_Hz", "mean_N2_per_Hz", "ci95_low_N2_per_Hz", "ci95_high_N2_per_Hz",
+            "p5_N2_per_Hz", "p95_N2_per_Hz"]
+    for c in cols:
+        need(p, c, psd_file)
+    pt, wh = np.asarray(p["point"]), np.asarray(p["wheel"], dtype=str)
+    with_psd = [q for q in mc["points"] if "psd" in q]
+    one = len(with_psd) == 1
+    panels = wheels if one else wheels[:1]
+    fig, axes = plt.subplots(1, len(panels), figsize=(WIDTH, 2.9), squeeze=False, sharey=True)
+    values = {"samples": with_psd[0]["psd"]["samples"] if with_psd else 0}
+    for ax, w in zip(axes[0], panels):
+        f_hi, y_lo, y_hi = 0.0, math.inf, 0.0
+        for k, q in enumerate(with_psd if not one else with_psd[:1]):
+            sel = (pt == q["point"]) & (wh == w)
+            f = p["f_Hz"][sel]
+            keep = f > 0
+            f = f[keep]
+            mean = p["mean_N2_per_Hz"][sel][keep]
+            floor = np.nanmax(mean) * 1e-12 if mean.size else 1e-30
+            clip = lambda v: np.maximum(np.nan_to_num(v, nan=floor), floor)
+            colour = COLOURS[k % len(COLOURS)]
+            if one:
+                ax.fill_between(f, clip(p["p5_N2_per_Hz"][sel][keep]), clip(p["p95_N2_per_Hz"][sel][keep]),
+                                color=colour, alpha=0.15, linewidth=0, label="5-95 % of the samples")
+            ax.fill_between(f, clip(p["ci95_low_N2_per_Hz"][sel][keep]), clip(p["ci95_high_N2_per_Hz"][sel][keep]),
+                            color=colour, alpha=0.4, linewidth=0, label="95 % confidence of the mean" if one else None)
+            ax.semilogy(f, clip(mean), color=colour, linewidth=1.0,
+                        label="mean PSD" if one else q["label"])
+            peak = q["psd"]["wheels"].get(w)
+            if peak:
+                values[f"point{q['point']}_{w}_peak_f_Hz"] = peak["peak_f_Hz"]
+            # Up to where the mean PSD falls below 1e-5 of its peak (60 dB of force spectrum below it is noise).
+            above = np.nonzero(mean >= 1e-5 * np.nanmax(mean))[0] if mean.size else []
+            if len(above):
+                f_hi = max(f_hi, float(f[min(len(f) - 1, max(above[-1] + 1, 9))]))
+                shown = f <= f_hi
+                band_lo = clip(p["p5_N2_per_Hz" if one else "ci95_low_N2_per_Hz"][sel][keep])[shown]
+                band_hi = clip(p["p95_N2_per_Hz" if one else "ci95_high_N2_per_Hz"][sel][keep])[shown]
+                y_lo, y_hi = min(y_lo, float(np.min(band_lo))), max(y_hi, float(np.max(band_hi)))
+        if f_hi > 0:
+            ax.set_xlim(0, f_hi)
+            ax.set_ylim(y_lo / 2, y_hi * 2)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_title(f"contact force {w}", fontsize=8.5)
+        ax.legend(loc="best", fontsize=7)
+    axes[0, 0].set_ylabel("PSD of the contact force [N²/Hz]")
+    nps = with_psd[0]["psd"]["samples"] if with_psd else 0
+    fig.suptitle(f"{title}: mean PSD over {nps} samples", fontsize=9.5)
+    figs.save(fig, "study_monte_carlo_psd", "Mean PSD of the contact force over the samples with its 95 % "
+              "confidence band and the 5-95 % range of the samples",
+              [{"file": "monte_carlo_psd.csv", "columns": cols},
+               {"file": "study.json", "keys": ["monte_carlo.points"]}], values, notes)
 
 
 def varied_only(d, v, others):

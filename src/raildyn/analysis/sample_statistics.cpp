@@ -60,8 +60,7 @@ double student_t_cdf_upper(double t, double nu) { return 1 - 0.5 * incomplete_be
 }  // namespace
 
 double student_t_quantile(double p, double nu) {
-  if (!(p > 0 && p < 1))
-    throw InputError(fmt::format("student_t_quantile: p = {}: must be in (0, 1)", p));
+  if (!(p > 0 && p < 1)) throw InputError(fmt::format("student_t_quantile: p = {}: must be in (0, 1)", p));
   if (!std::isfinite(nu) || !(nu > 0))
     throw InputError(fmt::format("student_t_quantile: nu = {}: the degrees of freedom must be finite and > 0", nu));
   if (p == 0.5) return 0;

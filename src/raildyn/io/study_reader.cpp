@@ -279,19 +279,18 @@ class StudyReader {
   void read_samples(reader::Table& t, StudySamples& m) {
     const toml::node* n = study().get("samples");
     for (const char* key : {"seed_start", "seed_irregularity"})
-      if (!n && study().get(key))
-        t.fail(key, "only with study.samples (the number of Monte-Carlo samples per point)");
+      if (!n && study().get(key)) t.fail(key, "only with study.samples (the number of Monte-Carlo samples per point)");
     if (!n) return;
     m.line = line_of(n);
     if (!n->is_integer())
-      t.fail("samples", fmt::format("expected an integer number of Monte-Carlo samples (>= 1), got {}",
-                                    reader::type_name(*n)));
+      t.fail("samples",
+             fmt::format("expected an integer number of Monte-Carlo samples (>= 1), got {}", reader::type_name(*n)));
     if (const std::int64_t v = *n->value<int64_t>(); v < 1 || v > static_cast<std::int64_t>(kMaxCases))
       t.fail("samples", fmt::format("the number of Monte-Carlo samples per point must be in [1, {}]", kMaxCases));
     m.count = static_cast<int>(*t.integer_opt("samples", 1, static_cast<long>(kMaxCases)));
     if (const toml::node* k = study().get("seed_start"); k && !k->is_integer())
-      t.fail("seed_start", fmt::format("expected an integer roughness seed in [0, {}], got {}", kMaxSeed,
-                                       reader::type_name(*k)));
+      t.fail("seed_start",
+             fmt::format("expected an integer roughness seed in [0, {}], got {}", kMaxSeed, reader::type_name(*k)));
     m.seed_start = t.integer_or("seed_start", 1, 0, kMaxSeed);
     seed_start_line_ = line_of(study().get("seed_start"));
     if (const toml::node* k = study().get("seed_irregularity"); k && !k->is_integer())
@@ -341,18 +340,20 @@ class StudyReader {
                        m.seed_start, m.seed_start, m.seed_start, span, kMaxSeed));
     for (std::size_t r = 0; r < m.irregularity.size(); ++r) {
       const std::string key = m.key(r);
-      const std::string why = fmt::format("the Monte-Carlo samples vary {} (study.samples, line {}); a key is "
-                                          "either fixed or varied",
-                                          key, m.line);
+      const std::string why = fmt::format(
+          "the Monte-Carlo samples vary {} (study.samples, line {}); a key is "
+          "either fixed or varied",
+          key, m.line);
       for (const StudyVariation& v : s.variations)
         if (overlaps(v.key, key)) fail(v.line, fmt::format("key = {}: {}", toml_quoted(v.key), why));
       for (const auto& [k, item, line] : set_)
         if (overlaps(k, key)) fail(line, fmt::format("[study.set] {}: {}", k, why));
       for (const auto& k : extra_keys_)
         if (overlaps(k, key))
-          throw InputError(fmt::format("--set {}: the Monte-Carlo samples vary {} ({}:{}, study.samples); a key is "
-                                       "either fixed or varied",
-                                       k, key, name_, m.line));
+          throw InputError(
+              fmt::format("--set {}: the Monte-Carlo samples vary {} ({}:{}, study.samples); a key is "
+                          "either fixed or varied",
+                          k, key, name_, m.line));
     }
   }
 
@@ -700,8 +701,8 @@ class StudyReader {
           seeds.push_back(fmt::format("{}", sc.seeds.back()));
           more.push_back({m.key(r), fmt::format("{}={}", m.key(r), sc.seeds.back()), at(m.line)});
         }
-        const std::string sample = fmt::format("sample {} (seed{} {})", sc.sample, seeds.size() == 1 ? "" : "s",
-                                               fmt::join(seeds, ", "));
+        const std::string sample =
+            fmt::format("sample {} (seed{} {})", sc.sample, seeds.size() == 1 ? "" : "s", fmt::join(seeds, ", "));
         sc.label = s.variations.empty() ? sample : sc.label + "; " + sample;
         if (first_line == 0) first_line = m.line;
       }

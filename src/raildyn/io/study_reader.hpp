@@ -68,10 +68,10 @@ struct StudySamples {
 
 /// One case of a study.
 struct StudyCase {
-  std::string label;        ///< "base", "track.pad.stiffness x3", "vehicle.speed = 50 km/h; …", "… sample 3 (seed 4)"
-  std::vector<int> levels;  ///< per variation: the level, or -1 for the base value
-  int point = 0;            ///< index of its point (its levels) in StudySpec::points
-  int sample = -1;          ///< Monte-Carlo: the sample s, 0 … N−1; -1 without samples
+  std::string label;  ///< "base", "track.pad.stiffness x3", "vehicle.speed = 50 km/h; …", "… sample 3 (seed 4)"
+  std::vector<int> levels;             ///< per variation: the level, or -1 for the base value
+  int point = 0;                       ///< index of its point (its levels) in StudySpec::points
+  int sample = -1;                     ///< Monte-Carlo: the sample s, 0 … N−1; -1 without samples
   std::vector<std::int64_t> seeds;     ///< Monte-Carlo: the seed of each varied irregularity (StudySamples::seed)
   std::vector<std::string> overrides;  ///< "key=value", in the order applied ([study.set], --set, variations)
   LoadedCase loaded;                   ///< the validated case

@@ -27,15 +27,23 @@ constexpr const char* kStatistics[] = {"mean", "std", "ci95_low", "ci95_high", "
 json number(double v) { return std::isfinite(v) ? json(v) : json(); }
 
 json summary_json(const analysis::SampleSummary& s) {
-  return {{"samples", s.n},        {"mean", number(s.mean)}, {"std", number(s.std)}, {"ci95_low", number(s.ci_low)},
-          {"ci95_high", number(s.ci_high)}, {"p5", number(s.p5)},   {"p50", number(s.p50)}, {"p95", number(s.p95)},
-          {"min", number(s.min)},  {"max", number(s.max)}};
+  return {{"samples", s.n},
+          {"mean", number(s.mean)},
+          {"std", number(s.std)},
+          {"ci95_low", number(s.ci_low)},
+          {"ci95_high", number(s.ci_high)},
+          {"p5", number(s.p5)},
+          {"p50", number(s.p50)},
+          {"p95", number(s.p95)},
+          {"min", number(s.min)},
+          {"max", number(s.max)}};
 }
 
 /// The case indices of each point, in case order.
 std::vector<std::vector<std::size_t>> cases_of_points(const StudySpec& study) {
   std::vector<std::vector<std::size_t>> out(study.points.size());
-  for (std::size_t i = 0; i < study.cases.size(); ++i) out.at(static_cast<std::size_t>(study.cases[i].point)).push_back(i);
+  for (std::size_t i = 0; i < study.cases.size(); ++i)
+    out.at(static_cast<std::size_t>(study.cases[i].point)).push_back(i);
   return out;
 }
 
@@ -81,8 +89,8 @@ double parse_number(const std::string& s, const fs::path& file, std::size_t line
   const char* end = s.data() + s.size();
   const auto [ptr, ec] = std::from_chars(s.data(), end, v);
   if (ec != std::errc() || ptr != end || s.empty())
-    throw InputError(fmt::format("{}:{}: '{}' is not a number; not a psd.csv written by raildyn", file.string(),
-                                 line, s));
+    throw InputError(
+        fmt::format("{}:{}: '{}' is not a number; not a psd.csv written by raildyn", file.string(), line, s));
   return v;
 }
 
