@@ -745,15 +745,17 @@ def plot_monte_carlo(out, figs, doc, header, d):
                                 color=colour, alpha=0.15, linewidth=0, label="5-95 % of the samples")
             ax.fill_between(f, clip(p["ci95_low_N2_per_Hz"][sel][keep]), clip(p["ci95_high_N2_per_Hz"][sel][keep]),
                             color=colour, alpha=0.4, linewidth=0, label="95 % confidence of the mean" if one else None)
-            ax.semilogy(f, clip(mean), color=colour, linewidth=1.0,
+            ax.semilogy(f, clip(mean), color=colour, linewidth=0.6,
                         label="mean PSD" if one else q["label"])
             peak = q["psd"]["wheels"].get(w)
             if peak:
                 values[f"point{q['point']}_{w}_peak_f_Hz"] = peak["peak_f_Hz"]
-            # Up to where the mean PSD falls below 1e-5 of its peak (60 dB of force spectrum below it is noise).
-            above = np.nonzero(mean >= 1e-5 * np.nanmax(mean))[0] if mean.size else []
-            if len(above):
-                f_hi = max(f_hi, float(f[min(len(f) - 1, max(above[-1] + 1, 9))]))
+            # Up to 1.25 x the frequency below which 99.99 % of the mean PSD's power lies
+            # (above it, 40 dB below the total, are the harmonics of the time step and noise).
+            power = np.cumsum(np.nan_to_num(mean))
+            if mean.size and power[-1] > 0:
+                j = int(np.searchsorted(power / power[-1], 0.9999))
+                f_hi = max(f_hi, min(float(f[-1]), 1.25 * float(f[min(len(f) - 1, max(j, 9))])))
                 shown = f <= f_hi
                 band_lo = clip(p["p5_N2_per_Hz" if one else "ci95_low_N2_per_Hz"][sel][keep])[shown]
                 band_hi = clip(p["p95_N2_per_Hz" if one else "ci95_high_N2_per_Hz"][sel][keep])[shown]
@@ -762,11 +764,11 @@ def plot_monte_carlo(out, figs, doc, header, d):
             ax.set_xlim(0, f_hi)
             ax.set_ylim(y_lo / 2, y_hi * 2)
         ax.set_xlabel("frequency [Hz]")
-        ax.set_title(f"contact force {w}", fontsize=8.5)
+        nps = with_psd[0]["psd"]["samples"] if with_psd else 0
+        ax.set_title(f"contact force {w}: mean PSD over {nps} samples", fontsize=8.5)
         ax.legend(loc="best", fontsize=7)
     axes[0, 0].set_ylabel("PSD of the contact force [N²/Hz]")
-    nps = with_psd[0]["psd"]["samples"] if with_psd else 0
-    fig.suptitle(f"{title}: mean PSD over {nps} samples", fontsize=9.5)
+    fig.suptitle(title, fontsize=9.5)
     figs.save(fig, "study_monte_carlo_psd", "Mean PSD of the contact force over the samples with its 95 % "
               "confidence band and the 5-95 % range of the samples",
               [{"file": "monte_carlo_psd.csv", "columns": cols},
