@@ -449,8 +449,9 @@ TEST(Study, ExampleStudiesAreValid) {
   for (const auto& e : fs::directory_iterator(kExamples))
     if (e.path().extension() == ".toml" && has_line(e.path(), "[study]")) studies.push_back(e.path());
   std::sort(studies.begin(), studies.end());
-  // seed001_{sensitivity,speed_depth,width}, seed002_{wheelflat_speed,vehicle_models,track_models}
-  ASSERT_EQ(studies.size(), 6u);
+  // seed001_{sensitivity,speed_depth,width}, seed002_{wheelflat_speed,vehicle_models,track_models},
+  // diff_monte_carlo
+  ASSERT_EQ(studies.size(), 7u);
   const fs::path dir = scratch();
   for (const fs::path& s : studies) {
     SCOPED_TRACE(s.string());
