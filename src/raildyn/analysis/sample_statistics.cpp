@@ -93,8 +93,15 @@ SampleSummary summarize_samples(std::span<const double> x, double confidence) {
     double ss = 0;
     for (double v : x) ss += (v - s.mean) * (v - s.mean);
     s.std = std::sqrt(ss / static_cast<double>(s.n - 1));
-    const double half = student_t_quantile(0.5 * (1 + confidence), static_cast<double>(s.n - 1)) * s.std /
-                        std::sqrt(static_cast<double>(s.n));
+    // The quantile depends only on (n, confidence): a PSD summarises thousands of frequencies with the same n.
+    thread_local std::size_t last_n = 0;
+    thread_local double last_confidence = 0, last_t = 0;
+    if (last_n != s.n || last_confidence != confidence) {
+      last_t = student_t_quantile(0.5 * (1 + confidence), static_cast<double>(s.n - 1));
+      last_n = s.n;
+      last_confidence = confidence;
+    }
+    const double half = last_t * s.std / std::sqrt(static_cast<double>(s.n));
     s.ci_low = s.mean - half;
     s.ci_high = s.mean + half;
   }

@@ -9,6 +9,9 @@
 /// execute_study() runs the cases in parallel threads (simulation/study.hpp)
 /// and writes OUT (under a temporary name, renamed when complete):
 ///   - study.csv and study.json from the StudyResult (io/study_writer.hpp);
+///     a Monte-Carlo study (`samples`) also monte_carlo.csv and
+///     monte_carlo_psd.csv, its statistics computed from the cases' psd.csv
+///     as written (read_case_psds(), also for the kept cases of a resume);
 ///   - cases/<NNN>/: summary.json (+ psd.csv) and timeseries.csv (unless
 ///     write_timeseries = false) exactly as `raildyn run` writes them, with a
 ///     `study` section added to summary.json; a failed case has failed.json.
