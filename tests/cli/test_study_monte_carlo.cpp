@@ -296,7 +296,10 @@ TEST_F(MonteCarlo, MeanPsdAndItsBandEqualThoseOfTheCasesPsdFiles) {
 }
 
 TEST_F(MonteCarlo, ASeedGivesByteIdenticalResultsInAnyStudyAndAsARun) {
-  const fs::path dir = scratch();
+  // Not scratch(): under ctest this test's scratch folder holds the shared study itself.
+  const fs::path dir = *dir_ / "seed_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
   // The same study file on one thread: every table byte for byte.
   const fs::path again = dir / "again";
   const Result one =
