@@ -53,10 +53,10 @@ TEST(AbsorbingInput, EndsAbsorbingGivesTheDesignedLayerBehindClampedEnds) {
   for (const std::string& n : c.spec.notes) noted = noted || n.find("absorbing rail ends") != std::string::npos;
   EXPECT_TRUE(noted);
 
-  const LoadedCase d = load_case_text(
-      with_ends("absorbing", "[track.absorbing]\nlength = \"5 m\"\nattenuation = 40\n"
-                             "frequency_range = [\"50 Hz\", \"2 kHz\"]\npower = 3\n"),
-      "case.toml");
+  const LoadedCase d = load_case_text(with_ends("absorbing",
+                                                "[track.absorbing]\nlength = \"5 m\"\nattenuation = 40\n"
+                                                "frequency_range = [\"50 Hz\", \"2 kHz\"]\npower = 3\n"),
+                                      "case.toml");
   target = {40, 50, 2000, 5.0, 0.5, 0.65, 3};
   EXPECT_EQ(d.spec.track.absorbing, absorbing_layer_design(d.spec.track.section, target));
   EXPECT_EQ(d.spec.track.absorbing.length, 5.0);

@@ -79,9 +79,9 @@ TEST(AbsorbingEnds, ShortTrackHasTheInfiniteTracksReceptance) {
     TrackSpec spec;
     double spacing;
   };
-  for (const Case& k : {Case{"seed-002 track A", diff_track_a(60, 6), 0.65},
-                        Case{"seed-002 track B", diff_track_b(60, 6), 0.65},
-                        Case{"seed-001 track", seed001_track(60, 0.6), 0.6}}) {
+  for (const Case& k :
+       {Case{"seed-002 track A", diff_track_a(60, 6), 0.65}, Case{"seed-002 track B", diff_track_b(60, 6), 0.65},
+        Case{"seed-001 track", seed001_track(60, 0.6), 0.6}}) {
     const TrackSpec absorbing = with_layer(k.spec);
     const Comparison a = compare(absorbing, k.spacing, absorbing.absorbing.length, f);
     const Comparison c = compare(k.spec, k.spacing, absorbing.absorbing.length, f);

@@ -114,9 +114,9 @@ TEST(AbsorbingLayer, NoLayerLeavesTheMatricesBitIdentical) {
 
 TEST(AbsorbingLayer, TrackRefusesABadLayer) {
   TrackSpec spec = diff_track_a(10, 6);
-  for (AbsorbingLayer bad : {AbsorbingLayer{4.0, 1, 0, 2}, AbsorbingLayer{-1, 1, 0, 2}, AbsorbingLayer{1, -1, 0, 2},
-                             AbsorbingLayer{1, 1, -1, 2}, AbsorbingLayer{1, 1, 0, 0.5},
-                             AbsorbingLayer{1, std::nan(""), 0, 2}}) {
+  for (AbsorbingLayer bad :
+       {AbsorbingLayer{4.0, 1, 0, 2}, AbsorbingLayer{-1, 1, 0, 2}, AbsorbingLayer{1, -1, 0, 2},
+        AbsorbingLayer{1, 1, -1, 2}, AbsorbingLayer{1, 1, 0, 0.5}, AbsorbingLayer{1, std::nan(""), 0, 2}}) {
     spec.absorbing = bad;
     EXPECT_THROW(Track{spec}, InputError);
   }

@@ -46,8 +46,7 @@ AbsorbingLayer absorbing_layer_design(const RailSection& section, const Absorbin
   require(std::isfinite(t.f_low) && std::isfinite(t.f_high) && t.f_low > 0 && t.f_low < t.f_high,
           fmt::format("frequency range [{}, {}] Hz must have 0 < f_low < f_high", t.f_low, t.f_high));
   require(std::isfinite(t.length) && t.length >= 0, fmt::format("length {} m must be >= 0", t.length));
-  require(std::isfinite(t.wavelengths) && t.wavelengths > 0,
-          fmt::format("wavelengths {} must be > 0", t.wavelengths));
+  require(std::isfinite(t.wavelengths) && t.wavelengths > 0, fmt::format("wavelengths {} must be > 0", t.wavelengths));
   require(std::isfinite(t.spacing) && t.spacing > 0, fmt::format("spacing {} m must be > 0", t.spacing));
   require(section.mass_per_length > 0 && section.bending_stiffness > 0,
           "the rail needs a mass per length and a bending stiffness > 0");
