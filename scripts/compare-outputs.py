@@ -8,7 +8,9 @@ except for
 
   * wall-clock times (JSON keys containing "wall"; the study.csv column "wall_s"),
   * names renamed on purpose, given as --rename OLD=NEW (applied to BASE's text
-    before the comparison; list them in the closing note and docs/input.md).
+    before the comparison; list them in the closing note and docs/input.md),
+  * examples of a feature BASE does not have: BASE exits 2 with "unknown key"
+    where NEW succeeds (listed as skipped, not compared).
 
 Usage:
   scripts/compare-outputs.py --base OLD/raildyn --new build/raildyn [--out DIR]
@@ -145,7 +147,7 @@ def main():
     examples = sorted(f for f in os.listdir(os.path.join(REPO, "examples")) if f.endswith(".toml"))
     if a.only:
         examples = [e for e in examples if os.path.splitext(e)[0] in a.only or e in a.only]
-    problems, compared = [], 0
+    problems, new_feature, compared = [], [], 0
     for e in examples:
         name = os.path.splitext(e)[0]
         for cmd in commands_for(os.path.join(REPO, "examples", e)):
@@ -160,6 +162,10 @@ def main():
                 rc, err = run(os.path.abspath(exe), cmd, os.path.join("examples", e), d)
                 outs.append((rc, err, d))
             (rca, ea, da), (rcb, eb, db) = outs
+            if rca == 2 and rcb == 0 and "unknown key" in ea:
+                # An example of a feature the base does not have (a key it does not know): nothing to compare.
+                new_feature.append(f"{label}: the base does not know a key of it ({ea.strip()})")
+                continue
             if rca != rcb:
                 problems.append(f"{label}: exit {rca} (base) vs {rcb} (new)\n    base: {ea.strip()}\n    new:  {eb.strip()}")
                 continue
@@ -173,6 +179,8 @@ def main():
             compared += 1
             print(f"compared {label}: {'ok' if not any(p.startswith(label + ':') for p in problems) else 'DIFFERS'}",
                   flush=True)
+    for p in new_feature:
+        print(f"skipped {p}")
     for p in problems:
         print(p)
     print(f"{compared} command runs compared, {len(problems)} differences (outputs in {out})")
