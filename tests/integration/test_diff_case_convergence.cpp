@@ -21,6 +21,7 @@ namespace raildyn {
 namespace {
 
 using testing::MemoryRecorder;
+using testing::rms_difference;
 
 struct Histories {
   std::vector<double> w1, w2;  // F_w1_N, F_w2_N at t = n · 4e-5 s
@@ -37,12 +38,6 @@ Histories run_at(double dt) {
   MemoryRecorder rec;
   run(c, &rec);
   return {rec.column("F_w1_N"), rec.column("F_w2_N")};
-}
-
-double rms_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
-  return std::sqrt(s / static_cast<double>(a.size()));
 }
 
 double rms_dynamic(const std::vector<double>& a) {

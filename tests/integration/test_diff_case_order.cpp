@@ -23,6 +23,7 @@ namespace raildyn {
 namespace {
 
 using testing::MemoryRecorder;
+using testing::rms_difference;
 
 // F_w1_N and F_w2_N every 1e-5 s over the first 1.5 m.
 std::vector<std::vector<double>> run_at(double dt, const std::string& wavelength_min) {
@@ -35,12 +36,6 @@ std::vector<std::vector<double>> run_at(double dt, const std::string& wavelength
   MemoryRecorder rec;
   run(c, &rec);
   return {rec.column("F_w1_N"), rec.column("F_w2_N")};
-}
-
-double rms_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
-  return std::sqrt(s / static_cast<double>(a.size()));
 }
 
 TEST(DiffCase, TimeStepErrorIsSecondOrderOnceTheTenKilohertzComponentIsResolved) {

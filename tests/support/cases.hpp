@@ -59,4 +59,11 @@ inline double amplitude_at(const std::vector<double>& x, double dt, double f) {
   return 2 * std::hypot(re, im) / static_cast<double>(x.size());
 }
 
+/// Root-mean-square difference of two records of equal length.
+inline double rms_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(s / static_cast<double>(a.size()));
+}
+
 }  // namespace raildyn::testing
