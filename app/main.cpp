@@ -441,10 +441,10 @@ int main(int argc, char** argv) {
   raildyn::cli::add_analyze_options(analyze, analyze_cli);
 
   raildyn::PlotOptions plot_options;
-  CLI::App* plot =
-      app.add_subcommand("plot",
-                         "Figures of a result folder of run, receptance, modes, study, freq or analyze -> OUT/figures/ "
-                         "(python3 + matplotlib; docs/guide.md)");
+  CLI::App* plot = app.add_subcommand(
+      "plot",
+      "Figures of a result folder of run, receptance, modes, study, freq, calibrate or analyze -> OUT/figures/ "
+      "(python3 + matplotlib; docs/guide.md)");
   plot->add_option("folder", plot_options.folder, "Result folder written by another raildyn command")->required();
   plot->add_option("--format", plot_options.format, "Figure file format: png or pdf")
       ->capture_default_str()
