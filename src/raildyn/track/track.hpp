@@ -258,8 +258,60 @@ struct AbsorbingLayer {
   bool operator==(const AbsorbingLayer&) const = default;
 };
 
+/// Sleeper model of a two-rail track (docs/theory.md §1.12). One-rail
+/// tracks (TrackSpec::rails = 1) carry half a sleeper as a point mass
+/// (SupportModel::sleeper_mass) and ignore this.
+enum class SleeperModel {
+  rigid,  ///< a rigid body under both rails: bounce z_s and roll φ_s about the track centre
+  beam    ///< a free–free Timoshenko beam across the track, the rails at its rail seats
+};
+template <>
+struct EnumNames<SleeperModel> {
+  static constexpr std::array<NamedValue<SleeperModel>, 2> table{
+      {{SleeperModel::rigid, "rigid"}, {SleeperModel::beam, "beam"}}};
+};
+
+/// The sleeper of a two-rail track, the same under every support
+/// (docs/theory.md §1.12). Lateral coordinate y across the track [m], 0 at the
+/// track centre, the left rail seat at y = −s/2, the right at +s/2 (s =
+/// TrackSpec::rail_seat_spacing).
+///
+/// rigid: mass = SupportModel::sleeper_mass (the whole sleeper) and
+/// `roll_inertia` J_s about the track centre; the rail seats move by
+/// z_s ∓ (s/2) φ_s (left −, right +: φ_s > 0 lowers the right seat).
+///
+/// beam: Timoshenko beam elements over [−length/2, length/2] (uniform
+/// section: EI, κGA, ρA, ρI), mesh nodes at both rail seats and the ends,
+/// `elements` elements in all (at least 1 per segment); the pads act at the
+/// rail-seat nodes. The ballast either per rail seat (SupportModel::ballast
+/// at each seat node, as on one rail) or, with `distributed_ballast`, a
+/// Winkler foundation k_f [N/m²] ‖ c_f [N s/m²] per unit sleeper length
+/// (consistent element matrices) to the ground.
+struct SleeperSpec {
+  SleeperModel model = SleeperModel::rigid;
+  double roll_inertia = 0;       ///< rigid: J_s about the track centre [kg m²] > 0
+  double length = 0;             ///< beam: [m], > rail_seat_spacing
+  double bending_stiffness = 0;  ///< beam: EI [N m²] > 0
+  double shear_stiffness = 0;    ///< beam: κGA [N] > 0
+  double mass_per_length = 0;    ///< beam: ρA [kg/m] > 0
+  double rotary_inertia = 0;     ///< beam: ρI [kg m] ≥ 0
+  int elements = 10;             ///< beam: elements over the sleeper's length, ≥ 3
+  bool distributed_ballast = false;
+  Kelvin foundation;  ///< beam with distributed_ballast: k_f [N/m per m], c_f [N s/m per m]
+
+  bool operator==(const SleeperSpec&) const = default;
+};
+
 /// Everything needed to assemble a track.
 struct TrackSpec {
+  /// Rails on the sleepers: 1 (one rail on half sleepers, the symmetric
+  /// model of DIFF and Zhai) or 2 (left rail 0 and right rail 1 on shared
+  /// sleepers, docs/theory.md §1.12).
+  int rails = 1;
+  /// rails = 2: the lateral distance s between the two rail seats of a
+  /// sleeper, which is also the distance between the wheels' contact points [m].
+  double rail_seat_spacing = 0;
+  SleeperSpec sleeper;  ///< rails = 2 only
   RailModel rail_model = RailModel::timoshenko;
   RailSection section;                ///< for euler_bernoulli, shear_stiffness is ignored
   double length = 0;                  ///< rail from x = 0 to x = length [m]

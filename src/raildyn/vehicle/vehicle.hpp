@@ -41,6 +41,9 @@ struct VehicleWheel {
   double offset = 0;        ///< x of the wheel relative to the leading wheel [m] (≤ 0: behind)
   Eigen::VectorXd contact;  ///< z_contact = contactᵀ q
   int body_dof = -1;        ///< DOF reported as the wheel displacement
+  /// The rail the wheel runs on: 0 = the left rail (or the only rail of a
+  /// one-rail track), 1 = the right rail (TrackSpec::rails = 2).
+  int rail = 0;
 };
 
 /// Assembled vehicle (constant once built).
