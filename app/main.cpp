@@ -445,10 +445,13 @@ int main(int argc, char** argv) {
       "plot",
       "Figures of a result folder of run, receptance, modes, study, freq, calibrate or analyze -> OUT/figures/ "
       "(python3 + matplotlib; docs/guide.md)");
-  plot->add_option("folder", plot_options.folder, "Result folder written by another raildyn command")->required();
-  plot->add_option("--format", plot_options.format, "Figure file format: png or pdf")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"png", "pdf"}));
+  plot->add_option("folder", plot_options.folders,
+                   "Result folder written by another raildyn command; further folders or CSV files are overlaid "
+                   "on its figures (figures written in the first)")
+      ->required();
+  plot->add_option("--format", plot_options.format, "Figure file formats: png, pdf or png,pdf")->capture_default_str();
+  plot->add_option("--from", plot_options.from, "Start of the window shown: a time (\"0.02 s\") or position (\"29 m\")");
+  plot->add_option("--to", plot_options.to, "End of the window shown: a time or position, as --from");
   plot->add_option("--dpi", plot_options.dpi, "Resolution of PNG figures [dots per inch]")
       ->capture_default_str()
       ->check(CLI::Range(50, 1200));

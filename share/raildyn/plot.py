@@ -48,6 +48,7 @@ import math
 import os
 import shutil
 import sys
+import warnings
 
 try:
     import numpy as np
@@ -55,11 +56,18 @@ try:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.legend
+    import matplotlib.lines
+    import matplotlib.text
+    import matplotlib.transforms
     from matplotlib.colors import LogNorm
 except ImportError as e:  # raildyn tries the next interpreter on exit code 4, and says so if none works
     if os.environ.get("RAILDYN_PLOT_CALLER") != "raildyn":
         print(f"raildyn plot: cannot import matplotlib/numpy with {sys.executable}: {e}", file=sys.stderr)
     sys.exit(4)
+
+
+MPL_OUTSIDE = tuple(int(v) for v in matplotlib.__version__.split(".")[:2]) >= (3, 7)  # legend loc "outside ..."
 
 
 class PlotError(Exception):
@@ -85,8 +93,6 @@ plt.rcParams.update({
     "lines.linewidth": 1.1,
     "axes.prop_cycle": matplotlib.cycler(color=COLOURS),
     "figure.constrained_layout.use": True,
-    "savefig.bbox": "tight",
-    "savefig.pad_inches": 0.03,
     "pdf.fonttype": 42,
 })
 
@@ -153,26 +159,125 @@ def need(cols, name, path):
 # Figures and the manifest
 
 class Figures:
-    def __init__(self, folder, tmp, fmt, dpi):
-        self.folder, self.tmp, self.fmt, self.dpi = folder, tmp, fmt, dpi
+    """The figures written and their manifest entries (index.json).
+
+    Every figure is saved in each of `fmts` (png, pdf or both); its entry holds
+    `layout`, the result of check_layout (texts that overlap another or leave
+    the canvas, legends over data), so that tests can assert a readable figure."""
+
+    def __init__(self, folder, tmp, fmts, dpi):
+        self.folder, self.tmp, self.fmts, self.dpi = folder, tmp, fmts, dpi
         self.entries = []
+        self.mark = None  # "interrupted at ...": drawn on every figure of an interrupted run or study
 
     def save(self, fig, name, title, data, values=None, notes=None):
-        """Writes fig as <name>.<fmt>; `data`: list of {"file", "columns"} or {"file", "keys"}."""
-        file = f"{name}.{self.fmt}"
-        fig.savefig(os.path.join(self.tmp, file), dpi=self.dpi)
+        """Writes fig as <name>.<fmt> per format; `data`: list of {"file", "columns"} or {"file", "keys"}."""
+        if self.mark:
+            # An interrupted run or study: a red line at the foot of every figure (inside the layout).
+            fig.supxlabel(self.mark.upper(), color="#b00000", fontsize=8, fontweight="bold")
+        files = [f"{name}.{fmt}" for fmt in self.fmts]
+        # PDF first: the layout check reads the text positions of the last drawing, which must
+        # be at the figure's own dpi (the PDF backend draws at 72 dpi).
+        for file in sorted(files, key=lambda n: not n.endswith(".pdf")):
+            fig.savefig(os.path.join(self.tmp, file), dpi="figure")
+        if files[-1].endswith(".pdf") and len(files) == 1:
+            fig.draw_without_rendering()
+        layout = check_layout(fig)
         plt.close(fig)
-        entry = {"file": file, "title": title, "data": data}
+        entry = {"file": files[0], "title": title, "data": data}
+        if len(files) > 1:
+            entry["files"] = files
         if values:
             entry["values"] = values
         if notes:
             entry["notes"] = notes
+        entry["layout"] = layout
         self.entries.append(entry)
 
 
-def case_title(fig, summary):
-    """The case title (if any) above the figure."""
-    if summary.get("title"):
+def _visible_texts(fig):
+    """(label, window extent) of every text drawn: titles, axis labels, tick labels in view,
+    legend texts, annotations, colour-bar labels."""
+    renderer = fig.canvas.get_renderer()
+    out = []
+    legends = set()
+    for leg in fig.findobj(matplotlib.legend.Legend):
+        legends.update(id(t) for t in leg.get_texts())
+        if leg.get_title().get_text():
+            legends.add(id(leg.get_title()))
+    for ax in fig.axes:
+        if not ax.get_visible() or not ax.axison:
+            continue
+        for axis in (ax.xaxis, ax.yaxis):
+            if not axis.get_visible():
+                continue
+            for tick in axis._update_ticks():  # the ticks drawn (in view), as matplotlib draws them
+                for lab in (tick.label1, tick.label2):
+                    if lab.get_visible() and lab.get_text():
+                        out.append((lab, "tick"))
+    ticks = set()  # every tick label, drawn or not (findobj also finds the labels of ticks out of view)
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            for tick in axis.majorTicks + axis.minorTicks:
+                ticks.update((id(tick.label1), id(tick.label2)))
+    for t in fig.findobj(matplotlib.text.Text):
+        if id(t) in ticks or not t.get_visible() or not t.get_text().strip():
+            continue
+        out.append((t, "legend" if id(t) in legends else "text"))
+    return [(t.get_text(), kind, t.get_window_extent(renderer)) for t, kind in out], renderer
+
+
+def check_layout(fig):
+    """Texts that overlap another text or leave the canvas, and legends that overlap each
+    other, a text or the data points of their axes (matplotlib's renderer gives every
+    text's window extent; 1 pixel of tolerance)."""
+    texts, renderer = _visible_texts(fig)
+    canvas = fig.bbox
+    tol = 1.0
+    overlaps, outside = [], []
+    shrink = lambda b: matplotlib.transforms.Bbox.from_extents(b.x0 + tol, b.y0 + tol, b.x1 - tol, b.y1 - tol)
+    for i, (ti, _, bi) in enumerate(texts):
+        if bi.x0 < canvas.x0 - tol or bi.y0 < canvas.y0 - tol or bi.x1 > canvas.x1 + tol or bi.y1 > canvas.y1 + tol:
+            outside.append(ti)
+        si = shrink(bi)
+        for tj, _, bj in texts[i + 1:]:
+            if si.overlaps(shrink(bj)):
+                overlaps.append([ti, tj])
+    legend_boxes = []
+    for ax in fig.axes:
+        leg = ax.get_legend()
+        if leg is None or not leg.get_visible():
+            continue
+        box = shrink(leg.get_window_extent(renderer))
+        own = {t.get_text() for t in leg.get_texts()} | {leg.get_title().get_text()}
+        for t, _, b in texts:
+            if t not in own and box.overlaps(shrink(b)):
+                overlaps.append(["legend", t])
+        for other in legend_boxes:
+            if box.overlaps(other):
+                overlaps.append(["legend", "legend"])
+        legend_boxes.append(box)
+        covered = 0
+        for line in ax.get_lines():
+            if not line.get_visible() or len(line.get_xydata()) == 0:
+                continue
+            xy = line.get_transform().transform(line.get_xydata())
+            ok = np.all(np.isfinite(xy), axis=1)
+            covered += int(np.sum((xy[ok, 0] > box.x0) & (xy[ok, 0] < box.x1) &
+                                  (xy[ok, 1] > box.y0) & (xy[ok, 1] < box.y1)))
+        if covered:
+            overlaps.append(["legend", f"{covered} data points of its axes"])
+    return {"texts": len(texts), "overlaps": overlaps, "outside": outside}
+
+
+def case_title(fig, summary, what=None):
+    """The case title (if any) above the figure; `what` (e.g. "modes of the track") names a
+    command that uses only part of the case, whose title may describe another part: then
+    the case file is named instead of its title."""
+    if what:
+        name = os.path.basename(summary.get("case_file", "")) or "the case"
+        fig.suptitle(f"{what} of {name}", fontsize=8.5, color="0.25")
+    elif summary.get("title"):
         fig.suptitle(summary["title"], fontsize=8.5, color="0.25")
 
 
@@ -248,24 +353,27 @@ def coi_frequency(n, dt, omega0):
         return np.where(d > 0, 1.0 / (morlet_factor(omega0) / math.sqrt(2) * d), np.inf)
 
 
+WPS_RANGE = 1e-4  # the colour scale of a WPS map: 40 dB below its largest power
+
+
 def wps_panel(fig, ax_map, ax_loc, t, f, power, f_coi, t_local, local_f, local_p, peaks, unit_sq, cbar_label):
     """Seed 001 Fig. 4: (a) the WPS map with the COI and the local time, (b) the local WPS with its peaks."""
     pmax = np.nanmax(power)
     ax_map.grid(False)
-    norm = LogNorm(vmin=pmax * 1e-4, vmax=pmax)
-    mesh = ax_map.pcolormesh(t, f, np.maximum(power, pmax * 1e-4), norm=norm, cmap="turbo", shading="nearest",
+    norm = LogNorm(vmin=pmax * WPS_RANGE, vmax=pmax)
+    mesh = ax_map.pcolormesh(t, f, np.maximum(power, pmax * WPS_RANGE), norm=norm, cmap="turbo", shading="nearest",
                              rasterized=True)
     ax_map.set_yscale("log")
     ax_map.set_ylim(f.min(), f.max())
     fc = np.clip(f_coi, f.min(), f.max())
     with matplotlib.rc_context({"hatch.linewidth": 0.4}):
         ax_map.fill_between(t, f.min(), fc, facecolor="none", edgecolor=(1, 1, 1, 0.6), hatch="//", linewidth=0)
-    ax_map.plot(t, fc, color="white", linestyle="--", linewidth=1.0, label="cone of influence")
-    ax_map.axvline(t_local, color="black", linewidth=1.2, label=f"t = {t_local:.4g} s")
+    ax_map.plot(t, fc, color="white", linestyle="--", linewidth=1.0)
+    ax_map.axvline(t_local, color="black", linewidth=1.2)
     ax_map.set_xlabel("time t [s]")
     ax_map.set_ylabel("frequency f [Hz]")
-    ax_map.set_title("(a) wavelet power spectrum")
-    ax_map.legend(loc="upper right", framealpha=0.85, fontsize=7.5)
+    # No legend over the map: the title says what the lines are.
+    ax_map.set_title("(a) WPS; hatched below - - -: cone of influence; │: local time", fontsize=8.5)
     cb = fig.colorbar(mesh, ax=ax_map, pad=0.01)
     cb.set_label(cbar_label)
     ax_loc.loglog(local_p, local_f, color="black")
@@ -278,57 +386,210 @@ def wps_panel(fig, ax_map, ax_loc, t, f, power, f_coi, t_local, local_f, local_p
                         bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.8})
     ax_loc.set_ylim(f.min(), f.max())
     ax_loc.set_xlabel(f"local WPS [{unit_sq}]")
-    ax_loc.set_title(f"(b) local WPS at {t_local:.4g} s")
+    ax_loc.set_title(f"(b) t = {t_local:.4g} s", fontsize=8.5)
     ax_loc.tick_params(axis="y", labelleft=False)
 
 
 # ---------------------------------------------------------------------------
 # raildyn run
 
+DISPLAY_POINTS = 4000  # a longer series is drawn as the min/max envelope of this many bins (its peaks kept)
+
+
+def display(x, y):
+    """(x, y) for drawing: the series itself, or for more than 2 DISPLAY_POINTS samples the
+    minimum and maximum of each of DISPLAY_POINTS bins in their order (every extreme is kept,
+    so the drawn curve looks the same at any journal resolution and draws in constant time)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    n = len(x)
+    if n <= 2 * DISPLAY_POINTS:
+        return x, y
+    edges = np.linspace(0, n, DISPLAY_POINTS + 1).astype(int)
+    idx = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        seg = y[lo:hi]
+        if not np.any(np.isfinite(seg)):
+            continue
+        i, j = lo + int(np.nanargmin(seg)), lo + int(np.nanargmax(seg))
+        idx += [min(i, j), max(i, j)]
+    idx = np.array(idx)
+    return x[idx], y[idx]
+
+
+def same_curve(y, drawn):
+    """Label of an earlier curve in `drawn` ([(label, y)]) equal to y (to 1e-9 of its range), or None."""
+    y = np.asarray(y, float)
+    for label, z in drawn:
+        if z.shape == y.shape:
+            scale = max(float(np.nanmax(np.abs(z))) if z.size else 0.0, 1e-300)
+            if np.allclose(y, z, rtol=0, atol=1e-9 * scale, equal_nan=True):
+                return label
+    return None
+
+
+def window_rows(figs, t, xs):
+    """Rows of a run's time series inside the --from/--to window (t in s, or x of the leading wheel)."""
+    if not figs.window:
+        return np.ones(len(t), dtype=bool)
+    axis, lo, hi = figs.window
+    v = t if axis == "t" else xs
+    rows = (v >= lo) & (v <= hi)
+    if rows.sum() < 2:
+        raise PlotError(f"the window {lo:g} … {hi:g} {'s' if axis == 't' else 'm'} holds fewer than 2 samples "
+                        f"(the record spans {np.nanmin(v):.6g} … {np.nanmax(v):.6g} {'s' if axis == 't' else 'm'})")
+    return rows
+
+
+def track_features(summary):
+    """Sleeper positions x [m] and the joints, zones and irregularities of the case
+    (summary.json "input"), in raildyn's x from the rail start (docs/input.md §4.2.1):
+    {"sleepers": array, "joints": [x], "zones": [(x0, x1, label)], "defects": [(x0, x1, label)]}.
+    Sleepers are known from bays/spacing (sleeper i at (i - 1/2) spacing) or sleeper_positions
+    (x = s - rail_start); from a sleeper_positions_file they are not (none drawn)."""
+    tr = summary.get("input", {}).get("track", {})
+    sl = None
+    if "bays" in tr and "spacing" in tr:
+        sl = (np.arange(int(tr["bays"])) + 0.5) * float(tr["spacing"])
+    elif isinstance(tr.get("sleeper_positions"), list) and tr["sleeper_positions"]:
+        pos = np.asarray(tr["sleeper_positions"], float)
+        start = float(tr.get("rail_start", pos[0] - (pos[1] - pos[0]) / 2 if len(pos) > 1 else pos[0]))
+        sl = pos - start
+
+    def at(v):
+        if isinstance(v, (int, float)):
+            return float(v)
+        if isinstance(v, str) and v.startswith("sleeper ") and sl is not None:
+            k = int(v.split()[1])
+            return float(sl[k - 1]) if 1 <= k <= len(sl) else None
+        return None
+
+    zones = []
+    for z in tr.get("zone", []) or []:
+        x0, x1 = at(z.get("from")), at(z.get("to"))
+        if x0 is not None and x1 is not None:
+            what = ", ".join(k for k in z if isinstance(z[k], dict)) or "zone"
+            zones.append((x0, x1, f"zone ({what}{', ramp' if z.get('ramp', 'none') != 'none' else ''})"))
+    joints = [float(j["x"]) for j in tr.get("joint", []) or [] if isinstance(j.get("x"), (int, float))]
+    defects = []
+    for r in summary.get("input", {}).get("irregularity", []) or []:
+        if isinstance(r.get("start"), (int, float)) and isinstance(r.get("length"), (int, float)):
+            defects.append((float(r["start"]), float(r["start"]) + float(r["length"]), r.get("type", "defect")))
+    return {"sleepers": sl, "joints": joints, "zones": zones, "defects": defects}
+
+
+def mark_track(ax, feats, x_lo, x_hi):
+    """Sleepers (ticks at the foot of the axes), joints (vertical lines), zones and defects
+    (shaded spans) inside [x_lo, x_hi]; returns what was drawn (for index.json)."""
+    drawn = {}
+    tf = ax.get_xaxis_transform()
+    sl = feats["sleepers"]
+    if sl is not None:
+        inside = sl[(sl >= x_lo) & (sl <= x_hi)]
+        if len(inside):
+            ax.plot(inside, np.zeros(len(inside)), "^", transform=tf, color="0.3", markersize=4, clip_on=False,
+                    label="sleepers", zorder=5)
+            drawn["sleepers_shown"] = int(len(inside))
+    for k, xj in enumerate(j for j in feats["joints"] if x_lo <= j <= x_hi):
+        ax.axvline(xj, color=COLOURS[3], linewidth=1.0, linestyle="-.", label="rail joint" if k == 0 else None)
+        drawn["joints_shown"] = k + 1
+    for k, (x0, x1, what) in enumerate(z for z in feats["zones"] if z[1] >= x_lo and z[0] <= x_hi):
+        ax.axvspan(max(x0, x_lo), min(x1, x_hi), color=COLOURS[4], alpha=0.12, linewidth=0,
+                   label=what if k == 0 else None)
+        drawn["zones_shown"] = k + 1
+    for k, (x0, x1, what) in enumerate(d for d in feats["defects"] if d[1] >= x_lo and d[0] <= x_hi):
+        # A short defect (a dip of 40 mm on metres of track) is a line at its centre as well.
+        ax.axvspan(x0, x1, color=COLOURS[1], alpha=0.3, linewidth=0)
+        ax.axvline((x0 + x1) / 2, color=COLOURS[1], linewidth=0.8, linestyle=":",
+                   label=what.replace("_", " ") if k == 0 else None)
+        drawn["defects_shown"] = k + 1
+    return drawn
+
+
 def plot_run(out, figs, summary):
     ts_name, header, ts = read_timeseries(out)
     ts_path = os.path.join(out, ts_name)
-    t = need(ts, "t_s", ts_path)
+    t_all = need(ts, "t_s", ts_path)
     wheels = wheel_names(summary)
+    lead = wheels[0]
+    x_lead = ts.get(f"x_{lead}_m", t_all * math.nan)
+    rows = window_rows(figs, t_all, x_lead)
+    t = t_all[rows]
+    figs.mark = interrupted_mark(summary)
+    window_note = None
+    if figs.window:
+        axis, lo, hi = figs.window
+        window_note = (f"window {lo:g} … {hi:g} {'s' if axis == 't' else 'm (x of ' + lead + ')'}: "
+                       f"{int(rows.sum())} of {len(rows)} samples shown; P_max in the window")
 
     # Contact force per wheel, with the static load and P_max.
     fig, axes = plt.subplots(len(wheels), 1, sharex=True, figsize=(WIDTH, 1.0 + 1.45 * len(wheels)), squeeze=False)
     values, keys = {}, []
+    overlaid = []
     for ax, w in zip(axes[:, 0], wheels):
-        F = need(ts, f"F_{w}_N", ts_path)
+        F = need(ts, f"F_{w}_N", ts_path)[rows]
         s = summary["wheels"][w]
         p_sta, p_max = s["static_contact_force_N"], float(np.nanmax(F))
         i_max = int(np.nanargmax(F))
-        ax.plot(t, kilo(F), color=COLOURS[0], label="contact force P")
+        ax.plot(*display(t, kilo(F)), color=COLOURS[0], label="contact force P")
         ax.axhline(p_sta / 1e3, color="0.35", linestyle="--", linewidth=0.9, label=f"static load {p_sta / 1e3:.4g} kN")
         ax.plot(t[i_max], p_max / 1e3, "v", color=COLOURS[1], markersize=6,
                 label=f"P_max = {p_max / 1e3:.4g} kN at {t[i_max]:.4g} s")
-        ax.set_ylabel(f"P ({w}) [kN]")
-        ax.legend(loc="upper right", ncol=3, framealpha=0.85)
         lo, hi = np.nanmin(F) / 1e3, p_max / 1e3
+        for k, o in enumerate(figs.overlays):
+            c = o["cols"]
+            col, tcol = f"F_{w}_N", "t_s"
+            if col in c and tcol in c:
+                ot = np.asarray(c[tcol], float)
+                keep = (ot >= t[0]) & (ot <= t[-1])
+                if np.any(keep):
+                    oy = np.asarray(c[col], float)[keep] / 1e3
+                    ax.plot(*display(ot[keep], oy), label=f"{o['label']}", **overlay_style(k))
+                    lo, hi = min(lo, float(np.nanmin(oy))), max(hi, float(np.nanmax(oy)))
+                    overlaid.append(f"{o['source']}:{col}")
+        ax.set_ylabel(f"P ({w}) [kN]")
+        ax.legend(loc="upper right", ncol=3, framealpha=0.85, fontsize=7.5)
         pad = 0.12 * max(hi - lo, 1e-3 * max(abs(hi), 1))
-        ax.set_ylim(lo - pad, hi + 2.8 * pad)
+        ax.set_ylim(lo - pad, hi + (3.4 if figs.overlays else 2.8) * pad)
         values[f"{w}_P_max_N"] = p_max
         values[f"{w}_P_sta_N"] = p_sta
         keys += [f"wheels.{w}.static_contact_force_N"]
     axes[-1, 0].set_xlabel("time t [s]")
     axes[-1, 0].set_xlim(t[0], t[-1])
-    title = summary.get("title") or "contact force"
-    notes = None
-    mark = interrupted_mark(summary)
-    if mark:
-        # An interrupted run (SIGINT/SIGTERM): the record ends early; say so on the figure.
-        title = f"{title} — {mark}"
-        for ax in axes[:, 0]:
-            ax.text(0.01, 0.04, mark.upper(), transform=ax.transAxes, fontsize=8, color="#b00000",
-                    fontweight="bold", va="bottom")
+    notes = [n for n in [window_note] if n]
+    if figs.mark:
         values["interrupted_at_s"] = summary["interrupted_at_s"]
         keys += ["status", "interrupted_at_s"]
-        notes = f"{mark}: the run stopped early; the record ends there"
-    fig.suptitle(title, fontsize=9.5)
+        notes.append(f"{figs.mark}: the run stopped early; the record ends there")
+    if overlaid:
+        values["overlaid"] = overlaid
+    fig.suptitle(summary.get("title") or "contact force", fontsize=9.5)
     figs.save(fig, "contact_force", "Contact force per wheel with the static load and P_max",
               [{"file": ts_name, "columns": ["t_s"] + [f"F_{w}_N" for w in wheels]},
-               {"file": "summary.json", "keys": keys}], values, notes)
+               {"file": "summary.json", "keys": keys}], values, "; ".join(notes) or None)
+
+    # Contact force against the position x of each wheel, with sleepers, joints, zones and defects.
+    xcols = [f"x_{w}_m" for w in wheels]
+    if all(c in ts for c in xcols):
+        feats = track_features(summary)
+        fig, axes = plt.subplots(len(wheels), 1, figsize=(WIDTH, 1.1 + 1.35 * len(wheels)), squeeze=False)
+        values = {}
+        for i, (ax, w) in enumerate(zip(axes[:, 0], wheels)):
+            x, F = ts[f"x_{w}_m"][rows], ts[f"F_{w}_N"][rows]
+            ax.plot(*display(x, kilo(F)), color=COLOURS[0], label="contact force P", zorder=3)
+            x_lo, x_hi = float(np.nanmin(x)), float(np.nanmax(x))
+            if figs.window and figs.window[0] == "x":
+                x_lo, x_hi = max(x_lo, figs.window[1]), min(x_hi, figs.window[2])
+            drawn = mark_track(ax, feats, x_lo, x_hi)
+            ax.set_xlim(x_lo, x_hi)
+            ax.set_ylabel(f"P ({w}) [kN]")
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, borderaxespad=0)
+            values.update({f"{w}_x_from_m": x_lo, f"{w}_x_to_m": x_hi, **{f"{w}_{k}": v for k, v in drawn.items()}})
+        axes[-1, 0].set_xlabel("position x of the wheel along the rail [m]")
+        fig.suptitle("Contact force at the wheel position (▲ sleepers)", fontsize=9.5)
+        figs.save(fig, "contact_force_x", "Contact force against the wheel position with sleepers, joints, zones "
+                  "and defects marked",
+                  [{"file": ts_name, "columns": xcols + [f"F_{w}_N" for w in wheels]},
+                   {"file": "summary.json", "keys": ["input.track"]}], values, window_note)
 
     # Probe channels (rail, sleeper, ballast responses), if any.
     wheel_cols = {"t_s"} | {f"{q}_{w}_{u}" for w in wheels for q, u in
@@ -338,31 +599,53 @@ def plot_run(out, figs, summary):
         fig, axes = plt.subplots(len(probes), 1, sharex=True, figsize=(WIDTH, 1.0 + 1.3 * len(probes)), squeeze=False)
         for ax, c in zip(axes[:, 0], probes):
             name, label, scale = probe_label(c)
-            ax.plot(t, ts[c] * scale, color=COLOURS[2])
+            ax.plot(*display(t, ts[c][rows] * scale), color=COLOURS[2])
             ax.set_ylabel(label)
             ax.set_title(name, loc="left", fontsize=8.5)
         axes[-1, 0].set_xlabel("time t [s]")
         axes[-1, 0].set_xlim(t[0], t[-1])
-        figs.save(fig, "probes", "Track response at the probes", [{"file": ts_name, "columns": ["t_s"] + probes}])
+        figs.save(fig, "probes", "Track response at the probes", [{"file": ts_name, "columns": ["t_s"] + probes}],
+                  None, window_note)
 
     post = summary.get("postprocess", {})
-    # PSD of the contact force.
+    # PSD of the contact force, up to a tenth of the sample rate: a period of fewer than 10
+    # time steps is not resolved by the time integration (the rule raildyn's time-step
+    # warning uses), and above it the PSD is the numerical comb of the step.
     if os.path.isfile(os.path.join(out, "psd.csv")):
         path = os.path.join(out, "psd.csv")
         h, psd = read_csv(path)
         f = need(psd, "f_Hz", path)
+        dt_rec = float(summary["dt_s"]) * float(summary.get("input", {}).get("output", {}).get("every", 1) or 1)
+        f_show = min(float(f[-1]), 0.1 / float(summary["dt_s"]))
         fig, ax = plt.subplots(figsize=(WIDTH, 3.0))
         cols = [c for c in h if c.startswith("psd_F_")]
-        for c in cols:
-            ok = f > 0
-            ax.loglog(f[ok], psd[c][ok], label=c[len("psd_F_"):-len("_N2_per_Hz")])
+        ok = (f > 0) & (f <= f_show * (1 + 1e-9))
+        drawn, identical = [], {}
+        for i, c in enumerate(cols):
+            w = c[len("psd_F_"):-len("_N2_per_Hz")]
+            same = same_curve(psd[c][ok], drawn)
+            if same:
+                identical[w] = same
+                ax.loglog(f[ok], psd[c][ok], color=COLOURS[i % len(COLOURS)], linestyle=(0, (3, 3)),
+                          label=f"{w} (identical to {same})")
+            else:
+                ax.loglog(f[ok], psd[c][ok], color=COLOURS[i % len(COLOURS)], label=w)
+                drawn.append((w, psd[c][ok]))
         res = next((post[w]["psd"]["resolution_Hz"] for w in wheels if isinstance(post.get(w), dict)
                     and "psd" in post[w]), None)
         ax.set_xlabel("frequency f [Hz]")
         ax.set_ylabel("PSD of the contact force [N²/Hz]")
-        ax.set_title("Welch PSD of the contact force" + (f" (resolution {res:.4g} Hz)" if res else ""))
-        ax.legend(title="wheel", ncol=min(4, len(cols)))
-        figs.save(fig, "psd", "Welch PSD of the contact force per wheel", [{"file": "psd.csv", "columns": ["f_Hz"] + cols}])
+        ax.set_xlim(f[ok][0], f_show)
+        ax.set_title("Welch PSD of the contact force" + (f" (resolution {res:.4g} Hz)" if res else "")
+                     + f", up to 1/(10 Δt) = {f_show:.4g} Hz")
+        ax.legend(title="wheel", ncol=min(4, len(cols)), fontsize=7.5)
+        values = {"f_shown_max_Hz": f_show, "f_nyquist_Hz": 0.5 / dt_rec}
+        if identical:
+            values["identical"] = identical
+        figs.save(fig, "psd", "Welch PSD of the contact force per wheel up to a tenth of the sample rate",
+                  [{"file": "psd.csv", "columns": ["f_Hz"] + cols}], values,
+                  f"shown up to 1/(10 dt) = {f_show:.4g} Hz of the {float(f[-1]):.4g} Hz in psd.csv: periods of "
+                  "fewer than 10 time steps are not resolved")
 
     # Wavelet power spectrum map + local spectrum (seed 001 Fig. 4).
     if os.path.isfile(os.path.join(out, "wavelet_local.csv")):
@@ -377,8 +660,8 @@ def plot_run(out, figs, summary):
             if not entries:
                 continue
             F = need(ts, f"F_{w}_N", ts_path)
-            keep = t >= skip - 1e-12
-            tk, Fk = t[keep], F[keep]
+            keep = t_all >= skip - 1e-12
+            tk, Fk = t_all[keep], F[keep]
             dt = float(np.median(np.diff(tk)))
             fmask = f <= 1.0 / (4 * dt) * (1 + 1e-9)
             power = cwt_power(Fk, dt, f[fmask], omega0)
@@ -388,21 +671,31 @@ def plot_run(out, figs, summary):
             n_loc = int(np.argmin(np.abs(tk - e["time_s"])))
             local = need(loc, col, path)
             check = float(np.max(np.abs(power[:, n_loc] - local[fmask])) / np.max(local[fmask]))
+            # A peak is labelled only within the colour scale of the map (WPS_RANGE of the largest
+            # local power): a wheel without an impact has "peaks" many decades down, which are noise.
+            floor = float(np.nanmax(local)) * WPS_RANGE
             peaks = [{"f_Hz": p["f_Hz"], "power": p["power_N2"], "in_coi": p["in_coi"]} for p in e["peaks"]]
+            shown = [p for p in peaks if p["power"] >= floor]
             fig, (a, b) = plt.subplots(1, 2, figsize=(WIDTH, 3.3), width_ratios=[3.2, 1], sharey=True)
-            wps_panel(fig, a, b, tk, f[fmask], power, f_coi, e["time_s"], f, local, peaks, "N²", "|W|² [N²]")
+            wps_panel(fig, a, b, tk, f[fmask], power, f_coi, e["time_s"], f, local, shown, "N²", "|W|² [N²]")
+            if figs.window and figs.window[0] == "t":
+                a.set_xlim(max(tk[0], figs.window[1]), min(tk[-1], figs.window[2]))
             fig.suptitle(f"Wavelet power spectrum of the contact force of {w} (Morlet, ω0 = {omega0:g})", fontsize=9.5)
             notes = (f"map computed by plot.py from {ts_name} (raildyn writes only the local spectrum); "
                      "local spectrum from wavelet_local.csv")
             if dt > summary["dt_s"] * 1.0001:
                 notes += f"; {ts_name} is decimated (every {dt / summary['dt_s']:.0f}): map up to {1 / (4 * dt):.4g} Hz"
+            if len(shown) < len(peaks):
+                notes += (f"; {len(peaks) - len(shown)} peaks of summary.json lie more than "
+                          f"{-10 * math.log10(WPS_RANGE):.0f} dB below the largest power: not labelled")
             figs.save(fig, f"wavelet_{w}", f"Wavelet power spectrum and local spectrum of the contact force of {w}",
                       [{"file": ts_name, "columns": ["t_s", f"F_{w}_N"]},
                        {"file": "wavelet_local.csv", "columns": ["f_Hz", col]},
                        {"file": "summary.json", "keys": [f"postprocess.{w}.wavelet", "postprocess.skip_s"]}],
                       {"local_time_s": e["time_s"], "local_spectrum_check": check,
-                       "peaks_Hz": [p["f_Hz"] for p in peaks if not p["in_coi"]],
-                       "peaks_in_coi_Hz": [p["f_Hz"] for p in peaks if p["in_coi"]]}, notes)
+                       "peaks_Hz": [p["f_Hz"] for p in shown if not p["in_coi"]],
+                       "peaks_in_coi_Hz": [p["f_Hz"] for p in shown if p["in_coi"]],
+                       "peaks_below_range_Hz": [p["f_Hz"] for p in peaks if p["power"] < floor]}, notes)
 
 
 def probe_label(col):
@@ -604,6 +897,13 @@ def plot_modes(out, figs):
 # ---------------------------------------------------------------------------
 # raildyn study
 
+def under_resolved(doc, d):
+    """Rows of study.csv whose case warned that the time step does not resolve an irregularity
+    (study.json cases[].warnings, docs/errors.md §5): drawn as open markers."""
+    flagged = {c["case"] for c in doc.get("cases", []) if any("time_step" in w for w in c.get("warnings", []))}
+    return np.array([int(c) in flagged for c in d["case"]])
+
+
 def plot_study(out, figs):
     path = os.path.join(out, "study.csv")
     header, d = read_csv(path)
@@ -621,11 +921,20 @@ def plot_study(out, figs):
     nv = len(variations)
     if nv == 0:
         raise PlotError(f"{path}: a study without variations has nothing to plot")
+    stopped = int(sum(1 for s in d["status"] if s == "interrupted"))
+    if stopped:
+        figs.mark = f"interrupted: {stopped} of {len(d['status'])} cases not run"
+    coarse = under_resolved(doc, d)
     values = {}
-    fig, axes = plt.subplots(1, nv, figsize=(WIDTH, 2.9), squeeze=False, sharey=True)
+    # At most 4 panels a row (a 6.5 in page): 10 variations are 3 rows, each panel ≥ 1.5 in wide.
+    ncol = min(nv, 4 if nv != 5 and nv != 6 else 3)
+    nrow = (nv + ncol - 1) // ncol
+    fig, axes = plt.subplots(nrow, ncol, figsize=(WIDTH, 0.9 + 2.1 * nrow), squeeze=False, sharey=True)
     used = ["case", "status", pmax_col, psta_col]
     base = np.array([s == "base" for s in d["label"]])
-    for k, (ax, v) in enumerate(zip(axes[0], variations)):
+    p_sta = float(np.nanmean(psta[ok])) / 1e3 if ok.any() else math.nan
+    n_coarse = 0
+    for k, (ax, v) in enumerate(zip(axes.flat, variations)):
         key = v["key"]
         col = v["column"]
         x = d[col] if v["kind"] == "sweep" else d[f"{key}_factor"]
@@ -638,47 +947,80 @@ def plot_study(out, figs):
             sel = ok
         order = np.argsort(x[sel])
         xv, yv = np.asarray(x[sel])[order] * xs, pmax[sel][order] / 1e3
-        ax.plot(xv, yv, "o-", color=COLOURS[k % len(COLOURS)], markersize=4)
+        cv = coarse[sel][order]
+        colour = COLOURS[k % len(COLOURS)]
+        ax.plot(xv, yv, "-", color=colour)
+        ax.plot(xv[~cv], yv[~cv], "o", color=colour, markersize=4)
+        if np.any(cv):
+            ax.plot(xv[cv], yv[cv], "o", color=colour, mfc="white", markersize=5)
+            n_coarse += int(cv.sum())
         if np.any(base & ok):
             xb = float(np.asarray(x[base & ok])[0] * xs)
-            ax.plot(xb, pmax[base & ok][0] / 1e3, "s", color="black", markersize=5, label="base case")
-        ax.axhline(np.nanmean(psta[ok]) / 1e3, color="0.4", linestyle="--", linewidth=0.9, label="static load")
-        ax.legend(loc="best")
+            ax.plot(xb, pmax[base & ok][0] / 1e3, "s", color="black", markersize=5, zorder=4)
+        ax.axhline(p_sta, color="0.4", linestyle="--", linewidth=0.9)
         if v["kind"] == "scale":
             ax.set_xscale("log")
-            ax.set_xticks(sorted(set(np.round(xv, 6))))
-            ax.set_xticklabels([frac_label(t) for t in sorted(set(np.round(xv, 6)))])
-        ax.set_xlabel(label)
+            ticks = sorted(set(np.round(xv, 6)))
+            ax.set_xticks(ticks)
+            ax.set_xticklabels([frac_label(t) for t in ticks])
+            ax.minorticks_off()
+        name, _, unit = label.rpartition(" [")
+        name = name.replace(": factor", "")
+        ax.set_title(name, fontsize=8)
+        ax.set_xlabel(("factor [" if v["kind"] == "scale" else "[") + unit, fontsize=8)
         values[f"{key}_points"] = int(len(xv))
-    axes[0, 0].set_ylabel(f"P_max of {first} [kN]")
+        values[f"{key}_axis"] = label
+    for ax in list(axes.flat)[nv:]:
+        ax.axis("off")
+    for r in range(nrow):
+        axes[r, 0].set_ylabel(f"P_max of {first} [kN]")
+    # One legend for all panels, under the title (the same symbols in every panel).
+    handles = [matplotlib.lines.Line2D([], [], marker="s", color="black", linestyle="none", markersize=5),
+               matplotlib.lines.Line2D([], [], color="0.4", linestyle="--", linewidth=0.9)]
+    labels = ["base case", f"static load {p_sta:.4g} kN"]
+    if n_coarse:
+        handles.append(matplotlib.lines.Line2D([], [], marker="o", color="0.3", mfc="white", linestyle="none"))
+        labels.append("time step too coarse for the defect (case warning)")
+    spare = list(axes.flat)[nv:]
+    if spare:  # an empty slot of the grid holds the legend
+        spare[0].legend(handles, labels, loc="center", fontsize=7, frameon=False)
+    else:
+        axes[0, 0].legend(handles, labels, loc="best", fontsize=7)
     title = doc.get("title") or "parameter study"
-    stopped = int(sum(1 for s in d["status"] if s == "interrupted"))
     notes = None
     if stopped:  # an interrupted study: its figure shows the finished cases only
-        title = f"{title} — interrupted: {stopped} of {len(d['status'])} cases not run"
         notes = f"interrupted study: {stopped} cases not run (raildyn study --resume completes it)"
         values["cases_interrupted"] = stopped
     fig.suptitle(title, fontsize=9.5)
     values["cases_ok"] = int(ok.sum())
+    values["cases_under_resolved"] = n_coarse
     figs.save(fig, "study_pmax", "Peak contact force of the leading wheel vs each varied parameter",
               [{"file": "study.csv", "columns": used}, {"file": "study.json", "keys": ["variations", "mode"]}], values,
               notes)
 
     if any(c.endswith("_impact_factor") for c in header) and nv >= 1 and doc["mode"] == "one_at_a_time" and nv > 2:
-        # Sensitivity bars (seed 001 §4 style): impact factor per case.
-        fig, ax = plt.subplots(figsize=(WIDTH, 2.0 + 0.16 * ok.sum()))
+        # Sensitivity bars (seed 001 §4 style): impact factor per case, bars from 1 (the static load)
+        # so that their lengths are the dynamic increments they compare.
+        n = int(ok.sum())
+        fig, ax = plt.subplots(figsize=(WIDTH, 1.2 + 0.17 * n))
         lab = [d["label"][i] for i in range(len(ok)) if ok[i]]
         ifac = d[f"{first}_impact_factor"][ok]
         y = np.arange(len(lab))
-        ax.barh(y, ifac, color=COLOURS[0])
+        colours = ["black" if b else (COLOURS[0] if not c else "white") for b, c in zip(base[ok], coarse[ok])]
+        ax.barh(y, ifac - 1.0, left=1.0, color=colours, edgecolor=COLOURS[0], linewidth=0.6)
+        if np.any(base & ok):
+            ax.axvline(float(d[f"{first}_impact_factor"][base & ok][0]), color="0.3", linestyle=":", linewidth=0.9)
         ax.set_yticks(y)
-        ax.set_yticklabels(lab)
+        ax.set_yticklabels([readable_label(s) for s in lab], fontsize=7)
         ax.invert_yaxis()
-        ax.set_xlim(max(0.0, float(np.min(ifac)) - 0.05), float(np.max(ifac)) + 0.05)
+        ax.set_xlim(1.0, float(np.max(ifac)) + 0.05 * (float(np.max(ifac)) - 1.0 + 1e-9))
         ax.set_xlabel(f"impact factor P_max / P_sta of {first} [–]")
+        ax.set_title("Bars from 1 (the static load); dotted: the base case; open: time step too coarse",
+                     fontsize=8)
         ax.grid(axis="y", visible=False)
-        figs.save(fig, "study_impact_factor", "Impact factor of the leading wheel per case",
-                  [{"file": "study.csv", "columns": ["label", f"{first}_impact_factor"]}])
+        figs.save(fig, "study_impact_factor", "Impact factor of the leading wheel per case, bars from 1",
+                  [{"file": "study.csv", "columns": ["label", f"{first}_impact_factor"]}],
+                  {"x_from": 1.0, "cases": n})
 
 
 MC_QUANTITIES = [("max_contact_force_N", "P_max"), ("min_contact_force_N", "P_min")]
@@ -828,16 +1170,36 @@ def varied_only(d, v, others):
                      for s in lab])
 
 
+WORDS = {"track": "", "vehicle": "", "irregularity": "defect", "pad": "pad", "ballast": "ballast",
+         "subgrade": "subgrade", "primary": "primary susp.", "secondary": "secondary susp.", "speed": "speed",
+         "depth": "depth", "length": "length", "stiffness": "stiffness", "damping": "damping", "rail": "rail",
+         "sleeper": "sleeper", "mass": "mass", "wheel": "wheel"}
+
+
+def readable(key):
+    """A TOML key in words for an axis: track.pad.stiffness -> "pad stiffness",
+    irregularity.0.depth -> "defect 0 depth", vehicle.speed -> "speed"."""
+    parts = [WORDS.get(p, p.replace("_", " ")) for p in key.split(".")]
+    return " ".join(p for p in parts if p) or key
+
+
+def readable_label(label):
+    """A study case label ("track.pad.stiffness x1/3", "vehicle.speed = 50 km/h") in words."""
+    head, sep, rest = label.partition(" ")
+    return readable(head) + sep + rest if "." in head else label
+
+
 def axis_of(v):
-    """(scale, label) of the x axis of a variation."""
+    """(scale, label) of the x axis of a variation, in words and display units."""
+    name = readable(v["key"])
     if v["kind"] == "scale":
-        return 1.0, f"factor on {v['key']} [–]"
+        return 1.0, f"{name}: factor [–]"
     unit = v["unit"]
     if unit in ("m/s", "m_per_s") and v["key"].endswith("speed"):
-        return 3.6, f"{v['key']} [km/h]"
+        return 3.6, f"{name} [km/h]"
     if unit == "m" and ("depth" in v["key"] or "length" in v["key"]):
-        return 1e3, f"{v['key']} [mm]"
-    return 1.0, f"{v['key']} [{unit}]" if unit else v["key"]
+        return 1e3, f"{name} [mm]"
+    return 1.0, f"{name} [{unit}]" if unit else name
 
 
 def frac_label(x):
@@ -1000,6 +1362,41 @@ def foreign_in(folder):
         if foreign else ""
 
 
+def read_overlay(source, kind):
+    """A result folder of the same kind as the plotted one, or a CSV file (measured data), to be
+    drawn over its figures: {"source", "kind", "label", ...} with the data the figures need."""
+    label = os.path.basename(os.path.normpath(source))
+    if os.path.isfile(source):
+        if not source.endswith(".csv"):
+            raise PlotError(f"--overlay {source}: expected a result folder or a .csv file")
+        header, cols = read_csv(source)
+        return {"source": source, "kind": "csv", "label": label, "header": header, "cols": cols}
+    if not os.path.isdir(source):
+        raise PlotError(f"--overlay {source}: no such folder or CSV file")
+    other, summary = detect(source)
+    if other != kind:
+        raise PlotError(f"--overlay {source}: a {other} folder cannot be drawn over a {kind} folder")
+    o = {"source": source, "kind": other, "label": label, "summary": summary}
+    if other == "run":
+        name, header, cols = read_timeseries(source)
+        o.update(header=header, cols=cols)
+    elif other == "analyze" and os.path.isfile(os.path.join(source, "psd.csv")):
+        o["header"], o["cols"] = read_csv(os.path.join(source, "psd.csv"))
+    elif other == "receptance":
+        o["files"] = {f: read_csv(os.path.join(source, f))[1] for f in summary.get("files", [])
+                      if f.endswith(".csv") and os.path.isfile(os.path.join(source, f))}
+    return o
+
+
+OVERLAY_STYLES = [(0, (4, 2)), (0, (1, 1.5)), (0, (6, 2, 1, 2)), (0, (2, 2))]
+
+
+def overlay_style(k):
+    """Line style of the k-th overlay: black and grey, dashed or dotted, drawn over the data."""
+    return {"color": ["black", "0.45"][k % 2], "linestyle": OVERLAY_STYLES[k % len(OVERLAY_STYLES)],
+            "linewidth": 0.9, "zorder": 4}
+
+
 def detect(out):
     has = lambda name: os.path.isfile(os.path.join(out, name))
     if has("study.csv") and has("study.json"):
@@ -1019,37 +1416,91 @@ def detect(out):
     raise PlotError(f"{out}: summary.json of an unknown kind (command = {command!r})")
 
 
+def parse_window(text, name):
+    """('t', seconds) or ('x', metres) from "0.02 s", "20 ms", "29 m", "29000 mm"."""
+    units = {"s": ("t", 1.0), "ms": ("t", 1e-3), "us": ("t", 1e-6), "m": ("x", 1.0), "mm": ("x", 1e-3),
+             "km": ("x", 1e3)}
+    parts = text.replace('"', "").split()
+    try:
+        value = float(parts[0])
+        axis, scale = units[parts[1]] if len(parts) == 2 else (None, None)
+    except (IndexError, ValueError, KeyError):
+        axis = None
+    if axis is None:
+        raise PlotError(f"{name} {text!r}: expected a time (\"0.02 s\", \"20 ms\") or a position (\"29 m\")")
+    return axis, value * scale
+
+
+def window_of(a):
+    """The --from/--to window: None or (axis, lo, hi) with axis 't' or 'x'."""
+    if a.from_ is None and a.to is None:
+        return None
+    ends = [parse_window(v, n) if v is not None else None for v, n in ((a.from_, "--from"), (a.to, "--to"))]
+    axes = {e[0] for e in ends if e}
+    if len(axes) != 1:
+        raise PlotError("--from and --to: give both as times (s) or both as positions (m)")
+    axis = axes.pop()
+    lo = ends[0][1] if ends[0] else -math.inf
+    hi = ends[1][1] if ends[1] else math.inf
+    if not lo < hi:
+        raise PlotError(f"--from {a.from_} --to {a.to}: the window is empty")
+    return axis, lo, hi
+
+
 def main():
     ap = argparse.ArgumentParser(description="Figures of a raildyn result folder -> OUT/figures/")
     ap.add_argument("folder")
-    ap.add_argument("--format", choices=["png", "pdf"], default="png")
+    ap.add_argument("--format", default="png", help="png, pdf or png,pdf")
     ap.add_argument("--dpi", type=int, default=200)
+    ap.add_argument("--overlay", action="append", default=[],
+                    help="a result folder of the same kind or a CSV file drawn over the figures (repeatable)")
+    ap.add_argument("--from", dest="from_", default=None, help="start of the window shown (\"0.02 s\" or \"29 m\")")
+    ap.add_argument("--to", default=None, help="end of the window shown")
     ap.add_argument("-q", "--quiet", action="store_true")
     a = ap.parse_args()
     out = a.folder
     tmp = os.path.join(out, f".figures.tmp-{os.getpid()}")
+    caught = []
     try:
+        fmts = a.format.split(",")
+        if not fmts or any(f not in ("png", "pdf") for f in fmts) or len(set(fmts)) != len(fmts):
+            raise PlotError(f"--format {a.format}: expected png, pdf or png,pdf")
+        window = window_of(a)
         kind, summary = detect(out)
+        overlays = [read_overlay(o, kind) for o in a.overlay]
         os.makedirs(tmp)
-        figs = Figures(out, tmp, a.format, a.dpi)
-        if kind == "run":
-            plot_run(out, figs, summary)
-        elif kind == "receptance":
-            plot_receptance(out, figs, summary)
-        elif kind == "modes":
-            plot_modes(out, figs)
-        elif kind == "study":
-            plot_study(out, figs)
-        elif kind == "freq":
-            plot_freq(out, figs, summary)
-        elif kind == "analyze":
-            plot_analyze(out, figs, summary)
-        elif kind == "calibrate":
-            plot_calibrate(out, figs)
+        figs = Figures(out, tmp, fmts, a.dpi)
+        plt.rcParams["figure.dpi"] = a.dpi  # figures drawn at the dpi they are saved with (check_layout)
+        figs.overlays, figs.window = overlays, window
+        with warnings.catch_warnings(record=True) as caught:
+            # Every warning matplotlib or NumPy gives is a defect of a figure: recorded in
+            # index.json and printed once below, never in matplotlib's own words mid-run.
+            warnings.simplefilter("always")
+            if kind == "run":
+                plot_run(out, figs, summary)
+            elif kind == "receptance":
+                plot_receptance(out, figs, summary)
+            elif kind == "modes":
+                plot_modes(out, figs)
+            elif kind == "study":
+                plot_study(out, figs)
+            elif kind == "freq":
+                plot_freq(out, figs, summary)
+            elif kind == "analyze":
+                plot_analyze(out, figs, summary)
+            elif kind == "calibrate":
+                plot_calibrate(out, figs)
         if not figs.entries:
             raise PlotError(f"{out}: nothing to plot")
+        said = [f"{w.category.__name__}: {w.message}" for w in caught]
+        doc = {"folder_kind": kind, "format": a.format, "figures": figs.entries, "warnings": said}
+        if overlays:
+            doc["overlays"] = [{"source": o["source"], "kind": o["kind"]} for o in overlays]
+        if window:
+            doc["window"] = {"axis": window[0], "from": window[1] if math.isfinite(window[1]) else None,
+                             "to": window[2] if math.isfinite(window[2]) else None}
         with open(os.path.join(tmp, "index.json"), "w") as f:
-            json.dump({"folder_kind": kind, "format": a.format, "figures": figs.entries}, f, indent=2)
+            json.dump(doc, f, indent=2)
             f.write("\n")
         write_marker(tmp)
         final = os.path.join(out, "figures")
@@ -1071,6 +1522,8 @@ def main():
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+    for w in said:
+        print(f"raildyn: warning: raildyn plot {out}: {w}", file=sys.stderr)
     if not a.quiet:
         print(f"{kind} folder: wrote {', '.join(e['file'] for e in figs.entries)} and index.json in "
               f"{os.path.join(out, 'figures')}")

@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cstdlib>
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <vector>
@@ -73,9 +74,18 @@ std::string plot_script_path() {
 }
 
 int plot_command(const PlotOptions& o) {
-  if (o.format != "png" && o.format != "pdf")
-    throw InputError(fmt::format("--format {}: expected png or pdf", o.format));
-  if (!fs::is_directory(o.folder)) throw InputError(fmt::format("raildyn plot: {}: not a folder", o.folder));
+  if (o.folders.empty()) throw InputError("raildyn plot: no result folder given");
+  for (std::size_t at = 0, end = 0; at <= o.format.size(); at = end + 1) {
+    end = std::min(o.format.find(',', at), o.format.size());
+    const std::string item = o.format.substr(at, end - at);
+    if (item != "png" && item != "pdf")
+      throw InputError(fmt::format("--format {}: expected png, pdf or png,pdf", o.format));
+  }
+  const std::string& folder = o.folders.front();
+  if (!fs::is_directory(folder)) throw InputError(fmt::format("raildyn plot: {}: not a folder", folder));
+  for (std::size_t i = 1; i < o.folders.size(); ++i)
+    if (!fs::exists(o.folders[i]))
+      throw InputError(fmt::format("raildyn plot: {}: no such folder or CSV file to overlay", o.folders[i]));
   const std::string script = plot_script_path();
   std::vector<std::string> pythons;
   if (const char* env = std::getenv("RAILDYN_PYTHON"); env && *env) {
@@ -84,11 +94,14 @@ int plot_command(const PlotOptions& o) {
     pythons = {"python3", "/usr/bin/python3"};
   }
   ::setenv("RAILDYN_PLOT_CALLER", "raildyn", 1);  // plot.py: no message of its own on a failed import
-  const fs::path index = fs::path(o.folder) / "figures" / "index.json";
+  const fs::path index = fs::path(folder) / "figures" / "index.json";
   std::vector<std::string> why;
   for (const auto& python : pythons) {
-    std::vector<std::string> args = {python, script, o.folder, "--format", o.format, "--dpi", std::to_string(o.dpi)};
+    std::vector<std::string> args = {python, script, folder, "--format", o.format, "--dpi", std::to_string(o.dpi)};
     if (o.quiet) args.push_back("--quiet");
+    for (std::size_t i = 1; i < o.folders.size(); ++i) args.insert(args.end(), {"--overlay", o.folders[i]});
+    if (!o.from.empty()) args.insert(args.end(), {"--from", o.from});
+    if (!o.to.empty()) args.insert(args.end(), {"--to", o.to});
     const auto before = file_identity(index);
     const int code = spawn_and_wait(args);
     if (code == 127) {

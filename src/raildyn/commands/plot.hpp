@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// `raildyn plot OUT [--format png|pdf]`: the figures of a result folder
+/// `raildyn plot OUT [MORE...] [--format png,pdf] [--from A --to B]`: the figures of a result folder
 /// (docs/guide.md "raildyn plot", docs/input.md §12).
 ///
 /// The figures are drawn by share/raildyn/plot.py (Python 3 with matplotlib
@@ -12,12 +12,14 @@
 /// the PATH and /usr/bin/python3 that can import matplotlib and NumPy.
 
 #include <string>
+#include <vector>
 
 namespace raildyn {
 
 struct PlotOptions {
-  std::string folder;          ///< the result folder OUT
-  std::string format = "png";  ///< "png" or "pdf"
+  std::vector<std::string> folders;  ///< the result folder OUT, then folders or CSV files overlaid on its figures
+  std::string format = "png";        ///< "png", "pdf" or both, comma-separated ("png,pdf")
+  std::string from, to;              ///< window shown: a time ("0.02 s") or position ("29 m"); empty: all
   int dpi = 200;               ///< resolution of PNG figures
   bool quiet = false;          ///< no list of figures on stdout
 };
