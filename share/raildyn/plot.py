@@ -485,15 +485,15 @@ def mark_track(ax, feats, x_lo, x_hi):
     sl = feats["sleepers"]
     if sl is not None:
         inside = sl[(sl >= x_lo) & (sl <= x_hi)]
+        drawn["sleepers_shown"] = int(len(inside))
         if len(inside):
             ax.plot(inside, np.zeros(len(inside)), "^", transform=tf, color="0.3", markersize=4, clip_on=False,
                     label="sleepers", zorder=5)
-            drawn["sleepers_shown"] = int(len(inside))
     for k, xj in enumerate(j for j in feats["joints"] if x_lo <= j <= x_hi):
         ax.axvline(xj, color=COLOURS[3], linewidth=1.0, linestyle="-.", label="rail joint" if k == 0 else None)
         drawn["joints_shown"] = k + 1
     for k, (x0, x1, what) in enumerate(z for z in feats["zones"] if z[1] >= x_lo and z[0] <= x_hi):
-        ax.axvspan(max(x0, x_lo), min(x1, x_hi), color=COLOURS[4], alpha=0.12, linewidth=0,
+        ax.axvspan(max(x0, x_lo), min(x1, x_hi), color=COLOURS[4], alpha=0.12 + 0.1 * (k % 2), linewidth=0,
                    label=what if k == 0 else None)
         drawn["zones_shown"] = k + 1
     for k, (x0, x1, what) in enumerate(d for d in feats["defects"] if d[1] >= x_lo and d[0] <= x_hi):
@@ -715,6 +715,22 @@ QUANTITY_UNITS = {"receptance": ("m_per_N", "m/N"), "mobility": ("m_per_s_per_N"
                   "accelerance": ("m_per_s2_per_N", "m/(N s²)")}
 
 
+def reflection_limit(summary):
+    """1.1 x the pinned-pinned frequency f_pp = (pi/L)^2 sqrt(EI/m) / (2 pi) of a finite FE track
+    (L the sleeper spacing), or None for the infinite track or unknown data. Above f_pp bending
+    waves propagate along the rail with little decay, so the peaks of a finite track's FRFs
+    there are mostly standing waves between its ends, not resonances of the track."""
+    tr = summary.get("track", {})
+    if not str(tr.get("model", "")).startswith("finite"):  # "finite FE track (not the infinite ...)"
+        return None
+    inp = summary.get("input", {}).get("track", {})
+    rail, spacing = inp.get("rail", {}), inp.get("spacing")
+    ei, m = rail.get("bending_stiffness"), rail.get("mass_per_length")
+    if not (isinstance(spacing, (int, float)) and ei and m):
+        return None
+    return 1.1 * (math.pi / spacing) ** 2 * math.sqrt(ei / m) / (2 * math.pi)
+
+
 def plot_receptance(out, figs, summary):
     names = [frf["name"] for frf in summary["frfs"]]
     for file in summary.get("files", []):
@@ -728,6 +744,8 @@ def plot_receptance(out, figs, summary):
         fig, (am, ap) = plt.subplots(2, 1, sharex=True, figsize=(WIDTH, 4.6), height_ratios=[2, 1])
         cols = ["f_Hz"]
         values = {}
+        drawn, identical, overlaid, n_res, n_refl = [], {}, [], 0, 0
+        f_refl = reflection_limit(summary)
         for i, (frf, name) in enumerate(zip(summary["frfs"], names)):
             mag = need(d, f"{name}_abs_{u}", path)
             ph = need(d, f"{name}_phase_rad", path)
@@ -736,14 +754,37 @@ def plot_receptance(out, figs, summary):
             kind = frf.get("kind", "")
             label = f"{name} ({kind}, x = {frf['x_excitation_m']:.4g} m" + (
                 f" → {frf['x_response_m']:.4g} m)" if kind == "transfer" else ")")
-            am.loglog(f, mag, color=c, label=label)
-            ap.semilogx(f, np.degrees(ph), color=c)
+            same = same_curve(mag, drawn)
+            if same:  # a curve under an identical one: dashed, and the legend says so
+                am.loglog(f, mag, color=c, linestyle=(0, (3, 3)), label=f"{label} (identical to {same})")
+                identical[name] = same
+            else:
+                am.loglog(f, mag, color=c, label=label)
+                drawn.append((name, mag))
+            ap.semilogx(f, np.degrees(ph), color=c, linestyle=(0, (3, 3)) if same else "-")
             for p in frf.get("peaks", {}).get(q, []):
-                am.plot(p["f_Hz"], p[f"abs_{u}"], "o", color=c, markersize=3.5)
+                if f_refl is not None and p["f_Hz"] > f_refl:
+                    am.plot(p["f_Hz"], p[f"abs_{u}"], "o", color=c, mfc="none", markersize=3.5, markeredgewidth=0.6)
+                    n_refl += 1
+                else:
+                    am.plot(p["f_Hz"], p[f"abs_{u}"], "o", color=c, markersize=3.5)
+                    n_res += 1
             values[f"{name}_max_abs_{u}"] = float(np.max(mag))
+            for k, o in enumerate(figs.overlays):
+                od = o.get("files", {}).get(file) if o["kind"] == "receptance" else o.get("cols")
+                if od and f"{name}_abs_{u}" in od and "f_Hz" in od:
+                    am.loglog(od["f_Hz"], od[f"{name}_abs_{u}"], label=f"{name}, {o['label']}", **overlay_style(k))
+                    overlaid.append(f"{o['source']}:{name}_abs_{u}")
         am.set_ylabel(f"|{q}| [{unit}]")
-        am.legend(loc="best")
-        am.set_title(f"Track {q} (dots: resonance peaks)")
+        am.legend(loc="best", fontsize=7)
+        am.set_title(f"Track {q} (● resonance peaks" +
+                     (f"; ○ peaks above 1.1 f_pp = {f_refl:.4g} Hz:\nlikely end reflections of the finite track)"
+                      if f_refl is not None and n_refl else ")"), fontsize=8.5)
+        values["peaks_resonance"], values["peaks_above_pinned_pinned"] = n_res, n_refl
+        if identical:
+            values["identical"] = identical
+        if overlaid:
+            values["overlaid"] = overlaid
         case_title(fig, summary)
         ap.set_ylabel("phase [°]")
         ap.set_yticks([-180, -90, 0, 90, 180])
@@ -861,7 +902,7 @@ def plot_modes(out, figs):
     if classic:
         a.legend(loc="upper left")
     a.set_title("Natural frequencies of the track")
-    case_title(fig, summary)
+    case_title(fig, summary, "raildyn modes (the track only)")
     bottom = np.zeros(len(mode))
     for i, c in enumerate(shares):
         b.bar(mode, m[c], bottom=bottom, width=1.0, color=COLOURS[i], label=c.replace("_energy_share", ""))
@@ -1219,13 +1260,24 @@ def plot_freq(out, figs, summary):
     wheels = [w["name"] for w in summary["wheels"]]
     fig, (a, b) = plt.subplots(2, 1, sharex=True, figsize=(WIDTH, 4.6), height_ratios=[2, 1])
     cols = ["f_Hz"]
+    # A wheel alone on the rail: identical curves (identical wheels) drawn once, the legend naming all.
+    groups = []  # [(wheels, curve)]
+    for w in wheels:
+        single = need(d, f"{w}_single_abs_N_per_m", path)
+        same = same_curve(single, [(k, g[1]) for k, g in enumerate(groups)])
+        if same is None:
+            groups.append(([w], single))
+        else:
+            groups[same][0].append(w)
+    identical = {g[0][0]: g[0][1:] for g in groups if len(g[0]) > 1}
     for i, w in enumerate(wheels):
         c = COLOURS[i % len(COLOURS)]
         a.loglog(f, need(d, f"{w}_abs_N_per_m", path), color=c, label=f"{w}, coupled")
-        a.loglog(f, need(d, f"{w}_single_abs_N_per_m", path), color="black" if i == 0 else "0.5", linestyle="--",
-                 linewidth=0.8, zorder=3, label=f"{w} alone on the rail")
         b.semilogx(f, need(d, f"{w}_ratio_dB", path), color=c, label=w)
         cols += [f"{w}_abs_N_per_m", f"{w}_single_abs_N_per_m", f"{w}_ratio_dB"]
+    for k, (ws, single) in enumerate(groups):
+        a.loglog(f, single, color="black" if k == 0 else "0.5", linestyle="--", linewidth=0.8, zorder=3,
+                 label=(", ".join(ws) + " alone on the rail" + (" (identical)" if len(ws) > 1 else "")))
     a.set_ylabel("|ΔP / r| [N/m]")
     a.legend(ncol=2)
     v = summary.get("speed_m_per_s")
@@ -1267,11 +1319,24 @@ def plot_analyze(out, figs, summary):
         c = h[1]
         fig, ax = plt.subplots(figsize=(WIDTH, 3.0))
         ok = f > 0
-        ax.loglog(f[ok], d[c][ok], color=COLOURS[0])
+        ax.loglog(f[ok], d[c][ok], color=COLOURS[0], label=col)
+        for k, o in enumerate(figs.overlays):
+            if o.get("cols") and c in o["cols"] and "f_Hz" in o["cols"]:
+                of = np.asarray(o["cols"]["f_Hz"], float)
+                ax.loglog(of[of > 0], np.asarray(o["cols"][c], float)[of > 0], label=o["label"], **overlay_style(k))
+        # Above a tenth of the sample rate a simulated signal has fewer than 10 time steps per
+        # period (not resolved): shaded, as the signal may be measured and is then valid there.
+        f_res = 0.1 * 2 * float(f[-1])
+        if f_res < f[-1]:
+            ax.axvspan(f_res, f[-1], color="0.85", linewidth=0, zorder=0,
+                       label="< 10 samples per period (simulated: not resolved)")
+        ax.set_xlim(f[ok][0], f[-1])
         ax.set_xlabel("frequency f [Hz]")
         ax.set_ylabel(f"PSD [({ut})²/Hz]")
         ax.set_title(f"Welch PSD of {col}")
-        figs.save(fig, "psd", f"Welch PSD of {col}", [{"file": "psd.csv", "columns": ["f_Hz", c]}])
+        ax.legend(loc="lower left", fontsize=7.5)
+        figs.save(fig, "psd", f"Welch PSD of {col}", [{"file": "psd.csv", "columns": ["f_Hz", c]}],
+                  {"f_resolved_Hz": f_res})
 
     if os.path.isfile(os.path.join(out, "octave.csv")):
         path = os.path.join(out, "octave.csv")
@@ -1279,16 +1344,11 @@ def plot_analyze(out, figs, summary):
         fn, lv = need(d, "f_nominal_Hz", path), need(d, "level_dB", path)
         ref = summary.get("octave", {}).get(f"reference_{unit}")
         fig, ax = plt.subplots(figsize=(WIDTH, 3.2))
-        x = third_octave_bars(ax, fn, lv, COLOURS[0], "levels")
-        ax.step(np.r_[x - 0.5, x[-1] + 0.5], np.r_[lv + 3, lv[-1] + 3], where="post", color="black", linestyle=":",
-                linewidth=1.0, label="±3 dB tolerance band")
-        ax.step(np.r_[x - 0.5, x[-1] + 0.5], np.r_[lv - 3, lv[-1] - 3], where="post", color="black", linestyle=":",
-                linewidth=1.0)
+        third_octave_bars(ax, fn, lv, COLOURS[0], "levels")
         ax.set_ylim(np.nanmin(lv) - 10, np.nanmax(lv) + 6)
         ax.set_ylabel(f"level [dB re {ref:g} {ut}]" if ref else "level [dB]")
         ax.set_title(f"One-third-octave band levels of {col}")
-        ax.legend(loc="upper left")
-        figs.save(fig, "octave", f"One-third-octave band levels of {col} with a ±3 dB tolerance band (seed 003)",
+        figs.save(fig, "octave", f"One-third-octave band levels of {col}",
                   [{"file": "octave.csv", "columns": ["f_nominal_Hz", "level_dB"]}])
 
     if os.path.isfile(os.path.join(out, "cwt_power.csv")):
@@ -1311,25 +1371,37 @@ def plot_analyze(out, figs, summary):
         wps_panel(fig, a, b, t, freqs, power, coi["f_coi_Hz"], t_local if t_local is not None else t[0], lf, lp, [],
                   f"({ut})²", f"|W|² [({ut})²]")
         if t_local is None:
-            b.set_title("(b) time-averaged WPS")
+            b.set_title("(b) time average", fontsize=8.5)
         fig.suptitle(f"Wavelet power spectrum of {col} (Morlet, ω0 = {cw.get('omega0', 6):g})", fontsize=9.5)
         figs.save(fig, "cwt", f"Wavelet power spectrum of {col}",
                   [{"file": "cwt_power.csv", "columns": ["t_s"] + pcols}, {"file": "cwt_coi.csv", "columns": ["t_s", "f_coi_Hz"]}]
                   + ([{"file": "cwt_local.csv", "columns": lh[:2]}] if os.path.isfile(lpath) else []))
 
     if os.path.isfile(os.path.join(out, "lowpass_max.csv")):
+        # (a) the largest and smallest value of the filtered signal [its unit] against the
+        # cut-off, (b) the times at which they occur [s]: each on an axis of its own unit.
         path = os.path.join(out, "lowpass_max.csv")
         h, d = read_csv(path)
-        fc = d[h[0]]
-        fig, ax = plt.subplots(figsize=(WIDTH, 3.0))
-        for c in h[1:3]:
-            ax.semilogx(fc, d[c], "o-", markersize=4, label=c)
-        ax.set_xlabel("low-pass cut-off frequency [Hz]")
-        ax.set_ylabel(f"{col} [{ut}]")
-        ax.set_title("Extremes of the low-pass-filtered signal (seed 002 Fig. 13)")
-        ax.legend()
-        figs.save(fig, "lowpass_max", "Extremes of the low-pass-filtered signal vs cut-off",
-                  [{"file": "lowpass_max.csv", "columns": h[:3]}])
+        fc = need(d, "f_cut_Hz", path)
+        mx, mn = need(d, "max_N" if unit == "N" else f"max_{unit}", path), need(
+            d, "min_N" if unit == "N" else f"min_{unit}", path)
+        tmx, tmn = need(d, "t_max_s", path), need(d, "t_min_s", path)
+        scale, su = (1e-3, "kN") if unit == "N" else (1.0, ut)
+        fig, (a, b) = plt.subplots(2, 1, sharex=True, figsize=(WIDTH, 4.2), height_ratios=[2, 1])
+        a.semilogx(fc, mx * scale, "o-", markersize=4, color=COLOURS[0], label="maximum")
+        a.semilogx(fc, mn * scale, "s-", markersize=4, color=COLOURS[1], label="minimum")
+        a.set_ylabel(f"{col} [{su}]")
+        a.set_title("Extremes of the low-pass-filtered signal (seed 002 Fig. 13)")
+        a.legend(loc="best")
+        b.semilogx(fc, tmx, "o-", markersize=4, color=COLOURS[0], label="time of the maximum")
+        b.semilogx(fc, tmn, "s-", markersize=4, color=COLOURS[1], label="time of the minimum")
+        b.set_ylabel("time [s]")
+        b.set_xlabel("low-pass cut-off frequency [Hz]")
+        b.legend(loc="best", fontsize=7)
+        cols = [h[0], h[1], h[3], h[2], h[4]]
+        figs.save(fig, "lowpass_max", "Maximum and minimum of the low-pass-filtered signal and their times vs "
+                  "cut-off", [{"file": "lowpass_max.csv", "columns": cols}],
+                  {"max_at_highest_cut": float(mx[-1]), "min_at_highest_cut": float(mn[-1])})
 
 
 # ---------------------------------------------------------------------------

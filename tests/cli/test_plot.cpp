@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -44,6 +45,32 @@ std::set<std::string> csv_header(const fs::path& file) {
   return cols;
 }
 
+/// The column `name` of a CSV file as numbers (the header names the columns).
+std::vector<double> csv_column(const fs::path& file, const std::string& name) {
+  std::istringstream in(read_text(file));
+  std::string line;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  int at = -1, j = 0;
+  for (std::string c; std::getline(hs, c, ','); ++j)
+    if (c == name) at = j;
+  EXPECT_GE(at, 0) << file << ": no column " << name;
+  std::vector<double> v;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::string c;
+    for (int k = 0; k <= at && std::getline(ls, c, ','); ++k) {
+    }
+    v.push_back(std::stod(c));
+  }
+  return v;
+}
+
+double max_of_column(const fs::path& file, const std::string& name) {
+  const auto v = csv_column(file, name);
+  return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+}
+
 /// True if the dotted `key` resolves in `doc` (through objects; into the first element of an array).
 bool has_key(const json& doc, const std::string& key) {
   const json* node = &doc;
@@ -63,8 +90,10 @@ void check_plot(json& index, const fs::path& out, const fs::path& dir, const std
                 const std::set<std::string>& expected, const std::string& format = "png") {
   const Result r = raildyn({"plot", out.string(), "--format", format, "--dpi", "60", "-q"}, dir);
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "") << "raildyn plot printed a warning";
   index = json::parse(read_text(out / "figures/index.json"));
   EXPECT_EQ(index["folder_kind"], kind);
+  EXPECT_TRUE(index["warnings"].empty()) << index["warnings"].dump();
   std::set<std::string> files;
   for (const json& fig : index["figures"]) {
     const std::string file = fig["file"];
@@ -86,6 +115,12 @@ void check_plot(json& index, const fs::path& out, const fs::path& dir, const std
       EXPECT_NE(bytes.find("%%EOF"), std::string::npos) << file;
     }
     EXPECT_FALSE(fig["title"].get<std::string>().empty());
+    // Readable: no text (title, label, tick label, legend entry, annotation) overlaps another
+    // or a legend, no legend covers data points, and nothing leaves the canvas (plot.py's
+    // check_layout, from matplotlib's window extent of every text drawn).
+    EXPECT_GT(fig["layout"]["texts"].get<int>(), 5) << file;
+    EXPECT_TRUE(fig["layout"]["overlaps"].empty()) << file << ": " << fig["layout"]["overlaps"].dump();
+    EXPECT_TRUE(fig["layout"]["outside"].empty()) << file << ": " << fig["layout"]["outside"].dump();
     ASSERT_FALSE(fig["data"].empty()) << file;
     for (const json& d : fig["data"]) {
       const fs::path data = out / d["file"].get<std::string>();
@@ -137,7 +172,8 @@ TEST(Plot, RunFolder) {
   const fs::path dir = raildyn::testing::scratch("plot_");
   const fs::path out = seed001_run(dir);
   const json index = plot_and_check(
-      out, dir, "run", {"contact_force", "probes", "psd", "wavelet_w1", "wavelet_w2", "wavelet_w3", "wavelet_w4"});
+      out, dir, "run",
+      {"contact_force", "contact_force_x", "probes", "psd", "wavelet_w1", "wavelet_w2", "wavelet_w3", "wavelet_w4"});
   const json summary = json::parse(read_text(out / "summary.json"));
   // The contact-force figure marks P_max and the static load of each wheel:
   // the maxima of the F_<w>_N columns (every step written) equal summary.json.
@@ -159,10 +195,18 @@ TEST(Plot, RunFolder) {
     ASSERT_TRUE(wf);
     EXPECT_LT((*wf)["values"]["local_spectrum_check"].get<double>(), 1e-6) << w;
     EXPECT_EQ((*wf)["values"]["local_time_s"].get<double>(), pp["wavelet"][0]["time_s"].get<double>());
-    std::vector<double> peaks;
-    for (const json& p : pp["wavelet"][0]["peaks"])
-      if (!p["in_coi"].get<bool>()) peaks.push_back(p["f_Hz"].get<double>());
+    // Peaks more than 40 dB below the largest local power (the map's colour range) are not
+    // labelled: a wheel without an impact has such peaks, which are noise.
+    const double floor = 1e-4 * max_of_column(out / "wavelet_local.csv", pp["wavelet"][0]["column"]);
+    std::vector<double> peaks, below;
+    for (const json& p : pp["wavelet"][0]["peaks"]) {
+      if (p["power_N2"].get<double>() < floor)
+        below.push_back(p["f_Hz"].get<double>());
+      else if (!p["in_coi"].get<bool>())
+        peaks.push_back(p["f_Hz"].get<double>());
+    }
     EXPECT_EQ((*wf)["values"]["peaks_Hz"].get<std::vector<double>>(), peaks) << w;
+    EXPECT_EQ((*wf)["values"]["peaks_below_range_Hz"].get<std::vector<double>>(), below) << w;
   }
   // Plotting again replaces figures/ as a whole, but never a file plot did not write (its .raildyn-output marker).
   write_text(out / "figures/stale.txt", "x");
@@ -237,6 +281,19 @@ TEST(Plot, FreqAndAnalyzeFolders) {
               dir);
   ASSERT_EQ(r.code, 0) << r.err;
   plot_and_check(an, dir, "analyze", {"psd", "octave", "cwt"});
+  r = raildyn({"analyze", (run / "timeseries.csv").string(), "--column", "F_w1_N", "--lowpass-max", "-o",
+               (dir / "lp").string(), "-q"},
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // Maximum and minimum (kN) on one axis, their times (s) on another: the figure shows all
+  // four columns and the values of the highest cut-off are those of the CSV.
+  const json lp = plot_and_check(dir / "lp", dir, "analyze", {"lowpass_max"});
+  const json* lf = figure(lp, "lowpass_max.png");
+  ASSERT_TRUE(lf);
+  const auto cols = (*lf)["data"][0]["columns"].get<std::vector<std::string>>();
+  for (const char* c : {"max_N", "min_N", "t_max_s", "t_min_s"})
+    EXPECT_NE(std::find(cols.begin(), cols.end(), c), cols.end()) << c;
+  EXPECT_EQ((*lf)["values"]["min_at_highest_cut"].get<double>(), csv_column(dir / "lp/lowpass_max.csv", "min_N").back());
 }
 
 // With [output] format = "hdf5" the same run gives the same figures from
@@ -251,7 +308,7 @@ TEST(Plot, RunFolderWithAnHdf5TimeSeries) {
                            dir);
   ASSERT_EQ(r.code, 0) << r.err;
   ASSERT_FALSE(fs::exists(out / "timeseries.csv"));
-  const json index = plot_and_check(out, dir, "run", {"contact_force", "probes"});
+  const json index = plot_and_check(out, dir, "run", {"contact_force", "contact_force_x", "probes"});
   const json summary = json::parse(read_text(out / "summary.json"));
   const json* cf = figure(index, "contact_force.png");
   ASSERT_TRUE(cf);
