@@ -59,6 +59,7 @@ try:
     import matplotlib.legend
     import matplotlib.lines
     import matplotlib.text
+    import matplotlib.ticker
     import matplotlib.transforms
     from matplotlib.colors import LogNorm
 except ImportError as e:  # raildyn tries the next interpreter on exit code 4, and says so if none works
@@ -169,6 +170,8 @@ class Figures:
         self.folder, self.tmp, self.fmts, self.dpi = folder, tmp, fmts, dpi
         self.entries = []
         self.mark = None  # "interrupted at ...": drawn on every figure of an interrupted run or study
+        self.jobs = max(1, min(len(os.sched_getaffinity(0)), int(os.environ.get("RAILDYN_PLOT_JOBS", "8"))))
+        self.running, self.failed, self.warnings = {}, 0, []
 
     def save(self, fig, name, title, data, values=None, notes=None):
         """Writes fig as <name>.<fmt> per format; `data`: list of {"file", "columns"} or {"file", "keys"}."""
@@ -176,23 +179,104 @@ class Figures:
             # An interrupted run or study: a red line at the foot of every figure (inside the layout).
             fig.supxlabel(self.mark.upper(), color="#b00000", fontsize=8, fontweight="bold")
         files = [f"{name}.{fmt}" for fmt in self.fmts]
-        # PDF first: the layout check reads the text positions of the last drawing, which must
-        # be at the figure's own dpi (the PDF backend draws at 72 dpi).
-        for file in sorted(files, key=lambda n: not n.endswith(".pdf")):
-            fig.savefig(os.path.join(self.tmp, file), dpi="figure")
-        if files[-1].endswith(".pdf") and len(files) == 1:
-            fig.draw_without_rendering()
-        layout = check_layout(fig)
-        plt.close(fig)
+        plain_log_labels(fig)
         entry = {"file": files[0], "title": title, "data": data}
+        self.render(fig, files, entry)
+        plt.close(fig)
         if len(files) > 1:
             entry["files"] = files
         if values:
             entry["values"] = values
         if notes:
             entry["notes"] = notes
-        entry["layout"] = layout
         self.entries.append(entry)
+
+    def render(self, fig, files, entry):
+        """Draws and writes the files of `fig` and sets entry["layout"] (and entry["warnings"]).
+        Drawing is most of the time of raildyn plot, so each figure is drawn in a forked child
+        process, up to one per CPU at once, while the next figure is built (Agg has no threads;
+        the figure is complete when forked). finish() collects them."""
+        if self.jobs <= 1:
+            entry["layout"] = draw_and_check(fig, self.tmp, files)
+            return
+        while len(self.running) >= self.jobs:
+            self.reap(os.wait())
+        result = os.path.join(self.tmp, f".layout-{len(self.entries)}.json")
+        pid = os.fork()
+        if pid == 0:  # child: draw, write, check; report through a file; never return into main()
+            code = 0
+            try:
+                with warnings.catch_warnings(record=True) as caught:
+                    warnings.simplefilter("always")
+                    layout = draw_and_check(fig, self.tmp, files)
+                layout["warnings"] = [f"{w.category.__name__}: {w.message}" for w in caught]
+                with open(result, "w") as f:
+                    json.dump(layout, f)
+            except OSError as e:
+                code = 5 if e.errno in SYSTEM_FAULTS else 2
+                sys.stderr.write(f"raildyn: {'system ' if code == 5 else ''}error: raildyn plot: {e}\n")
+            except BaseException as e:  # a bug: say so, exit non-zero
+                sys.stderr.write(f"raildyn: error: raildyn plot: drawing {files[0]}: {e!r}\n")
+                code = 3
+            os._exit(code)
+        self.running[pid] = (entry, result)
+
+    def reap(self, waited):
+        pid, status = waited
+        entry, result = self.running.pop(pid)
+        code = os.waitstatus_to_exitcode(status)
+        if code != 0:
+            self.failed = max(self.failed, code)
+            return
+        with open(result) as f:
+            layout = json.load(f)
+        os.remove(result)
+        said = layout.pop("warnings", [])
+        entry["layout"] = layout
+        self.warnings += said
+
+    def finish(self):
+        """Waits for every figure being drawn; raises if one failed (exit 5 on a system fault)."""
+        while self.running:
+            self.reap(os.wait())
+        if self.failed == 5:
+            raise OSError(errno.EIO, "a figure could not be written (see above)")
+        if self.failed:
+            raise PlotError("a figure could not be drawn (see above)")
+
+
+def draw_and_check(fig, tmp, files):
+    """Writes `files` (PDF first: the layout check reads the text positions of the last
+    drawing, which must be at the figure's own dpi; the PDF backend draws at 72 dpi)."""
+    for file in sorted(files, key=lambda n: not n.endswith(".pdf")):
+        fig.savefig(os.path.join(tmp, file), dpi="figure")
+    if files[-1].endswith(".pdf") and len(files) == 1:
+        fig.draw_without_rendering()
+    return check_layout(fig)
+
+
+SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def decade_label(value, _pos=None):
+    """10ⁿ in Unicode superscripts at the decades of a log axis ("" between): the same look as
+    matplotlib's mathtext labels, without its parser (a third of the drawing time of a log plot)."""
+    if value <= 0:
+        return ""
+    e = math.log10(value)
+    if abs(e - round(e)) > 1e-9:
+        return ""
+    e = int(round(e))
+    return {0: "1", 1: "10"}.get(e, "10" + str(e).translate(SUPERSCRIPT))
+
+
+def plain_log_labels(fig):
+    """Decade labels without mathtext on every log axis of `fig` (minor ticks unlabelled)."""
+    for ax in fig.axes:
+        for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
+            if scale == "log" and isinstance(axis.get_major_formatter(), matplotlib.ticker.LogFormatter):
+                axis.set_major_formatter(matplotlib.ticker.FuncFormatter(decade_label))
+                axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
 
 
 def _visible_texts(fig):
@@ -375,6 +459,7 @@ def wps_panel(fig, ax_map, ax_loc, t, f, power, f_coi, t_local, local_f, local_p
     # No legend over the map: the title says what the lines are.
     ax_map.set_title("(a) WPS; hatched below - - -: cone of influence; │: local time", fontsize=8.5)
     cb = fig.colorbar(mesh, ax=ax_map, pad=0.01)
+    cb.ax.minorticks_off()  # decades only: the minor ticks of a log colour bar cost more than they tell
     cb.set_label(cbar_label)
     ax_loc.loglog(local_p, local_f, color="black")
     for i, p in enumerate(peaks):
@@ -1562,9 +1647,10 @@ def main():
                 plot_analyze(out, figs, summary)
             elif kind == "calibrate":
                 plot_calibrate(out, figs)
+            figs.finish()
         if not figs.entries:
             raise PlotError(f"{out}: nothing to plot")
-        said = [f"{w.category.__name__}: {w.message}" for w in caught]
+        said = [f"{w.category.__name__}: {w.message}" for w in caught] + figs.warnings
         doc = {"folder_kind": kind, "format": a.format, "figures": figs.entries, "warnings": said}
         if overlays:
             doc["overlays"] = [{"source": o["source"], "kind": o["kind"]} for o in overlays]
@@ -1584,6 +1670,9 @@ def main():
             shutil.rmtree(final)
         os.rename(tmp, final)
     except (PlotError, KeyError, ValueError, OSError) as e:
+        if "figs" in locals():
+            while figs.running:  # no child left writing into tmp
+                figs.reap(os.wait())
         shutil.rmtree(tmp, ignore_errors=True)
         what = f"missing key {e}" if isinstance(e, KeyError) else str(e)
         if isinstance(e, OSError) and e.errno in SYSTEM_FAULTS:
@@ -1592,6 +1681,10 @@ def main():
         print(f"raildyn: error: raildyn plot {out}: {what}", file=sys.stderr)
         return 2
     except BaseException:
+        if "figs" in locals():
+            for pid in list(figs.running):
+                os.kill(pid, 15)
+                os.waitpid(pid, 0)
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     for w in said:
