@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""Figures of a raildyn result folder: `raildyn plot OUT [--format png|pdf]`.
+"""Figures of a raildyn result folder: `raildyn plot OUT [MORE...] [--format png,pdf] [--from A --to B]`.
 
-Run by `raildyn plot` (src/raildyn/io/plot_command.cpp); it can also be run
-directly: python3 plot.py OUT [--format png|pdf] [--dpi N] [--quiet].
+Run by `raildyn plot` (src/raildyn/commands/plot.cpp); it can also be run
+directly: python3 plot.py OUT [--overlay MORE]... [--format png|pdf|png,pdf]
+[--from A] [--to B] [--dpi N] [--quiet] (docs/input.md §12, §12.1).
 
 The kind of folder is told by the files in it:
   run         summary.json with "wheels" + timeseries.csv or timeseries.h5 (psd.csv, wavelet_local.csv)
@@ -177,7 +178,8 @@ class Figures:
         """Writes fig as <name>.<fmt> per format; `data`: list of {"file", "columns"} or {"file", "keys"}."""
         if self.mark:
             # An interrupted run or study: a red line at the foot of every figure (inside the layout).
-            fig.supxlabel(self.mark.upper(), color="#b00000", fontsize=8, fontweight="bold")
+            fig.supxlabel(self.mark[:1].upper() + self.mark[1:], color="#b00000", fontsize=8.5, fontweight="bold")
+            values = {**(values or {}), "mark": self.mark}
         files = [f"{name}.{fmt}" for fmt in self.fmts]
         plain_log_labels(fig)
         entry = {"file": files[0], "title": title, "data": data}

@@ -185,6 +185,7 @@ TEST(StudyResume, FiguresOfInterruptedResultsSaySo) {
   EXPECT_EQ(study["values"]["cases_interrupted"], 2);
   EXPECT_EQ(study["values"]["cases_ok"], 2);
   EXPECT_TRUE(contains(study["notes"].get<std::string>(), "interrupted study: 2 cases not run")) << study;
+  EXPECT_EQ(study["values"]["mark"], "interrupted: 2 of 4 cases not run");  // red, at the foot of the figure
   // A run folder of an interrupted run (its summary.json as `raildyn run` writes it on SIGINT).
   const fs::path run = dir / "run";
   ASSERT_EQ(raildyn({"run", kFlagship, "-o", run.string(), "-q", "--set", "solver.distance=0.3 m"}, dir).code, 0);
@@ -195,6 +196,7 @@ TEST(StudyResume, FiguresOfInterruptedResultsSaySo) {
   const json cf = plotted(run, dir, "contact_force.png");
   EXPECT_EQ(cf["values"]["interrupted_at_s"], 0.0105);
   EXPECT_TRUE(contains(cf["notes"].get<std::string>(), "interrupted at t = 0.0105 s")) << cf;
+  EXPECT_EQ(cf["values"]["mark"], "interrupted at t = 0.0105 s");
 }
 
 /// Starts the CLI with stdout/stderr to files in `dir`; returns its pid.
