@@ -946,11 +946,14 @@ def plot_calibrate(out, figs):
     rho = np.array([[math.nan if v is None else v for v in row] for row in doc["correlation"]], dtype=float)
     fig, ax = plt.subplots(figsize=(WIDTH * 0.75, WIDTH * 0.65))
     im = ax.imshow(rho, vmin=-1, vmax=1, cmap="RdBu_r")
-    ax.set_xticks(range(len(keys)), keys, rotation=45, ha="right", fontsize="small")
-    ax.set_yticks(range(len(keys)), keys, fontsize="small")
+    ax.grid(False)
+    names = [readable(k) for k in keys]  # in words; vertical, so that neighbours never touch
+    ax.set_xticks(range(len(keys)), names, rotation=90, fontsize="small")
+    ax.set_yticks(range(len(keys)), names, fontsize="small")
     for i in range(len(keys)):
         for j in range(len(keys)):
-            ax.text(j, i, f"{rho[i, j]:.2f}", ha="center", va="center", fontsize="x-small")
+            ax.text(j, i, f"{rho[i, j]:.2f}", ha="center", va="center", fontsize="x-small",
+                    color="white" if abs(rho[i, j]) > 0.6 else "black")  # readable on the dark ends
     fig.colorbar(im, ax=ax, label="correlation ρ")
     ax.set_title("Correlation of the fitted parameters (ln p)")
     figs.save(fig, "calibration_correlation", "Correlation matrix of the fitted parameters",
