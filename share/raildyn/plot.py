@@ -49,6 +49,7 @@ import math
 import os
 import shutil
 import sys
+import textwrap
 import warnings
 
 try:
@@ -182,6 +183,9 @@ class Figures:
             values = {**(values or {}), "mark": self.mark}
         files = [f"{name}.{fmt}" for fmt in self.fmts]
         plain_log_labels(fig)
+        sup = getattr(fig, "_suptitle", None)
+        if sup is not None and len(sup.get_text()) > 95:  # a case title longer than the page: two lines
+            sup.set_text(textwrap.fill(sup.get_text(), 95))
         entry = {"file": files[0], "title": title, "data": data}
         self.render(fig, files, entry)
         plt.close(fig)
@@ -683,14 +687,22 @@ def plot_run(out, figs, summary):
                             [("x", "m"), ("F", "N"), ("zw", "m"), ("zr", "m"), ("delta", "m")]}
     probes = [c for c in header if c not in wheel_cols]
     if probes:
-        fig, axes = plt.subplots(len(probes), 1, sharex=True, figsize=(WIDTH, 1.0 + 1.3 * len(probes)), squeeze=False)
-        for ax, c in zip(axes[:, 0], probes):
+        # One column up to 6 channels, else two (a page holds about 12 panels).
+        ncol = 1 if len(probes) <= 6 else 2
+        nrow = (len(probes) + ncol - 1) // ncol
+        fig, axes = plt.subplots(nrow, ncol, sharex=True, figsize=(WIDTH, 1.0 + 1.3 * nrow), squeeze=False)
+        for ax, c in zip(axes.T.flat, probes):
             name, label, scale = probe_label(c)
             ax.plot(*display(t, ts[c][rows] * scale), color=COLOURS[2])
             ax.set_ylabel(label)
-            ax.set_title(name, loc="left", fontsize=8.5)
-        axes[-1, 0].set_xlabel("time t [s]")
-        axes[-1, 0].set_xlim(t[0], t[-1])
+            ax.set_title(name, loc="left", fontsize=8 if ncol == 1 else 7)
+        for ax in list(axes.T.flat)[len(probes):]:
+            ax.axis("off")
+        for j in range(ncol):
+            last = min(nrow, len(probes) - j * nrow) - 1
+            axes[last, j].set_xlabel("time t [s]")
+            axes[last, j].tick_params(labelbottom=True)
+        axes[0, 0].set_xlim(t[0], t[-1])
         figs.save(fig, "probes", "Track response at the probes", [{"file": ts_name, "columns": ["t_s"] + probes}],
                   None, window_note)
 
@@ -785,14 +797,26 @@ def plot_run(out, figs, summary):
                        "peaks_below_range_Hz": [p["f_Hz"] for p in peaks if p["power"] < floor]}, notes)
 
 
+PROBE_QUANTITIES = [  # (column suffix, quantity, short, display unit, scale): docs/input.md §6 probes
+    ("_u_m", "displacement (down positive)", "displ.", "mm", 1e3),
+    ("_v_m_per_s", "velocity (down positive)", "velocity", "m/s", 1.0),
+    ("_a_m_per_s2", "acceleration (down positive)", "accel.", "m/s²", 1.0),
+    ("_pad_force_N", "pad force", "force", "kN", 1e-3),
+    ("_ballast_force_N", "ballast force", "force", "kN", 1e-3),
+    ("_ballast_pressure_Pa", "ballast pressure", "pressure", "kPa", 1e-3),
+    ("_bending_moment_N_m", "bending moment", "moment", "kN m", 1e-3),
+    ("_shear_force_N", "shear force", "force", "kN", 1e-3),
+    ("_force_N", "force", "force", "kN", 1e-3),
+]
+
+
 def probe_label(col):
-    for suffix, q, unit, scale in [("_u_m", "displacement", "mm", 1e3), ("_v_m_per_s", "velocity", "m/s", 1.0),
-                                   ("_a_m_per_s2", "acceleration", "m/s²", 1.0)]:
+    """(panel title, y label, scale) of a probe column: the probe's name and quantity, a short
+    label with the display unit."""
+    for suffix, q, short, unit, scale in PROBE_QUANTITIES:
         if col.endswith(suffix):
-            name = col[: -len(suffix)]
-            short = {"displacement": "displ.", "velocity": "velocity", "acceleration": "accel."}[q]
-            return f"{name}: {q} (down positive)", f"{short} [{unit}]", scale
-    return col, col, 1.0
+            return f"{col[: -len(suffix)]}: {q}", f"{short} [{unit}]", scale
+    return col, "value", 1.0
 
 
 # ---------------------------------------------------------------------------
