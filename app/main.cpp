@@ -450,7 +450,8 @@ int main(int argc, char** argv) {
                    "on its figures (figures written in the first)")
       ->required();
   plot->add_option("--format", plot_options.format, "Figure file formats: png, pdf or png,pdf")->capture_default_str();
-  plot->add_option("--from", plot_options.from, "Start of the window shown: a time (\"0.02 s\") or position (\"29 m\")");
+  plot->add_option("--from", plot_options.from,
+                   "Start of the window shown: a time (\"0.02 s\") or position (\"29 m\")");
   plot->add_option("--to", plot_options.to, "End of the window shown: a time or position, as --from");
   plot->add_option("--dpi", plot_options.dpi, "Resolution of PNG figures [dots per inch]")
       ->capture_default_str()

@@ -293,7 +293,8 @@ TEST(Plot, FreqAndAnalyzeFolders) {
   const auto cols = (*lf)["data"][0]["columns"].get<std::vector<std::string>>();
   for (const char* c : {"max_N", "min_N", "t_max_s", "t_min_s"})
     EXPECT_NE(std::find(cols.begin(), cols.end(), c), cols.end()) << c;
-  EXPECT_EQ((*lf)["values"]["min_at_highest_cut"].get<double>(), csv_column(dir / "lp/lowpass_max.csv", "min_N").back());
+  EXPECT_EQ((*lf)["values"]["min_at_highest_cut"].get<double>(),
+            csv_column(dir / "lp/lowpass_max.csv", "min_N").back());
 }
 
 // With [output] format = "hdf5" the same run gives the same figures from

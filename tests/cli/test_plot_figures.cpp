@@ -79,11 +79,11 @@ std::vector<double> csv_column(const fs::path& file, const std::string& name) {
 
 fs::path short_run(const fs::path& dir, const std::string& name, const std::string& speed) {
   const fs::path out = dir / name;
-  const Result r = raildyn({"run", kExamples + "seed001_singular_defect.toml", "-o", out.string(), "-q", "--set",
-                            "vehicle.position=\"45.2 m\"", "--set", "solver.distance=\"0.5 m\"", "--set",
-                            "postprocess.skip=\"0.1 m\"", "--set", "postprocess.psd=true", "--set",
-                            "vehicle.speed=\"" + speed + "\""},
-                           dir);
+  const Result r = raildyn(
+      {"run", kExamples + "seed001_singular_defect.toml", "-o", out.string(), "-q", "--set",
+       "vehicle.position=\"45.2 m\"", "--set", "solver.distance=\"0.5 m\"", "--set", "postprocess.skip=\"0.1 m\"",
+       "--set", "postprocess.psd=true", "--set", "vehicle.speed=\"" + speed + "\""},
+      dir);
   EXPECT_EQ(r.code, 0) << r.err;
   return out;
 }
@@ -98,11 +98,10 @@ TEST(PlotFigures, TenVariationStudyIsAReadableGrid) {
                      "seed001_singular_defect.toml\"\nwrite_timeseries = false\n"
                      "[study.set]\nvehicle.position = \"45.2 m\"\nsolver.distance = \"0.4 m\"\n"
                      "postprocess.skip = \"0.1 m\"\n";
-  const std::vector<std::string> keys = {"track.pad.stiffness",       "track.pad.damping",
-                                         "track.ballast.stiffness",   "track.ballast.damping",
-                                         "track.subgrade.stiffness",  "track.subgrade.damping",
-                                         "vehicle.primary.stiffness", "vehicle.primary.damping",
-                                         "vehicle.secondary.stiffness", "vehicle.secondary.damping"};
+  const std::vector<std::string> keys = {
+      "track.pad.stiffness",         "track.pad.damping",        "track.ballast.stiffness",   "track.ballast.damping",
+      "track.subgrade.stiffness",    "track.subgrade.damping",   "vehicle.primary.stiffness", "vehicle.primary.damping",
+      "vehicle.secondary.stiffness", "vehicle.secondary.damping"};
   for (const auto& k : keys) text += "[[study.scale]]\nkey = \"" + k + "\"\nfactors = [\"1/3\", 3]\n";
   write_text(study, text);
   const fs::path out = dir / "study";
@@ -229,10 +228,10 @@ TEST(PlotFigures, IdenticalReceptancesSaySo) {
   EXPECT_EQ(rf["values"]["identical"]["midspan_to_sleeper"], "sleeper_to_midspan");
   const json summary = json::parse(read_text(out / "summary.json"));
   const json track = summary["input"]["track"];
-  const double f_pp = std::pow(M_PI / track["spacing"].get<double>(), 2) *
-                      std::sqrt(track["rail"]["bending_stiffness"].get<double>() /
-                                track["rail"]["mass_per_length"].get<double>()) /
-                      (2 * M_PI);
+  const double f_pp =
+      std::pow(M_PI / track["spacing"].get<double>(), 2) *
+      std::sqrt(track["rail"]["bending_stiffness"].get<double>() / track["rail"]["mass_per_length"].get<double>()) /
+      (2 * M_PI);
   int above = 0, total = 0;
   for (const json& frf : summary["frfs"])
     for (const json& p : frf["peaks"]["receptance"]) {

@@ -20,8 +20,8 @@ struct PlotOptions {
   std::vector<std::string> folders;  ///< the result folder OUT, then folders or CSV files overlaid on its figures
   std::string format = "png";        ///< "png", "pdf" or both, comma-separated ("png,pdf")
   std::string from, to;              ///< window shown: a time ("0.02 s") or position ("29 m"); empty: all
-  int dpi = 200;               ///< resolution of PNG figures
-  bool quiet = false;          ///< no list of figures on stdout
+  int dpi = 200;                     ///< resolution of PNG figures
+  bool quiet = false;                ///< no list of figures on stdout
 };
 
 /// Path of plot.py (see above). @throws InputError if it is not found.
