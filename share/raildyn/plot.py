@@ -665,11 +665,18 @@ def plot_run(out, figs, summary):
         fig, axes = plt.subplots(len(wheels), 1, figsize=(WIDTH, 1.1 + 1.35 * len(wheels)), squeeze=False)
         values = {}
         for i, (ax, w) in enumerate(zip(axes[:, 0], wheels)):
-            x, F = ts[f"x_{w}_m"][rows], ts[f"F_{w}_N"][rows]
+            own = rows
+            if figs.window and figs.window[0] == "x":  # each wheel over the window at its own position
+                xw = ts[f"x_{w}_m"]
+                own = (xw >= figs.window[1]) & (xw <= figs.window[2])
+                if own.sum() < 2:
+                    ax.text(0.5, 0.5, f"{w} does not pass the window", transform=ax.transAxes, ha="center")
+                    ax.set_ylabel(f"P ({w}) [kN]")
+                    values[f"{w}_in_window"] = False
+                    continue
+            x, F = ts[f"x_{w}_m"][own], ts[f"F_{w}_N"][own]
             ax.plot(*display(x, kilo(F)), color=COLOURS[0], label="contact force P", zorder=3)
             x_lo, x_hi = float(np.nanmin(x)), float(np.nanmax(x))
-            if figs.window and figs.window[0] == "x":
-                x_lo, x_hi = max(x_lo, figs.window[1]), min(x_hi, figs.window[2])
             drawn = mark_track(ax, feats, x_lo, x_hi)
             ax.set_xlim(x_lo, x_hi)
             ax.set_ylabel(f"P ({w}) [kN]")
