@@ -894,7 +894,10 @@ def plot_receptance(out, figs, summary):
                     am.loglog(od["f_Hz"], od[f"{name}_abs_{u}"], label=f"{name}, {o['label']}", **overlay_style(k))
                     overlaid.append(f"{o['source']}:{name}_abs_{u}")
         am.set_ylabel(f"|{q}| [{unit}]")
-        am.legend(loc="best", fontsize=7)
+        # Headroom of 1.5 decades above the curves, where the legend goes (not over the curves).
+        lo_m, hi_m = am.get_ylim()
+        am.set_ylim(lo_m, hi_m * 10 ** (0.3 + 0.3 * len(names)))
+        am.legend(loc="upper center", fontsize=7)
         am.set_title(f"Track {q} (● resonance peaks" +
                      (f"; ○ peaks above 1.1 f_pp = {f_refl:.4g} Hz:\nlikely end reflections of the finite track)"
                       if f_refl is not None and n_refl else ")"), fontsize=8.5)
@@ -1091,7 +1094,17 @@ def plot_study(out, figs):
     # At most 4 panels a row (a 6.5 in page): 10 variations are 3 rows, each panel ≥ 1.5 in wide.
     ncol = min(nv, 4 if nv != 5 and nv != 6 else 3)
     nrow = (nv + ncol - 1) // ncol
-    fig, axes = plt.subplots(nrow, ncol, figsize=(WIDTH, 0.9 + 2.1 * nrow), squeeze=False, sharey=True)
+    spare_slot = nrow * ncol > nv
+    # The legend goes into an empty slot of the grid, or else into a low row of its own.
+    fig = plt.figure(figsize=(WIDTH, 0.9 + 2.1 * nrow + (0 if spare_slot else 0.35)))
+    gs = fig.add_gridspec(nrow + (0 if spare_slot else 1), ncol,
+                          height_ratios=[1] * nrow + ([] if spare_slot else [0.12]))
+    axes = np.empty((nrow, ncol), dtype=object)
+    for r in range(nrow):
+        for c in range(ncol):
+            axes[r, c] = fig.add_subplot(gs[r, c], sharey=axes[0, 0] if (r or c) else None)
+            if c:
+                axes[r, c].tick_params(labelleft=False)
     used = ["case", "status", pmax_col, psta_col]
     base = np.array([s == "base" for s in d["label"]])
     p_sta = float(np.nanmean(psta[ok])) / 1e3 if ok.any() else math.nan
@@ -1144,10 +1157,12 @@ def plot_study(out, figs):
         handles.append(matplotlib.lines.Line2D([], [], marker="o", color="0.3", mfc="white", linestyle="none"))
         labels.append("time step too coarse for the defect (case warning)")
     spare = list(axes.flat)[nv:]
-    if spare:  # an empty slot of the grid holds the legend
+    if spare:
         spare[0].legend(handles, labels, loc="center", fontsize=7, frameon=False)
     else:
-        axes[0, 0].legend(handles, labels, loc="best", fontsize=7)
+        row = fig.add_subplot(gs[nrow, :])
+        row.axis("off")
+        row.legend(handles, labels, loc="center", ncol=len(labels), fontsize=7, frameon=False)
     title = doc.get("title") or "parameter study"
     notes = None
     if stopped:  # an interrupted study: its figure shows the finished cases only

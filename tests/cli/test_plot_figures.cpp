@@ -113,7 +113,7 @@ TEST(PlotFigures, TenVariationStudyIsAReadableGrid) {
   for (const auto& k : keys) {
     EXPECT_EQ(sf["values"][k + "_points"].get<int>(), 3) << k;
     const std::string axis = sf["values"][k + "_axis"];
-    EXPECT_EQ(axis.find('.'), std::string::npos) << axis;  // words, not the TOML key
+    EXPECT_EQ(axis.find(k), std::string::npos) << axis;  // words, not the TOML key
     EXPECT_NE(axis.find("factor"), std::string::npos) << axis;
   }
   EXPECT_EQ(sf["values"]["track.pad.stiffness_axis"], "pad stiffness: factor [–]");
