@@ -276,13 +276,26 @@ def decade_label(value, _pos=None):
     return {0: "1", 1: "10"}.get(e, "10" + str(e).translate(SUPERSCRIPT))
 
 
+def two_five_label(value, _pos=None):
+    """Plain labels at 2 and 5 times a decade (for a log axis spanning less than 2 decades)."""
+    if value <= 0:
+        return ""
+    m = value / 10 ** math.floor(math.log10(value) + 1e-9)
+    return f"{value:g}" if min(abs(m - 2), abs(m - 5)) < 1e-6 else ""
+
+
 def plain_log_labels(fig):
-    """Decade labels without mathtext on every log axis of `fig` (minor ticks unlabelled)."""
+    """Decade labels without mathtext on every log axis of `fig`; on an axis of less than 2
+    decades also 2 and 5 times each decade (else the minor ticks unlabelled)."""
     for ax in fig.axes:
-        for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
+        for axis, scale, lim in ((ax.xaxis, ax.get_xscale(), ax.get_xlim()),
+                                 (ax.yaxis, ax.get_yscale(), ax.get_ylim())):
             if scale == "log" and isinstance(axis.get_major_formatter(), matplotlib.ticker.LogFormatter):
+                lo, hi = sorted(lim)
+                narrow = lo > 0 and math.log10(hi / lo) < 2
                 axis.set_major_formatter(matplotlib.ticker.FuncFormatter(decade_label))
-                axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+                axis.set_minor_formatter(matplotlib.ticker.FuncFormatter(two_five_label) if narrow
+                                         else matplotlib.ticker.NullFormatter())
 
 
 def _visible_texts(fig):
