@@ -198,6 +198,13 @@ TEST(PlotFigures, WindowAndOverlay) {
   EXPECT_EQ(overlaid.size(), 4u);
   EXPECT_EQ(overlaid[0], b.string() + ":F_w1_N");
 
+  // A measured CSV (raildyn's column names) overlaid the same way: its rows in the window.
+  write_text(dir / "measured.csv", "t_s,F_w1_N\n0.005,100000\n0.015,150000\n0.025,110000\n");
+  const json measured = plot(a, dir, {(dir / "measured.csv").string()});
+  EXPECT_EQ(measured["overlays"][0]["kind"], "csv");
+  EXPECT_EQ(figure(measured, "contact_force.png")["values"]["overlaid"],
+            json::array({(dir / "measured.csv").string() + ":F_w1_N"}));
+
   // Bad windows and overlays: exit 2 with a message, nothing replaced.
   Result r = raildyn({"plot", a.string(), "--from", "0.03 s", "--to", "0.01 s"}, dir);
   EXPECT_EQ(r.code, 2);
