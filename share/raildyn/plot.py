@@ -1267,7 +1267,7 @@ def plot_monte_carlo(out, figs, doc, header, d):
             ax.set_title(f"{name} of each wheel over the samples", fontsize=8.5)
             ax.legend(loc="upper right", fontsize=7)
         else:
-            labels = [p["label"] for p in mc["points"]]
+            labels = [readable_label(p["label"]) for p in mc["points"]]
             xs = np.arange(len(labels))
             for k, w in enumerate(wheels):
                 m, lo, hi, med = [], [], [], []
@@ -1324,7 +1324,7 @@ def plot_monte_carlo(out, figs, doc, header, d):
             ax.fill_between(f, clip(p["ci95_low_N2_per_Hz"][sel][keep]), clip(p["ci95_high_N2_per_Hz"][sel][keep]),
                             color=colour, alpha=0.4, linewidth=0, label="95 % confidence of the mean" if one else None)
             ax.semilogy(f, clip(mean), color=colour, linewidth=0.6,
-                        label="mean PSD" if one else q["label"])
+                        label="mean PSD" if one else readable_label(q["label"]))
             peak = q["psd"]["wheels"].get(w)
             if peak:
                 values[f"point{q['point']}_{w}_peak_f_Hz"] = peak["peak_f_Hz"]
