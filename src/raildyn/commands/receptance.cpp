@@ -81,9 +81,13 @@ SupportStiffnessResult support_stiffness(const TrackSpec& track, const std::vect
 }
 
 /// α[k](e, r): receptances at the distinct excitation points xe and response points xr.
-std::vector<Eigen::MatrixXcd> receptances(const LoadedTrackCase& c, const Track& track, const std::vector<double>& xe,
-                                          const std::vector<double>& xr, const std::vector<double>& f, int threads) {
-  if (!c.receptance.infinite) return track_receptances(track, xe, xr, f, threads);
+std::vector<Eigen::MatrixXcd> receptances(const LoadedTrackCase& c, const Track& track,
+                                          const std::vector<TrackPoint>& pe, const std::vector<TrackPoint>& pr,
+                                          const std::vector<double>& f, int threads) {
+  if (!c.receptance.infinite) return track_point_receptances(track, pe, pr, f, threads);
+  std::vector<double> xe, xr;  // the infinite track: one rail (the reader refuses sleeper points)
+  for (const TrackPoint& p : pe) xe.push_back(p.x);
+  for (const TrackPoint& p : pr) xr.push_back(p.x);
   // The infinite track has its sleepers at x = j L: shift by the first sleeper of [track].
   const PeriodicTrack infinite(periodic_cell(c.track));
   const double x0 = c.track.supports.front().position;
@@ -186,19 +190,23 @@ ReceptanceResult compute_receptance(const LoadedTrackCase& c, int threads) {
   r.linearisation = linearisation_note(c.track);
   r.f = frequencies(spec.grid);
   const std::vector<double>& f = r.f;
-  std::vector<double> xe, xr;  // distinct points used as excitation / response
+  std::vector<TrackPoint> pe, pr;  // distinct points used as excitation / response
   std::vector<int> col_e(spec.points.size(), -1), col_r(spec.points.size(), -1);
+  auto point = [&](int i) {
+    const FrfPoint& q = spec.points[static_cast<std::size_t>(i)];
+    return TrackPoint{q.x, q.rail, q.sleeper};
+  };
   for (const FrfPair& p : spec.pairs) {
     if (col_e[p.excitation] < 0) {
-      col_e[p.excitation] = static_cast<int>(xe.size());
-      xe.push_back(spec.points[p.excitation].x);
+      col_e[p.excitation] = static_cast<int>(pe.size());
+      pe.push_back(point(p.excitation));
     }
     if (col_r[p.response] < 0) {
-      col_r[p.response] = static_cast<int>(xr.size());
-      xr.push_back(spec.points[p.response].x);
+      col_r[p.response] = static_cast<int>(pr.size());
+      pr.push_back(point(p.response));
     }
   }
-  const std::vector<Eigen::MatrixXcd> alpha = receptances(c, track, xe, xr, f, threads);
+  const std::vector<Eigen::MatrixXcd> alpha = receptances(c, track, pe, pr, f, threads);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   for (const FrfPair& p : spec.pairs) {
@@ -220,7 +228,12 @@ ReceptanceResult compute_receptance(const LoadedTrackCase& c, int threads) {
     r.frfs.push_back(std::move(curve));
   }
 
-  if (!spec.infinite) classify_peaks(c, xe, xr, col_e, col_r, r);
+  if (!spec.infinite) {
+    std::vector<double> xe, xr;
+    for (const TrackPoint& p : pe) xe.push_back(p.x);
+    for (const TrackPoint& p : pr) xr.push_back(p.x);
+    classify_peaks(c, xe, xr, col_e, col_r, r);
+  }
   if (spec.decay.enabled) r.decay_rate = decay_rate(c, track, threads);
   if (spec.support_stiffness) r.support_stiffness = support_stiffness(c.track, f);
 

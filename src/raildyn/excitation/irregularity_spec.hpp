@@ -34,6 +34,7 @@ struct CosineDipSpec {
   double length = 0;  ///< L [m]
   double start = 0;   ///< x0 [m]
   ContactFilterSpec filter{};
+  int rail = -1;  ///< the rail it lies on: −1 every rail (also the only one), 0 left, 1 right
 };
 
 /// Wheel flat on one wheel (WheelFlat), met every revolution.
@@ -55,6 +56,7 @@ struct CorrugationSpec {
   double start = 0, end = 0;  ///< [m]
   double taper = 0;           ///< T [m], cosine ramps at both ends
   ContactFilterSpec filter{};
+  int rail = -1;  ///< the rail it lies on: −1 every rail (also the only one), 0 left, 1 right
 };
 
 /// Random roughness from a one-third-octave level spectrum (Roughness).
@@ -67,6 +69,7 @@ struct RoughnessSpec {
   std::uint64_t seed = 1;
   double start = 0, end = 0;  ///< [m] stretch with roughness
   ContactFilterSpec filter{};
+  int rail = -1;  ///< the rail it lies on: −1 every rail (also the only one), 0 left, 1 right
 };
 
 /// Measured rail profile (MeasuredProfile).
@@ -75,6 +78,7 @@ struct ProfileSpec {
   std::vector<double> x;      ///< [m], increasing
   std::vector<double> depth;  ///< r = −height [m]
   ContactFilterSpec filter{};
+  int rail = -1;  ///< the rail it lies on: −1 every rail (also the only one), 0 left, 1 right
 };
 
 using IrregularitySpec = std::variant<CosineDipSpec, WheelFlatSpec, CorrugationSpec, RoughnessSpec, ProfileSpec>;

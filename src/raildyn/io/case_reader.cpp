@@ -216,7 +216,7 @@ void read_output(Table& t, CaseSpec& c) {
   auto probes = t.tables("probe");
   std::set<std::string> names;
   for (Table& p : probes) {
-    p.keys({"name", "on", "x", "quantities"});
+    p.keys({"name", "on", "x", "quantities", "rail"});
     ProbeSpec s;
     auto name = p.string_opt("name");
     if (!name) p.missing("name", "a name for the output columns, e.g. \"midspan\"");
@@ -254,7 +254,19 @@ void read_output(Table& t, CaseSpec& c) {
                            "section_modulus (m^3)",
                            s.x));
     }
+    const int side = reader::read_rail_side(p, c.track.rails);
     p.finish();
+    if (c.track.rails == 2 && side < 0) {  // both rails: one probe per rail, named <name>_left, <name>_right
+      for (int r = 0; r < 2; ++r) {
+        ProbeSpec one = s;
+        one.rail = r;
+        one.name = fmt::format("{}_{}", s.name, rail_side_name(r));
+        if (!names.insert(one.name).second) p.fail("name", fmt::format("{} is used by another probe", one.name));
+        c.output.probes.push_back(one);
+      }
+      continue;
+    }
+    s.rail = std::max(side, 0);
     c.output.probes.push_back(s);
   }
   t.finish();
@@ -479,6 +491,15 @@ toml::table parse_toml(const std::string& text, const std::string& name) { retur
 }  // namespace
 
 namespace reader {
+
+int read_rail_side(Table& t, int rails) {
+  if (!t.has("rail")) return -1;
+  if (rails < 2)
+    t.fail("rail", "the track has one rail (track.rails = 1): leave rail out, or set track.rails = 2");
+  const std::string side = t.choice("rail", {"left", "right", "both"});
+  return side == "left" ? 0 : side == "right" ? 1 : -1;
+}
+
 
 toml::table parse_case_text(const std::string& text, Source& src, const std::vector<std::string>& overrides) {
   toml::table root = parse_toml(text, src.file);

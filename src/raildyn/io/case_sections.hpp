@@ -23,6 +23,13 @@ struct TrackReadChecks {
   };
   std::vector<JointGap> joint_gaps;
 };
+/// The `rail` key of a per-rail input (probes, irregularities, receptance
+/// points): −1 for "both" (the default, and the only rail of a one-rail
+/// track), 0 for "left", 1 for "right". On a one-rail track (rails = 1) the
+/// key is refused (InputError naming file:line:key).
+int read_rail_side(Table& t, int rails);
+/// "left" / "right" for rail 0 / 1.
+inline const char* rail_side_name(int rail) { return rail == 0 ? "left" : "right"; }
 /// [track] (docs/input.md §4.2): rail, support models, damping and the layout.
 void read_track(Table& t, CaseSpec& c, TrackReadChecks* checks = nullptr);
 /// Rejects a joint gap wider than the Hertz contact patch under the smallest

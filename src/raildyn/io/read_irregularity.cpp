@@ -362,6 +362,15 @@ void read_irregularities(std::vector<Table>& list, CaseSpec& c, double wheel_rad
       read_roughness(t, c, case_file, what);
     else
       read_profile(t, c, case_file, what);
+    if (type != "wheel_flat") {  // a rail irregularity: on one rail of two, or on every rail
+      t.keys({"rail"});
+      const int side = read_rail_side(t, c.track.rails);
+      std::visit(
+          [side](auto& spec) {
+            if constexpr (requires { spec.rail; }) spec.rail = side;
+          },
+          c.irregularities.back());
+    }
     t.finish();
   }
 }

@@ -222,7 +222,7 @@ void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std
     t.missing("point", "at least one [[receptance.point]] with a name and either x or at, e.g. at = \"midspan 50\"");
   std::vector<std::string> names;
   for (Table& p : points) {
-    p.keys({"name", "x", "at"});
+    p.keys({"name", "x", "at", "rail", "on"});
     FrfPoint pt;
     auto name = p.string_opt("name");
     if (!name) p.missing("name", "a name for the output columns, e.g. \"midspan\"");
@@ -256,6 +256,13 @@ void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std
                               "there and every FRF of this point is zero; use track.ends = \"free\" for a rail end "
                               "at a joint",
                               pt.x, left ? "left" : "right", name_of(left ? tr.left_end : tr.right_end)));
+    const int side = read_rail_side(p, tr.rails);
+    if (tr.rails == 2 && side < 0)
+      p.fail("rail", "a receptance point on a two-rail track lies on one rail: \"left\" or \"right\"");
+    pt.rail = std::max(side, 0);
+    pt.sleeper = p.choice("on", {"rail", "sleeper"}, std::string("rail")) == "sleeper";
+    if (pt.sleeper && r.infinite)
+      p.fail("on", "points on the sleeper need the finite track (rail = \"finite\")");
     p.finish();
     names.push_back(pt.name);
     r.points.push_back(pt);

@@ -355,13 +355,69 @@ void read_absorbing(Table* layer, Table& t, TrackSpec& tr, std::vector<std::stri
   if (layer) layer->finish();
 }
 
+/// [track.sleeper] of a two-rail track (docs/input.md §4.2.10): the rigid
+/// sleeper (the whole sleeper's mass and roll inertia) or the beam sleeper.
+void read_two_rail_sleeper(Table& sleeper, SupportModel& s, TrackSpec& tr) {
+  SleeperSpec& sl = tr.sleeper;
+  sl.model = sleeper.enum_choice("model", std::optional(SleeperModel::rigid));
+  if (sl.model == SleeperModel::rigid) {
+    sleeper.keys({"model", "mass", "roll_inertia", "bearing_area"});
+    s.sleeper_mass = sleeper.quantity("mass", dim::mass);
+    if (!sleeper.has("roll_inertia"))
+      sleeper.missing("roll_inertia",
+                      "the rigid sleeper's roll inertia about the track centre, kg m^2, e.g. \"130 kg m^2\" for a "
+                      "monoblock concrete sleeper of 290 kg and 2.6 m");
+    sl.roll_inertia = sleeper.quantity("roll_inertia", dim::inertia);
+  } else {
+    sleeper.keys({"model", "length", "bending_stiffness", "shear_stiffness", "mass_per_length", "rotary_inertia",
+                  "elements", "bearing_area"});
+    sl.length = sleeper.quantity("length", dim::length);
+    if (!(sl.length > tr.rail_seat_spacing))
+      sleeper.fail("length", fmt::format("the sleeper ({:.6g} m) must be longer than the rail seat spacing "
+                                         "track.rail_seat_spacing = {:.6g} m",
+                                         sl.length, tr.rail_seat_spacing));
+    for (const char* k : {"bending_stiffness", "shear_stiffness", "mass_per_length"})
+      if (!sleeper.has(k))
+        sleeper.missing(k, "the beam sleeper is a Timoshenko beam: it needs bending_stiffness EI (N m^2), "
+                           "shear_stiffness kGA (N) and mass_per_length (kg/m)");
+    sl.bending_stiffness = sleeper.quantity("bending_stiffness", dim::bending_stiffness);
+    sl.shear_stiffness = sleeper.quantity("shear_stiffness", dim::force);
+    sl.mass_per_length = sleeper.quantity("mass_per_length", dim::mass_per_length);
+    sl.rotary_inertia = sleeper.quantity_or("rotary_inertia", dim::rotary_inertia_per_length, 0.0, Check::non_negative);
+    sl.elements = static_cast<int>(sleeper.integer_or("elements", 10, 4, 1000));
+    s.sleeper_mass = sl.mass_per_length * sl.length;
+  }
+  s.bearing_area = sleeper.quantity_opt("bearing_area", area).value_or(0.0);
+  sleeper.finish();
+}
+
+/// [track.ballast] model = "distributed" under beam sleepers: a Winkler
+/// foundation per unit sleeper length.
+void read_distributed_ballast(Table& ballast, SupportModel& s, TrackSpec& tr) {
+  ballast.keys({"model", "stiffness", "damping"});
+  if (tr.rails != 2 || tr.sleeper.model != SleeperModel::beam)
+    ballast.fail("model", "distributed ballast lies under a beam sleeper: it needs track.rails = 2 and "
+                          "[track.sleeper] model = \"beam\"");
+  constexpr Dimension per_length_damping{1, -1, -1};  // N s/m per m of sleeper
+  tr.sleeper.distributed_ballast = true;
+  tr.sleeper.foundation.stiffness = ballast.quantity("stiffness", dim::pressure);
+  tr.sleeper.foundation.damping = ballast.quantity_or("damping", per_length_damping, 0.0, Check::non_negative);
+  s.ballast = Kelvin{};
+  ballast.finish();
+}
+
 }  // namespace
 
 void read_track(Table& t, CaseSpec& c, TrackReadChecks* checks) {
   t.keys({"bays", "spacing", "sleeper_positions", "sleeper_positions_file", "rail_start", "rail_end",
           "elements_per_bay", "ends", "rail", "pad", "sleeper", "ballast", "subgrade", "damping", "zone", "joint",
-          "void", "absorbing"});
+          "void", "absorbing", "rails", "rail_seat_spacing"});
   TrackSpec& tr = c.track;
+  tr.rails = static_cast<int>(t.integer_or("rails", 1, 1, 2));
+  if (tr.rails == 2)
+    tr.rail_seat_spacing = t.quantity("rail_seat_spacing", dim::length);
+  else if (t.has("rail_seat_spacing"))
+    t.fail("rail_seat_spacing", "is the distance between the two rails' seats: it needs track.rails = 2");
   LayoutPositions layout = read_layout_positions(t);
   tr.elements_per_bay = static_cast<int>(t.integer_or("elements_per_bay", 6, 1, 1000));
   std::vector<std::string> end_names = enum_names<RailEnd>();
@@ -377,9 +433,15 @@ void read_track(Table& t, CaseSpec& c, TrackReadChecks* checks) {
   Table pad = t.table("pad");
   read_pad(pad, s, nullptr);
   Table sleeper = t.table("sleeper");
-  read_sleeper(sleeper, s, nullptr);
+  if (tr.rails == 2)
+    read_two_rail_sleeper(sleeper, s, tr);
+  else
+    read_sleeper(sleeper, s, nullptr);
   Table ballast = t.table("ballast");
-  read_ballast(ballast, s, nullptr);
+  if (ballast.string_opt("model") == std::optional<std::string>("distributed"))
+    read_distributed_ballast(ballast, s, tr);
+  else
+    read_ballast(ballast, s, nullptr);
   if (auto sub = t.table_opt("subgrade")) {
     read_subgrade(*sub, s, nullptr);
   } else if (s.ballast_mass > 0) {

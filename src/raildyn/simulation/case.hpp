@@ -89,6 +89,9 @@ struct ProbeSpec {
   ProbeTarget target = ProbeTarget::rail;
   double x = 0;  ///< [m]
   std::vector<ProbeQuantity> quantities{ProbeQuantity::displacement};
+  /// The rail (0 = left or the only rail, 1 = right): a rail probe's rail, a
+  /// support probe's rail seat (pad, ballast, the sleeper at that seat).
+  int rail = 0;
 };
 
 struct OutputSpec {

@@ -56,9 +56,10 @@ std::vector<std::string> channel_names(const std::vector<std::string>& wheels, c
   return names;
 }
 
-int probe_support_dof(const Track& track, const ProbeSpec& p) {
+SeatDofs probe_support_dofs(const Track& track, const ProbeSpec& p) {
   const int k = track.nearest_support(p.x);
-  return p.target == ProbeTarget::sleeper ? track.sleeper_dof(k) : track.ballast_dof(k);
+  if (p.target == ProbeTarget::sleeper) return track.seat(k, p.rail);
+  return SeatDofs{{track.ballast_dof(k, p.rail), -1}, {1.0, 0.0}};
 }
 
 std::vector<int> probe_dofs(const Track& track, const ProbeSpec& p) {
@@ -73,12 +74,13 @@ std::vector<int> probe_dofs(const Track& track, const ProbeSpec& p) {
       body = true;
   }
   if (rail)
-    for (int k : track.rail_at(p.x).dofs)
+    for (int k : track.rail_at(p.x, p.rail).dofs)
       if (k >= 0) d.push_back(k);
   if (support)
     for (int k : support_force_dofs(track, track.nearest_support(p.x))) d.push_back(k);
   if (body)
-    if (const int k = probe_support_dof(track, p); k >= 0) d.push_back(k);
+    for (int k : probe_support_dofs(track, p).dof)
+      if (k >= 0) d.push_back(k);
   return d;
 }
 
@@ -89,7 +91,7 @@ TimeSeriesRow::TimeSeriesRow(const CaseSpec& spec, const CoupledModel& model) : 
   const Track& track = model.track;
   for (const ProbeSpec& p : spec.output.probes) {
     for (ProbeQuantity q : p.quantities) {
-      Probe c{q, p.target == ProbeTarget::rail, {}, -1, -1};
+      Probe c{q, p.target == ProbeTarget::rail, {}, {}, -1, p.rail};
       if (is_support_force(q)) {
         c.support = track.nearest_support(p.x);
         if (q == ProbeQuantity::ballast_pressure && !(track.spec().supports[c.support].bearing_area > 0))
@@ -101,17 +103,17 @@ TimeSeriesRow::TimeSeriesRow(const CaseSpec& spec, const CoupledModel& model) : 
         if (!c.rail)
           throw InputError(
               fmt::format("probe '{}': {} is a quantity of the rail: use on = \"rail\"", p.name, name_of(q)));
-        c.at = track.rail_at(p.x);
+        c.at = track.rail_at(p.x, p.rail);
         if (q == ProbeQuantity::bending_stress && !(track.element_section(c.at.element).section_modulus > 0))
           throw InputError(
               fmt::format("probe '{}': bending_stress needs the rail's section modulus at x = {:.6g} m "
                           "(track.rail.section_modulus)",
                           p.name, p.x));
       } else if (c.rail) {
-        c.at = track.rail_at(p.x);
+        c.at = track.rail_at(p.x, p.rail);
       } else {
-        c.dof = probe_support_dof(track, p);
-        if (c.dof < 0) throw InputError(fmt::format("probe '{}': the track has no ballast mass", p.name));
+        c.seat = probe_support_dofs(track, p);
+        if (c.seat.dof[0] < 0) throw InputError(fmt::format("probe '{}': the track has no ballast mass", p.name));
       }
       probes_.push_back(c);
     }
@@ -129,11 +131,15 @@ double TimeSeriesRow::probe_value(const Probe& c, const CoupledState& s) const {
       const Eigen::VectorXd& x = c.quantity == ProbeQuantity::displacement ? s.track_u
                                  : c.quantity == ProbeQuantity::velocity   ? s.track_v
                                                                            : s.track_a;
-      return c.rail ? t.rail_value(x, c.at) : x[c.dof];
+      if (c.rail) return t.rail_value(x, c.at);
+      double z = 0;
+      for (int k = 0; k < 2; ++k)
+        if (c.seat.dof[k] >= 0) z += c.seat.coef[k] * x[c.seat.dof[k]];
+      return z;
     }
-    case ProbeQuantity::pad_force: return pad_force(t, c.support, s.track_u, s.track_v);
-    case ProbeQuantity::ballast_force: return ballast_force(t, c.support, s.track_u, s.track_v);
-    case ProbeQuantity::ballast_pressure: return ballast_pressure(t, c.support, s.track_u, s.track_v);
+    case ProbeQuantity::pad_force: return pad_force(t, c.support, s.track_u, s.track_v, c.side);
+    case ProbeQuantity::ballast_force: return ballast_force(t, c.support, s.track_u, s.track_v, c.side);
+    case ProbeQuantity::ballast_pressure: return ballast_pressure(t, c.support, s.track_u, s.track_v, c.side);
     case ProbeQuantity::bending_moment: return rail_section_forces(t, c.at, s.track_u, wheel_forces_).moment;
     case ProbeQuantity::bending_stress: return bending_stress(t, c.at, s.track_u, wheel_forces_);
     case ProbeQuantity::shear_force: return rail_section_forces(t, c.at, s.track_u, wheel_forces_).shear;

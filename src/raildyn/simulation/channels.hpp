@@ -46,9 +46,10 @@ std::string probe_channel(std::string_view probe, ProbeQuantity q);
 /// Every channel of a run with these wheels and probes, in column order.
 std::vector<std::string> channel_names(const std::vector<std::string>& wheels, const std::vector<ProbeSpec>& probes);
 
-/// The track DOF a sleeper or ballast probe reads: that of the support
-/// nearest to its x (−1 if there is none, e.g. no ballast mass).
-int probe_support_dof(const Track& track, const ProbeSpec& probe);
+/// The track DOFs a sleeper or ballast probe reads, at the support nearest to
+/// its x: the sleeper's displacement at the probe's rail seat (Track::seat),
+/// or the ballast mass under it (dof[0] = −1 if there is none).
+SeatDofs probe_support_dofs(const Track& track, const ProbeSpec& probe);
 
 /// Every track DOF the probe's quantities read (the rail element at x, the
 /// support nearest to x, the sleeper or ballast mass), for a solver that
@@ -81,8 +82,9 @@ class TimeSeriesRow {
     ProbeQuantity quantity;
     bool rail;
     RailInterpolation at;  // rail (kinematics and section forces)
-    int dof = -1;          // sleeper/ballast
+    SeatDofs seat;         // sleeper (at the probe's rail seat) / ballast mass: u = Σ coef u[dof]
     int support = -1;      // support forces: the support nearest to x
+    int side = 0;          // the rail (rail point, support forces, sleeper seat)
   };
   double probe_value(const Probe& c, const CoupledState& s) const;
   const CoupledModel& m_;

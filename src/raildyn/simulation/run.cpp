@@ -58,9 +58,16 @@ std::vector<double> filter_lengths(const ContactFilterSpec& f, const CaseSpec& s
 }
 
 /// Adds a rail irregularity built by make(b) for filter lengths b_j: one shared
-/// object if all wheels have the same b, else one per wheel (rail_per_wheel).
+/// object if all wheels have the same b, else one per wheel (rail_per_wheel);
+/// on one rail of two (rail ≥ 0) one per wheel running on that rail.
 template <class Make>
-void add_rail(CoupledModel& m, const std::vector<double>& b, Make make) {
+void add_rail(CoupledModel& m, const std::vector<double>& b, int rail, Make make) {
+  if (rail >= 0) {
+    m.excitation.rail_per_wheel.resize(m.wheels());
+    for (int j = 0; j < m.wheels(); ++j)
+      if (m.wheel_rail(j) == rail) m.excitation.rail_per_wheel[j].push_back(make(b[j]));
+    return;
+  }
   if (std::adjacent_find(b.begin(), b.end(), std::not_equal_to<>()) == b.end()) {
     m.excitation.rail.push_back(make(b.empty() ? 0.0 : b.front()));
     return;
@@ -89,7 +96,7 @@ void add_irregularities(const CaseSpec& spec, CoupledModel& m) {
         [&](const auto& s) {
           using T = std::decay_t<decltype(s)>;
           if constexpr (std::is_same_v<T, CosineDipSpec>) {
-            add_rail(m, filter_lengths(s.filter, spec),
+            add_rail(m, filter_lengths(s.filter, spec), s.rail,
                      [&](double b) { return filtered(std::make_shared<CosineDip>(s.depth, s.length, s.start), b); });
           } else if constexpr (std::is_same_v<T, WheelFlatSpec>) {
             // Phase: the rolled distance s = x − x_j(0) at which the leading edge meets the rail at `start`.
@@ -98,13 +105,13 @@ void add_irregularities(const CaseSpec& spec, CoupledModel& m) {
                                                            : WheelFlat::rounded(s.length, s.depth, s.radius, phase);
             m.excitation.wheel.at(s.wheel).push_back(std::make_shared<WheelFlat>(flat));
           } else if constexpr (std::is_same_v<T, CorrugationSpec>) {
-            add_rail(m, filter_lengths(s.filter, spec), [&](double b) {
+            add_rail(m, filter_lengths(s.filter, spec), s.rail, [&](double b) {
               return filtered(std::make_shared<Corrugation>(s.wavelength, s.amplitude, s.start, s.end, s.taper), b);
             });
           } else if constexpr (std::is_same_v<T, RoughnessSpec>) {
             const auto components = roughness_components(
                 roughness_band_levels(s.spectrum, s.offset, s.wavelength_min, s.wavelength_max), s.per_band, s.seed);
-            add_rail(m, filter_lengths(s.filter, spec), [&](double b) -> std::shared_ptr<const Irregularity> {
+            add_rail(m, filter_lengths(s.filter, spec), s.rail, [&](double b) -> std::shared_ptr<const Irregularity> {
               const std::string label = fmt::format("({}, seed {})", s.source, s.seed);
               // Moving window: tabulated chunk by chunk as the wheels go (memory
               // independent of the distance); `end` may be unbounded there.
@@ -114,7 +121,7 @@ void add_irregularities(const CaseSpec& spec, CoupledModel& m) {
               return std::make_shared<Roughness>(components, s.start, s.end, x_lo - 0.01, x_hi + 0.01, b, label);
             });
           } else if constexpr (std::is_same_v<T, ProfileSpec>) {
-            add_rail(m, filter_lengths(s.filter, spec),
+            add_rail(m, filter_lengths(s.filter, spec), s.rail,
                      [&](double b) { return filtered(std::make_shared<MeasuredProfile>(s.x, s.depth, s.file), b); });
           }
         },

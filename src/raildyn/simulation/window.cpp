@@ -12,10 +12,10 @@ namespace raildyn {
 
 namespace {
 
-/// (w, θ) DOFs of rail node i (−1 where constrained).
-std::pair<int, int> node_dofs(const Track& t, int i) {
+/// (w, θ) DOFs of node i of `rail` (−1 where constrained).
+std::pair<int, int> node_dofs(const Track& t, int i, int rail) {
   const int last = static_cast<int>(t.nodes().size()) - 1;
-  const RailInterpolation p = t.rail_at(t.nodes()[i]);
+  const RailInterpolation p = t.rail_at(t.nodes()[i], rail);
   if (i < last) return {p.dofs[0], p.dofs[1]};
   return {p.dofs[2], p.dofs[3]};
 }
@@ -65,16 +65,26 @@ TrackWindow::TrackWindow(const Track& track, int bays) : bays_(bays) {
     if (std::abs(x[i + dn] - x[i] - length_) > 1e-9 * spec.length)
       reject(fmt::format("the rail mesh is not periodic per bay (node at x = {} m has no image at x + {} m)", x[i],
                          length_));
-    const auto [w_to, t_to] = node_dofs(track, i);
-    const auto [w_from, t_from] = node_dofs(track, i + dn);
-    map(w_to, w_from);
-    map(t_to, t_from);
+    for (int r = 0; r < track.rails(); ++r) {
+      const auto [w_to, t_to] = node_dofs(track, i, r);
+      const auto [w_from, t_from] = node_dofs(track, i + dn, r);
+      map(w_to, w_from);
+      map(t_to, t_from);
+    }
   }
   for (int s = 0; s + bays < ns; ++s) {
-    map(track.pad_node_dof(s), track.pad_node_dof(s + bays));
-    map(track.sleeper_dof(s), track.sleeper_dof(s + bays));
-    map(track.ballast_node_dof(s), track.ballast_node_dof(s + bays));
-    map(track.ballast_dof(s), track.ballast_dof(s + bays));
+    for (int r = 0; r < track.rails(); ++r) {
+      map(track.pad_node_dof(s, r), track.pad_node_dof(s + bays, r));
+      map(track.ballast_node_dof(s, r), track.ballast_node_dof(s + bays, r));
+      map(track.ballast_dof(s, r), track.ballast_dof(s + bays, r));
+    }
+    if (track.sleeper_beam_dofs(s).empty()) {
+      map(track.sleeper_dof(s), track.sleeper_dof(s + bays));
+      map(track.sleeper_roll_dof(s), track.sleeper_roll_dof(s + bays));
+    } else {
+      const std::vector<int>&to = track.sleeper_beam_dofs(s), &from = track.sleeper_beam_dofs(s + bays);
+      for (std::size_t k = 0; k < to.size(); ++k) map(to[k], from[k]);
+    }
   }
   carried_ = 0;
   for (int i = 0; i < track.dofs(); ++i) {

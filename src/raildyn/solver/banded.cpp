@@ -33,11 +33,17 @@ Eigen::MatrixXd lower_band(const Eigen::SparseMatrix<double>& A, int b) {
 
 SymmetricBand::SymmetricBand(const Eigen::SparseMatrix<double>& A, int bandwidth)
     : n_(static_cast<int>(A.rows())), b_(bandwidth < 0 ? half_bandwidth(A) : bandwidth) {
+  if (b_ > kMaxBandwidth) {  // wide: the sparse matrix itself (its lower triangle mirrored)
+    const Eigen::SparseMatrix<double> lower = A.triangularView<Eigen::Lower>();
+    sparse_ = lower.selfadjointView<Eigen::Lower>();
+    return;
+  }
   diag_ = lower_band(A, b_).transpose();
 }
 
 double SymmetricBand::operator()(int i, int j) const {
   if (i < j) std::swap(i, j);
+  if (sparse_.size() > 0) return sparse_.coeff(i, j);
   return i - j <= b_ ? diag_(j, i - j) : 0.0;
 }
 
@@ -76,6 +82,10 @@ void band_multiply(const double* d, int n, int b_runtime, const double* x, doubl
 
 void SymmetricBand::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
   y.resize(n_);
+  if (sparse_.size() > 0) {
+    y.noalias() = sparse_ * x;
+    return;
+  }
   const double* d = diag_.data();
   switch (b_) {
     case 1: return band_multiply<1>(d, n_, b_, x.data(), y.data());
@@ -95,6 +105,22 @@ BandedCholesky::BandedCholesky(const Eigen::SparseMatrix<double>& A) { compute(A
 void BandedCholesky::compute(const Eigen::SparseMatrix<double>& A) {
   n_ = static_cast<int>(A.rows());
   b_ = half_bandwidth(A);
+  sparse_.reset();
+  if (b_ > kMaxBandwidth) {  // wide band: sparse LDLᵀ (AMD ordering), the same pivot test
+    auto f = std::make_shared<SparseLdlt>();
+    const Eigen::SparseMatrix<double> lower = A.triangularView<Eigen::Lower>();
+    f->compute(lower);
+    const Eigen::VectorXd d = f->vectorD();
+    ok_ = f->info() == Eigen::Success && d.allFinite();
+    // D of the permuted matrix against the permuted diagonal of A.
+    if (ok_) {
+      const Eigen::VectorXd diagonal = f->permutationP() * Eigen::VectorXd(A.diagonal());
+      for (int j = 0; j < n_ && ok_; ++j) ok_ = d[j] > 1e-13 * diagonal[j];
+    }
+    sparse_ = std::move(f);
+    work_.resize(n_);
+    return;
+  }
   band_ = lower_band(A, b_);
   ok_ = true;
   const int ld = b_ + 1;
@@ -186,6 +212,12 @@ void band_solve(const double* a, int n, int b_runtime, double* x) {
 }  // namespace
 
 void BandedCholesky::solve_column(double* x) const {
+  if (sparse_) {
+    Eigen::Map<Eigen::VectorXd> v(x, n_);
+    work_ = v;
+    v = sparse_->solve(work_);
+    return;
+  }
   const double* a = band_.data();
   switch (b_) {
     case 1: return band_solve<1>(a, n_, b_, x);

@@ -19,8 +19,17 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <memory>
 
 namespace raildyn {
+
+/// Half-bandwidths above this are not stored as a band: SymmetricBand keeps
+/// the sparse matrix and BandedCholesky a sparse LDLᵀ with AMD ordering
+/// (Eigen::SimplicialLDLT). Every one-rail track lies far below (b = 4 … 10);
+/// a two-rail track on beam sleepers (whose DOFs sit between two rail nodes
+/// along x, b ≈ 30) lies above, and its sparse factor has almost no fill.
+inline constexpr int kMaxBandwidth = 16;
 
 /// Largest |i − j| over the stored entries of A.
 int half_bandwidth(const Eigen::SparseMatrix<double>& A);
@@ -46,6 +55,7 @@ class SymmetricBand {
   // n × (b + 1), column k = diagonal k: diag_(i, k) = A(i + k, i) = A(i, i + k),
   // zero for i + k ≥ n.
   Eigen::MatrixXd diag_;
+  Eigen::SparseMatrix<double> sparse_;  // b > kMaxBandwidth: A itself
 };
 
 /// Factorisation A = L D Lᵀ (L unit lower triangular) of a symmetric positive
@@ -74,6 +84,9 @@ class BandedCholesky {
   void solve_column(double* x) const;
   int n_ = 0, b_ = 0;
   bool ok_ = false;
+  using SparseLdlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>>;
+  std::shared_ptr<const SparseLdlt> sparse_;  // b > kMaxBandwidth
+  mutable Eigen::VectorXd work_;              // the sparse solve's right-hand side
   // (b + 1) × n, column j of L below the diagonal: band_(k, j) = L(j + k, j)
   // for k ≥ 1 (zero beyond the last row); band_(0, j) = 1 / D(j).
   Eigen::MatrixXd band_;

@@ -37,6 +37,10 @@ struct CoupledModel {
   double global_x(int j, double t) const { return start + vehicle.wheels[j].offset + speed * t; }
   /// Contact position of wheel j at time t on the track, x = global x − origin [m].
   double wheel_x(int j, double t) const { return global_x(j, t) - origin; }
+  /// The rail wheel j runs on (VehicleWheel::rail: 0 = left or the only rail, 1 = right).
+  int wheel_rail(int j) const { return vehicle.wheels[j].rail; }
+  /// The rail interpolation under wheel j at time t.
+  RailInterpolation wheel_point(int j, double t) const { return track.rail_at(wheel_x(j, t), wheel_rail(j)); }
   /// Irregularity depth under wheel j at time t [m] (rail irregularities at the global x).
   double irregularity(int j, double t) const { return excitation.depth(j, global_x(j, t), speed * t); }
 };

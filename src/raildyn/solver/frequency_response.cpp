@@ -68,13 +68,42 @@ struct DynamicStiffness {
 std::vector<Eigen::MatrixXcd> track_receptances(const Track& track, const std::vector<double>& x_excitation,
                                                 const std::vector<double>& x_response, const std::vector<double>& f,
                                                 int threads) {
+  std::vector<TrackPoint> e, r;
+  for (double x : x_excitation) e.push_back(TrackPoint{x});
+  for (double x : x_response) r.push_back(TrackPoint{x});
+  return track_point_receptances(track, e, r, f, threads);
+}
+
+namespace {
+
+/// A track point as interpolation weights: a rail point's element
+/// interpolation, or a sleeper seat as RailInterpolation with no element
+/// (element −1: no bubble) and the seat's DOFs and coefficients.
+RailInterpolation point_weights(const Track& track, const TrackPoint& p) {
+  if (!p.sleeper) return track.rail_at(p.x, p.rail);
+  if (p.rail < 0 || p.rail >= track.rails())
+    throw std::out_of_range(fmt::format("rail {} does not exist: the track has {} rail(s)", p.rail, track.rails()));
+  const SeatDofs& seat = track.seat(track.nearest_support(p.x), p.rail);
+  RailInterpolation w;
+  w.element = -1;
+  w.rail = p.rail;
+  w.dofs << seat.dof[0], seat.dof[1], -1, -1;
+  w.w << seat.coef[0], seat.coef[1], 0.0, 0.0;
+  return w;
+}
+
+}  // namespace
+
+std::vector<Eigen::MatrixXcd> track_point_receptances(const Track& track, const std::vector<TrackPoint>& excitation,
+                                                const std::vector<TrackPoint>& response, const std::vector<double>& f,
+                                                int threads) {
   if (threads < 1) throw InputError(fmt::format("track_receptances: threads = {} must be >= 1", threads));
   for (double fi : f)
     if (!(std::isfinite(fi) && fi >= 0))
       throw InputError(fmt::format("track_receptances: frequency {} Hz must be finite and >= 0", fi));
   std::vector<RailInterpolation> pe, pr;
-  for (double x : x_excitation) pe.push_back(track.rail_at(x));
-  for (double x : x_response) pr.push_back(track.rail_at(x));
+  for (const TrackPoint& p : excitation) pe.push_back(point_weights(track, p));
+  for (const TrackPoint& p : response) pr.push_back(point_weights(track, p));
   const int n = track.dofs(), ne = static_cast<int>(pe.size()), nr = static_cast<int>(pr.size());
 
   Eigen::MatrixXcd load = Eigen::MatrixXcd::Zero(n, ne);

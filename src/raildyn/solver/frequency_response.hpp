@@ -42,6 +42,22 @@ std::vector<Eigen::MatrixXcd> track_receptances(const Track& track, const std::v
                                                 const std::vector<double>& x_response, const std::vector<double>& f,
                                                 int threads = 1);
 
+/// A point of the track where a force acts or a response is read: on `rail`
+/// (0 = left or the only rail, 1 = right) at x, or, with `sleeper`, on the
+/// sleeper nearest to x at that rail's seat (Track::seat: the seat of a rigid
+/// or beam sleeper, the sleeper mass of one rail).
+struct TrackPoint {
+  double x = 0;  ///< [m]
+  int rail = 0;
+  bool sleeper = false;
+};
+
+/// track_receptances between points on either rail and on the sleepers; the
+/// bubble term only between rail points of the same rail and element.
+std::vector<Eigen::MatrixXcd> track_point_receptances(const Track& track, const std::vector<TrackPoint>& excitation,
+                                                const std::vector<TrackPoint>& response, const std::vector<double>& f,
+                                                int threads = 1);
+
 // ---------------------------------------------------------------------------
 // What `raildyn receptance` computes (read from [receptance], docs/input.md).
 
@@ -71,11 +87,14 @@ struct FrequencyGrid {
 /// InputError for an invalid grid.
 std::vector<double> frequencies(const FrequencyGrid& grid);
 
-/// A named point on the rail.
+/// A named point on the rail (or, with `sleeper`, on the sleeper at x under
+/// the rail's seat).
 struct FrfPoint {
   std::string name;  ///< column prefix, e.g. "midspan"
   double x = 0;      ///< [m]
   std::string at;    ///< how it was given ("sleeper 50", …), empty if by x
+  int rail = 0;      ///< 0 = left or the only rail, 1 = right
+  bool sleeper = false;
 };
 
 /// One FRF: response at points[response] per unit force at points[excitation].

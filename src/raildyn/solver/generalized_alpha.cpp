@@ -93,7 +93,7 @@ void GeneralizedAlphaSolver::start(const CoupledState& initial) {
   t_start_ = initial.time;
   steps_ = 0;
   element_.assign(nw, -1);
-  for (int j = 0; j < nw; ++j) at_[j] = m_.track.rail_at(m_.wheel_x(j, s_.time));
+  for (int j = 0; j < nw; ++j) at_[j] = m_.wheel_point(j, s_.time);
   if (supports_.active()) supports_.set_forces(m_.track, s_.track_u, s_.track_v);
 }
 
@@ -123,7 +123,7 @@ void GeneralizedAlphaSolver::step() {
 
   // 2. Unit-force responses K̂⁻¹ N_j(x_j(t₁)), recomputed when a wheel enters another element.
   for (int j = 0; j < nw; ++j) {
-    at_[j] = t.rail_at(m_.wheel_x(j, t1));
+    at_[j] = m_.wheel_point(j, t1);
     if (at_[j].element != element_[j]) {
       z_[j].setZero(n, 4);
       for (int k = 0; k < 4; ++k)

@@ -236,7 +236,7 @@ void ModalSolver::start(const CoupledState& initial) {
   eta_ = phi_.transpose() * cm.cast<cd>() + lambda_.cwiseProduct(phi_.transpose() * mu.cast<cd>());
   // Wheel points, modal load and residual at t₀.
   for (int j = 0; j < nw; ++j) {
-    at_[j] = t.rail_at(m_.wheel_x(j, s_.time));
+    at_[j] = m_.wheel_point(j, s_.time);
   }
   // The element set-up of step() (positions at t₀).
   for (int j = 0; j < nw; ++j) {
@@ -335,7 +335,7 @@ void ModalSolver::step() {
 
   // 1. Wheel points at t₁; mode values n_jk = N_jᵀ φ_k; element data on entering an element.
   for (int j = 0; j < nw; ++j) {
-    at_[j] = t.rail_at(m_.wheel_x(j, t1));
+    at_[j] = m_.wheel_point(j, t1);
     if (at_[j].element != element_[j]) enter_element(j);
     n_.col(j).noalias() = phie_[j] * at_[j].w.cast<cd>();
   }

@@ -336,16 +336,65 @@ ModeParticipation mode_participation(const Track& track, const Eigen::VectorXd& 
   ModeParticipation p;
   Eigen::VectorXd rail = phi;
   double sleeper = 0, ballast = 0;
+  double bending = 0, beam_energy = 0, largest = -1;
   for (int i = 0; i < track.supports(); ++i) {
-    const int s = track.sleeper_dof(i), b = track.ballast_dof(i);
-    if (s >= 0) {
+    const int s = track.sleeper_dof(i);
+    if (track.rails() == 1 && s >= 0) {
       sleeper += M.coeff(s, s) * phi(s) * phi(s);
       rail(s) = 0;
     }
-    if (b >= 0) {
-      ballast += M.coeff(b, b) * phi(b) * phi(b);
-      rail(b) = 0;
+    if (const int q = track.sleeper_roll_dof(i); q >= 0) {  // rigid two-rail sleeper: z_s, φ_s
+      sleeper += M.coeff(s, s) * phi(s) * phi(s) + M.coeff(q, q) * phi(q) * phi(q);
+      rail(s) = rail(q) = 0;
     }
+    if (const std::vector<int>& d = track.sleeper_beam_dofs(i); !d.empty()) {  // beam sleeper
+      Eigen::VectorXd v = Eigen::VectorXd::Zero(phi.size());
+      for (int k : d) v(k) = phi(k);
+      const double e = v.dot(M * v);
+      sleeper += e;
+      for (int k : d) rail(k) = 0;
+      // Bending: w minus its rigid-body fit a + b y (mass-weighted least squares over the nodes).
+      const std::vector<double>& y = track.sleeper_nodes();
+      const int n = static_cast<int>(y.size());
+      Eigen::MatrixXd A(n, 2);
+      Eigen::VectorXd w(n), m(n);
+      for (int k = 0; k < n; ++k) {
+        A(k, 0) = 1.0;
+        A(k, 1) = y[static_cast<std::size_t>(k)];
+        w(k) = phi(d[static_cast<std::size_t>(2 * k)]);
+        m(k) = M.coeff(d[static_cast<std::size_t>(2 * k)], d[static_cast<std::size_t>(2 * k)]);
+      }
+      const Eigen::MatrixXd Am = m.asDiagonal() * A;
+      const Eigen::Vector2d ab = (A.transpose() * Am).ldlt().solve(Am.transpose() * w);
+      const Eigen::VectorXd res = w - A * ab;
+      const double fit = w.dot(m.asDiagonal() * w);
+      bending += res.dot(m.asDiagonal() * res);
+      beam_energy += fit;
+      if (e > largest) {
+        largest = e;
+        int changes = 0;
+        for (int k = 0; k + 1 < n; ++k)
+          if ((w(k) > 0) != (w(k + 1) > 0) && std::abs(w(k) - w(k + 1)) > 1e-9 * w.cwiseAbs().maxCoeff()) ++changes;
+        p.sleeper_nodes = changes;
+      }
+    }
+    for (int r = 0; r < track.rails(); ++r) {
+      const int b = track.ballast_dof(i, r);
+      if (b >= 0) {
+        ballast += M.coeff(b, b) * phi(b) * phi(b);
+        rail(b) = 0;
+      }
+    }
+  }
+  if (beam_energy > 0) p.sleeper_bending = bending / beam_energy;
+  if (track.rails() == 2) {
+    double diff = 0, sum = 0;
+    for (double x : track.nodes()) {
+      const double wl = track.rail_value(phi, track.rail_at(x, 0)), wr = track.rail_value(phi, track.rail_at(x, 1));
+      diff += (wl - wr) * (wl - wr);
+      sum += 2 * (wl * wl + wr * wr);
+    }
+    if (sum > 0) p.antisymmetry = diff / sum;
   }
   const double r = rail.dot(M * rail), total = r + sleeper + ballast;
   if (total > 0) {
@@ -358,11 +407,11 @@ ModeParticipation mode_participation(const Track& track, const Eigen::VectorXd& 
   for (std::size_t i = 0; i < sup.size(); ++i) {
     const double w = track.rail_value(phi, track.rail_at(sup[i].position));
     sup2 += w * w;
-    const int s = track.sleeper_dof(static_cast<int>(i));
-    if (s >= 0) {
-      ws += w * phi(s);
-      zz += phi(s) * phi(s);
-    }
+    const SeatDofs& seat = track.seat(static_cast<int>(i));
+    const double z = seat.dof[0] < 0 ? 0.0
+                                     : seat.coef[0] * phi(seat.dof[0]) + (seat.dof[1] < 0 ? 0.0 : seat.coef[1] * phi(seat.dof[1]));
+    ws += w * z;
+    zz += z * z;
     if (i + 1 < sup.size()) {
       const double wm = track.rail_value(phi, track.rail_at(0.5 * (sup[i].position + sup[i + 1].position)));
       mid2 += wm * wm;
@@ -425,6 +474,18 @@ std::vector<ClassicResonance> classic_resonances(const Eigen::VectorXd& f, const
                                "motion ({:.4f}): nodes above the sleepers, bending wavelength twice the sleeper "
                                "spacing",
                                100 * p[pp].rail_energy, p[pp].midspan_share)});
+  // Beam sleepers (two rails): the lowest mode of each free–free bending
+  // shape, told by the sign changes of the sleeper's w (2, 3, 4 nodes).
+  for (int shape = 1; shape <= 3; ++shape)
+    for (int j = 0; j < n; ++j)
+      if (p[j].sleeper_energy >= 0.3 && p[j].sleeper_bending >= 0.5 && p[j].sleeper_nodes == shape + 1) {
+        out.push_back({fmt::format("sleeper_bending_{}", shape), j, f(j),
+                       fmt::format("lowest mode with most of the sleepers' kinetic energy in bending ({:.0f} %, "
+                                   "sleeper share {:.0f} %) and {} nodes along the sleeper: its free-free bending "
+                                   "mode {} on the pads and ballast",
+                                   100 * p[j].sleeper_bending, 100 * p[j].sleeper_energy, shape + 1, shape)});
+        break;
+      }
   return out;
 }
 

@@ -77,6 +77,17 @@ struct ModeParticipation {
   /// Σ w_rail(x_i) z_sleeper,i / √(Σ w² Σ z²) over the supports: +1 rail and
   /// sleepers in phase, −1 in anti-phase.
   double rail_sleeper_correlation = 0;
+  /// Two rails: Σ (w_left − w_right)² / Σ (w_left² + w_right²) · ½ over the
+  /// rail nodes, 0 = both rails in phase (symmetric), 1 = in anti-phase
+  /// (antisymmetric: roll), 0 on one rail.
+  double antisymmetry = 0;
+  /// Beam sleepers: the share of the sleepers' kinetic energy in their
+  /// bending, i.e. not in the rigid-body bounce and roll (the least-squares
+  /// fit a + b y of each sleeper's w subtracted, weighted by its mass), and
+  /// the number of sign changes of w along the most moving sleeper (2: the
+  /// first free–free bending mode). 0 otherwise.
+  double sleeper_bending = 0;
+  int sleeper_nodes = 0;
 };
 
 ModeParticipation mode_participation(const Track& track, const Eigen::VectorXd& phi);
@@ -84,7 +95,7 @@ ModeParticipation mode_participation(const Track& track, const Eigen::VectorXd& 
 /// One classic track resonance named among the computed modes.
 struct ClassicResonance {
   std::string name;  ///< "ballast_on_subgrade", "full_track_on_ballast" or "sleeper_on_ballast", "rail_on_pads",
-                     ///< "pinned_pinned"
+                     ///< "pinned_pinned", and on beam sleepers "sleeper_bending_1" … "_3"
   int mode = -1;     ///< index into the modes (0-based)
   double f = 0;      ///< [Hz]
   std::string reason;

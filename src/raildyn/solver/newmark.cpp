@@ -80,7 +80,7 @@ void NewmarkSolver::start(const CoupledState& initial) {
   // The per-wheel element responses are recomputed at the first step (a
   // restart may follow a shift of the state, simulation/window.hpp).
   element_.assign(nw, -1);
-  for (int j = 0; j < nw; ++j) at_[j] = m_.track.rail_at(m_.wheel_x(j, s_.time));
+  for (int j = 0; j < nw; ++j) at_[j] = m_.wheel_point(j, s_.time);
 }
 
 void NewmarkSolver::step() {
@@ -108,7 +108,7 @@ void NewmarkSolver::step() {
   //    for the 4 DOFs of the wheel's element; Z_e is recomputed only when the
   //    wheel enters another element.
   for (int j = 0; j < nw; ++j) {
-    at_[j] = t.rail_at(m_.wheel_x(j, t1));
+    at_[j] = m_.wheel_point(j, t1);
     if (at_[j].element != element_[j]) {
       z_[j].setZero(n, 4);
       for (int k = 0; k < 4; ++k)

@@ -131,7 +131,7 @@ CoupledState static_equilibrium(const CoupledModel& m, double time) {
   Eigen::MatrixXd N(nt, nw), B(nv, nw);
   Eigen::VectorXd r(nw), C(nw);
   for (int j = 0; j < nw; ++j) {
-    at[j] = track.rail_at(m.wheel_x(j, time));
+    at[j] = m.wheel_point(j, time);
     N.col(j) = load_vector(track, at[j]);
     B.col(j) = veh.wheels[j].contact;
     r[j] = m.irregularity(j, time);

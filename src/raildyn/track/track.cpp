@@ -149,6 +149,50 @@ void validate_joints(const TrackSpec& s) {
                         p == 0 ? 0.0 : js[p - 1].position, p == js.size() ? s.length : js[p].position));
 }
 
+void validate_rails(const TrackSpec& s) {
+  require(s.rails == 1 || s.rails == 2, fmt::format("rails = {}: a track has 1 or 2 rails", s.rails));
+  if (s.rails == 1) return;
+  require(std::isfinite(s.rail_seat_spacing) && s.rail_seat_spacing > 0,
+          fmt::format("two rails: the rail seat spacing {} m must be > 0 and finite", s.rail_seat_spacing));
+  const SleeperSpec& sl = s.sleeper;
+  auto positive = [&](double v, const char* what, const char* unit) {
+    require(std::isfinite(v) && v > 0, fmt::format("two rails: the sleeper's {} {} {} must be > 0", what, v, unit));
+  };
+  if (sl.model == SleeperModel::rigid) {
+    positive(sl.roll_inertia, "roll inertia", "kg m^2");
+  } else {
+    require(std::isfinite(sl.length) && sl.length > s.rail_seat_spacing,
+            fmt::format("two rails: the beam sleeper's length {} m must exceed the rail seat spacing {} m", sl.length,
+                        s.rail_seat_spacing));
+    positive(sl.bending_stiffness, "bending stiffness", "N m^2");
+    positive(sl.shear_stiffness, "shear stiffness", "N");
+    positive(sl.mass_per_length, "mass per length", "kg/m");
+    require(std::isfinite(sl.rotary_inertia) && sl.rotary_inertia >= 0,
+            fmt::format("two rails: the sleeper's rotary inertia {} kg m must be >= 0", sl.rotary_inertia));
+    require(sl.elements >= 4 && sl.elements <= 1000,
+            fmt::format("two rails: the beam sleeper needs 4 … 1000 elements, not {}", sl.elements));
+    if (sl.distributed_ballast) {
+      positive(sl.foundation.stiffness, "distributed ballast stiffness", "N/m^2");
+      require(std::isfinite(sl.foundation.damping) && sl.foundation.damping >= 0,
+              fmt::format("two rails: the distributed ballast damping {} N s/m^2 must be >= 0", sl.foundation.damping));
+    }
+  }
+  for (std::size_t i = 0; i < s.supports.size(); ++i) {
+    const SupportSpec& p = s.supports[i];
+    require(p.pad_model == PadModel::kelvin || p.pad_model == PadModel::three_parameter,
+            fmt::format("support {}: two rails take Kelvin and three-parameter pads (nonlinear pads: one rail only)", i));
+    require(!p.ballast_gap, fmt::format("support {}: voided sleepers are available on one rail only", i));
+    if (sl.model == SleeperModel::beam && sl.distributed_ballast)
+      require(p.ballast == Kelvin{} && p.ballast_mass == 0 && p.ballast_model == BallastModel::kelvin,
+              fmt::format("support {}: the beam sleeper's distributed ballast replaces the ballast per rail seat "
+                          "(give one of them)",
+                          i));
+  }
+  for (std::size_t j = 0; j < s.joints.size(); ++j)
+    require(s.joints[j].type == JointType::hinge,
+            fmt::format("joint {}: fishplate joints are available on one rail only (two rails: hinge joints)", j));
+}
+
 void validate(const TrackSpec& s) {
   require(s.length > 0, fmt::format("track length {} m must be > 0", s.length));
   require(s.section.bending_stiffness > 0, "rail bending stiffness EI must be > 0");
@@ -192,6 +236,7 @@ void validate(const TrackSpec& s) {
       require(p.ballast_mass > 0, fmt::format("support {}: ballast shear coupling needs a ballast mass", i));
   }
   require(prev <= s.length, "the last support must lie on the rail");
+  validate_rails(s);
   validate_damping(s);
   validate_absorbing(s);
   validate_zones(s);
@@ -395,11 +440,83 @@ std::vector<double> bar_nodes(const JointSpec& j) {
 
 }  // namespace
 
+namespace {
+
+/// Lateral position y of rail r's seat [m]: −s/2 (left, r = 0), +s/2 (right).
+double seat_lateral_position(const TrackSpec& spec, int r) {
+  return (r == 0 ? -0.5 : 0.5) * spec.rail_seat_spacing;
+}
+
+/// Beam sleeper nodes along y: the ends, both rail seats and the centre as
+/// key points, each of the four segments split into about
+/// elements · (segment / length) equal elements (at least one).
+std::vector<double> sleeper_mesh_nodes(const TrackSpec& spec) {
+  const SleeperSpec& sl = spec.sleeper;
+  const double half = 0.5 * sl.length, seat = 0.5 * spec.rail_seat_spacing;
+  const double keys[5] = {-half, -seat, 0.0, seat, half};
+  std::vector<double> y{keys[0]};
+  for (int k = 0; k < 4; ++k) {
+    const double a = keys[k], b = keys[k + 1];
+    const int n = std::max(1, static_cast<int>(std::lround(sl.elements * (b - a) / sl.length)));
+    for (int e = 1; e <= n; ++e) y.push_back(e == n ? b : a + (b - a) * e / n);
+  }
+  return y;
+}
+
+/// A Kelvin element between DOF a (−1: ground) and a sleeper's rail seat:
+/// deformation d = u_a − z_seat, K += k g gᵀ, C += c g gᵀ. A seat that is one
+/// DOF (one rail, beam sleeper) is add_kelvin's element exactly.
+void add_seat_kelvin(Triplets& k, Triplets& c, int a, const SeatDofs& seat, const Kelvin& e) {
+  if (seat.dof[1] < 0 && seat.coef[0] == 1.0) {
+    add_kelvin(k, c, a, seat.dof[0], e);
+    return;
+  }
+  const std::array<std::pair<int, double>, 3> g{
+      {{a, 1.0}, {seat.dof[0], -seat.coef[0]}, {seat.dof[1], -seat.coef[1]}}};
+  for (const auto& [i, gi] : g)
+    for (const auto& [j, gj] : g)
+      if (i >= 0 && j >= 0) {
+        if (e.stiffness != 0) k.emplace_back(i, j, e.stiffness * gi * gj);
+        if (e.damping != 0) c.emplace_back(i, j, e.damping * gi * gj);
+      }
+}
+
+/// The beam sleeper's Timoshenko elements on the nodes y (its DOFs w, θ per
+/// node in `dofs`) and, with distributed ballast, the Winkler foundation
+/// k_f ∫ NᵀN dy ‖ c_f ∫ NᵀN dy with the element's own displacement shape
+/// functions (the consistent mass matrix of a section of mass k_f per length
+/// and no rotary inertia).
+void add_sleeper_beam(Triplets& tm, Triplets& tc, Triplets& tk, const SleeperSpec& sl, const std::vector<double>& y,
+                      const std::vector<int>& dofs) {
+  const RailSection section{sl.bending_stiffness, sl.mass_per_length, sl.shear_stiffness, sl.rotary_inertia};
+  for (std::size_t e = 0; e + 1 < y.size(); ++e) {
+    const double l = y[e + 1] - y[e];
+    const int d[4] = {dofs[2 * e], dofs[2 * e + 1], dofs[2 * e + 2], dofs[2 * e + 3]};
+    const BeamElementMatrices m = beam_element_matrices(section, l);
+    add_block(tk, d, Eigen::Matrix4d(m.stiffness));
+    add_block(tm, d, Eigen::Matrix4d(m.mass));
+    if (!sl.distributed_ballast) continue;
+    const auto winkler = [&](double per_length) {
+      return Eigen::Matrix4d(
+          beam_element_matrices(RailSection{sl.bending_stiffness, per_length, sl.shear_stiffness, 0.0}, l).mass);
+    };
+    if (sl.foundation.stiffness > 0) add_block(tk, d, winkler(sl.foundation.stiffness));
+    if (sl.foundation.damping > 0) add_block(tc, d, winkler(sl.foundation.damping));
+  }
+}
+
+}  // namespace
+
 Track::Track(const TrackSpec& spec) : spec_(spec) {
   validate(spec_);
   const auto& sup = spec_.supports;
   const auto& joints = spec_.joints;
   const int nj = static_cast<int>(joints.size());
+  const int nr = spec_.rails;
+  const std::size_t ns = sup.size();
+  const bool two = nr == 2;
+  const SleeperSpec& sl = spec_.sleeper;
+  const bool beam_sleeper = two && sl.model == SleeperModel::beam;
   auto as_used = [&](RailSection s) {
     if (spec_.rail_model == RailModel::euler_bernoulli) s.shear_stiffness = 0;
     return s;
@@ -435,36 +552,71 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
     if (joints[j].type == JointType::fishplate)
       for (double x : bar_nodes(joints[j])) bar.emplace_back(x, j);
   bar_dofs_.assign(nj, {});
+  if (beam_sleeper) sleeper_y_ = sleeper_mesh_nodes(spec_);
+  const int sleeper_nodes = static_cast<int>(sleeper_y_.size());
 
-  // DOF numbering along x (banded matrices): node w, θ (at a joint's right
-  // rail end shared with the left end where the joint is rigid), then the
-  // pad node, sleeper, ballast node and ballast mass of a support at that
-  // node, then the bar nodes (w, θ) up to the next rail node.
-  w_dof_.assign(nn, -1);
-  theta_dof_.assign(nn, -1);
-  sleeper_dof_.assign(sup.size(), -1);
-  ballast_dof_.assign(sup.size(), -1);
-  pad_node_dof_.assign(sup.size(), -1);
-  ballast_node_dof_.assign(sup.size(), -1);
+  // DOF numbering along x (banded matrices): node w, θ of each rail (at a
+  // joint's right rail end shared with the left end where the joint is
+  // rigid), then, at a support at that node, each seat's pad node, the
+  // sleeper (mass; rigid z, φ; beam nodes' w, θ along y), each seat's
+  // ballast node and ballast mass, then the bar nodes (w, θ) up to the next
+  // rail node.
+  for (int r = 0; r < nr; ++r) {
+    w_dof_[r].assign(nn, -1);
+    theta_dof_[r].assign(nn, -1);
+    ballast_dof_[r].assign(ns, -1);
+    pad_node_dof_[r].assign(ns, -1);
+    ballast_node_dof_[r].assign(ns, -1);
+    seat_[r].assign(ns, SeatDofs{});
+  }
+  sleeper_dof_.assign(ns, -1);
+  sleeper_roll_dof_.assign(ns, -1);
+  sleeper_beam_dofs_.assign(ns, {});
   int next = 0;
   std::size_t si = 0, bi = 0;
   for (int i = 0; i < nn; ++i) {
     const RailEnd end = i == 0 ? spec_.left_end : (i == nn - 1 ? spec_.right_end : RailEnd::free);
     const bool edge = i == 0 || i == nn - 1;
     const int joint = i > 0 ? node_joint_[i - 1] : -1;  // this node is joint's right rail end
-    if (joint >= 0 && std::isinf(joints[joint].shear_stiffness))
-      w_dof_[i] = w_dof_[i - 1];
-    else if (!(edge && end != RailEnd::free))
-      w_dof_[i] = next++;
-    if (joint >= 0 && std::isinf(joints[joint].rotational_stiffness))
-      theta_dof_[i] = theta_dof_[i - 1];
-    else if (!(edge && end == RailEnd::clamped))
-      theta_dof_[i] = next++;
-    while (si < sup.size() && node_of_support[si] == i) {  // top-down: pad node, sleeper, ballast node, mass
-      if (sup[si].pad_model == PadModel::three_parameter) pad_node_dof_[si] = next++;
-      sleeper_dof_[si] = next++;
-      if (sup[si].ballast_model == BallastModel::four_parameter) ballast_node_dof_[si] = next++;
-      if (sup[si].ballast_mass > 0) ballast_dof_[si] = next++;
+    for (int r = 0; r < nr; ++r) {
+      std::vector<int>& w = w_dof_[r];
+      std::vector<int>& th = theta_dof_[r];
+      if (joint >= 0 && std::isinf(joints[joint].shear_stiffness))
+        w[i] = w[i - 1];
+      else if (!(edge && end != RailEnd::free))
+        w[i] = next++;
+      if (joint >= 0 && std::isinf(joints[joint].rotational_stiffness))
+        th[i] = th[i - 1];
+      else if (!(edge && end == RailEnd::clamped))
+        th[i] = next++;
+    }
+    while (si < ns && node_of_support[si] == i) {  // top-down: pad nodes, sleeper, ballast nodes, masses
+      for (int r = 0; r < nr; ++r)
+        if (sup[si].pad_model == PadModel::three_parameter) pad_node_dof_[r][si] = next++;
+      if (!two) {
+        sleeper_dof_[si] = next++;
+        seat_[0][si] = SeatDofs{{sleeper_dof_[si], -1}, {1.0, 0.0}};
+      } else if (!beam_sleeper) {
+        sleeper_dof_[si] = next++;
+        sleeper_roll_dof_[si] = next++;
+        for (int r = 0; r < nr; ++r)
+          seat_[r][si] =
+              SeatDofs{{sleeper_dof_[si], sleeper_roll_dof_[si]}, {1.0, seat_lateral_position(spec_, r)}};
+      } else {
+        for (int k = 0; k < 2 * sleeper_nodes; ++k) sleeper_beam_dofs_[si].push_back(next++);
+        const auto node_at = [&](double y) {
+          return static_cast<int>(std::min_element(sleeper_y_.begin(), sleeper_y_.end(),
+                                                   [y](double p, double q) { return std::abs(p - y) < std::abs(q - y); }) -
+                                  sleeper_y_.begin());
+        };
+        sleeper_dof_[si] = sleeper_beam_dofs_[si][2 * node_at(0.0)];
+        for (int r = 0; r < nr; ++r)
+          seat_[r][si] = SeatDofs{{sleeper_beam_dofs_[si][2 * node_at(seat_lateral_position(spec_, r))], -1}, {1.0, 0.0}};
+      }
+      for (int r = 0; r < nr; ++r) {
+        if (sup[si].ballast_model == BallastModel::four_parameter) ballast_node_dof_[r][si] = next++;
+        if (sup[si].ballast_mass > 0) ballast_dof_[r][si] = next++;
+      }
       ++si;
     }
     for (; bi < bar.size() && (i == nn - 1 || bar[bi].first < x_[i + 1]); ++bi) {
@@ -473,9 +625,10 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
     }
   }
   n_dofs_ = next;
-  massless_ =
-      static_cast<int>(std::count_if(pad_node_dof_.begin(), pad_node_dof_.end(), [](int d) { return d >= 0; }) +
-                       std::count_if(ballast_node_dof_.begin(), ballast_node_dof_.end(), [](int d) { return d >= 0; }));
+  for (int r = 0; r < nr; ++r)
+    massless_ += static_cast<int>(
+        std::count_if(pad_node_dof_[r].begin(), pad_node_dof_[r].end(), [](int d) { return d >= 0; }) +
+        std::count_if(ballast_node_dof_[r].begin(), ballast_node_dof_[r].end(), [](int d) { return d >= 0; }));
 
   Triplets tm, tc, tk, tr, ta;  // tr: the rail's beam elements alone (K_rail); ta: the absorbing layers
   const bool loss = rail_loss_factor_ > 0;
@@ -487,21 +640,23 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
     phi_.push_back(shear_parameter(section, l));
     flex_.push_back(beam_node2_flexibility(section, l));
     const BeamElementMatrices m = beam_element_matrices(section, l);
-    const int d[4] = {w_dof_[a], theta_dof_[a], w_dof_[a + 1], theta_dof_[a + 1]};
     const double g = absorbing_profile(layer, spec_.length, 0.5 * (x_[a] + x_[a + 1]));
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j)
-        if (d[i] >= 0 && d[j] >= 0) {
-          tk.emplace_back(d[i], d[j], m.stiffness(i, j));
-          tm.emplace_back(d[i], d[j], m.mass(i, j));
-          if (loss) tr.emplace_back(d[i], d[j], m.stiffness(i, j));
-          if (g > 0) ta.emplace_back(d[i], d[j], g * (layer.mass * m.mass(i, j) + layer.stiffness * m.stiffness(i, j)));
-        }
+    for (int r = 0; r < nr; ++r) {
+      const int d[4] = {w_dof_[r][a], theta_dof_[r][a], w_dof_[r][a + 1], theta_dof_[r][a + 1]};
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+          if (d[i] >= 0 && d[j] >= 0) {
+            tk.emplace_back(d[i], d[j], m.stiffness(i, j));
+            tm.emplace_back(d[i], d[j], m.mass(i, j));
+            if (loss) tr.emplace_back(d[i], d[j], m.stiffness(i, j));
+            if (g > 0)
+              ta.emplace_back(d[i], d[j], g * (layer.mass * m.mass(i, j) + layer.stiffness * m.stiffness(i, j)));
+          }
+    }
   }
   for (int j = 0; j < nj; ++j) {  // joint springs, fishplate bar and bolts (docs/theory.md §1.8)
     const JointSpec& jt = joints[j];
     const int a = joint_node_[j], b = a + 1;
-    const int d[4] = {w_dof_[a], theta_dof_[a], w_dof_[b], theta_dof_[b]};
     Eigen::Matrix4d k = Eigen::Matrix4d::Zero();
     if (std::isfinite(jt.shear_stiffness) && jt.shear_stiffness > 0) {
       const Eigen::Vector4d bs(-1.0, -0.5 * jt.gap, 1.0, -0.5 * jt.gap);  // Δw = w_R − w_L − (g/2)(θ_L + θ_R)
@@ -511,8 +666,11 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
       const Eigen::Vector4d bt(0.0, -1.0, 0.0, 1.0);  // Δθ = θ_R − θ_L
       k += jt.rotational_stiffness * bt * bt.transpose();
     }
-    add_block(tk, d, k);
-    if (jt.type != JointType::fishplate) continue;
+    for (int r = 0; r < nr; ++r) {
+      const int d[4] = {w_dof_[r][a], theta_dof_[r][a], w_dof_[r][b], theta_dof_[r][b]};
+      add_block(tk, d, k);
+    }
+    if (jt.type != JointType::fishplate) continue;  // one rail only (validate)
     const std::vector<double> bx = bar_nodes(jt);
     const std::vector<int>& bd = bar_dofs_[j];
     const RailSection bar_section{jt.bending_stiffness, jt.mass_per_length, 0.0, 0.0};
@@ -530,30 +688,43 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
       auto it = std::lower_bound(first, last, bx[q]);
       if (it == last || (it != first && bx[q] - *(it - 1) < *it - bx[q])) --it;
       const int node = static_cast<int>(it - x_.begin());
-      add_kelvin(tk, tc, w_dof_[node], bd[2 * q], Kelvin{jt.bolt_stiffness, 0.0});
+      add_kelvin(tk, tc, w_dof_[0][node], bd[2 * q], Kelvin{jt.bolt_stiffness, 0.0});
     }
   }
-  for (std::size_t i = 0; i < sup.size(); ++i) {
+  for (std::size_t i = 0; i < ns; ++i) {
     const SupportSpec& p = sup[i];
-    const int rail = w_dof_[node_of_support[i]];
-    if (pad_node_dof_[i] >= 0) {  // rail –[k_p1]– pad node –[k_p2 ‖ c_p]– sleeper
-      add_kelvin(tk, tc, rail, pad_node_dof_[i], Kelvin{p.pad_series_stiffness, 0.0});
-      add_kelvin(tk, tc, pad_node_dof_[i], sleeper_dof_[i], p.pad);
-    } else {
-      add_kelvin(tk, tc, rail, sleeper_dof_[i], p.pad);
+    for (int r = 0; r < nr; ++r) {  // each rail seat: pad, ballast [, ballast mass, subgrade, shear]
+      const int rail = w_dof_[r][node_of_support[i]];
+      const SeatDofs& seat = seat_[r][i];
+      if (pad_node_dof_[r][i] >= 0) {  // rail –[k_p1]– pad node –[k_p2 ‖ c_p]– sleeper
+        add_kelvin(tk, tc, rail, pad_node_dof_[r][i], Kelvin{p.pad_series_stiffness, 0.0});
+        add_seat_kelvin(tk, tc, pad_node_dof_[r][i], seat, p.pad);
+      } else {
+        add_seat_kelvin(tk, tc, rail, seat, p.pad);
+      }
+      if (beam_sleeper && sl.distributed_ballast) continue;  // the foundation is the sleeper's, below
+      if (ballast_node_dof_[r][i] >= 0) {  // sleeper –[k_b1 ‖ c_b1]– ballast node –[k_b2 ‖ c_b2]– ground / mass
+        add_seat_kelvin(tk, tc, ballast_node_dof_[r][i], seat, p.ballast);
+        add_kelvin(tk, tc, ballast_node_dof_[r][i], ballast_dof_[r][i], p.ballast_lower);
+      } else {
+        add_seat_kelvin(tk, tc, ballast_dof_[r][i], seat, p.ballast);
+      }
     }
-    tm.emplace_back(sleeper_dof_[i], sleeper_dof_[i], p.sleeper_mass);
-    if (ballast_node_dof_[i] >= 0) {  // sleeper –[k_b1 ‖ c_b1]– ballast node –[k_b2 ‖ c_b2]– ground / ballast mass
-      add_kelvin(tk, tc, sleeper_dof_[i], ballast_node_dof_[i], p.ballast);
-      add_kelvin(tk, tc, ballast_node_dof_[i], ballast_dof_[i], p.ballast_lower);
+    if (!two) {
+      tm.emplace_back(sleeper_dof_[i], sleeper_dof_[i], p.sleeper_mass);
+    } else if (!beam_sleeper) {
+      tm.emplace_back(sleeper_dof_[i], sleeper_dof_[i], p.sleeper_mass);
+      tm.emplace_back(sleeper_roll_dof_[i], sleeper_roll_dof_[i], sl.roll_inertia);
     } else {
-      add_kelvin(tk, tc, sleeper_dof_[i], ballast_dof_[i], p.ballast);
+      add_sleeper_beam(tm, tc, tk, spec_.sleeper, sleeper_y_, sleeper_beam_dofs_[i]);
     }
-    if (ballast_dof_[i] >= 0) {
-      tm.emplace_back(ballast_dof_[i], ballast_dof_[i], p.ballast_mass);
-      add_kelvin(tk, tc, ballast_dof_[i], -1, p.subgrade);
-      if (i + 1 < sup.size() && ballast_dof_[i + 1] >= 0)  // shear to the next ballast block
-        add_kelvin(tk, tc, ballast_dof_[i], ballast_dof_[i + 1], p.ballast_shear);
+    for (int r = 0; r < nr; ++r) {
+      const int bm = ballast_dof_[r][i];
+      if (bm < 0) continue;
+      tm.emplace_back(bm, bm, p.ballast_mass);
+      add_kelvin(tk, tc, bm, -1, p.subgrade);
+      if (i + 1 < ns && ballast_dof_[r][i + 1] >= 0)  // shear to the next ballast block under the same rail
+        add_kelvin(tk, tc, bm, ballast_dof_[r][i + 1], p.ballast_shear);
     }
   }
   M_.resize(n_dofs_, n_dofs_);
@@ -587,20 +758,25 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
   }
 }
 
-RailInterpolation Track::rail_at(double x) const {
+RailInterpolation Track::rail_at(double x, int rail) const {
   const double len = spec_.length;
   if (!(x >= 0.0 && x <= len)) throw std::out_of_range(fmt::format("x = {} m is outside the rail [0, {}] m", x, len));
+  if (rail < 0 || rail >= spec_.rails)
+    throw std::out_of_range(fmt::format("rail {} does not exist: the track has {} rail(s)", rail, spec_.rails));
+  const std::vector<int>& wd = w_dof_[rail];
+  const std::vector<int>& td = theta_dof_[rail];
   // Elements span [x_a, x_b): the last node ≤ x, and the element beginning there.
   auto it = std::upper_bound(x_.begin(), x_.end(), x);
   const int i = std::clamp(static_cast<int>(it - x_.begin()) - 1, 0, static_cast<int>(x_.size()) - 1);
   RailInterpolation p;
+  p.rail = rail;
   int e = node_elem_[i];
   if (e < 0) {
     const int joint = node_joint_[i];
     if (joint >= 0 && x > x_[i]) {  // inside the gap: linear between the two rail ends (provisional, §1.8)
       p.element = -2 - joint;       // not −1: solvers use −1 for "no element yet"
       p.xi = (x - x_[i]) / (x_[i + 1] - x_[i]);
-      p.dofs << w_dof_[i], theta_dof_[i], w_dof_[i + 1], theta_dof_[i + 1];
+      p.dofs << wd[i], td[i], wd[i + 1], td[i + 1];
       p.w << 1.0 - p.xi, 0.0, p.xi, 0.0;
       return p;
     }
@@ -610,7 +786,7 @@ RailInterpolation Track::rail_at(double x) const {
   const double l = x_[a + 1] - x_[a];
   const BeamShape n = beam_shape((x - x_[a]) / l, l, phi_[e]);
   p.element = e;
-  p.dofs << w_dof_[a], theta_dof_[a], w_dof_[a + 1], theta_dof_[a + 1];
+  p.dofs << wd[a], td[a], wd[a + 1], td[a + 1];
   p.w = n.w;
   p.xi = (x - x_[a]) / l;
   for (int k = 0; k < 4; ++k)
@@ -626,7 +802,7 @@ double Track::rail_value(const Eigen::VectorXd& u, const RailInterpolation& p) c
 }
 
 double Track::bubble(const RailInterpolation& r, const RailInterpolation& f) const {
-  if (r.element != f.element || r.element < 0) return 0.0;
+  if (r.element != f.element || r.element < 0 || r.rail != f.rail) return 0.0;
   const int e = r.element;
   return beam_bubble_green(element_section(e), element_length(e), r.xi, f.xi, flex_[e]);
 }

@@ -19,6 +19,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#include <array>
 #include <complex>
 #include <limits>
 #include <optional>
@@ -380,9 +381,27 @@ struct RailInterpolation {
   Eigen::Vector4i dofs;  ///< global DOFs of [w1 θ1 w2 θ2]; −1 where constrained
   Eigen::Vector4d w;     ///< displacement weights: w(x) = Σ w_k u[dofs_k]
   double xi = 0;         ///< local coordinate in the element, [0, 1]
+  int rail = 0;          ///< the rail (0 left or the only rail, 1 right); both rails share the element numbers
+};
+
+/// The displacement of a sleeper's rail seat as a combination of track DOFs,
+/// z_seat = Σ coef[k] u[dof[k]] (dof −1: unused): the one-rail sleeper mass
+/// {z_s}; the rigid two-rail sleeper {z_s, φ_s} with coefficients {1, y}
+/// (y = ∓s/2, left/right); the beam sleeper {w at the seat node}.
+struct SeatDofs {
+  std::array<int, 2> dof{-1, -1};
+  std::array<double, 2> coef{0, 0};
 };
 
 /// Assembled track model (constant once built).
+///
+/// Two rails (TrackSpec::rails = 2, docs/theory.md §1.12): both rails share
+/// the mesh (nodes(), elements, joints: a joint cuts both rails); the DOFs are
+/// numbered along x, at each node w, θ of rail 0 (left), then of rail 1
+/// (right); at a support, each rail seat's pad node, the sleeper's DOFs
+/// (rigid: z_s, φ_s; beam: w, θ of its nodes along y), then each seat's
+/// ballast node and ballast mass. Every rail accessor takes the rail
+/// (0 … rails() − 1, default 0).
 class Track {
  public:
   /// Validates the spec (throws InputError with a message naming the
@@ -390,6 +409,8 @@ class Track {
   explicit Track(const TrackSpec& spec);
 
   int dofs() const { return n_dofs_; }
+  /// Number of rails: 1 or 2.
+  int rails() const { return spec_.rails; }
   const Eigen::SparseMatrix<double>& mass() const { return M_; }
   const Eigen::SparseMatrix<double>& stiffness() const { return K_; }
   /// The time-domain viscous damping matrix [N s/m]:
@@ -420,7 +441,7 @@ class Track {
   /// (the last one at x = length); so x exactly at a joint of gap 0 is the
   /// right-hand rail's end. With a gap, x_L and x_R belong to their own rails
   /// and x_L < x < x_R is the gap (RailInterpolation).
-  RailInterpolation rail_at(double x) const;
+  RailInterpolation rail_at(double x, int rail = 0) const;
 
   /// Rail element e (as in RailInterpolation::element, 0 … elements() − 1,
   /// along x): its length [m], shear parameter Φ = 12EI/(κGA ℓ²), section (a
@@ -432,27 +453,38 @@ class Track {
   int element_node(int e) const { return elem_node_[e]; }
   /// Node index of joint j's left rail end (its right rail end is the next node).
   int joint_node(int j) const { return joint_node_[j]; }
-  /// Global DOFs of the w and θ of fishplate j's bar nodes, along x (empty for a hinge).
+  /// Global DOFs of the w and θ of fishplate j's bar nodes, along x (empty for
+  /// a hinge; one rail only: Track refuses fishplates on two rails).
   const std::vector<int>& joint_bar_dofs(int j) const { return bar_dofs_[j]; }
 
   /// Rail displacement w(x) for a track state vector u (same for velocity, acceleration).
   double rail_value(const Eigen::VectorXd& u, const RailInterpolation& p) const;
 
   /// Local static deflection at `response` per unit point force at `force` when
-  /// both lie in the same element [m/N] (beam_bubble_green; 0 otherwise). The
+  /// both lie in the same element of the same rail [m/N] (beam_bubble_green; 0 otherwise). The
   /// exact static rail displacement at x_r under forces P_j at x_j is
   /// rail_value(u, r) + Σ_j bubble(r, p_j) P_j (docs/theory.md §1.3).
   double bubble(const RailInterpolation& response, const RailInterpolation& force) const;
 
   /// Global DOF of the rail displacement w at support i (the rail node the pad acts on).
-  int support_rail_dof(int i) const { return w_dof_[node_of_support_[i]]; }
-  /// Global DOF of the sleeper / ballast mass of support i (−1 if none).
+  int support_rail_dof(int i, int rail = 0) const { return w_dof_[rail][node_of_support_[i]]; }
+  /// Global DOF of the sleeper of support i: the sleeper mass (one rail), the
+  /// bounce z_s of the rigid sleeper, the w of the beam sleeper's centre node.
   int sleeper_dof(int i) const { return sleeper_dof_[i]; }
-  int ballast_dof(int i) const { return ballast_dof_[i]; }
+  /// Roll φ_s of the rigid two-rail sleeper of support i [rad] (−1 otherwise).
+  int sleeper_roll_dof(int i) const { return sleeper_roll_dof_[i]; }
+  /// Beam sleeper of support i: the global DOFs w, θ of its nodes along y
+  /// (empty otherwise), and the nodes' lateral coordinates y [m].
+  const std::vector<int>& sleeper_beam_dofs(int i) const { return sleeper_beam_dofs_[i]; }
+  const std::vector<double>& sleeper_nodes() const { return sleeper_y_; }
+  /// The displacement of the rail seat of `rail` on support i's sleeper.
+  const SeatDofs& seat(int i, int rail = 0) const { return seat_[rail][i]; }
+  /// Global DOF of the ballast mass under rail seat `rail` of support i (−1 if none).
+  int ballast_dof(int i, int rail = 0) const { return ballast_dof_[rail][i]; }
   /// Massless internal DOF of the three-parameter pad / four-parameter ballast
   /// of support i (−1 for a Kelvin element). Its row and column of M are zero.
-  int pad_node_dof(int i) const { return pad_node_dof_[i]; }
-  int ballast_node_dof(int i) const { return ballast_node_dof_[i]; }
+  int pad_node_dof(int i, int rail = 0) const { return pad_node_dof_[rail][i]; }
+  int ballast_node_dof(int i, int rail = 0) const { return ballast_node_dof_[rail][i]; }
   /// Number of massless internal DOFs (M is singular when > 0).
   int massless_dofs() const { return massless_; }
   int supports() const { return static_cast<int>(sleeper_dof_.size()); }
@@ -463,7 +495,7 @@ class Track {
   TrackSpec spec_;
   int n_dofs_ = 0;
   std::vector<double> x_;                   // rail nodes
-  std::vector<int> w_dof_, theta_dof_;      // per node, −1 where constrained
+  std::array<std::vector<int>, 2> w_dof_, theta_dof_;  // per rail, per node, −1 where constrained
   std::vector<int> elem_node_;              // per element, its first node
   std::vector<int> node_elem_;              // per node, the element beginning there (−1: rail or joint end)
   std::vector<int> node_joint_;             // per node, the joint whose left rail end it is (−1 else)
@@ -474,7 +506,11 @@ class Track {
   std::vector<int> elem_section_;           // per element, index into sections_
   std::vector<Eigen::Matrix2d> flex_;       // per element, node-2 flexibility (bubble compliance)
   std::vector<int> node_of_support_;
-  std::vector<int> sleeper_dof_, ballast_dof_, pad_node_dof_, ballast_node_dof_;
+  std::vector<int> sleeper_dof_, sleeper_roll_dof_;
+  std::vector<std::vector<int>> sleeper_beam_dofs_;
+  std::vector<double> sleeper_y_;  // beam sleeper nodes [m]
+  std::array<std::vector<int>, 2> ballast_dof_, pad_node_dof_, ballast_node_dof_;  // per rail seat
+  std::array<std::vector<SeatDofs>, 2> seat_;
   int massless_ = 0;
   double rail_loss_factor_ = 0;
   Eigen::SparseMatrix<double> M_, C_, K_, Cv_, D_;

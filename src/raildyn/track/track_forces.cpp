@@ -1,5 +1,6 @@
 #include "raildyn/track/track_forces.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 
 #include <cmath>
@@ -30,40 +31,84 @@ const RailSection& rail_section_at(const TrackSpec& spec, double x) {
   return spec.section;
 }
 
-double pad_force(const Track& t, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v) {
+namespace {
+
+/// z_seat for a state vector (Track::seat).
+double seat_value(const Eigen::VectorXd& u, const SeatDofs& seat) {
+  double z = 0;
+  for (int k = 0; k < 2; ++k)
+    if (seat.dof[k] >= 0) z += seat.coef[k] * u[seat.dof[k]];
+  return z;
+}
+
+/// ∫ w dy over the half of beam sleeper i on rail `rail`'s side (y < 0 left,
+/// y > 0 right) [m²], with the elements' own shape functions: Σ eᵀ M₁ u_e,
+/// M₁ the consistent mass matrix of unit mass per length, e = [1 0 1 0] the
+/// rigid translation.
+double sleeper_half_integral(const Track& t, int i, int rail, const Eigen::VectorXd& u) {
+  const SleeperSpec& sl = t.spec().sleeper;
+  const std::vector<double>& y = t.sleeper_nodes();
+  const std::vector<int>& d = t.sleeper_beam_dofs(i);
+  double sum = 0;
+  for (std::size_t e = 0; e + 1 < y.size(); ++e) {
+    const double mid = 0.5 * (y[e] + y[e + 1]);
+    if ((rail == 0) != (mid < 0)) continue;
+    const BeamElementMatrices m =
+        beam_element_matrices(RailSection{sl.bending_stiffness, 1.0, sl.shear_stiffness, 0.0}, y[e + 1] - y[e]);
+    const Eigen::Vector4d ue(u[d[2 * e]], u[d[2 * e + 1]], u[d[2 * e + 2]], u[d[2 * e + 3]]);
+    sum += Eigen::Vector4d(1.0, 0.0, 1.0, 0.0).dot(m.mass * ue);
+  }
+  return sum;
+}
+
+}  // namespace
+
+double pad_force(const Track& t, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v, int rail_index) {
   const SupportSpec& s = t.spec().supports.at(static_cast<std::size_t>(i));
-  const int rail = t.support_rail_dof(i), sleeper = t.sleeper_dof(i);
+  const int rail = t.support_rail_dof(i, rail_index);
   if (s.pad_model == PadModel::three_parameter)
-    return s.pad_series_stiffness * (at_dof(u, rail) - u[t.pad_node_dof(i)]);
-  const double d = at_dof(u, rail) - u[sleeper], r = at_dof(v, rail) - v[sleeper];
+    return s.pad_series_stiffness * (at_dof(u, rail) - u[t.pad_node_dof(i, rail_index)]);
+  const SeatDofs& seat = t.seat(i, rail_index);
+  const double d = at_dof(u, rail) - seat_value(u, seat), r = at_dof(v, rail) - seat_value(v, seat);
   return pad_force_law(s, d, r).force;
 }
 
-double ballast_force(const Track& t, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v) {
+double ballast_force(const Track& t, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v, int rail) {
   const SupportSpec& s = t.spec().supports.at(static_cast<std::size_t>(i));
-  const int sleeper = t.sleeper_dof(i);
+  const SleeperSpec& sl = t.spec().sleeper;
+  if (t.rails() == 2 && sl.model == SleeperModel::beam && sl.distributed_ballast)
+    return sl.foundation.stiffness * sleeper_half_integral(t, i, rail, u) +
+           sl.foundation.damping * sleeper_half_integral(t, i, rail, v);
+  const SeatDofs& seat = t.seat(i, rail);
+  const double zs = seat_value(u, seat), vs = seat_value(v, seat);
   if (s.ballast_model == BallastModel::four_parameter) {
-    const int node = t.ballast_node_dof(i);
-    return s.ballast.stiffness * (u[sleeper] - u[node]) + s.ballast.damping * (v[sleeper] - v[node]);
+    const int node = t.ballast_node_dof(i, rail);
+    return s.ballast.stiffness * (zs - u[node]) + s.ballast.damping * (vs - v[node]);
   }
-  const int below = t.ballast_dof(i);  // the ballast mass, or −1: the ground
-  return ballast_force_law(s, u[sleeper] - at_dof(u, below), v[sleeper] - at_dof(v, below)).force;
+  const int below = t.ballast_dof(i, rail);  // the ballast mass, or −1: the ground
+  return ballast_force_law(s, zs - at_dof(u, below), vs - at_dof(v, below)).force;
 }
 
-double ballast_pressure(const Track& t, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v) {
+double ballast_pressure(const Track& t, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v, int rail) {
   const double area = t.spec().supports.at(static_cast<std::size_t>(i)).bearing_area;
   if (!(area > 0))
     throw InputError(
         fmt::format("sleeper {} (x = {:.6g} m): the ballast pressure needs the sleeper's bearing area "
                     "(track.sleeper.bearing_area, m^2 per rail seat)",
                     i + 1, t.spec().supports[static_cast<std::size_t>(i)].position));
-  return ballast_force(t, i, u, v) / area;
+  return ballast_force(t, i, u, v, rail) / area;
 }
 
 std::vector<int> support_force_dofs(const Track& t, int i) {
   std::vector<int> d;
-  for (int k : {t.support_rail_dof(i), t.pad_node_dof(i), t.sleeper_dof(i), t.ballast_node_dof(i), t.ballast_dof(i)})
+  for (int r = 0; r < t.rails(); ++r)
+    for (int k : {t.support_rail_dof(i, r), t.pad_node_dof(i, r), t.ballast_node_dof(i, r), t.ballast_dof(i, r)})
+      if (k >= 0) d.push_back(k);
+  for (int k : {t.sleeper_dof(i), t.sleeper_roll_dof(i)})
     if (k >= 0) d.push_back(k);
+  for (int k : t.sleeper_beam_dofs(i)) d.push_back(k);
+  std::sort(d.begin(), d.end());
+  d.erase(std::unique(d.begin(), d.end()), d.end());
   return d;
 }
 
@@ -90,7 +135,7 @@ BeamSectionForces rail_section_forces(const Track& t, const RailInterpolation& a
   }
   BeamSectionForces f{-ei * dtheta, phi > 0 ? sec.shear_stiffness * gamma : -ei * ddtheta};
   for (const RailPointForce& p : forces) {
-    if (p.at.element != e) continue;
+    if (p.at.element != e || p.at.rail != at.rail) continue;
     const BeamSectionForces b = beam_bubble_section_forces(sec, l, at.xi, p.at.xi);
     f.moment += b.moment * p.force;
     f.shear += b.shear * p.force;

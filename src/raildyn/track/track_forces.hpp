@@ -49,17 +49,22 @@ const RailSection& rail_section_at(const TrackSpec& spec, double x);
 /// pad_force_law (Δ = w_rail − z_sleeper); the three-parameter pad as the force
 /// in its series spring, k_p1 (w_rail − z_pad node), equal to that in
 /// [k_p2 ‖ c_p] because the pad node is massless.
-double pad_force(const Track& track, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v);
+double pad_force(const Track& track, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v, int rail = 0);
 
 /// Ballast force of support i [N], compression positive: sleeper → ground, or
 /// → ballast mass when there is one (Δ = z_sleeper − z_below). Kelvin and
 /// voided through ballast_force_law; the four-parameter ballast as the force
 /// in its upper set, k_b1 Δ₁ + c_b1 Δ̇₁ (Δ₁ = z_sleeper − z_ballast node).
-double ballast_force(const Track& track, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v);
+/// Two rails (`rail` 0 left, 1 right): the pad and ballast under that rail's
+/// seat, z_sleeper the seat's displacement (Track::seat); with the beam
+/// sleeper's distributed ballast, the foundation force under that rail's half
+/// of the sleeper, ∫ (k_f w + c_f ẇ) dy over y < 0 (left) or y > 0 (right).
+double ballast_force(const Track& track, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v, int rail = 0);
 
 /// Ballast pressure under the sleeper of support i [Pa] = ballast_force /
 /// bearing_area. @throws InputError when the support has no bearing_area.
-double ballast_pressure(const Track& track, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v);
+double ballast_pressure(const Track& track, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v,
+                        int rail = 0);
 
 /// The track DOFs pad_force / ballast_force of support i read (for a solver
 /// that computes only some DOFs).

@@ -1,0 +1,121 @@
+// A wheelset with two wheels on two rails through the time integrators
+// (docs/theory.md §1.12): the symmetric run is the one-rail run, and a dip on
+// one rail only is what the symmetric and antisymmetric problems add up to.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "../support/diff_track.hpp"
+#include "raildyn/contact/hertz.hpp"
+#include "raildyn/solver/static_equilibrium.hpp"
+#include "raildyn/solver/time_integrator.hpp"
+
+namespace raildyn {
+namespace {
+
+constexpr double kSeat = 1.5, kRoll = 95.0;    // track: s [m], sleeper roll inertia [kg m²]
+constexpr double kWheelMass = 900.0;           // per wheel (half the wheelset) [kg]
+constexpr double kWheelsetRoll = 700.0;        // wheelset roll inertia [kg m²]
+constexpr double kLoad = 100e3;                // static load per wheel [N]
+constexpr double kHertz = 9.3e10;              // C_H [N/m^1.5]
+constexpr double kSpeed = 30.0, kStart = 9.0;  // [m/s], [m]
+
+TrackSpec one_rail() { return testing::diff_track_a(40); }
+
+TrackSpec two_rails(TrackSpec t, double sleeper_roll = kRoll) {
+  t.rails = 2;
+  t.rail_seat_spacing = kSeat;
+  t.sleeper.roll_inertia = sleeper_roll;
+  for (SupportSpec& s : t.supports) s.sleeper_mass *= 2;
+  return t;
+}
+
+/// One rigid wheel of mass m under the load W.
+Vehicle one_wheel(double mass) {
+  VehicleBuilder b;
+  const int w = b.add_mass("w1", mass, kLoad - mass * kGravity);
+  b.add_wheel("w1", 0.0, w, w);
+  return b.build();
+}
+
+/// A rigid wheelset (bounce z, roll φ; mass 2m, roll inertia J) with its
+/// left wheel on rail 0 at y = −s/2 and its right wheel on rail 1 at +s/2.
+Vehicle wheelset(double roll_inertia) {
+  VehicleBuilder b;
+  const BodyDofs ws = b.add_body("ws", 2 * kWheelMass, roll_inertia, 2 * (kLoad - kWheelMass * kGravity));
+  b.add_wheel("w1_left", 0.0, {{ws.bounce, 1.0}, {ws.pitch, -0.5 * kSeat}}, ws.bounce);
+  b.add_wheel("w1_right", 0.0, {{ws.bounce, 1.0}, {ws.pitch, 0.5 * kSeat}}, ws.bounce);
+  Vehicle v = b.build();
+  v.wheels[1].rail = 1;
+  return v;
+}
+
+/// Contact forces [N] per step (columns: wheels) of a Newmark run of `steps` steps.
+std::vector<std::vector<double>> run(const TrackSpec& t, Vehicle v, const std::vector<CosineDip>& dips_left,
+                                     const std::vector<CosineDip>& dips_right, int steps = 1200) {
+  CoupledModel m{Track(t), std::move(v), {}, {}, kSpeed, kStart};
+  m.hertz_coefficient.assign(m.wheels(), kHertz);
+  m.excitation.rail_per_wheel.resize(m.wheels());
+  for (int j = 0; j < m.wheels(); ++j)
+    for (const CosineDip& d : m.wheel_rail(j) == 0 ? dips_left : dips_right)
+      m.excitation.rail_per_wheel[j].push_back(std::make_shared<CosineDip>(d));
+  IntegratorSettings s;
+  s.time.time_step = 2e-5;
+  auto integrator = make_integrator(m, s);
+  integrator->start(static_equilibrium(m));
+  std::vector<std::vector<double>> force(m.wheels());
+  for (int k = 0; k < steps; ++k) {
+    integrator->step();
+    for (int j = 0; j < m.wheels(); ++j) force[j].push_back(integrator->state().force[j]);
+  }
+  return force;
+}
+
+double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+  return d;
+}
+
+const CosineDip kDip(0.1e-3, 0.04, 9.6);
+
+TEST(TwoRailRun, SymmetricWheelsetAndDipIsTheOneRailRun) {
+  // Both rails dipped alike: the wheelset does not roll, the sleepers do not
+  // roll, and each wheel's force is the one-rail wheel's (mass m, half sleeper).
+  const auto f1 = run(one_rail(), one_wheel(kWheelMass), {kDip}, {});
+  const auto f2 = run(two_rails(one_rail()), wheelset(kWheelsetRoll), {kDip}, {kDip});
+  const double peak = *std::max_element(f1[0].begin(), f1[0].end());
+  EXPECT_GT(peak, 1.2 * kLoad);  // the dip excites an impact
+  EXPECT_LT(max_difference(f2[0], f1[0]), 1e-9 * peak);
+  EXPECT_LT(max_difference(f2[1], f1[0]), 1e-9 * peak);
+}
+
+TEST(TwoRailRun, DipOnOneRailIsTheSymmetricPlusTheAntisymmetricProblem) {
+  // A dip of depth A on the left rail only = a dip A/2 on both rails
+  // (symmetric: the one-rail model) + ±A/2 in anti-phase (antisymmetric: the
+  // one-rail model with sleeper mass 2J_s/s² and wheel mass 2J_w/s²). The
+  // contact is nonlinear, so the sum holds to first order in the dip: a
+  // shallow dip (2 µm) keeps the contact near its linearisation.
+  const CosineDip dip(2e-6, 0.04, 9.6), half(1e-6, 0.04, 9.6);
+  const auto f2 = run(two_rails(one_rail()), wheelset(kWheelsetRoll), {dip}, {});
+  const auto sym = run(one_rail(), one_wheel(kWheelMass), {half}, {});
+  TrackSpec anti = one_rail();
+  for (SupportSpec& s : anti.supports) s.sleeper_mass = 2 * kRoll / (kSeat * kSeat);
+  // The antisymmetric wheel: mass 2J_w/s² carrying the same static load.
+  const auto asym = run(anti, one_wheel(2 * kWheelsetRoll / (kSeat * kSeat)), {half}, {});
+  double range = 0, err_left = 0, err_right = 0;
+  for (std::size_t k = 0; k < sym[0].size(); ++k) {
+    const double ds = sym[0][k] - sym[0][0], da = asym[0][k] - asym[0][0];
+    range = std::max(range, std::abs(ds + da));
+    err_left = std::max(err_left, std::abs((f2[0][k] - f2[0][0]) - (ds + da)));
+    err_right = std::max(err_right, std::abs((f2[1][k] - f2[1][0]) - (ds - da)));
+  }
+  EXPECT_GT(range, 100.0);  // [N] the dip does excite the wheels
+  EXPECT_LT(err_left, 0.02 * range);
+  EXPECT_LT(err_right, 0.02 * range);
+}
+
+}  // namespace
+}  // namespace raildyn

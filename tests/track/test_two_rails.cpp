@@ -1,0 +1,282 @@
+// Two rails on shared sleepers (docs/theory.md §1.12): the symmetric and
+// antisymmetric one-rail problems, the rigid sleeper's matrices, the beam
+// sleeper against the free–free beam and the rigid sleeper.
+#include <gtest/gtest.h>
+
+#include <Eigen/SparseLU>
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include "raildyn/core/error.hpp"
+#include "raildyn/track/track_forces.hpp"
+
+#include "../support/diff_track.hpp"
+#include "../support/seed001_track.hpp"
+
+namespace raildyn {
+namespace {
+
+using Complex = std::complex<double>;
+constexpr double kSeat = 1.5;   // rail seat spacing s [m]
+constexpr double kRoll = 95.0;  // rigid sleeper roll inertia J [kg m^2]
+
+/// The two-rail track with the same rail, pads and ballast per rail seat as
+/// the one-rail track `one`, a rigid sleeper of twice its (half-)sleeper mass
+/// and roll inertia J.
+TrackSpec two_rails_of(TrackSpec one, double roll = kRoll) {
+  one.rails = 2;
+  one.rail_seat_spacing = kSeat;
+  one.sleeper.model = SleeperModel::rigid;
+  one.sleeper.roll_inertia = roll;
+  for (SupportSpec& s : one.supports) s.sleeper_mass *= 2;
+  return one;
+}
+
+/// Receptance w(x_r on rail_r) / F(x_e on rail_e) at ω [rad/s] (D = K − ω²M + iωC).
+Complex receptance(const Track& t, double xe, int re, double xr, int rr, double omega) {
+  Eigen::SparseMatrix<Complex> D = t.stiffness().cast<Complex>() - omega * omega * t.mass().cast<Complex>() +
+                                   Complex(0, omega) * t.damping().cast<Complex>();
+  D.makeCompressed();
+  Eigen::SparseLU<Eigen::SparseMatrix<Complex>> lu(D);
+  EXPECT_EQ(lu.info(), Eigen::Success);
+  const RailInterpolation pe = t.rail_at(xe, re), pr = t.rail_at(xr, rr);
+  Eigen::VectorXcd f = Eigen::VectorXcd::Zero(t.dofs());
+  for (int k = 0; k < 4; ++k)
+    if (pe.dofs[k] >= 0) f[pe.dofs[k]] += pe.w[k];
+  const Eigen::VectorXcd u = lu.solve(f);
+  Complex w = 0;
+  for (int k = 0; k < 4; ++k)
+    if (pr.dofs[k] >= 0) w += pr.w[k] * u[pr.dofs[k]];
+  return w + t.bubble(pr, pe);
+}
+
+double relative(Complex a, Complex b) { return std::abs(a - b) / std::abs(b); }
+
+const double kOmegas[] = {0.0, 2 * std::numbers::pi * 40, 2 * std::numbers::pi * 250, 2 * std::numbers::pi * 1070,
+                          2 * std::numbers::pi * 2500};
+
+TEST(TwoRails, SymmetricLoadIsTheOneRailTrackWithHalfTheSleeper) {
+  // Both rails loaded alike: φ_s = 0 and each rail carries half the sleeper,
+  // so α_LL + α_LR of the two-rail track is α of the one-rail track.
+  for (const TrackSpec& one : {testing::diff_track_a(24), testing::seed001_track(24, 0.6)}) {
+    const Track t1(one), t2(two_rails_of(one));
+    const double xe = 7.8 + 0.1, xr = 8.5;
+    for (double w : kOmegas) {
+      const Complex sym = receptance(t2, xe, 0, xr, 0, w) + receptance(t2, xe, 1, xr, 0, w);
+      EXPECT_LT(relative(sym, receptance(t1, xe, 0, xr, 0, w)), 1e-9) << "f = " << w / (2 * std::numbers::pi);
+    }
+  }
+}
+
+TEST(TwoRails, AntisymmetricLoadIsTheOneRailTrackWithTheRollInertiaAsSleeperMass) {
+  // Rails loaded in anti-phase: z_s = 0, each seat moves by ±(s/2)φ_s and the
+  // kinetic energy ½Jφ̇² is that of a mass 2J/s² under each seat.
+  for (const TrackSpec& one : {testing::diff_track_a(24), testing::seed001_track(24, 0.6)}) {
+    const Track t2(two_rails_of(one));
+    TrackSpec anti = one;
+    for (SupportSpec& s : anti.supports) s.sleeper_mass = 2 * kRoll / (kSeat * kSeat);
+    const Track ta(anti);
+    const double xe = 8.1, xr = 9.0;
+    for (double w : kOmegas) {
+      const Complex a = receptance(t2, xe, 0, xr, 0, w) - receptance(t2, xe, 1, xr, 0, w);
+      EXPECT_LT(relative(a, receptance(ta, xe, 0, xr, 0, w)), 1e-9) << "f = " << w / (2 * std::numbers::pi);
+    }
+  }
+}
+
+TEST(TwoRails, LoadOnOneRailIsHalfTheSumAndDifferenceOfTheOneRailProblems) {
+  // Superposition for a force on the left rail only: direct α_LL = (α_s + α_a)/2,
+  // cross-rail transfer α_RL = (α_s − α_a)/2, with the one-rail problems above.
+  const TrackSpec one = testing::diff_track_a(24);
+  TrackSpec anti = one;
+  for (SupportSpec& s : anti.supports) s.sleeper_mass = 2 * kRoll / (kSeat * kSeat);
+  const Track t1(one), ta(anti), t2(two_rails_of(one));
+  const double xe = 7.8 + 0.325, xr = 8.45;  // a mid-span and a sleeper
+  for (double w : kOmegas) {
+    // Cross-rail terms against the direct one: in statics both problems are
+    // the same (no mass), so α_RL = 0 there: the rigid sleeper on a spring
+    // under each seat leaves the other seat unloaded.
+    const Complex s = receptance(t1, xe, 0, xr, 0, w), a = receptance(ta, xe, 0, xr, 0, w);
+    const double scale = std::abs(s);
+    EXPECT_LT(std::abs(receptance(t2, xe, 0, xr, 0, w) - 0.5 * (s + a)), 1e-9 * scale);
+    EXPECT_LT(std::abs(receptance(t2, xe, 0, xr, 1, w) - 0.5 * (s - a)), 1e-9 * scale);
+    EXPECT_LT(std::abs(receptance(t2, xe, 1, xr, 0, w) - receptance(t2, xr, 0, xe, 1, w)), 1e-9 * scale);  // reciprocity
+    if (w == 0) {
+      EXPECT_LT(std::abs(receptance(t2, xe, 0, xr, 1, w)), 1e-9 * scale);
+    }
+  }
+}
+
+TEST(TwoRails, RigidSleeperRollStiffnessAndCouplingByHand) {
+  // Seat displacement z_s ∓ (s/2)φ_s: roll stiffness 2 (k_p + k_b)(s/2)², no
+  // bounce–roll coupling, pad coupling ±k_p s/2 to the rails, inertia J.
+  const Track t(two_rails_of(testing::diff_track_a(4)));
+  const Eigen::MatrixXd K(t.stiffness()), M(t.mass());
+  const int z = t.sleeper_dof(1), phi = t.sleeper_roll_dof(1);
+  const double kp = 120e6, kb = 100e6;
+  ASSERT_GE(phi, 0);
+  EXPECT_NEAR(K(phi, phi), 2 * (kp + kb) * 0.25 * kSeat * kSeat, 1e-6);
+  EXPECT_NEAR(K(z, z), 2 * (kp + kb), 1e-6);
+  EXPECT_NEAR(K(z, phi), 0.0, 1e-6);
+  EXPECT_NEAR(K(t.support_rail_dof(1, 0), phi), kp * 0.5 * kSeat, 1e-6);
+  EXPECT_NEAR(K(t.support_rail_dof(1, 1), phi), -kp * 0.5 * kSeat, 1e-6);
+  EXPECT_DOUBLE_EQ(M(phi, phi), kRoll);
+  EXPECT_DOUBLE_EQ(M(z, z), 250.0);
+  // Statics: the roll frequency of the sleeper between fixed rails.
+  const double f_roll = std::sqrt(K(phi, phi) / M(phi, phi)) / (2 * std::numbers::pi);
+  EXPECT_NEAR(f_roll, std::sqrt(2 * (kp + kb) * 0.25 * kSeat * kSeat / kRoll) / (2 * std::numbers::pi), 1e-9);
+}
+
+/// A beam sleeper track (per-seat ballast unless `distributed`).
+TrackSpec beam_sleeper_track(int elements, double ei, double kga, double rho_a, bool distributed = false) {
+  TrackSpec t = two_rails_of(testing::diff_track_a(6));
+  t.sleeper.model = SleeperModel::beam;
+  t.sleeper.length = 2.6;
+  t.sleeper.bending_stiffness = ei;
+  t.sleeper.shear_stiffness = kga;
+  t.sleeper.mass_per_length = rho_a;
+  t.sleeper.rotary_inertia = 0;
+  t.sleeper.elements = elements;
+  if (distributed) {
+    t.sleeper.distributed_ballast = true;
+    t.sleeper.foundation = {50e6, 40e3};
+    for (SupportSpec& s : t.supports) s.ballast = Kelvin{};
+  }
+  for (SupportSpec& s : t.supports) s.sleeper_mass = rho_a * 2.6;
+  return t;
+}
+
+/// Free–free bending frequencies of sleeper 0 alone [Hz], ascending, without
+/// its two rigid-body modes: its block of M and K less the pads and ballast at
+/// the seat nodes.
+std::vector<double> free_sleeper_frequencies(const Track& t) {
+  const std::vector<int>& d = t.sleeper_beam_dofs(0);
+  const Eigen::MatrixXd K(t.stiffness()), M(t.mass());
+  const int n = static_cast<int>(d.size());
+  Eigen::MatrixXd k(n, n), m(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      k(i, j) = K(d[i], d[j]);
+      m(i, j) = M(d[i], d[j]);
+    }
+  const SupportSpec& s = t.spec().supports[0];
+  for (int r = 0; r < 2; ++r) {
+    const int seat = t.seat(0, r).dof[0];
+    const int i = static_cast<int>(std::find(d.begin(), d.end(), seat) - d.begin());
+    k(i, i) -= s.pad.stiffness + s.ballast.stiffness;
+  }
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(k, m);
+  std::vector<double> f;
+  for (int i = 2; i < n; ++i) f.push_back(std::sqrt(std::max(0.0, es.eigenvalues()[i])) / (2 * std::numbers::pi));
+  return f;
+}
+
+TEST(BeamSleeper, FreeFreeBendingFrequenciesMatchTheEulerBernoulliClosedForm) {
+  // A slender sleeper (κGA → ∞, no rotary inertia) is an Euler–Bernoulli beam:
+  // f_n = (β_n L)² / (2π L²) √(EI/ρA), β_n L = 4.730041, 7.853205, 10.995608.
+  const double ei = 4.0e6, rho_a = 110.0, len = 2.6;
+  const double beta[] = {4.73004074486, 7.85320462410, 10.9956078380};
+  const Track t(beam_sleeper_track(40, ei, 1e14, rho_a));
+  const std::vector<double> f = free_sleeper_frequencies(t);
+  for (int n = 0; n < 3; ++n) {
+    const double exact = beta[n] * beta[n] / (2 * std::numbers::pi * len * len) * std::sqrt(ei / rho_a);
+    EXPECT_NEAR(f[n] / exact, 1.0, 2e-4) << "mode " << n + 1 << ": " << f[n] << " Hz vs " << exact;
+  }
+}
+
+TEST(BeamSleeper, SleeperModesConvergeAtTheFourthOrderUnderMeshRefinement) {
+  // Consistent cubic elements: the error of f_3 falls by ≈ 2⁴ per halving of
+  // every element (10, 20, 40 elements: the segments halve exactly).
+  const double ei = 4.0e6, rho_a = 110.0, len = 2.6;
+  const double exact = 10.9956078380 * 10.9956078380 / (2 * std::numbers::pi * len * len) * std::sqrt(ei / rho_a);
+  double previous = 0;
+  for (int elements : {10, 20, 40}) {
+    const double error = free_sleeper_frequencies(Track(beam_sleeper_track(elements, ei, 1e14, rho_a)))[2] / exact - 1;
+    EXPECT_GT(error, 0.0);  // a consistent-mass FE model is stiffer than the beam
+    if (previous > 0) {
+      EXPECT_GT(previous / error, 10.0) << elements << " elements";
+    }
+    previous = error;
+  }
+}
+
+TEST(BeamSleeper, ShearFlexibilityLowersTheBendingFrequencies) {
+  // Timoshenko against Euler–Bernoulli: a concrete sleeper's κGA lowers f_1 by a few per cent.
+  const double ei = 4.0e6, rho_a = 110.0;
+  const double eb = free_sleeper_frequencies(Track(beam_sleeper_track(20, ei, 1e14, rho_a)))[0];
+  const double tim = free_sleeper_frequencies(Track(beam_sleeper_track(20, ei, 1.0e9, rho_a)))[0];
+  EXPECT_LT(tim, eb);
+  EXPECT_GT(tim, 0.9 * eb);
+}
+
+TEST(BeamSleeper, AVeryStiffBeamIsTheRigidSleeper) {
+  // EI, κGA → large: the beam moves rigidly, with mass ρA L and roll inertia ρA L³/12.
+  const double rho_a = 250.0 / 2.6, len = 2.6;
+  TrackSpec rigid = two_rails_of(testing::diff_track_a(6), rho_a * len * len * len / 12);
+  const Track tb(beam_sleeper_track(10, 1e13, 1e15, rho_a)), tr(rigid);
+  for (double w : kOmegas) {
+    const double scale = std::abs(receptance(tr, 1.8, 0, 2.1, 0, w));
+    for (int r : {0, 1})
+      EXPECT_LT(std::abs(receptance(tb, 1.8, 0, 2.1, r, w) - receptance(tr, 1.8, 0, 2.1, r, w)), 1e-5 * scale)
+          << "f = " << w / (2 * std::numbers::pi) << ", rail " << r;
+  }
+}
+
+TEST(BeamSleeper, DistributedBallastCarriesKfTimesHalfTheSleeperUnderEachRail) {
+  // A rigid unit translation of sleeper 0 (rails fixed): the foundation force
+  // under each rail's half of the sleeper is k_f L/2, and K e summed over the
+  // sleeper is k_f L plus the two pads.
+  const Track t(beam_sleeper_track(10, 4e6, 1e9, 110.0, true));
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(t.dofs()), v = u;
+  const std::vector<int>& d = t.sleeper_beam_dofs(0);
+  for (std::size_t k = 0; k < d.size(); k += 2) u[d[k]] = 1.0;
+  for (int r : {0, 1}) EXPECT_NEAR(ballast_force(t, 0, u, v, r), 50e6 * 1.3, 1e-3);
+  const Eigen::VectorXd f = t.stiffness() * u;
+  double sum = 0;  // the w rows (the θ rows of a rigid translation carry no net force)
+  for (std::size_t k = 0; k < d.size(); k += 2) sum += f[d[k]];
+  EXPECT_NEAR(sum, 50e6 * 2.6 + 2 * 120e6, 1e-2);
+}
+
+TEST(TwoRails, ForcesPerRailSeatAndTheSleeperSeatDisplacement) {
+  // Roll the rigid sleeper by φ with the rails fixed: pads compress by
+  // ∓(s/2)φ·(−1), the left seat rises, the right seat goes down.
+  const Track t(two_rails_of(testing::diff_track_a(4)));
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(t.dofs()), v = u;
+  u[t.sleeper_roll_dof(2)] = 1e-3;
+  EXPECT_NEAR(pad_force(t, 2, u, v, 0), 120e6 * 0.75e-3, 1e-6);
+  EXPECT_NEAR(pad_force(t, 2, u, v, 1), -120e6 * 0.75e-3, 1e-6);
+  EXPECT_NEAR(ballast_force(t, 2, u, v, 0), -100e6 * 0.75e-3, 1e-6);
+  EXPECT_NEAR(ballast_force(t, 2, u, v, 1), 100e6 * 0.75e-3, 1e-6);
+}
+
+TEST(TwoRails, RefusesWhatItCannotModel) {
+  const TrackSpec ok = two_rails_of(testing::diff_track_a(4));
+  auto refused = [](TrackSpec t) { EXPECT_THROW(Track{t}, InputError); };
+  TrackSpec t = ok;
+  t.rails = 3;
+  refused(t);
+  t = ok;
+  t.rail_seat_spacing = 0;
+  refused(t);
+  t = ok;
+  t.sleeper.roll_inertia = 0;
+  refused(t);
+  t = beam_sleeper_track(10, 4e6, 1e9, 110.0);
+  t.sleeper.length = 1.4;  // shorter than the rail seat spacing
+  refused(t);
+  t = beam_sleeper_track(10, 4e6, 1e9, 110.0);
+  t.sleeper.bending_stiffness = 0;
+  refused(t);
+  t = beam_sleeper_track(10, 4e6, 1e9, 110.0, true);
+  t.supports[1].ballast = {100e6, 0};  // two ballasts under one sleeper
+  refused(t);
+  t = ok;
+  t.supports[1].ballast_gap = 1e-3;  // voids: one rail only
+  refused(t);
+  EXPECT_THROW((void)Track(ok).rail_at(1.0, 2), std::out_of_range);
+  EXPECT_THROW((void)Track(testing::diff_track_a(4)).rail_at(1.0, 1), std::out_of_range);
+}
+
+}  // namespace
+}  // namespace raildyn
