@@ -98,23 +98,31 @@ TEST(TwoRailRun, DipOnOneRailIsTheSymmetricPlusTheAntisymmetricProblem) {
   // one-rail model with sleeper mass 2J_s/s² and wheel mass 2J_w/s²). The
   // contact is nonlinear, so the sum holds to first order in the dip: a
   // shallow dip (2 µm) keeps the contact near its linearisation.
+  // Each response is taken against the same model's run without the dip, so
+  // that the passing of the sleepers (the same on both rails) cancels.
   const CosineDip dip(2e-6, 0.04, 9.6), half(1e-6, 0.04, 9.6);
   const auto f2 = run(two_rails(one_rail()), wheelset(kWheelsetRoll), {dip}, {});
+  const auto f2_0 = run(two_rails(one_rail()), wheelset(kWheelsetRoll), {}, {});
   const auto sym = run(one_rail(), one_wheel(kWheelMass), {half}, {});
+  const auto sym_0 = run(one_rail(), one_wheel(kWheelMass), {}, {});
   TrackSpec anti = one_rail();
   for (SupportSpec& s : anti.supports) s.sleeper_mass = 2 * kRoll / (kSeat * kSeat);
-  // The antisymmetric wheel: mass 2J_w/s² carrying the same static load.
-  const auto asym = run(anti, one_wheel(2 * kWheelsetRoll / (kSeat * kSeat)), {half}, {});
+  // The antisymmetric wheel: mass 2J_w/s², its contact linearised at the same static load.
+  const Vehicle anti_wheel = one_wheel(2 * kWheelsetRoll / (kSeat * kSeat));
+  const auto asym = run(anti, anti_wheel, {half}, {});
+  const auto asym_0 = run(anti, anti_wheel, {}, {});
   double range = 0, err_left = 0, err_right = 0;
   for (std::size_t k = 0; k < sym[0].size(); ++k) {
-    const double ds = sym[0][k] - sym[0][0], da = asym[0][k] - asym[0][0];
+    const double ds = sym[0][k] - sym_0[0][k], da = asym[0][k] - asym_0[0][k];
     range = std::max(range, std::abs(ds + da));
-    err_left = std::max(err_left, std::abs((f2[0][k] - f2[0][0]) - (ds + da)));
-    err_right = std::max(err_right, std::abs((f2[1][k] - f2[1][0]) - (ds - da)));
+    err_left = std::max(err_left, std::abs((f2[0][k] - f2_0[0][k]) - (ds + da)));
+    err_right = std::max(err_right, std::abs((f2[1][k] - f2_0[1][k]) - (ds - da)));
   }
   EXPECT_GT(range, 100.0);  // [N] the dip does excite the wheels
-  EXPECT_LT(err_left, 0.02 * range);
-  EXPECT_LT(err_right, 0.02 * range);
+  // Measured: range 765 N, errors 1.97 N (left) and 1.89 N (right), 0.26 %:
+  // the second-order part of the Hertz contact.
+  EXPECT_LT(err_left, 0.01 * range);
+  EXPECT_LT(err_right, 0.01 * range);
 }
 
 }  // namespace

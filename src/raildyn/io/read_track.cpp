@@ -413,7 +413,7 @@ void read_track(Table& t, CaseSpec& c, TrackReadChecks* checks) {
           "elements_per_bay", "ends", "rail", "pad", "sleeper", "ballast", "subgrade", "damping", "zone", "joint",
           "void", "absorbing", "rails", "rail_seat_spacing"});
   TrackSpec& tr = c.track;
-  tr.rails = static_cast<int>(t.integer_or("rails", 1, 1, 2));
+  tr.rails = static_cast<int>(t.integer_opt("rails", 1, 2).value_or(1));  // echoed only when given
   if (tr.rails == 2)
     tr.rail_seat_spacing = t.quantity("rail_seat_spacing", dim::length);
   else if (t.has("rail_seat_spacing"))
