@@ -1,0 +1,111 @@
+// Reading two-rail tracks (docs/input.md §4.2.10): rails, rail_seat_spacing,
+// the rigid and the beam sleeper, distributed ballast, the `rail` key of
+// probes, irregularities and receptance points; bad input names file:line:key.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "raildyn/core/error.hpp"
+#include "raildyn/io/case_reader.hpp"
+
+namespace raildyn {
+namespace {
+
+std::string example(const std::string& name) {
+  std::ifstream in(std::string(RAILDYN_SOURCE_DIR) + "/examples/" + name, std::ios::binary);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto p = text.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  if (p != std::string::npos) text.replace(p, from.size(), to);
+  return text;
+}
+
+const std::string kBeam = example("two_rail_concrete_sleeper.toml");
+
+std::string track_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    load_track_case_text(text, "case.toml", overrides, true);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string run_error(const std::string& text) {
+  try {
+    load_case_text(text, "case.toml", {});
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TwoRailInput, TheBeamSleeperExampleReadsAsWritten) {
+  const LoadedTrackCase c = load_track_case_text(kBeam, "case.toml", {}, true);
+  const TrackSpec& t = c.track;
+  EXPECT_EQ(t.rails, 2);
+  EXPECT_DOUBLE_EQ(t.rail_seat_spacing, 1.5);
+  EXPECT_EQ(t.sleeper.model, SleeperModel::beam);
+  EXPECT_DOUBLE_EQ(t.sleeper.length, 2.6);
+  EXPECT_DOUBLE_EQ(t.sleeper.bending_stiffness, 6.3e6);
+  EXPECT_DOUBLE_EQ(t.sleeper.shear_stiffness, 670e6);
+  EXPECT_EQ(t.sleeper.elements, 12);
+  EXPECT_TRUE(t.sleeper.distributed_ballast);
+  EXPECT_DOUBLE_EQ(t.sleeper.foundation.stiffness, 75e6);
+  EXPECT_DOUBLE_EQ(t.sleeper.foundation.damping, 60e3);
+  EXPECT_EQ(t.supports.front().ballast, Kelvin{});
+  ASSERT_EQ(c.receptance.points.size(), 4u);
+  EXPECT_EQ(c.receptance.points[2].rail, 1);
+  EXPECT_TRUE(c.receptance.points[3].sleeper);
+  EXPECT_FALSE(c.receptance.points[0].sleeper);
+}
+
+TEST(TwoRailInput, RigidSleeperNeedsItsRollInertia) {
+  const std::string rigid = replaced(kBeam, "model = \"beam\"\nlength = \"2.6 m\"", "model = \"rigid\"\nmass = \"280 kg\"");
+  const std::string e = track_error(rigid);
+  EXPECT_NE(e.find("case.toml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("roll_inertia"), std::string::npos) << e;
+}
+
+TEST(TwoRailInput, BadSleepersAreRefusedNamingTheKey) {
+  std::string e = track_error(kBeam, {"track.sleeper.length=\"1.2 m\""});
+  EXPECT_NE(e.find("longer than the rail seat spacing"), std::string::npos) << e;
+  EXPECT_NE(e.find("length"), std::string::npos) << e;
+  e = track_error(replaced(kBeam, "bending_stiffness = \"6.3 MN m^2\"\n", ""));
+  EXPECT_NE(e.find("missing required key 'bending_stiffness'"), std::string::npos) << e;
+  EXPECT_NE(e.find("case.toml:"), std::string::npos) << e;
+  e = track_error(replaced(kBeam, "rail_seat_spacing = \"1.5 m\"", ""));
+  EXPECT_NE(e.find("rail_seat_spacing"), std::string::npos) << e;
+}
+
+TEST(TwoRailInput, RailKeysNeedTwoRailsAndPointsNeedASide) {
+  // A receptance point on a two-rail track names its rail.
+  std::string e = track_error(replaced(kBeam, "at = \"midspan 40\"\nrail = \"left\"", "at = \"midspan 40\""));
+  EXPECT_NE(e.find("rail"), std::string::npos) << e;
+  EXPECT_NE(e.find("\"left\" or \"right\""), std::string::npos) << e;
+  // One rail: `rail` and `rail_seat_spacing` are refused.
+  const std::string flagship = example("flagship_diff_dip.toml");
+  e = run_error(flagship + "\n[[output.probe]]\nname = \"p\"\nx = \"30 m\"\nrail = \"left\"\n");
+  EXPECT_NE(e.find("one rail"), std::string::npos) << e;
+  EXPECT_NE(e.find("case.toml:"), std::string::npos) << e;
+  e = run_error(replaced(flagship, "[track]\n", "[track]\nrail_seat_spacing = \"1.5 m\"\n"));
+  EXPECT_NE(e.find("rails = 2"), std::string::npos) << e;
+  // Distributed ballast lies under beam sleepers only.
+  e = run_error(replaced(flagship, "[track.ballast]", "[track.ballast]\nmodel = \"distributed\"\n"));
+  EXPECT_NE(e.find("beam"), std::string::npos) << e;
+}
+
+TEST(TwoRailInput, PointsOnTheSleeperNeedTheFiniteTrack) {
+  const std::string e = track_error(kBeam, {"receptance.rail=\"infinite\""});
+  EXPECT_FALSE(e.empty());
+}
+
+}  // namespace
+}  // namespace raildyn
