@@ -1,6 +1,9 @@
 #include "raildyn/io/case_sections.hpp"
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
+#include <set>
 
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/io/csv.hpp"
@@ -30,7 +33,7 @@ void read_modes(Table& w, WheelSpec& s) {
 }
 
 WheelSpec read_wheel(Table& w, const std::string& model, std::optional<double> load_override,
-                     const std::string& which = "") {
+                     const std::string& which = "", int rails = 1) {
   WheelSpec s;
   s.model = model == "A" ? WheelModel::rigid : model == "B" ? WheelModel::contact_spring : WheelModel::modal;
   if (s.model == WheelModel::modal) {
@@ -52,7 +55,9 @@ WheelSpec read_wheel(Table& w, const std::string& model, std::optional<double> l
     for (const char* k : {"contact_mass", "contact_stiffness", "contact_damping"})
       if (w.has(k)) w.fail(k, "only used by wheel model B (contact spring) and model C; this wheel is model A (rigid)");
   }
-  const double carried = s.mass + s.contact_mass;
+  // Two rails: `mass` is the whole wheelset's (model C: 2 m_r), half of it over each wheel.
+  if (rails == 2 && s.model == WheelModel::modal) s.mass *= 2;
+  const double carried = (rails == 2 ? s.mass / 2 : s.mass) + s.contact_mass;
   if (s.static_load < carried * kGravity)
     w.fail("static_load", fmt::format("{}the static wheel load must be at least the weight of the wheel's own "
                                       "masses, {:.6g} N",
@@ -63,27 +68,45 @@ WheelSpec read_wheel(Table& w, const std::string& model, std::optional<double> l
 /// Zhai's half car (vehicle.model = "zhai_half_car", seed 001): car body,
 /// bogie, primary and secondary sub-tables; [vehicle.wheel] gives mass (and
 /// radius); the static wheel loads follow from the masses and gravity.
-void read_half_car(Table& t, Table& w, VehicleSpec& v) {
+void read_half_car(Table& t, Table& w, VehicleSpec& v, int rails, double spacing) {
   HalfCarSpec h;
-  auto body = [&](const char* name, double& mass, double& inertia) {
+  const bool two = rails == 2;
+  const char* const two_only = "only used on two rails ([track] rails = 2)";
+  auto body = [&](const char* name, double& mass, double& inertia, double& roll) {
     Table b = t.table(name);
-    b.keys({"mass", "pitch_inertia"});
+    b.keys({"mass", "pitch_inertia", "roll_inertia"});
     mass = b.quantity("mass", dim::mass);
     inertia = b.quantity("pitch_inertia", dim::inertia);
+    if (two) {
+      if (!b.has("roll_inertia"))
+        b.missing("roll_inertia", "the roll inertia about the track centre line [kg m^2] on two rails, e.g. "
+                                  "\"100 t m^2\"");
+      roll = b.quantity("roll_inertia", dim::inertia);
+    } else if (b.has("roll_inertia")) {
+      b.fail("roll_inertia", two_only);
+    }
     b.finish();
   };
-  body("car_body", h.car_mass, h.car_inertia);
-  body("bogie", h.bogie_mass, h.bogie_inertia);
-  auto suspension = [&](const char* name, double& k, double& cd) {
+  body("car_body", h.car_mass, h.car_inertia, h.car_roll_inertia);
+  body("bogie", h.bogie_mass, h.bogie_inertia, h.bogie_roll_inertia);
+  auto suspension = [&](const char* name, double& k, double& cd, double& lateral) {
     Table b = t.table(name);
-    b.keys({"stiffness", "damping"});
+    b.keys({"stiffness", "damping", "lateral_spacing"});
     const Kelvin e = read_kelvin(b);
     k = e.stiffness;
     cd = e.damping;
+    if (two) {
+      if (!b.has("lateral_spacing"))
+        b.missing("lateral_spacing", "the lateral distance between the left and right elements [m] on two rails, "
+                                     "e.g. \"2 m\"");
+      lateral = b.quantity("lateral_spacing", dim::length);
+    } else if (b.has("lateral_spacing")) {
+      b.fail("lateral_spacing", two_only);
+    }
     b.finish();
   };
-  suspension("primary", h.primary_stiffness, h.primary_damping);
-  suspension("secondary", h.secondary_stiffness, h.secondary_damping);
+  suspension("primary", h.primary_stiffness, h.primary_damping, h.primary_spacing);
+  suspension("secondary", h.secondary_stiffness, h.secondary_damping, h.secondary_spacing);
   h.bogie_centre_distance = t.quantity("bogie_centre_distance", dim::length);
   h.wheelbase = t.quantity("wheelbase", dim::length);
   if (!(h.bogie_centre_distance > h.wheelbase))
@@ -95,27 +118,197 @@ void read_half_car(Table& t, Table& w, VehicleSpec& v) {
       w.fail(k,
              "not used by vehicle model zhai_half_car (rigid wheels; the static loads follow from the masses "
              "and gravity)");
+  if (two) {
+    if (!w.has("roll_inertia"))
+      w.missing("roll_inertia", "the roll inertia of each wheelset about the track centre line [kg m^2] on two "
+                                "rails, e.g. \"900 kg m^2\"");
+    h.wheelset_roll_inertia = w.quantity("roll_inertia", dim::inertia);
+    // The symmetric car: each wheel carries half of (Mc/4 + Mt/2 + Mw) g.
+    v.model = half_car_model(h, 2, spacing);
+    const double load = (h.car_mass / 4 + h.bogie_mass / 2 + h.wheel_mass) * kGravity / 2;
+    v.wheels = model_wheels(*v.model, std::vector<double>(8, load));
+    try {
+      build_vehicle(*v.model);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}[vehicle]: {}", t.where(), e.what()));
+    }
+    return;
+  }
+  if (w.has("roll_inertia")) w.fail("roll_inertia", two_only);
   v.half_car = h;
   v.wheels = half_car_wheels(h);
+}
+
+/// A vehicle given body by body (docs/input.md §4.3.2): [[vehicle.body]],
+/// [[vehicle.wheelset]], [[vehicle.connection]]; [vehicle.wheel] holds only
+/// the rolling radius of all wheels.
+double read_vehicle_model(Table& t, CaseSpec& c) {
+  VehicleSpec& v = c.vehicle;
+  const int rails = c.track.rails;
+  const bool two = rails == 2;
+  const char* const two_only = "only used on two rails ([track] rails = 2)";
+  if (t.has("model"))
+    t.fail("model", "not used with [[vehicle.body]] / [[vehicle.wheelset]] / [[vehicle.connection]] (the vehicle is "
+                    "described body by body; model names a preset)");
+  for (const char* k : {"wheelbase", "bogie_centre_distance", "car_body", "bogie", "primary", "secondary"})
+    if (t.has(k)) t.fail(k, "only used by the preset vehicle models (vehicle.model)");
+  v.speed = t.quantity("speed", dim::velocity);
+  v.position = t.quantity("position", dim::length, Check::non_negative);
+  double radius = 0;
+  if (auto w = t.table_opt("wheel")) {
+    w->keys({"radius"});
+    radius = w->quantity_or("radius", dim::length, 0.0, Check::positive);
+    w->finish();
+  }
+  VehicleModelSpec m;
+  m.rails = rails;
+  m.rail_seat_spacing = c.track.rail_seat_spacing;
+  std::map<std::string, double> x_of;  // body and wheelset positions
+  auto name_of = [&](Table& e) {
+    const auto name = e.string_opt("name");
+    if (!name) e.missing("name", "a name for the body or wheelset, e.g. \"bogie\" or \"w1\"");
+    if (name->empty() || *name == "ground")
+      e.fail("name", "must be a non-empty name other than \"ground\" (the fixed end of a connection)");
+    if (x_of.count(*name)) e.fail("name", "is used by another body or wheelset; names must be unique");
+    return *name;
+  };
+  std::vector<Table> bodies = t.tables("body");
+  for (Table& b : bodies) {
+    b.keys({"name", "mass", "pitch_inertia", "roll_inertia", "x"});
+    BodySpec body;
+    body.name = name_of(b);
+    body.mass = b.quantity("mass", dim::mass);
+    body.pitch_inertia = b.quantity_or("pitch_inertia", dim::inertia, 0.0);
+    if (b.has("roll_inertia") && !two) b.fail("roll_inertia", two_only);
+    body.roll_inertia = b.quantity_or("roll_inertia", dim::inertia, 0.0);
+    body.x = b.quantity_or("x", dim::length, 0.0, Check::any);
+    x_of[body.name] = body.x;
+    m.bodies.push_back(body);
+    b.finish();
+  }
+  std::vector<Table> sets = t.tables("wheelset");
+  if (sets.empty()) t.missing("wheelset", "at least one [[vehicle.wheelset]] (the wheels on the rail)");
+  std::vector<std::string> where_load(sets.size());
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    Table& w = sets[i];
+    w.keys({"name", "x", "model", "mass", "modes", "roll_inertia", "static_load", "contact_mass", "contact_stiffness",
+            "contact_damping"});
+    WheelsetSpec s;
+    s.name = name_of(w);
+    s.x = w.quantity_or("x", dim::length, 0.0, Check::any);
+    const std::string model = w.choice("model", {"A", "B", "C"}, "A");
+    // The wheel parameters as for [vehicle.wheel]; the static load is checked below.
+    const bool has_load = w.has("static_load");
+    std::vector<double> loads;
+    if (has_load) {
+      loads = w.quantities("static_load", dim::force);
+      if (loads.size() == 1) loads.assign(static_cast<std::size_t>(rails), loads[0]);
+      if (loads.size() != static_cast<std::size_t>(rails))
+        w.fail("static_load", two ? "expected one value (both wheels) or two [left, right]" : "expected one value");
+    }
+    const WheelSpec ws = read_wheel(w, model, has_load ? *std::min_element(loads.begin(), loads.end()) : 1e300, "",
+                                    rails);
+    s.model = ws.model;
+    s.mass = ws.mass;
+    s.modes = ws.modes;
+    s.contact_mass = ws.contact_mass;
+    s.contact_stiffness = ws.contact_stiffness;
+    s.contact_damping = ws.contact_damping;
+    s.static_load = loads;
+    if (two) {
+      if (!w.has("roll_inertia"))
+        w.missing("roll_inertia", "the roll inertia of the wheelset about the track centre line [kg m^2] on two "
+                                  "rails (the rigid axle rolls), e.g. \"900 kg m^2\"");
+      s.roll_inertia = w.quantity("roll_inertia", dim::inertia);
+    } else if (w.has("roll_inertia")) {
+      w.fail("roll_inertia", two_only);
+    }
+    where_load[i] = w.where();
+    x_of[s.name] = s.x;
+    m.wheelsets.push_back(std::move(s));
+    w.finish();
+  }
+  std::set<std::string> connected;
+  std::vector<Table> links = t.tables("connection");
+  for (Table& k : links) {
+    k.keys({"from", "to", "x", "y", "stiffness", "damping"});
+    ConnectionSpec cs;
+    auto end = [&](const char* key, bool ground_ok) {
+      const auto name = k.string_opt(key);
+      if (!name) k.missing(key, "the name of a [[vehicle.body]] or [[vehicle.wheelset]]");
+      if (ground_ok && *name == "ground") return std::string();
+      if (!x_of.count(*name)) {
+        std::string known;
+        for (const auto& [n, x] : x_of) known += (known.empty() ? "" : ", ") + n;
+        k.fail(key, fmt::format("unknown body or wheelset; expected one of: {}{}", known, ground_ok ? ", ground" : ""));
+      }
+      return *name;
+    };
+    cs.from = end("from", false);
+    cs.to = k.has("to") ? end("to", true) : std::string();
+    if (cs.to == cs.from) k.fail("to", "a connection needs two different ends");
+    const double x = k.quantity_or("x", dim::length, x_of[cs.from], Check::any);
+    cs.lever_from = x - x_of[cs.from];
+    cs.lever_to = cs.to.empty() ? 0.0 : x - x_of[cs.to];
+    if (k.has("y") && !two) k.fail("y", two_only);
+    cs.y = k.quantity_or("y", dim::length, 0.0, Check::any);
+    const Kelvin e = read_kelvin(k);
+    cs.stiffness = e.stiffness;
+    cs.damping = e.damping;
+    connected.insert(cs.from);
+    connected.insert(cs.to);
+    m.connections.push_back(cs);
+    k.finish();
+  }
+  for (std::size_t i = 0; i < m.wheelsets.size(); ++i) {
+    const WheelsetSpec& s = m.wheelsets[i];
+    if (connected.count(s.name) && !s.static_load.empty())
+      sets[i].fail("static_load", "not used for a wheelset connected to a body: its load follows from the weight of "
+                                  "the bodies (remove static_load or the connection)");
+    if (!connected.count(s.name) && s.static_load.empty())
+      sets[i].missing("static_load", "the static wheel load [N] of a wheelset not connected to any body, e.g. "
+                                     "\"66.2 kN\"");
+  }
+  Vehicle built;
+  std::vector<double> loads;
+  try {
+    built = build_vehicle(m);
+    loads = static_contact_forces(built);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}[vehicle]: {}", t.where(), e.what()));
+  }
+  // A prescribed static load is the wheel's contact force exactly.
+  std::size_t j = 0;
+  for (const WheelsetSpec& s : m.wheelsets)
+    for (int r = 0; r < rails; ++r, ++j)
+      if (!s.static_load.empty()) loads[j] = s.static_load[static_cast<std::size_t>(r)];
+  v.wheels = model_wheels(m, loads);
+  v.model = std::move(m);
+  t.finish();
+  return radius;
 }
 
 }  // namespace
 
 double read_vehicle(Table& t, CaseSpec& c) {
   t.keys({"model", "wheelset", "speed", "position", "wheelbase", "wheel", "bogie_centre_distance", "car_body", "bogie",
-          "primary", "secondary"});
+          "primary", "secondary", "body", "connection"});
   VehicleSpec& v = c.vehicle;
+  const int rails = c.track.rails;
+  const double spacing = c.track.rail_seat_spacing;
+  if (t.has("body") || t.has("connection") || t.is_array("wheelset")) return read_vehicle_model(t, c);
   const std::string model = t.choice("model", {"A", "B", "C", "D", "zhai_half_car"});
   v.speed = t.quantity("speed", dim::velocity);
   v.position = t.quantity("position", dim::length, Check::non_negative);
   Table w = t.table("wheel");
-  w.keys({"mass", "static_load", "radius", "contact_mass", "contact_stiffness", "contact_damping", "modes"});
+  w.keys({"mass", "static_load", "radius", "contact_mass", "contact_stiffness", "contact_damping", "modes",
+          "roll_inertia"});
   const double radius = w.quantity_or("radius", dim::length, 0.0, Check::positive);
   if (model != "zhai_half_car")
     for (const char* k : {"bogie_centre_distance", "car_body", "bogie", "primary", "secondary"})
       if (t.has(k)) t.fail(k, "only used by vehicle model zhai_half_car");
   if (model == "zhai_half_car") {
-    read_half_car(t, w, v);
+    read_half_car(t, w, v, rails, spacing);
   } else if (model == "D") {
     const std::string ws = t.choice("wheelset", {"A", "B", "C"});
     const double base = t.quantity("wheelbase", dim::length);
@@ -123,8 +316,8 @@ double read_vehicle(Table& t, CaseSpec& c) {
     std::vector<double> loads = w.quantities("static_load", dim::force);
     if (loads.size() > 2) w.fail("static_load", "expected one value or two [leading, trailing wheel]");
     if (loads.size() == 1) loads.push_back(loads[0]);
-    WheelSpec first = read_wheel(w, ws, loads[0], "leading wheel: ");
-    WheelSpec second = read_wheel(w, ws, loads[1], "trailing wheel: ");
+    WheelSpec first = read_wheel(w, ws, loads[0], "leading wheel: ", rails);
+    WheelSpec second = read_wheel(w, ws, loads[1], "trailing wheel: ", rails);
     first.name = "w1";
     second.name = "w2";
     second.offset = -base;
@@ -132,9 +325,29 @@ double read_vehicle(Table& t, CaseSpec& c) {
   } else {
     if (t.has("wheelset")) t.fail("wheelset", "only used by vehicle model D (two wheelsets)");
     if (t.has("wheelbase")) t.fail("wheelbase", "only used by vehicle model D (two wheelsets)");
-    WheelSpec s = read_wheel(w, model, std::nullopt, "");
+    WheelSpec s = read_wheel(w, model, std::nullopt, "", rails);
     s.name = "w1";
     v.wheels = {s};
+  }
+  if (model != "zhai_half_car") {
+    if (rails == 2) {
+      // Each wheel(set) of models A–D is a rigid axle with a left and a right wheel.
+      if (!w.has("roll_inertia"))
+        w.missing("roll_inertia", "the roll inertia of the wheelset about the track centre line [kg m^2] on two "
+                                  "rails (the rigid axle rolls), e.g. \"900 kg m^2\"");
+      const double roll = w.quantity("roll_inertia", dim::inertia);
+      v.model = preset_model(v.wheels, 2, spacing, roll);
+      std::vector<double> loads;
+      for (const WheelSpec& s : v.wheels) loads.insert(loads.end(), 2, s.static_load);
+      v.wheels = model_wheels(*v.model, loads);
+      try {
+        build_vehicle(*v.model);
+      } catch (const InputError& e) {
+        throw InputError(fmt::format("{}[vehicle.wheel]: {}", w.where(), e.what()));
+      }
+    } else if (w.has("roll_inertia")) {
+      w.fail("roll_inertia", "only used on two rails ([track] rails = 2)");
+    }
   }
   w.finish();
   t.finish();

@@ -29,8 +29,23 @@ BodyDofs VehicleBuilder::add_body(const std::string& name, double mass, double i
   return d;
 }
 
+int VehicleBuilder::add_rotation(const std::string& name, double inertia, double extra_moment) {
+  if (!(inertia > 0 && std::isfinite(inertia)))
+    throw InputError(fmt::format("vehicle rotation '{}': inertia {} kg m^2 must be > 0", name, inertia));
+  names_.push_back(name);
+  mass_.push_back(inertia);
+  force_.push_back(extra_moment);
+  return static_cast<int>(mass_.size()) - 1;
+}
+
+void VehicleBuilder::add_load(int dof, double load) {
+  if (dof < 0 || dof >= static_cast<int>(mass_.size()) || !std::isfinite(load))
+    throw std::logic_error("vehicle load: invalid DOF or value");
+  force_[static_cast<std::size_t>(dof)] += load;
+}
+
 void VehicleBuilder::add_kelvin(int a, int b, double k, double c) {
-  add_kelvin(Attachment{a, -1, 0.0}, Attachment{b, -1, 0.0}, k, c);
+  add_kelvin(Attachment{a, -1, 0.0, -1, 0.0}, Attachment{b, -1, 0.0, -1, 0.0}, k, c);
 }
 
 void VehicleBuilder::add_kelvin(const Attachment& a, const Attachment& b, double k, double c) {
@@ -39,9 +54,11 @@ void VehicleBuilder::add_kelvin(const Attachment& a, const Attachment& b, double
   Spring s{{}, k, c};
   s.g.emplace_back(a.bounce, 1.0);
   if (a.pitch >= 0 && a.lever != 0) s.g.emplace_back(a.pitch, a.lever);
+  if (a.roll >= 0 && a.lateral != 0) s.g.emplace_back(a.roll, a.lateral);
   if (b.bounce >= 0) {
     s.g.emplace_back(b.bounce, -1.0);
     if (b.pitch >= 0 && b.lever != 0) s.g.emplace_back(b.pitch, -b.lever);
+    if (b.roll >= 0 && b.lateral != 0) s.g.emplace_back(b.roll, -b.lateral);
   }
   springs_.push_back(std::move(s));
 }
@@ -68,15 +85,16 @@ int VehicleBuilder::add_modal_coordinate(const std::string& name, double omega, 
 }
 
 void VehicleBuilder::add_wheel(const std::string& name, double offset, int contact_dof, int body_dof) {
-  wheels_.push_back({name, offset, {{contact_dof, 1.0}}, body_dof});
+  wheels_.push_back({name, offset, {{contact_dof, 1.0}}, body_dof, 0});
 }
 
 void VehicleBuilder::add_wheel(const std::string& name, double offset,
-                               const std::vector<std::pair<int, double>>& contact, int body_dof) {
+                               const std::vector<std::pair<int, double>>& contact, int body_dof, int rail) {
   for (const auto& [dof, coef] : contact)
     if (dof < 0 || dof >= static_cast<int>(mass_.size()) || !std::isfinite(coef))
       throw std::logic_error(fmt::format("wheel '{}': invalid contact DOF or coefficient", name));
-  wheels_.push_back({name, offset, contact, body_dof});
+  if (rail != 0 && rail != 1) throw std::logic_error(fmt::format("wheel '{}': rail must be 0 or 1", name));
+  wheels_.push_back({name, offset, contact, body_dof, rail});
 }
 
 Vehicle VehicleBuilder::build() const {
@@ -104,6 +122,7 @@ Vehicle VehicleBuilder::build() const {
     vw.contact = Eigen::VectorXd::Zero(n);
     for (const auto& [dof, coef] : w.contact) vw.contact[dof] += coef;
     vw.body_dof = w.body;
+    vw.rail = w.rail;
     v.wheels.push_back(std::move(vw));
   }
   return v;
@@ -148,32 +167,12 @@ std::vector<WheelSpec> half_car_wheels(const HalfCarSpec& c) {
 
 Vehicle assemble_half_car(const HalfCarSpec& c) {
   check_half_car(c);
-  const double lc = c.bogie_centre_distance / 2, lt = c.wheelbase / 2;
-  VehicleBuilder b;
-  const BodyDofs car = b.add_body("car", c.car_mass, c.car_inertia);
-  const BodyDofs bogie[2] = {b.add_body("bogie1", c.bogie_mass, c.bogie_inertia),
-                             b.add_body("bogie2", c.bogie_mass, c.bogie_inertia)};
-  // Lever arms: bogie 1 ahead of the car centre (+lc), bogie 2 behind (−lc);
-  // in each bogie the leading wheel at +lt, the trailing one at −lt.
-  for (int i = 0; i < 2; ++i) {
-    const double xb = i == 0 ? lc : -lc;
-    b.add_kelvin(Attachment{car.bounce, car.pitch, xb}, Attachment{bogie[i].bounce, bogie[i].pitch, 0.0},
-                 c.secondary_stiffness, c.secondary_damping);
-  }
-  const std::vector<WheelSpec> ws = half_car_wheels(c);
-  for (int j = 0; j < 4; ++j) {
-    const int i = j / 2;
-    const double xw = j % 2 == 0 ? lt : -lt;
-    const int w = b.add_mass(ws[j].name + ".wheel", c.wheel_mass);
-    b.add_kelvin(Attachment{bogie[i].bounce, bogie[i].pitch, xw}, Attachment{w, -1, 0.0}, c.primary_stiffness,
-                 c.primary_damping);
-    b.add_wheel(ws[j].name, ws[j].offset, w, w);
-  }
-  return b.build();
+  return build_vehicle(half_car_model(c));
 }
 
 Vehicle assemble_vehicle(const VehicleSpec& spec) {
   if (!(spec.speed > 0)) throw InputError("vehicle speed must be > 0");
+  if (spec.model) return build_vehicle(*spec.model);
   if (spec.half_car) {
     const std::vector<WheelSpec> expected = half_car_wheels(*spec.half_car);
     bool same = spec.wheels.size() == expected.size();
@@ -183,44 +182,7 @@ Vehicle assemble_vehicle(const VehicleSpec& spec) {
     return assemble_half_car(*spec.half_car);
   }
   if (spec.wheels.empty()) throw InputError("the vehicle needs at least one wheel");
-  VehicleBuilder b;
-  for (const WheelSpec& w : spec.wheels) {
-    if (w.offset > 0)
-      throw InputError(
-          fmt::format("wheel '{}': offset {} m must be <= 0 (behind the leading wheel)", w.name, w.offset));
-    const bool spring =
-        w.model == WheelModel::contact_spring || (w.model == WheelModel::modal && w.contact_stiffness > 0);
-    const double carried = w.mass + (spring ? w.contact_mass : 0.0);
-    const double suspended = w.static_load - carried * kGravity;
-    if (!(suspended >= 0))
-      throw InputError(fmt::format("wheel '{}': static load {} N is less than the weight of its own masses {} N",
-                                   w.name, w.static_load, carried * kGravity));
-    if (w.model != WheelModel::modal && !w.modes.empty())
-      throw InputError(fmt::format("wheel '{}': modes are only used by wheel model C (modal)", w.name));
-    const int body = b.add_mass(w.name + ".wheel", w.mass, suspended);
-    // The wheelset's own contact point: z = z_body (A, B) or z_r + Σ φ_k η_k (C).
-    std::vector<std::pair<int, double>> point{{body, 1.0}};
-    for (std::size_t k = 0; k < w.modes.size(); ++k) {
-      const WheelMode& m = w.modes[k];
-      if (!std::isfinite(m.shape))
-        throw InputError(fmt::format("wheel '{}': mode {} shape value must be finite", w.name, k + 1));
-      const int eta = b.add_modal_coordinate(fmt::format("{}.mode{}", w.name, k + 1),
-                                             2 * std::numbers::pi * m.frequency, m.damping_ratio);
-      point.emplace_back(eta, m.shape);
-    }
-    if (spring) {
-      if (!(w.contact_stiffness > 0))
-        throw InputError(fmt::format("wheel '{}': contact spring stiffness must be > 0", w.name));
-      if (!(w.contact_damping >= 0)) throw InputError(fmt::format("wheel '{}': contact damping must be >= 0", w.name));
-      const int contact = b.add_mass(w.name + ".contact", w.contact_mass);
-      point.emplace_back(contact, -1.0);  // d = z_point − z_contact
-      b.add_kelvin(point, w.contact_stiffness, w.contact_damping);
-      b.add_wheel(w.name, w.offset, contact, body);
-    } else {
-      b.add_wheel(w.name, w.offset, point, body);
-    }
-  }
-  return b.build();
+  return build_vehicle(preset_model(spec.wheels));
 }
 
 Eigen::MatrixXcd wheel_receptance(const Vehicle& v, double omega) {

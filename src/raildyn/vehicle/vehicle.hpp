@@ -66,10 +66,17 @@ struct BodyDofs {
 /// Pitch sign convention: β > 0 turns the body nose-down, i.e. the point at
 /// lever x moves downwards by x·β, so its displacement is z + x·β (z down,
 /// x forward). bounce = −1 is the ground (fixed).
+///
+/// On two rails a body may also roll (φ [rad], about the track centre line,
+/// the sign of track.hpp's SleeperSpec: y positive to the right, a point at
+/// lateral position y moves down by y·φ): the point then moves by
+/// z + x·β + y·φ.
 struct Attachment {
   int bounce = -1;
   int pitch = -1;
   double lever = 0;  ///< [m]
+  int roll = -1;     ///< −1: no roll DOF
+  double lateral = 0;  ///< y of the point [m] (used with roll)
 };
 
 /// Assembles a vehicle from point masses, rigid bodies (bounce + pitch),
@@ -92,12 +99,17 @@ class VehicleBuilder {
   /// Spring k ‖ dashpot c between point a on one body and point b on another
   /// (b.bounce = −1: ground). Its deformation (compression when a lies above b
   /// and moves down towards it) is
-  ///   d = z_a + x_a β_a − z_b − x_b β_b,
+  ///   d = z_a + x_a β_a + y_a φ_a − z_b − x_b β_b − y_b φ_b,
   /// potential energy ½ k d², i.e. K += k g gᵀ with g the coefficient vector of d.
   void add_kelvin(const Attachment& a, const Attachment& b, double stiffness, double damping);
   /// Spring k ‖ dashpot c whose deformation is the linear combination
   /// d = Σ coef·q[dof] of the given (dof, coef) terms: K += k g gᵀ, C += c g gᵀ.
   void add_kelvin(const std::vector<std::pair<int, double>>& deformation, double stiffness, double damping);
+  /// Adds a rotational DOF "<name>" of inertia J [kg m²] > 0 (pitch or roll
+  /// of a body, no gravity moment). Returns its index.
+  int add_rotation(const std::string& name, double inertia, double extra_moment = 0);
+  /// Adds a constant generalized load [N or N m] on an existing DOF.
+  void add_load(int dof, double load);
   /// Adds a modal coordinate η [m √kg] of unit modal mass, natural angular
   /// frequency ω [rad/s] (> 0) and damping ratio ζ (≥ 0): M = 1, K = ω²,
   /// C = 2ζω, no gravity load (an elastic mode is mass-orthogonal to the
@@ -107,9 +119,9 @@ class VehicleBuilder {
   /// with contact DOF `contact_dof` and reported body DOF `body_dof`.
   void add_wheel(const std::string& name, double offset, int contact_dof, int body_dof);
   /// A wheel whose contact point moves as z_c = Σ coef·q[dof] (e.g. a modal
-  /// wheelset: z_r + Σ φ_k η_k).
+  /// wheelset: z_r + Σ φ_k η_k) on rail `rail` (0 left or only, 1 right).
   void add_wheel(const std::string& name, double offset, const std::vector<std::pair<int, double>>& contact,
-                 int body_dof);
+                 int body_dof, int rail = 0);
   Vehicle build() const;
 
  private:
@@ -122,6 +134,7 @@ class VehicleBuilder {
     double offset;
     std::vector<std::pair<int, double>> contact;
     int body;
+    int rail = 0;
   };
   std::vector<std::string> names_;
   std::vector<double> mass_, force_;
@@ -141,6 +154,12 @@ struct WheelMode {
   double frequency = 0;      ///< f_k [Hz], > 0
   double damping_ratio = 0;  ///< ζ_k [-], ≥ 0
   double shape = 0;          ///< φ_k [1/√kg]: mass-normalised mode shape at this rail's contact point
+  /// Two rails: `shape` is φ_k at the left contact point and this at the
+  /// right one, both normalised to the whole wheelset. false: the one-rail
+  /// form (normalised to half the wheelset; on two rails the mode is taken
+  /// as symmetric, φ_L = φ_R = shape/√2, docs/theory.md §4.3).
+  bool sided = false;
+  double shape_right = 0;  ///< φ_k at the right contact point [1/√kg] (sided)
 };
 
 /// Parameters of one wheel (one rail, half a wheelset).
@@ -158,6 +177,7 @@ struct WheelSpec {
   /// contact_damping) between the wheelset's contact point and a contact mass
   /// is added when contact_stiffness > 0.
   std::vector<WheelMode> modes;
+  int rail = 0;  ///< 0: the left (or only) rail, 1: the right rail
 };
 
 /// Zhai's 10-DOF half car (seed 001, Tao & Zhang 2022 Fig. 1 / Table 1):
@@ -180,6 +200,69 @@ struct HalfCarSpec {
   double secondary_damping = 0;         ///< Cs2 [N s/m], per bogie
   double bogie_centre_distance = 18.0;  ///< 2 l_c: distance between the bogie centres [m]
   double wheelbase = 2.4;               ///< 2 l_t: distance between the wheels of a bogie [m]
+  // Two rails (half_car_model with rails = 2; docs/theory.md §4.3): the masses
+  // and inertias are the whole bodies', wheel_mass the whole wheelset's, one
+  // primary element per axle box and one secondary element per bogie side.
+  double car_roll_inertia = 0;       ///< [kg m²] > 0 on two rails
+  double bogie_roll_inertia = 0;     ///< [kg m²] > 0 on two rails, each bogie
+  double wheelset_roll_inertia = 0;  ///< [kg m²] > 0 on two rails, each wheelset
+  double primary_spacing = 0;        ///< lateral distance 2 b_p between the primary elements [m]
+  double secondary_spacing = 0;      ///< lateral distance 2 b_s between the secondary elements [m]
+};
+
+/// A rigid body of a vehicle described body by body ([[vehicle.body]],
+/// docs/input.md §4.3.2). DOFs "<name>.z" (bounce), "<name>.beta" (pitch, if
+/// pitch_inertia > 0), "<name>.phi" (roll, if roll_inertia > 0; two rails).
+/// Gravity acts at the reference point, which is the centre of mass.
+struct BodySpec {
+  std::string name;
+  double mass = 0;           ///< [kg] > 0
+  double pitch_inertia = 0;  ///< [kg m²] about the centre of mass; 0: no pitch DOF
+  double roll_inertia = 0;   ///< [kg m²] about the track centre line; 0: no roll DOF
+  double x = 0;              ///< position in the vehicle frame [m], + forward
+};
+
+/// A wheelset. One rail: one wheel (half a wheelset, as models A–D today).
+/// Two rails: a rigid axle with bounce z ("<name>.wheel") and roll φ
+/// ("<name>.roll") of the whole wheelset (mass, roll_inertia > 0) and a left
+/// (rail 0, y = −s/2) and a right wheel (rail 1, y = +s/2) whose wheelset
+/// points move by z ∓ (s/2) φ (+ Σ φ_k η_k for model C). Model B adds a
+/// contact spring and mass per wheel.
+struct WheelsetSpec {
+  std::string name;
+  double x = 0;  ///< position in the vehicle frame [m]; the leading wheelset has the largest x
+  WheelModel model = WheelModel::rigid;
+  double mass = 0;          ///< one rail: Mw of the wheel; two rails: the whole wheelset [kg]
+  double roll_inertia = 0;  ///< two rails: about the track centre line [kg m²] > 0
+  std::vector<WheelMode> modes;  ///< model C
+  double contact_mass = 0, contact_stiffness = 0, contact_damping = 0;  ///< per wheel (model B, C)
+  /// Prescribed static contact force per wheel [N] (one per rail, left
+  /// first), the wheelset carrying W − its own weight as a constant load; empty:
+  /// the wheelset is loaded only by gravity and its connections.
+  std::vector<double> static_load;
+};
+
+/// A Kelvin element (spring k ‖ dashpot c) between two bodies, a body and a
+/// wheelset, or a body and the ground (`to` empty). Deformation
+/// d = z_from + lever_from β_from + y φ_from − (the same at `to`).
+struct ConnectionSpec {
+  std::string from, to;
+  double lever_from = 0, lever_to = 0;  ///< x of the point relative to each end's reference point [m]
+  double y = 0;                         ///< lateral position [m] (two rails)
+  double stiffness = 0, damping = 0;    ///< [N/m], [N s/m]
+};
+
+/// A vehicle as bodies, wheelsets and connections; models A–D and the half
+/// car are presets of it (preset_model, half_car_model).
+struct VehicleModelSpec {
+  int rails = 1;
+  double rail_seat_spacing = 0;  ///< s [m], two rails
+  std::vector<BodySpec> bodies;
+  std::vector<WheelsetSpec> wheelsets;
+  std::vector<ConnectionSpec> connections;
+  /// x from which the wheel offsets are measured; unset: the leading
+  /// wheelset's x (the presets set 0, their leading wheel's offset).
+  std::optional<double> reference_x;
 };
 
 /// The four wheels of a half car (names w1…w4, offsets 0, −2l_t, −2l_c,
@@ -194,7 +277,37 @@ struct VehicleSpec {
   double position = 0;            ///< x of the leading wheel at t = 0 [m]
   std::vector<WheelSpec> wheels;  ///< with half_car: must be half_car_wheels(*half_car)
   std::optional<HalfCarSpec> half_car;
+  /// A vehicle given body by body, or a preset on two rails: assembled by
+  /// build_vehicle; `wheels` then lists its wheels (model_wheels).
+  std::optional<VehicleModelSpec> model;
 };
+
+/// Assembles bodies, wheelsets and connections. DOF order: the bodies (z,
+/// β, φ each), then each wheelset (z, φ, modes, contact masses), springs in
+/// the order wheelsets' own, connections. Wheel offsets x − x_lead.
+/// @throws InputError for non-physical values, unknown connection ends, a
+/// two-rail wheelset without roll inertia.
+Vehicle build_vehicle(const VehicleModelSpec& m);
+/// Models A–D (one rail; `wheels` as read) as wheelsets: the same DOFs,
+/// matrices and loads as the direct assembly of one independent wheel each.
+/// On two rails (rails = 2) each WheelSpec is a wheelset with two wheels of
+/// its parameters, `mass` the whole wheelset's and `roll_inertia` J.
+VehicleModelSpec preset_model(const std::vector<WheelSpec>& wheels, int rails = 1, double rail_seat_spacing = 0,
+                              double roll_inertia = 0);
+/// The wheels of m as WheelSpec (names "<ws>" or "<ws>_left"/"<ws>_right",
+/// offsets, rails, masses, modes) with the static contact forces `loads`.
+std::vector<WheelSpec> model_wheels(const VehicleModelSpec& m, const std::vector<double>& loads);
+/// The static contact forces P_j [N] of the vehicle standing on rigid rails:
+/// K q + B P = f, Bᵀ q = 0. @throws InputError if the vehicle is not
+/// supported (a singular system: a body without a path to a wheel or ground)
+/// or a wheel would lift (P_j ≤ 0).
+std::vector<double> static_contact_forces(const Vehicle& v);
+
+/// Zhai's half car as bodies, wheelsets and connections (one rail: the DOFs
+/// and matrices of assemble_half_car; two rails: car body and bogies with
+/// bounce, pitch and roll, four rigid-axle wheelsets, the primary and
+/// secondary elements at y = ∓b_p, ∓b_s). Does not check the values.
+VehicleModelSpec half_car_model(const HalfCarSpec& car, int rails = 1, double rail_seat_spacing = 0);
 
 /// Builds Zhai's half car from rigid bodies and suspension elements (DOFs:
 /// car.z, car.beta, bogie1.z, bogie1.beta, bogie2.z, bogie2.beta, w1…w4.wheel).

@@ -1,0 +1,325 @@
+// [[vehicle.body]], [[vehicle.wheelset]], [[vehicle.connection]] (docs/input.md
+// §4.3.2) and the presets on two rails (§4.3.3): the half car entered body by
+// body gives the preset's matrices to 1e-12; bad input names file:line:key.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "raildyn/core/error.hpp"
+#include "raildyn/io/case_reader.hpp"
+#include "raildyn/io/case_sections.hpp"
+
+namespace raildyn {
+namespace {
+
+std::string seed001_text() {
+  std::ifstream in(std::string(RAILDYN_SOURCE_DIR) + "/examples/seed001_singular_defect.toml", std::ios::binary);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+/// seed001 with its [vehicle] tables replaced by `vehicle`.
+std::string with_vehicle(const std::string& vehicle) {
+  std::string s = seed001_text();
+  const auto a = s.find("[vehicle]"), b = s.find("[contact]");
+  EXPECT_NE(a, std::string::npos);
+  EXPECT_NE(b, std::string::npos);
+  return s.substr(0, a) + vehicle + "\n" + s.substr(b);
+}
+
+// Zhai's half car of seed001 body by body: car centre at x = −l_c − l_t,
+// bogies at −l_t and −2l_c − l_t, wheelsets at 0, −2l_t, −2l_c, −2l_c − 2l_t.
+const char* const kHalfCarBodies = R"(
+[vehicle]
+speed = "100 km/h"
+position = "44 m"
+[vehicle.wheel]
+radius = "0.43 m"
+[[vehicle.body]]
+name = "car"
+mass = "38500 kg"
+pitch_inertia = "2.446e6 kg m^2"
+x = "-10.2 m"
+[[vehicle.body]]
+name = "bogie1"
+mass = "2980 kg"
+pitch_inertia = "3605 kg m^2"
+x = "-1.2 m"
+[[vehicle.body]]
+name = "bogie2"
+mass = "2980 kg"
+pitch_inertia = "3605 kg m^2"
+x = "-19.2 m"
+[[vehicle.wheelset]]
+name = "w1"
+mass = "1350 kg"
+x = "0 m"
+[[vehicle.wheelset]]
+name = "w2"
+mass = "1350 kg"
+x = "-2.4 m"
+[[vehicle.wheelset]]
+name = "w3"
+mass = "1350 kg"
+x = "-18 m"
+[[vehicle.wheelset]]
+name = "w4"
+mass = "1350 kg"
+x = "-20.4 m"
+[[vehicle.connection]]
+from = "car"
+to = "bogie1"
+x = "-1.2 m"
+stiffness = "2.14e6 N/m"
+damping = "4.9e4 N s/m"
+[[vehicle.connection]]
+from = "car"
+to = "bogie2"
+x = "-19.2 m"
+stiffness = "2.14e6 N/m"
+damping = "4.9e4 N s/m"
+[[vehicle.connection]]
+from = "bogie1"
+to = "w1"
+x = "0 m"
+stiffness = "2.53e6 N/m"
+damping = "1.96e5 N s/m"
+[[vehicle.connection]]
+from = "bogie1"
+to = "w2"
+x = "-2.4 m"
+stiffness = "2.53e6 N/m"
+damping = "1.96e5 N s/m"
+[[vehicle.connection]]
+from = "bogie2"
+to = "w3"
+x = "-18 m"
+stiffness = "2.53e6 N/m"
+damping = "1.96e5 N s/m"
+[[vehicle.connection]]
+from = "bogie2"
+to = "w4"
+x = "-20.4 m"
+stiffness = "2.53e6 N/m"
+damping = "1.96e5 N s/m"
+)";
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+double rel_diff(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(a.cwiseAbs().maxCoeff(), 1e-300);
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    load_case_text(text, "case.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no InputError";
+  return {};
+}
+
+TEST(VehicleModelInput, HalfCarBodyByBodyGivesThePresetTo1e12) {
+  const LoadedCase preset = load_case_text(seed001_text(), "case.toml");
+  const LoadedCase generic = load_case_text(with_vehicle(kHalfCarBodies), "case.toml");
+  ASSERT_TRUE(preset.spec.vehicle.half_car.has_value());
+  ASSERT_TRUE(generic.spec.vehicle.model.has_value());
+  const Vehicle a = assemble_vehicle(preset.spec.vehicle), b = assemble_vehicle(generic.spec.vehicle);
+  EXPECT_EQ(a.dof_names, b.dof_names);
+  EXPECT_LE(rel_diff(a.mass, b.mass), 1e-12);
+  EXPECT_LE(rel_diff(a.damping, b.damping), 1e-12);
+  EXPECT_LE(rel_diff(a.stiffness, b.stiffness), 1e-12);
+  EXPECT_LE(rel_diff(a.load, b.load), 1e-12);
+  ASSERT_EQ(a.wheels.size(), 4u);
+  ASSERT_EQ(b.wheels.size(), 4u);
+  const auto& wa = preset.spec.vehicle.wheels;
+  const auto& wb = generic.spec.vehicle.wheels;
+  for (std::size_t j = 0; j < 4; ++j) {
+    EXPECT_EQ(a.wheels[j].name, b.wheels[j].name);
+    EXPECT_EQ(a.wheels[j].offset, b.wheels[j].offset);
+    EXPECT_LE(rel_diff(a.wheels[j].contact, b.wheels[j].contact), 1e-12);
+    EXPECT_EQ(wa[j].name, wb[j].name);
+    EXPECT_EQ(wa[j].offset, wb[j].offset);
+    // The static loads of the generic vehicle come from its statics on rigid rails.
+    EXPECT_NEAR(wb[j].static_load, wa[j].static_load, 1e-12 * wa[j].static_load);
+  }
+}
+
+TEST(VehicleModelInput, ModelBAsAWheelsetGivesThePreset) {
+  const std::string preset = with_vehicle(R"(
+[vehicle]
+model = "B"
+speed = "100 km/h"
+position = "44 m"
+[vehicle.wheel]
+mass = "600 kg"
+static_load = "80 kN"
+radius = "0.43 m"
+contact_mass = "3 kg"
+contact_stiffness = "5e9 N/m"
+contact_damping = "2 kN s/m"
+)");
+  const std::string generic = with_vehicle(R"(
+[vehicle]
+speed = "100 km/h"
+position = "44 m"
+[vehicle.wheel]
+radius = "0.43 m"
+[[vehicle.wheelset]]
+name = "w1"
+model = "B"
+mass = "600 kg"
+static_load = "80 kN"
+contact_mass = "3 kg"
+contact_stiffness = "5e9 N/m"
+contact_damping = "2 kN s/m"
+)");
+  const LoadedCase p = load_case_text(preset, "case.toml"), g = load_case_text(generic, "case.toml");
+  const Vehicle a = assemble_vehicle(p.spec.vehicle), b = assemble_vehicle(g.spec.vehicle);
+  EXPECT_EQ(a.dof_names, b.dof_names);
+  EXPECT_LE(rel_diff(a.mass, b.mass), 1e-12);
+  EXPECT_LE(rel_diff(a.stiffness, b.stiffness), 1e-12);
+  EXPECT_LE(rel_diff(a.damping, b.damping), 1e-12);
+  EXPECT_LE(rel_diff(a.load, b.load), 1e-12);
+  EXPECT_EQ(g.spec.vehicle.wheels.at(0).static_load, 80e3);
+}
+
+TEST(VehicleModelInput, ConnectionToAnUnknownBodyNamesFileLineKey) {
+  const std::string text = replaced(with_vehicle(kHalfCarBodies), "to = \"w4\"", "to = \"w5\"");
+  const std::string e = error_of(text);
+  EXPECT_NE(e.find("case.toml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("vehicle.connection.5.to = \"w5\": unknown body or wheelset; expected one of:"), std::string::npos)
+      << e;
+}
+
+TEST(VehicleModelInput, BadGenericInputIsRejected) {
+  const std::string base = with_vehicle(kHalfCarBodies);
+  // A static load on a wheelset under a body; a roll inertia or y on one rail; the preset key model.
+  const std::string t1 = replaced(base, "name = \"w1\"\n", "name = \"w1\"\nstatic_load = \"80 kN\"\n");
+  EXPECT_NE(error_of(t1).find("vehicle.wheelset.0.static_load = \"80 kN\": not used for a wheelset connected"),
+            std::string::npos)
+      << error_of(t1);
+  const std::string t2 = replaced(base, "x = \"-10.2 m\"", "x = \"-10.2 m\"\nroll_inertia = \"1e5 kg m^2\"");
+  EXPECT_NE(error_of(t2).find("vehicle.body.0.roll_inertia = \"1e5 kg m^2\": only used on two rails"),
+            std::string::npos)
+      << error_of(t2);
+  const std::string t3 = replaced(base, "speed = ", "model = \"A\"\nspeed = ");
+  EXPECT_NE(error_of(t3).find("vehicle.model = \"A\": not used with [[vehicle.body]]"), std::string::npos)
+      << error_of(t3);
+  const std::string t4 = replaced(base, "name = \"bogie2\"", "name = \"bogie1\"");  // a name used twice
+  EXPECT_NE(error_of(t4).find("vehicle.body.2.name = \"bogie1\": is used by another body"), std::string::npos)
+      << error_of(t4);
+  // An unconnected wheelset without its static load.
+  std::string t5 = base;  // the last connection (bogie2 → w4) removed
+  t5 = t5.substr(0, t5.rfind("[[vehicle.connection]]")) + t5.substr(t5.find("[contact]"));
+  EXPECT_NE(error_of(t5).find("[vehicle.wheelset.3]: missing required key 'static_load'"), std::string::npos)
+      << error_of(t5);
+}
+
+/// Reads the [vehicle] of `text` with the track's rails = 2, s = 1.5 m (the
+/// track side reads [track] rails; here it is set directly).
+CaseSpec read_two_rail(const std::string& text) {
+  const toml::table root = toml::parse(text);
+  reader::Source src{"case.toml", {}};
+  reader::json echo = reader::json::object();
+  reader::Table top(root, "", src, echo);
+  CaseSpec c;
+  c.track.rails = 2;
+  c.track.rail_seat_spacing = 1.5;
+  reader::Table t = top.table("vehicle");
+  reader::read_vehicle(t, c);
+  return c;
+}
+
+std::string two_rail_error(const std::string& text) {
+  try {
+    read_two_rail(text);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no InputError";
+  return {};
+}
+
+const char* const kModelB = R"([vehicle]
+model = "B"
+speed = "100 km/h"
+position = "44 m"
+[vehicle.wheel]
+mass = "1200 kg"
+static_load = "80 kN"
+contact_mass = "3 kg"
+contact_stiffness = "5e9 N/m"
+roll_inertia = "600 kg m^2"
+)";
+
+TEST(VehicleModelInput, PresetOnTwoRailsHasALeftAndARightWheel) {
+  const CaseSpec c = read_two_rail(kModelB);
+  ASSERT_TRUE(c.vehicle.model.has_value());
+  ASSERT_EQ(c.vehicle.wheels.size(), 2u);
+  EXPECT_EQ(c.vehicle.wheels[0].name, "w1_left");
+  EXPECT_EQ(c.vehicle.wheels[1].name, "w1_right");
+  EXPECT_EQ(c.vehicle.wheels[1].rail, 1);
+  EXPECT_EQ(c.vehicle.wheels[0].static_load, 80e3);
+  const Vehicle v = assemble_vehicle(c.vehicle);
+  ASSERT_EQ(v.wheels.size(), 2u);
+  EXPECT_EQ(v.wheels[0].rail, 0);
+  EXPECT_EQ(v.wheels[1].rail, 1);
+  EXPECT_NEAR(v.load[0], 160e3 - 6 * kGravity, 1e-9);  // 2W − the contact masses' weight
+  const std::vector<double> p = static_contact_forces(v);
+  EXPECT_NEAR(p[0], 80e3, 1e-6);
+  EXPECT_NEAR(p[1], 80e3, 1e-6);
+}
+
+TEST(VehicleModelInput, TwoRailWheelsetWithoutRollInertiaNamesTheKey) {
+  std::string text = kModelB;
+  text.erase(text.find("roll_inertia"));
+  const std::string e = two_rail_error(text);
+  EXPECT_NE(e.find("case.toml:5: [vehicle.wheel]: missing required key 'roll_inertia'"), std::string::npos) << e;
+  // Body by body: the wheelset table names it.
+  const std::string g = two_rail_error(R"([vehicle]
+speed = "100 km/h"
+position = "44 m"
+[[vehicle.wheelset]]
+name = "w1"
+mass = "1200 kg"
+static_load = "80 kN"
+)");
+  EXPECT_NE(g.find("case.toml:4: [vehicle.wheelset.0]: missing required key 'roll_inertia'"), std::string::npos)
+      << g;
+  // On one rail the key is refused.
+  std::string one = with_vehicle(std::string(kModelB) + "radius = \"0.43 m\"\n");
+  EXPECT_NE(error_of(one).find("vehicle.wheel.roll_inertia = \"600 kg m^2\": only used on two rails"),
+            std::string::npos)
+      << error_of(one);
+}
+
+TEST(VehicleModelInput, TwoRailGenericWheelsetTakesLeftAndRightLoads) {
+  const CaseSpec c = read_two_rail(R"([vehicle]
+speed = "100 km/h"
+position = "44 m"
+[[vehicle.wheelset]]
+name = "w1"
+mass = "1200 kg"
+roll_inertia = "600 kg m^2"
+static_load = ["70 kN", "90 kN"]
+)");
+  ASSERT_EQ(c.vehicle.wheels.size(), 2u);
+  EXPECT_EQ(c.vehicle.wheels[0].static_load, 70e3);
+  EXPECT_EQ(c.vehicle.wheels[1].static_load, 90e3);
+  const std::vector<double> p = static_contact_forces(assemble_vehicle(c.vehicle));
+  EXPECT_NEAR(p[0], 70e3, 1e-6);
+  EXPECT_NEAR(p[1], 90e3, 1e-6);
+}
+
+}  // namespace
+}  // namespace raildyn
