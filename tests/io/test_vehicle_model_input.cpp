@@ -294,8 +294,7 @@ name = "w1"
 mass = "1200 kg"
 static_load = "80 kN"
 )");
-  EXPECT_NE(g.find("case.toml:4: [vehicle.wheelset.0]: missing required key 'roll_inertia'"), std::string::npos)
-      << g;
+  EXPECT_NE(g.find("case.toml:4: [vehicle.wheelset.0]: missing required key 'roll_inertia'"), std::string::npos) << g;
   // On one rail the key is refused.
   std::string one = with_vehicle(std::string(kModelB) + "radius = \"0.43 m\"\n");
   EXPECT_NE(error_of(one).find("vehicle.wheel.roll_inertia = \"600 kg m^2\": only used on two rails"),

@@ -52,8 +52,7 @@ Vehicle reference_half_car(const HalfCarSpec& c) {
                              b.add_body("bogie2", c.bogie_mass, c.bogie_inertia)};
   for (int i = 0; i < 2; ++i)
     b.add_kelvin(Attachment{car.bounce, car.pitch, i == 0 ? lc : -lc, -1, 0.0},
-                 Attachment{bogie[i].bounce, bogie[i].pitch, 0.0, -1, 0.0}, c.secondary_stiffness,
-                 c.secondary_damping);
+                 Attachment{bogie[i].bounce, bogie[i].pitch, 0.0, -1, 0.0}, c.secondary_stiffness, c.secondary_damping);
   const std::vector<WheelSpec> ws = half_car_wheels(c);
   for (int j = 0; j < 4; ++j) {
     const int w = b.add_mass(ws[j].name + ".wheel", c.wheel_mass);
@@ -194,7 +193,7 @@ TEST(VehicleModel, TwoRailRigidAxleMatchesItsClosedForms) {
     const double w = 2 * std::numbers::pi * f;
     const Eigen::MatrixXcd g = wheel_receptance(v, w);
     const double sym = -1 / (w * w) * (1 / mass);                     // (G_LL + G_LR) / 2
-    const double anti = -1 / (w * w) * (half * half / j);              // (G_LL − G_LR) / 2
+    const double anti = -1 / (w * w) * (half * half / j);             // (G_LL − G_LR) / 2
     const double g_ll = -1 / (w * w) * (1 / mass + half * half / j);  // direct
     EXPECT_NEAR(g(0, 0).real(), g_ll, 1e-12 * std::abs(g_ll));
     EXPECT_NEAR(g(1, 1).real(), g_ll, 1e-12 * std::abs(g_ll));

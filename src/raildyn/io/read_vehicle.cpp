@@ -79,8 +79,9 @@ void read_half_car(Table& t, Table& w, VehicleSpec& v, int rails, double spacing
     inertia = b.quantity("pitch_inertia", dim::inertia);
     if (two) {
       if (!b.has("roll_inertia"))
-        b.missing("roll_inertia", "the roll inertia about the track centre line [kg m^2] on two rails, e.g. "
-                                  "\"100 t m^2\"");
+        b.missing("roll_inertia",
+                  "the roll inertia about the track centre line [kg m^2] on two rails, e.g. "
+                  "\"100 t m^2\"");
       roll = b.quantity("roll_inertia", dim::inertia);
     } else if (b.has("roll_inertia")) {
       b.fail("roll_inertia", two_only);
@@ -97,8 +98,9 @@ void read_half_car(Table& t, Table& w, VehicleSpec& v, int rails, double spacing
     cd = e.damping;
     if (two) {
       if (!b.has("lateral_spacing"))
-        b.missing("lateral_spacing", "the lateral distance between the left and right elements [m] on two rails, "
-                                     "e.g. \"2 m\"");
+        b.missing("lateral_spacing",
+                  "the lateral distance between the left and right elements [m] on two rails, "
+                  "e.g. \"2 m\"");
       lateral = b.quantity("lateral_spacing", dim::length);
     } else if (b.has("lateral_spacing")) {
       b.fail("lateral_spacing", two_only);
@@ -120,8 +122,9 @@ void read_half_car(Table& t, Table& w, VehicleSpec& v, int rails, double spacing
              "and gravity)");
   if (two) {
     if (!w.has("roll_inertia"))
-      w.missing("roll_inertia", "the roll inertia of each wheelset about the track centre line [kg m^2] on two "
-                                "rails, e.g. \"900 kg m^2\"");
+      w.missing("roll_inertia",
+                "the roll inertia of each wheelset about the track centre line [kg m^2] on two "
+                "rails, e.g. \"900 kg m^2\"");
     h.wheelset_roll_inertia = w.quantity("roll_inertia", dim::inertia);
     // The symmetric car: each wheel carries half of (Mc/4 + Mt/2 + Mw) g.
     v.model = half_car_model(h, 2, spacing);
@@ -148,8 +151,9 @@ double read_vehicle_model(Table& t, CaseSpec& c) {
   const bool two = rails == 2;
   const char* const two_only = "only used on two rails ([track] rails = 2)";
   if (t.has("model"))
-    t.fail("model", "not used with [[vehicle.body]] / [[vehicle.wheelset]] / [[vehicle.connection]] (the vehicle is "
-                    "described body by body; model names a preset)");
+    t.fail("model",
+           "not used with [[vehicle.body]] / [[vehicle.wheelset]] / [[vehicle.connection]] (the vehicle is "
+           "described body by body; model names a preset)");
   for (const char* k : {"wheelbase", "bogie_centre_distance", "car_body", "bogie", "primary", "secondary"})
     if (t.has(k)) t.fail(k, "only used by the preset vehicle models (vehicle.model)");
   v.speed = t.quantity("speed", dim::velocity);
@@ -206,8 +210,8 @@ double read_vehicle_model(Table& t, CaseSpec& c) {
       if (loads.size() != static_cast<std::size_t>(rails))
         w.fail("static_load", two ? "expected one value (both wheels) or two [left, right]" : "expected one value");
     }
-    const WheelSpec ws = read_wheel(w, model, has_load ? *std::min_element(loads.begin(), loads.end()) : 1e300, "",
-                                    rails);
+    const WheelSpec ws =
+        read_wheel(w, model, has_load ? *std::min_element(loads.begin(), loads.end()) : 1e300, "", rails);
     s.model = ws.model;
     s.mass = ws.mass;
     s.modes = ws.modes;
@@ -217,8 +221,9 @@ double read_vehicle_model(Table& t, CaseSpec& c) {
     s.static_load = loads;
     if (two) {
       if (!w.has("roll_inertia"))
-        w.missing("roll_inertia", "the roll inertia of the wheelset about the track centre line [kg m^2] on two "
-                                  "rails (the rigid axle rolls), e.g. \"900 kg m^2\"");
+        w.missing("roll_inertia",
+                  "the roll inertia of the wheelset about the track centre line [kg m^2] on two "
+                  "rails (the rigid axle rolls), e.g. \"900 kg m^2\"");
       s.roll_inertia = w.quantity("roll_inertia", dim::inertia);
     } else if (w.has("roll_inertia")) {
       w.fail("roll_inertia", two_only);
@@ -263,11 +268,13 @@ double read_vehicle_model(Table& t, CaseSpec& c) {
   for (std::size_t i = 0; i < m.wheelsets.size(); ++i) {
     const WheelsetSpec& s = m.wheelsets[i];
     if (connected.count(s.name) && !s.static_load.empty())
-      sets[i].fail("static_load", "not used for a wheelset connected to a body: its load follows from the weight of "
-                                  "the bodies (remove static_load or the connection)");
+      sets[i].fail("static_load",
+                   "not used for a wheelset connected to a body: its load follows from the weight of "
+                   "the bodies (remove static_load or the connection)");
     if (!connected.count(s.name) && s.static_load.empty())
-      sets[i].missing("static_load", "the static wheel load [N] of a wheelset not connected to any body, e.g. "
-                                     "\"66.2 kN\"");
+      sets[i].missing("static_load",
+                      "the static wheel load [N] of a wheelset not connected to any body, e.g. "
+                      "\"66.2 kN\"");
   }
   Vehicle built;
   std::vector<double> loads;
@@ -333,8 +340,9 @@ double read_vehicle(Table& t, CaseSpec& c) {
     if (rails == 2) {
       // Each wheel(set) of models A–D is a rigid axle with a left and a right wheel.
       if (!w.has("roll_inertia"))
-        w.missing("roll_inertia", "the roll inertia of the wheelset about the track centre line [kg m^2] on two "
-                                  "rails (the rigid axle rolls), e.g. \"900 kg m^2\"");
+        w.missing("roll_inertia",
+                  "the roll inertia of the wheelset about the track centre line [kg m^2] on two "
+                  "rails (the rigid axle rolls), e.g. \"900 kg m^2\"");
       const double roll = w.quantity("roll_inertia", dim::inertia);
       v.model = preset_model(v.wheels, 2, spacing, roll);
       std::vector<double> loads;

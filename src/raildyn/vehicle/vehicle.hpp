@@ -74,8 +74,8 @@ struct BodyDofs {
 struct Attachment {
   int bounce = -1;
   int pitch = -1;
-  double lever = 0;  ///< [m]
-  int roll = -1;     ///< −1: no roll DOF
+  double lever = 0;    ///< [m]
+  int roll = -1;       ///< −1: no roll DOF
   double lateral = 0;  ///< y of the point [m] (used with roll)
 };
 
@@ -232,8 +232,8 @@ struct WheelsetSpec {
   std::string name;
   double x = 0;  ///< position in the vehicle frame [m]; the leading wheelset has the largest x
   WheelModel model = WheelModel::rigid;
-  double mass = 0;          ///< one rail: Mw of the wheel; two rails: the whole wheelset [kg]
-  double roll_inertia = 0;  ///< two rails: about the track centre line [kg m²] > 0
+  double mass = 0;               ///< one rail: Mw of the wheel; two rails: the whole wheelset [kg]
+  double roll_inertia = 0;       ///< two rails: about the track centre line [kg m²] > 0
   std::vector<WheelMode> modes;  ///< model C
   double contact_mass = 0, contact_stiffness = 0, contact_damping = 0;  ///< per wheel (model B, C)
   /// Prescribed static contact force per wheel [N] (one per rail, left

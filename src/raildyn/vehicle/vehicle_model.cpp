@@ -70,9 +70,10 @@ End add_one_rail_wheelset(VehicleBuilder& b, const WheelsetSpec& w, double offse
 /// A rigid axle on two rails: bounce z, roll φ, wheels at y = ∓s/2.
 End add_two_rail_wheelset(VehicleBuilder& b, const WheelsetSpec& w, double offset, double spacing) {
   if (!(w.roll_inertia > 0 && std::isfinite(w.roll_inertia)))
-    throw InputError(fmt::format("wheelset '{}' on two rails: roll inertia {} kg m^2 must be > 0 (the rigid axle "
-                                 "rolls)",
-                                 w.name, w.roll_inertia));
+    throw InputError(
+        fmt::format("wheelset '{}' on two rails: roll inertia {} kg m^2 must be > 0 (the rigid axle "
+                    "rolls)",
+                    w.name, w.roll_inertia));
   const bool spring = uses_spring(w);
   const double cm = spring ? w.contact_mass : 0.0;
   const double y[2] = {-spacing / 2, spacing / 2};
@@ -82,9 +83,10 @@ End add_two_rail_wheelset(VehicleBuilder& b, const WheelsetSpec& w, double offse
     for (int j = 0; j < 2; ++j) {
       const double own = (w.mass / 2 + cm) * kGravity;
       if (!(w.static_load[j] >= own))
-        throw InputError(fmt::format("wheelset '{}': static load {} N of the {} wheel is less than the weight of "
-                                     "its own masses {} N (half the wheelset and the contact mass)",
-                                     w.name, w.static_load[j], j == 0 ? "left" : "right", own));
+        throw InputError(
+            fmt::format("wheelset '{}': static load {} N of the {} wheel is less than the weight of "
+                        "its own masses {} N (half the wheelset and the contact mass)",
+                        w.name, w.static_load[j], j == 0 ? "left" : "right", own));
       force += w.static_load[j] - cm * kGravity;  // carried by the axle from the suspension (+ its weight)
       moment += (w.static_load[j] - cm * kGravity) * y[j];
     }
@@ -145,8 +147,7 @@ Vehicle build_vehicle(const VehicleModelSpec& m) {
       e.bounce = b.add_mass(body.name + ".z", body.mass);
     }
     if (body.roll_inertia > 0) {
-      if (!two)
-        throw InputError(fmt::format("vehicle body '{}': a roll inertia is only used on two rails", body.name));
+      if (!two) throw InputError(fmt::format("vehicle body '{}': a roll inertia is only used on two rails", body.name));
       e.roll = b.add_rotation(body.name + ".phi", body.roll_inertia);
     }
     add_name(body.name, e);
@@ -162,12 +163,12 @@ Vehicle build_vehicle(const VehicleModelSpec& m) {
       throw InputError(fmt::format("wheel '{}': offset {} m must be <= 0 (behind the leading wheel)", w.name, offset));
     if (!w.static_load.empty() && w.static_load.size() != static_cast<std::size_t>(m.rails))
       throw std::logic_error("wheelset: static_load needs one value per rail");
-    add_name(w.name, two ? add_two_rail_wheelset(b, w, offset, m.rail_seat_spacing) : add_one_rail_wheelset(b, w, offset));
+    add_name(w.name,
+             two ? add_two_rail_wheelset(b, w, offset, m.rail_seat_spacing) : add_one_rail_wheelset(b, w, offset));
   }
   for (const ConnectionSpec& c : m.connections) {
     const auto from = ends.find(c.from);
-    if (from == ends.end())
-      throw InputError(fmt::format("vehicle connection: unknown body or wheelset '{}'", c.from));
+    if (from == ends.end()) throw InputError(fmt::format("vehicle connection: unknown body or wheelset '{}'", c.from));
     End to;
     if (!c.to.empty() && c.to != "ground") {
       const auto it = ends.find(c.to);
@@ -280,8 +281,8 @@ VehicleModelSpec half_car_model(const HalfCarSpec& c, int rails, double spacing)
   // Lever arms: bogie 1 ahead of the car centre (+lc), bogie 2 behind (−lc);
   // in each bogie the leading wheel at +lt, the trailing one at −lt. Two
   // rails: one element on each side (left first).
-  const std::vector<double> ys = two ? std::vector<double>{-c.secondary_spacing / 2, c.secondary_spacing / 2}
-                                     : std::vector<double>{0.0};
+  const std::vector<double> ys =
+      two ? std::vector<double>{-c.secondary_spacing / 2, c.secondary_spacing / 2} : std::vector<double>{0.0};
   const std::vector<double> yp =
       two ? std::vector<double>{-c.primary_spacing / 2, c.primary_spacing / 2} : std::vector<double>{0.0};
   for (int i = 0; i < 2; ++i)
