@@ -3,6 +3,7 @@
 // body gives the preset's matrices to 1e-12; bad input names file:line:key.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -318,6 +319,91 @@ static_load = ["70 kN", "90 kN"]
   const std::vector<double> p = static_contact_forces(assemble_vehicle(c.vehicle));
   EXPECT_NEAR(p[0], 70e3, 1e-6);
   EXPECT_NEAR(p[1], 90e3, 1e-6);
+}
+
+TEST(VehicleModelInput, HalfCarOnTwoRailsNeedsItsRollKeys) {
+  const std::string half_car = R"([vehicle]
+model = "zhai_half_car"
+speed = "100 km/h"
+position = "44 m"
+bogie_centre_distance = "18 m"
+wheelbase = "2.4 m"
+[vehicle.car_body]
+mass = "77000 kg"
+pitch_inertia = "4.892e6 kg m^2"
+roll_inertia = "1e5 kg m^2"
+[vehicle.bogie]
+mass = "5960 kg"
+pitch_inertia = "7210 kg m^2"
+roll_inertia = "3000 kg m^2"
+[vehicle.wheel]
+mass = "2700 kg"
+roll_inertia = "900 kg m^2"
+[vehicle.primary]
+stiffness = "2.53e6 N/m"
+damping = "1.96e5 N s/m"
+lateral_spacing = "2 m"
+[vehicle.secondary]
+stiffness = "2.14e6 N/m"
+damping = "4.9e4 N s/m"
+lateral_spacing = "2.2 m"
+)";
+  const CaseSpec c = read_two_rail(half_car);
+  ASSERT_EQ(c.vehicle.wheels.size(), 8u);
+  EXPECT_FALSE(c.vehicle.half_car.has_value());  // the one-rail preset is not used on two rails
+  EXPECT_EQ(c.vehicle.wheels[2].name, "w2_left");
+  EXPECT_DOUBLE_EQ(c.vehicle.wheels[2].offset, -2.4);
+  // (Mc/4 + Mt/2 + Mw) g / 2 per wheel: the one-rail car's load with the whole bodies.
+  const double load = (77000.0 / 4 + 5960.0 / 2 + 2700) * kGravity / 2;
+  const Vehicle v = assemble_vehicle(c.vehicle);
+  const std::vector<double> p = static_contact_forces(v);
+  for (std::size_t j = 0; j < 8; ++j) {
+    EXPECT_NEAR(c.vehicle.wheels[j].static_load, load, 1e-9 * load);
+    EXPECT_NEAR(p[j], load, 1e-9 * load);
+  }
+  std::string no_roll = replaced(half_car, "roll_inertia = \"1e5 kg m^2\"\n", "");
+  EXPECT_NE(two_rail_error(no_roll).find("case.toml:7: [vehicle.car_body]: missing required key 'roll_inertia'"),
+            std::string::npos)
+      << two_rail_error(no_roll);
+  std::string no_spacing = replaced(half_car, "lateral_spacing = \"2 m\"\n", "");
+  EXPECT_NE(two_rail_error(no_spacing).find("[vehicle.primary]: missing required key 'lateral_spacing'"),
+            std::string::npos)
+      << two_rail_error(no_spacing);
+}
+
+TEST(VehicleModelInput, ModelDOnTwoRailsHasFourWheels) {
+  std::string d = replaced(kModelB, "model = \"B\"", "model = \"D\"\nwheelset = \"B\"\nwheelbase = \"2.5 m\"");
+  const CaseSpec c = read_two_rail(d);
+  ASSERT_EQ(c.vehicle.wheels.size(), 4u);
+  EXPECT_EQ(c.vehicle.wheels[3].name, "w2_right");
+  EXPECT_EQ(c.vehicle.wheels[3].rail, 1);
+  EXPECT_DOUBLE_EQ(c.vehicle.wheels[3].offset, -2.5);
+  EXPECT_EQ(assemble_vehicle(c.vehicle).dofs(), 8);  // 2 × (z, φ, two contact masses)
+}
+
+TEST(VehicleModelInput, SidedModesFileNeedsTwoRails) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "raildyn_sided_modes";
+  fs::create_directories(dir);
+  {
+    std::ofstream out(dir / "modes.csv");
+    out << "rigid_mass_kg, 1100\nfrequency_Hz, damping_ratio, shape_left_per_sqrt_kg, shape_right_per_sqrt_kg\n"
+           "80, 0.01, 0.02, -0.02\n120, 0.01, 0.015, 0.015\n";
+  }
+  const std::string text =
+      "[vehicle]\nmodel = \"C\"\nspeed = \"100 km/h\"\nposition = \"44 m\"\n[vehicle.wheel]\n"
+      "modes = \"" +
+      (dir / "modes.csv").string() + "\"\nstatic_load = \"80 kN\"\nroll_inertia = \"600 kg m^2\"\n";
+  const CaseSpec c = read_two_rail(text);
+  ASSERT_TRUE(c.vehicle.model.has_value());
+  EXPECT_EQ(c.vehicle.model->wheelsets.at(0).mass, 1100);  // the whole wheelset, not doubled
+  const Vehicle v = assemble_vehicle(c.vehicle);
+  EXPECT_DOUBLE_EQ(v.wheels[0].contact[2], 0.02);  // mode 1 at the left contact point
+  EXPECT_DOUBLE_EQ(v.wheels[1].contact[2], -0.02);
+  // On one rail the file is refused.
+  const std::string one = with_vehicle(replaced(text, "roll_inertia = \"600 kg m^2\"\n", "radius = \"0.43 m\"\n"));
+  EXPECT_NE(error_of(one).find("which needs two rails"), std::string::npos) << error_of(one);
+  fs::remove_all(dir);
 }
 
 }  // namespace

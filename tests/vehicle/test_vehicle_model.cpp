@@ -83,6 +83,7 @@ void expect_same(const Vehicle& a, const Vehicle& b) {
     EXPECT_EQ(a.wheels[j].body_dof, b.wheels[j].body_dof);
     EXPECT_EQ(a.wheels[j].rail, b.wheels[j].rail);
     EXPECT_LE(rel_diff(a.wheels[j].contact, b.wheels[j].contact), 1e-12);
+    EXPECT_EQ(a.wheels[j].body_point, b.wheels[j].body_point);
   }
 }
 
@@ -189,6 +190,9 @@ TEST(VehicleModel, TwoRailRigidAxleMatchesItsClosedForms) {
   // z_c = z ∓ (s/2) φ.
   EXPECT_DOUBLE_EQ(v.wheels[0].contact[1], -half);
   EXPECT_DOUBLE_EQ(v.wheels[1].contact[1], half);
+  // The wheel displacement reported per side: z ∓ (s/2) φ.
+  EXPECT_EQ(v.wheels[0].body_point, (Eigen::VectorXd(2) << 1.0, -half).finished());
+  EXPECT_EQ(v.wheels[1].body_point, (Eigen::VectorXd(2) << 1.0, half).finished());
   for (double f : {10.0, 100.0, 1000.0}) {
     const double w = 2 * std::numbers::pi * f;
     const Eigen::MatrixXcd g = wheel_receptance(v, w);
@@ -244,6 +248,32 @@ TEST(VehicleModel, TwoRailModalWheelsetSymmetricDefaultIsTheOneRailWheelset) {
     const Eigen::MatrixXcd g = wheel_receptance(v, w);
     const std::complex<double> g1 = wheel_receptance(v1, w)(0, 0);
     EXPECT_LE(std::abs(g(0, 0) + g(0, 1) - g1), 1e-12 * std::abs(g1)) << f << " Hz";
+  }
+}
+
+TEST(VehicleModel, TwoRailSidedModesEnterTheirOwnSide) {
+  // An antisymmetric mode (φ_L = −φ_R = a) is seen only by the antisymmetric
+  // part: (G_LL − G_LR)/2 = −(s/2)²/(J ω²) + a²/(ω_k² − ω² + 2iζ ω_k ω), and
+  // the symmetric part stays −1/(M ω²).
+  const double mass = 1200, j = 600, half = 0.75, a = 0.02, fk = 300, zeta = 0.02;
+  VehicleModelSpec m = two_rail_wheelset(WheelModel::modal, mass, j, 80e3, 80e3);
+  WheelMode mode;
+  mode.frequency = fk;
+  mode.damping_ratio = zeta;
+  mode.sided = true;
+  mode.shape = a;
+  mode.shape_right = -a;
+  m.wheelsets[0].modes = {mode};
+  const Vehicle v = build_vehicle(m);
+  const double wk = 2 * std::numbers::pi * fk;
+  for (double f : {50.0, 290.0, 1500.0}) {
+    const double w = 2 * std::numbers::pi * f;
+    const Eigen::MatrixXcd g = wheel_receptance(v, w);
+    const std::complex<double> anti =
+        -half * half / (j * w * w) + a * a / std::complex<double>(wk * wk - w * w, 2 * zeta * wk * w);
+    const double sym = -1 / (mass * w * w);
+    EXPECT_LE(std::abs((g(0, 0) - g(0, 1)) / 2.0 - anti), 1e-12 * std::abs(anti)) << f << " Hz";
+    EXPECT_LE(std::abs((g(0, 0) + g(0, 1)) / 2.0 - sym), 1e-12 * std::abs(sym)) << f << " Hz";
   }
 }
 

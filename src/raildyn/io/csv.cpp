@@ -64,6 +64,9 @@ namespace {
 const char* const kFrequency = "frequency_Hz";
 const char* const kDamping = "damping_ratio";
 const char* const kShape = "shape_per_sqrt_kg";
+// Two rails (docs/input.md §4.4.1): both contact points, normalised to the whole wheelset.
+const char* const kShapeLeft = "shape_left_per_sqrt_kg";
+const char* const kShapeRight = "shape_right_per_sqrt_kg";
 const char* const kLabel = "mode";
 const char* const kRigidMass = "rigid_mass_kg";
 
@@ -76,7 +79,7 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
   int line = 0;
   int mass_line = 0;
   std::vector<std::string> header;
-  int col_f = -1, col_z = -1, col_s = -1, col_l = -1;
+  int col_f = -1, col_z = -1, col_s = -1, col_l = -1, col_sl = -1, col_sr = -1;
   auto fail = [&](const std::string& what) -> void { throw InputError(fmt::format("{}:{}: {}", name, line, what)); };
   auto number = [&](const std::string& column, const std::string& cell) {
     double v = 0;
@@ -108,11 +111,13 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
                         kRigidMass));
       header = cells;
       for (std::size_t c = 0; c < header.size(); ++c) {
-        int* slot = header[c] == kFrequency ? &col_f
-                    : header[c] == kDamping ? &col_z
-                    : header[c] == kShape   ? &col_s
-                    : header[c] == kLabel   ? &col_l
-                                            : nullptr;
+        int* slot = header[c] == kFrequency    ? &col_f
+                    : header[c] == kDamping    ? &col_z
+                    : header[c] == kShape      ? &col_s
+                    : header[c] == kLabel      ? &col_l
+                    : header[c] == kShapeLeft  ? &col_sl
+                    : header[c] == kShapeRight ? &col_sr
+                                               : nullptr;
         if (!slot) {
           std::string hint;
           if (header[c].find("shape") != std::string::npos)
@@ -125,7 +130,15 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
         if (*slot >= 0) fail(fmt::format("column '{}' given twice", header[c]));
         *slot = static_cast<int>(c);
       }
-      for (const auto& [col, key] : {std::pair{col_f, kFrequency}, {col_z, kDamping}, {col_s, kShape}})
+      const bool sided = col_sl >= 0 || col_sr >= 0;
+      if (sided && col_s >= 0)
+        fail(fmt::format("give either '{}' (one rail) or '{}' and '{}' (two rails), not both", kShape, kShapeLeft,
+                         kShapeRight));
+      if (sided && (col_sl < 0 || col_sr < 0))
+        fail(fmt::format("missing column '{}' in the header (two rails need both contact points)",
+                         col_sl < 0 ? kShapeLeft : kShapeRight));
+      out.sided = sided;
+      for (const auto& [col, key] : {std::pair{col_f, kFrequency}, {col_z, kDamping}, {sided ? col_sl : col_s, kShape}})
         if (col < 0) fail(fmt::format("missing column '{}' in the header", key));
       continue;
     }
@@ -134,7 +147,13 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
     WheelMode m;
     m.frequency = number(kFrequency, cells[col_f]);
     m.damping_ratio = number(kDamping, cells[col_z]);
-    m.shape = number(kShape, cells[col_s]);
+    if (out.sided) {
+      m.sided = true;
+      m.shape = number(kShapeLeft, cells[col_sl]);
+      m.shape_right = number(kShapeRight, cells[col_sr]);
+    } else {
+      m.shape = number(kShape, cells[col_s]);
+    }
     if (!(m.frequency > 0)) fail(fmt::format("{} = {}: must be > 0 [Hz]", kFrequency, cells[col_f]));
     if (!(m.damping_ratio >= 0)) fail(fmt::format("{} = {}: must be >= 0", kDamping, cells[col_z]));
     out.modes.push_back(m);

@@ -13,7 +13,8 @@ namespace raildyn::reader {
 namespace {
 
 /// Model C: the modal data file named by `modes`, relative to the case file's folder.
-void read_modes(Table& w, WheelSpec& s) {
+/// Returns whether the file gives both contact points (two rails, the whole wheelset).
+bool read_modes(Table& w, WheelSpec& s, int rails) {
   const auto name = w.string_opt("modes");
   if (!name)
     w.missing("modes",
@@ -28,18 +29,25 @@ void read_modes(Table& w, WheelSpec& s) {
     w.fail("modes", fmt::format("cannot open the modal data file {} (a path relative to the case file's folder)",
                                 path.string()));
   const ModalWheelset m = read_modal_wheelset(path.string());
+  if (m.sided && rails != 2)
+    w.fail("modes", fmt::format("the modal data file {} gives the mode shapes at both contact points "
+                                "(shape_left/shape_right columns), which needs two rails ([track] rails = 2); "
+                                "on one rail give shape_per_sqrt_kg",
+                                path.string()));
   s.mass = m.rigid_mass;
   s.modes = m.modes;
+  return m.sided;
 }
 
 WheelSpec read_wheel(Table& w, const std::string& model, std::optional<double> load_override,
                      const std::string& which = "", int rails = 1) {
   WheelSpec s;
+  bool sided = false;
   s.model = model == "A" ? WheelModel::rigid : model == "B" ? WheelModel::contact_spring : WheelModel::modal;
   if (s.model == WheelModel::modal) {
     if (w.has("mass"))
       w.fail("mass", "not used by wheel model C: the rigid-body mass is the row rigid_mass_kg of the modes file");
-    read_modes(w, s);
+    sided = read_modes(w, s, rails);
   } else {
     if (w.has("modes")) w.fail("modes", "only used by wheel model C (flexible wheelset from modal data)");
     s.mass = w.quantity("mass", dim::mass);
@@ -56,7 +64,8 @@ WheelSpec read_wheel(Table& w, const std::string& model, std::optional<double> l
       if (w.has(k)) w.fail(k, "only used by wheel model B (contact spring) and model C; this wheel is model A (rigid)");
   }
   // Two rails: `mass` is the whole wheelset's (model C: 2 m_r), half of it over each wheel.
-  if (rails == 2 && s.model == WheelModel::modal) s.mass *= 2;
+  // A one-rail modes file describes half the wheelset; a sided one the whole.
+  if (rails == 2 && s.model == WheelModel::modal && !sided) s.mass *= 2;
   const double carried = (rails == 2 ? s.mass / 2 : s.mass) + s.contact_mass;
   if (s.static_load < carried * kGravity)
     w.fail("static_load", fmt::format("{}the static wheel load must be at least the weight of the wheel's own "

@@ -18,6 +18,11 @@
 /// loading, so only the modes symmetric about the track centre line belong in
 /// the file, normalised to the half wheelset (√2 × the value normalised to
 /// the whole wheelset; docs/theory.md §4.1).
+///
+/// Two rails: the columns shape_left_per_sqrt_kg, shape_right_per_sqrt_kg
+/// (instead of shape_per_sqrt_kg) give φ_k at the left and right contact
+/// points of any mode, normalised to the whole wheelset; rigid_mass_kg is
+/// then the whole wheelset's mass (docs/input.md §4.4.1, theory §4.3).
 
 #include <string>
 #include <vector>
@@ -30,6 +35,10 @@ struct ModalWheelset {
   double rigid_mass = 0;            ///< m_r [kg]
   std::vector<WheelMode> modes;     ///< elastic modes in file order
   std::vector<std::string> labels;  ///< the `mode` column (empty strings if absent)
+  /// Columns shape_left_per_sqrt_kg and shape_right_per_sqrt_kg instead of
+  /// shape_per_sqrt_kg: the whole wheelset on two rails (rigid_mass_kg its
+  /// whole mass, the shapes at both contact points normalised to it).
+  bool sided = false;
 };
 
 // The file is read by parse_modal_wheelset / read_modal_wheelset, with the

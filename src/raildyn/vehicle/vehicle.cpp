@@ -85,7 +85,7 @@ int VehicleBuilder::add_modal_coordinate(const std::string& name, double omega, 
 }
 
 void VehicleBuilder::add_wheel(const std::string& name, double offset, int contact_dof, int body_dof) {
-  wheels_.push_back({name, offset, {{contact_dof, 1.0}}, body_dof, 0});
+  wheels_.push_back({name, offset, {{contact_dof, 1.0}}, body_dof, 0, {}});
 }
 
 void VehicleBuilder::add_wheel(const std::string& name, double offset,
@@ -94,7 +94,15 @@ void VehicleBuilder::add_wheel(const std::string& name, double offset,
     if (dof < 0 || dof >= static_cast<int>(mass_.size()) || !std::isfinite(coef))
       throw std::logic_error(fmt::format("wheel '{}': invalid contact DOF or coefficient", name));
   if (rail != 0 && rail != 1) throw std::logic_error(fmt::format("wheel '{}': rail must be 0 or 1", name));
-  wheels_.push_back({name, offset, contact, body_dof, rail});
+  wheels_.push_back({name, offset, contact, body_dof, rail, {}});
+}
+
+void VehicleBuilder::set_wheel_body_point(const std::vector<std::pair<int, double>>& point) {
+  if (wheels_.empty()) throw std::logic_error("set_wheel_body_point: no wheel");
+  for (const auto& [dof, coef] : point)
+    if (dof < 0 || dof >= static_cast<int>(mass_.size()) || !std::isfinite(coef))
+      throw std::logic_error("set_wheel_body_point: invalid DOF or coefficient");
+  wheels_.back().body_point = point;
 }
 
 Vehicle VehicleBuilder::build() const {
@@ -123,6 +131,12 @@ Vehicle VehicleBuilder::build() const {
     for (const auto& [dof, coef] : w.contact) vw.contact[dof] += coef;
     vw.body_dof = w.body;
     vw.rail = w.rail;
+    vw.body_point = Eigen::VectorXd::Zero(n);
+    if (w.body_point.empty()) {
+      if (w.body >= 0 && w.body < n) vw.body_point[w.body] = 1.0;
+    } else {
+      for (const auto& [dof, coef] : w.body_point) vw.body_point[dof] += coef;
+    }
     v.wheels.push_back(std::move(vw));
   }
   return v;

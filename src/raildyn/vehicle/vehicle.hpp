@@ -41,6 +41,9 @@ struct VehicleWheel {
   double offset = 0;        ///< x of the wheel relative to the leading wheel [m] (≤ 0: behind)
   Eigen::VectorXd contact;  ///< z_contact = contactᵀ q
   int body_dof = -1;        ///< DOF reported as the wheel displacement
+  /// The wheel's displacement on its wheelset, z_w = body_pointᵀ q: e_body_dof
+  /// on one rail; z ∓ (s/2) φ of a two-rail wheelset (the side of this wheel).
+  Eigen::VectorXd body_point;
   /// The rail the wheel runs on: 0 = the left rail (or the only rail of a
   /// one-rail track), 1 = the right rail (TrackSpec::rails = 2).
   int rail = 0;
@@ -122,6 +125,9 @@ class VehicleBuilder {
   /// wheelset: z_r + Σ φ_k η_k) on rail `rail` (0 left or only, 1 right).
   void add_wheel(const std::string& name, double offset, const std::vector<std::pair<int, double>>& contact,
                  int body_dof, int rail = 0);
+  /// Sets the body point (VehicleWheel::body_point) of the last wheel added
+  /// (default: its body DOF).
+  void set_wheel_body_point(const std::vector<std::pair<int, double>>& point);
   Vehicle build() const;
 
  private:
@@ -135,6 +141,7 @@ class VehicleBuilder {
     std::vector<std::pair<int, double>> contact;
     int body;
     int rail = 0;
+    std::vector<std::pair<int, double>> body_point;  ///< empty: {(body, 1)}
   };
   std::vector<std::string> names_;
   std::vector<double> mass_, force_;

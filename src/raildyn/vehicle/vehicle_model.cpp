@@ -117,6 +117,7 @@ End add_two_rail_wheelset(VehicleBuilder& b, const WheelsetSpec& w, double offse
     } else {
       b.add_wheel(name, offset, point[j], z, j);
     }
+    b.set_wheel_body_point({{z, 1.0}, {phi, y[j]}});
   }
   return End{z, -1, phi};
 }
