@@ -68,7 +68,8 @@ TEST(TwoRailInput, TheBeamSleeperExampleReadsAsWritten) {
 }
 
 TEST(TwoRailInput, RigidSleeperNeedsItsRollInertia) {
-  const std::string rigid = replaced(kBeam, "model = \"beam\"\nlength = \"2.6 m\"", "model = \"rigid\"\nmass = \"280 kg\"");
+  const std::string rigid =
+      replaced(kBeam, "model = \"beam\"\nlength = \"2.6 m\"", "model = \"rigid\"\nmass = \"280 kg\"");
   const std::string e = track_error(rigid);
   EXPECT_NE(e.find("case.toml:"), std::string::npos) << e;
   EXPECT_NE(e.find("roll_inertia"), std::string::npos) << e;

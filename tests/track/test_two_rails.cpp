@@ -101,7 +101,8 @@ TEST(TwoRails, LoadOnOneRailIsHalfTheSumAndDifferenceOfTheOneRailProblems) {
     const double scale = std::abs(s);
     EXPECT_LT(std::abs(receptance(t2, xe, 0, xr, 0, w) - 0.5 * (s + a)), 1e-9 * scale);
     EXPECT_LT(std::abs(receptance(t2, xe, 0, xr, 1, w) - 0.5 * (s - a)), 1e-9 * scale);
-    EXPECT_LT(std::abs(receptance(t2, xe, 1, xr, 0, w) - receptance(t2, xr, 0, xe, 1, w)), 1e-9 * scale);  // reciprocity
+    EXPECT_LT(std::abs(receptance(t2, xe, 1, xr, 0, w) - receptance(t2, xr, 0, xe, 1, w)),
+              1e-9 * scale);  // reciprocity
     if (w == 0) {
       EXPECT_LT(std::abs(receptance(t2, xe, 0, xr, 1, w)), 1e-9 * scale);
     }

@@ -91,8 +91,10 @@ FreqResult compute_freq(const LoadedFreqCase& c, int threads) {
   spec.x = freq_wheel_positions(c);
   spec.speed = cs.vehicle.speed;
   spec.rail = fs.rail;
-  for (const WheelSpec& w : wheels)
+  for (const WheelSpec& w : wheels) {
     spec.hertz_stiffness.push_back(hertz_linear_stiffness(cs.contact.coefficient, w.static_load));
+    spec.rails.push_back(w.rail);
+  }
   FreqResult r;
   const std::vector<double> f = frequencies(fs.grid);
   r.linearisation = linearisation_note(cs.track);  // tangent of the unloaded track (theory §1.9)

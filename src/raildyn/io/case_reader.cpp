@@ -494,12 +494,10 @@ namespace reader {
 
 int read_rail_side(Table& t, int rails) {
   if (!t.has("rail")) return -1;
-  if (rails < 2)
-    t.fail("rail", "the track has one rail (track.rails = 1): leave rail out, or set track.rails = 2");
+  if (rails < 2) t.fail("rail", "the track has one rail (track.rails = 1): leave rail out, or set track.rails = 2");
   const std::string side = t.choice("rail", {"left", "right", "both"});
   return side == "left" ? 0 : side == "right" ? 1 : -1;
 }
-
 
 toml::table parse_case_text(const std::string& text, Source& src, const std::vector<std::string>& overrides) {
   toml::table root = parse_toml(text, src.file);

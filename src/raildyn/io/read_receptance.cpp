@@ -261,8 +261,7 @@ void read_receptance(Table& t, TrackSpec& tr, ReceptanceSpec& r, std::vector<std
       p.fail("rail", "a receptance point on a two-rail track lies on one rail: \"left\" or \"right\"");
     pt.rail = std::max(side, 0);
     pt.sleeper = p.has("on") && p.choice("on", {"rail", "sleeper"}) == "sleeper";  // echoed only when given
-    if (pt.sleeper && r.infinite)
-      p.fail("on", "points on the sleeper need the finite track (rail = \"finite\")");
+    if (pt.sleeper && r.infinite) p.fail("on", "points on the sleeper need the finite track (rail = \"finite\")");
     p.finish();
     names.push_back(pt.name);
     r.points.push_back(pt);

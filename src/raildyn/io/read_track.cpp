@@ -378,8 +378,9 @@ void read_two_rail_sleeper(Table& sleeper, SupportModel& s, TrackSpec& tr) {
                                          sl.length, tr.rail_seat_spacing));
     for (const char* k : {"bending_stiffness", "shear_stiffness", "mass_per_length"})
       if (!sleeper.has(k))
-        sleeper.missing(k, "the beam sleeper is a Timoshenko beam: it needs bending_stiffness EI (N m^2), "
-                           "shear_stiffness kGA (N) and mass_per_length (kg/m)");
+        sleeper.missing(k,
+                        "the beam sleeper is a Timoshenko beam: it needs bending_stiffness EI (N m^2), "
+                        "shear_stiffness kGA (N) and mass_per_length (kg/m)");
     sl.bending_stiffness = sleeper.quantity("bending_stiffness", dim::bending_stiffness);
     sl.shear_stiffness = sleeper.quantity("shear_stiffness", dim::force);
     sl.mass_per_length = sleeper.quantity("mass_per_length", dim::mass_per_length);
@@ -396,8 +397,9 @@ void read_two_rail_sleeper(Table& sleeper, SupportModel& s, TrackSpec& tr) {
 void read_distributed_ballast(Table& ballast, SupportModel& s, TrackSpec& tr) {
   ballast.keys({"model", "stiffness", "damping"});
   if (tr.rails != 2 || tr.sleeper.model != SleeperModel::beam)
-    ballast.fail("model", "distributed ballast lies under a beam sleeper: it needs track.rails = 2 and "
-                          "[track.sleeper] model = \"beam\"");
+    ballast.fail("model",
+                 "distributed ballast lies under a beam sleeper: it needs track.rails = 2 and "
+                 "[track.sleeper] model = \"beam\"");
   constexpr Dimension per_length_damping{1, -1, -1};  // N s/m per m of sleeper
   tr.sleeper.distributed_ballast = true;
   tr.sleeper.foundation.stiffness = ballast.quantity("stiffness", dim::pressure);
@@ -409,9 +411,26 @@ void read_distributed_ballast(Table& ballast, SupportModel& s, TrackSpec& tr) {
 }  // namespace
 
 void read_track(Table& t, CaseSpec& c, TrackReadChecks* checks) {
-  t.keys({"bays", "spacing", "sleeper_positions", "sleeper_positions_file", "rail_start", "rail_end",
-          "elements_per_bay", "ends", "rail", "pad", "sleeper", "ballast", "subgrade", "damping", "zone", "joint",
-          "void", "absorbing", "rails", "rail_seat_spacing"});
+  t.keys({"bays",
+          "spacing",
+          "sleeper_positions",
+          "sleeper_positions_file",
+          "rail_start",
+          "rail_end",
+          "elements_per_bay",
+          "ends",
+          "rail",
+          "pad",
+          "sleeper",
+          "ballast",
+          "subgrade",
+          "damping",
+          "zone",
+          "joint",
+          "void",
+          "absorbing",
+          "rails",
+          "rail_seat_spacing"});
   TrackSpec& tr = c.track;
   tr.rails = static_cast<int>(t.integer_opt("rails", 1, 2).value_or(1));  // echoed only when given
   if (tr.rails == 2)

@@ -153,7 +153,8 @@ const std::vector<double>& TimeSeriesRow::operator()(const CoupledState& s, cons
   for (int j = 0; j < m_.wheels(); ++j) {
     row_[k++] = m_.global_x(j, s.time);
     row_[k++] = s.force[j];
-    row_[k++] = s.vehicle_u[m_.vehicle.wheels[j].body_dof];
+    const VehicleWheel& wheel = m_.vehicle.wheels[j];  // two rails: the side's point z ∓ (s/2) φ of the axle
+    row_[k++] = wheel.body_point.size() > 0 ? wheel.body_point.dot(s.vehicle_u) : s.vehicle_u[wheel.body_dof];
     double zr = m_.track.rail_value(s.track_u, at[j]);
     for (int i = 0; i < m_.wheels(); ++i) zr += m_.track.bubble(at[j], at[i]) * s.force[i];
     row_[k++] = zr;

@@ -72,6 +72,22 @@ void check_range(const Range& r, double value, Plausibility& p, const InputLocat
                                    unit_slip(value, r.lo, r.hi)));
 }
 
+/// The one-rail track a two-rail track loads like under a symmetric load
+/// (docs/theory.md §1.12): per rail seat half the sleeper, and a distributed
+/// ballast as k_f L/2 ‖ c_f L/2 under each seat. A one-rail track as it is.
+TrackSpec one_rail_equivalent(const TrackSpec& t) {
+  if (t.rails != 2) return t;
+  TrackSpec e = t;
+  e.rails = 1;
+  for (SupportSpec& s : e.supports) {
+    s.sleeper_mass /= 2;
+    if (t.sleeper.model == SleeperModel::beam && t.sleeper.distributed_ballast)
+      s.ballast = Kelvin{0.5 * t.sleeper.foundation.stiffness * t.sleeper.length,
+                         0.5 * t.sleeper.foundation.damping * t.sleeper.length};
+  }
+  return e;
+}
+
 /// Static stiffness of one rail seat [N/m]: pad, ballast (and subgrade) in series.
 double seat_stiffness(const SupportSpec& s) {
   const double kp = std::real(pad_dynamic_stiffness(s, 0));
@@ -127,7 +143,8 @@ std::optional<std::pair<double, double>> extent(const IrregularitySpec& irr, std
 
 }  // namespace
 
-double support_stiffness_per_length(const TrackSpec& track) {
+double support_stiffness_per_length(const TrackSpec& two_or_one) {
+  const TrackSpec track = one_rail_equivalent(two_or_one);
   if (track.supports.empty()) return 0;
   double k = 0;
   for (const SupportSpec& s : track.supports) k += seat_stiffness(s);
@@ -142,7 +159,7 @@ double static_rail_deflection(const TrackSpec& track, double wheel_load) {
 }
 
 double critical_speed(const TrackSpec& track) {
-  const double m = moving_mass_per_length(track);
+  const double m = moving_mass_per_length(one_rail_equivalent(track));
   return std::pow(4 * track.section.bending_stiffness * support_stiffness_per_length(track) / (m * m), 0.25);
 }
 
@@ -174,10 +191,12 @@ Plausibility check_plausibility(const CaseSpec& c, const InputLocator& loc) {
 
   // --- Values and their units --------------------------------------------------
   const TrackSpec& t = c.track;
-  if (!t.supports.empty()) {
-    const SupportSpec& s = t.supports[t.supports.size() / 2];  // a typical one
+  const TrackSpec per_seat = one_rail_equivalent(t);  // two rails: per rail seat
+  const bool distributed = t.rails == 2 && t.sleeper.model == SleeperModel::beam && t.sleeper.distributed_ballast;
+  if (!per_seat.supports.empty()) {
+    const SupportSpec& s = per_seat.supports[per_seat.supports.size() / 2];  // a typical one
     if (s.pad_model == PadModel::kelvin) check_range(kPad, s.pad.stiffness, p, loc);
-    if (s.ballast_model == BallastModel::kelvin) check_range(kBallast, s.ballast.stiffness, p, loc);
+    if (s.ballast_model == BallastModel::kelvin && !distributed) check_range(kBallast, s.ballast.stiffness, p, loc);
     if (s.ballast_mass > 0) {
       check_range(kSubgrade, s.subgrade.stiffness, p, loc);
       check_range(kBallastMass, s.ballast_mass, p, loc);

@@ -95,8 +95,8 @@ RailInterpolation point_weights(const Track& track, const TrackPoint& p) {
 }  // namespace
 
 std::vector<Eigen::MatrixXcd> track_point_receptances(const Track& track, const std::vector<TrackPoint>& excitation,
-                                                const std::vector<TrackPoint>& response, const std::vector<double>& f,
-                                                int threads) {
+                                                      const std::vector<TrackPoint>& response,
+                                                      const std::vector<double>& f, int threads) {
   if (threads < 1) throw InputError(fmt::format("track_receptances: threads = {} must be >= 1", threads));
   for (double fi : f)
     if (!(std::isfinite(fi) && fi >= 0))

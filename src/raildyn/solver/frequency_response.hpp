@@ -55,8 +55,8 @@ struct TrackPoint {
 /// track_receptances between points on either rail and on the sleepers; the
 /// bubble term only between rail points of the same rail and element.
 std::vector<Eigen::MatrixXcd> track_point_receptances(const Track& track, const std::vector<TrackPoint>& excitation,
-                                                const std::vector<TrackPoint>& response, const std::vector<double>& f,
-                                                int threads = 1);
+                                                      const std::vector<TrackPoint>& response,
+                                                      const std::vector<double>& f, int threads = 1);
 
 // ---------------------------------------------------------------------------
 // What `raildyn receptance` computes (read from [receptance], docs/input.md).

@@ -408,8 +408,9 @@ ModeParticipation mode_participation(const Track& track, const Eigen::VectorXd& 
     const double w = track.rail_value(phi, track.rail_at(sup[i].position));
     sup2 += w * w;
     const SeatDofs& seat = track.seat(static_cast<int>(i));
-    const double z = seat.dof[0] < 0 ? 0.0
-                                     : seat.coef[0] * phi(seat.dof[0]) + (seat.dof[1] < 0 ? 0.0 : seat.coef[1] * phi(seat.dof[1]));
+    const double z = seat.dof[0] < 0
+                         ? 0.0
+                         : seat.coef[0] * phi(seat.dof[0]) + (seat.dof[1] < 0 ? 0.0 : seat.coef[1] * phi(seat.dof[1]));
     ws += w * z;
     zz += z * z;
     if (i + 1 < sup.size()) {

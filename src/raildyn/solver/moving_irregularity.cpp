@@ -85,7 +85,7 @@ Eigen::VectorXcd single_wheel_contact_forces(const Eigen::MatrixXcd& wheel, cons
 
 std::vector<Eigen::MatrixXcd> rail_receptance_matrices(const TrackSpec& track, RailRepresentation rail,
                                                        const std::vector<double>& x, const std::vector<double>& f,
-                                                       int threads) {
+                                                       int threads, const std::vector<int>& rails) {
   require(threads >= 1, fmt::format("rail receptance matrices: threads = {} must be >= 1", threads));
   for (double xi : x) require(std::isfinite(xi), "rail receptance matrices: positions must be finite");
   for (double fi : f)
@@ -100,7 +100,9 @@ std::vector<Eigen::MatrixXcd> rail_receptance_matrices(const TrackSpec& track, R
       if (xi > 0 && xi < track.length) spec.extra_nodes.push_back(xi);  // exact nodal values
     }
     const Track t(spec);
-    std::vector<Eigen::MatrixXcd> a = track_receptances(t, x, x, f, threads);
+    std::vector<TrackPoint> p;
+    for (std::size_t i = 0; i < x.size(); ++i) p.push_back(TrackPoint{x[i], rails.empty() ? 0 : rails[i]});
+    std::vector<Eigen::MatrixXcd> a = track_point_receptances(t, p, p, f, threads);
     // track_receptances: a(i, j) = response at x[j] per force at x[i]; G[j][i] is its transpose.
     for (auto& m : a) m.transposeInPlace();
     return a;
@@ -145,7 +147,7 @@ MovingIrregularityResult moving_irregularity(const TrackSpec& track, const Movin
 
   MovingIrregularityResult out;
   out.f = f;
-  out.rail = rail_receptance_matrices(track, spec.rail, spec.x, f, threads);
+  out.rail = rail_receptance_matrices(track, spec.rail, spec.x, f, threads, spec.rails);
   out.wheel.resize(f.size());
   out.force.resize(f.size());
   out.single.resize(f.size());

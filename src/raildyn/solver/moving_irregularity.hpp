@@ -86,7 +86,7 @@ Eigen::VectorXcd single_wheel_contact_forces(const Eigen::MatrixXcd& wheel, cons
 /// rail), NumericalError.
 std::vector<Eigen::MatrixXcd> rail_receptance_matrices(const TrackSpec& track, RailRepresentation rail,
                                                        const std::vector<double>& x, const std::vector<double>& f,
-                                                       int threads = 1);
+                                                       int threads = 1, const std::vector<int>& rails = {});
 
 /// The wheels of the model.
 struct MovingIrregularitySpec {
@@ -94,6 +94,10 @@ struct MovingIrregularitySpec {
   double speed = 0;                     ///< V [m/s], > 0
   std::vector<double> hertz_stiffness;  ///< k_H,j [N/m], > 0
   RailRepresentation rail = RailRepresentation::infinite;
+  /// The rail of each wheel (0 left or the only rail, 1 right; empty: all on
+  /// rail 0). Two rails need the finite track. The roughness is the same
+  /// under every wheel (correlated rails).
+  std::vector<int> rails;
 };
 
 /// Results per frequency (index k ↔ f[k]).

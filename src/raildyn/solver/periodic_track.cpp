@@ -94,8 +94,8 @@ std::vector<std::array<int, N>> pairings() {
 PeriodicCell periodic_cell(const TrackSpec& track) {
   if (track.rails != 1)
     throw InputError(
-        "the infinite periodic track has one rail: two rails (track.rails = 2) need a finite track "
-        "(receptance: rail = \"finite\")");
+        "the infinite periodic track has one rail: two rails (track.rails = 2) need the finite track "
+        "(rail = \"finite\" in [receptance] or [freq], decay_track = \"finite\")");
   if (!track.non_periodic.empty())  // a zone, a joint, a void or explicit sleeper positions (docs/input.md §4.2)
     throw InputError(fmt::format("the track is not periodic: {} breaks the periodicity", track.non_periodic.front()));
   const auto& s = track.supports;

@@ -179,8 +179,9 @@ void validate_rails(const TrackSpec& s) {
   }
   for (std::size_t i = 0; i < s.supports.size(); ++i) {
     const SupportSpec& p = s.supports[i];
-    require(p.pad_model == PadModel::kelvin || p.pad_model == PadModel::three_parameter,
-            fmt::format("support {}: two rails take Kelvin and three-parameter pads (nonlinear pads: one rail only)", i));
+    require(
+        p.pad_model == PadModel::kelvin || p.pad_model == PadModel::three_parameter,
+        fmt::format("support {}: two rails take Kelvin and three-parameter pads (nonlinear pads: one rail only)", i));
     require(!p.ballast_gap, fmt::format("support {}: voided sleepers are available on one rail only", i));
     if (sl.model == SleeperModel::beam && sl.distributed_ballast)
       require(p.ballast == Kelvin{} && p.ballast_mass == 0 && p.ballast_model == BallastModel::kelvin,
@@ -443,9 +444,7 @@ std::vector<double> bar_nodes(const JointSpec& j) {
 namespace {
 
 /// Lateral position y of rail r's seat [m]: −s/2 (left, r = 0), +s/2 (right).
-double seat_lateral_position(const TrackSpec& spec, int r) {
-  return (r == 0 ? -0.5 : 0.5) * spec.rail_seat_spacing;
-}
+double seat_lateral_position(const TrackSpec& spec, int r) { return (r == 0 ? -0.5 : 0.5) * spec.rail_seat_spacing; }
 
 /// Beam sleeper nodes along y: the ends, both rail seats and the centre as
 /// key points, each of the four segments split into about
@@ -471,8 +470,7 @@ void add_seat_kelvin(Triplets& k, Triplets& c, int a, const SeatDofs& seat, cons
     add_kelvin(k, c, a, seat.dof[0], e);
     return;
   }
-  const std::array<std::pair<int, double>, 3> g{
-      {{a, 1.0}, {seat.dof[0], -seat.coef[0]}, {seat.dof[1], -seat.coef[1]}}};
+  const std::array<std::pair<int, double>, 3> g{{{a, 1.0}, {seat.dof[0], -seat.coef[0]}, {seat.dof[1], -seat.coef[1]}}};
   for (const auto& [i, gi] : g)
     for (const auto& [j, gj] : g)
       if (i >= 0 && j >= 0) {
@@ -600,18 +598,19 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
         sleeper_dof_[si] = next++;
         sleeper_roll_dof_[si] = next++;
         for (int r = 0; r < nr; ++r)
-          seat_[r][si] =
-              SeatDofs{{sleeper_dof_[si], sleeper_roll_dof_[si]}, {1.0, seat_lateral_position(spec_, r)}};
+          seat_[r][si] = SeatDofs{{sleeper_dof_[si], sleeper_roll_dof_[si]}, {1.0, seat_lateral_position(spec_, r)}};
       } else {
         for (int k = 0; k < 2 * sleeper_nodes; ++k) sleeper_beam_dofs_[si].push_back(next++);
         const auto node_at = [&](double y) {
-          return static_cast<int>(std::min_element(sleeper_y_.begin(), sleeper_y_.end(),
-                                                   [y](double p, double q) { return std::abs(p - y) < std::abs(q - y); }) -
-                                  sleeper_y_.begin());
+          return static_cast<int>(
+              std::min_element(sleeper_y_.begin(), sleeper_y_.end(),
+                               [y](double p, double q) { return std::abs(p - y) < std::abs(q - y); }) -
+              sleeper_y_.begin());
         };
         sleeper_dof_[si] = sleeper_beam_dofs_[si][2 * node_at(0.0)];
         for (int r = 0; r < nr; ++r)
-          seat_[r][si] = SeatDofs{{sleeper_beam_dofs_[si][2 * node_at(seat_lateral_position(spec_, r))], -1}, {1.0, 0.0}};
+          seat_[r][si] =
+              SeatDofs{{sleeper_beam_dofs_[si][2 * node_at(seat_lateral_position(spec_, r))], -1}, {1.0, 0.0}};
       }
       for (int r = 0; r < nr; ++r) {
         if (sup[si].ballast_model == BallastModel::four_parameter) ballast_node_dof_[r][si] = next++;

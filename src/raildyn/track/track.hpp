@@ -494,9 +494,9 @@ class Track {
  private:
   TrackSpec spec_;
   int n_dofs_ = 0;
-  std::vector<double> x_;                   // rail nodes
+  std::vector<double> x_;                              // rail nodes
   std::array<std::vector<int>, 2> w_dof_, theta_dof_;  // per rail, per node, −1 where constrained
-  std::vector<int> elem_node_;              // per element, its first node
+  std::vector<int> elem_node_;                         // per element, its first node
   std::vector<int> node_elem_;              // per node, the element beginning there (−1: rail or joint end)
   std::vector<int> node_joint_;             // per node, the joint whose left rail end it is (−1 else)
   std::vector<int> joint_node_;             // per joint, its left rail end's node
@@ -508,7 +508,7 @@ class Track {
   std::vector<int> node_of_support_;
   std::vector<int> sleeper_dof_, sleeper_roll_dof_;
   std::vector<std::vector<int>> sleeper_beam_dofs_;
-  std::vector<double> sleeper_y_;  // beam sleeper nodes [m]
+  std::vector<double> sleeper_y_;                                                  // beam sleeper nodes [m]
   std::array<std::vector<int>, 2> ballast_dof_, pad_node_dof_, ballast_node_dof_;  // per rail seat
   std::array<std::vector<SeatDofs>, 2> seat_;
   int massless_ = 0;

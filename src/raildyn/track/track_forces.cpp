@@ -1,7 +1,7 @@
 #include "raildyn/track/track_forces.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 
 #include <cmath>
 #include <stdexcept>

@@ -63,8 +63,7 @@ double ballast_force(const Track& track, int i, const Eigen::VectorXd& u, const 
 
 /// Ballast pressure under the sleeper of support i [Pa] = ballast_force /
 /// bearing_area. @throws InputError when the support has no bearing_area.
-double ballast_pressure(const Track& track, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v,
-                        int rail = 0);
+double ballast_pressure(const Track& track, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v, int rail = 0);
 
 /// The track DOFs pad_force / ballast_force of support i read (for a solver
 /// that computes only some DOFs).
