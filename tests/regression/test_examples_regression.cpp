@@ -161,18 +161,25 @@ void check_sanity(const json& summary) {
   ASSERT_TRUE(summary.contains("wheels") && summary["wheels"].is_object() && !summary["wheels"].empty())
       << "summary.json has no wheels";
   const json& wheels = summary["wheels"];
+  // On two rails each wheelset k has the wheels wk_left and wk_right, both with wheelset k's input load.
+  bool two = false;
+  if (summary.contains("input") && summary["input"].contains("track"))
+    two = summary["input"]["track"].value("rails", 1) == 2;
   for (std::size_t i = 0; i < wheels.size(); ++i) {
+    const std::size_t set = two ? i / 2 : i;
     std::string w = "w";  // (not "w" + to_string: GCC 12 -Wrestrict false positive)
-    w += std::to_string(i + 1);
+    w += std::to_string(set + 1);
+    if (two) w += i % 2 == 0 ? "_left" : "_right";
     SCOPED_TRACE("wheel " + w);
-    ASSERT_TRUE(wheels.contains(w)) << "wheels are named w1, w2, ...; got " << wheels.dump();
+    ASSERT_TRUE(wheels.contains(w)) << "wheels are named w1, w2, ... (two rails: w1_left, w1_right, ...); got "
+                                    << wheels.dump();
     const json& wheel = wheels[w];
     for (const char* key : kWheelValues) ASSERT_TRUE(is_number(wheel, key)) << key;
     ASSERT_TRUE(is_number(wheel, "contact_loss_s"));
     const double st = wheel["static_contact_force_N"].get<double>();
     const double mx = wheel["max_contact_force_N"].get<double>();
     const double mn = wheel["min_contact_force_N"].get<double>();
-    const double w_in = input_static_load(summary, i);
+    const double w_in = input_static_load(summary, set);
     EXPECT_TRUE(close_rel(st, w_in, kStaticLoadRelTol))
         << "static contact force " << st << " N differs from the input static load " << w_in << " N";
     EXPECT_GE(mn, 0.0) << "a contact force must not be negative (tension)";
