@@ -574,16 +574,26 @@ def track_features(summary):
             what = ", ".join(k for k in z if isinstance(z[k], dict)) or "zone"
             zones.append((x0, x1, f"zone ({what}{', ramp' if z.get('ramp', 'none') != 'none' else ''})"))
     joints = [float(j["x"]) for j in tr.get("joint", []) or [] if isinstance(j.get("x"), (int, float))]
-    defects = []
+    defects = []  # (x0, x1, label, rail): rail "left"/"right" on one rail of two, else "both"
     for r in summary.get("input", {}).get("irregularity", []) or []:
         if isinstance(r.get("start"), (int, float)) and isinstance(r.get("length"), (int, float)):
-            defects.append((float(r["start"]), float(r["start"]) + float(r["length"]), r.get("type", "defect")))
+            defects.append((float(r["start"]), float(r["start"]) + float(r["length"]), r.get("type", "defect"),
+                            r.get("rail", "both")))
     return {"sleepers": sl, "joints": joints, "zones": zones, "defects": defects}
 
 
-def mark_track(ax, feats, x_lo, x_hi):
+def wheel_side(wheel):
+    """The rail of a wheel named <wheelset>_left / _right on two rails, else "both"."""
+    for side in ("left", "right"):
+        if wheel.endswith("_" + side):
+            return side
+    return "both"
+
+
+def mark_track(ax, feats, x_lo, x_hi, side="both"):
     """Sleepers (ticks at the foot of the axes), joints (vertical lines), zones and defects
-    (shaded spans) inside [x_lo, x_hi]; returns what was drawn (for index.json)."""
+    (shaded spans) inside [x_lo, x_hi]; a defect on one rail of two only for a wheel on that
+    rail (`side`); returns what was drawn (for index.json)."""
     drawn = {}
     tf = ax.get_xaxis_transform()
     sl = feats["sleepers"]
@@ -600,7 +610,9 @@ def mark_track(ax, feats, x_lo, x_hi):
         ax.axvspan(max(x0, x_lo), min(x1, x_hi), color=COLOURS[4], alpha=0.12 + 0.1 * (k % 2), linewidth=0,
                    label=what if k == 0 else None)
         drawn["zones_shown"] = k + 1
-    for k, (x0, x1, what) in enumerate(d for d in feats["defects"] if d[1] >= x_lo and d[0] <= x_hi):
+    mine = [d[:3] for d in feats["defects"]
+            if d[1] >= x_lo and d[0] <= x_hi and (side == "both" or d[3] in ("both", side))]
+    for k, (x0, x1, what) in enumerate(mine):
         # A short defect (a dip of 40 mm on metres of track) is a line at its centre as well.
         ax.axvspan(x0, x1, color=COLOURS[1], alpha=0.3, linewidth=0)
         ax.axvline((x0 + x1) / 2, color=COLOURS[1], linewidth=0.8, linestyle=":",
@@ -690,7 +702,7 @@ def plot_run(out, figs, summary):
             x, F = ts[f"x_{w}_m"][own], ts[f"F_{w}_N"][own]
             ax.plot(*display(x, kilo(F)), color=COLOURS[0], label="contact force P", zorder=3)
             x_lo, x_hi = float(np.nanmin(x)), float(np.nanmax(x))
-            drawn = mark_track(ax, feats, x_lo, x_hi)
+            drawn = mark_track(ax, feats, x_lo, x_hi, wheel_side(w))
             ax.set_xlim(x_lo, x_hi)
             ax.set_ylabel(f"P ({w}) [kN]")
             ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, borderaxespad=0)

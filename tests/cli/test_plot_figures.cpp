@@ -180,6 +180,21 @@ TEST(PlotFigures, RunPsdSleepersAndBothFormats) {
   EXPECT_EQ(cx["values"]["w1_defects_shown"].get<int>(), 1);  // the 40 mm dip under w1
 }
 
+// Two rails with a dip on the left rail only: contact_force_x marks the dip under the
+// left wheel and not under the right one (examples/two_rail_dip_left.toml, shortened).
+TEST(PlotFigures, DipOnOneRailIsMarkedOnlyUnderThatRailsWheel) {
+  const fs::path dir = raildyn::testing::scratch("plotfig_");
+  const fs::path out = dir / "two_rail";
+  const Result r = raildyn({"run", kExamples + "two_rail_dip_left.toml", "-o", out.string(), "-q", "--set",
+                            "vehicle.position=\"22.9 m\"", "--set", "solver.distance=\"1 m\""},
+                           dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json cx = figure(plot(out, dir), "contact_force_x.png");
+  EXPECT_EQ(cx["values"]["w1_left_defects_shown"].get<int>(), 1);
+  EXPECT_FALSE(cx["values"].contains("w1_right_defects_shown")) << cx["values"].dump();
+  EXPECT_GT(cx["values"]["w1_right_sleepers_shown"].get<int>(), 0);
+}
+
 // A time window and a second run overlaid: P_max is that of the window (the CSV's rows
 // inside it) and the overlay names the columns it drew.
 TEST(PlotFigures, WindowAndOverlay) {
