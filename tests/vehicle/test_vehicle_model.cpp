@@ -13,6 +13,8 @@
 #include "raildyn/core/error.hpp"
 #include "raildyn/vehicle/vehicle.hpp"
 
+#include "../support/seed001_vehicle.hpp"
+
 namespace raildyn {
 namespace {
 
@@ -116,20 +118,6 @@ WheelSpec wheel_c(bool spring) {
   return w;
 }
 
-HalfCarSpec zhai() {
-  HalfCarSpec h;
-  h.car_mass = 38500;
-  h.car_inertia = 2.446e6;
-  h.bogie_mass = 2980;
-  h.bogie_inertia = 3605;
-  h.wheel_mass = 1350;
-  h.primary_stiffness = 2.53e6;
-  h.primary_damping = 1.96e5;
-  h.secondary_stiffness = 2.14e6;
-  h.secondary_damping = 4.9e4;
-  return h;
-}
-
 TEST(VehicleModel, PresetsAThroughDGiveTheDirectAssembly) {
   for (const WheelSpec& w : {wheel_a(), wheel_b(), wheel_c(false), wheel_c(true)}) {
     VehicleSpec spec;
@@ -148,11 +136,11 @@ TEST(VehicleModel, PresetsAThroughDGiveTheDirectAssembly) {
 }
 
 TEST(VehicleModel, HalfCarPresetGivesTheDirectAssembly) {
-  expect_same(assemble_half_car(zhai()), reference_half_car(zhai()));
+  expect_same(assemble_half_car(testing::seed001_half_car()), reference_half_car(testing::seed001_half_car()));
 }
 
 TEST(VehicleModel, StaticContactForcesOfTheHalfCarAreItsStatics) {
-  const Vehicle v = assemble_half_car(zhai());
+  const Vehicle v = assemble_half_car(testing::seed001_half_car());
   const std::vector<double> p = static_contact_forces(v);
   const double expected = (38500.0 / 4 + 2980.0 / 2 + 1350) * kGravity;
   ASSERT_EQ(p.size(), 4u);
@@ -297,7 +285,7 @@ TEST(VehicleModel, TwoRailHalfCarSymmetricPartIsTheOneRailHalfCar) {
   // Whole bodies (twice the one-rail masses and inertias) on two rails with
   // one primary element per axle box and one secondary per bogie side: the
   // symmetric receptances (G_iL,jL + G_iL,jR) are those of the one-rail car.
-  HalfCarSpec one = zhai();
+  HalfCarSpec one = testing::seed001_half_car();
   HalfCarSpec two = one;
   two.car_mass *= 2;
   two.car_inertia *= 2;
