@@ -148,6 +148,33 @@ def test_receptance_columns_equal_the_cli_csv(tmp):
     assert len(f) == 60
 
 
+def test_two_rail_run_names_both_wheels_like_the_cli(tmp):
+    # A dip on the left rail (docs/input.md §4.2.10): the left wheel hits it harder.
+    case = SOURCE / "examples" / "two_rail_dip_left.toml"
+    sets = ["solver.distance=4 m"]
+    summary = cli_run(case, tmp / "out", *[a for s in sets for a in ("--set", s)])
+    r = raildyn.run(case, set=sets)
+    assert set(r["summary"]["wheels"]) == {"w1_left", "w1_right"} == set(summary["wheels"])
+    for w in ("w1_left", "w1_right"):
+        assert r["summary"]["wheels"][w]["max_contact_force_N"] == summary["wheels"][w]["max_contact_force_N"]
+        assert r["time_series"]["F_%s_N" % w].max() == summary["wheels"][w]["max_contact_force_N"]
+    wheels = r["summary"]["wheels"]
+    assert wheels["w1_left"]["max_contact_force_N"] > wheels["w1_right"]["max_contact_force_N"]
+    assert "rail_dip_left_u_m" in r["time_series"] and "rail_dip_right_u_m" in r["time_series"]
+
+
+def test_two_rail_receptance_points_name_their_rail(tmp):
+    case = SOURCE / "examples" / "two_rail_concrete_sleeper.toml"
+    sets = ["receptance.count=40"]
+    code, _, err = cli("receptance", case, "-o", tmp / "out", "-q", *[a for s in sets for a in ("--set", s)])
+    assert code == 0, err
+    r = raildyn.receptance(str(case), set=sets, threads=1)
+    header, rows = read_csv_text(tmp / "out" / "receptance.csv")
+    assert list(r["receptance"]) == header
+    for k, name in enumerate(header):
+        assert np.array_equal(r["receptance"][name], np.array([float(row[k]) for row in rows])), name
+
+
 def test_study_table_equals_the_cli_and_run(tmp):
     study = tmp / "study.toml"
     study.write_text(f"""

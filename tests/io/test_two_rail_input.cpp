@@ -103,6 +103,64 @@ TEST(TwoRailInput, RailKeysNeedTwoRailsAndPointsNeedASide) {
   EXPECT_NE(e.find("beam"), std::string::npos) << e;
 }
 
+/// examples/two_rail_dip_left.toml on rigid sleepers with the ballast per rail seat.
+std::string rigid_dip_case() {
+  std::string t = example("two_rail_dip_left.toml");
+  t = replaced(t,
+               "model = \"beam\"\nlength = \"2.6 m\"\nbending_stiffness = \"6.3 MN m^2\"\nshear_stiffness = "
+               "\"670 MN\"\nmass_per_length = \"108 kg/m\"\nrotary_inertia = \"0.40 kg m\"\nelements = 12\n",
+               "model = \"rigid\"\nmass = \"280 kg\"\nroll_inertia = \"130 kg m^2\"\n");
+  return replaced(t,
+                  "model = \"distributed\"\nstiffness = \"75 MN/m^2\"       # per metre of sleeper\n"
+                  "damping = \"60 kN s/m^2\"",
+                  "stiffness = \"100 MN/m\"\ndamping = \"60 kN s/m\"");
+}
+
+TEST(TwoRailInput, ZonesAndVoidsNameTheRailWhoseSeatsTheyChange) {
+  std::string text = rigid_dip_case();
+  text +=
+      "\n[[track.zone]]\nfrom = \"sleeper 30\"\nto = \"sleeper 40\"\nrail = \"left\"\n[track.zone.pad]\n"
+      "stiffness = \"40 MN/m\"\n"
+      "\n[[track.void]]\nsleeper = 35\ngap = \"1 mm\"\nrail = \"right\"\n"
+      "\n[[track.void]]\nsleeper = 50\ngap = \"0.5 mm\"\n";
+  const TrackSpec t = load_case_text(text, "case.toml", {}).spec.track;
+  const SupportSpec &in = t.supports[29], &out = t.supports[28], &voided = t.supports[34], &both = t.supports[49];
+  EXPECT_DOUBLE_EQ(in.seat_model(0).pad.stiffness, 40e6);   // sleeper 30, left seat: the zone's pad
+  EXPECT_DOUBLE_EQ(in.seat_model(1).pad.stiffness, 120e6);  // right seat: the track's
+  EXPECT_DOUBLE_EQ(in.seat_model(1).pad.damping, 25e3);
+  EXPECT_FALSE(out.right_seat.has_value());  // sleeper 29: outside the zone
+  EXPECT_DOUBLE_EQ(out.pad.stiffness, 120e6);
+  EXPECT_FALSE(voided.seat_model(0).ballast_gap.has_value());  // sleeper 35: a void on the right only
+  ASSERT_TRUE(voided.seat_model(1).ballast_gap.has_value());
+  EXPECT_DOUBLE_EQ(*voided.seat_model(1).ballast_gap, 1e-3);
+  EXPECT_DOUBLE_EQ(voided.seat_model(0).pad.stiffness, 40e6);  // and inside the left-rail zone
+  for (int r : {0, 1}) {                                       // sleeper 50: both seats
+    ASSERT_TRUE(both.seat_model(r).ballast_gap.has_value()) << r;
+    EXPECT_DOUBLE_EQ(*both.seat_model(r).ballast_gap, 0.5e-3) << r;
+  }
+}
+
+TEST(TwoRailInput, PerRailZonesAndVoidsRefuseWhatIsShared) {
+  const std::string base = rigid_dip_case();
+  std::string e = run_error(base +
+                            "\n[[track.zone]]\nfrom = \"sleeper 30\"\nto = \"sleeper 40\"\nrail = \"left\"\n"
+                            "[track.zone.sleeper]\nmass = \"200 kg\"\n");
+  EXPECT_NE(e.find("shared by both rails"), std::string::npos) << e;
+  EXPECT_NE(e.find("case.toml:"), std::string::npos) << e;
+  e = run_error(base +
+                "\n[[track.void]]\nsleeper = 35\ngap = \"1 mm\"\nrail = \"right\"\n"
+                "\n[[track.void]]\nsleeper = 35\ngap = \"2 mm\"\n");
+  EXPECT_NE(e.find("already voided"), std::string::npos) << e;
+  EXPECT_NE(e.find("right rail"), std::string::npos) << e;
+  const std::string flagship = example("flagship_diff_dip.toml");
+  e = run_error(flagship + "\n[[track.void]]\nsleeper = 35\ngap = \"1 mm\"\nrail = \"left\"\n");
+  EXPECT_NE(e.find("one rail"), std::string::npos) << e;
+  e = run_error(flagship +
+                "\n[[track.zone]]\nfrom = \"sleeper 3\"\nto = \"sleeper 4\"\nrail = \"left\"\n"
+                "[track.zone.pad]\nstiffness = \"40 MN/m\"\n");
+  EXPECT_NE(e.find("one rail"), std::string::npos) << e;
+}
+
 TEST(TwoRailInput, PointsOnTheSleeperNeedTheFiniteTrack) {
   const std::string e = track_error(kBeam, {"receptance.rail=\"infinite\""});
   EXPECT_FALSE(e.empty());

@@ -90,7 +90,7 @@ TEST(NonlinearPads, LinearTableEqualsTheKelvinPadInTime) {
   tab.pad_model = PadModel::table;
   tab.pad_curve = {{0, 0}, {1e-3, lin.pad.stiffness * 1e-3}};
   TrackSpec a = testing::diff_track_a(30), b = a;
-  for (int i = 10; i < 20; ++i) b.supports[i] = SupportSpec{tab, b.supports[i].position};
+  for (int i = 10; i < 20; ++i) b.supports[i] = SupportSpec{tab, b.supports[i].position, std::nullopt};
   for (Scheme k : {Scheme::newmark, Scheme::generalized_alpha}) {
     IntegratorSettings st;
     st.time.time_step = 1e-4;
@@ -113,7 +113,7 @@ TEST(NonlinearPads, StiffeningPadRaisesTheDynamicContactForceOverASleeper) {
   // The table pad under a moving wheel: the run converges every step and the
   // pads above the knee carry their table force (checked at the end).
   TrackSpec t = testing::diff_track_a(30);
-  for (SupportSpec& s : t.supports) s = SupportSpec{table_pad(), s.position};
+  for (SupportSpec& s : t.supports) s = SupportSpec{table_pad(), s.position, std::nullopt};
   const CoupledModel m = model(t, 6.0, 30.0);
   IntegratorSettings st;
   st.time.time_step = 1e-4;

@@ -125,5 +125,90 @@ TEST(TwoRailRun, DipOnOneRailIsTheSymmetricPlusTheAntisymmetricProblem) {
   EXPECT_LT(err_right, 0.01 * range);
 }
 
+/// The two-rail track with the right rail seat of the given sleepers changed by `change`.
+template <class F>
+TrackSpec with_right_seats(TrackSpec t, const std::vector<int>& sleepers, F change) {
+  for (int i : sleepers) {
+    SupportModel seat = t.supports[static_cast<std::size_t>(i)].model();
+    change(seat);
+    t.supports[static_cast<std::size_t>(i)].right_seat = seat;
+  }
+  return t;
+}
+
+// The wheelset starts at 9.0 m, between sleepers 13 and 14 (x = 8.775, 9.425 m) of DIFF track A.
+const std::vector<int> kUnderWheel{13, 14};
+
+TEST(TwoRailRun, VoidUnderOneRailSeatWiderThanTheDeflectionIsThatSeatWithoutBallast) {
+  // A 10 mm void under the right seats of sleepers 13 and 14 never closes
+  // (a rigid sleeper with ballast under one seat only pivots about it: the
+  // right rail spans the two sleepers, ≈ 3 mm down): the run is the linear
+  // track whose right seats there have no ballast at all (the Newton
+  // corrections cancel the reference ballast exactly), in statics and in
+  // time; the sleepers roll, so both wheels differ from the intact track.
+  const TrackSpec voided =
+      with_right_seats(two_rails(one_rail()), kUnderWheel, [](SupportModel& s) { s.ballast_gap = 10e-3; });
+  const TrackSpec hanging =
+      with_right_seats(two_rails(one_rail()), kUnderWheel, [](SupportModel& s) { s.ballast = Kelvin{}; });
+  const auto fv = run(voided, wheelset(kWheelsetRoll), {kDip}, {}, 600);
+  const auto fh = run(hanging, wheelset(kWheelsetRoll), {kDip}, {}, 600);
+  const auto fi = run(two_rails(one_rail()), wheelset(kWheelsetRoll), {kDip}, {}, 600);
+  for (int j : {0, 1}) {
+    EXPECT_LT(max_difference(fv[j], fh[j]), 1e-9 * kLoad) << "wheel " << j;
+    EXPECT_GT(max_difference(fv[j], fi[j]), 1e-3 * kLoad) << "wheel " << j;
+  }
+  CoupledModel m{Track(voided), wheelset(kWheelsetRoll), {}, {}, kSpeed, kStart};
+  m.hertz_coefficient.assign(m.wheels(), kHertz);
+  CoupledModel h{Track(hanging), wheelset(kWheelsetRoll), {}, {}, kSpeed, kStart};
+  h.hertz_coefficient.assign(h.wheels(), kHertz);
+  const CoupledState sv = static_equilibrium(m), sh = static_equilibrium(h);
+  for (int i : kUnderWheel) {  // the precondition: the right seats stay inside their gap
+    const SeatDofs& seat = m.track.seat(i, 1);
+    ASSERT_LT(sv.track_u[seat.dof[0]] + seat.coef[1] * sv.track_u[seat.dof[1]], 10e-3) << "sleeper " << i;
+  }
+  EXPECT_LT((sv.track_u - sh.track_u).cwiseAbs().maxCoeff(), 1e-9 * sh.track_u.cwiseAbs().maxCoeff());
+  // The wheelset's roll has no spring: moment balance about its centre
+  // leaves each wheel its own static load, while the right rail, on the
+  // seats without ballast, sinks further than the left.
+  EXPECT_NEAR(sv.force[0], kLoad, 1e-6 * kLoad);
+  EXPECT_NEAR(sv.force[1], kLoad, 1e-6 * kLoad);
+  const Track& t = m.track;
+  EXPECT_GT(t.rail_value(sv.track_u, t.rail_at(kStart, 1)), 1.2 * t.rail_value(sv.track_u, t.rail_at(kStart, 0)));
+}
+
+TEST(TwoRailRun, ZeroGapVoidOnOneRailIsTheBondedTrackInStatics) {
+  const TrackSpec voided =
+      with_right_seats(two_rails(one_rail()), kUnderWheel, [](SupportModel& s) { s.ballast_gap = 0.0; });
+  CoupledModel m{Track(voided), wheelset(kWheelsetRoll), {}, {}, kSpeed, kStart};
+  m.hertz_coefficient.assign(m.wheels(), kHertz);
+  CoupledModel b{Track(two_rails(one_rail())), wheelset(kWheelsetRoll), {}, {}, kSpeed, kStart};
+  b.hertz_coefficient.assign(b.wheels(), kHertz);
+  const CoupledState sv = static_equilibrium(m), sb = static_equilibrium(b);
+  EXPECT_LT((sv.track_u - sb.track_u).cwiseAbs().maxCoeff(), 1e-9 * sb.track_u.cwiseAbs().maxCoeff());
+  EXPECT_NEAR(sv.force[0], sb.force[0], 1e-9 * kLoad);
+}
+
+TEST(TwoRailRun, SoftPadsUnderOneRailMirrorToTheOtherRail) {
+  // Soft pads (a third of the stiffness) under the left rail and a dip on the
+  // left rail = the mirror image of the same under the right rail: the wheels'
+  // forces swap, to round-off. A check that each seat reads its own model.
+  TrackSpec left = two_rails(one_rail()), right = left;
+  const double kp = left.supports.front().pad.stiffness;
+  for (SupportSpec& s : left.supports) {
+    s.right_seat = s.model();  // the right seat keeps the standard pad
+    s.pad.stiffness = kp / 3;
+  }
+  for (SupportSpec& s : right.supports) {
+    s.right_seat = s.model();
+    s.right_seat->pad.stiffness = kp / 3;
+  }
+  const auto fl = run(left, wheelset(kWheelsetRoll), {kDip}, {}, 600);
+  const auto fr = run(right, wheelset(kWheelsetRoll), {}, {kDip}, 600);
+  const auto fs = run(two_rails(one_rail()), wheelset(kWheelsetRoll), {kDip}, {}, 600);
+  EXPECT_LT(max_difference(fl[0], fr[1]), 1e-9 * kLoad);
+  EXPECT_LT(max_difference(fl[1], fr[0]), 1e-9 * kLoad);
+  EXPECT_GT(max_difference(fl[0], fs[0]), 2e-3 * kLoad);  // the soft pads do change the impact (measured 639 N)
+}
+
 }  // namespace
 }  // namespace raildyn

@@ -66,7 +66,9 @@ CoupledState run(const CoupledModel& m, Scheme kind, double dt, int steps) {
 
 // The ballast force of support i (full law) in a state.
 double ballast_force(const Track& t, int i, const CoupledState& s) {
-  const NonlinearElement e{i, NonlinearKind::ballast, t.sleeper_dof(i), t.ballast_dof(i)};
+  NonlinearElement e{i, NonlinearKind::ballast, 0};
+  e.dof = {t.sleeper_dof(i), -1, t.ballast_dof(i)};  // Δ = z_s − z_b (z_b = 0: the ground)
+  e.coef = {1.0, 0.0, -1.0};
   return ballast_force_law(t.spec().supports[i], element_compression(e, s.track_u), element_compression(e, s.track_v))
       .force;
 }
@@ -81,12 +83,17 @@ TEST(NonlinearSupports, ListsThePadsAndVoidsWithTheirDofs) {
   ASSERT_EQ(e.size(), 3u);
   EXPECT_EQ(e[0].support, 3);
   EXPECT_EQ(e[0].kind, NonlinearKind::ballast);
-  EXPECT_EQ(e[0].upper, track.sleeper_dof(3));
-  EXPECT_EQ(e[0].lower, -1);  // no ballast mass: the ground
+  // Δ = bᵀu: ballast b = e_sleeper (no ballast mass: the ground has no entry).
+  EXPECT_EQ(e[0].dof[0], track.sleeper_dof(3));
+  EXPECT_EQ(e[0].coef[0], 1.0);
+  EXPECT_EQ(e[0].dof[1], -1);
+  EXPECT_EQ(e[0].dof[2], -1);
   EXPECT_EQ(e[1].support, 5);
-  EXPECT_EQ(e[1].kind, NonlinearKind::pad);
-  EXPECT_EQ(e[1].upper, track.support_rail_dof(5));
-  EXPECT_EQ(e[1].lower, track.sleeper_dof(5));
+  EXPECT_EQ(e[1].kind, NonlinearKind::pad);  // pad b = e_rail − e_sleeper
+  EXPECT_EQ(e[1].dof[0], track.support_rail_dof(5));
+  EXPECT_EQ(e[1].coef[0], 1.0);
+  EXPECT_EQ(e[1].dof[1], track.sleeper_dof(5));
+  EXPECT_EQ(e[1].coef[1], -1.0);
   EXPECT_EQ(e[2].support, 7);
   EXPECT_TRUE(nonlinear_elements(Track(testing::diff_track_a(kBays))).empty());
 }

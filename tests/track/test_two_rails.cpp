@@ -6,6 +6,7 @@
 #include <Eigen/SparseLU>
 #include <cmath>
 #include <complex>
+#include <iostream>
 #include <numbers>
 
 #include "raildyn/core/error.hpp"
@@ -129,6 +130,41 @@ TEST(TwoRails, RigidSleeperRollStiffnessAndCouplingByHand) {
   EXPECT_NEAR(f_roll, std::sqrt(2 * (kp + kb) * 0.25 * kSeat * kSeat / kRoll) / (2 * std::numbers::pi), 1e-9);
 }
 
+TEST(TwoRails, EachRailSeatHasItsOwnPadAndBallast) {
+  // Right seat of sleeper 1: pad k_pR, ballast k_bR; left: k_pL, k_bL. With
+  // z_seat = z_s ∓ (s/2)φ_s: K_zz = Σ(k_p + k_b), K_zφ = (s/2)(k_R − k_L)
+  // (k = k_p + k_b per seat), K_φφ = (s/2)² Σ k; each pad couples its own rail.
+  TrackSpec spec = two_rails_of(testing::diff_track_a(4));
+  const double kpl = 120e6, kbl = 100e6, kpr = 40e6, kbr = 70e6, h = 0.5 * kSeat;
+  SupportModel right = spec.supports[1].model();
+  right.pad.stiffness = kpr;
+  right.ballast.stiffness = kbr;
+  spec.supports[1].right_seat = right;
+  const Track t(spec);
+  const Eigen::MatrixXd K(t.stiffness());
+  const int z = t.sleeper_dof(1), phi = t.sleeper_roll_dof(1);
+  EXPECT_NEAR(K(z, z), kpl + kbl + kpr + kbr, 1e-6);
+  EXPECT_NEAR(K(z, phi), h * ((kpr + kbr) - (kpl + kbl)), 1e-6);
+  EXPECT_NEAR(K(phi, phi), h * h * (kpl + kbl + kpr + kbr), 1e-6);
+  EXPECT_NEAR(K(t.support_rail_dof(1, 0), z), -kpl, 1e-6);
+  EXPECT_NEAR(K(t.support_rail_dof(1, 1), z), -kpr, 1e-6);
+  EXPECT_NEAR(
+      K(t.support_rail_dof(1, 1), t.support_rail_dof(1, 1)) - K(t.support_rail_dof(2, 1), t.support_rail_dof(2, 1)),
+      kpr - kpl, 1e-3);  // the same rail node stiffness but for the pad
+  // A right seat equal to the left one is no right seat at all: the same matrices.
+  TrackSpec same = two_rails_of(testing::diff_track_a(4));
+  same.supports[1].right_seat = same.supports[1].model();
+  const Track a(same), b(two_rails_of(testing::diff_track_a(4)));
+  EXPECT_EQ(Eigen::MatrixXd(a.stiffness()), Eigen::MatrixXd(b.stiffness()));
+  EXPECT_EQ(Eigen::MatrixXd(a.damping()), Eigen::MatrixXd(b.damping()));
+  // Forces per seat read the seat's own model.
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(t.dofs()), v = u;
+  u[z] = 1e-3;  // the sleeper down by 1 mm, the rails held
+  EXPECT_NEAR(pad_force(t, 1, u, v, 0), -kpl * 1e-3, 1e-6);
+  EXPECT_NEAR(pad_force(t, 1, u, v, 1), -kpr * 1e-3, 1e-6);
+  EXPECT_NEAR(ballast_force(t, 1, u, v, 1), kbr * 1e-3, 1e-6);
+}
+
 /// A beam sleeper track (per-seat ballast unless `distributed`).
 TrackSpec beam_sleeper_track(int elements, double ei, double kga, double rho_a, bool distributed = false) {
   TrackSpec t = two_rails_of(testing::diff_track_a(6));
@@ -202,6 +238,42 @@ TEST(BeamSleeper, SleeperModesConvergeAtTheFourthOrderUnderMeshRefinement) {
   }
 }
 
+TEST(BeamSleeper, SegmentsWithTheUniformValuesChangeNothing) {
+  // Segments on the existing key points (seats, centre) with the sleeper's own section: the same matrices.
+  const TrackSpec plain = beam_sleeper_track(10, 4e6, 1e9, 110.0);
+  TrackSpec seg = plain;
+  const RailSection uniform{4e6, 110.0, 1e9, 0.0};
+  seg.sleeper.segments = {{-0.75, 0.0, uniform}, {0.0, 0.75, uniform}};
+  const Track a(plain), b(seg);
+  EXPECT_EQ(Eigen::MatrixXd(a.stiffness()), Eigen::MatrixXd(b.stiffness()));
+  EXPECT_EQ(Eigen::MatrixXd(a.mass()), Eigen::MatrixXd(b.mass()));
+}
+
+TEST(BeamSleeper, SegmentsOverTheWholeSleeperScaleItsFrequencies) {
+  // Four times the mass per length everywhere (one segment from end to end):
+  // every free–free bending frequency halves.
+  const TrackSpec plain = beam_sleeper_track(20, 4e6, 1e14, 110.0);
+  TrackSpec heavy = plain;
+  heavy.sleeper.segments = {{-1.3, 1.3, RailSection{4e6, 440.0, 1e14, 0.0}}};
+  const std::vector<double> f = free_sleeper_frequencies(Track(plain)), g = free_sleeper_frequencies(Track(heavy));
+  for (int n = 0; n < 3; ++n) EXPECT_NEAR(g[n] / f[n], 0.5, 1e-9) << "mode " << n + 1;
+}
+
+TEST(BeamSleeper, ASofterCentreLowersTheFirstModeAndConverges) {
+  // A monoblock sleeper is thinner at its centre: EI/2 over |y| < 0.3 m
+  // lowers f_1 (the centre bends most in it); the stepped beam's f_1
+  // converges under refinement (differences shrink more than 10× per doubling).
+  auto stepped = [](int elements) {
+    TrackSpec t = beam_sleeper_track(elements, 4e6, 1e14, 110.0);
+    t.sleeper.segments = {{-0.3, 0.3, RailSection{2e6, 110.0, 1e14, 0.0}}};
+    return free_sleeper_frequencies(Track(t))[0];
+  };
+  const double uniform = free_sleeper_frequencies(Track(beam_sleeper_track(20, 4e6, 1e14, 110.0)))[0];
+  const double f20 = stepped(20), f40 = stepped(40), f80 = stepped(80);
+  EXPECT_LT(f20, 0.97 * uniform);
+  EXPECT_GT(std::abs(f20 - f40), 10 * std::abs(f40 - f80));
+}
+
 TEST(BeamSleeper, ShearFlexibilityLowersTheBendingFrequencies) {
   // Timoshenko against Euler–Bernoulli: a concrete sleeper's κGA lowers f_1 by a few per cent.
   const double ei = 4.0e6, rho_a = 110.0;
@@ -239,6 +311,84 @@ TEST(BeamSleeper, DistributedBallastCarriesKfTimesHalfTheSleeperUnderEachRail) {
   EXPECT_NEAR(sum, 50e6 * 2.6 + 2 * 120e6, 1e-2);
 }
 
+/// Largest |α_reduced − α_full| / |α_full,direct| over the receptances of
+/// rail 0 above sleeper 2 and at the next mid-span, to both rails, at `hz`
+/// (scaled by the direct receptance: the static cross-rail transfer is nearly 0).
+double reduction_error(const TrackSpec& full, double cutoff, const std::vector<double>& hz) {
+  TrackSpec reduced = full;
+  reduced.sleeper.reduction_frequency = cutoff;
+  const Track tf(full), tr(reduced);
+  double worst = 0;
+  for (double f : hz)
+    for (double xe : {2.1, 2.4})
+      for (int r : {0, 1}) {
+        const double w = 2 * std::numbers::pi * f;
+        const double e = std::abs(receptance(tr, xe, 0, xe, r, w) - receptance(tf, xe, 0, xe, r, w)) /
+                         std::abs(receptance(tf, xe, 0, xe, 0, w));
+        worst = std::max(worst, e);
+      }
+  return worst;
+}
+
+TEST(BeamSleeperReduction, KeepingEveryInteriorModeIsTheFullBeam) {
+  // Craig–Bampton with all interior modes is a change of basis: the same
+  // receptances (per-seat and distributed ballast), fewer DOFs only when modes are dropped.
+  for (bool distributed : {false, true}) {
+    const TrackSpec full = beam_sleeper_track(10, 4e6, 1e9, 110.0, distributed);
+    EXPECT_LT(reduction_error(full, 1e9, {0.0, 40, 250, 1070, 2500, 5000}), 1e-9) << distributed;
+    TrackSpec reduced = full;
+    reduced.sleeper.reduction_frequency = 1e9;
+    EXPECT_EQ(Track(reduced).dofs(), Track(full).dofs());
+  }
+}
+
+TEST(BeamSleeperReduction, ConvergesAsTheCutOffRises) {
+  // Dropping the interior modes above f_c: the receptance error up to 3 kHz
+  // (relative to the direct receptance) falls as f_c rises. An omitted mode
+  // at ω_k adds ≈ (ω/ω_k)² of its static part, so f_c = 2 f_max still errs by
+  // several per cent at f_max (measured 9.5 % at 3 kHz, 0.3 % at 2 kHz) and
+  // f_c = 4 f_max by 0.3 %: below 1 % is asserted for f_c = 4 × 3 kHz.
+  const TrackSpec full = beam_sleeper_track(10, 4e6, 1e9, 110.0, true);
+  const std::vector<double> hz{50, 200, 500, 1000, 1500, 2000, 2500, 3000};
+  const double e3 = reduction_error(full, 3000, hz), e6 = reduction_error(full, 6000, hz),
+               e12 = reduction_error(full, 12000, hz);
+  EXPECT_LT(e6, e3);
+  EXPECT_LT(e12, e6);
+  EXPECT_LT(e12, 1e-2);
+  TrackSpec reduced = full;
+  reduced.sleeper.reduction_frequency = 12000;
+  EXPECT_LT(Track(reduced).dofs(), Track(full).dofs());
+  std::cout << "reduction error up to 3 kHz: f_c 3 kHz " << e3 << ", 6 kHz " << e6 << ", 12 kHz " << e12 << "; DOFs "
+            << Track(reduced).dofs() << " of " << Track(full).dofs() << "\n";
+}
+
+TEST(BeamSleeperReduction, SeatsAndCentreStayDofsAndForcesAreTheFullBeams) {
+  // The reduced sleeper's seats and centre are its first three DOFs, and the
+  // distributed ballast force of a static state is the full beam's.
+  TrackSpec full = beam_sleeper_track(10, 4e6, 1e9, 110.0, true), reduced = full;
+  reduced.sleeper.reduction_frequency = 4000;
+  const Track tf(full), tr(reduced);
+  const std::vector<int>& d = tr.sleeper_beam_dofs(1);
+  EXPECT_EQ(tr.seat(1, 0).dof[0], d[0]);
+  EXPECT_EQ(tr.sleeper_dof(1), d[1]);
+  EXPECT_EQ(tr.seat(1, 1).dof[0], d[2]);
+  EXPECT_EQ(tr.sleeper_basis().cols(), static_cast<Eigen::Index>(d.size()));
+  // A unit static load on rail 0 above sleeper 1: the static response is exact
+  // under Craig–Bampton (the constraint modes span it).
+  auto statics = [](const Track& t) {
+    Eigen::SparseMatrix<double> k = t.stiffness();
+    k.makeCompressed();
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(k);
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(t.dofs());
+    f[t.support_rail_dof(1, 0)] = 1e5;
+    return Eigen::VectorXd(lu.solve(f));
+  };
+  const Eigen::VectorXd uf = statics(tf), ur = statics(tr), zero = Eigen::VectorXd::Zero(tf.dofs());
+  const Eigen::VectorXd zr = Eigen::VectorXd::Zero(tr.dofs());
+  for (int r : {0, 1}) EXPECT_NEAR(ballast_force(tr, 1, ur, zr, r), ballast_force(tf, 1, uf, zero, r), 1e-6 * 1e5) << r;
+  EXPECT_NEAR(ur[tr.sleeper_dof(1)], uf[tf.sleeper_dof(1)], 1e-9 * std::abs(uf[tf.sleeper_dof(1)]));
+}
+
 TEST(TwoRails, ForcesPerRailSeatAndTheSleeperSeatDisplacement) {
   // Roll the rigid sleeper by φ with the rails fixed: pads compress by
   // ∓(s/2)φ·(−1), the left seat rises, the right seat goes down.
@@ -272,8 +422,29 @@ TEST(TwoRails, RefusesWhatItCannotModel) {
   t = beam_sleeper_track(10, 4e6, 1e9, 110.0, true);
   t.supports[1].ballast = {100e6, 0};  // two ballasts under one sleeper
   refused(t);
+  t = beam_sleeper_track(10, 4e6, 1e9, 110.0);
+  t.sleeper.reduction_frequency = -1;
+  refused(t);
+  t = beam_sleeper_track(10, 4e6, 1e9, 110.0);
+  t.sleeper.segments = {{-0.3, 0.3, RailSection{2e6, 110.0, 1e9, 0.0}}, {0.2, 0.5, RailSection{2e6, 110.0, 1e9, 0.0}}};
+  refused(t);  // overlapping segments
+  t.sleeper.segments = {{-0.3, 0.3, RailSection{0.0, 110.0, 1e9, 0.0}}};
+  refused(t);  // a segment without stiffness
   t = ok;
-  t.supports[1].ballast_gap = 1e-3;  // voids: one rail only
+  t.joints.push_back(JointSpec{});  // fishplates: one rail only
+  t.joints.back().position = 1.3;
+  t.joints.back().type = JointType::fishplate;
+  t.joints.back().bending_stiffness = 4e6;
+  t.joints.back().mass_per_length = 40;
+  t.joints.back().length = 0.8;
+  t.joints.back().bolt_stiffness = 1e9;
+  refused(t);
+  t = testing::diff_track_a(4);
+  t.supports[1].right_seat = t.supports[1].model();  // a right rail seat on one rail
+  refused(t);
+  t = beam_sleeper_track(10, 4e6, 1e9, 110.0, true);
+  t.supports[1].right_seat = t.supports[1].model();
+  t.supports[1].right_seat->ballast_gap = 1e-3;  // a void in a distributed ballast
   refused(t);
   EXPECT_THROW((void)Track(ok).rail_at(1.0, 2), std::out_of_range);
   EXPECT_THROW((void)Track(testing::diff_track_a(4)).rail_at(1.0, 1), std::out_of_range);

@@ -8,6 +8,7 @@
 #include "raildyn/io/case_sections.hpp"
 #include "raildyn/io/signal_csv.hpp"
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -119,6 +120,7 @@ struct Zone {
   SupportModel model;  // the base with the zone's parts
   std::optional<RailSection> rail;
   Ramp ramp = Ramp::none;
+  int side = -1;                      // two rails: the rail seats it changes (0 left, 1 right, −1 both)
   std::vector<std::size_t> sleepers;  // indices of the sleepers inside [from, to]
 };
 
@@ -264,7 +266,14 @@ std::vector<Zone> read_zones(Table& t, long n, CaseSpec& c, const SupportSpec& b
           fmt::format("{}[{}]: with a ballast mass, a [{}.subgrade] table (stiffness, damping) is "
                       "required",
                       z.where(), z.path(), z.path()));
-    if (auto r = z.table_opt("rail")) {
+    if (z.is_string("rail")) {  // two rails: the seats of one rail (a [….rail] table is the rail's section)
+      zone.side = read_rail_side(z, c.track.rails);
+      if (zone.side >= 0 && (zone.sleeper || zone.spacing))
+        z.fail("rail",
+               fmt::format("a zone on the {} rail changes that rail's seats (pad, ballast, subgrade): the sleeper "
+                           "and its spacing are shared by both rails; give them in a zone without rail",
+                           rail_side_name(zone.side)));
+    } else if (auto r = z.table_opt("rail")) {
       r->keys({"bending_stiffness", "mass_per_length", "shear_stiffness", "rotary_inertia", "section_modulus"});
       if (r->has("model"))
         r->fail("model", "the beam theory is the track's (track.rail.model); a zone changes only the section");
@@ -308,28 +317,39 @@ void check_overlaps(const std::vector<Zone>& zones, const std::vector<double>& x
     }
 }
 
-void read_voids(Table& t, std::vector<SupportSpec>& sup, std::vector<std::string>& non_periodic) {
+/// [[track.void]]: the gap under sleeper k's ballast, on both rail seats or
+/// (two rails, `rail`) one of them.
+void read_voids(Table& t, std::vector<std::array<SupportModel, 2>>& seat, int rails,
+                std::vector<std::string>& non_periodic) {
   auto list = t.tables("void");
-  std::vector<std::string> seen(sup.size());
+  std::vector<std::array<std::string, 2>> seen(seat.size());
   for (Table& v : list) {
-    v.keys({"sleeper", "gap"});
-    const long n = static_cast<long>(sup.size());
+    v.keys({"sleeper", "gap", "rail"});
+    const long n = static_cast<long>(seat.size());
     const auto k = v.integer_opt("sleeper", std::numeric_limits<long>::min(), std::numeric_limits<long>::max());
     if (!k) v.missing("sleeper", fmt::format("the voided sleeper's number, 1 … {} from the left", n));
     if (*k < 1 || *k > n)
       v.fail("sleeper", fmt::format("sleeper {} does not exist: the track has {} sleepers, numbered 1 … {} from the "
                                     "left",
                                     *k, n, n));
-    SupportSpec& s = sup[static_cast<std::size_t>(*k - 1)];
+    const int side = read_rail_side(v, rails);
     const std::string where = at(v.where());
-    if (!seen[*k - 1].empty())
-      v.fail("sleeper", fmt::format("sleeper {} is already voided by [[track.void]] at {}", *k, seen[*k - 1]));
-    seen[*k - 1] = where;
-    if (s.ballast_model != BallastModel::kelvin)
-      v.fail("sleeper", fmt::format("a voided sleeper needs the Kelvin ballast, but sleeper {} has the four-parameter "
-                                    "ballast",
-                                    *k));
-    s.ballast_gap = v.quantity("gap", dim::length, Check::non_negative);
+    const double gap = v.quantity("gap", dim::length, Check::non_negative);
+    for (int r = 0; r < rails; ++r) {
+      if (side >= 0 && side != r) continue;
+      SupportModel& s = seat[static_cast<std::size_t>(*k - 1)][static_cast<std::size_t>(r)];
+      std::string& before = seen[static_cast<std::size_t>(*k - 1)][static_cast<std::size_t>(r)];
+      const std::string which = rails == 2 ? fmt::format(" under the {} rail", rail_side_name(r)) : "";
+      if (!before.empty())
+        v.fail("sleeper", fmt::format("sleeper {}{} is already voided by [[track.void]] at {}", *k, which, before));
+      before = where;
+      if (s.ballast_model != BallastModel::kelvin)
+        v.fail("sleeper", fmt::format("a voided sleeper needs the Kelvin ballast, but sleeper {}{} has the "
+                                      "four-parameter ballast",
+                                      *k, which));
+      s.ballast_gap = gap;
+    }
+    if (rails == 1) seat[static_cast<std::size_t>(*k - 1)][1] = seat[static_cast<std::size_t>(*k - 1)][0];
     v.finish();
     non_periodic.push_back(fmt::format("[[track.void]] at {} (sleeper {})", where, *k));
   }
@@ -472,21 +492,29 @@ void read_layout(Table& t, CaseSpec& c, const LayoutPositions& layout, const Sup
   }
   check_overlaps(zones, x);
 
-  // Supports: the base, then the zones by priority.
+  // Supports: the base, then the zones by priority, each on the rail seats it
+  // names (seat[k][0] is the sleeper and the left or only seat, seat[k][1] the right seat).
   std::vector<SupportSpec> sup(x.size(), base);
+  std::vector<std::array<SupportModel, 2>> seat(x.size(), {base.model(), base.model()});
   for (std::size_t k = 0; k < x.size(); ++k) sup[k].position = x[k];
   for (const Zone* z : by_priority(zones)) {
-    for (std::size_t k : z->sleepers) {
-      if (z->ramp == Ramp::none) {
-        copy_part(z->model, sup[k], *z);
-      } else {
-        const double u = (x[k] - z->from) / (z->to - z->from);
-        ramp_part(z->model, sup[k], z->ramp == Ramp::in ? u : 1 - u, *z, k);
+    for (std::size_t k : z->sleepers)
+      for (int r = 0; r < 2; ++r) {
+        if (z->side >= 0 && z->side != r) continue;
+        if (z->ramp == Ramp::none) {
+          copy_part(z->model, seat[k][r], *z);
+        } else {
+          const double u = (x[k] - z->from) / (z->to - z->from);
+          ramp_part(z->model, seat[k][r], z->ramp == Ramp::in ? u : 1 - u, *z, k);
+        }
       }
-    }
     if (z->rail) paint_rail(tr.rail_zones, z->from, z->to, *z->rail);
   }
-  read_voids(t, sup, tr.non_periodic);
+  read_voids(t, seat, tr.rails, tr.non_periodic);
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    static_cast<SupportModel&>(sup[k]) = seat[k][0];
+    if (tr.rails == 2 && !(seat[k][1] == seat[k][0])) sup[k].right_seat = seat[k][1];
+  }
   tr.supports = sup;
   read_joints(t, tr, checks);
 }

@@ -370,7 +370,7 @@ void read_two_rail_sleeper(Table& sleeper, SupportModel& s, TrackSpec& tr) {
     sl.roll_inertia = sleeper.quantity("roll_inertia", dim::inertia);
   } else {
     sleeper.keys({"model", "length", "bending_stiffness", "shear_stiffness", "mass_per_length", "rotary_inertia",
-                  "elements", "bearing_area"});
+                  "reduction_frequency", "segment", "elements", "bearing_area"});
     sl.length = sleeper.quantity("length", dim::length);
     if (!(sl.length > tr.rail_seat_spacing))
       sleeper.fail("length", fmt::format("the sleeper ({:.6g} m) must be longer than the rail seat spacing "
@@ -386,7 +386,33 @@ void read_two_rail_sleeper(Table& sleeper, SupportModel& s, TrackSpec& tr) {
     sl.mass_per_length = sleeper.quantity("mass_per_length", dim::mass_per_length);
     sl.rotary_inertia = sleeper.quantity_or("rotary_inertia", dim::rotary_inertia_per_length, 0.0, Check::non_negative);
     sl.elements = static_cast<int>(sleeper.integer_or("elements", 10, 4, 1000));
+    // Craig–Bampton: the seats and centre plus the interior modes below this (echoed only when given).
+    sl.reduction_frequency = sleeper.quantity_opt("reduction_frequency", dim::frequency, Check::positive).value_or(0.0);
     s.sleeper_mass = sl.mass_per_length * sl.length;
+    for (Table& g : sleeper.tables("segment")) {  // sections along the sleeper, e.g. thinner at its centre
+      g.keys({"from", "to", "bending_stiffness", "shear_stiffness", "mass_per_length", "rotary_inertia"});
+      for (const char* k : {"from", "to"})
+        if (!g.has(k))
+          g.missing(k, "the segment's lateral extent y (0 at the track centre, left < 0), e.g. \"-0.3 m\"");
+      SleeperSegment seg;
+      seg.from = *g.quantity_opt("from", dim::length, Check::any);
+      seg.to = *g.quantity_opt("to", dim::length, Check::any);
+      if (!(seg.from < seg.to) || seg.from < -0.5 * sl.length - 1e-12 || seg.to > 0.5 * sl.length + 1e-12)
+        g.fail("to", fmt::format("a segment runs from `from` to `to` > from on the sleeper, y = {:.6g} … {:.6g} m",
+                                 -0.5 * sl.length, 0.5 * sl.length));
+      seg.section = {
+          g.quantity_or("bending_stiffness", dim::bending_stiffness, sl.bending_stiffness),
+          g.quantity_or("mass_per_length", dim::mass_per_length, sl.mass_per_length),
+          g.quantity_or("shear_stiffness", dim::force, sl.shear_stiffness),
+          g.quantity_or("rotary_inertia", dim::rotary_inertia_per_length, sl.rotary_inertia, Check::non_negative)};
+      if (!sl.segments.empty() && seg.from < sl.segments.back().to)
+        g.fail("from", fmt::format("segments are given from left to right without overlap: this one begins at "
+                                   "{:.6g} m, before the previous one ends ({:.6g} m)",
+                                   seg.from, sl.segments.back().to));
+      s.sleeper_mass += (seg.section.mass_per_length - sl.mass_per_length) * (seg.to - seg.from);
+      sl.segments.push_back(seg);
+      g.finish();
+    }
   }
   s.bearing_area = sleeper.quantity_opt("bearing_area", area).value_or(0.0);
   sleeper.finish();

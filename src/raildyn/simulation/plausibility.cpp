@@ -81,6 +81,7 @@ TrackSpec one_rail_equivalent(const TrackSpec& t) {
   e.rails = 1;
   for (SupportSpec& s : e.supports) {
     s.sleeper_mass /= 2;
+    s.right_seat.reset();  // the left seat stands for both
     if (t.sleeper.model == SleeperModel::beam && t.sleeper.distributed_ballast)
       s.ballast = Kelvin{0.5 * t.sleeper.foundation.stiffness * t.sleeper.length,
                          0.5 * t.sleeper.foundation.damping * t.sleeper.length};

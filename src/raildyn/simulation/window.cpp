@@ -47,7 +47,7 @@ TrackWindow::TrackWindow(const Track& track, int bays) : bays_(bays) {
   for (int i = 0; i < ns; ++i) {
     if (std::abs(sup[i].position - (sup[0].position + i * spacing)) > 1e-9 * spec.length)
       reject(fmt::format("the supports must be equally spaced (support {} at x = {} m)", i, sup[i].position));
-    if (sup[i].model() != sup[0].model())
+    if (!sup[i].same_model(sup[0]))
       reject(fmt::format("support {} differs from support 0: the bays must be identical", i));
   }
   length_ = bays * spacing;

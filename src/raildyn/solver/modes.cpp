@@ -356,13 +356,16 @@ ModeParticipation mode_participation(const Track& track, const Eigen::VectorXd& 
       // Bending: w minus its rigid-body fit a + b y (mass-weighted least squares over the nodes).
       const std::vector<double>& y = track.sleeper_nodes();
       const int n = static_cast<int>(y.size());
+      Eigen::VectorXd q(static_cast<Eigen::Index>(d.size()));
+      for (std::size_t k = 0; k < d.size(); ++k) q(static_cast<Eigen::Index>(k)) = phi(d[k]);
+      const Eigen::VectorXd nodes = track.sleeper_basis() * q;  // w, θ of the sleeper's nodes
       Eigen::MatrixXd A(n, 2);
       Eigen::VectorXd w(n), m(n);
       for (int k = 0; k < n; ++k) {
         A(k, 0) = 1.0;
         A(k, 1) = y[static_cast<std::size_t>(k)];
-        w(k) = phi(d[static_cast<std::size_t>(2 * k)]);
-        m(k) = M.coeff(d[static_cast<std::size_t>(2 * k)], d[static_cast<std::size_t>(2 * k)]);
+        w(k) = nodes(2 * k);
+        m(k) = track.sleeper_node_mass()(2 * k);
       }
       const Eigen::MatrixXd Am = m.asDiagonal() * A;
       const Eigen::Vector2d ab = (A.transpose() * Am).ldlt().solve(Am.transpose() * w);

@@ -11,27 +11,44 @@ namespace raildyn {
 std::vector<NonlinearElement> nonlinear_elements(const Track& track) {
   std::vector<NonlinearElement> out;
   const auto& sup = track.spec().supports;
-  for (int i = 0; i < track.supports(); ++i) {
-    const SupportModel& s = sup[static_cast<std::size_t>(i)];
-    if (pad_is_nonlinear(s)) out.push_back({i, NonlinearKind::pad, track.support_rail_dof(i), track.sleeper_dof(i)});
-    if (ballast_is_nonlinear(s)) out.push_back({i, NonlinearKind::ballast, track.sleeper_dof(i), track.ballast_dof(i)});
-  }
+  for (int i = 0; i < track.supports(); ++i)
+    for (int r = 0; r < track.rails(); ++r) {
+      const SupportModel& s = sup[static_cast<std::size_t>(i)].seat_model(r);
+      const SeatDofs& seat = track.seat(i, r);
+      if (pad_is_nonlinear(s)) {  // Δ = w_rail − z_seat
+        NonlinearElement e{i, NonlinearKind::pad, r};
+        e.dof = {track.support_rail_dof(i, r), seat.dof[0], seat.dof[1]};
+        e.coef = {1.0, -seat.coef[0], -seat.coef[1]};
+        out.push_back(e);
+      }
+      if (ballast_is_nonlinear(s)) {  // Δ = z_seat − z_ballast mass (or the ground)
+        NonlinearElement e{i, NonlinearKind::ballast, r};
+        e.dof = {seat.dof[0], seat.dof[1], track.ballast_dof(i, r)};
+        e.coef = {seat.coef[0], seat.coef[1], -1.0};
+        out.push_back(e);
+      }
+    }
   return out;
 }
 
+const SupportModel& element_model(const Track& track, const NonlinearElement& e) {
+  return track.spec().supports[static_cast<std::size_t>(e.support)].seat_model(e.rail);
+}
+
 std::string describe(const Track& track, const NonlinearElement& e) {
-  return fmt::format("sleeper {} (x = {} m) {}", e.support + 1,  // 1-based, as [[track.void]] sleeper
+  return fmt::format("sleeper {} (x = {} m) {}{}", e.support + 1,  // 1-based, as [[track.void]] sleeper
                      track.spec().supports[static_cast<std::size_t>(e.support)].position,
+                     track.rails() == 2 ? (e.rail == 0 ? "left " : "right ") : "",
                      e.kind == NonlinearKind::pad ? "pad" : "ballast");
 }
 
 ElementForce element_force(const Track& track, const NonlinearElement& e, double d, double rate) {
-  const SupportModel& s = track.spec().supports[static_cast<std::size_t>(e.support)];
+  const SupportModel& s = element_model(track, e);
   return e.kind == NonlinearKind::pad ? pad_force_law(s, d, rate) : ballast_force_law(s, d, rate);
 }
 
 ElementForce correction_force(const Track& track, const NonlinearElement& e, double d, double rate) {
-  const SupportModel& s = track.spec().supports[static_cast<std::size_t>(e.support)];
+  const SupportModel& s = element_model(track, e);
   const Kelvin& ref = e.kind == NonlinearKind::pad ? s.pad : s.ballast;
   ElementForce f = element_force(track, e, d, rate);
   f.force -= ref.stiffness * d + ref.damping * rate;
@@ -107,50 +124,62 @@ Kelvin tangent_element(const SupportModel& s, NonlinearKind kind, double d) {
   return s.ballast;
 }
 
+namespace {
+
+/// Replaces a nonlinear seat element by its tangent Kelvin element t.
+void linearise(SupportModel& s, NonlinearKind kind, const Kelvin& t) {
+  if (kind == NonlinearKind::pad) {
+    s.pad = t;
+    s.pad_model = PadModel::kelvin;
+    s.pad_curve.clear();
+    s.pad_knee = 0;
+    s.pad_upper_stiffness = 0;
+  } else {
+    s.ballast = t;
+    s.ballast_gap.reset();
+  }
+}
+
+/// The seat model of rail r of s, to be changed on its own: on two rails the
+/// right seat gets its own copy first (so that the left seat's change does
+/// not reach it).
+SupportModel& own_seat(SupportSpec& s, int rails, int r) {
+  if (rails == 2 && !s.right_seat) s.right_seat = s.model();
+  return r == 1 ? *s.right_seat : static_cast<SupportModel&>(s);
+}
+
+}  // namespace
+
 TrackSpec linearised_track_spec(const Track& track, const Eigen::VectorXd* u) {
   TrackSpec spec = track.spec();
   for (const NonlinearElement& e : nonlinear_elements(track)) {
-    SupportSpec& s = spec.supports[static_cast<std::size_t>(e.support)];
+    SupportModel& s = own_seat(spec.supports[static_cast<std::size_t>(e.support)], spec.rails, e.rail);
     const double d = u ? element_compression(e, *u) : 0.0;
-    const Kelvin t = tangent_element(s, e.kind, d);
-    if (e.kind == NonlinearKind::pad) {
-      s.pad = t;
-      s.pad_model = PadModel::kelvin;
-      s.pad_curve.clear();
-      s.pad_knee = 0;
-      s.pad_upper_stiffness = 0;
-    } else {
-      s.ballast = t;
-      s.ballast_gap.reset();
-    }
+    linearise(s, e.kind, tangent_element(element_model(track, e), e.kind, d));
   }
   return spec;
 }
 
 TrackSpec linearised_track_spec(const TrackSpec& spec) {
   TrackSpec out = spec;
-  for (SupportSpec& s : out.supports) {
-    if (pad_is_nonlinear(s)) {
-      s.pad = tangent_element(s, NonlinearKind::pad, 0.0);
-      s.pad_model = PadModel::kelvin;
-      s.pad_curve.clear();
-      s.pad_knee = 0;
-      s.pad_upper_stiffness = 0;
+  for (std::size_t i = 0; i < out.supports.size(); ++i)
+    for (int r = 0; r < out.rails; ++r) {
+      const SupportModel& original = spec.supports[i].seat_model(r);
+      for (NonlinearKind kind : {NonlinearKind::pad, NonlinearKind::ballast})
+        if (kind == NonlinearKind::pad ? pad_is_nonlinear(original) : ballast_is_nonlinear(original))
+          linearise(own_seat(out.supports[i], out.rails, r), kind, tangent_element(original, kind, 0.0));
     }
-    if (ballast_is_nonlinear(s)) {
-      s.ballast = tangent_element(s, NonlinearKind::ballast, 0.0);
-      s.ballast_gap.reset();
-    }
-  }
   return out;
 }
 
 std::string linearisation_note(const TrackSpec& spec) {
   int pads = 0, open = 0, closed = 0;
-  for (const SupportSpec& s : spec.supports) {
-    pads += pad_is_nonlinear(s) ? 1 : 0;
-    if (ballast_is_nonlinear(s)) (*s.ballast_gap > 0 ? open : closed) += 1;
-  }
+  for (const SupportSpec& p : spec.supports)
+    for (int r = 0; r < spec.rails; ++r) {
+      const SupportModel& s = p.seat_model(r);
+      pads += pad_is_nonlinear(s) ? 1 : 0;
+      if (ballast_is_nonlinear(s)) (*s.ballast_gap > 0 ? open : closed) += 1;
+    }
   if (pads + open + closed == 0) return "";
   return fmt::format(
       "linearised about the unloaded track (docs/theory.md §1.9): {} nonlinear pad(s) at their first slope, {} "
@@ -162,8 +191,7 @@ std::vector<std::pair<int, bool>> voided_contact_state(const Track& track, const
   std::vector<std::pair<int, bool>> out;
   for (const NonlinearElement& e : nonlinear_elements(track))
     if (e.kind == NonlinearKind::ballast) {
-      const SupportModel& s = track.spec().supports[static_cast<std::size_t>(e.support)];
-      out.emplace_back(e.support, element_compression(e, u) >= *s.ballast_gap);
+      out.emplace_back(e.support, element_compression(e, u) >= *element_model(track, e).ballast_gap);
     }
   return out;
 }

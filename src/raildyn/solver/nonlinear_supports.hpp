@@ -18,6 +18,7 @@
 /// not depend on the rate at all.
 
 #include <Eigen/Dense>
+#include <array>
 #include <vector>
 
 #include "raildyn/track/support_law.hpp"
@@ -27,26 +28,49 @@ namespace raildyn {
 
 enum class NonlinearKind { pad, ballast };
 
-/// One nonlinear element: support `support`'s pad (rail → sleeper) or
-/// ballast (sleeper → ballast mass or ground).
+/// One nonlinear element: support `support`'s pad (rail → sleeper seat) or
+/// ballast (sleeper seat → ballast mass or ground) under rail `rail`.
+///
+/// Its compression is a combination of track DOFs, Δ = Σ_k coef[k] u[dof[k]]
+/// (dof −1: unused), i.e. b = Σ_k coef[k] e_dof[k]: one rail
+/// b = e_upper − e_lower (rail − sleeper, sleeper − ballast mass; the ground
+/// has no entry); on the rigid two-rail sleeper the seat is z_s + y φ_s
+/// (Track::seat), e.g. the left pad's b = e_w − e_zs + (s/2) e_φ.
 struct NonlinearElement {
   int support = 0;
   NonlinearKind kind = NonlinearKind::pad;
-  int upper = -1;  ///< DOF of the upper end (rail at the support / sleeper)
-  int lower = -1;  ///< DOF of the lower end (sleeper / ballast mass; −1: ground)
+  int rail = 0;  ///< the rail seat: 0 (left, or the only rail) or 1 (right)
+  std::array<int, 3> dof{-1, -1, -1};
+  std::array<double, 3> coef{0, 0, 0};
 };
 
-/// The nonlinear elements of a track, in support order (pad before ballast).
-/// Empty for a linear track.
+/// The nonlinear elements of a track, in support order (per support: the
+/// left seat's pad, its ballast, then the right seat's). Empty for a linear
+/// track.
 std::vector<NonlinearElement> nonlinear_elements(const Track& track);
 
+/// The model of the element's rail seat (SupportSpec::seat_model).
+const SupportModel& element_model(const Track& track, const NonlinearElement& e);
+
+/// Adds scale · b to the vector v (the element's load pattern).
+template <class Vector>
+void add_pattern(const NonlinearElement& e, double scale, Vector&& v) {
+  for (int k = 0; k < 3; ++k)
+    if (e.dof[k] >= 0) v[e.dof[k]] += scale * e.coef[k];
+}
+
 /// "sleeper 13 (x = 7.5 m) ballast" (sleepers counted from 1, as the input
-/// counts them: [[track.void]] sleeper, "sleeper K" in zones): for messages.
+/// counts them: [[track.void]] sleeper, "sleeper K" in zones), "… left ballast"
+/// on two rails: for messages.
 std::string describe(const Track& track, const NonlinearElement& e);
 
-/// Compression Δ = u[upper] − u[lower] of the element for a track vector u.
-inline double element_compression(const NonlinearElement& e, const Eigen::VectorXd& u) {
-  return (e.upper >= 0 ? u[e.upper] : 0.0) - (e.lower >= 0 ? u[e.lower] : 0.0);
+/// Compression Δ = bᵀu of the element for a track vector u.
+template <class Vector>
+double element_compression(const NonlinearElement& e, const Vector& u) {
+  double d = 0;
+  for (int k = 0; k < 3; ++k)
+    if (e.dof[k] >= 0) d += e.coef[k] * u[e.dof[k]];
+  return d;
 }
 
 /// The element's full force law F(Δ, Δ̇) (support_law.hpp).
@@ -93,7 +117,7 @@ TrackSpec linearised_track_spec(const TrackSpec& spec);
 std::string linearisation_note(const TrackSpec& spec);
 
 /// The sleepers that touch their ballast in state u (Δ ≥ g), per voided
-/// support, for summaries: pairs (support index, touching).
+/// rail seat, for summaries: pairs (support index, touching).
 std::vector<std::pair<int, bool>> voided_contact_state(const Track& track, const Eigen::VectorXd& u);
 
 }  // namespace raildyn

@@ -143,7 +143,7 @@ PeriodicTrack::PeriodicTrack(const PeriodicCell& cell) : cell_(cell) {
   spec.rail_model = cell.rail_model;
   spec.section = cell.section;
   spec.length = L;
-  spec.supports = {SupportSpec{cell.support, L - cut_}};
+  spec.supports = {SupportSpec{cell.support, L - cut_, std::nullopt}};
   spec.elements_per_bay = n;
   spec.left_end = spec.right_end = RailEnd::free;
   spec.rail_loss_factor = cell.rail_loss_factor;
@@ -404,7 +404,7 @@ Eigen::MatrixXcd PeriodicTrack::receptances(double x_force, const std::vector<do
   spec.section = cell_.section;
   spec.length = static_cast<double>(hi - lo) * L;
   for (long j = 0; j < hi - lo; ++j) {
-    spec.supports.push_back(SupportSpec{cell_.support, static_cast<double>(j) * L + (L - cut_)});
+    spec.supports.push_back(SupportSpec{cell_.support, static_cast<double>(j) * L + (L - cut_), std::nullopt});
   }
   spec.elements_per_bay = cell_.elements_per_bay;
   spec.left_end = spec.right_end = RailEnd::free;

@@ -34,16 +34,13 @@ CoupledState with_nonlinear_supports(const CoupledModel& m, double time, const s
   const Vehicle& veh = m.vehicle;
   const int nt = track.dofs(), nv = veh.dofs(), nw = m.wheels(), ne = static_cast<int>(el.size());
   Eigen::MatrixXd bvec = Eigen::MatrixXd::Zero(nt, ne);
-  for (int e = 0; e < ne; ++e) {
-    if (el[e].upper >= 0) bvec(el[e].upper, e) = 1.0;
-    if (el[e].lower >= 0) bvec(el[e].lower, e) = -1.0;
-  }
+  for (int e = 0; e < ne; ++e) add_pattern(el[e], 1.0, bvec.col(e));
   const Eigen::MatrixXd Z = kt.solve(bvec);
   const Eigen::MatrixXd W = G.transpose() * bvec;  // = Nᵀ Z (K symmetric)
   Eigen::MatrixXd E = bvec.transpose() * Z;
   E = 0.5 * (E + E.transpose()).eval();
   std::vector<const SupportModel*> model(el.size());
-  for (int e = 0; e < ne; ++e) model[e] = &track.spec().supports[static_cast<std::size_t>(el[e].support)];
+  for (int e = 0; e < ne; ++e) model[e] = &element_model(track, el[e]);
 
   const double share = veh.load.sum() / nw;
   if (!(share > 0)) throw NumericalError("static equilibrium: the vehicle has no downward load");

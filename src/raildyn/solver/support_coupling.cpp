@@ -14,9 +14,8 @@ void SupportCoupling::setup(const Track& track, const BandedCholesky& kt, int wh
   const int n = track.dofs();
   ze_.setZero(n, ne);
   for (int e = 0; e < ne; ++e) {
-    if (elements_[e].upper >= 0) ze_(elements_[e].upper, e) = 1.0;
-    if (elements_[e].lower >= 0) ze_(elements_[e].lower, e) = -1.0;
-    Eigen::VectorXd col = ze_.col(e);
+    Eigen::VectorXd col = Eigen::VectorXd::Zero(n);
+    add_pattern(elements_[e], 1.0, col);
     kt.solve_in_place(col);
     ze_.col(e) = col;
   }
@@ -32,7 +31,7 @@ void SupportCoupling::setup(const Track& track, const BandedCholesky& kt, int wh
   std::vector<const SupportModel*> models;
   std::vector<NonlinearKind> kinds;
   for (const NonlinearElement& e : elements_) {
-    models.push_back(&track.spec().supports[static_cast<std::size_t>(e.support)]);
+    models.push_back(&element_model(track, e));
     kinds.push_back(e.kind);
   }
   solver_.resize(nw_, std::move(models), std::move(kinds));
@@ -56,10 +55,7 @@ int SupportCoupling::solve(const Track& t, const Eigen::MatrixXd& compliance, co
         if (at[i].dofs[k] >= 0) c += at[i].w[k] * ze_(at[i].dofs[k], e);
       double c2 = 0;
       for (int k = 0; k < 4; ++k) {
-        double b = 0;
-        if (el.upper >= 0) b += z[i](el.upper, k);
-        if (el.lower >= 0) b -= z[i](el.lower, k);
-        c2 += at[i].w[k] * b;
+        c2 += at[i].w[k] * element_compression(el, z[i].col(k));
       }
       all_(i, nw + e) = all_(nw + e, i) = -0.5 * (c + c2);
     }
@@ -91,9 +87,7 @@ void SupportCoupling::add_response(Eigen::VectorXd& u) const {
 
 void SupportCoupling::add_load(Eigen::VectorXd& f, double scale) const {
   for (std::size_t e = 0; e < elements_.size(); ++e) {
-    const double r = scale * R_[static_cast<Eigen::Index>(e)];
-    if (elements_[e].upper >= 0) f[elements_[e].upper] -= r;
-    if (elements_[e].lower >= 0) f[elements_[e].lower] += r;
+    add_pattern(elements_[e], -scale * R_[static_cast<Eigen::Index>(e)], f);
   }
 }
 

@@ -171,27 +171,71 @@ void validate_rails(const TrackSpec& s) {
             fmt::format("two rails: the sleeper's rotary inertia {} kg m must be >= 0", sl.rotary_inertia));
     require(sl.elements >= 4 && sl.elements <= 1000,
             fmt::format("two rails: the beam sleeper needs 4 … 1000 elements, not {}", sl.elements));
+    double previous = -0.5 * sl.length;
+    for (std::size_t k = 0; k < sl.segments.size(); ++k) {
+      const SleeperSegment& g = sl.segments[k];
+      require(g.from < g.to && g.from >= previous && g.to <= 0.5 * sl.length,
+              fmt::format("two rails: sleeper segment {} (y = {} … {} m) must have from < to, lie on the sleeper "
+                          "(±{} m) and follow the previous segment without overlap",
+                          k + 1, g.from, g.to, 0.5 * sl.length));
+      validate_section(g.section, RailModel::timoshenko, fmt::format("two rails: sleeper segment {}", k + 1));
+      previous = g.to;
+    }
+    require(std::isfinite(sl.reduction_frequency) && sl.reduction_frequency >= 0,
+            fmt::format("two rails: the sleeper's reduction frequency {} Hz must be >= 0 (0: no reduction)",
+                        sl.reduction_frequency));
     if (sl.distributed_ballast) {
       positive(sl.foundation.stiffness, "distributed ballast stiffness", "N/m^2");
       require(std::isfinite(sl.foundation.damping) && sl.foundation.damping >= 0,
               fmt::format("two rails: the distributed ballast damping {} N s/m^2 must be >= 0", sl.foundation.damping));
     }
   }
-  for (std::size_t i = 0; i < s.supports.size(); ++i) {
-    const SupportSpec& p = s.supports[i];
-    require(
-        p.pad_model == PadModel::kelvin || p.pad_model == PadModel::three_parameter,
-        fmt::format("support {}: two rails take Kelvin and three-parameter pads (nonlinear pads: one rail only)", i));
-    require(!p.ballast_gap, fmt::format("support {}: voided sleepers are available on one rail only", i));
-    if (sl.model == SleeperModel::beam && sl.distributed_ballast)
-      require(p.ballast == Kelvin{} && p.ballast_mass == 0 && p.ballast_model == BallastModel::kelvin,
-              fmt::format("support {}: the beam sleeper's distributed ballast replaces the ballast per rail seat "
-                          "(give one of them)",
-                          i));
-  }
+  for (std::size_t i = 0; i < s.supports.size(); ++i)
+    for (int r = 0; r < 2; ++r) {
+      const SupportModel& p = s.supports[i].seat_model(r);
+      if (sl.model == SleeperModel::beam && sl.distributed_ballast)
+        require(
+            p.ballast == Kelvin{} && p.ballast_mass == 0 && p.ballast_model == BallastModel::kelvin && !p.ballast_gap,
+            fmt::format("support {}: the beam sleeper's distributed ballast replaces the ballast per rail seat "
+                        "(give one of them)",
+                        i));
+    }
   for (std::size_t j = 0; j < s.joints.size(); ++j)
     require(s.joints[j].type == JointType::hinge,
             fmt::format("joint {}: fishplate joints are available on one rail only (two rails: hinge joints)", j));
+}
+
+/// The checks of one rail seat's model (pad, ballast, ballast mass, subgrade,
+/// shear) of support i; `seat` is "" for the left (or only) seat,
+/// " (right rail seat)" for the right one.
+void validate_seat(const SupportModel& p, std::size_t i, const char* seat) {
+  require(p.pad.stiffness > 0 && p.pad.damping >= 0, fmt::format("support {}{}: pad needs k > 0, c >= 0", i, seat));
+  if (p.pad_model == PadModel::three_parameter)
+    require(p.pad_series_stiffness > 0 && std::isfinite(p.pad_series_stiffness),
+            fmt::format("support {}{}: the three-parameter pad needs a finite series stiffness k_p1 > 0", i, seat));
+  else
+    require(p.pad_series_stiffness == 0,
+            fmt::format("support {}{}: a pad series stiffness is only used by the three-parameter pad", i, seat));
+  if (p.ballast_model == BallastModel::four_parameter)
+    require(
+        p.ballast_lower.stiffness > 0 && std::isfinite(p.ballast_lower.stiffness) && p.ballast_lower.damping >= 0,
+        fmt::format("support {}{}: the four-parameter ballast needs a second Kelvin set with k > 0, c >= 0", i, seat));
+  else
+    require(
+        p.ballast_lower.stiffness == 0 && p.ballast_lower.damping == 0,
+        fmt::format("support {}{}: a second ballast Kelvin set is only used by the four-parameter ballast", i, seat));
+  validate_support_law(p, static_cast<int>(i));
+  require(
+      p.ballast.stiffness >= 0 && p.ballast.damping >= 0,
+      fmt::format("support {}{}: ballast needs k >= 0 (0: no ballast, the sleeper hangs on its pad), c >= 0", i, seat));
+  require(p.ballast_mass >= 0, fmt::format("support {}{}: ballast mass must be >= 0", i, seat));
+  if (p.ballast_mass > 0)
+    require(p.subgrade.stiffness > 0 && p.subgrade.damping >= 0,
+            fmt::format("support {}{}: subgrade needs k > 0, c >= 0", i, seat));
+  require(p.ballast_shear.stiffness >= 0 && p.ballast_shear.damping >= 0,
+          fmt::format("support {}{}: ballast shear needs k >= 0, c >= 0", i, seat));
+  if (p.ballast_shear.stiffness > 0 || p.ballast_shear.damping > 0)
+    require(p.ballast_mass > 0, fmt::format("support {}{}: ballast shear coupling needs a ballast mass", i, seat));
 }
 
 void validate(const TrackSpec& s) {
@@ -210,31 +254,12 @@ void validate(const TrackSpec& s) {
             fmt::format("support {} at x = {} m: supports must be inside the rail, sorted and at least 1 mm apart", i,
                         p.position));
     prev = p.position;
-    require(p.pad.stiffness > 0 && p.pad.damping >= 0, fmt::format("support {}: pad needs k > 0, c >= 0", i));
-    if (p.pad_model == PadModel::three_parameter)
-      require(p.pad_series_stiffness > 0 && std::isfinite(p.pad_series_stiffness),
-              fmt::format("support {}: the three-parameter pad needs a finite series stiffness k_p1 > 0", i));
-    else
-      require(p.pad_series_stiffness == 0,
-              fmt::format("support {}: a pad series stiffness is only used by the three-parameter pad", i));
-    if (p.ballast_model == BallastModel::four_parameter)
-      require(p.ballast_lower.stiffness > 0 && std::isfinite(p.ballast_lower.stiffness) && p.ballast_lower.damping >= 0,
-              fmt::format("support {}: the four-parameter ballast needs a second Kelvin set with k > 0, c >= 0", i));
-    else
-      require(p.ballast_lower.stiffness == 0 && p.ballast_lower.damping == 0,
-              fmt::format("support {}: a second ballast Kelvin set is only used by the four-parameter ballast", i));
-    validate_support_law(p, static_cast<int>(i));
     require(p.sleeper_mass > 0, fmt::format("support {}: sleeper mass must be > 0", i));
-    require(p.ballast.stiffness >= 0 && p.ballast.damping >= 0,
-            fmt::format("support {}: ballast needs k >= 0 (0: no ballast, the sleeper hangs on its pad), c >= 0", i));
-    require(p.ballast_mass >= 0, fmt::format("support {}: ballast mass must be >= 0", i));
-    if (p.ballast_mass > 0)
-      require(p.subgrade.stiffness > 0 && p.subgrade.damping >= 0,
-              fmt::format("support {}: subgrade needs k > 0, c >= 0", i));
-    require(p.ballast_shear.stiffness >= 0 && p.ballast_shear.damping >= 0,
-            fmt::format("support {}: ballast shear needs k >= 0, c >= 0", i));
-    if (p.ballast_shear.stiffness > 0 || p.ballast_shear.damping > 0)
-      require(p.ballast_mass > 0, fmt::format("support {}: ballast shear coupling needs a ballast mass", i));
+    validate_seat(p, i, "");
+    if (p.right_seat) {
+      require(s.rails == 2, fmt::format("support {}: a right rail seat model needs two rails", i));
+      validate_seat(*p.right_seat, i, " (right rail seat)");
+    }
   }
   require(prev <= s.length, "the last support must lie on the rail");
   validate_rails(s);
@@ -452,9 +477,13 @@ double seat_lateral_position(const TrackSpec& spec, int r) { return (r == 0 ? -0
 std::vector<double> sleeper_mesh_nodes(const TrackSpec& spec) {
   const SleeperSpec& sl = spec.sleeper;
   const double half = 0.5 * sl.length, seat = 0.5 * spec.rail_seat_spacing;
-  const double keys[5] = {-half, -seat, 0.0, seat, half};
+  std::vector<double> keys{-half, -seat, 0.0, seat, half};
+  for (const SleeperSegment& g : sl.segments)  // segment ends, unless within 1 mm of a key point
+    for (double e : {g.from, g.to})
+      if (std::none_of(keys.begin(), keys.end(), [e](double k) { return std::abs(k - e) < 1e-3; })) keys.push_back(e);
+  std::sort(keys.begin(), keys.end());
   std::vector<double> y{keys[0]};
-  for (int k = 0; k < 4; ++k) {
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
     const double a = keys[k], b = keys[k + 1];
     const int n = std::max(1, static_cast<int>(std::lround(sl.elements * (b - a) / sl.length)));
     for (int e = 1; e <= n; ++e) y.push_back(e == n ? b : a + (b - a) * e / n);
@@ -486,9 +515,9 @@ void add_seat_kelvin(Triplets& k, Triplets& c, int a, const SeatDofs& seat, cons
 /// and no rotary inertia).
 void add_sleeper_beam(Triplets& tm, Triplets& tc, Triplets& tk, const SleeperSpec& sl, const std::vector<double>& y,
                       const std::vector<int>& dofs) {
-  const RailSection section{sl.bending_stiffness, sl.mass_per_length, sl.shear_stiffness, sl.rotary_inertia};
   for (std::size_t e = 0; e + 1 < y.size(); ++e) {
     const double l = y[e + 1] - y[e];
+    const RailSection section = sl.section_at(0.5 * (y[e] + y[e + 1]));
     const int d[4] = {dofs[2 * e], dofs[2 * e + 1], dofs[2 * e + 2], dofs[2 * e + 3]};
     const BeamElementMatrices m = beam_element_matrices(section, l);
     add_block(tk, d, Eigen::Matrix4d(m.stiffness));
@@ -496,11 +525,79 @@ void add_sleeper_beam(Triplets& tm, Triplets& tc, Triplets& tk, const SleeperSpe
     if (!sl.distributed_ballast) continue;
     const auto winkler = [&](double per_length) {
       return Eigen::Matrix4d(
-          beam_element_matrices(RailSection{sl.bending_stiffness, per_length, sl.shear_stiffness, 0.0}, l).mass);
+          beam_element_matrices(RailSection{section.bending_stiffness, per_length, section.shear_stiffness, 0.0}, l)
+              .mass);
     };
     if (sl.foundation.stiffness > 0) add_block(tk, d, winkler(sl.foundation.stiffness));
     if (sl.foundation.damping > 0) add_block(tc, d, winkler(sl.foundation.damping));
   }
+}
+
+/// Index of the sleeper node nearest to y.
+int sleeper_node_at(const std::vector<double>& nodes, double y) {
+  return static_cast<int>(std::min_element(nodes.begin(), nodes.end(),
+                                           [y](double p, double q) { return std::abs(p - y) < std::abs(q - y); }) -
+                          nodes.begin());
+}
+
+/// The beam sleeper's own matrices in node order w_0, θ_0, w_1, … (dense),
+/// foundation included: what add_sleeper_beam adds for one sleeper.
+struct SleeperMatrices {
+  Eigen::MatrixXd mass, damping, stiffness;
+};
+SleeperMatrices sleeper_matrices(const SleeperSpec& sl, const std::vector<double>& y) {
+  const int n = 2 * static_cast<int>(y.size());
+  std::vector<int> local(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) local[static_cast<std::size_t>(k)] = k;
+  Triplets tm, tc, tk;
+  add_sleeper_beam(tm, tc, tk, sl, y, local);
+  const auto dense = [n](const Triplets& t) {
+    Eigen::SparseMatrix<double> a(n, n);
+    a.setFromTriplets(t.begin(), t.end());
+    return Eigen::MatrixXd(a);
+  };
+  return {dense(tm), dense(tc), dense(tk)};
+}
+
+/// Craig–Bampton basis of the beam sleeper (docs/theory.md §1.12): the
+/// boundary DOFs b (w at the left seat, centre, right seat) held, the
+/// interior i moves as the static constraint modes Ψ = −K_ii⁻¹ K_ib plus the
+/// fixed-interface modes Φ (K_ii φ = ω² M_ii φ, mass-normalised) with
+/// ω ≤ 2π f_max: u = T q, T = [I 0; Ψ Φ] (rows in node order).
+Eigen::MatrixXd craig_bampton_basis(const SleeperMatrices& s, const std::array<int, 3>& boundary, double f_max) {
+  const int n = static_cast<int>(s.stiffness.rows());
+  std::vector<int> inner;
+  for (int k = 0; k < n; ++k)
+    if (std::find(boundary.begin(), boundary.end(), k) == boundary.end()) inner.push_back(k);
+  const int ni = static_cast<int>(inner.size());
+  Eigen::MatrixXd kii(ni, ni), mii(ni, ni), kib(ni, 3);
+  for (int a = 0; a < ni; ++a) {
+    for (int b = 0; b < ni; ++b) {
+      kii(a, b) = s.stiffness(inner[a], inner[b]);
+      mii(a, b) = s.mass(inner[a], inner[b]);
+    }
+    for (int b = 0; b < 3; ++b) kib(a, b) = s.stiffness(inner[a], boundary[b]);
+  }
+  const Eigen::MatrixXd psi = -kii.ldlt().solve(kib);
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(kii, mii);
+  if (eig.info() != Eigen::Success) throw NumericalError("beam sleeper: the interior eigenproblem failed");
+  const double omega_max = 2 * std::numbers::pi * f_max;
+  int kept = 0;
+  while (kept < ni && eig.eigenvalues()(kept) <= omega_max * omega_max) ++kept;
+  Eigen::MatrixXd t = Eigen::MatrixXd::Zero(n, 3 + kept);
+  for (int b = 0; b < 3; ++b) t(boundary[b], b) = 1.0;
+  for (int a = 0; a < ni; ++a) {
+    t.block(inner[a], 0, 1, 3) = psi.row(a);
+    t.block(inner[a], 3, 1, kept) = eig.eigenvectors().block(a, 0, 1, kept);
+  }
+  return t;
+}
+
+/// Adds the dense symmetric block m at the global DOFs d.
+void add_dense(Triplets& t, const std::vector<int>& d, const Eigen::MatrixXd& m) {
+  for (int i = 0; i < m.rows(); ++i)
+    for (int j = 0; j < m.cols(); ++j)
+      if (m(i, j) != 0) t.emplace_back(d[static_cast<std::size_t>(i)], d[static_cast<std::size_t>(j)], m(i, j));
 }
 
 }  // namespace
@@ -550,8 +647,25 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
     if (joints[j].type == JointType::fishplate)
       for (double x : bar_nodes(joints[j])) bar.emplace_back(x, j);
   bar_dofs_.assign(nj, {});
-  if (beam_sleeper) sleeper_y_ = sleeper_mesh_nodes(spec_);
-  const int sleeper_nodes = static_cast<int>(sleeper_y_.size());
+  SleeperMatrices sleeper_local;  // beam sleeper, reduced: its reduced matrices
+  const bool reduced = beam_sleeper && sl.reduction_frequency > 0;
+  if (beam_sleeper) {
+    sleeper_y_ = sleeper_mesh_nodes(spec_);
+    SleeperMatrices full = sleeper_matrices(sl, sleeper_y_);
+    sleeper_node_mass_ = full.mass.diagonal();
+    if (reduced) {
+      const std::array<int, 3> boundary{2 * sleeper_node_at(sleeper_y_, seat_lateral_position(spec_, 0)),
+                                        2 * sleeper_node_at(sleeper_y_, 0.0),
+                                        2 * sleeper_node_at(sleeper_y_, seat_lateral_position(spec_, 1))};
+      sleeper_basis_ = craig_bampton_basis(full, boundary, sl.reduction_frequency);
+      const Eigen::MatrixXd& t = sleeper_basis_;
+      sleeper_local = {t.transpose() * full.mass * t, t.transpose() * full.damping * t,
+                       t.transpose() * full.stiffness * t};
+    } else {
+      sleeper_basis_ = Eigen::MatrixXd::Identity(full.mass.rows(), full.mass.rows());
+    }
+  }
+  const int sleeper_beam_size = static_cast<int>(sleeper_basis_.cols());
 
   // DOF numbering along x (banded matrices): node w, θ of each rail (at a
   // joint's right rail end shared with the left end where the joint is
@@ -590,7 +704,7 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
     }
     while (si < ns && node_of_support[si] == i) {  // top-down: pad nodes, sleeper, ballast nodes, masses
       for (int r = 0; r < nr; ++r)
-        if (sup[si].pad_model == PadModel::three_parameter) pad_node_dof_[r][si] = next++;
+        if (sup[si].seat_model(r).pad_model == PadModel::three_parameter) pad_node_dof_[r][si] = next++;
       if (!two) {
         sleeper_dof_[si] = next++;
         seat_[0][si] = SeatDofs{{sleeper_dof_[si], -1}, {1.0, 0.0}};
@@ -600,21 +714,18 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
         for (int r = 0; r < nr; ++r)
           seat_[r][si] = SeatDofs{{sleeper_dof_[si], sleeper_roll_dof_[si]}, {1.0, seat_lateral_position(spec_, r)}};
       } else {
-        for (int k = 0; k < 2 * sleeper_nodes; ++k) sleeper_beam_dofs_[si].push_back(next++);
-        const auto node_at = [&](double y) {
-          return static_cast<int>(
-              std::min_element(sleeper_y_.begin(), sleeper_y_.end(),
-                               [y](double p, double q) { return std::abs(p - y) < std::abs(q - y); }) -
-              sleeper_y_.begin());
+        std::vector<int>& d = sleeper_beam_dofs_[si];
+        for (int k = 0; k < sleeper_beam_size; ++k) d.push_back(next++);
+        const auto dof_at = [&](double y) {  // reduced: q = [w_left seat, w_centre, w_right seat, modes]
+          return reduced ? d[y < 0 ? 0 : (y > 0 ? 2 : 1)] : d[2 * sleeper_node_at(sleeper_y_, y)];
         };
-        sleeper_dof_[si] = sleeper_beam_dofs_[si][2 * node_at(0.0)];
-        for (int r = 0; r < nr; ++r)
-          seat_[r][si] =
-              SeatDofs{{sleeper_beam_dofs_[si][2 * node_at(seat_lateral_position(spec_, r))], -1}, {1.0, 0.0}};
+        sleeper_dof_[si] = dof_at(0.0);
+        for (int r = 0; r < nr; ++r) seat_[r][si] = SeatDofs{{dof_at(seat_lateral_position(spec_, r)), -1}, {1.0, 0.0}};
       }
       for (int r = 0; r < nr; ++r) {
-        if (sup[si].ballast_model == BallastModel::four_parameter) ballast_node_dof_[r][si] = next++;
-        if (sup[si].ballast_mass > 0) ballast_dof_[r][si] = next++;
+        const SupportModel& seat = sup[si].seat_model(r);
+        if (seat.ballast_model == BallastModel::four_parameter) ballast_node_dof_[r][si] = next++;
+        if (seat.ballast_mass > 0) ballast_dof_[r][si] = next++;
       }
       ++si;
     }
@@ -693,20 +804,21 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
   for (std::size_t i = 0; i < ns; ++i) {
     const SupportSpec& p = sup[i];
     for (int r = 0; r < nr; ++r) {  // each rail seat: pad, ballast [, ballast mass, subgrade, shear]
+      const SupportModel& q = p.seat_model(r);
       const int rail = w_dof_[r][node_of_support[i]];
       const SeatDofs& seat = seat_[r][i];
       if (pad_node_dof_[r][i] >= 0) {  // rail –[k_p1]– pad node –[k_p2 ‖ c_p]– sleeper
-        add_kelvin(tk, tc, rail, pad_node_dof_[r][i], Kelvin{p.pad_series_stiffness, 0.0});
-        add_seat_kelvin(tk, tc, pad_node_dof_[r][i], seat, p.pad);
+        add_kelvin(tk, tc, rail, pad_node_dof_[r][i], Kelvin{q.pad_series_stiffness, 0.0});
+        add_seat_kelvin(tk, tc, pad_node_dof_[r][i], seat, q.pad);
       } else {
-        add_seat_kelvin(tk, tc, rail, seat, p.pad);
+        add_seat_kelvin(tk, tc, rail, seat, q.pad);
       }
       if (beam_sleeper && sl.distributed_ballast) continue;  // the foundation is the sleeper's, below
       if (ballast_node_dof_[r][i] >= 0) {  // sleeper –[k_b1 ‖ c_b1]– ballast node –[k_b2 ‖ c_b2]– ground / mass
-        add_seat_kelvin(tk, tc, ballast_node_dof_[r][i], seat, p.ballast);
-        add_kelvin(tk, tc, ballast_node_dof_[r][i], ballast_dof_[r][i], p.ballast_lower);
+        add_seat_kelvin(tk, tc, ballast_node_dof_[r][i], seat, q.ballast);
+        add_kelvin(tk, tc, ballast_node_dof_[r][i], ballast_dof_[r][i], q.ballast_lower);
       } else {
-        add_seat_kelvin(tk, tc, ballast_dof_[r][i], seat, p.ballast);
+        add_seat_kelvin(tk, tc, ballast_dof_[r][i], seat, q.ballast);
       }
     }
     if (!two) {
@@ -714,16 +826,21 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
     } else if (!beam_sleeper) {
       tm.emplace_back(sleeper_dof_[i], sleeper_dof_[i], p.sleeper_mass);
       tm.emplace_back(sleeper_roll_dof_[i], sleeper_roll_dof_[i], sl.roll_inertia);
-    } else {
+    } else if (!reduced) {
       add_sleeper_beam(tm, tc, tk, spec_.sleeper, sleeper_y_, sleeper_beam_dofs_[i]);
+    } else {
+      add_dense(tm, sleeper_beam_dofs_[i], sleeper_local.mass);
+      add_dense(tc, sleeper_beam_dofs_[i], sleeper_local.damping);
+      add_dense(tk, sleeper_beam_dofs_[i], sleeper_local.stiffness);
     }
     for (int r = 0; r < nr; ++r) {
+      const SupportModel& q = p.seat_model(r);
       const int bm = ballast_dof_[r][i];
       if (bm < 0) continue;
-      tm.emplace_back(bm, bm, p.ballast_mass);
-      add_kelvin(tk, tc, bm, -1, p.subgrade);
+      tm.emplace_back(bm, bm, q.ballast_mass);
+      add_kelvin(tk, tc, bm, -1, q.subgrade);
       if (i + 1 < ns && ballast_dof_[r][i + 1] >= 0)  // shear to the next ballast block under the same rail
-        add_kelvin(tk, tc, bm, ballast_dof_[r][i + 1], p.ballast_shear);
+        add_kelvin(tk, tc, bm, ballast_dof_[r][i + 1], q.ballast_shear);
     }
   }
   M_.resize(n_dofs_, n_dofs_);

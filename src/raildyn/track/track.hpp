@@ -140,11 +140,22 @@ struct SupportModel {
 };
 
 /// One discrete support: its model at a position x. Equality compares the
-/// position too; compare `model()` for "the same support elsewhere".
+/// position too; compare `same_model()` for "the same support elsewhere".
+///
+/// Two rails: the SupportModel is the sleeper's (sleeper_mass, bearing area)
+/// and the left rail seat's (pad, ballast, ballast mass, subgrade, shear,
+/// void); `right_seat`, when given, is the right rail seat's (its
+/// sleeper_mass is not used), else the right seat is the left's
+/// (seat_model). One rail: right_seat stays empty.
 struct SupportSpec : SupportModel {
   double position = 0;  ///< x of the support [m]
+  std::optional<SupportModel> right_seat;
 
   const SupportModel& model() const { return *this; }
+  /// The model of rail `rail`'s seat (0 left or the only rail, 1 right).
+  const SupportModel& seat_model(int rail) const { return rail == 1 && right_seat ? *right_seat : *this; }
+  /// The same support wherever it stands: both seats' models equal.
+  bool same_model(const SupportSpec& o) const { return model() == o.model() && seat_model(1) == o.seat_model(1); }
   bool operator==(const SupportSpec&) const = default;
 };
 
@@ -288,6 +299,24 @@ struct EnumNames<SleeperModel> {
 /// at each seat node, as on one rail) or, with `distributed_ballast`, a
 /// Winkler foundation k_f [N/m²] ‖ c_f [N s/m²] per unit sleeper length
 /// (consistent element matrices) to the ground.
+///
+/// `segments` vary the beam's section along y: an element whose midpoint
+/// lies in [from, to) of a segment takes its section (mesh key points at
+/// both ends); elsewhere the uniform section above. Track throws InputError
+/// for a segment with from ≥ to, outside [−length/2, length/2], overlapping
+/// the previous one (sorted), or a section without EI, κGA, ρA > 0, ρI ≥ 0.
+///
+/// `reduction_frequency` > 0 reduces each beam sleeper (Craig–Bampton,
+/// docs/theory.md §1.12): its w at both rail seats and at the centre stay
+/// DOFs; the rest of the sleeper is its static response to them plus its
+/// interior modes (seats and centre held, foundation included) below
+/// reduction_frequency. 0: the full beam (every node's w, θ is a DOF).
+struct SleeperSegment {
+  double from = 0, to = 0;  ///< lateral extent y [m]
+  RailSection section;      ///< EI, ρA, κGA, ρI of the sleeper there
+
+  bool operator==(const SleeperSegment&) const = default;
+};
 struct SleeperSpec {
   SleeperModel model = SleeperModel::rigid;
   double roll_inertia = 0;       ///< rigid: J_s about the track centre [kg m²] > 0
@@ -298,8 +327,16 @@ struct SleeperSpec {
   double rotary_inertia = 0;     ///< beam: ρI [kg m] ≥ 0
   int elements = 10;             ///< beam: elements over the sleeper's length, ≥ 3
   bool distributed_ballast = false;
-  Kelvin foundation;  ///< beam with distributed_ballast: k_f [N/m per m], c_f [N s/m per m]
+  Kelvin foundation;                     ///< beam with distributed_ballast: k_f [N/m per m], c_f [N s/m per m]
+  double reduction_frequency = 0;        ///< beam: keep the interior modes below this [Hz]; 0 = no reduction
+  std::vector<SleeperSegment> segments;  ///< beam: sections along y (sorted), else the uniform section
 
+  /// The beam's section at y [m]: a segment's if y ∈ [from, to), else the uniform one.
+  RailSection section_at(double y) const {
+    for (const SleeperSegment& s : segments)
+      if (y >= s.from && y < s.to) return s.section;
+    return {bending_stiffness, mass_per_length, shear_stiffness, rotary_inertia};
+  }
   bool operator==(const SleeperSpec&) const = default;
 };
 
@@ -473,10 +510,17 @@ class Track {
   int sleeper_dof(int i) const { return sleeper_dof_[i]; }
   /// Roll φ_s of the rigid two-rail sleeper of support i [rad] (−1 otherwise).
   int sleeper_roll_dof(int i) const { return sleeper_roll_dof_[i]; }
-  /// Beam sleeper of support i: the global DOFs w, θ of its nodes along y
-  /// (empty otherwise), and the nodes' lateral coordinates y [m].
+  /// Beam sleeper of support i: its global DOFs q (empty otherwise). The
+  /// w, θ of its nodes along y (at sleeper_nodes() [m]) are
+  /// u_nodes = sleeper_basis() q, ordered w_0, θ_0, w_1, θ_1, …: without
+  /// reduction the basis is the identity (q are the nodes' w, θ); with
+  /// SleeperSpec::reduction_frequency, q = [w at the left seat, the centre,
+  /// the right seat, interior modal coordinates]. sleeper_node_mass() is the
+  /// diagonal of the sleeper's own (unreduced) mass matrix in node order [kg, kg m²].
   const std::vector<int>& sleeper_beam_dofs(int i) const { return sleeper_beam_dofs_[i]; }
   const std::vector<double>& sleeper_nodes() const { return sleeper_y_; }
+  const Eigen::MatrixXd& sleeper_basis() const { return sleeper_basis_; }
+  const Eigen::VectorXd& sleeper_node_mass() const { return sleeper_node_mass_; }
   /// The displacement of the rail seat of `rail` on support i's sleeper.
   const SeatDofs& seat(int i, int rail = 0) const { return seat_[rail][i]; }
   /// Global DOF of the ballast mass under rail seat `rail` of support i (−1 if none).
@@ -508,7 +552,9 @@ class Track {
   std::vector<int> node_of_support_;
   std::vector<int> sleeper_dof_, sleeper_roll_dof_;
   std::vector<std::vector<int>> sleeper_beam_dofs_;
-  std::vector<double> sleeper_y_;                                                  // beam sleeper nodes [m]
+  std::vector<double> sleeper_y_;      // beam sleeper nodes [m]
+  Eigen::MatrixXd sleeper_basis_;      // beam sleeper: node w, θ from its DOFs (identity unless reduced)
+  Eigen::VectorXd sleeper_node_mass_;  // beam sleeper: diagonal of its own mass matrix, node order
   std::array<std::vector<int>, 2> ballast_dof_, pad_node_dof_, ballast_node_dof_;  // per rail seat
   std::array<std::vector<SeatDofs>, 2> seat_;
   int massless_ = 0;

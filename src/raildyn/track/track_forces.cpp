@@ -49,13 +49,17 @@ double sleeper_half_integral(const Track& t, int i, int rail, const Eigen::Vecto
   const SleeperSpec& sl = t.spec().sleeper;
   const std::vector<double>& y = t.sleeper_nodes();
   const std::vector<int>& d = t.sleeper_beam_dofs(i);
+  Eigen::VectorXd q(static_cast<Eigen::Index>(d.size()));
+  for (std::size_t k = 0; k < d.size(); ++k) q(static_cast<Eigen::Index>(k)) = u[d[k]];
+  const Eigen::VectorXd n = t.sleeper_basis() * q;  // the nodes' w, θ (identity unless reduced)
   double sum = 0;
   for (std::size_t e = 0; e + 1 < y.size(); ++e) {
     const double mid = 0.5 * (y[e] + y[e + 1]);
     if ((rail == 0) != (mid < 0)) continue;
-    const BeamElementMatrices m =
-        beam_element_matrices(RailSection{sl.bending_stiffness, 1.0, sl.shear_stiffness, 0.0}, y[e + 1] - y[e]);
-    const Eigen::Vector4d ue(u[d[2 * e]], u[d[2 * e + 1]], u[d[2 * e + 2]], u[d[2 * e + 3]]);
+    const RailSection section = sl.section_at(mid);
+    const BeamElementMatrices m = beam_element_matrices(
+        RailSection{section.bending_stiffness, 1.0, section.shear_stiffness, 0.0}, y[e + 1] - y[e]);
+    const Eigen::Vector4d ue = n.segment<4>(static_cast<Eigen::Index>(2 * e));
     sum += Eigen::Vector4d(1.0, 0.0, 1.0, 0.0).dot(m.mass * ue);
   }
   return sum;
@@ -64,7 +68,7 @@ double sleeper_half_integral(const Track& t, int i, int rail, const Eigen::Vecto
 }  // namespace
 
 double pad_force(const Track& t, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v, int rail_index) {
-  const SupportSpec& s = t.spec().supports.at(static_cast<std::size_t>(i));
+  const SupportModel& s = t.spec().supports.at(static_cast<std::size_t>(i)).seat_model(rail_index);
   const int rail = t.support_rail_dof(i, rail_index);
   if (s.pad_model == PadModel::three_parameter)
     return s.pad_series_stiffness * (at_dof(u, rail) - u[t.pad_node_dof(i, rail_index)]);
@@ -74,7 +78,7 @@ double pad_force(const Track& t, int i, const Eigen::VectorXd& u, const Eigen::V
 }
 
 double ballast_force(const Track& t, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v, int rail) {
-  const SupportSpec& s = t.spec().supports.at(static_cast<std::size_t>(i));
+  const SupportModel& s = t.spec().supports.at(static_cast<std::size_t>(i)).seat_model(rail);
   const SleeperSpec& sl = t.spec().sleeper;
   if (t.rails() == 2 && sl.model == SleeperModel::beam && sl.distributed_ballast)
     return sl.foundation.stiffness * sleeper_half_integral(t, i, rail, u) +
@@ -90,7 +94,7 @@ double ballast_force(const Track& t, int i, const Eigen::VectorXd& u, const Eige
 }
 
 double ballast_pressure(const Track& t, int i, const Eigen::VectorXd& u, const Eigen::VectorXd& v, int rail) {
-  const double area = t.spec().supports.at(static_cast<std::size_t>(i)).bearing_area;
+  const double area = t.spec().supports.at(static_cast<std::size_t>(i)).seat_model(rail).bearing_area;
   if (!(area > 0))
     throw InputError(
         fmt::format("sleeper {} (x = {:.6g} m): the ballast pressure needs the sleeper's bearing area "
