@@ -26,6 +26,7 @@
 #include "analyze_cli.hpp"
 #include "raildyn/commands/calibrate.hpp"
 #include "raildyn/commands/freq.hpp"
+#include "raildyn/commands/hammer.hpp"
 #include "raildyn/commands/modes.hpp"
 #include "raildyn/commands/plot.hpp"
 #include "raildyn/commands/receptance.hpp"
@@ -242,6 +243,25 @@ int receptance_cli(const std::string& case_file, const std::string& out, const s
   return 0;
 }
 
+/// `raildyn hammer`: the simulated hammer test (docs/input.md §16).
+int hammer_cli(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets, bool force,
+               bool quiet, int threads) {
+  const raildyn::LoadedHammerCase loaded = raildyn::load_hammer_case(case_file, sets);
+  for (const auto& note : loaded.notes) fmt::print(stderr, "raildyn: note: {}\n", note);
+  const raildyn::HammerResult r = raildyn::hammer_command(loaded, case_file, out, force, threads);
+  if (quiet) return 0;
+  const raildyn::HammerSpec& s = loaded.hammer;
+  for (const raildyn::HammerGroup& g : r.groups)
+    fmt::print("hit at {} ({} hit{}): valid band 0 … {:.4g} Hz (force spectrum within {:g} dB of its peak)\n",
+               s.points[static_cast<std::size_t>(g.point)].name, g.hits.size(), g.hits.size() == 1 ? "" : "s",
+               g.valid_band_Hz, s.valid_drop_dB);
+  for (std::size_t b = 0; b < r.decay_rate.size(); ++b)
+    fmt::print("decay rate {} Hz: {:.3g} dB/m\n", r.decay_nominal[b], r.decay_rate[b]);
+  fmt::print("{} bins of {:.3g} Hz up to {:.6g} Hz, {} DOFs, {:.3f} s wall; results in {}\n", r.f.size(),
+             1 / (static_cast<double>(r.fft_length) * r.time_step), s.f_max, r.dofs, r.wall_s, out);
+  return 0;
+}
+
 /// `raildyn calibrate`: fit track parameters to measured FRFs / decay rates (docs/input.md §13).
 int calibrate_cli(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets,
                   bool force, bool quiet, int threads) {
@@ -342,6 +362,22 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   receptance->add_flag("--force", force, kForceHelp);
   receptance->add_flag("-q,--quiet", quiet, "No result lines");
+
+  CLI::App* hammer = app.add_subcommand(
+      "hammer", "Simulated impact-hammer test: FRFs by FFT ratio, valid band, roving decay rate (docs/input.md §16)");
+  hammer->add_option("case", case_file, "Case file (TOML) with [track] and [hammer]")->required();
+  hammer->add_option("-o,--output", out, "Output folder (accelerance.csv etc., hits.csv, decay_rate.csv, summary.json)")
+      ->required();
+  hammer->add_option("--set", sets, "Override an input value: --set hammer.f_max=\"3 kHz\"")
+      ->type_name("KEY=VALUE")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  hammer->add_option("--threads", threads, "Worker threads for a roving hammer (results do not depend on it)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
+  hammer->add_flag("--force", force, kForceHelp);
+  hammer->add_flag("-q,--quiet", quiet, "No result lines");
 
   raildyn::ModeOptions mode_options;
   CLI::App* modes = app.add_subcommand("modes", "Natural frequencies and mode shapes of the track (docs/input.md §9)");
@@ -460,7 +496,7 @@ int main(int argc, char** argv) {
 
   // --force-delete-foreign on every command that writes a result folder.
   bool force_foreign = false;
-  for (CLI::App* cmd : {run, receptance, modes, study, freq, analyze, calibrate})
+  for (CLI::App* cmd : {run, receptance, modes, study, freq, analyze, calibrate, hammer})
     cmd->add_flag("--force-delete-foreign", force_foreign,
                   "DANGER: replace the output folder even if raildyn did not write it (it is deleted)");
 
@@ -471,6 +507,7 @@ int main(int argc, char** argv) {
     if (*receptance) return receptance_cli(case_file, out, sets, force, quiet, threads);
     if (*freq) return freq_cli(case_file, out, sets, force, quiet, threads);
     if (*calibrate) return calibrate_cli(case_file, out, sets, force, quiet, threads);
+    if (*hammer) return hammer_cli(case_file, out, sets, force, quiet, threads);
     if (*study && raildyn::launched_by_mpi())
       return study_mpi_cli(case_file, out, sets, force, quiet, threads, o_study_threads->count() > 0, dry_run,
                            allow_large, resume);

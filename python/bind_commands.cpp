@@ -17,6 +17,7 @@
 #include "bindings.hpp"
 #include "convert.hpp"
 #include "raildyn/commands/calibrate.hpp"
+#include "raildyn/commands/hammer.hpp"
 #include "raildyn/commands/receptance.hpp"
 #include "raildyn/commands/run.hpp"
 #include "raildyn/commands/study.hpp"
@@ -124,6 +125,35 @@ py::dict receptance(py::object case_, py::object set, int threads) {
   }
   py::dict result;
   result["summary"] = to_python(raildyn::receptance_summary(loaded, name, computed));
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().extension() == ".csv") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const fs::path& f : files) result[py::str(f.stem().string())] = numeric_csv(f);
+  return result;
+}
+
+py::dict hammer(py::object case_, py::object set, int threads) {
+  const std::vector<std::string> overrides = overrides_of(set);
+  const bool from_file = is_path(case_);
+  if (!from_file && !py::isinstance<py::dict>(case_))
+    throw py::type_error("raildyn.hammer: case must be a path to a TOML file or a dict");
+  const std::string name = from_file ? path_of(case_) : "<dict>";
+  const std::string text = from_file ? std::string() : dict_to_toml(case_);
+  const raildyn::LoadedHammerCase loaded = with_case_errors(name, [&] {
+    return from_file ? raildyn::load_hammer_case(name, overrides)
+                     : raildyn::load_hammer_case_text(text, name, overrides);
+  });
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  raildyn::HammerResult computed;
+  {
+    py::gil_scoped_release release;
+    computed =
+        with_case_errors(name, [&] { return raildyn::hammer_command(loaded, name, out.string(), true, threads); });
+  }
+  py::dict result;
+  result["summary"] = to_python(raildyn::hammer_summary(loaded, name, computed));
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(out))
     if (e.path().extension() == ".csv") files.push_back(e.path());
@@ -245,6 +275,17 @@ its stem ("receptance", "mobility", "accelerance", "decay_rate", ...), each
 "<frf>_abs_<u>", "<frf>_phase_rad", "<frf>_re_<u>", "<frf>_im_<u>" (u =
 m_per_N, m_per_s_per_N, m_per_s2_per_N). Values as written (17 significant
 digits: exact).)");
+
+  m.def("hammer", &hammer, "case"_a, "set"_a = py::none(), "threads"_a = default_threads(),
+        R"(Simulated impact-hammer test (`raildyn hammer`, docs/input.md §16).
+
+case: a TOML path (force files relative to its folder) or dict with [track]
+  and [hammer] (as for run()). set: overrides as for run(). threads: worker
+  threads for a roving hammer (results do not depend on it).
+Returns a dict: "summary" (the summary.json document: points, valid bands,
+peaks, decay rate) and one entry per CSV file written, keyed by its stem
+("accelerance", "receptance", "mobility", "hits", "decay_rate"), each
+{column: 1-D float64 array} with the file's columns (docs/input.md §16.5).)");
 
   m.def("calibrate", &calibrate, "case"_a, "set"_a = py::none(), "threads"_a = default_threads(),
         "output"_a = py::none(), "overwrite"_a = false,

@@ -12,7 +12,8 @@
 //                a study is first validated whole with --dry-run;
 //   receptance   --set receptance.count = 24 frequencies;
 //   freq         --set freq.count = 24 frequencies;
-//   modes        --count 4.
+//   modes        --count 4;
+//   hammer       --set hammer.duration = 0.02 s.
 // The examples are listed when the test program starts, so a new example gets
 // its test at the next build (ctest re-discovers the tests).
 
@@ -151,6 +152,14 @@ TEST_P(ShortExample, RunsShortenedWithSaneResults) {
       ASSERT_EQ(r.code, 0) << r.err;
       const json s = summary_of(dir / "receptance");
       ASSERT_TRUE(s.contains("frfs") && !s["frfs"].empty()) << s.dump();
+    }
+    if (has_table(text, "hammer")) {
+      ++commands;
+      const auto r = run_cli(
+          {"hammer", example, "-o", (dir / "hammer").string(), "-q", "--set", "hammer.duration=\"0.02 s\""}, dir);
+      ASSERT_EQ(r.code, 0) << r.err;
+      const json s = summary_of(dir / "hammer");
+      ASSERT_TRUE(s.contains("hit_points") && !s["hit_points"].empty()) << s.dump();
     }
     if (has_table(text, "track")) {
       ++commands;

@@ -451,7 +451,7 @@ LoadedTrackCase read_track_document(toml::table& root, Source& src, const std::v
   echo = json::object();
   Table top(root, "", src, echo);
   top.keys({"title", "track", "receptance", "vehicle", "contact", "irregularity", "solver", "output", "postprocess",
-            "freq", "calibrate"});
+            "freq", "calibrate", "hammer"});
   out.title = top.string_opt("title").value_or("");
   top.echo("title", out.title);
   CaseSpec c;
@@ -466,6 +466,7 @@ LoadedTrackCase read_track_document(toml::table& root, Source& src, const std::v
   const std::vector<std::string> ignored =
       ignore_tables(top, echo, {"vehicle", "contact", "irregularity", "solver", "output", "postprocess", "freq"});
   if (top.has("calibrate")) ignore_tables(top, echo, {"calibrate"});  // read by io/read_calibrate.cpp
+  if (top.has("hammer")) ignore_tables(top, echo, {"hammer"});        // read by io/read_hammer.cpp
   if (!ignored.empty())
     c.notes.push_back(fmt::format("this command uses only [track] (and [receptance]); {} ignored (not checked)",
                                   fmt::join(ignored, ", ")));

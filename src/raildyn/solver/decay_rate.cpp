@@ -48,6 +48,28 @@ DecayRate reduce(const std::vector<double>& distances, const std::vector<Frequen
   return out;
 }
 
+/// Throws InputError if a band reaches above the hammer pulse's valid band.
+void check_valid_band(const std::vector<FrequencyBand>& bands, double valid_band, double fraction, const char* who) {
+  for (const auto& [lo, hi] : bands)
+    if (hi > valid_band)
+      throw InputError(
+          fmt::format("{}: the band up to {:.4g} Hz lies above the valid band of the hammer pulse ({:.4g} Hz, "
+                      "where |F| falls below {} of |F(0)|): use a shorter pulse",
+                      who, hi, valid_band, fraction));
+}
+
+/// |U(f)/F(f)|² by direct DFT of the records at f (the Δt factors cancel);
+/// the phasor is advanced by one rotation per sample.
+double dft_ratio_squared(const std::vector<double>& F, const std::vector<double>& u, double f, double dt) {
+  const std::complex<double> step = std::polar(1.0, -2 * std::numbers::pi * f * dt);
+  std::complex<double> e = 1, sf = 0, su = 0;
+  for (std::size_t i = 0; i < F.size(); ++i, e *= step) {
+    sf += F[i] * e;
+    su += u[i] * e;
+  }
+  return std::norm(su / sf);
+}
+
 std::vector<double> all_frequencies(const std::vector<FrequencyBand>& bands, int per_band) {
   std::vector<double> f;
   for (const auto& b : bands)
@@ -136,27 +158,27 @@ DecayRate roving_decay_rate(const Track& track, double x_sensor, const std::vect
   parallel_chunks(distances.size(), 1, threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t n = begin; n < end; ++n) {
       const HammerTestResult r = simulated_hammer_test(track, x_sensor + distances[n], {x_sensor}, hammer);
-      for (const auto& [lo, hi] : bands)
-        if (hi > r.valid_band)
-          throw InputError(fmt::format(
-              "roving_decay_rate: the band up to {:.4g} Hz lies above the valid band of the hammer pulse ({:.4g} Hz, "
-              "where |F| falls below {} of |F(0)|): use a shorter pulse",
-              hi, r.valid_band, hammer.valid_fraction));
-      const std::vector<double>& F = r.force;
-      const std::vector<double>& u = r.displacement[0];
-      for (std::size_t k = 0; k < f.size(); ++k) {
-        // U(f)/F(f) by direct DFT at f (the Δt factors cancel); the phasor is
-        // advanced by one rotation per sample.
-        const std::complex<double> step = std::polar(1.0, -2 * std::numbers::pi * f[k] * r.time_step);
-        std::complex<double> e = 1, sf = 0, su = 0;
-        for (std::size_t i = 0; i < F.size(); ++i, e *= step) {
-          sf += F[i] * e;
-          su += u[i] * e;
-        }
-        a2[k][n] = std::norm(su / sf);
-      }
+      check_valid_band(bands, r.valid_band, hammer.valid_fraction, "roving_decay_rate");
+      for (std::size_t k = 0; k < f.size(); ++k)
+        a2[k][n] = dft_ratio_squared(r.force, r.displacement[0], f[k], r.time_step);
     }
   });
+  return reduce(distances, bands, per_band, f, a2);
+}
+
+DecayRate roving_sensor_decay_rate(const Track& track, double x_hammer, const std::vector<double>& distances,
+                                   const std::vector<FrequencyBand>& bands, int per_band, const HammerOptions& hammer) {
+  check_distances(distances, "roving_sensor_decay_rate");
+  check_bands(bands, per_band, "roving_sensor_decay_rate");
+  const std::vector<double> f = all_frequencies(bands, per_band);
+  std::vector<double> sensors;
+  for (double d : distances) sensors.push_back(x_hammer + d);
+  const HammerTestResult r = simulated_hammer_test(track, x_hammer, sensors, hammer);
+  check_valid_band(bands, r.valid_band, hammer.valid_fraction, "roving_sensor_decay_rate");
+  std::vector<std::vector<double>> a2(f.size(), std::vector<double>(distances.size()));
+  for (std::size_t n = 0; n < distances.size(); ++n)
+    for (std::size_t k = 0; k < f.size(); ++k)
+      a2[k][n] = dft_ratio_squared(r.force, r.displacement[n], f[k], r.time_step);
   return reduce(distances, bands, per_band, f, a2);
 }
 

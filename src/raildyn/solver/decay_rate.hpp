@@ -94,4 +94,15 @@ DecayRate roving_decay_rate(const Track& track, double x_sensor, const std::vect
                             const std::vector<FrequencyBand>& bands, int per_band, const HammerOptions& hammer,
                             int threads = 1);
 
+/// Simulated roving-sensor measurement on the finite FE track, as seed 000
+/// §3.4 measured the decay rate at an insulated joint: the hammer stays at
+/// x_hammer, the accelerometers are at x_hammer + d_n (all of them recorded
+/// in one time-domain hammer test), and A(d_n; f) = U_n(f)/F(f) by direct DFT
+/// at the band frequencies, reduced exactly as roving_decay_rate. On the
+/// (reciprocal) FE track the two give the same transfer FRFs, so the results
+/// agree up to the time discretisation; this one needs one simulation instead
+/// of one per position. @throws as roving_decay_rate.
+DecayRate roving_sensor_decay_rate(const Track& track, double x_hammer, const std::vector<double>& distances,
+                                   const std::vector<FrequencyBand>& bands, int per_band, const HammerOptions& hammer);
+
 }  // namespace raildyn

@@ -178,6 +178,8 @@ HammerTestResult simulated_hammer_test(const Track& track, double x_force, std::
     }
   }
 
+  r.force_power.resize(nf);
+  for (std::size_t k = 0; k < nf; ++k) r.force_power[k] = auto_f[k] / static_cast<double>(hits.size());
   r.frf.assign(ns, std::vector<std::complex<double>>(nf));
   for (std::size_t s = 0; s < ns; ++s)
     for (std::size_t k = 0; k < nf; ++k) r.frf[s][k] = auto_f[k] > 0 ? cross[s][k] / auto_f[k] : 0.0;

@@ -46,6 +46,10 @@ struct HammerTestResult {
   std::vector<std::vector<std::complex<double>>> frf;
   /// Force spectrum of the (first) hit, F(f_k) = Δt Σ_n F_n w_n e^{−2πi f_k t_n} [N s].
   std::vector<std::complex<double>> force_spectrum;
+  /// Mean force auto-spectrum over the hits, (1/H) Σ_i |F_i(f_k)|² [N² s²]
+  /// (the denominator of the H1 estimate over H; the averaged spectrum whose
+  /// drop from its peak gives a measured hammer test's valid band).
+  std::vector<double> force_power;
   /// Upper limit of the valid band [Hz]: the first bin frequency where
   /// |F(f)| < valid_fraction·|F(0)| (the Nyquist frequency if there is none).
   double valid_band = 0;
