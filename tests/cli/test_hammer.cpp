@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <complex>
 #include <filesystem>
@@ -123,7 +124,8 @@ TEST(HammerCli, FftRatioFrfEqualsTrackReceptanceInTheValidBand) {
   ASSERT_TRUE(acc.count("support_abs_m_per_s2_per_N") && acc.count("support_to_midspan_re_m_per_s2_per_N"));
   const std::vector<double>& f = acc.at("f_Hz");
   ASSERT_GT(f.size(), 300u);
-  EXPECT_NEAR(f[0], 5.0, 0.01);  // 1/(N Δt) with N ≥ 0.2 s / Δt + 1 zero-padded
+  EXPECT_LE(f[0], 5.0);  // 1/(N Δt), N ≥ 0.2 s / Δt + 1 (zero-padded to a fast FFT size)
+  EXPECT_GT(f[0], 4.5);
   const nlohmann::json s = summary_of(dir / "out");
   const double fv = s["hit_points"][0]["valid_band_Hz"][1].get<double>();
   EXPECT_GT(fv, 2000.0);  // 0.5 ms half-sine: 10 dB down at 2.04 kHz, beyond the bins written
@@ -140,23 +142,27 @@ TEST(HammerCli, FftRatioFrfEqualsTrackReceptanceInTheValidBand) {
     }
   const auto direct = raildyn::track_receptance(track, xs, xs, band);
   const auto transfer = raildyn::track_receptance(track, xs, xm, band);
-  double err_direct = 0, err_transfer = 0, max_transfer = 0, err_acc = 0;
-  for (std::size_t i = 0; i < band.size(); ++i) max_transfer = std::max(max_transfer, std::abs(transfer[i]));
+  double err_direct = 0, err_transfer = 0, max_direct = 0, max_transfer = 0, err_acc = 0;
+  for (std::size_t i = 0; i < band.size(); ++i) {
+    max_direct = std::max(max_direct, std::abs(direct[i]));
+    max_transfer = std::max(max_transfer, std::abs(transfer[i]));
+  }
   for (std::size_t i = 0; i < band.size(); ++i) {
     const std::size_t k = idx[i];
     const Complex hd(rec.at("support_re_m_per_N")[k], rec.at("support_im_m_per_N")[k]);
     const Complex ht(rec.at("support_to_midspan_re_m_per_N")[k], rec.at("support_to_midspan_im_m_per_N")[k]);
-    err_direct = std::max(err_direct, std::abs(hd - direct[i]) / std::abs(direct[i]));
+    err_direct = std::max(err_direct, std::abs(hd - direct[i]) / max_direct);
     err_transfer = std::max(err_transfer, std::abs(ht - transfer[i]) / max_transfer);
     // accelerance.csv = −ω² × receptance.csv, exactly.
     const double w = 2 * std::numbers::pi * band[i];
     err_acc = std::max(
         err_acc, std::abs(acc.at("support_abs_m_per_s2_per_N")[k] - w * w * std::abs(hd)) / (w * w * std::abs(hd)));
   }
-  // Newmark's period elongation (ωΔt)²/12 = 0.2 % at f_max with Δt = 1/(40 f_max);
-  // measured: 0.5 % (direct, complex) and 0.4 % of the peak (transfer).
-  EXPECT_LT(err_direct, 0.01);
-  EXPECT_LT(err_transfer, 0.01);
+  // Complex error relative to the largest |H| in the band: Newmark's period
+  // elongation (ωΔt)²/12 = 0.2 % at f_max with Δt = 1/(40 f_max), larger
+  // relative to |H| itself next to the pinned–pinned antiresonance.
+  EXPECT_LT(err_direct, 0.01);    // measured 0.065 %
+  EXPECT_LT(err_transfer, 0.01);  // measured 0.095 %
   EXPECT_LT(err_acc, 1e-12);
 }
 
@@ -182,9 +188,9 @@ TEST(HammerCli, ValidBandFollowsTheHalfSineSpectrum) {
     EXPECT_GE(fv, exact - 0.002 * exact) << "T = " << T << " s, drop " << drop << " dB";
     EXPECT_LT(fv, exact + df + 0.002 * exact) << "T = " << T << " s, drop " << drop << " dB";
   }
-  // The closed form itself: 10 dB at 1.02/T, 3 dB at 0.60/T.
+  // The closed form itself: 10 dB at 1.02/T, 3 dB at 0.59/T.
   EXPECT_NEAR(half_sine_band(1.0, 10), 1.0207, 2e-3);
-  EXPECT_NEAR(half_sine_band(1.0, 3), 0.6006, 2e-3);
+  EXPECT_NEAR(half_sine_band(1.0, 3), 0.5935, 2e-3);
 }
 
 TEST(HammerCli, ForceFileGivesTheFrfOfTheHalfSineItSamples) {
@@ -229,28 +235,45 @@ duration = "0.2 ms"
   const std::string text = raildyn::testing::replaced(kTrack + kHammer, "[[hammer.point]]\nname = \"support\"",
                                                       roving + "[[hammer.point]]\nname = \"support\"");
   write_text(dir / "case.toml", text);
-  for (const char* by : {"sensors", "hammer"}) {
-    const auto r = run_cli({"hammer", (dir / "case.toml").string(), "-o", (dir / by).string(), "-q", "--set",
-                            std::string("hammer.roving_by=") + by, "--set", "hammer.duration=\"0.1 s\""},
+  // Reciprocity needs no long record (the same records either way); the
+  // comparison with the frequency domain does: 0.1 s truncates the slowly
+  // decaying waves of the 1 kHz band (DR ≈ 0.9 dB/m) by 4.3 %, 0.3 s by 2.0 %.
+  for (const auto& [by, duration, folder] : std::vector<std::array<std::string, 3>>{
+           {"sensors", "0.1 s", "sensors"}, {"hammer", "0.1 s", "hammer"}, {"sensors", "0.3 s", "long"}}) {
+    const auto r = run_cli({"hammer", (dir / "case.toml").string(), "-o", (dir / folder).string(), "-q", "--set",
+                            "hammer.roving_by=" + by, "--set", "hammer.duration=\"" + duration + "\""},
                            dir);
     ASSERT_EQ(r.code, 0) << r.err;
   }
   const auto s = read_columns(dir / "sensors" / "decay_rate.csv"), h = read_columns(dir / "hammer" / "decay_rate.csv");
-  const std::vector<double>& dr = s.at("decay_rate_dB_per_m");
-  ASSERT_EQ(dr.size(), 10u);  // 200 Hz … 1.6 kHz
+  ASSERT_EQ(s.at("decay_rate_dB_per_m").size(), 10u);  // 200 Hz … 1.6 kHz
   // Reciprocity of the (symmetric) FE track, in the time domain too.
-  for (std::size_t b = 0; b < dr.size(); ++b) EXPECT_NEAR(h.at("decay_rate_dB_per_m")[b], dr[b], 1e-6 * dr[b]);
+  for (std::size_t b = 0; b < 10; ++b)
+    EXPECT_NEAR(h.at("decay_rate_dB_per_m")[b], s.at("decay_rate_dB_per_m")[b], 1e-6 * s.at("decay_rate_dB_per_m")[b]);
+  const std::vector<double> dr = read_columns(dir / "long" / "decay_rate.csv").at("decay_rate_dB_per_m");
 
   // The library's roving-sensor decay rate and the frequency-domain one.
-  raildyn::LoadedHammerCase c = raildyn::load_hammer_case((dir / "case.toml").string(), {"hammer.duration=\"0.1 s\""});
+  raildyn::LoadedHammerCase c = raildyn::load_hammer_case((dir / "case.toml").string(), {"hammer.duration=\"0.3 s\""});
   const raildyn::Track track(c.base.track);
   std::vector<raildyn::FrequencyBand> bands;
   for (const auto& b : raildyn::analysis::third_octave_bands(200, 1600)) bands.push_back({b.lower, b.upper});
   const double x = c.hammer.points[static_cast<std::size_t>(c.hammer.decay_point)].x;
   const raildyn::DecayRate direct = raildyn::track_decay_rate(track, x, c.hammer.decay_distances, bands, 10);
+  raildyn::HammerOptions o;  // the case's: Δt = 1/(40 f_max), 0.3 s, the 0.2 ms half-sine of 1 kN
+  o.time_step = 1.0 / (40 * 2000);
+  o.duration = 0.3;
+  o.pulse_duration = 0.2e-3;
+  o.peak_force = 1e3;
+  o.valid_fraction = std::pow(10.0, -0.5);
+  const raildyn::DecayRate lib = raildyn::roving_sensor_decay_rate(track, x, c.hammer.decay_distances, bands, 10, o);
+  for (std::size_t b = 0; b < dr.size(); ++b) EXPECT_NEAR(dr[b], lib.rate[b], 1e-12 * lib.rate[b]) << "the library's";
   double worst = 0;
-  for (std::size_t b = 0; b < dr.size(); ++b) worst = std::max(worst, std::abs(dr[b] / direct.rate[b] - 1));
-  EXPECT_LT(worst, 0.02) << "roving sensors vs frequency domain";  // measured 0.2 %
+  std::string table;
+  for (std::size_t b = 0; b < dr.size(); ++b) {
+    worst = std::max(worst, std::abs(dr[b] / direct.rate[b] - 1));
+    table += fmt::format(" {:.4g}/{:.4g}", dr[b], direct.rate[b]);
+  }
+  EXPECT_LT(worst, 0.03) << "roving sensors vs frequency domain:" << table;  // measured 2.0 % (1 kHz band)
 }
 
 TEST(HammerCli, BadInputExitsTwoNamingFileLineKey) {
@@ -262,7 +285,8 @@ TEST(HammerCli, BadInputExitsTwoNamingFileLineKey) {
       {"at = \"midspan 31\"", "x = \"100 m\"",
        "case.toml:32: hammer.point.1.x = \"100 m\": x = 100 m lies outside the rail [0, 39] m"},
       {"at = \"midspan 31\"", "at = \"sleeper 99\"", "hammer.point.1.at = \"sleeper 99\": sleeper 99 does not exist"},
-      {"point = \"support\"", "point = \"nowhere\"", "hammer.hit.0.point = \"nowhere\": unknown value 'nowhere'"},
+      {"point = \"support\"", "point = \"nowhere\"",
+       "hammer.hit.0.point = \"nowhere\": unknown value (valid: support, midspan)"},
       {"duration = \"0.5 ms\"", "duration = \"0.001 ms\"", "hammer.hit.0.duration"},
       {"f_max = \"2 kHz\"", "f_max = \"2 kHz\"\ntime_step = \"1 ms\"",
        "hammer.time_step = \"1 ms\": must resolve f_max"},

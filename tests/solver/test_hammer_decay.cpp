@@ -43,7 +43,7 @@ SupportSpec smeared_support() {
 
 TrackSpec continuous_track() {
   TrackSpec t;
-  t.rail_model = RailModel::euler;
+  t.rail_model = RailModel::euler_bernoulli;
   t.section = RailSection{6.4e6, 60.0, 0.0, 0.0};
   t.length = kBays * kSpan;
   t.supports = uniform_supports(kBays, kSpan, smeared_support());
@@ -94,8 +94,9 @@ TEST(HammerDecay, RovingSensorsMatchTheRailOnAContinuousFoundation) {
     worst_freq = std::max(worst_freq, std::abs(sim.rate[b] / freq.rate[b] - 1));
     EXPECT_GT(exact, 0.1) << "the waves decay within the 8 m measured";
   }
-  // Measured: see the report; the discrete supports (0.05 m) and the finite
-  // track are the only model differences from the analytic beam.
+  // The discrete supports (0.05 m), the finite clamped track and Newmark's
+  // Δt are the only differences from the analytic beam: measured 2.5 %
+  // (analytic) and 0.06 % (frequency-domain solve of the same FE track).
   EXPECT_LT(worst_analytic, 0.03);
   EXPECT_LT(worst_freq, 0.01);
 }

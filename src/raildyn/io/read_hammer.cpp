@@ -207,11 +207,11 @@ void read_decay(Table& t, const TrackSpec& tr, HammerSpec& s, const std::vector<
     double lo = 0, hi = 1.5 / T;
     for (int i = 0; i < 100; ++i) (ratio(0.5 * (lo + hi)) >= target ? lo : hi) = 0.5 * (lo + hi);
     if (bands.back().upper > lo)
-      t.fail("decay_f_max", fmt::format("the top band reaches {:.6g} Hz, above the valid band of the {:.3g} ms "
-                                        "half-sine hit ({:.6g} Hz, where its spectrum has fallen by valid_drop = {:g} "
-                                        "dB): use a hit shorter than {:.3g} ms or a lower decay_f_max",
-                                        bands.back().upper, T * 1e3, lo, s.valid_drop_dB,
-                                        T * lo / bands.back().upper * 1e3));
+      t.fail("decay_f_max",
+             fmt::format("the top band reaches {:.6g} Hz, above the valid band of the {:.3g} ms "
+                         "half-sine hit ({:.6g} Hz, where its spectrum has fallen by valid_drop = {:g} "
+                         "dB): use a hit shorter than {:.3g} ms or a lower decay_f_max",
+                         bands.back().upper, T * 1e3, lo, s.valid_drop_dB, T * lo / bands.back().upper * 1e3));
   }
   if (t.is_array("decay_positions")) {
     s.decay_distances = t.quantities("decay_positions", dim::length, Check::non_negative);
@@ -305,7 +305,9 @@ LoadedHammerCase load_hammer_case_text(const std::string& text, const std::strin
         hit.history = read_force_file(h, hit.force_file, column, s.time_step, s.f_max, samples);
       } catch (const InputError& e) {
         const std::string what = e.what();
-        if (what.rfind(hit.force_file, 0) == 0) throw InputError(fmt::format("{}{}", h.where("force_file"), what));
+        if (what.rfind(hit.force_file, 0) == 0)
+          throw InputError(
+              fmt::format("{}{} = \"{}\": {}", h.where("force_file"), h.dotted("force_file"), *file, what));
         throw;
       }
     } else {
