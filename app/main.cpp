@@ -373,7 +373,9 @@ int main(int argc, char** argv) {
       ->expected(1)
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  hammer->add_option("--threads", threads, "Worker threads for a roving hammer (results do not depend on it)")
+  hammer
+      ->add_option("--threads", threads,
+                   "Worker threads, one hit point or roving position each (results do not depend on it)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
   hammer->add_flag("--force", force, kForceHelp);

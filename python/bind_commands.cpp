@@ -281,7 +281,7 @@ digits: exact).)");
 
 case: a TOML path (force files relative to its folder) or dict with [track]
   and [hammer] (as for run()). set: overrides as for run(). threads: worker
-  threads for a roving hammer (results do not depend on it).
+  threads, one hit point or roving position each (results do not depend on it).
 Returns a dict: "summary" (the summary.json document: points, valid bands,
 peaks, decay rate) and one entry per CSV file written, keyed by its stem
 ("accelerance", "receptance", "mobility", "hits", "decay_rate"), each

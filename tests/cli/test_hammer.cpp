@@ -276,6 +276,20 @@ duration = "0.2 ms"
   EXPECT_LT(worst, 0.03) << "roving sensors vs frequency domain:" << table;  // measured 2.0 % (1 kHz band)
 }
 
+TEST(HammerCli, ResultsDoNotDependOnTheThreadCount) {
+  const fs::path dir = scratch("hammer_threads_");
+  write_text(dir / "case.toml", kTrack + kHammer + "[[hammer.hit]]\npoint = \"midspan\"\nduration = \"0.3 ms\"\n");
+  for (const char* n : {"1", "2"}) {
+    const auto r = run_cli({"hammer", (dir / "case.toml").string(), "-o", (dir / n).string(), "-q", "--threads", n,
+                            "--set", "hammer.duration=\"0.05 s\""},
+                           dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  for (const char* f : {"accelerance.csv", "receptance.csv", "hits.csv"})
+    EXPECT_EQ(read_text(dir / "1" / f), read_text(dir / "2" / f)) << f;
+  EXPECT_EQ(summary_of(dir / "1")["hit_points"].size(), 2u);
+}
+
 TEST(HammerCli, BadInputExitsTwoNamingFileLineKey) {
   const fs::path dir = scratch("hammer_bad_");
   struct Case {

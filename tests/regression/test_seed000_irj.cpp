@@ -162,10 +162,10 @@ TEST(Seed000Irj, RailOnPadResonanceWithLightPadDamping) {
   // 264–273 Hz; with the Table 1 pad damping it is overdamped (ζ ≈ 0.7), so
   // it is identified with a tenth of it (docs/validation.md "Seed 000").
   const fs::path dir = scratch("seed000_pad_");
-  const auto a = run_cli({"hammer", kHammer, "-o", (dir / "out").string(), "-q", "--set",
-                          "track.pad.damping=\"6.75 kN s/m\"", "--set", "track.zone.0.pad.damping=\"4.5 kN s/m\"",
-                          "--set", "hammer.f_max=\"1.5 kHz\""},
-                         dir);
+  const auto a =
+      run_cli({"hammer", kHammer, "-o", (dir / "out").string(), "-q", "--set", "track.pad.damping=\"6.75 kN s/m\"",
+               "--set", "track.zone.0.pad.damping=\"4.5 kN s/m\"", "--set", "hammer.f_max=\"1.5 kHz\""},
+              dir);
   ASSERT_EQ(a.code, 0) << a.err;
   const json s = json::parse(read_text(dir / "out" / "summary.json"));
   const double f2 = nearest(extremes(s, "midspan", "peaks"), 270);

@@ -9,6 +9,7 @@
 #include "raildyn/analysis/octave.hpp"
 #include "raildyn/analysis/peaks.hpp"
 #include "raildyn/core/error.hpp"
+#include "raildyn/core/parallel.hpp"
 #include "raildyn/io/receptance_writer.hpp"
 #include "raildyn/io/result_writer.hpp"
 #include "raildyn/solver/decay_rate.hpp"
@@ -212,37 +213,46 @@ HammerResult compute_hammer(const LoadedHammerCase& c, int threads) {
   std::vector<double> sensors;
   for (int j : s.sensors) sensors.push_back(s.points[static_cast<std::size_t>(j)].x);
   const double drop = std::pow(10.0, -s.valid_drop_dB / 10);  // on P = |F|²
+  std::vector<HammerGroup> groups;
   for (std::size_t p = 0; p < s.points.size(); ++p) {
     HammerGroup g;
     g.point = static_cast<int>(p);
-    HammerOptions o = options(s);
     for (std::size_t h = 0; h < s.hits.size(); ++h)
-      if (s.hits[h].point == g.point) {
-        g.hits.push_back(static_cast<int>(h));
-        o.force_histories.push_back(hit_history(s, s.hits[h], r.samples));
-      }
-    if (g.hits.empty()) continue;
-    HammerTestResult t = simulated_hammer_test(track, s.points[p].x, sensors, o);
-    r.fft_length = t.fft_length;
-    if (r.f.empty())
-      for (std::size_t k = 1; k < t.frequency.size() && t.frequency[k] <= s.f_max; ++k) {
-        r.f.push_back(t.frequency[k]);
-        r.bin.push_back(k);
-      }
-    std::size_t peak = 0;
-    for (std::size_t k = 0; k < t.force_power.size(); ++k)
-      if (t.force_power[k] > t.force_power[peak]) peak = k;
-    g.force_peak = std::sqrt(t.force_power[peak]);
-    g.valid_band_Hz = t.frequency.back();
-    for (std::size_t k = peak; k < t.force_power.size(); ++k)
-      if (t.force_power[k] < drop * t.force_power[peak]) {
-        g.valid_band_Hz = t.frequency[k];
-        break;
-      }
-    g.receptance = std::move(t.frf);
-    g.force = std::move(t.force);
-    g.acceleration = std::move(t.acceleration);
-    r.groups.push_back(std::move(g));
+      if (s.hits[h].point == g.point) g.hits.push_back(static_cast<int>(h));
+    if (!g.hits.empty()) groups.push_back(std::move(g));
+  }
+  // The hit points are independent simulations: one per worker (each writes
+  // only its own group, so the results do not depend on `threads`).
+  std::vector<std::vector<double>> frequency(groups.size());
+  std::vector<std::size_t> fft_length(groups.size());
+  parallel_chunks(groups.size(), 1, threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      HammerGroup& g = groups[i];
+      HammerOptions o = options(s);
+      for (int h : g.hits) o.force_histories.push_back(hit_history(s, s.hits[static_cast<std::size_t>(h)], r.samples));
+      HammerTestResult t = simulated_hammer_test(track, s.points[static_cast<std::size_t>(g.point)].x, sensors, o);
+      std::size_t peak = 0;
+      for (std::size_t k = 0; k < t.force_power.size(); ++k)
+        if (t.force_power[k] > t.force_power[peak]) peak = k;
+      g.force_peak = std::sqrt(t.force_power[peak]);
+      g.valid_band_Hz = t.frequency.back();
+      for (std::size_t k = peak; k < t.force_power.size(); ++k)
+        if (t.force_power[k] < drop * t.force_power[peak]) {
+          g.valid_band_Hz = t.frequency[k];
+          break;
+        }
+      g.receptance = std::move(t.frf);
+      g.force = std::move(t.force);
+      g.acceleration = std::move(t.acceleration);
+      frequency[i] = std::move(t.frequency);
+      fft_length[i] = t.fft_length;
+    }
+  });
+  r.groups = std::move(groups);
+  r.fft_length = fft_length.front();  // the same record length for every hit
+  for (std::size_t k = 1; k < frequency.front().size() && frequency.front()[k] <= s.f_max; ++k) {
+    r.f.push_back(frequency.front()[k]);
+    r.bin.push_back(k);
   }
   if (s.roving) decay(c, track, threads, r);
   for (FrfQuantity q : s.quantities) r.files.push_back(fmt::format("{}.csv", frf_quantity_name(q)));

@@ -64,7 +64,8 @@ struct HammerResult {
 std::complex<double> hammer_quantity(FrfQuantity q, std::complex<double> a, double f);
 
 /// Computes everything `raildyn hammer` reports (no files). `threads` ≥ 1
-/// share the roving-hammer positions. @throws InputError, NumericalError.
+/// share the hit points (one simulation each) and the roving-hammer
+/// positions; the results do not depend on it. @throws InputError, NumericalError.
 HammerResult compute_hammer(const LoadedHammerCase& c, int threads = 1);
 
 /// The summary document (summary.json; the Python `summary`). `case_file` is echoed.
