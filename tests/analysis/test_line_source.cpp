@@ -102,10 +102,12 @@ TEST(RigidGround, ImageDoublesPressureAtGrazingIncidence) {
   LineGeometry rigid{s.x, s.w, 0.0, Ground::rigid};
   const ReceiverPosition rec{1.5, 7.5, 0.0};
   // Incoherent: energy doubles (+3.01 dB); coherent: pressure doubles (+6.02 dB).
-  EXPECT_NEAR(incoherent_line_pressure_squared(rigid, W, rec, air) / incoherent_line_pressure_squared(free, W, rec, air),
-              2.0, 1e-12);
-  EXPECT_NEAR(std::abs(coherent_line_pressure(rigid, q, 800, rec, air) / coherent_line_pressure(free, q, 800, rec, air)),
-              2.0, 1e-12);
+  EXPECT_NEAR(
+      incoherent_line_pressure_squared(rigid, W, rec, air) / incoherent_line_pressure_squared(free, W, rec, air), 2.0,
+      1e-12);
+  EXPECT_NEAR(
+      std::abs(coherent_line_pressure(rigid, q, 800, rec, air) / coherent_line_pressure(free, q, 800, rec, air)), 2.0,
+      1e-12);
   // Raised source and receiver: the image adds less than doubling on energy average.
   rigid.source_height = 0.2;
   free.source_height = 0.2;
@@ -119,10 +121,14 @@ TEST(RigidGround, ImageDoublesPressureAtGrazingIncidence) {
 TEST(LineSourceChecks, RejectsBadInput) {
   const std::vector<double> x{0, 1}, w{1, 1}, W{1, 1};
   const LineGeometry line{x, w, 0.0, Ground::none};
-  EXPECT_NE(message_of([&] { incoherent_line_pressure_squared(line, W, {0, 0, 0}); }).find("coincides"),
+  EXPECT_NE(message_of([&] {
+              incoherent_line_pressure_squared(line, W, {0, 0, 0});
+            }).find("coincides"),
             std::string::npos);
   const std::vector<double> W1{1};
-  EXPECT_NE(message_of([&] { incoherent_line_pressure_squared(line, W1, {0, 1, 0}); }).find("must be equal"),
+  EXPECT_NE(message_of([&] {
+              incoherent_line_pressure_squared(line, W1, {0, 1, 0});
+            }).find("must be equal"),
             std::string::npos);
   EXPECT_NE(message_of([] { parse_ground("soft"); }).find("valid: rigid, none"), std::string::npos);
   EXPECT_EQ(parse_ground("rigid"), Ground::rigid);

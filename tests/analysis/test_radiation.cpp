@@ -38,8 +38,7 @@ TEST(CylinderRadiation, EquivalentCylinderUsesThePerimeterRadius) {
   const double P = 0.6, f = 1000;
   const double ka = 2 * kPi * f / Air{}.speed_of_sound * P / (2 * kPi);
   EXPECT_DOUBLE_EQ(equivalent_cylinder_radiation_efficiency(f, P), cylinder_radiation_efficiency(1, ka));
-  EXPECT_NE(message_of([] { equivalent_cylinder_radiation_efficiency(100, -1); }).find("perimeter"),
-            std::string::npos);
+  EXPECT_NE(message_of([] { equivalent_cylinder_radiation_efficiency(100, -1); }).find("perimeter"), std::string::npos);
 }
 
 /// σ by direct tensor Gauss quadrature of (k/(2πS)) ∫∫ sin(kR)/R dS dS'

@@ -23,8 +23,7 @@ using cd = std::complex<double>;
 
 SectionPolygon circle(double a, int n) {
   SectionPolygon s;
-  for (int i = 0; i < n; ++i)
-    s.vertices.push_back({a * std::cos(2 * kPi * i / n), a * std::sin(2 * kPi * i / n)});
+  for (int i = 0; i < n; ++i) s.vertices.push_back({a * std::cos(2 * kPi * i / n), a * std::sin(2 * kPi * i / n)});
   return s;
 }
 
@@ -37,9 +36,8 @@ constexpr double kA = 0.1;
 TEST(SectionBem, CircleMonopoleMatchesExactCylinder) {
   const SectionPolygon s = circle(kA, 96);
   for (double ka : {0.2, 1.0, 2.405, 3.8317, 5.520, 8.0}) {
-    const SectionRadiation r = solve_section_radiation(s, frequency_of(ka, kA), [](SectionPoint, SectionPoint) {
-      return cd(1.0);
-    });
+    const SectionRadiation r =
+        solve_section_radiation(s, frequency_of(ka, kA), [](SectionPoint, SectionPoint) { return cd(1.0); });
     EXPECT_NEAR(r.efficiency / cylinder_radiation_efficiency(0, ka), 1.0, 0.01) << "ka=" << ka;
   }
 }
@@ -71,8 +69,8 @@ TEST(SectionBem, FieldPressureMatchesExactDipoleNearAndFar) {
   const double k = ka / kA;
   for (double dist : {0.025, 0.3, 7.5}) {  // 2.5 cm from the surface, and far
     const double rr = kA + dist, theta = 0.7;
-    const cd exact = cd(0, air.density * air.speed_of_sound) * hankel1(1, k * rr) / hankel1_derivative(1, ka) *
-                     std::sin(theta);
+    const cd exact =
+        cd(0, air.density * air.speed_of_sound) * hankel1(1, k * rr) / hankel1_derivative(1, ka) * std::sin(theta);
     const cd p = section_field_pressure(s, r, {rr * std::cos(theta), rr * std::sin(theta)});
     EXPECT_NEAR(std::abs(p) / std::abs(exact), 1.0, 0.015) << "distance " << dist;
     EXPECT_NEAR(std::arg(p / exact), 0.0, 0.015) << "distance " << dist;
@@ -135,7 +133,9 @@ TEST(SectionPolygonChecks, RejectsSelfIntersectionRepeatedVertexAndInsidePoints)
   EXPECT_NE(message_of([&] { validate_section(two); }).find("need >= 3"), std::string::npos);
   const SectionPolygon s = circle(kA, 32);
   const SectionRadiation r = solve_section_translation(s, 500, {0, 1});
-  EXPECT_NE(message_of([&] { section_field_pressure(s, r, {0.01, 0.02}); }).find("inside the rail section"),
+  EXPECT_NE(message_of([&] {
+              section_field_pressure(s, r, {0.01, 0.02});
+            }).find("inside the rail section"),
             std::string::npos);
   EXPECT_TRUE(section_contains(s, {0, 0}));
   EXPECT_FALSE(section_contains(s, {0.2, 0}));

@@ -56,8 +56,8 @@ double incoherent_line_pressure_squared(const LineGeometry& line, std::span<cons
   double sum = 0;
   for (std::size_t i = 0; i < w.size(); ++i) {
     if (!(std::isfinite(w[i]) && w[i] >= 0))
-      throw InputError(fmt::format("{}: power per length {} at sample {} must be finite and >= 0 [W/m]", fn, w[i],
-                                   i + 1));
+      throw InputError(
+          fmt::format("{}: power per length {} at sample {} must be finite and >= 0 [W/m]", fn, w[i], i + 1));
     const Distances d = distances(fn, line, i, receiver);
     double g = 1 / (4 * kPi * d.direct * d.direct);
     if (line.ground == Ground::rigid) g += 1 / (4 * kPi * d.image * d.image);
@@ -87,9 +87,10 @@ std::complex<double> rail_volume_velocity(std::complex<double> velocity, double 
                                           double frequency, const Air& air) {
   if (!(std::isfinite(frequency) && frequency > 0 && std::isfinite(perimeter) && perimeter > 0 &&
         std::isfinite(sigma) && sigma >= 0))
-    throw InputError(fmt::format("rail_volume_velocity: frequency {} Hz and perimeter {} m must be > 0 and the "
-                                 "radiation efficiency {} >= 0",
-                                 frequency, perimeter, sigma));
+    throw InputError(
+        fmt::format("rail_volume_velocity: frequency {} Hz and perimeter {} m must be > 0 and the "
+                    "radiation efficiency {} >= 0",
+                    frequency, perimeter, sigma));
   const double k = 2 * kPi * frequency / air.speed_of_sound;
   return velocity * std::sqrt(4 * sigma * perimeter / k);
 }

@@ -40,8 +40,7 @@ double gauss(F&& f, double lo, double hi, int panels) {
   double sum = 0;
   for (int p = 0; p < panels; ++p) {
     const double mid = lo + (p + 0.5) * h;
-    for (std::size_t i = 0; i < x.size(); ++i)
-      sum += w[i] * (f(mid - 0.5 * h * x[i]) + f(mid + 0.5 * h * x[i]));
+    for (std::size_t i = 0; i < x.size(); ++i) sum += w[i] * (f(mid - 0.5 * h * x[i]) + f(mid + 0.5 * h * x[i]));
   }
   return sum * 0.5 * h;
 }
@@ -88,7 +87,8 @@ double rectangular_piston_radiation_efficiency(double a, double b, double k) {
     const double rmax = phi < corner ? a / c : b / s;
     return radial_integral(k, rmax, a, b, c, s);
   };
-  const double integral = gauss(integrand, 0.0, corner, panels) + gauss(integrand, corner, std::numbers::pi / 2, panels);
+  const double integral =
+      gauss(integrand, 0.0, corner, panels) + gauss(integrand, corner, std::numbers::pi / 2, panels);
   return 2 * k / (std::numbers::pi * a * b) * integral;
 }
 

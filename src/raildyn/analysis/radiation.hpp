@@ -30,8 +30,8 @@ namespace raildyn::analysis {
 
 /// Air at 20 °C, 101.325 kPa (ISO 9613-1 speed of sound, ideal gas density).
 struct Air {
-  double density = 1.204;        ///< ρ [kg/m³]
-  double speed_of_sound = 343.2; ///< c [m/s]
+  double density = 1.204;         ///< ρ [kg/m³]
+  double speed_of_sound = 343.2;  ///< c [m/s]
 };
 
 /// H_n^{(1)}(z) = J_n(z) + i Y_n(z), n ≥ 0, z > 0.

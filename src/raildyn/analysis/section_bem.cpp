@@ -41,17 +41,14 @@ bool segments_intersect(SectionPoint a, SectionPoint b, SectionPoint c, SectionP
     return std::min(p.y, q.y) <= r.y && r.y <= std::max(p.y, q.y) && std::min(p.z, q.z) <= r.z &&
            r.z <= std::max(p.z, q.z);
   };
-  return (d1 == 0 && on(c, d, a)) || (d2 == 0 && on(c, d, b)) || (d3 == 0 && on(a, b, c)) ||
-         (d4 == 0 && on(a, b, d));
+  return (d1 == 0 && on(c, d, a)) || (d2 == 0 && on(c, d, b)) || (d3 == 0 && on(a, b, c)) || (d4 == 0 && on(a, b, d));
 }
 
 /// Gauss–Legendre nodes/weights on [−1, 1], 8 points.
-constexpr std::array<double, 8> kGx{-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
-                                    -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
-                                    0.7966664774136267,  0.9602898564975363};
-constexpr std::array<double, 8> kGw{0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
-                                    0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
-                                    0.2223810344533745, 0.1012285362903763};
+constexpr std::array<double, 8> kGx{-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
+                                    0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
+constexpr std::array<double, 8> kGw{0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
+                                    0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
 
 cd green(double k, double r) { return cd(0, 0.25) * hankel1(0, k * r); }
 
@@ -97,13 +94,11 @@ cd self_integral(double k, double len) {
 
 void check_options(const SectionBemOptions& o) {
   if (!(std::isfinite(o.elements_per_wavelength) && o.elements_per_wavelength >= 4))
-    throw InputError(
-        fmt::format("section BEM: elements_per_wavelength = {} must be >= 4", o.elements_per_wavelength));
+    throw InputError(fmt::format("section BEM: elements_per_wavelength = {} must be >= 4", o.elements_per_wavelength));
   if (!(std::isfinite(o.max_element_length) && o.max_element_length > 0))
-    throw InputError(fmt::format("section BEM: max_element_length = {} must be finite and > 0 [m]",
-                                 o.max_element_length));
-  if (o.chief_points < 0)
-    throw InputError(fmt::format("section BEM: chief_points = {} must be >= 0", o.chief_points));
+    throw InputError(
+        fmt::format("section BEM: max_element_length = {} must be finite and > 0 [m]", o.max_element_length));
+  if (o.chief_points < 0) throw InputError(fmt::format("section BEM: chief_points = {} must be >= 0", o.chief_points));
 }
 
 double distance_to_boundary(const std::vector<SectionPoint>& v, SectionPoint p) {
@@ -158,9 +153,10 @@ void validate_section(const SectionPolygon& s) {
   for (std::size_t i = 0; i < v.size(); ++i) {
     const SectionPoint a = v[i], b = v[(i + 1) % v.size()];
     if (a.y == b.y && a.z == b.z)
-      throw InputError(fmt::format("section polygon: vertices {} and {} coincide at ({}, {}) (the closing edge is "
-                                   "implied: do not repeat the first vertex)",
-                                   i + 1, (i + 1) % v.size() + 1, a.y, a.z));
+      throw InputError(
+          fmt::format("section polygon: vertices {} and {} coincide at ({}, {}) (the closing edge is "
+                      "implied: do not repeat the first vertex)",
+                      i + 1, (i + 1) % v.size() + 1, a.y, a.z));
   }
   const std::size_t n = v.size();
   for (std::size_t i = 0; i < n; ++i)
@@ -188,8 +184,7 @@ bool section_contains(const SectionPolygon& s, SectionPoint p) {
   bool inside = false;
   const auto& v = s.vertices;
   for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
-    if ((v[i].z > p.z) != (v[j].z > p.z) &&
-        p.y < (v[j].y - v[i].y) * (p.z - v[i].z) / (v[j].z - v[i].z) + v[i].y)
+    if ((v[i].z > p.z) != (v[j].z > p.z) && p.y < (v[j].y - v[i].y) * (p.z - v[i].z) / (v[j].z - v[i].z) + v[i].y)
       inside = !inside;
   }
   return inside && distance_to_boundary(v, p) > 0;
@@ -208,8 +203,8 @@ SectionPolygon builtin_rail_section(std::string_view name) {
     // head 70 wide, side depth 37.7 assumed (area 70.87 cm², nominal 69.77).
     half = {{70, 0}, {70, 11}, {8, 26.5}, {8, 114.55}, {35, 121.3}, {35, 159}};
   } else {
-    throw InputError(fmt::format("unknown rail section '{}' (valid: UIC60, UIC54, or a polygon file)",
-                                 std::string(name)));
+    throw InputError(
+        fmt::format("unknown rail section '{}' (valid: UIC60, UIC54, or a polygon file)", std::string(name)));
   }
   SectionPolygon s;
   for (const auto& p : half) s.vertices.push_back({p[0] * 1e-3, p[1] * 1e-3});
@@ -297,8 +292,8 @@ SectionRadiation solve_section_translation(const SectionPolygon& section, double
     throw InputError(fmt::format("section BEM: translation velocity ({}, {}) must be finite and non-zero [m/s]",
                                  velocity.y, velocity.z));
   SectionRadiation r = solve_section_radiation(
-      section, frequency, [&](SectionPoint, SectionPoint n) { return cd(n.y * velocity.y + n.z * velocity.z); },
-      air, options);
+      section, frequency, [&](SectionPoint, SectionPoint n) { return cd(n.y * velocity.y + n.z * velocity.z); }, air,
+      options);
   const double v2 = velocity.y * velocity.y + velocity.z * velocity.z;
   r.translation_efficiency = r.power_per_length / (air.density * air.speed_of_sound * r.perimeter * 0.5 * v2);
   return r;

@@ -74,9 +74,9 @@ SectionPolygon builtin_rail_section(std::string_view name);
 
 /// Discretisation options of the BEM.
 struct SectionBemOptions {
-  double elements_per_wavelength = 10;   ///< elements per acoustic wavelength (≥ 4)
-  double max_element_length = 0.01;      ///< [m] upper bound of the element length at low frequency
-  int chief_points = 8;                  ///< number of interior CHIEF points (0 disables CHIEF)
+  double elements_per_wavelength = 10;  ///< elements per acoustic wavelength (≥ 4)
+  double max_element_length = 0.01;     ///< [m] upper bound of the element length at low frequency
+  int chief_points = 8;                 ///< number of interior CHIEF points (0 disables CHIEF)
 };
 
 /// Normal velocity amplitude v_n [m/s] at a surface point with outward normal n.
@@ -84,18 +84,18 @@ using NormalVelocity = std::function<std::complex<double>(SectionPoint point, Se
 
 /// The surface solution at one frequency.
 struct SectionRadiation {
-  double frequency = 0;                      ///< [Hz]
-  double wavenumber = 0;                     ///< k [rad/m]
+  double frequency = 0;   ///< [Hz]
+  double wavenumber = 0;  ///< k [rad/m]
   Air air;
-  std::vector<SectionPoint> start, end;      ///< element end points [m]
-  std::vector<SectionPoint> midpoint, normal;///< collocation points [m] and outward unit normals
-  std::vector<double> length;                ///< element lengths [m]
-  std::vector<std::complex<double>> pressure;///< [Pa] surface pressure per element
-  std::vector<std::complex<double>> normal_velocity; ///< [m/s] v_n per element
-  double power_per_length = 0;               ///< W' [W/m]
-  double perimeter = 0;                      ///< P [m]
-  double efficiency = 0;                     ///< σ referred to ⟨v_n²⟩
-  double translation_efficiency = 0;         ///< σ_V referred to ½|V|² (rigid-body translation only, else 0)
+  std::vector<SectionPoint> start, end;               ///< element end points [m]
+  std::vector<SectionPoint> midpoint, normal;         ///< collocation points [m] and outward unit normals
+  std::vector<double> length;                         ///< element lengths [m]
+  std::vector<std::complex<double>> pressure;         ///< [Pa] surface pressure per element
+  std::vector<std::complex<double>> normal_velocity;  ///< [m/s] v_n per element
+  double power_per_length = 0;                        ///< W' [W/m]
+  double perimeter = 0;                               ///< P [m]
+  double efficiency = 0;                              ///< σ referred to ⟨v_n²⟩
+  double translation_efficiency = 0;  ///< σ_V referred to ½|V|² (rigid-body translation only, else 0)
 };
 
 /// Solves the BEM for the normal velocity distribution v_n.

@@ -18,7 +18,8 @@ double r_a(double f) {
 }
 
 void check_frequency(const char* fn, double f) {
-  if (!(std::isfinite(f) && f > 0)) throw InputError(fmt::format("{}: frequency {} must be finite and > 0 [Hz]", fn, f));
+  if (!(std::isfinite(f) && f > 0))
+    throw InputError(fmt::format("{}: frequency {} must be finite and > 0 [Hz]", fn, f));
 }
 
 }  // namespace
