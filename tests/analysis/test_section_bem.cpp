@@ -38,7 +38,7 @@ TEST(SectionBem, CircleMonopoleMatchesExactCylinder) {
   for (double ka : {0.2, 1.0, 2.405, 3.8317, 5.520, 8.0}) {
     const SectionRadiation r =
         solve_section_radiation(s, frequency_of(ka, kA), [](SectionPoint, SectionPoint) { return cd(1.0); });
-    EXPECT_NEAR(r.efficiency / cylinder_radiation_efficiency(0, ka), 1.0, 0.01) << "ka=" << ka;
+    EXPECT_NEAR(r.efficiency / cylinder_radiation_efficiency(0, ka), 1.0, 0.003) << "ka=" << ka;
   }
 }
 
@@ -47,10 +47,23 @@ TEST(SectionBem, CircleDipoleMatchesExactCylinder) {
   for (double ka : {0.2, 1.0, 2.405, 3.8317, 5.520, 8.0}) {
     const SectionRadiation r = solve_section_translation(s, frequency_of(ka, kA), {0.0, 1.0});
     const double exact = cylinder_radiation_efficiency(1, ka);
-    EXPECT_NEAR(r.efficiency / exact, 1.0, 0.015) << "ka=" << ka;
+    EXPECT_NEAR(r.efficiency / exact, 1.0, 0.003) << "ka=" << ka;
     // ⟨n_z²⟩ = 1/2 on a circle: referred to the translation velocity σ_V = σ_1/2.
-    EXPECT_NEAR(r.translation_efficiency / (0.5 * exact), 1.0, 0.015) << "ka=" << ka;
+    EXPECT_NEAR(r.translation_efficiency / (0.5 * exact), 1.0, 0.003) << "ka=" << ka;
   }
+}
+
+TEST(SectionBem, ChiefPointsRemoveTheInteriorEigenfrequencyFailure) {
+  // At ka = 2.405 (first zero of J0) the plain boundary equation gives the
+  // monopole σ 19 % low; with the CHIEF rows it is within 0.3 %.
+  const SectionPolygon s = circle(kA, 96);
+  const double ka = 2.405, exact = cylinder_radiation_efficiency(0, ka);
+  SectionBemOptions plain;
+  plain.chief_points = 0;
+  auto mono = [](SectionPoint, SectionPoint) { return cd(1.0); };
+  EXPECT_GT(std::abs(solve_section_radiation(s, frequency_of(ka, kA), mono, Air{}, plain).efficiency / exact - 1),
+            0.05);
+  EXPECT_NEAR(solve_section_radiation(s, frequency_of(ka, kA), mono).efficiency / exact, 1.0, 0.003);
 }
 
 TEST(SectionBem, EfficiencyTendsToOneAtHighKa) {

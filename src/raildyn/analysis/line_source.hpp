@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The rail as a line source along x: sound pressure at receivers from the
-/// distribution of its vibration along the track (docs/theory.md §14.4).
+/// distribution of its vibration along the track (docs/theory.md §14.3).
 ///
 /// Geometry: the rail axis is the line (x, y = 0, z = h_s), h_s [m] the
 /// height of the radiating centre above the ground plane z = 0; a receiver is

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Closed-form radiation efficiencies of vibrating surfaces in air, the
-/// building blocks of the noise model (docs/theory.md §14.2–§14.3).
+/// building blocks of the noise model (docs/theory.md §14.2).
 ///
 /// Time convention e^{−iωt}; k = ω/c [rad/m]. The radiation efficiency of a
 /// surface S vibrating with normal velocity amplitude v_n(s) is
