@@ -85,5 +85,15 @@ TEST(RectangularPiston, IsSymmetricInItsSides) {
               rectangular_piston_radiation_efficiency(1.7, 0.3, 9.0), 1e-12);
 }
 
+TEST(CircularPiston, LimitsAndRectangleOfEqualAreaAtLowFrequency) {
+  EXPECT_NEAR(circular_piston_radiation_efficiency(0.4, 0.01) / (0.5 * 0.004 * 0.004), 1.0, 1e-5);
+  EXPECT_NEAR(circular_piston_radiation_efficiency(0.4, 0.5) / (0.5 * 0.2 * 0.2), 1.0, 0.01);
+  EXPECT_NEAR(circular_piston_radiation_efficiency(0.4, 500.0), 1.0, 1e-3);
+  // Below ka ≈ 0.3 every baffled piston radiates as k²S/(2π): a square of the same area agrees.
+  const double a = 0.4, k = 0.5, side = std::sqrt(kPi) * a;
+  EXPECT_NEAR(circular_piston_radiation_efficiency(a, k) / rectangular_piston_radiation_efficiency(side, side, k), 1.0,
+              0.01);
+}
+
 }  // namespace
 }  // namespace raildyn::analysis

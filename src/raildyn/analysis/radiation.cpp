@@ -92,4 +92,13 @@ double rectangular_piston_radiation_efficiency(double a, double b, double k) {
   return 2 * k / (std::numbers::pi * a * b) * integral;
 }
 
+double circular_piston_radiation_efficiency(double a, double k) {
+  check_positive("circular_piston_radiation_efficiency", "a [m]", a);
+  check_positive("circular_piston_radiation_efficiency", "k [rad/m]", k);
+  const double ka = k * a;
+  // Series for small ka (J_1(z)/z cancels to 1 − z²/8 + …): 1 − 2J_1(2x)/(2x) = x²/2 − x⁴/6 + x⁶/48.
+  if (ka < 1e-3) return ka * ka / 2 - ka * ka * ka * ka / 6;
+  return 1.0 - std::cyl_bessel_j(1.0, 2 * ka) / ka;
+}
+
 }  // namespace raildyn::analysis

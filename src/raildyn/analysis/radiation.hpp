@@ -23,6 +23,10 @@
 /// (the radial integral is done analytically):
 ///     σ = (2k/(π a b)) ∫_0^{π/2} ∫_0^{r_max(φ)} sin(kr)(a − r cos φ)(b − r sin φ) dr dφ.
 /// Limits: σ → k² S/(2π) for k√S ≪ 1, σ → 1 for ka, kb ≫ 1.
+///
+/// Baffled circular rigid piston of radius a (Rayleigh 1896; the model of the
+/// wheel web in axial motion, docs/theory.md §14.4):
+///     σ = 1 − J_1(2ka)/(ka),   → (ka)²/2 for ka ≪ 1, → 1 for ka ≫ 1.
 
 #include <complex>
 
@@ -55,5 +59,9 @@ double equivalent_cylinder_radiation_efficiency(double frequency, double perimet
 /// σ of the baffled rectangular piston a × b [m] at wavenumber k [rad/m].
 /// @throws InputError unless a, b, k are finite and > 0.
 double rectangular_piston_radiation_efficiency(double a, double b, double k);
+
+/// σ of the baffled circular piston of radius a [m] at wavenumber k [rad/m].
+/// @throws InputError unless a, k are finite and > 0.
+double circular_piston_radiation_efficiency(double a, double k);
 
 }  // namespace raildyn::analysis
