@@ -9,8 +9,9 @@
 //              κGA 670 MN, 108 kg/m), the same wheelset;
 //   layout 3 — as 2 with the ballast distributed under the sleeper;
 //   layout 4, 5 — as 2, 3 with each sleeper reduced (Craig–Bampton,
-//              reduction_frequency = 12 kHz: seats, centre and the interior
-//              modes below 12 kHz, 4 × 3 kHz).
+//              reduction_frequency = 6 kHz: seats, centre and the interior
+//              modes below 6 kHz, 4 × 1.5 kHz; at 12 kHz every interior mode
+//              of this 10-element sleeper is kept, i.e. the full beam).
 // Issue 17's target: layout 2 (or its reduced form 4) ≤ 3 × layout 0 per step.
 //
 //   build/bench/bench_two_rails [--benchmark_repetitions=5]
@@ -55,7 +56,7 @@ raildyn::CoupledModel layout(int which) {
       t.sleeper.rotary_inertia = 0.4;
       t.sleeper.elements = 10;
     }
-    if (which == 4 || which == 5) t.sleeper.reduction_frequency = 12000;
+    if (which == 4 || which == 5) t.sleeper.reduction_frequency = 6000;
     if (which == 3 || which == 5) {
       t.sleeper.distributed_ballast = true;
       t.sleeper.foundation = {75e6, 60e3};

@@ -331,8 +331,8 @@ double reduction_error(const TrackSpec& full, double cutoff, const std::vector<d
 }
 
 TEST(BeamSleeperReduction, KeepingEveryInteriorModeIsTheFullBeam) {
-  // Craig–Bampton with all interior modes is a change of basis: the same
-  // receptances (per-seat and distributed ballast), fewer DOFs only when modes are dropped.
+  // Every interior mode below f_c: nothing is dropped and Track keeps the
+  // full beam (the same receptances and DOFs, per-seat and distributed ballast).
   for (bool distributed : {false, true}) {
     const TrackSpec full = beam_sleeper_track(10, 4e6, 1e9, 110.0, distributed);
     EXPECT_LT(reduction_error(full, 1e9, {0.0, 40, 250, 1070, 2500, 5000}), 1e-9) << distributed;

@@ -648,7 +648,7 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
       for (double x : bar_nodes(joints[j])) bar.emplace_back(x, j);
   bar_dofs_.assign(nj, {});
   SleeperMatrices sleeper_local;  // beam sleeper, reduced: its reduced matrices
-  const bool reduced = beam_sleeper && sl.reduction_frequency > 0;
+  bool reduced = beam_sleeper && sl.reduction_frequency > 0;
   if (beam_sleeper) {
     sleeper_y_ = sleeper_mesh_nodes(spec_);
     SleeperMatrices full = sleeper_matrices(sl, sleeper_y_);
@@ -658,12 +658,15 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
                                         2 * sleeper_node_at(sleeper_y_, 0.0),
                                         2 * sleeper_node_at(sleeper_y_, seat_lateral_position(spec_, 1))};
       sleeper_basis_ = craig_bampton_basis(full, boundary, sl.reduction_frequency);
+      // Every interior mode below f_c: nothing to drop, and the dense reduced
+      // blocks would only cost time (bench_two_rails): keep the full beam.
+      reduced = sleeper_basis_.cols() < full.mass.rows();
       const Eigen::MatrixXd& t = sleeper_basis_;
-      sleeper_local = {t.transpose() * full.mass * t, t.transpose() * full.damping * t,
-                       t.transpose() * full.stiffness * t};
-    } else {
-      sleeper_basis_ = Eigen::MatrixXd::Identity(full.mass.rows(), full.mass.rows());
+      if (reduced)
+        sleeper_local = {t.transpose() * full.mass * t, t.transpose() * full.damping * t,
+                         t.transpose() * full.stiffness * t};
     }
+    if (!reduced) sleeper_basis_ = Eigen::MatrixXd::Identity(full.mass.rows(), full.mass.rows());
   }
   const int sleeper_beam_size = static_cast<int>(sleeper_basis_.cols());
 
