@@ -105,16 +105,40 @@ py::dict run_case(py::object case_, py::object set) {
 
 int default_threads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
-py::dict receptance(py::object case_, py::object set, int threads) {
+/// The case of a track-only command (receptance, hammer, calibrate): a TOML
+/// path or a dict (as TOML text), read with the --set overrides; returns the
+/// case name ("<dict>" for a dict) and the loaded case.
+template <class FromFile, class FromText>
+auto read_case(const char* command, py::object case_, py::object set, FromFile from_file, FromText from_text) {
   const std::vector<std::string> overrides = overrides_of(set);
-  const bool from_file = is_path(case_);
-  if (!from_file && !py::isinstance<py::dict>(case_))
-    throw py::type_error("raildyn.receptance: case must be a path to a TOML file or a dict");
-  const std::string name = from_file ? path_of(case_) : "<dict>";
-  const std::string text = from_file ? std::string() : dict_to_toml(case_);
-  const raildyn::LoadedTrackCase loaded = with_case_errors(name, [&] {
-    return from_file ? raildyn::load_track_case(name, overrides) : raildyn::load_track_case_text(text, name, overrides);
-  });
+  const bool is_file = is_path(case_);
+  if (!is_file && !py::isinstance<py::dict>(case_))
+    throw py::type_error(fmt::format("raildyn.{}: case must be a path to a TOML file or a dict", command));
+  const std::string name = is_file ? path_of(case_) : "<dict>";
+  const std::string text = is_file ? std::string() : dict_to_toml(case_);
+  auto loaded =
+      with_case_errors(name, [&] { return is_file ? from_file(name, overrides) : from_text(text, name, overrides); });
+  return std::make_pair(name, std::move(loaded));
+}
+
+/// Every CSV of a command's output folder as a dict of columns, keyed by the file's stem, into `result`.
+void add_csv_files(py::dict& result, const fs::path& out) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().extension() == ".csv") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const fs::path& f : files) result[py::str(f.stem().string())] = numeric_csv(f);
+}
+
+py::dict receptance(py::object case_, py::object set, int threads) {
+  const auto c = read_case(
+      "receptance", case_, set,
+      [](const std::string& path, const auto& o) { return raildyn::load_track_case(path, o); },
+      [](const std::string& text, const std::string& name, const auto& o) {
+        return raildyn::load_track_case_text(text, name, o);
+      });
+  const std::string& name = c.first;
+  const raildyn::LoadedTrackCase& loaded = c.second;
   TempDir tmp;
   const fs::path out = tmp.path() / "out";
   raildyn::ReceptanceResult computed;
@@ -125,25 +149,14 @@ py::dict receptance(py::object case_, py::object set, int threads) {
   }
   py::dict result;
   result["summary"] = to_python(raildyn::receptance_summary(loaded, name, computed));
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(out))
-    if (e.path().extension() == ".csv") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  for (const fs::path& f : files) result[py::str(f.stem().string())] = numeric_csv(f);
+  add_csv_files(result, out);
   return result;
 }
 
 py::dict hammer(py::object case_, py::object set, int threads) {
-  const std::vector<std::string> overrides = overrides_of(set);
-  const bool from_file = is_path(case_);
-  if (!from_file && !py::isinstance<py::dict>(case_))
-    throw py::type_error("raildyn.hammer: case must be a path to a TOML file or a dict");
-  const std::string name = from_file ? path_of(case_) : "<dict>";
-  const std::string text = from_file ? std::string() : dict_to_toml(case_);
-  const raildyn::LoadedHammerCase loaded = with_case_errors(name, [&] {
-    return from_file ? raildyn::load_hammer_case(name, overrides)
-                     : raildyn::load_hammer_case_text(text, name, overrides);
-  });
+  const auto c = read_case("hammer", case_, set, raildyn::load_hammer_case, raildyn::load_hammer_case_text);
+  const std::string& name = c.first;
+  const raildyn::LoadedHammerCase& loaded = c.second;
   TempDir tmp;
   const fs::path out = tmp.path() / "out";
   raildyn::HammerResult computed;
@@ -154,25 +167,14 @@ py::dict hammer(py::object case_, py::object set, int threads) {
   }
   py::dict result;
   result["summary"] = to_python(raildyn::hammer_summary(loaded, name, computed));
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(out))
-    if (e.path().extension() == ".csv") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  for (const fs::path& f : files) result[py::str(f.stem().string())] = numeric_csv(f);
+  add_csv_files(result, out);
   return result;
 }
 
 py::dict calibrate(py::object case_, py::object set, int threads, py::object output, bool overwrite) {
-  const std::vector<std::string> overrides = overrides_of(set);
-  const bool from_file = is_path(case_);
-  if (!from_file && !py::isinstance<py::dict>(case_))
-    throw py::type_error("raildyn.calibrate: case must be a path to a TOML file or a dict");
-  const std::string name = from_file ? path_of(case_) : "<dict>";
-  const std::string text = from_file ? std::string() : dict_to_toml(case_);
-  const raildyn::LoadedCalibrateCase loaded = with_case_errors(name, [&] {
-    return from_file ? raildyn::load_calibrate_case(name, overrides)
-                     : raildyn::load_calibrate_case_text(text, name, overrides);
-  });
+  const auto c = read_case("calibrate", case_, set, raildyn::load_calibrate_case, raildyn::load_calibrate_case_text);
+  const std::string& name = c.first;
+  const raildyn::LoadedCalibrateCase& loaded = c.second;
   raildyn::CalibrateResult r;
   {
     py::gil_scoped_release release;
