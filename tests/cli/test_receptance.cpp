@@ -432,6 +432,51 @@ TEST(Receptance, DecayRateCsvFiniteAndInfiniteTrack) {
   EXPECT_NEAR(b.col.at("decay_rate_dB_per_m")[10], 0.40, 0.01);  // 1 kHz
 }
 
+// Two rails on the infinite periodic track (docs/theory.md §7.1): the
+// example's rail points, without its sleeper point (the infinite track has the
+// rail only). Below 300 Hz the waves decay over a few bays, so the 80-bay
+// finite track far from its ends is the infinite one to round-off; near the
+// pinned–pinned band its end reflections differ (standing waves).
+TEST(Receptance, InfiniteTrackOnTwoRails) {
+  const fs::path dir = scratch();
+  std::string text = read_text(std::string(RAILDYN_SOURCE_DIR) + "/examples/two_rail_concrete_sleeper.toml");
+  const std::string all = "response = [\"seat_left\", \"midspan_left\", \"seat_right\", \"sleeper_left\"]";
+  ASSERT_NE(text.find(all), std::string::npos);
+  text.replace(text.find(all), all.size(), "response = [\"seat_left\", \"midspan_left\", \"seat_right\"]");
+  const std::size_t sleeper = text.find("[[receptance.point]]\nname = \"sleeper_left\"");
+  ASSERT_NE(sleeper, std::string::npos);
+  text.resize(sleeper);
+  write_text(dir / "two.toml", text);
+  const json fin = run_ok((dir / "two.toml").string(), dir, "finite");
+  const json inf = run_ok((dir / "two.toml").string(), dir, "infinite", {"--set", "receptance.rail=\"infinite\""});
+  ASSERT_FALSE(inf.is_null());
+  const Csv a = read_csv(dir / "finite" / "receptance.csv"), b = read_csv(dir / "infinite" / "receptance.csv");
+  ASSERT_EQ(a.rows, b.rows);
+  int compared = 0;
+  for (const char* col : {"seat_left_re_m_per_N", "seat_left_to_seat_right_re_m_per_N", "midspan_left_im_m_per_N",
+                          "midspan_left_to_seat_right_re_m_per_N"})
+    for (std::size_t k = 0; k < a.rows; ++k) {
+      if (a.col.at("f_Hz")[k] > 300) break;
+      const double scale =
+          std::abs(b.col.at("seat_left_re_m_per_N")[k]) + std::abs(b.col.at("seat_left_im_m_per_N")[k]);
+      EXPECT_NEAR(a.col.at(col)[k], b.col.at(col)[k], 1e-6 * scale) << col << " at " << a.col.at("f_Hz")[k] << " Hz";
+      ++compared;
+    }
+  EXPECT_GT(compared, 200);
+  // The finite two-rail track's peaks are classified against the infinite one; the infinite track's are not.
+  EXPECT_TRUE(fin["conventions"].contains("peak_kind"));
+  EXPECT_FALSE(inf["conventions"].contains("peak_kind"));
+  // The decay rate on the infinite track is one-rail: refused, naming the key.
+  const Result r = raildyn(
+      {"receptance", (dir / "two.toml").string(), "-o", (dir / "bad").string(), "--set", "receptance.decay_rate=true",
+       "--set", "receptance.decay_track=\"infinite\"", "--set", "receptance.rail=\"infinite\""},
+      dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--set receptance.decay_track"), std::string::npos) << r.err;  // where the value came from
+  EXPECT_NE(r.err.find("two rails"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+}
+
 // Two rails (issue 17): the decay rate of each rail, force and responses on it.
 TEST(Receptance, DecayRateOnTwoRailsHasAColumnPerRail) {
   const fs::path dir = scratch();

@@ -92,19 +92,17 @@ std::vector<Eigen::MatrixXcd> receptances(const LoadedTrackCase& c, const Track&
                                           const std::vector<TrackPoint>& pe, const std::vector<TrackPoint>& pr,
                                           const std::vector<double>& f, int threads) {
   if (!c.receptance.infinite) return track_point_receptances(track, pe, pr, f, threads);
-  std::vector<double> xe, xr;  // the infinite track: one rail (the reader refuses sleeper points)
-  for (const TrackPoint& p : pe) xe.push_back(p.x);
-  for (const TrackPoint& p : pr) xr.push_back(p.x);
-  // The infinite track has its sleepers at x = j L: shift by the first sleeper of [track].
+  // The infinite track: rail points only (the reader refuses sleeper points).
+  // It has its sleepers at x = j L: shift by the first sleeper of [track].
   const PeriodicTrack infinite(periodic_cell(c.track));
   const double x0 = c.track.supports.front().position;
-  std::vector<double> responses;
-  for (double x : xr) responses.push_back(x - x0);
-  std::vector<Eigen::MatrixXcd> alpha(f.size(), Eigen::MatrixXcd(xe.size(), xr.size()));
-  for (std::size_t e = 0; e < xe.size(); ++e) {
-    const Eigen::MatrixXcd r = infinite.receptances(xe[e] - x0, responses, f);  // f × responses
+  std::vector<RailPosition> responses;
+  for (const TrackPoint& p : pr) responses.push_back({p.x - x0, p.rail});
+  std::vector<Eigen::MatrixXcd> alpha(f.size(), Eigen::MatrixXcd(pe.size(), pr.size()));
+  for (std::size_t e = 0; e < pe.size(); ++e) {
+    const Eigen::MatrixXcd r = infinite.receptances({pe[e].x - x0, pe[e].rail}, responses, f);  // f × responses
     for (std::size_t k = 0; k < f.size(); ++k)
-      for (std::size_t j = 0; j < xr.size(); ++j)
+      for (std::size_t j = 0; j < pr.size(); ++j)
         alpha[k](static_cast<Eigen::Index>(e), static_cast<Eigen::Index>(j)) =
             r(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j));
   }
@@ -130,7 +128,7 @@ std::vector<double> level_dB(FrfQuantity q, const std::vector<Eigen::MatrixXcd>&
 /// waves against the same FRFs of the infinite periodic track continuing it
 /// (classify_frf_peaks). A track that is not periodic has no such reference:
 /// its peaks stay unclassified.
-void classify_peaks(const LoadedTrackCase& c, const std::vector<double>& xe, const std::vector<double>& xr,
+void classify_peaks(const LoadedTrackCase& c, const std::vector<TrackPoint>& pe, const std::vector<TrackPoint>& pr,
                     const std::vector<int>& col_e, const std::vector<int>& col_r, ReceptanceResult& r) {
   std::optional<PeriodicTrack> infinite;
   try {
@@ -143,15 +141,19 @@ void classify_peaks(const LoadedTrackCase& c, const std::vector<double>& xe, con
   const std::vector<double> f(std::upper_bound(r.f.begin(), r.f.end(), 0.0), r.f.end());
   if (f.size() < 3) return;
   const double x0 = c.track.supports.front().position;  // the infinite track has its sleepers at x = j L
-  std::vector<double> responses;
-  for (double x : xr) responses.push_back(x - x0);
-  std::vector<Eigen::MatrixXcd> alpha(f.size(), Eigen::MatrixXcd(xe.size(), xr.size()));
-  for (std::size_t e = 0; e < xe.size(); ++e) {
-    const Eigen::MatrixXcd a = infinite->receptances(xe[e] - x0, responses, f);  // f × responses
+  std::vector<RailPosition> responses;
+  for (const TrackPoint& p : pr) responses.push_back({p.x - x0, p.rail});
+  std::vector<Eigen::MatrixXcd> alpha(f.size(), Eigen::MatrixXcd(pe.size(), pr.size()));
+  for (std::size_t e = 0; e < pe.size(); ++e) {
+    const Eigen::MatrixXcd a = infinite->receptances({pe[e].x - x0, pe[e].rail}, responses, f);  // f × responses
     for (std::size_t k = 0; k < f.size(); ++k)
       alpha[k].row(static_cast<Eigen::Index>(e)) = a.row(static_cast<Eigen::Index>(k));
   }
-  for (FrfCurve& curve : r.frfs)
+  for (FrfCurve& curve : r.frfs) {
+    // The infinite track has the rail only: a curve with a sleeper point has no reference.
+    if (pe[static_cast<std::size_t>(col_e[curve.pair.excitation])].sleeper ||
+        pr[static_cast<std::size_t>(col_r[curve.pair.response])].sleeper)
+      continue;
     for (std::size_t q = 0; q < spec.quantities.size(); ++q) {
       const std::vector<double> db =
           level_dB(spec.quantities[q], alpha, col_e[curve.pair.excitation], col_r[curve.pair.response], f);
@@ -162,6 +164,7 @@ void classify_peaks(const LoadedTrackCase& c, const std::vector<double>& xe, con
       const std::vector<FrfPeakKind> kinds = classify_frf_peaks(finite, reference);
       for (std::size_t i = 0; i < kinds.size(); ++i) curve.peaks[q][i].kind = kinds[i];
     }
+  }
   r.peaks_classified = true;
   r.peak_match_window = kPeakMatchWindow;
   r.reference_prominence_dB = kReferenceProminence_dB;
@@ -235,12 +238,7 @@ ReceptanceResult compute_receptance(const LoadedTrackCase& c, int threads) {
     r.frfs.push_back(std::move(curve));
   }
 
-  if (!spec.infinite) {
-    std::vector<double> xe, xr;
-    for (const TrackPoint& p : pe) xe.push_back(p.x);
-    for (const TrackPoint& p : pr) xr.push_back(p.x);
-    classify_peaks(c, xe, xr, col_e, col_r, r);
-  }
+  if (!spec.infinite) classify_peaks(c, pe, pr, col_e, col_r, r);
   if (spec.decay.enabled) r.decay_rate = decay_rate(c, track, threads);
   if (spec.support_stiffness) r.support_stiffness = support_stiffness(c.track, f);
 

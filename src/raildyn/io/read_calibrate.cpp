@@ -221,6 +221,10 @@ void read_data(Table& d, const LoadedCalibrateCase& c, const std::string& case_f
                            "needs identical, equally spaced sleepers: {}",
                            e.what()));
       }
+      if (c.base.track.rails == 2)
+        d.fail("kind",
+               "the decay rate is computed on the infinite periodic track of one rail: calibrating it on "
+               "two rails (track.rails = 2) is not available");
     }
   } catch (const InputError& e) {
     // A bad value of the data file: its file:line:column, after the case's file:line:key naming it.
@@ -338,6 +342,10 @@ LoadedCalibrateCase load_calibrate_case_text(const std::string& text, const std:
                                  "equally spaced sleepers: {}",
                                  e.what()));
     }
+    if (out.base.track.rails == 2)
+      t.fail("rail",
+             "calibrating on the infinite track is available on one rail: on two rails (track.rails = 2) "
+             "use rail = \"finite\"");
   }
   auto data = t.tables("data");
   if (data.empty()) t.missing("data", "at least one [[calibrate.data]] with name and file");

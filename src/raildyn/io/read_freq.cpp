@@ -53,6 +53,10 @@ void read_freq(Table& t, const CaseSpec& c, FreqSpec& f, std::vector<std::string
                                  "spaced sleepers: {}; use rail = \"finite\"",
                                  e.what()));
     }
+    if (tr.rails == 2)
+      t.fail("rail",
+             "the infinite rail of the moving-irregularity analysis has one rail: on two rails (track.rails = "
+             "2) use rail = \"finite\"");
   }
 
   // The leading wheel: at = "sleeper K" / "midspan K", x, or vehicle.position.

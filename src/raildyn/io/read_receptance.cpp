@@ -121,6 +121,10 @@ void read_decay(Table& t, const TrackSpec& tr, ReceptanceSpec& r) {
                                         "equally spaced sleepers: {}",
                                         e.what()));
     }
+    if (tr.rails == 2)
+      t.fail("decay_track",
+             "the decay rate on two rails (track.rails = 2) is computed on the finite track: use "
+             "decay_track = \"finite\"");
   }
   // The loaded mid-span: decay_at = "midspan K", or the one that centres the range on the rail.
   const long n = static_cast<long>(sup.size());

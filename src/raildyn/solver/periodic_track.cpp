@@ -92,10 +92,6 @@ std::vector<std::array<int, N>> pairings() {
 }  // namespace
 
 PeriodicCell periodic_cell(const TrackSpec& track) {
-  if (track.rails != 1)
-    throw InputError(
-        "the infinite periodic track has one rail: two rails (track.rails = 2) need the finite track "
-        "(rail = \"finite\" in [receptance] or [freq], decay_track = \"finite\")");
   if (!track.non_periodic.empty())  // a zone, a joint, a void or explicit sleeper positions (docs/input.md §4.2)
     throw InputError(fmt::format("the track is not periodic: {} breaks the periodicity", track.non_periodic.front()));
   const auto& s = track.supports;
@@ -107,11 +103,17 @@ PeriodicCell periodic_cell(const TrackSpec& track) {
     require(std::abs(s[i].position - expected) <= 1e-9 * spacing,
             fmt::format("periodic cell: support {} at x = {} m breaks the uniform spacing {} m (expected x = {} m)", i,
                         s[i].position, spacing, expected));
-    require(s[i].model() == s.front().model(),
+    require(s[i].model() == s.front().model() && s[i].right_seat == s.front().right_seat,
             fmt::format("periodic cell: support {} at x = {} m differs from support 0 (pad, sleeper, ballast, "
-                        "ballast mass, subgrade or ballast shear)",
+                        "ballast mass, subgrade, ballast shear or right rail seat)",
                         i, s[i].position));
   }
+  if (track.rails == 2)
+    for (const SupportModel* seat : {&s.front().seat_model(0), &s.front().seat_model(1)})
+      if (seat->ballast_mass > 0 && (seat->ballast_shear.stiffness > 0 || seat->ballast_shear.damping > 0))
+        throw InputError(
+            "the infinite periodic track on two rails has no ballast shear (shear_stiffness, shear_damping "
+            "between the ballast masses): use the finite track, or one rail");
   PeriodicCell c;
   c.rail_model = track.rail_model;
   c.section = track.section;
@@ -120,6 +122,12 @@ PeriodicCell periodic_cell(const TrackSpec& track) {
   c.elements_per_bay = track.elements_per_bay;
   c.rail_loss_factor = track.rail_loss_factor;
   c.rayleigh = track.rayleigh;
+  c.rails = track.rails;
+  if (track.rails == 2) {
+    c.rail_seat_spacing = track.rail_seat_spacing;
+    c.sleeper = track.sleeper;
+    c.right_seat = s.front().right_seat;
+  }
   return c;
 }
 
@@ -130,6 +138,7 @@ PeriodicTrack::PeriodicTrack(const PeriodicCell& cell) : cell_(cell) {
   require(n >= 2, fmt::format("periodic cell: {} elements per bay, must be >= 2 (the cell boundaries are rail "
                               "nodes between the sleepers)",
                               n));
+  require(cell.rails == 1 || cell.rails == 2, fmt::format("periodic cell: {} rails, must be 1 or 2", cell.rails));
   // Cell boundaries k elements to the right of a sleeper. The results do not
   // depend on k. An asymmetric cut (k ≠ n/2 where possible) makes the modes of
   // the cell with clamped boundaries move the sleeper in general, so the pad
@@ -143,11 +152,16 @@ PeriodicTrack::PeriodicTrack(const PeriodicCell& cell) : cell_(cell) {
   spec.rail_model = cell.rail_model;
   spec.section = cell.section;
   spec.length = L;
-  spec.supports = {SupportSpec{cell.support, L - cut_, std::nullopt}};
+  spec.supports = {SupportSpec{cell.support, L - cut_, cell.rails == 2 ? cell.right_seat : std::nullopt}};
   spec.elements_per_bay = n;
   spec.left_end = spec.right_end = RailEnd::free;
   spec.rail_loss_factor = cell.rail_loss_factor;
   spec.rayleigh = cell.rayleigh;
+  if (cell.rails == 2) {
+    spec.rails = 2;
+    spec.rail_seat_spacing = cell.rail_seat_spacing;
+    spec.sleeper = cell.sleeper;
+  }
   const Track t(spec);  // validates rail, support and damping
   if (t.elements() != n) throw std::logic_error("periodic cell: unexpected cell mesh");
 
@@ -155,20 +169,30 @@ PeriodicTrack::PeriodicTrack(const PeriodicCell& cell) : cell_(cell) {
   // cell's: the ballast mass joins the boundary DOFs (m = 3 per side, below).
   shear_ = cell.support.ballast_mass > 0 &&
            (cell.support.ballast_shear.stiffness > 0 || cell.support.ballast_shear.damping > 0);
-  const int m = shear_ ? 3 : 2;
+  if (shear_ && cell.rails == 2)
+    throw InputError("periodic cell: ballast shear on two rails is not available on the infinite track");
+  const int m = shear_ ? 3 : 2 * cell.rails;
   const int nt = t.dofs(), nd = nt + (shear_ ? 1 : 0);  // + the next cell's ballast mass
   interior_ = nd - 2 * m;
-  const RailInterpolation left = t.rail_at(0.0), right = t.rail_at(L);
   const int own_ballast = t.ballast_dof(0), next_ballast = nt;
-  std::vector<int> order = {left.dofs[0], left.dofs[1]};
-  if (shear_) order.push_back(own_ballast);
+  // Boundary DOFs: (w, θ) of each rail at x = 0, [the ballast mass,] … at x = L.
+  std::vector<int> first, last;
+  for (int r = 0; r < cell.rails; ++r) {
+    const RailInterpolation left = t.rail_at(0.0, r), right = t.rail_at(L, r);
+    first.insert(first.end(), {left.dofs[0], left.dofs[1]});
+    last.insert(last.end(), {right.dofs[2], right.dofs[3]});
+  }
+  if (shear_) {
+    first.push_back(own_ballast);
+    last.push_back(next_ballast);
+  }
+  std::vector<int> order = first;
   for (int d = 0; d < nt; ++d)
-    if (d != left.dofs[0] && d != left.dofs[1] && d != right.dofs[2] && d != right.dofs[3] &&
-        !(shear_ && d == own_ballast))
+    if (std::find(first.begin(), first.end(), d) == first.end() && std::find(last.begin(), last.end(), d) == last.end())
       order.push_back(d);
-  order.push_back(right.dofs[2]);
-  order.push_back(right.dofs[3]);
-  if (shear_) order.push_back(next_ballast);
+  order.insert(order.end(), last.begin(), last.end());
+  if (static_cast<int>(order.size()) != nd || static_cast<int>(first.size()) != m)
+    throw std::logic_error("periodic cell: unexpected boundary DOFs");
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(nd, nd), C = Eigen::MatrixXd::Zero(nd, nd),
                   M = Eigen::MatrixXd::Zero(nd, nd);
   K.topLeftCorner(nt, nt) = Eigen::MatrixXd(t.stiffness());
@@ -242,10 +266,15 @@ FloquetWaves floquet_waves(const Eigen::Matrix<Complex, N, N>& B, double f, doub
   using VecN = Eigen::Matrix<Complex, N, 1>;
   // Scaled boundary variables (w, θL[, z_b]) and forces (F, M/L[, F_b])/s,
   // s = |S_ww|, so that the transfer matrix has entries of order one.
+  // Boundary DOFs: (w, θ) [, z_b] for m = 2, 3; (w, θ) of both rails for m = 4.
   Eigen::Matrix<Complex, m, 1> half;
   half[0] = 1.0;
   half[1] = 1.0 / L;
   if constexpr (m == 3) half[2] = 1.0;
+  if constexpr (m == 4) {
+    half[2] = 1.0;
+    half[3] = 1.0 / L;
+  }
   VecN p;
   p << half, half;
   MatN S = p.asDiagonal() * B * p.asDiagonal();
@@ -337,6 +366,10 @@ FloquetWaves floquet_waves(const Eigen::Matrix<Complex, N, N>& B, double f, doub
   unscale[0] = 1.0;
   unscale[1] = L;
   if constexpr (m == 3) unscale[2] = 1.0;
+  if constexpr (m == 4) {
+    unscale[2] = 1.0;
+    unscale[3] = L;
+  }
   auto stiffness = [&](const std::array<int, m>& chosen, double sign) {
     std::array<bool, N> sel{};
     for (int k : chosen) sel[k] = true;
@@ -363,6 +396,8 @@ FloquetWaves PeriodicTrack::floquet(double f, bool with_stiffness) const {
   check_frequency(f);
   const double omega = 2 * std::numbers::pi * f, L = cell_.spacing;
   if (shear_) return floquet_waves<6>(condensed_stiffness<6>(K_, C_, M_, S_, interior_, omega), f, L, with_stiffness);
+  if (cell_.rails == 2)
+    return floquet_waves<8>(condensed_stiffness<8>(K_, C_, M_, S_, interior_, omega), f, L, with_stiffness);
   return floquet_waves<4>(condensed_stiffness<4>(K_, C_, M_, S_, interior_, omega), f, L, with_stiffness);
 }
 
@@ -383,12 +418,27 @@ PropagationConstants PeriodicTrack::propagation_constants(const std::vector<doub
 
 Eigen::MatrixXcd PeriodicTrack::receptances(double x_force, const std::vector<double>& x_response,
                                             const std::vector<double>& f) const {
+  std::vector<RailPosition> responses;
+  for (double x : x_response) responses.push_back({x, 0});
+  return receptances(RailPosition{x_force, 0}, responses, f);
+}
+
+Eigen::MatrixXcd PeriodicTrack::receptances(RailPosition force, const std::vector<RailPosition>& responses,
+                                            const std::vector<double>& f) const {
+  const double x_force = force.x;
   require(std::isfinite(x_force), "periodic track: force position must be finite");
+  auto check_rail = [&](int rail) {
+    require(rail >= 0 && rail < cell_.rails,
+            fmt::format("periodic track: rail {} does not exist (the track has {} rail{})", rail, cell_.rails,
+                        cell_.rails == 1 ? "" : "s"));
+  };
+  check_rail(force.rail);
   double lo_x = x_force, hi_x = x_force;
-  for (double x : x_response) {
-    require(std::isfinite(x), "periodic track: response positions must be finite");
-    lo_x = std::min(lo_x, x);
-    hi_x = std::max(hi_x, x);
+  for (const RailPosition& p : responses) {
+    require(std::isfinite(p.x), "periodic track: response positions must be finite");
+    check_rail(p.rail);
+    lo_x = std::min(lo_x, p.x);
+    hi_x = std::max(hi_x, p.x);
   }
   for (double fi : f) check_frequency(fi);
   const double L = cell_.spacing;
@@ -404,23 +454,33 @@ Eigen::MatrixXcd PeriodicTrack::receptances(double x_force, const std::vector<do
   spec.section = cell_.section;
   spec.length = static_cast<double>(hi - lo) * L;
   for (long j = 0; j < hi - lo; ++j) {
-    spec.supports.push_back(SupportSpec{cell_.support, static_cast<double>(j) * L + (L - cut_), std::nullopt});
+    spec.supports.push_back(SupportSpec{cell_.support, static_cast<double>(j) * L + (L - cut_),
+                                        cell_.rails == 2 ? cell_.right_seat : std::nullopt});
   }
   spec.elements_per_bay = cell_.elements_per_bay;
   spec.left_end = spec.right_end = RailEnd::free;
   spec.rail_loss_factor = cell_.rail_loss_factor;
   spec.rayleigh = cell_.rayleigh;
+  if (cell_.rails == 2) {
+    spec.rails = 2;
+    spec.rail_seat_spacing = cell_.rail_seat_spacing;
+    spec.sleeper = cell_.sleeper;
+  }
   const Track region(spec);
 
-  const RailInterpolation pf = region.rail_at(x_force - origin);
+  const RailInterpolation pf = region.rail_at(x_force - origin, force.rail);
   std::vector<RailInterpolation> pr;
-  for (double x : x_response) pr.push_back(region.rail_at(x - origin));
+  for (const RailPosition& p : responses) pr.push_back(region.rail_at(p.x - origin, p.rail));
   // Boundary DOFs of the region, as those of the cell: the rail node (w, θ)
   // and, with ballast shear, the ballast mass of the region's first support
   // (left) and of the first support beyond the region (right), an extra DOF
   // coupled to the region's last ballast mass by the shear element.
-  std::vector<int> left = {region.rail_at(0.0).dofs[0], region.rail_at(0.0).dofs[1]};
-  std::vector<int> right = {region.rail_at(spec.length).dofs[2], region.rail_at(spec.length).dofs[3]};
+  std::vector<int> left, right;  // as the cell's: (w, θ) of each rail
+  for (int r = 0; r < cell_.rails; ++r) {
+    const RailInterpolation a = region.rail_at(0.0, r), b = region.rail_at(spec.length, r);
+    left.insert(left.end(), {a.dofs[0], a.dofs[1]});
+    right.insert(right.end(), {b.dofs[2], b.dofs[3]});
+  }
   const int nt = region.dofs();
   const int n = nt + (shear_ ? 1 : 0);
   if (shear_) {
@@ -439,21 +499,26 @@ Eigen::MatrixXcd PeriodicTrack::receptances(double x_force, const std::vector<do
     St.conservativeResize(n, n);
     const int last = region.ballast_dof(region.supports() - 1);
     const Kelvin& w = cell_.support.ballast_shear;
-    std::vector<Eigen::Triplet<double>> tk, tc, tp;
+    std::vector<Eigen::Triplet<double>> tk, tc;
     for (auto [a, b, sign] : {std::tuple{last, last, 1.0}, std::tuple{nt, nt, 1.0}, std::tuple{last, nt, -1.0},
                               std::tuple{nt, last, -1.0}}) {
       tk.emplace_back(a, b, sign * w.stiffness);
       tc.emplace_back(a, b, sign * (w.damping + cell_.rayleigh.stiffness * w.stiffness));
     }
-    for (const std::vector<int>* side : {&left, &right})  // room for Z_L, Z_R
-      for (int a : *side)
-        for (int b : *side) tp.emplace_back(a, b, 0.0);
-    Eigen::SparseMatrix<double> Ks(n, n), Cs(n, n), Zs(n, n);
+    Eigen::SparseMatrix<double> Ks(n, n), Cs(n, n);
     Ks.setFromTriplets(tk.begin(), tk.end());
     Cs.setFromTriplets(tc.begin(), tc.end());
-    Zs.setFromTriplets(tp.begin(), tp.end());
-    Kt = Kt + Ks + Zs;
+    Kt = Kt + Ks;
     Ct = Ct + Cs;
+  }
+  {  // room for Z_L, Z_R in the common pattern (they couple the ballast mass, or the two rails, at the ends)
+    std::vector<Eigen::Triplet<double>> tp;
+    for (const std::vector<int>* side : {&left, &right})
+      for (int a : *side)
+        for (int b : *side) tp.emplace_back(a, b, 0.0);
+    Eigen::SparseMatrix<double> Zs(n, n);
+    Zs.setFromTriplets(tp.begin(), tp.end());
+    Kt = Kt + Zs;
   }
   const Eigen::SparseMatrix<double> pattern = Kt + Ct + Mt;
   const Eigen::SparseMatrix<double> K = Kt + 0.0 * pattern, C = Ct + 0.0 * pattern, M = Mt + 0.0 * pattern;
@@ -470,7 +535,7 @@ Eigen::MatrixXcd PeriodicTrack::receptances(double x_force, const std::vector<do
     if (pf.dofs[k] >= 0) load[pf.dofs[k]] += pf.w[k];
 
   const int m = static_cast<int>(left.size());
-  Eigen::MatrixXcd out(static_cast<Eigen::Index>(f.size()), static_cast<Eigen::Index>(x_response.size()));
+  Eigen::MatrixXcd out(static_cast<Eigen::Index>(f.size()), static_cast<Eigen::Index>(responses.size()));
   Eigen::SparseLU<Eigen::SparseMatrix<Complex>> lu;
   lu.analyzePattern(D);
   for (std::size_t i = 0; i < f.size(); ++i) {
@@ -482,10 +547,11 @@ Eigen::MatrixXcd PeriodicTrack::receptances(double x_force, const std::vector<do
     const Eigen::MatrixXcd ZL = 0.5 * (w.left_stiffness + w.left_stiffness.transpose());
     const Eigen::MatrixXcd ZR = 0.5 * (w.right_stiffness + w.right_stiffness.transpose());
     for (int a = 0; a < m; ++a)
-      for (int b = 0; b < m; ++b) {
+      for (int b = 0; b < m; ++b) {  // entries of the pattern (above): no insertion, the values stay aligned
         D.coeffRef(left[a], left[b]) += ZL(a, b);
         D.coeffRef(right[a], right[b]) += ZR(a, b);
       }
+    if (D.nonZeros() != K.nonZeros()) throw std::logic_error("periodic track: Z_L, Z_R outside the pattern");
     lu.factorize(D);
     if (lu.info() != Eigen::Success)
       throw NumericalError(fmt::format("periodic track at f = {} Hz: singular dynamic stiffness", f[i]));

@@ -32,6 +32,7 @@
 
 #include <array>
 #include <complex>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -53,16 +54,34 @@ struct PeriodicCell {
   /// element between cells): D(ω) = K + iη K_rail + iω(C + αM + βK) − ω²M.
   double rail_loss_factor = 0;
   RayleighDamping rayleigh;
+  /// Two rails (TrackSpec::rails = 2, docs/theory.md §1.12, §7.1): both rails
+  /// on the cell's sleeper (`sleeper`, seats `rail_seat_spacing` apart);
+  /// `support` is the sleeper's and the left seat's, `right_seat` the right
+  /// seat's when it differs. The cell boundaries then carry (w, θ) of both
+  /// rails. One rail: rails = 1 and the rest is ignored.
+  int rails = 1;
+  double rail_seat_spacing = 0;
+  SleeperSpec sleeper;
+  std::optional<SupportModel> right_seat;
+};
+
+/// A point on a rail of the infinite track: x relative to a sleeper [m] and
+/// the rail (0 left or the only rail, 1 right).
+struct RailPosition {
+  double x = 0;
+  int rail = 0;
 };
 
 /// The cell of a uniform finite track: spacing of its supports, its first
-/// support, rail model, section and elements per bay. The supports must be
+/// support, rail model, section and elements per bay (and, on two rails, the
+/// sleeper and the right seat). The supports must be
 /// identical (pad and ballast models and values, sleeper, ballast mass,
-/// subgrade) and equally spaced
+/// subgrade, right seat) and equally spaced
 /// (to 1e-9 L); with a single support, L = track length (as Track does).
 /// Rail ends and extra nodes are ignored. Throws InputError naming
 /// the first support that breaks the periodicity, or the first entry of
-/// track.non_periodic (a zone, joint, void or explicit layout of the input).
+/// track.non_periodic (a zone, joint, void or explicit layout of the input),
+/// and for two rails with ballast shear (not available).
 PeriodicCell periodic_cell(const TrackSpec& track);
 
 /// The Floquet waves of the cell at one frequency.
@@ -73,11 +92,13 @@ struct FloquetWaves {
   /// flowing to +x); [2], [3]: their partners 1/λ[0], 1/λ[1], going to −x.
   /// With ballast shear (a ballast mass coupled to the next one) there are
   /// three waves each way: [0], [1], [2] to +x, [3], [4], [5] their partners.
+  /// On two rails four each way: [0] … [3] to +x, [4] … [7] their partners.
   std::vector<std::complex<double>> lambda;
   /// Boundary dynamic stiffness [N/m, N/rad; N m/m, N m/rad] of the semi-infinite
   /// track on the right of a cell boundary (Z_R) and on its left (Z_L): the
   /// force and moment (F, M) to apply at the boundary node to move it by
-  /// (w, θ) are Z (w, θ). Symmetric up to round-off.
+  /// (w, θ) are Z (w, θ). Symmetric up to round-off. On two rails they are
+  /// 4×4, on (w, θ) of the left rail, then of the right rail.
   /// With ballast shear they are 3×3, on (w, θ, z_b): z_b is the ballast mass
   /// of the first sleeper to the right of the boundary (docs/theory.md §7.1);
   /// Z_R includes that mass, Z_L only the shear element that reaches it.
@@ -127,6 +148,9 @@ class PeriodicTrack {
   /// Propagation constants at the frequencies `f` [Hz].
   PropagationConstants propagation_constants(const std::vector<double>& f) const;
 
+  /// Rails of the cell: 1 or 2.
+  int rails() const { return cell_.rails; }
+
   /// Receptances α(x_r, x_f, ω) = w(x_r)/F(x_f) [m/N] of the infinite track for a
   /// harmonic point force at x_force; positions relative to a sleeper (the
   /// sleepers are at x = j L, any integer j; x may be anywhere on the rail).
@@ -137,6 +161,12 @@ class PeriodicTrack {
   /// track_receptance does for the finite track. Throws InputError
   /// for f < 0 or non-finite positions; NumericalError as waves().
   Eigen::MatrixXcd receptances(double x_force, const std::vector<double>& x_response,
+                               const std::vector<double>& f) const;
+
+  /// The same on two rails: the force on rail `force.rail`, each response on
+  /// its own rail (rails 0 … rails() − 1, else InputError). On one rail every
+  /// rail is 0 and this is the function above.
+  Eigen::MatrixXcd receptances(RailPosition force, const std::vector<RailPosition>& responses,
                                const std::vector<double>& f) const;
 
   /// One response point: receptances(x_force, {x_response}, f) as a vector.
