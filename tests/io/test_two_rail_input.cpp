@@ -156,6 +156,41 @@ TEST(TwoRailInput, ZonesAndVoidsNameTheRailWhoseSeatsTheyChange) {
   }
 }
 
+TEST(TwoRailInput, ARailSectionCanLieOnOneRail) {
+  // [track.zone.rail] rail = "left": the section on the left rail only; a
+  // later left-rail zone over part of a both-rail section keeps the right
+  // rail's section there (docs/input.md §4.2.10).
+  const std::string heavy =
+      "\n[[track.zone]]\nfrom = \"20 m\"\nto = \"26 m\"\n[track.zone.rail]\nmass_per_length = \"70 kg/m\"\n"
+      "\n[[track.zone]]\nfrom = \"22 m\"\nto = \"24 m\"\npriority = 1\n[track.zone.rail]\nrail = \"left\"\n"
+      "bending_stiffness = \"30 MN m^2\"\n";
+  const TrackSpec t = load_case_text(rigid_dip_case() + heavy, "case.toml", {}).spec.track;
+  ASSERT_EQ(t.rail_zones.size(), 4u);  // [20, 22] both, [22, 24] left, [22, 24] right (the first zone's), [24, 26] both
+  EXPECT_EQ(t.rail_zones[0].rail, -1);
+  EXPECT_DOUBLE_EQ(t.rail_zones[0].to, 22.0);
+  int left = 0, right = 0;
+  for (const RailSectionZone& z : t.rail_zones)
+    if (z.from == 22.0) {
+      if (z.rail == 0) {
+        ++left;
+        EXPECT_DOUBLE_EQ(z.section.bending_stiffness, 30e6);
+        EXPECT_DOUBLE_EQ(z.section.mass_per_length, 60.0);  // the zone gives EI only: the track's ρA
+      } else {
+        ++right;
+        EXPECT_EQ(z.rail, 1);
+        EXPECT_DOUBLE_EQ(z.section.mass_per_length, 70.0);  // the both-rail zone's, kept on the right
+      }
+    }
+  EXPECT_EQ(left, 1);
+  EXPECT_EQ(right, 1);
+  EXPECT_EQ(t.rail_zones[3].rail, -1);
+  const std::string e = run_error(example("flagship_diff_dip.toml") +
+                                  "\n[[track.zone]]\nfrom = \"3 m\"\nto = \"4 m\"\n[track.zone.rail]\n"
+                                  "rail = \"left\"\nmass_per_length = \"70 kg/m\"\n");
+  EXPECT_NE(e.find("one rail"), std::string::npos) << e;
+  EXPECT_NE(e.find("rail.rail"), std::string::npos) << e;
+}
+
 TEST(TwoRailInput, PerRailZonesAndVoidsRefuseWhatIsShared) {
   const std::string base = rigid_dip_case();
   std::string e = run_error(base +

@@ -118,8 +118,8 @@ TEST(PeriodicTwoRails, LongFiniteBeamSleeperTrackConvergesToIt) {
     const std::vector<double> f = {60, 150, 400, 700, 1500, 2500};
     for (int rf = 0; rf < 2; ++rf) {
       const std::vector<TrackPoint> pe = {{xf, rf, false}};
-      const std::vector<TrackPoint> pr = {{xf, 0, false}, {xf, 1, false}, {xf + 0.5 * kBay, 0, false},
-                                          {xf + 3 * kBay, 1, false}};
+      const std::vector<TrackPoint> pr = {
+          {xf, 0, false}, {xf, 1, false}, {xf + 0.5 * kBay, 0, false}, {xf + 3 * kBay, 1, false}};
       const std::vector<Eigen::MatrixXcd> a = track_point_receptances(finite, pe, pr, f);
       std::vector<RailPosition> resp;
       for (const TrackPoint& p : pr) resp.push_back({p.x - x0, p.rail});

@@ -289,7 +289,9 @@ void read_output(Table& t, CaseSpec& c) {
                fmt::format("ballast_pressure needs the sleeper's bearing area at the support nearest to x = {:.6g} m: "
                            "set [track.sleeper] bearing_area (m^2 per rail seat)",
                            s.x));
-      if (q == ProbeQuantity::bending_stress && !(rail_section_at(c.track, s.x).section_modulus > 0))
+      if (q == ProbeQuantity::bending_stress &&
+          !(rail_section_at(c.track, s.x, 0).section_modulus > 0 &&
+            (c.track.rails == 1 || rail_section_at(c.track, s.x, 1).section_modulus > 0)))
         p.fail("quantities",
                fmt::format("bending_stress needs the rail's section modulus at x = {:.6g} m: set [track.rail] "
                            "section_modulus (m^3)",

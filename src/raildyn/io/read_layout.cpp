@@ -119,6 +119,7 @@ struct Zone {
   bool pad = false, sleeper = false, ballast = false, subgrade = false;
   SupportModel model;  // the base with the zone's parts
   std::optional<RailSection> rail;
+  int rail_side = -1;  // two rails: the rail the section lies on ([….rail] rail = …; −1 both)
   Ramp ramp = Ramp::none;
   int side = -1;                      // two rails: the rail seats it changes (0 left, 1 right, −1 both)
   std::vector<std::size_t> sleepers;  // indices of the sleepers inside [from, to]
@@ -205,19 +206,23 @@ void ramp_part(const SupportModel& zone, SupportModel& s, double t, const Zone& 
   }
 }
 
-/// Puts a rail section over [from, to] on top of the sections already there.
-void paint_rail(std::vector<RailSectionZone>& zones, double from, double to, const RailSection& section) {
+/// Puts a rail section over [from, to] on rail `rail` (−1: every rail) on top
+/// of the sections already there. A section on both rails that the new one
+/// covers on one rail keeps the other rail there.
+void paint_rail(std::vector<RailSectionZone>& zones, double from, double to, const RailSection& section, int rail) {
   std::vector<RailSectionZone> out;
   for (const RailSectionZone& z : zones) {
-    if (z.to <= from || z.from >= to) {
+    if (z.to <= from || z.from >= to || (rail >= 0 && z.rail >= 0 && z.rail != rail)) {
       out.push_back(z);
       continue;
     }
-    if (z.from < from) out.push_back({z.from, from, z.section});
-    if (z.to > to) out.push_back({to, z.to, z.section});
+    if (z.from < from) out.push_back({z.from, from, z.section, z.rail});
+    if (z.to > to) out.push_back({to, z.to, z.section, z.rail});
+    if (rail >= 0 && z.rail < 0)  // the other rail keeps z's section under the new zone
+      out.push_back({std::max(z.from, from), std::min(z.to, to), z.section, 1 - rail});
   }
-  out.push_back({from, to, section});
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.from < b.from; });
+  out.push_back({from, to, section, rail});
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.from < b.from; });
   zones = out;
 }
 
@@ -274,9 +279,10 @@ std::vector<Zone> read_zones(Table& t, long n, CaseSpec& c, const SupportSpec& b
                            "and its spacing are shared by both rails; give them in a zone without rail",
                            rail_side_name(zone.side)));
     } else if (auto r = z.table_opt("rail")) {
-      r->keys({"bending_stiffness", "mass_per_length", "shear_stiffness", "rotary_inertia", "section_modulus"});
+      r->keys({"bending_stiffness", "mass_per_length", "shear_stiffness", "rotary_inertia", "section_modulus", "rail"});
       if (r->has("model"))
         r->fail("model", "the beam theory is the track's (track.rail.model); a zone changes only the section");
+      zone.rail_side = read_rail_side(*r, c.track.rails);  // two rails: the section on one rail only
       zone.rail = read_rail_section(*r, c.track.rail_model, &c.track.section, c.notes);
       r->finish();
       if (zone.ramp != Ramp::none) z.fail("ramp", "a rail section cannot ramp; ramps vary the support values");
@@ -509,7 +515,7 @@ void read_layout(Table& t, CaseSpec& c, const LayoutPositions& layout, const Sup
           ramp_part(z->model, seat[k][r], z->ramp == Ramp::in ? u : 1 - u, *z, k);
         }
       }
-    if (z->rail) paint_rail(tr.rail_zones, z->from, z->to, *z->rail);
+    if (z->rail) paint_rail(tr.rail_zones, z->from, z->to, *z->rail, z->rail_side);
   }
   read_voids(t, seat, tr.rails, tr.non_periodic);
   for (std::size_t k = 0; k < x.size(); ++k) {

@@ -104,7 +104,7 @@ TimeSeriesRow::TimeSeriesRow(const CaseSpec& spec, const CoupledModel& model) : 
           throw InputError(
               fmt::format("probe '{}': {} is a quantity of the rail: use on = \"rail\"", p.name, name_of(q)));
         c.at = track.rail_at(p.x, p.rail);
-        if (q == ProbeQuantity::bending_stress && !(track.element_section(c.at.element).section_modulus > 0))
+        if (q == ProbeQuantity::bending_stress && !(track.element_section(c.at.element, p.rail).section_modulus > 0))
           throw InputError(
               fmt::format("probe '{}': bending_stress needs the rail's section modulus at x = {:.6g} m "
                           "(track.rail.section_modulus)",

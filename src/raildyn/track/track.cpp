@@ -63,9 +63,16 @@ void validate_zones(const TrackSpec& s) {
     const std::string name = fmt::format("rail zone {} [{}, {}] m", i, z.from, z.to);
     require(std::isfinite(z.from) && std::isfinite(z.to) && z.from < z.to, name + ": needs from < to");
     require(z.from >= 0 && z.to <= s.length, fmt::format("{}: must lie on the rail [0, {}] m", name, s.length));
-    if (i > 0)
-      require(z.from >= s.rail_zones[i - 1].to,
-              fmt::format("{}: overlaps rail zone {} (zones must be sorted and not overlap)", name, i - 1));
+    require(
+        z.rail == -1 || (s.rails == 2 && (z.rail == 0 || z.rail == 1)),
+        fmt::format("{}: rail {} does not exist (-1 for every rail{})", name, z.rail, s.rails == 2 ? ", 0, 1" : ""));
+    if (i > 0) require(z.from >= s.rail_zones[i - 1].from, fmt::format("{}: zones must be sorted by from", name));
+    for (std::size_t k = 0; k < i; ++k) {
+      const RailSectionZone& p = s.rail_zones[k];
+      const bool same_rail = z.rail < 0 || p.rail < 0 || z.rail == p.rail;
+      require(!same_rail || z.from >= p.to || z.to <= p.from,
+              fmt::format("{}: overlaps rail zone {} on the same rail (zones on one rail must not overlap)", name, k));
+    }
     validate_section(z.section, s.rail_model, name);
   }
 }
@@ -673,13 +680,16 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
         elem_node_.push_back(joint_node_[j]);
         elem_rail_.push_back(r);
       }
-  for (int a : elem_node_) {  // the zone that holds the element's midpoint, else the track's section
-    const double mid = 0.5 * (x_[a] + x_[a + 1]);
-    int z = 0;
-    for (std::size_t k = 0; k < spec_.rail_zones.size(); ++k)
-      if (mid >= spec_.rail_zones[k].from && mid < spec_.rail_zones[k].to) z = static_cast<int>(k) + 1;
-    elem_section_.push_back(z);
-  }
+  for (int a : elem_node_)  // per rail: the zone that holds the element's midpoint, else the track's section
+    for (int r = 0; r < nr; ++r) {
+      const double mid = 0.5 * (x_[a] + x_[a + 1]);
+      int z = 0;
+      for (std::size_t k = 0; k < spec_.rail_zones.size(); ++k) {
+        const RailSectionZone& q = spec_.rail_zones[k];
+        if ((q.rail < 0 || q.rail == r) && mid >= q.from && mid < q.to) z = static_cast<int>(k) + 1;
+      }
+      elem_section_.push_back(z);
+    }
   // Fishplate bar nodes, along x (the bars do not overlap): (x, joint).
   std::vector<std::pair<double, int>> bar;
   for (int j = 0; j < nj; ++j)
@@ -794,13 +804,13 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
   for (int e = 0; e < elements(); ++e) {
     const int a = elem_node_[e];
     const double l = x_[a + 1] - x_[a];
-    const RailSection& section = sections_[elem_section_[e]];
-    phi_.push_back(shear_parameter(section, l));
-    flex_.push_back(beam_node2_flexibility(section, l));
-    const BeamElementMatrices m = beam_element_matrices(section, l);
     const double g = absorbing_profile(layer, spec_.length, 0.5 * (x_[a] + x_[a + 1]));
     for (int r = 0; r < nr; ++r) {
+      const RailSection& section = sections_[elem_section_[slot(e, r)]];
+      phi_.push_back(shear_parameter(section, l));
+      flex_.push_back(beam_node2_flexibility(section, l));
       if (elem_rail_[e] >= 0 && elem_rail_[e] != r) continue;
+      const BeamElementMatrices m = beam_element_matrices(section, l);
       const int d[4] = {w_dof_[r][a], theta_dof_[r][a], w_dof_[r][a + 1], theta_dof_[r][a + 1]};
       for (int i = 0; i < 4; ++i)
         for (int j = 0; j < 4; ++j)
@@ -957,7 +967,7 @@ RailInterpolation Track::rail_at(double x, int rail) const {
   }
   const int a = elem_node_[e];
   const double l = x_[a + 1] - x_[a];
-  const BeamShape n = beam_shape((x - x_[a]) / l, l, phi_[e]);
+  const BeamShape n = beam_shape((x - x_[a]) / l, l, phi_[slot(e, rail)]);
   p.element = e;
   p.dofs << wd[a], td[a], wd[a + 1], td[a + 1];
   p.w = n.w;
@@ -977,7 +987,7 @@ double Track::rail_value(const Eigen::VectorXd& u, const RailInterpolation& p) c
 double Track::bubble(const RailInterpolation& r, const RailInterpolation& f) const {
   if (r.element != f.element || r.element < 0 || r.rail != f.rail) return 0.0;
   const int e = r.element;
-  return beam_bubble_green(element_section(e), element_length(e), r.xi, f.xi, flex_[e]);
+  return beam_bubble_green(element_section(e, r.rail), element_length(e), r.xi, f.xi, flex_[slot(e, r.rail)]);
 }
 
 int Track::nearest_support(double x) const {

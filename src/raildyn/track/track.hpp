@@ -240,6 +240,7 @@ struct JointSpec {
 struct RailSectionZone {
   double from = 0, to = 0;  ///< [m]
   RailSection section;
+  int rail = -1;  ///< two rails: the rail it lies on (0 left, 1 right); −1: every rail (one rail: always −1)
 
   bool operator==(const RailSectionZone&) const = default;
 };
@@ -363,8 +364,10 @@ struct TrackSpec {
   int elements_per_bay = 6;           ///< rail elements per (typical) support spacing, ≥ 1
   RailEnd left_end = RailEnd::clamped;
   RailEnd right_end = RailEnd::clamped;
-  std::vector<RailSectionZone> rail_zones;  ///< sorted, non-overlapping, inside (0, length)
-  std::vector<JointSpec> joints;            ///< sorted by position, inside (0, length)
+  /// Rail sections along x, sorted by `from`, inside (0, length); zones on
+  /// the same rail (rail −1 is on both) do not overlap.
+  std::vector<RailSectionZone> rail_zones;
+  std::vector<JointSpec> joints;  ///< sorted by position, inside (0, length)
   /// Structural loss factor η of the rail [-]: in the frequency domain the
   /// rail's stiffness is K_rail (1 + iη) (Track::structural_damping); in the
   /// time domain its viscous equivalent η/ω_ref K_rail at ω_ref = 2π
@@ -496,8 +499,8 @@ class Track {
   double element_length(int e) const { return x_[elem_node_[e] + 1] - x_[elem_node_[e]]; }
   /// The node where element e begins.
   int element_node(int e) const { return elem_node_[e]; }
-  double element_phi(int e) const { return phi_[e]; }
-  const RailSection& element_section(int e) const { return sections_[elem_section_[e]]; }
+  double element_phi(int e, int rail = 0) const { return phi_[slot(e, rail)]; }
+  const RailSection& element_section(int e, int rail = 0) const { return sections_[elem_section_[slot(e, rail)]]; }
   /// Node index of joint j's left rail end (its right rail end is the next node).
   int joint_node(int j) const { return joint_node_[j]; }
   /// Global DOFs of the w and θ of fishplate j's bar nodes on `rail`, along x
@@ -557,10 +560,12 @@ class Track {
   std::vector<std::array<int, 2>> gap_elem_;  // per joint and rail, the element across its gap (−1: none)
   std::vector<int> elem_rail_;                // per element, the one rail it belongs to (−1: every rail)
   std::vector<std::vector<std::vector<int>>> bar_dofs_;  // per joint and rail, the fishplate bar's DOFs
-  std::vector<double> phi_;                              // per element
-  std::vector<RailSection> sections_;                    // as used by the elements: spec.section, then the zones'
-  std::vector<int> elem_section_;                        // per element, index into sections_
-  std::vector<Eigen::Matrix2d> flex_;                    // per element, node-2 flexibility (bubble compliance)
+  // Per element and rail (index slot(e, rail): a rail section can lie on one rail only):
+  int slot(int e, int rail) const { return e * spec_.rails + rail; }
+  std::vector<double> phi_;            // shear parameter Φ
+  std::vector<RailSection> sections_;  // as used by the elements: spec.section, then the zones'
+  std::vector<int> elem_section_;      // index into sections_
+  std::vector<Eigen::Matrix2d> flex_;  // node-2 flexibility (bubble compliance)
   std::vector<int> node_of_support_;
   std::vector<int> sleeper_dof_, sleeper_roll_dof_;
   std::vector<std::vector<int>> sleeper_beam_dofs_;

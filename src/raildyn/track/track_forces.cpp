@@ -25,9 +25,10 @@ int nearest_support_index(const std::vector<SupportSpec>& s, double x) {
   return best;
 }
 
-const RailSection& rail_section_at(const TrackSpec& spec, double x) {
+const RailSection& rail_section_at(const TrackSpec& spec, double x, int rail) {
   for (const RailSectionZone& z : spec.rail_zones)
-    if (z.from <= x && (x < z.to || (x == z.to && z.to >= spec.length))) return z.section;
+    if ((z.rail < 0 || z.rail == rail) && z.from <= x && (x < z.to || (x == z.to && z.to >= spec.length)))
+      return z.section;
   return spec.section;
 }
 
@@ -124,10 +125,10 @@ BeamSectionForces rail_section_forces(const Track& t, const RailInterpolation& a
                                       const std::vector<RailPointForce>& forces) {
   const int e = at.element;
   if (e < 0) throw std::logic_error("rail_section_forces: no element");
-  const double l = t.element_length(e), phi = t.element_phi(e);
+  const double l = t.element_length(e), phi = t.element_phi(e, at.rail);
   // The element's own section; κGA as the element uses it (from Φ, so that an
   // Euler–Bernoulli element, Φ = 0, has no shear term whatever the section says).
-  RailSection sec = t.element_section(e);
+  RailSection sec = t.element_section(e, at.rail);
   const double ei = sec.bending_stiffness;
   sec.shear_stiffness = phi > 0 ? 12.0 * ei / (phi * l * l) : 0.0;
   const BeamShape d1 = beam_shape_dx(at.xi, l, phi);
@@ -153,7 +154,7 @@ BeamSectionForces rail_section_forces(const Track& t, const RailInterpolation& a
 
 double bending_stress(const Track& t, const RailInterpolation& at, const Eigen::VectorXd& u,
                       const std::vector<RailPointForce>& forces) {
-  const double w = t.element_section(at.element).section_modulus;
+  const double w = t.element_section(at.element, at.rail).section_modulus;
   if (!(w > 0))
     throw InputError(fmt::format(
         "the rail at x = {:.6g} m: the bending stress needs the rail's section modulus "

@@ -41,8 +41,9 @@ int nearest_support_index(const std::vector<SupportSpec>& supports, double x);
 
 /// The rail section a spec puts at x: that of the rail zone with from ≤ x < to
 /// (to inclusive at the rail's right end, as Track::rail_at takes the element
-/// to the right of a node), else spec.section.
-const RailSection& rail_section_at(const TrackSpec& spec, double x);
+/// to the right of a node) on `rail` (a zone with rail −1 is on every rail),
+/// else spec.section.
+const RailSection& rail_section_at(const TrackSpec& spec, double x, int rail = 0);
 
 /// Pad force of support i [N], compression positive, from displacements u and
 /// velocities v of the track state: Kelvin, table and bilinear through
