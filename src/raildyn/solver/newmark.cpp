@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "raildyn/contact/hertz.hpp"
@@ -166,19 +168,31 @@ void NewmarkSolver::step() {
   //   a₁ = a0 (u₁ − u₀) − a2 v₀ − a3 a₀ = a0 u₁ − p₀,
   //   v₁ = v₀ + Δt ((1 − γ) a₀ + γ a₁),   p₁ = a0 u₁ + a2 v₁ + a3 a₁.
   // p₁ contains u₁, v₁ and a₁, so a NaN or Inf anywhere in the track state
-  // makes the sum of p₁ non-finite.
+  // makes some p₁ non-finite. The test is on the bits, so that the loop
+  // vectorises (a floating-point sum would be a serial chain): a double is
+  // NaN or Inf iff its exponent field is all ones, and adding 1 to that field
+  // then carries into the sign bit — an OR over the rows keeps the carry.
   const double cv0 = set_.time_step * (1.0 - set_.gamma), cv1 = set_.time_step * set_.gamma;
-  double check = 0;
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000u, kExponentOne = 0x0010000000000000u;
+  std::uint64_t nonfinite = 0;
+  double* __restrict pu = u.data();
+  double* __restrict pv = vel.data();
+  double* __restrict pa = acc.data();
+  double* __restrict pp = p_.data();
+  const double* __restrict pu1 = uhat_.data();
+  const double a0 = nc_.a0, a2 = nc_.a2, a3 = nc_.a3;
   for (int i = 0; i < n; ++i) {
-    const double u1 = uhat_[i];
-    const double a1 = nc_.a0 * u1 - p_[i];
-    const double v1 = vel[i] + cv0 * acc[i] + cv1 * a1;
-    u[i] = u1;
-    vel[i] = v1;
-    acc[i] = a1;
-    p_[i] = nc_.a0 * u1 + nc_.a2 * v1 + nc_.a3 * a1;
-    check += p_[i];
+    const double u1 = pu1[i];
+    const double a1 = a0 * u1 - pp[i];
+    const double v1 = pv[i] + cv0 * pa[i] + cv1 * a1;
+    pu[i] = u1;
+    pv[i] = v1;
+    pa[i] = a1;
+    const double p1 = a0 * u1 + a2 * v1 + a3 * a1;
+    pp[i] = p1;
+    nonfinite |= (std::bit_cast<std::uint64_t>(p1) & kExponent) + kExponentOne;
   }
+  const bool track_finite = (nonfinite >> 63) == 0;
   for (int i = 0; i < nv; ++i) {
     const double a1 = nc_.a0 * (qhat_[i] - s_.vehicle_u[i]) - nc_.a2 * s_.vehicle_v[i] - nc_.a3 * s_.vehicle_a[i];
     s_.vehicle_v[i] += cv0 * s_.vehicle_a[i] + cv1 * a1;
@@ -187,7 +201,7 @@ void NewmarkSolver::step() {
   }
   s_.time = t1;
   s_.compression.swap(delta_);
-  if (!P.allFinite() || !std::isfinite(check) || !s_.vehicle_u.allFinite() || !s_.vehicle_v.allFinite())
+  if (!P.allFinite() || !track_finite || !s_.vehicle_u.allFinite() || !s_.vehicle_v.allFinite())
     throw NumericalError(fmt::format("the solution is not finite at t = {} s", t1));
 }
 
