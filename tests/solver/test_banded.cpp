@@ -99,6 +99,34 @@ TEST(Banded, CholeskySolvesLikeTheDenseFactorisation) {
   }
 }
 
+// The twisted order (b = 1 … 8, n ≥ 5 b; b or b + 1 middle DOFs as n − b is
+// even or odd) and the one-sided order just below it, against the dense
+// factorisation; and the two orders against each other.
+TEST(Banded, TwistedCholeskySolvesLikeTheDenseFactorisation) {
+  for (int b = 1; b <= 8; ++b)
+    for (int n : {5 * b - 1, 5 * b, 5 * b + 1, 5 * b + 4, 97, 300}) {
+      const Eigen::SparseMatrix<double> A = random_spd_band(n, b, 100 * b + n);
+      const BandedCholesky chol(A);
+      ASSERT_TRUE(chol.info());
+      Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0).array().sin();
+      const Eigen::VectorXd ref = Eigen::MatrixXd(A).llt().solve(x);
+      chol.solve_in_place(x);
+      EXPECT_LT((x - ref).norm(), 1e-14 * ref.norm()) << "b = " << b << ", n = " << n;
+      EXPECT_LT((A * x - Eigen::VectorXd::LinSpaced(n, -1.0, 2.0).array().sin().matrix()).norm(), 1e-14 * n)
+          << "b = " << b << ", n = " << n;
+    }
+}
+
+TEST(Banded, TwistedCholeskyRejectsIndefiniteMatricesWhereverThePivotFails) {
+  // n = 41, b = 3: top 0 … 18, middle 19 … 21, bottom 22 … 40.
+  for (int i : {0, 10, 18, 19, 20, 21, 22, 30, 40}) {
+    Eigen::SparseMatrix<double> A = random_spd_band(41, 3, 5);
+    ASSERT_TRUE(BandedCholesky(A).info());
+    A.coeffRef(i, i) = -5.0;
+    EXPECT_FALSE(BandedCholesky(A).info()) << "i = " << i;
+  }
+}
+
 TEST(Banded, CholeskyRejectsAnIndefiniteMatrix) {
   Eigen::SparseMatrix<double> A = random_spd_band(20, 2, 3);
   A.coeffRef(7, 7) = -5.0;

@@ -172,6 +172,33 @@ std::vector<int> minimum_degree_order(const Eigen::SparseMatrix<double>& A) {
   return std::vector<int>(p.indices().data(), p.indices().data() + p.indices().size());
 }
 
+/// Right-looking band LDLᵀ, in place, of the first `eliminate` columns of the
+/// size × size band a ((b + 1) per column, a[j (b+1) + k] = A(j+k, j)): column
+/// j gives D(j) and L(·, j), then updates the trailing (b × b) triangle,
+/// A(j+m, j+k) −= L(j+m, j) D(j) L(j+k, j); afterwards a[j (b+1)] = 1 / D(j)
+/// and a[j (b+1) + k] = L(j+k, j). Columns ≥ eliminate are left holding their
+/// Schur complement. False if a pivot fails the test (diagonal: the original
+/// diagonal entries, stride apart).
+bool eliminate_band(double* a, int b, int size, int eliminate, const double* diagonal, int stride) {
+  const int ld = b + 1;
+  for (int j = 0; j < eliminate; ++j) {
+    double* col = a + static_cast<std::ptrdiff_t>(j) * ld;
+    const double d = col[0];
+    // A pivot that lost all but round-off of its original diagonal means the
+    // matrix is numerically singular (e.g. stiffnesses 1e16 times apart).
+    if (!(d > 1e-13 * diagonal[static_cast<std::ptrdiff_t>(j) * stride]) || !std::isfinite(d)) return false;
+    const int kmax = std::min(b, size - 1 - j);
+    for (int k = 1; k <= kmax; ++k) {
+      double* target = a + static_cast<std::ptrdiff_t>(j + k) * ld;  // column j + k
+      const double lk = col[k] / d;
+      for (int m = k; m <= kmax; ++m) target[m - k] -= col[m] * lk;  // col[m] = L(j+m, j) D(j)
+    }
+    for (int k = 1; k <= kmax; ++k) col[k] /= d;
+    col[0] = 1.0 / d;
+  }
+  return true;
+}
+
 }  // namespace
 
 void BandedCholesky::compute(const Eigen::SparseMatrix<double>& A) {
@@ -228,30 +255,57 @@ void BandedCholesky::compute(const Eigen::SparseMatrix<double>& A) {
     work_.resize(n_);
     return;
   }
-  band_ = lower_band(A, b_);
-  ok_ = true;
-  const int ld = b_ + 1;
-  double* a = band_.data();
-  const Eigen::VectorXd diagonal = band_.row(0).transpose();
-  // Right-looking band LDLᵀ: column j gives D(j) and L(·, j), then updates the
-  // trailing (b × b) triangle: A(j+m, j+k) −= L(j+m, j) D(j) L(j+k, j).
-  for (int j = 0; j < n_; ++j) {
-    double* col = a + static_cast<std::ptrdiff_t>(j) * ld;
-    const double d = col[0];
-    // A pivot that lost all but round-off of its original diagonal means the
-    // matrix is numerically singular (e.g. stiffnesses 1e16 times apart).
-    if (!(d > 1e-13 * diagonal[j]) || !std::isfinite(d)) {
+  const Eigen::MatrixXd band = lower_band(A, b_);
+  split_ = 0;
+  middle_.clear();
+  if (b_ < 1 || b_ > 8 || n_ < 5 * b_) {  // one-sided
+    band_ = band;
+    ok_ = eliminate_band(band_.data(), b_, n_, n_, band.data(), b_ + 1);
+    return;
+  }
+  // Twisted: top T = 0 … m − 1, bottom n − 1 … n − m (numbered from the end),
+  // middle M = the mb DOFs between. T and the bottom are more than b apart,
+  // so each is a band factorisation of its rows and M, and M's block
+  // receives both Schur complements.
+  const int b = b_, m = (n_ - b) / 2, mb = n_ - 2 * m;
+  split_ = m;
+  Eigen::MatrixXd top = Eigen::MatrixXd::Zero(b + 1, m + mb), bottom = Eigen::MatrixXd::Zero(b + 1, m + mb);
+  for (int j = 0; j < m + mb; ++j)
+    for (int k = 0; k <= b && j + k < m + mb; ++k) top(k, j) = band(k, j);
+  for (int r = 0; r < m; ++r)  // bottom(k, r) = A(n−1−r, n−1−r−k); its M × M part stays 0
+    for (int k = 0; k <= b; ++k) bottom(k, r) = band(k, n_ - 1 - r - k);
+  const Eigen::VectorXd diagonal = band.row(0).transpose();
+  const Eigen::VectorXd bottom_diagonal = diagonal.reverse();
+  ok_ = eliminate_band(top.data(), b, m + mb, m, diagonal.data(), 1) &&
+        eliminate_band(bottom.data(), b, m + mb, m, bottom_diagonal.data(), 1);
+  if (!ok_) return;
+  band_.resize(2 * (b + 1), m);
+  for (int j = 0; j < m; ++j)
+    for (int k = 0; k <= b; ++k) band_(2 * k, j) = top(k, j), band_(2 * k + 1, j) = bottom(k, j);
+  // M's block S = A_MM − (top's Schur complement) − (bottom's); row r of M is
+  // DOF m + r, the bottom's row m + mb − 1 − r. Then S = L D Lᵀ, dense.
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(mb, mb);
+  for (int c = 0; c < mb; ++c)
+    for (int r = c; r < mb && r - c <= b; ++r)
+      S(r, c) = S(c, r) = top(r - c, m + c) + bottom(r - c, m + mb - 1 - r);
+  middle_.assign(static_cast<std::size_t>(mb) * mb, 0.0);
+  for (int j = 0; j < mb; ++j) {
+    double d = S(j, j);
+    for (int k = 0; k < j; ++k) d -= S(j, k) * S(j, k) * S(k, k);
+    if (!(d > 1e-13 * diagonal[m + j]) || !std::isfinite(d)) {
       ok_ = false;
       return;
     }
-    const int kmax = std::min(b_, n_ - 1 - j);
-    for (int k = 1; k <= kmax; ++k) {
-      double* target = a + static_cast<std::ptrdiff_t>(j + k) * ld;  // column j + k
-      const double lk = col[k] / d;
-      for (int m = k; m <= kmax; ++m) target[m - k] -= col[m] * lk;  // col[m] = L(j+m, j) D(j)
+    S(j, j) = d;
+    for (int i = j + 1; i < mb; ++i) {
+      double s = S(i, j);
+      for (int k = 0; k < j; ++k) s -= S(i, k) * S(j, k) * S(k, k);
+      S(i, j) = s / d;
     }
-    for (int k = 1; k <= kmax; ++k) col[k] /= d;
-    col[0] = 1.0 / d;
+  }
+  for (int i = 0; i < mb; ++i) {
+    for (int j = 0; j < i; ++j) middle_[static_cast<std::size_t>(i) * mb + j] = S(i, j);
+    middle_[static_cast<std::size_t>(i) * mb + i] = 1.0 / S(i, i);
   }
 }
 
@@ -316,6 +370,74 @@ void band_solve(const double* a, int n, int b_runtime, double* x) {
   }
 }
 
+/// Two doubles, one per chain of the twisted solve (GCC/Clang vector
+/// extension: SSE2 on x86-64, NEON on ARM; lane-wise, so each lane computes
+/// exactly what a scalar loop would).
+using Pair = double __attribute__((vector_size(16)));
+
+/// The twisted solve (BandedCholesky's class comment), B = b ≥ 1: pairs the
+/// factor, 2 (B + 1) per column (lane 0 the top's, lane 1 the bottom's),
+/// mid the middle block of mb DOFs (m … m + mb − 1). x holds rhs on entry; the
+/// bottom's x is xr[−r] = x[n − 1 − r].
+template <int B>
+void twisted_solve(const double* pairs, const double* mid, int n, int m, double* x) {
+  constexpr int ld = B + 1;
+  const int mb = n - 2 * m;
+  double* const xr = x + (n - 1);
+  const Pair* l0 = reinterpret_cast<const Pair*>(pairs);
+  // Forward: w[k] holds both chains' pending x_{j+k}; row j is final when it
+  // leaves. In the last B rows the chains reach M: the top loads M's
+  // right-hand side, the bottom 0, so that the two windows add up to M's
+  // pending values.
+  Pair w[B];
+  for (int k = 0; k < B; ++k) w[k] = Pair{x[k], xr[-k]};
+  int j = 0;
+  for (; j < m - B; ++j) {
+    const Pair* l = l0 + static_cast<std::ptrdiff_t>(j) * ld;
+    const Pair y = w[0];
+    x[j] = y[0];
+    xr[-j] = y[1];
+    for (int k = 1; k < B; ++k) w[k - 1] = w[k] - l[k] * y;
+    w[B - 1] = Pair{x[j + B], xr[-(j + B)]} - l[B] * y;
+  }
+  for (; j < m; ++j) {
+    const Pair* l = l0 + static_cast<std::ptrdiff_t>(j) * ld;
+    const Pair y = w[0];
+    x[j] = y[0];
+    xr[-j] = y[1];
+    for (int k = 1; k < B; ++k) w[k - 1] = w[k] - l[k] * y;
+    w[B - 1] = Pair{x[j + B], 0.0} - l[B] * y;  // x_{j+B} is in M: the bottom's part starts at 0
+  }
+  // w[k] = (top's pending x_{m+k}, bottom's pending contribution to x_{m+mb−1−k}).
+  double* z = x + m;
+  double zb[B + 1];
+  for (int r = 0; r < mb; ++r) zb[r] = z[r];
+  for (int k = 0; k < B; ++k) zb[k] = w[k][0];
+  for (int k = 0; k < B; ++k) zb[mb - 1 - k] += w[k][1];
+  // The middle block: L D Lᵀ z = y, dense.
+  for (int r = 1; r < mb; ++r)
+    for (int c = 0; c < r; ++c) zb[r] -= mid[r * mb + c] * zb[c];
+  for (int r = 0; r < mb; ++r) zb[r] *= mid[r * mb + r];
+  for (int r = mb - 2; r >= 0; --r)
+    for (int c = r + 1; c < mb; ++c) zb[r] -= mid[c * mb + r] * zb[c];
+  for (int r = 0; r < mb; ++r) z[r] = zb[r];
+
+  // Backward, from the middle outwards: x_j = y_j / D(j) − Σ_k L(j+k, j) x_{j+k},
+  // the newest value entering last; v[k − 1] = x_{j+k}.
+  Pair v[B];
+  for (int k = 1; k <= B; ++k) v[k - 1] = Pair{zb[k - 1], zb[mb - k]};
+  for (j = m - 1; j >= 0; --j) {
+    const Pair* l = l0 + static_cast<std::ptrdiff_t>(j) * ld;
+    Pair s = Pair{x[j], xr[-j]} * l[0];
+    for (int k = B; k >= 2; --k) s -= l[k] * v[k - 1];
+    s -= l[1] * v[0];
+    x[j] = s[0];
+    xr[-j] = s[1];
+    for (int k = B - 1; k >= 1; --k) v[k] = v[k - 1];
+    v[0] = s;
+  }
+}
+
 }  // namespace
 
 void BandedCholesky::solve_column(double* x) const {
@@ -348,6 +470,20 @@ void BandedCholesky::solve_column(double* x) const {
     return;
   }
   const double* a = band_.data();
+  if (split_ > 0) {
+    const double* mid = middle_.data();
+    switch (b_) {
+      case 1: return twisted_solve<1>(a, mid, n_, split_, x);
+      case 2: return twisted_solve<2>(a, mid, n_, split_, x);
+      case 3: return twisted_solve<3>(a, mid, n_, split_, x);
+      case 4: return twisted_solve<4>(a, mid, n_, split_, x);
+      case 5: return twisted_solve<5>(a, mid, n_, split_, x);
+      case 6: return twisted_solve<6>(a, mid, n_, split_, x);
+      case 7: return twisted_solve<7>(a, mid, n_, split_, x);
+      case 8: return twisted_solve<8>(a, mid, n_, split_, x);
+      default: break;
+    }
+  }
   switch (b_) {
     case 1: return band_solve<1>(a, n_, b_, x);
     case 2: return band_solve<2>(a, n_, b_, x);

@@ -78,6 +78,16 @@ class SymmetricBand {
 
 /// Factorisation A = L D Lᵀ (L unit lower triangular) of a symmetric positive
 /// definite band matrix, without pivoting (none is needed for SPD matrices).
+///
+/// For half-bandwidths 1 … 8 (compiled in) and n ≥ 5 b the factorisation is
+/// twisted (a "burn at both ends" order): the DOFs 0 … m − 1 are eliminated
+/// from the top, the DOFs n − 1 … n − m from the bottom, and the b or b + 1
+/// DOFs between them last (m = (n − b) / 2). Each substitution is then two
+/// independent chains of m rows, from both ends towards the middle and back,
+/// computed together, one in each lane of a two-double vector: the row-to-row
+/// dependency (one multiply and one subtraction) is that of one chain, for
+/// two rows. Same operation count as the one-sided order; the factor differs
+/// from it only by round-off.
 class BandedCholesky {
  public:
   BandedCholesky() = default;
@@ -107,7 +117,14 @@ class BandedCholesky {
   mutable Eigen::VectorXd work_;            // the wide solve's vector in elimination order
   // (b + 1) × n, column j of L below the diagonal: band_(k, j) = L(j + k, j)
   // for k ≥ 1 (zero beyond the last row); band_(0, j) = 1 / D(j).
+  // Twisted (split_ = m > 0): band_ is 2 (b + 1) × m, column j the pairs
+  // (top's, bottom's) of L(j + k, j) for k = 0 … b (k = 0: 1 / D(j)), the
+  // bottom numbered from the end (its row r is DOF n − 1 − r); middle_ the
+  // n − 2m ∈ {b, b + 1} DOFs between them, dense, row-major L below the
+  // diagonal, 1 / D on it.
   Eigen::MatrixXd band_;
+  int split_ = 0;
+  std::vector<double> middle_;
 };
 
 }  // namespace raildyn
