@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "raildyn/solver/simd.hpp"
+
 namespace raildyn {
 
 int half_bandwidth(const Eigen::SparseMatrix<double>& A) {
@@ -96,7 +98,8 @@ namespace {
 /// y = A x for A stored by diagonals (d + k n = diagonal k, zero-padded at its
 /// end); B > 0: the half-bandwidth at compile time, B = 0: `b_runtime`.
 template <int B>
-void band_multiply(const double* d, int n, int b_runtime, const double* x, double* y) {
+[[gnu::always_inline]] inline void band_multiply_rows(const double* d, int n, int b_runtime, const double* x,
+                                                      double* y) {
   const int b = B > 0 ? B : b_runtime;
   // Row i with the band clipped to [0, n).
   auto edge_row = [&](int i) {
@@ -120,6 +123,28 @@ void band_multiply(const double* d, int n, int b_runtime, const double* x, doubl
     y[i] = s;
   }
   for (int i = hi; i < n; ++i) edge_row(i);
+}
+
+template <int B>
+void band_multiply_plain(const double* d, int n, int b_runtime, const double* x, double* y) {
+  band_multiply_rows<B>(d, n, b_runtime, x, y);
+}
+
+#if RAILDYN_HAVE_AVX2_KERNELS
+template <int B>
+RAILDYN_AVX2_KERNEL void band_multiply_avx2(const double* d, int n, int b_runtime, const double* x, double* y) {
+  band_multiply_rows<B>(d, n, b_runtime, x, y);
+}
+#endif
+
+/// band_multiply_rows four doubles at a time where the CPU has AVX2 (simd.hpp:
+/// the same results).
+template <int B>
+void band_multiply(const double* d, int n, int b_runtime, const double* x, double* y) {
+#if RAILDYN_HAVE_AVX2_KERNELS
+  if (cpu_has_avx2()) return band_multiply_avx2<B>(d, n, b_runtime, x, y);
+#endif
+  band_multiply_plain<B>(d, n, b_runtime, x, y);
 }
 
 }  // namespace
@@ -286,8 +311,7 @@ void BandedCholesky::compute(const Eigen::SparseMatrix<double>& A) {
   // DOF m + r, the bottom's row m + mb − 1 − r. Then S = L D Lᵀ, dense.
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(mb, mb);
   for (int c = 0; c < mb; ++c)
-    for (int r = c; r < mb && r - c <= b; ++r)
-      S(r, c) = S(c, r) = top(r - c, m + c) + bottom(r - c, m + mb - 1 - r);
+    for (int r = c; r < mb && r - c <= b; ++r) S(r, c) = S(c, r) = top(r - c, m + c) + bottom(r - c, m + mb - 1 - r);
   middle_.assign(static_cast<std::size_t>(mb) * mb, 0.0);
   for (int j = 0; j < mb; ++j) {
     double d = S(j, j);

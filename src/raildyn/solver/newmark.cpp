@@ -10,8 +10,58 @@
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/solver/contact_solve.hpp"
+#include "raildyn/solver/simd.hpp"
 
 namespace raildyn {
+
+namespace {
+
+struct UpdateCoefficients {
+  double a0, a2, a3, cv0, cv1;
+};
+
+/// The track's Newmark update (NewmarkSolver::step, part 4) from u1 = u₁:
+/// writes v, a, p (u₁ itself becomes the state by a swap); returns the OR over the rows of each p₁'s exponent field
+/// + 1, whose sign bit is set iff some p₁ is NaN or Inf.
+[[gnu::always_inline]] inline std::uint64_t update_rows(const UpdateCoefficients& c, int n, const double* __restrict u1,
+                                                        double* __restrict v, double* __restrict a,
+                                                        double* __restrict p) {
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000u, kExponentOne = 0x0010000000000000u;
+  std::uint64_t nonfinite = 0;
+  for (int i = 0; i < n; ++i) {
+    const double ui = u1[i];
+    const double ai = c.a0 * ui - p[i];
+    const double vi = v[i] + c.cv0 * a[i] + c.cv1 * ai;
+    v[i] = vi;
+    a[i] = ai;
+    const double pi = c.a0 * ui + c.a2 * vi + c.a3 * ai;
+    p[i] = pi;
+    nonfinite |= (std::bit_cast<std::uint64_t>(pi) & kExponent) + kExponentOne;
+  }
+  return nonfinite;
+}
+
+std::uint64_t update_rows_plain(const UpdateCoefficients& c, int n, const double* u1, double* v, double* a, double* p) {
+  return update_rows(c, n, u1, v, a, p);
+}
+
+#if RAILDYN_HAVE_AVX2_KERNELS
+RAILDYN_AVX2_KERNEL std::uint64_t update_rows_avx2(const UpdateCoefficients& c, int n, const double* u1, double* v,
+                                                   double* a, double* p) {
+  return update_rows(c, n, u1, v, a, p);
+}
+#endif
+
+/// update_rows, four rows at a time where the CPU has AVX2 (simd.hpp: the
+/// same results); true if the new track state is finite.
+bool update_track(const UpdateCoefficients& c, int n, const double* u1, double* v, double* a, double* p) {
+#if RAILDYN_HAVE_AVX2_KERNELS
+  if (cpu_has_avx2()) return (update_rows_avx2(c, n, u1, v, a, p) >> 63) == 0;
+#endif
+  return (update_rows_plain(c, n, u1, v, a, p) >> 63) == 0;
+}
+
+}  // namespace
 
 NewmarkConstants::NewmarkConstants(const TimeSettings& s) : NewmarkConstants(s.time_step, s.beta, s.gamma) {}
 
@@ -173,26 +223,9 @@ void NewmarkSolver::step() {
   // NaN or Inf iff its exponent field is all ones, and adding 1 to that field
   // then carries into the sign bit — an OR over the rows keeps the carry.
   const double cv0 = set_.time_step * (1.0 - set_.gamma), cv1 = set_.time_step * set_.gamma;
-  constexpr std::uint64_t kExponent = 0x7ff0000000000000u, kExponentOne = 0x0010000000000000u;
-  std::uint64_t nonfinite = 0;
-  double* __restrict pu = u.data();
-  double* __restrict pv = vel.data();
-  double* __restrict pa = acc.data();
-  double* __restrict pp = p_.data();
-  const double* __restrict pu1 = uhat_.data();
-  const double a0 = nc_.a0, a2 = nc_.a2, a3 = nc_.a3;
-  for (int i = 0; i < n; ++i) {
-    const double u1 = pu1[i];
-    const double a1 = a0 * u1 - pp[i];
-    const double v1 = pv[i] + cv0 * pa[i] + cv1 * a1;
-    pu[i] = u1;
-    pv[i] = v1;
-    pa[i] = a1;
-    const double p1 = a0 * u1 + a2 * v1 + a3 * a1;
-    pp[i] = p1;
-    nonfinite |= (std::bit_cast<std::uint64_t>(p1) & kExponent) + kExponentOne;
-  }
-  const bool track_finite = (nonfinite >> 63) == 0;
+  const bool track_finite =
+      update_track({nc_.a0, nc_.a2, nc_.a3, cv0, cv1}, n, uhat_.data(), vel.data(), acc.data(), p_.data());
+  u.swap(uhat_);  // u₁; uhat_ is overwritten by the next step's history load
   for (int i = 0; i < nv; ++i) {
     const double a1 = nc_.a0 * (qhat_[i] - s_.vehicle_u[i]) - nc_.a2 * s_.vehicle_v[i] - nc_.a3 * s_.vehicle_a[i];
     s_.vehicle_v[i] += cv0 * s_.vehicle_a[i] + cv1 * a1;
