@@ -2,14 +2,66 @@
 
 #include <fmt/format.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/solver/contact_solve.hpp"
+#include "raildyn/solver/simd.hpp"
 
 namespace raildyn {
+
+namespace {
+
+struct UpdateCoefficients {
+  double a0, a2, a3, cv0, cv1;
+};
+
+/// The track's Newmark update (NewmarkSolver::step, part 4) from u1 = u₁:
+/// writes v, a, p (u₁ itself becomes the state by a swap); returns the OR over the rows of each p₁'s exponent field
+/// + 1, whose sign bit is set iff some p₁ is NaN or Inf.
+[[gnu::always_inline]] inline std::uint64_t update_rows(const UpdateCoefficients& c, int n, const double* __restrict u1,
+                                                        double* __restrict v, double* __restrict a,
+                                                        double* __restrict p) {
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000u, kExponentOne = 0x0010000000000000u;
+  std::uint64_t nonfinite = 0;
+  for (int i = 0; i < n; ++i) {
+    const double ui = u1[i];
+    const double ai = c.a0 * ui - p[i];
+    const double vi = v[i] + c.cv0 * a[i] + c.cv1 * ai;
+    v[i] = vi;
+    a[i] = ai;
+    const double pi = c.a0 * ui + c.a2 * vi + c.a3 * ai;
+    p[i] = pi;
+    nonfinite |= (std::bit_cast<std::uint64_t>(pi) & kExponent) + kExponentOne;
+  }
+  return nonfinite;
+}
+
+std::uint64_t update_rows_plain(const UpdateCoefficients& c, int n, const double* u1, double* v, double* a, double* p) {
+  return update_rows(c, n, u1, v, a, p);
+}
+
+#if RAILDYN_HAVE_AVX2_KERNELS
+RAILDYN_AVX2_KERNEL std::uint64_t update_rows_avx2(const UpdateCoefficients& c, int n, const double* u1, double* v,
+                                                   double* a, double* p) {
+  return update_rows(c, n, u1, v, a, p);
+}
+#endif
+
+/// update_rows, four rows at a time where the CPU has AVX2 (simd.hpp: the
+/// same results); true if the new track state is finite.
+bool update_track(const UpdateCoefficients& c, int n, const double* u1, double* v, double* a, double* p) {
+#if RAILDYN_HAVE_AVX2_KERNELS
+  if (cpu_has_avx2()) return (update_rows_avx2(c, n, u1, v, a, p) >> 63) == 0;
+#endif
+  return (update_rows_plain(c, n, u1, v, a, p) >> 63) == 0;
+}
+
+}  // namespace
 
 NewmarkConstants::NewmarkConstants(const TimeSettings& s) : NewmarkConstants(s.time_step, s.beta, s.gamma) {}
 
@@ -166,19 +218,14 @@ void NewmarkSolver::step() {
   //   a₁ = a0 (u₁ − u₀) − a2 v₀ − a3 a₀ = a0 u₁ − p₀,
   //   v₁ = v₀ + Δt ((1 − γ) a₀ + γ a₁),   p₁ = a0 u₁ + a2 v₁ + a3 a₁.
   // p₁ contains u₁, v₁ and a₁, so a NaN or Inf anywhere in the track state
-  // makes the sum of p₁ non-finite.
+  // makes some p₁ non-finite. The test is on the bits, so that the loop
+  // vectorises (a floating-point sum would be a serial chain): a double is
+  // NaN or Inf iff its exponent field is all ones, and adding 1 to that field
+  // then carries into the sign bit — an OR over the rows keeps the carry.
   const double cv0 = set_.time_step * (1.0 - set_.gamma), cv1 = set_.time_step * set_.gamma;
-  double check = 0;
-  for (int i = 0; i < n; ++i) {
-    const double u1 = uhat_[i];
-    const double a1 = nc_.a0 * u1 - p_[i];
-    const double v1 = vel[i] + cv0 * acc[i] + cv1 * a1;
-    u[i] = u1;
-    vel[i] = v1;
-    acc[i] = a1;
-    p_[i] = nc_.a0 * u1 + nc_.a2 * v1 + nc_.a3 * a1;
-    check += p_[i];
-  }
+  const bool track_finite =
+      update_track({nc_.a0, nc_.a2, nc_.a3, cv0, cv1}, n, uhat_.data(), vel.data(), acc.data(), p_.data());
+  u.swap(uhat_);  // u₁; uhat_ is overwritten by the next step's history load
   for (int i = 0; i < nv; ++i) {
     const double a1 = nc_.a0 * (qhat_[i] - s_.vehicle_u[i]) - nc_.a2 * s_.vehicle_v[i] - nc_.a3 * s_.vehicle_a[i];
     s_.vehicle_v[i] += cv0 * s_.vehicle_a[i] + cv1 * a1;
@@ -187,7 +234,7 @@ void NewmarkSolver::step() {
   }
   s_.time = t1;
   s_.compression.swap(delta_);
-  if (!P.allFinite() || !std::isfinite(check) || !s_.vehicle_u.allFinite() || !s_.vehicle_v.allFinite())
+  if (!P.allFinite() || !track_finite || !s_.vehicle_u.allFinite() || !s_.vehicle_v.allFinite())
     throw NumericalError(fmt::format("the solution is not finite at t = {} s", t1));
 }
 
