@@ -591,3 +591,50 @@ TEST(ReceptanceCli, InfiniteRailMatchesTheLibraryAndTheLongFiniteTrack) {
 }
 
 }  // namespace
+
+namespace {
+
+// track.ends = "nonreflecting" (docs/input.md §4.2.9): 4 bays of the example's
+// track with non-reflecting ends give the infinite track's FRFs (every
+// column, direct and transfer, 10 Hz – 3 kHz) to round-off; the summary
+// names the ends; `run` and `modes` refuse them (exit 2, the key named).
+TEST(ReceptanceCli, NonreflectingEndsOnFourBaysAreTheInfiniteTrack) {
+  const fs::path dir = scratch();
+  const std::vector<std::string> sets{"--set", "track.bays=4",
+                                      "--set", "track.ends=\"nonreflecting\"",
+                                      "--set", "receptance.point.0.at=\"sleeper 2\"",
+                                      "--set", "receptance.point.1.at=\"midspan 2\""};
+  const json fin = run_ok(kExample, dir, "fin", sets);
+  std::vector<std::string> inf_sets = sets;
+  inf_sets.insert(inf_sets.end(), {"--set", "receptance.rail=\"infinite\""});
+  run_ok(kExample, dir, "inf", inf_sets);
+  ASSERT_FALSE(fin.is_null());
+  EXPECT_EQ(fin["track"]["left_end"], "nonreflecting");
+  EXPECT_NE(fin["track"]["model"].get<std::string>().find("non-reflecting"), std::string::npos);
+  const Csv a = read_csv(dir / "fin" / "receptance.csv"), b = read_csv(dir / "inf" / "receptance.csv");
+  ASSERT_EQ(a.rows, b.rows);
+  ASSERT_EQ(a.header, b.header);
+  for (const std::string& name : a.header) {
+    if (name == "f_Hz") continue;
+    double scale = 0;
+    for (double v : b.col.at(name)) scale = std::max(scale, std::abs(v));
+    for (std::size_t k = 0; k < a.rows; ++k)
+      EXPECT_LT(std::abs(a.col.at(name)[k] - b.col.at(name)[k]), 1e-9 * scale) << name << " " << a.col.at("f_Hz")[k];
+  }
+  for (const char* command : {"run", "modes"}) {
+    const fs::path c = dir / (std::string(command) + ".toml");
+    write_text(c, replaced(read_text(kFlagship), "ends = \"clamped\"", "ends = \"nonreflecting\""));
+    std::vector<std::string> args{command, c.string(), "-o", (dir / command).string()};
+    if (std::string(command) == "modes") args.insert(args.end(), {"--count", "4"});
+    const Result r = raildyn(args, dir);
+    EXPECT_EQ(r.code, 2) << command << ": " << r.err;
+    EXPECT_NE(r.err.find("track.ends = \"nonreflecting\": the non-reflecting rail ends exist in the frequency domain "
+                         "only"),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find(c.filename().string() + ":"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / command));
+  }
+}
+
+}  // namespace

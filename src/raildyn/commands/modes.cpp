@@ -7,6 +7,7 @@
 
 #include "raildyn/core/error.hpp"
 #include "raildyn/solver/nonlinear_supports.hpp"
+#include "raildyn/solver/nonreflecting_ends.hpp"
 
 namespace raildyn {
 
@@ -73,6 +74,8 @@ ComplexModesResult complex_result(const Track& track, const ComplexModeOptions& 
 ModesResult compute_modes(const ModesRequest& request) {
   const ModeOptions& o = request.options;
   const ComplexModeOptions co = checked_options(o, request.complex);
+  // The continuation's stiffness depends on ω: no linear eigenproblem.
+  refuse_nonreflecting_ends(request.track, "raildyn modes, the eigenmodes of the finite track,");
   const auto start = std::chrono::steady_clock::now();
   const Track track(linearised_track_spec(request.track));  // tangent of the unloaded track (theory §1.9)
   const Modes modes = sparse_modes(track.mass(), track.stiffness(), o);
@@ -105,6 +108,7 @@ ModesResult compute_modes(const ModesRequest& request) {
 
 ModesResult modes_command(const ModesRequest& request, const CaseEcho& echo, const std::string& out, bool overwrite) {
   checked_options(request.options, request.complex);  // refuse bad options before touching OUT
+  refuse_nonreflecting_ends(request.track, "raildyn modes, the eigenmodes of the finite track,");
   OutputFolder folder(out, overwrite);
   const ModesResult r = compute_modes(request);
   write_modes(folder, r, echo);

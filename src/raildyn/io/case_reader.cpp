@@ -10,6 +10,7 @@
 #include "raildyn/io/hdf5_writer.hpp"
 #include "raildyn/io/read_noise.hpp"
 #include "raildyn/solver/decay_rate.hpp"
+#include "raildyn/solver/nonreflecting_ends.hpp"
 #include "raildyn/track/mesh_resolution.hpp"
 #include "raildyn/track/track_forces.hpp"
 
@@ -431,6 +432,7 @@ LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::
   // known before [solver] is read (the key itself is checked there).
   c.window.moving = root["solver"]["window"].value<std::string>() == std::optional<std::string>("moving");
   const double radius = read_track_vehicle_contact(top, c);
+  refuse_nonreflecting_ends(c.track, "raildyn run, a time-domain simulation,");
   {
     Table vehicle = top.table("vehicle");
     Table wheel_where = vehicle.table("wheel");

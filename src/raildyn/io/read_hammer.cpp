@@ -14,6 +14,7 @@
 #include "raildyn/io/case_sections.hpp"
 #include "raildyn/io/signal_csv.hpp"
 #include "raildyn/solver/decay_rate.hpp"
+#include "raildyn/solver/nonreflecting_ends.hpp"
 #include "raildyn/track/mesh_resolution.hpp"
 
 namespace raildyn {
@@ -257,6 +258,7 @@ LoadedHammerCase load_hammer_case_text(const std::string& text, const std::strin
   LoadedHammerCase out;
   out.base = load_track_case_text(text, name, overrides, /*receptance_required=*/false);
   TrackSpec& tr = out.base.track;
+  refuse_nonreflecting_ends(tr, "raildyn hammer, a time-domain simulation,");
   out.notes = out.base.notes;
   reader::Source src{name, {}};
   const toml::table root = reader::parse_case_text(text, src, overrides);

@@ -65,6 +65,10 @@ void read_decay(Table& t, const TrackSpec& tr, ReceptanceSpec& r) {
     t.fail("decay_track",
            "the simulated roving-hammer test hits the left rail only; on a two-rail track use "
            "decay_track = \"finite\", which gives the decay rate of each rail");
+  if (d.roving && !tr.nonreflecting_ends.empty())
+    t.fail("decay_track",
+           "the simulated roving-hammer test is a time-domain simulation, and the non-reflecting rail ends "
+           "(track.ends = \"nonreflecting\") exist in the frequency domain only: use decay_track = \"finite\"");
   if (!d.roving)
     for (const char* k : {"decay_hammer_time_step", "decay_hammer_duration"})
       if (t.has(k)) t.fail(k, "is used only with receptance.decay_track = \"roving\" (simulated roving-hammer test)");

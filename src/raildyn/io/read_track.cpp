@@ -5,6 +5,7 @@
 
 #include "raildyn/io/case_sections.hpp"
 #include "raildyn/io/signal_csv.hpp"
+#include "raildyn/solver/nonreflecting_ends.hpp"
 #include "raildyn/track/absorbing_layer.hpp"
 
 #include <filesystem>
@@ -474,9 +475,13 @@ void read_track(Table& t, CaseSpec& c, TrackReadChecks* checks) {
   tr.elements_per_bay = static_cast<int>(t.integer_or("elements_per_bay", 6, 1, 1000));
   std::vector<std::string> end_names = enum_names<RailEnd>();
   end_names.push_back("absorbing");
+  end_names.push_back("nonreflecting");
   const std::string ends = t.choice("ends", end_names, std::string("clamped"));
-  const bool absorbing = ends == "absorbing";  // clamped behind the layer
-  tr.left_end = tr.right_end = absorbing ? RailEnd::clamped : *find_name<RailEnd>(ends);
+  const bool absorbing = ends == "absorbing";          // clamped behind the layer
+  const bool nonreflecting = ends == "nonreflecting";  // free rail ends + the continuations' stiffness (theory §7.4)
+  tr.left_end = tr.right_end =
+      absorbing ? RailEnd::clamped : (nonreflecting ? RailEnd::free : *find_name<RailEnd>(ends));
+  if (nonreflecting) tr.nonreflecting_ends = fmt::format("{}track.ends", t.where("ends"));
 
   Table rail = t.table("rail");
   read_rail(rail, tr, c.notes);
@@ -508,6 +513,16 @@ void read_track(Table& t, CaseSpec& c, TrackReadChecks* checks) {
   if (layer && !absorbing)
     layer->fail("", "describes the absorbing rail ends: give track.ends = \"absorbing\" too, or leave it out");
   if (absorbing) read_absorbing(layer ? &*layer : nullptr, t, tr, c.notes);
+  if (nonreflecting) {
+    try {
+      check_nonreflecting_ends(tr);
+    } catch (const InputError& e) {
+      t.fail("ends", e.what());
+    }
+    c.notes.push_back(
+        "non-reflecting rail ends: the track continues beyond each end as the semi-infinite periodic track of "
+        "its end bay (frequency domain only)");
+  }
   t.finish();
 }
 

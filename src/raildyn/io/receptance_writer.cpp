@@ -223,16 +223,19 @@ json receptance_summary(const LoadedTrackCase& c, const std::string& case_file, 
   if (!r.linearisation.empty()) s["linearisation"] = r.linearisation;  // a nonlinear track (theory §1.9)
   s["files"] = r.files;
   s["dofs"] = r.dofs;
-  s["track"] = {{"model", spec.infinite ? "infinite periodic track continuing [track] (Floquet waves, docs/theory.md "
-                                          "7.1; rail = \"infinite\")"
-                                        : "finite FE track (not the infinite periodic track)"},
+  const bool nonreflecting = !c.track.nonreflecting_ends.empty();
+  s["track"] = {{"model", spec.infinite   ? "infinite periodic track continuing [track] (Floquet waves, docs/theory.md "
+                                            "7.1; rail = \"infinite\")"
+                          : nonreflecting ? "finite FE track with non-reflecting ends (the semi-infinite periodic "
+                                            "track of each end bay beyond it, docs/theory.md 7.4)"
+                                          : "finite FE track (not the infinite periodic track)"},
                 {"length_m", c.track.length},
                 {"supports", r.supports},
                 {"pad_model", pad_model_name(c.track.supports.front().pad_model)},
                 {"ballast_model", ballast_model_name(c.track.supports.front().ballast_model)},
                 {"massless_dofs", r.massless_dofs},
-                {"left_end", end_name(c.track.left_end)},
-                {"right_end", end_name(c.track.right_end)},
+                {"left_end", nonreflecting ? "nonreflecting" : end_name(c.track.left_end)},
+                {"right_end", nonreflecting ? "nonreflecting" : end_name(c.track.right_end)},
                 {"rail_elements", r.rail_elements},
                 {"longest_element_m", r.longest_element_m},
                 {"elements_per_wavelength_at_f_max", r.elements_per_wavelength_at_f_max}};

@@ -4,12 +4,15 @@
 
 #include <Eigen/SparseLU>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 
 #include "raildyn/core/error.hpp"
 #include "raildyn/core/parallel.hpp"
+#include "raildyn/solver/nonreflecting_ends.hpp"
 
 namespace raildyn {
 
@@ -23,14 +26,29 @@ using ComplexSparse = Eigen::SparseMatrix<Complex>;
 /// frequency, so its pattern (and the symbolic analysis of the LU) is fixed.
 /// C is the viscous damping without the loss factor's time-domain equivalent
 /// and D_s = η K_rail the rail's structural damping (docs/theory.md §1.10;
-/// empty for η = 0, and then not used at all).
+/// empty for η = 0, and then not used at all). With non-reflecting rail ends
+/// (TrackSpec::nonreflecting_ends, docs/theory.md §7.4) the continuations'
+/// boundary stiffnesses Z_end(ω) are added at the end DOFs (their blocks are
+/// in the pattern).
 struct DynamicStiffness {
   ComplexSparse d;
   std::vector<double> k, c, m, s;
+  std::shared_ptr<const NonreflectingEnds> ends;
+  std::array<std::vector<std::size_t>, 2> end_value;  // per end, the value index of each (a, b) of its DOFs
 
   explicit DynamicStiffness(const Track& track) {
     const Eigen::SparseMatrix<double>&K = track.stiffness(), &C = track.viscous_damping(), &M = track.mass();
     Eigen::SparseMatrix<double> pattern = K + C + M;  // union pattern (no pruning); K_rail's is inside K's
+    if (!track.spec().nonreflecting_ends.empty()) {
+      ends = std::make_shared<const NonreflectingEnds>(track);
+      std::vector<Eigen::Triplet<double>> t;
+      for (int side = 0; side < 2; ++side)
+        for (int a : ends->dofs(side))
+          for (int b : ends->dofs(side)) t.emplace_back(a, b, 0.0);
+      Eigen::SparseMatrix<double> blocks(K.rows(), K.cols());
+      blocks.setFromTriplets(t.begin(), t.end());
+      pattern = pattern + blocks;
+    }
     pattern.makeCompressed();
     d = pattern.cast<Complex>();
     d.makeCompressed();
@@ -38,6 +56,10 @@ struct DynamicStiffness {
     c = aligned(pattern, C);
     m = aligned(pattern, M);
     if (track.structural_damping().nonZeros() > 0) s = aligned(pattern, track.structural_damping());
+    if (ends)
+      for (int side = 0; side < 2; ++side)
+        for (int a : ends->dofs(side))
+          for (int b : ends->dofs(side)) end_value[side].push_back(value_index(pattern, a, b));
   }
 
   /// The values of `a` on the (superset) pattern `p`, zeros elsewhere.
@@ -54,12 +76,27 @@ struct DynamicStiffness {
     return v;
   }
 
-  void set(double w) {
+  /// Index into the value array of the pattern's entry (row, col).
+  static std::size_t value_index(const Eigen::SparseMatrix<double>& p, int row, int col) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(p, col); it; ++it)
+      if (it.row() == row) return static_cast<std::size_t>(&it.value() - p.valuePtr());
+    throw std::logic_error("track_receptances: an end DOF block is not in the pattern");
+  }
+
+  void set(double f) {
+    const double w = 2 * std::numbers::pi * f;
     Complex* v = d.valuePtr();
     if (s.empty())
       for (std::size_t i = 0; i < k.size(); ++i) v[i] = Complex(k[i] - w * w * m[i], w * c[i]);
     else
       for (std::size_t i = 0; i < k.size(); ++i) v[i] = Complex(k[i] - w * w * m[i], s[i] + w * c[i]);
+    if (!ends) return;
+    for (int side = 0; side < 2; ++side) {
+      const Eigen::MatrixXcd z = ends->stiffness(side, f);
+      const Eigen::Index n = z.rows();
+      for (Eigen::Index a = 0; a < n; ++a)
+        for (Eigen::Index b = 0; b < n; ++b) v[end_value[side][static_cast<std::size_t>(a * n + b)]] += z(a, b);
+    }
   }
 };
 
@@ -125,7 +162,7 @@ std::vector<Eigen::MatrixXcd> track_point_receptances(const Track& track, const 
     Eigen::SparseLU<ComplexSparse, Eigen::COLAMDOrdering<int>> lu;
     lu.analyzePattern(d.d);
     for (std::size_t k = 0, end = 0; claim(k, end);) {
-      d.set(2 * std::numbers::pi * f[k]);
+      d.set(f[k]);
       lu.factorize(d.d);
       if (lu.info() != Eigen::Success)
         throw NumericalError(fmt::format("track receptance: singular dynamic stiffness at f = {} Hz", f[k]));

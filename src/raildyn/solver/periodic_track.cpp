@@ -204,17 +204,18 @@ PeriodicTrack::PeriodicTrack(const PeriodicCell& cell) : cell_(cell) {
 
 namespace {
 
-/// The cell's dynamic stiffness D(ω) = K + iS + iωC − ω²M condensed onto its N
-/// boundary DOFs (the first and last N/2 of K, C, M; S empty: no structural damping).
+/// The cell's dynamic stiffness D = K + σS + sC + s²M condensed onto its N
+/// boundary DOFs (the first and last N/2 of K, C, M; S empty: no structural
+/// damping): s = iω, σ = i at the real frequency ω; any s (and σ = 0) for the
+/// Laplace domain (waves_laplace).
 template <int N>
 Eigen::Matrix<Complex, N, N> condensed_stiffness(const Eigen::MatrixXd& K_, const Eigen::MatrixXd& C_,
                                                  const Eigen::MatrixXd& M_, const Eigen::MatrixXd& S_, int interior,
-                                                 double omega) {
+                                                 Complex s, Complex sigma) {
   constexpr int m = N / 2;
   const int nd = static_cast<int>(K_.rows()), ni = interior;
-  Eigen::MatrixXcd D =
-      K_.cast<Complex>() + Complex(0, omega) * C_.cast<Complex>() - Complex(omega * omega, 0) * M_.cast<Complex>();
-  if (S_.size() > 0) D += Complex(0, 1) * S_.cast<Complex>();
+  Eigen::MatrixXcd D = K_.cast<Complex>() + s * C_.cast<Complex>() + (s * s) * M_.cast<Complex>();
+  if (S_.size() > 0 && sigma != Complex(0)) D += sigma * S_.cast<Complex>();
   std::array<int, N> b{};
   for (int r = 0; r < m; ++r) {
     b[r] = r;
@@ -361,9 +362,19 @@ FloquetWaves PeriodicTrack::waves(double f) const { return floquet(f, true); }
 
 FloquetWaves PeriodicTrack::floquet(double f, bool with_stiffness) const {
   check_frequency(f);
-  const double omega = 2 * std::numbers::pi * f, L = cell_.spacing;
-  if (shear_) return floquet_waves<6>(condensed_stiffness<6>(K_, C_, M_, S_, interior_, omega), f, L, with_stiffness);
-  return floquet_waves<4>(condensed_stiffness<4>(K_, C_, M_, S_, interior_, omega), f, L, with_stiffness);
+  const Complex s(0, 2 * std::numbers::pi * f), i(0, 1);
+  const double L = cell_.spacing;
+  if (shear_) return floquet_waves<6>(condensed_stiffness<6>(K_, C_, M_, S_, interior_, s, i), f, L, with_stiffness);
+  return floquet_waves<4>(condensed_stiffness<4>(K_, C_, M_, S_, interior_, s, i), f, L, with_stiffness);
+}
+
+FloquetWaves PeriodicTrack::waves_laplace(std::complex<double> s) const {
+  require(std::isfinite(s.real()) && std::isfinite(s.imag()) && s.real() > 0,
+          fmt::format("periodic track: the Laplace variable s = {} + {}i 1/s needs Re s > 0", s.real(), s.imag()));
+  require(S_.size() == 0, "periodic track: the Laplace-domain waves take no rail loss factor (eta = 0)");
+  const double L = cell_.spacing, f = std::abs(s) / (2 * std::numbers::pi);  // f: for the messages only
+  if (shear_) return floquet_waves<6>(condensed_stiffness<6>(K_, C_, M_, S_, interior_, s, 0.0), f, L, true);
+  return floquet_waves<4>(condensed_stiffness<4>(K_, C_, M_, S_, interior_, s, 0.0), f, L, true);
 }
 
 PropagationConstants PeriodicTrack::propagation_constants(const std::vector<double>& f) const {

@@ -124,6 +124,12 @@ class PeriodicTrack {
   /// an undamped cell, where the infinite track's receptance is unbounded).
   FloquetWaves waves(double f) const;
 
+  /// The same at a complex Laplace variable s [1/s], Re s > 0 (D = K + sC +
+  /// s²M; s = iω is waves(ω/2π)): for the time-domain boundary kernel
+  /// (nonreflecting_ends.hpp). Throws InputError for Re s ≤ 0 or a rail loss
+  /// factor (no time-domain form here), NumericalError as waves().
+  FloquetWaves waves_laplace(std::complex<double> s) const;
+
   /// Propagation constants at the frequencies `f` [Hz].
   PropagationConstants propagation_constants(const std::vector<double>& f) const;
 

@@ -374,6 +374,16 @@ struct TrackSpec {
   /// (η ≥ 0 and f_ref > 0 finite, else InputError; docs/theory.md §1.10.)
   RayleighDamping rayleigh;
   AbsorbingLayer absorbing;  ///< absorbing rail ends (none by default)
+  /// Non-reflecting rail ends, track.ends = "nonreflecting" (docs/theory.md
+  /// §7.4): beyond each rail end the track continues as the semi-infinite
+  /// periodic track of its end bay. Empty: no (the ends are left_end and
+  /// right_end); else where it was asked for, e.g. "case.toml:12: track.ends",
+  /// for the messages of the commands that refuse it. The rail ends are free
+  /// in the matrices of Track (left_end = right_end = free); the
+  /// frequency-domain solvers (frequency_response.hpp) add the exact boundary
+  /// dynamic stiffness of the continuation at each end
+  /// (solver/nonreflecting_ends.hpp); the time-domain solvers refuse it.
+  std::string nonreflecting_ends;
   /// What makes this track non-periodic, one entry per input feature that
   /// does (a zone, a joint, a void, explicit sleeper positions), each with
   /// its file:line, e.g. "[[track.joint]] at case.toml:31". Empty for the
