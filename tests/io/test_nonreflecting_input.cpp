@@ -73,7 +73,7 @@ TEST(NonreflectingInput, RefusesWhatIsNotDefinedNamingTheKey) {
                         "simulation"),
             std::string::npos)
       << roving;
-  EXPECT_EQ(roving.rfind("case.toml:", 0), 0u) << roving;
+  EXPECT_EQ(roving.rfind("--set receptance.decay_track: ", 0), 0u) << roving;  // given as an override
 }
 
 TEST(NonreflectingInput, RunRefusesThem) {
