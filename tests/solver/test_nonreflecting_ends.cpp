@@ -77,7 +77,7 @@ Worst compare(const TrackSpec& spec, const std::vector<double>& f) {
 // track's direct receptance (above the centre sleeper and at the mid-span
 // before it) to round-off from 20 Hz to 3 kHz, including the pinned–pinned
 // band edges where the absorbing layers miss by 1–7 dB (measured 1.7e-12,
-// 4.2e-12, 2.6e-12 relative, ≤ 2.3e-11 dB).
+// 4.2e-12, 3.9e-11 relative, ≤ 3.4e-10 dB).
 TEST(NonreflectingEnds, FewBaysAreTheInfiniteTrack) {
   const std::vector<double> f = band_with_edges();
   struct Case {
