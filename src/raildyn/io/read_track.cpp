@@ -451,6 +451,7 @@ void read_track(Table& t, CaseSpec& c, TrackReadChecks* checks) {
           "rail_start",
           "rail_end",
           "elements_per_bay",
+          "wheel_load",
           "ends",
           "rail",
           "pad",
@@ -472,6 +473,8 @@ void read_track(Table& t, CaseSpec& c, TrackReadChecks* checks) {
     t.fail("rail_seat_spacing", "is the distance between the two rails' seats: it needs track.rails = 2");
   LayoutPositions layout = read_layout_positions(t);
   tr.elements_per_bay = static_cast<int>(t.integer_or("elements_per_bay", 6, 1, 1000));
+  tr.wheel_load = t.choice("wheel_load", {"point", "element"}, std::string("point")) == "element" ? WheelLoad::element
+                                                                                                  : WheelLoad::point;
   std::vector<std::string> end_names = enum_names<RailEnd>();
   end_names.push_back("absorbing");
   const std::string ends = t.choice("ends", end_names, std::string("clamped"));

@@ -155,8 +155,15 @@ const std::vector<double>& TimeSeriesRow::operator()(const CoupledState& s, cons
     row_[k++] = s.force[j];
     const VehicleWheel& wheel = m_.vehicle.wheels[j];  // two rails: the side's point z ∓ (s/2) φ of the axle
     row_[k++] = wheel.body_point.size() > 0 ? wheel.body_point.dot(s.vehicle_u) : s.vehicle_u[wheel.body_dof];
-    double zr = m_.track.rail_value(s.track_u, at[j]);
-    for (int i = 0; i < m_.wheels(); ++i) zr += m_.track.bubble(at[j], at[i]) * s.force[i];
+    double zr = 0;
+    if (m_.load_rule.spread()) {  // the displacement the spread load sees (track/rail_load.hpp)
+      const RailLoad lj = m_.wheel_load(j, s.time);
+      zr = rail_value(m_.track, s.track_u, lj);
+      for (int i = 0; i < m_.wheels(); ++i) zr += rail_load_bubble(m_.track, lj, m_.wheel_load(i, s.time)) * s.force[i];
+    } else {
+      zr = m_.track.rail_value(s.track_u, at[j]);
+      for (int i = 0; i < m_.wheels(); ++i) zr += m_.track.bubble(at[j], at[i]) * s.force[i];
+    }
     row_[k++] = zr;
     row_[k++] = s.compression[j];
     wheel_forces_[static_cast<std::size_t>(j)] = {at[j], s.force[j]};

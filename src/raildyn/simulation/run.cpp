@@ -159,6 +159,7 @@ CoupledModel assemble(const CaseSpec& spec) {
   CoupledModel m{Track(track), assemble_vehicle(spec.vehicle), {}, {}, spec.vehicle.speed, spec.vehicle.position};
   add_irregularities(spec, m);
   m.hertz_coefficient.assign(m.wheels(), resolve_hertz(spec.contact));
+  m.load_rule = RailLoadRule(m.track);
   return m;
 }
 

@@ -17,6 +17,7 @@
 
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/excitation/irregularity.hpp"
+#include "raildyn/track/rail_load.hpp"
 #include "raildyn/track/track.hpp"
 #include "raildyn/vehicle/vehicle.hpp"
 
@@ -36,6 +37,9 @@ struct CoupledModel {
   /// empty = the Hertz law with hertz_coefficient. Last, so that the
   /// positional initialisations of the members above stay valid.
   std::vector<ContactSpring> contact_springs{};
+  /// How the wheels load the rail ([track] wheel_load, track/rail_load.hpp):
+  /// point loads unless made from the track (assemble() does).
+  RailLoadRule load_rule{};
 
   int wheels() const { return static_cast<int>(vehicle.wheels.size()); }
   /// Global contact position of wheel j at time t [m] (where the rail irregularity is evaluated).
@@ -46,6 +50,9 @@ struct CoupledModel {
   int wheel_rail(int j) const { return vehicle.wheels[j].rail; }
   /// The rail interpolation under wheel j at time t.
   RailInterpolation wheel_point(int j, double t) const { return track.rail_at(wheel_x(j, t), wheel_rail(j)); }
+  /// Wheel j's load on the rail at time t (load_rule; the point interpolation
+  /// wheel_point by default).
+  RailLoad wheel_load(int j, double t) const { return load_rule.at(track, wheel_x(j, t), wheel_rail(j)); }
   /// Irregularity depth under wheel j at time t [m] (rail irregularities at the global x).
   double irregularity(int j, double t) const { return excitation.depth(j, global_x(j, t), speed * t); }
 };

@@ -100,10 +100,18 @@ void refuse_nonlinear_supports(const Track& t) {
       e.size(), describe(t, e.front())));
 }
 
+// The element wheel load (track/rail_load.hpp) is implemented for the direct
+// Newmark scheme only.
+void refuse_spread_load(const CoupledModel& m) {
+  if (m.load_rule.spread())
+    throw InputError("track.wheel_load = \"element\" is available with scheme = \"newmark\" only (not modal)");
+}
+
 }  // namespace
 
 ModalSolver::ModalSolver(const CoupledModel& model, const ModalSettings& settings) : m_(model), set_(settings) {
   refuse_nonlinear_supports(model.track);
+  refuse_spread_load(model);
   init(track_modes(model.track, settings));
 }
 
@@ -111,6 +119,7 @@ ModalSolver::ModalSolver(const CoupledModel& model, const ModalSettings& setting
     : m_(model), set_(settings) {
   check_settings(settings);
   refuse_nonlinear_supports(model.track);
+  refuse_spread_load(model);
   init(modes);
 }
 

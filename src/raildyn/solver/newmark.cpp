@@ -60,8 +60,13 @@ NewmarkSolver::NewmarkSolver(const CoupledModel& model, const TimeSettings& sett
   hv_ = kv.solve(B);
   vv_ = B.transpose() * hv_;
 
+  if (m_.load_rule.spread() && supports_.active())
+    throw InputError(
+        "track.wheel_load = \"element\" is not available with nonlinear track supports (voided sleepers, "
+        "nonlinear pads); use wheel_load = \"point\"");
+  zp_.assign(nw, {});
+  load_.resize(nw);
   z_.assign(nw, Eigen::Matrix<double, Eigen::Dynamic, 4>());
-  element_.assign(nw, -1);
   hertz_.resize(nw);
   for (int j = 0; j < nw; ++j) hertz_[j] = m_.hertz_coefficient[j];
   at_.resize(nw);
@@ -79,8 +84,32 @@ void NewmarkSolver::start(const CoupledState& initial) {
   pv_.resize(m_.vehicle.dofs());
   // The per-wheel element responses are recomputed at the first step (a
   // restart may follow a shift of the state, simulation/window.hpp).
-  element_.assign(nw, -1);
-  for (int j = 0; j < nw; ++j) at_[j] = m_.wheel_point(j, s_.time);
+  zp_.assign(nw, {});
+  for (int j = 0; j < nw; ++j) {
+    load_[j] = m_.wheel_load(j, s_.time);
+    at_[j] = load_[j].centre;
+  }
+}
+
+void NewmarkSolver::update_responses(int j, const RailLoad& next) {
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 4>>& z = zp_[j];
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 4>> fresh(static_cast<std::size_t>(next.parts));
+  for (int p = 0; p < next.parts; ++p) {
+    const RailInterpolation& a = next.part[static_cast<std::size_t>(p)];
+    for (int q = 0; q < static_cast<int>(z.size()); ++q)
+      if (z[q].size() > 0 && load_[j].part[static_cast<std::size_t>(q)].element == a.element &&
+          load_[j].rail == next.rail) {
+        fresh[p].swap(z[q]);
+        break;
+      }
+    if (fresh[p].size() > 0) continue;
+    fresh[p].setZero(m_.track.dofs(), 4);
+    for (int k = 0; k < 4; ++k)
+      if (a.dofs[k] >= 0) fresh[p](a.dofs[k], k) = 1.0;
+    kt_.solve_in_place(fresh[p]);
+  }
+  z.swap(fresh);
+  if (supports_.active()) z_[j] = z[0];
 }
 
 void NewmarkSolver::step() {
@@ -104,18 +133,14 @@ void NewmarkSolver::step() {
   }
   kt_.solve_in_place(uhat_);
 
-  // 2. Unit-force responses K̂⁻¹ N_j(x_j(t₁)) = Z_e N_j, with Z_e = K̂⁻¹ [e_d1 … e_d4]
-  //    for the 4 DOFs of the wheel's element; Z_e is recomputed only when the
-  //    wheel enters another element.
+  // 2. Unit-force responses K̂⁻¹ N_j(x_j(t₁)) = Σ_p Z_e(p) N_jp over the parts of
+  //    the wheel's load (one for a point load), Z_e = K̂⁻¹ [e_d1 … e_d4] for the
+  //    4 DOFs of element e; Z_e is computed only when a part enters another element.
   for (int j = 0; j < nw; ++j) {
-    at_[j] = m_.wheel_point(j, t1);
-    if (at_[j].element != element_[j]) {
-      z_[j].setZero(n, 4);
-      for (int k = 0; k < 4; ++k)
-        if (at_[j].dofs[k] >= 0) z_[j](at_[j].dofs[k], k) = 1.0;
-      kt_.solve_in_place(z_[j]);
-      element_[j] = at_[j].element;
-    }
+    const RailLoad next = m_.wheel_load(j, t1);
+    if (zp_[j].empty() || !same_elements(next, load_[j])) update_responses(j, next);
+    load_[j] = next;
+    at_[j] = next.centre;
   }
 
   // Vehicle history response q̂ = K̂_v⁻¹ (f + M (a0 q + a2 q̇ + a3 q̈) + C (a1 q + a4 q̇ + a5 q̈)).
@@ -129,13 +154,20 @@ void NewmarkSolver::step() {
   compliance_.resize(nw, nw);
   dhat_.resize(nw);
   for (int i = 0; i < nw; ++i) {
-    dhat_[i] = v.wheels[i].contact.dot(qhat_) - t.rail_value(uhat_, at_[i]) - m_.irregularity(i, t1);
-    // + the exact static deflection inside the loaded element (theory §1.3)
+    dhat_[i] = v.wheels[i].contact.dot(qhat_) - rail_value(t, uhat_, load_[i]) - m_.irregularity(i, t1);
+    // + the exact static deflection inside the loaded elements (theory §1.3)
     for (int j = 0; j < nw; ++j) {
       double track = 0;
-      for (int k = 0; k < 4; ++k)
-        if (at_[i].dofs[k] >= 0) track += at_[i].w[k] * z_[j].row(at_[i].dofs[k]).dot(at_[j].w);
-      compliance_(i, j) = track + t.bubble(at_[i], at_[j]) + vv_(i, j);
+      for (int p = 0; p < load_[i].parts; ++p) {
+        const RailInterpolation& a = load_[i].part[static_cast<std::size_t>(p)];
+        for (int q = 0; q < load_[j].parts; ++q) {
+          const Eigen::Matrix<double, Eigen::Dynamic, 4>& z = zp_[j][static_cast<std::size_t>(q)];
+          const Eigen::Vector4d& b = load_[j].part[static_cast<std::size_t>(q)].w;
+          for (int k = 0; k < 4; ++k)
+            if (a.dofs[k] >= 0) track += a.w[k] * z.row(a.dofs[k]).dot(b);
+        }
+      }
+      compliance_(i, j) = track + rail_load_bubble(t, load_[i], load_[j]) + vv_(i, j);
     }
   }
   for (int i = 0; i < nw; ++i)  // symmetric up to round-off
@@ -157,10 +189,11 @@ void NewmarkSolver::step() {
   const Eigen::VectorXd& P = s_.force;
 
   // 4: displacements u₁ = û + Σ P_j Z_j N_j (in place of û) and q₁ = q̂ − Σ P_j h_j.
-  for (int j = 0; j < nw; ++j) {
-    const Eigen::Vector4d c = P[j] * at_[j].w;
-    uhat_.noalias() += z_[j] * c;
-  }
+  for (int j = 0; j < nw; ++j)
+    for (int q = 0; q < load_[j].parts; ++q) {
+      const Eigen::Vector4d c = P[j] * load_[j].part[static_cast<std::size_t>(q)].w;
+      uhat_.noalias() += zp_[j][static_cast<std::size_t>(q)] * c;
+    }
   qhat_.noalias() -= hv_ * P;
   // Newmark accelerations and velocities, and the next step's p, in one pass:
   //   a₁ = a0 (u₁ − u₀) − a2 v₀ − a3 a₀ = a0 u₁ − p₀,

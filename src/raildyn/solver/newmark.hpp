@@ -83,11 +83,17 @@ class NewmarkSolver final : public TimeIntegrator {
   // with r = K̂_v⁻¹ f and H· = K̂_v⁻¹ (M a· + C a·).
   Eigen::VectorXd rv_, qhat_, pv_;
   Eigen::MatrixXd hu_, hvel_, ha_;
-  Eigen::MatrixXd hv_;                                       // K̂_v⁻¹ B
-  Eigen::MatrixXd vv_;                                       // Bᵀ K̂_v⁻¹ B
-  Eigen::VectorXd delta_;                                    // compressions being solved for
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 4>> z_;  // per wheel: K̂⁻¹ of its element's unit loads
-  std::vector<int> element_;                                 // per wheel: element of z_ (−1: none yet)
+  Eigen::MatrixXd hv_;     // K̂_v⁻¹ B
+  Eigen::MatrixXd vv_;     // Bᵀ K̂_v⁻¹ B
+  Eigen::VectorXd delta_;  // compressions being solved for
+  // Per wheel and part of its load (RailLoad::part, track/rail_load.hpp):
+  // K̂⁻¹ of the part's element's unit loads, recomputed only for a part whose
+  // element was not among the wheel's parts at the last step.
+  std::vector<std::vector<Eigen::Matrix<double, Eigen::Dynamic, 4>>> zp_;
+  std::vector<RailLoad> load_;                               // per wheel: its load at the current state
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 4>> z_;  // per wheel: zp_[j][0], for the nonlinear supports
+  /// Makes zp_[j] the responses of `next`'s parts, reusing those of load_[j].
+  void update_responses(int j, const RailLoad& next);
   Eigen::MatrixXd compliance_;
   Eigen::VectorXd dhat_, hertz_;
   std::vector<RailInterpolation> at_;

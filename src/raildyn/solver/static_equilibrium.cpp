@@ -13,10 +13,9 @@ namespace raildyn {
 
 namespace {
 
-Eigen::VectorXd load_vector(const Track& track, const RailInterpolation& p) {
+Eigen::VectorXd load_vector(const Track& track, const RailLoad& p) {
   Eigen::VectorXd f = Eigen::VectorXd::Zero(track.dofs());
-  for (int k = 0; k < 4; ++k)
-    if (p.dofs[k] >= 0) f[p.dofs[k]] += p.w[k];
+  add_rail_load(p, 1.0, f);
   return f;
 }
 
@@ -124,11 +123,11 @@ CoupledState static_equilibrium(const CoupledModel& m, double time) {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> kt(track.stiffness());
   if (kt.info() != Eigen::Success) throw NumericalError("static equilibrium: track stiffness matrix is singular");
 
-  std::vector<RailInterpolation> at(nw);
+  std::vector<RailLoad> at(nw);
   Eigen::MatrixXd N(nt, nw), B(nv, nw);
   Eigen::VectorXd r(nw), C(nw);
   for (int j = 0; j < nw; ++j) {
-    at[j] = m.wheel_point(j, time);
+    at[j] = m.wheel_load(j, time);
     N.col(j) = load_vector(track, at[j]);
     B.col(j) = veh.wheels[j].contact;
     r[j] = m.irregularity(j, time);
@@ -137,7 +136,7 @@ CoupledState static_equilibrium(const CoupledModel& m, double time) {
   const Eigen::MatrixXd G = kt.solve(N);  // track response to unit contact forces
   Eigen::MatrixXd H = N.transpose() * G;  // rail compliance at the contacts
   for (int i = 0; i < nw; ++i)
-    for (int j = 0; j < nw; ++j) H(i, j) += track.bubble(at[i], at[j]);
+    for (int j = 0; j < nw; ++j) H(i, j) += rail_load_bubble(track, at[i], at[j]);
   const std::vector<NonlinearElement> elements = nonlinear_elements(track);
   if (!elements.empty()) return with_nonlinear_supports(m, time, elements, kt, G, H, B, r, C);
 

@@ -345,6 +345,10 @@ struct SleeperSpec {
   bool operator==(const SleeperSpec&) const = default;
 };
 
+/// TrackSpec::wheel_load: the wheel's load on the rail as a point force or
+/// spread over one element length (docs/theory.md §1.13).
+enum class WheelLoad { point, element };
+
 /// Everything needed to assemble a track.
 struct TrackSpec {
   /// Rails on the sleepers: 1 (one rail on half sleepers, the symmetric
@@ -361,6 +365,11 @@ struct TrackSpec {
   std::vector<SupportSpec> supports;  ///< sorted by position, all inside (0, length), ≥ 1 mm apart
   std::vector<double> extra_nodes;    ///< additional rail nodes [m] (e.g. at probes), inside (0, length)
   int elements_per_bay = 6;           ///< rail elements per (typical) support spacing, ≥ 1
+  /// How a wheel loads the rail and reads its displacement (track/rail_load.hpp,
+  /// docs/theory.md §1.13): `point` (the consistent load of a point force) or
+  /// `element` (spread uniformly over one rail element length centred at the
+  /// contact, read with the same weights).
+  WheelLoad wheel_load = WheelLoad::point;
   RailEnd left_end = RailEnd::clamped;
   RailEnd right_end = RailEnd::clamped;
   std::vector<RailSectionZone> rail_zones;  ///< sorted, non-overlapping, inside (0, length)
