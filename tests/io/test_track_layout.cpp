@@ -389,7 +389,83 @@ TEST(TrackLayoutInput, JointGapWiderThanTheHertzPatchIsRefusedSayingWhy) {
                                       "2a = ",
                                       line_of(text, "gap = \"20 mm\""))))
       << e;
-  EXPECT_TRUE(contains(e, "seed-000")) << e;
+  EXPECT_TRUE(contains(e, "contact.contact_filter = \"wheel\"")) << e;
+}
+
+/// The shorthand flagship with `keys` added to its [contact] table.
+std::string with_contact(const std::string& keys, const std::string& tail = "") {
+  std::string t = shorthand(tail);
+  const std::string head = "[contact]                  # C_H from Hertz's solution: ≈ 9.30e10 N/m^1.5\n";
+  const auto p = t.find(head);
+  EXPECT_NE(p, std::string::npos);
+  return t.insert(p + head.size(), keys);
+}
+
+TEST(WheelContactInput, FilterAndSpringsAreRead) {
+  const CaseSpec a =
+      load_case_text(with_contact("contact_filter = \"wheel\"\ncontact_filter_width = \"15 mm\"\n"), "case.toml").spec;
+  EXPECT_TRUE(a.contact.wheel_filter);
+  EXPECT_DOUBLE_EQ(a.contact.filter_half_width, 0.015);
+  EXPECT_DOUBLE_EQ(a.contact.filter_step, 1e-4);
+  EXPECT_DOUBLE_EQ(a.contact.wheel_radius, 0.44);
+  const CaseSpec b = load_case_text(with_contact("springs = 41\n"), "case.toml").spec;
+  EXPECT_FALSE(b.contact.wheel_filter);
+  EXPECT_EQ(b.contact.springs, 41);
+  EXPECT_EQ(b.contact.spring_span, 0.0);
+}
+
+TEST(WheelContactInput, BadValuesNameFileLineAndKey) {
+  auto expect = [](const std::string& text, const std::string& needle, const std::string& what) {
+    const std::string e = error_of(text);
+    EXPECT_TRUE(contains(e, fmt::format("case.toml:{}: {}", line_of(text, needle), what))) << e;
+  };
+  {  // a filter wider than the wheel
+    const std::string t = with_contact("contact_filter = \"wheel\"\ncontact_filter_width = \"0.5 m\"\n");
+    expect(t, "contact_filter_width", "contact.contact_filter_width = \"0.5 m\": 500 mm is wider than the wheel");
+  }
+  {
+    const std::string t = with_contact("contact_filter = \"wheel\"\ncontact_filter_step = \"30 mm\"\n");
+    expect(t, "contact_filter_step", "contact.contact_filter_step = \"30 mm\": 30 mm must be at most");
+  }
+  {
+    const std::string t = with_contact("contact_filter_width = \"10 mm\"\n");
+    expect(t, "contact_filter_width", "only used with contact.contact_filter = \"wheel\"");
+  }
+  {
+    const std::string t = with_contact("contact_filter = \"rail\"\n");
+    expect(t, "contact_filter = ", "contact.contact_filter = \"rail\"");
+  }
+  {
+    const std::string t = with_contact("springs = 40\n");
+    expect(t, "springs = 40", "contact.springs = 40: 40 springs: give an odd number");
+  }
+  {
+    const std::string t = with_contact("contact_filter = \"wheel\"\nsprings = 41\n");
+    expect(t, "springs = 41", "contact.springs = 41: the distributed contact (springs > 1) and contact_filter");
+  }
+  {
+    const std::string t = with_contact("law = \"linear\"\nsprings = 41\n");
+    expect(t, "springs = 41", "contact.springs = 41: the distributed contact replaces the Hertz law");
+  }
+  {
+    const std::string t = with_contact("spring_span = \"20 mm\"\n");
+    expect(t, "spring_span", "only used with contact.springs > 1");
+  }
+}
+
+TEST(WheelContactInput, GapsWiderThanThePatchNeedTheFilterReach) {
+  const std::string joint =
+      "[[track.joint]]\nx = \"40 m\"\ntype = \"hinge\"\nrotational_stiffness = 0\nshear_stiffness = 0\n"
+      "gap = \"20 mm\"\n";
+  EXPECT_NO_THROW(load_case_text(with_contact("contact_filter = \"wheel\"\n", joint), "case.toml"));
+  EXPECT_NO_THROW(load_case_text(with_contact("springs = 41\nspring_span = \"50 mm\"\n", joint), "case.toml"));
+  const std::string t = with_contact("contact_filter = \"wheel\"\ncontact_filter_width = \"8 mm\"\n", joint);
+  const std::string e = error_of(t);
+  EXPECT_TRUE(contains(e, fmt::format("case.toml:{}: track.joint.0.gap = 20 mm: the wheel filter's search half-width",
+                                      line_of(t, "gap = \"20 mm\""))))
+      << e;
+  const std::string u = with_contact("springs = 41\n", joint);  // span 2·2a ≈ 24 mm < 2g
+  EXPECT_TRUE(contains(error_of(u), "give contact.spring_span > 40 mm")) << error_of(u);
 }
 
 // ---------------------------------------------------------------------------

@@ -33,8 +33,9 @@ inline const char* rail_side_name(int rail) { return rail == 0 ? "left" : "right
 /// [track] (docs/input.md §4.2): rail, support models, damping and the layout.
 void read_track(Table& t, CaseSpec& c, TrackReadChecks* checks = nullptr);
 /// Rejects a joint gap wider than the Hertz contact patch under the smallest
-/// static wheel load of c (c.vehicle and c.contact read): the wheel's
-/// geometric filtering over a gap comes with the seed-000 issue. @throws InputError.
+/// static wheel load of c (c.vehicle and c.contact read) for the point
+/// contact, and a gap the wheel filter's search or the distributed contact's
+/// springs do not bridge (docs/input.md §4.5.2). @throws InputError.
 void check_joint_gaps(const TrackReadChecks& checks, const CaseSpec& c);
 
 /// The readers of the parts of a support model (read_track.cpp), shared by

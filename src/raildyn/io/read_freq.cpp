@@ -157,6 +157,12 @@ LoadedFreqCase load_freq_case_text(const std::string& text, const std::string& n
   c.title = out.title = top.string_opt("title").value_or("");
   top.echo("title", c.title);
   const double wheel_radius = read_track_vehicle_contact(top, c);
+  if (c.contact.wheel_filter || c.contact.springs > 1) {  // time-domain contact models (input.md §4.5.2)
+    Table t = top.table("contact");
+    t.fail(c.contact.wheel_filter ? "contact_filter" : "springs",
+           "the wheel filter and the distributed contact are time-domain models (raildyn run, study); raildyn "
+           "freq linearises a point contact: remove the key");
+  }
   {
     Table t = top.table("freq");
     read_freq(t, c, out.freq, c.notes);

@@ -7,6 +7,7 @@
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/io/case_sections.hpp"
 #include "raildyn/io/signal_csv.hpp"
+#include "raildyn/simulation/contact_model.hpp"
 
 #include <array>
 #include <cmath>
@@ -525,24 +526,41 @@ void check_joint_gaps(const TrackReadChecks& checks, const CaseSpec& c) {
   double load = c.vehicle.wheels.front().static_load;
   for (const WheelSpec& w : c.vehicle.wheels) load = std::min(load, w.static_load);
   const ContactSpec& k = c.contact;
-  double patch = 0;
-  std::string how;
-  if (k.zhai_wheel_radius == 0 && k.geometry.wheel_curvature_x > 0 && k.geometry.rail_curvature_y > 0) {
-    patch = hertz_contact_length(k.geometry, k.wheel_material, k.rail_material, load);
-    how = "the contact ellipse of [contact]";
-  } else {  // C_H given or from Zhai's G: the circular Hertz contact of the same C_H, C_H = (4/3) E* sqrt(R)
-    const double e_star = hertz_contact_modulus(k.wheel_material, k.rail_material);
-    const double radius = std::pow(3 * k.coefficient / (4 * e_star), 2);
-    patch = 2 * std::sqrt(radius * hertz_compression(k.coefficient, load));
-    how = "a circular Hertz contact of the same C_H on steel";
-  }
-  for (const auto& g : checks.joint_gaps)
+  const bool ellipse = k.zhai_wheel_radius == 0 && k.geometry.wheel_curvature_x > 0 && k.geometry.rail_curvature_y > 0;
+  // C_H given or from Zhai's G: the circular Hertz contact of the same C_H, C_H = (4/3) E* sqrt(R).
+  const double patch = contact_patch_length(k, load);
+  const std::string how =
+      ellipse ? "the contact ellipse of [contact]" : "a circular Hertz contact of the same C_H on steel";
+  for (const auto& g : checks.joint_gaps) {
+    // The wheel filter bridges a gap whose edges lie within its search
+    // half-width of the centre; the distributed contact one that its row of
+    // springs spans (theory §3.11, §2.2).
+    if (k.wheel_filter) {
+      if (!(0.5 * g.gap < k.filter_half_width))
+        throw InputError(fmt::format(
+            "{}{} = {:.4g} mm: the wheel filter's search half-width contact.contact_filter_width = {:.4g} mm does "
+            "not reach past half the gap, so a wheel over the gap's middle would find no rail; use "
+            "contact_filter_width > {:.4g} mm",
+            g.where, g.key, g.gap * 1e3, k.filter_half_width * 1e3, 0.5 * g.gap * 1e3));
+      continue;
+    }
+    if (k.springs > 1) {
+      const double span = k.spring_span > 0 ? k.spring_span : 2 * patch;
+      if (!(g.gap < 0.5 * span))
+        throw InputError(fmt::format(
+            "{}{} = {:.4g} mm: the distributed contact's springs span {:.4g} mm, so a wheel over the gap would have "
+            "too few springs on rail; give contact.spring_span > {:.4g} mm",
+            g.where, g.key, g.gap * 1e3, span * 1e3, 2 * g.gap * 1e3));
+      continue;
+    }
     if (g.gap > patch)
       throw InputError(fmt::format(
           "{}{} = {:.4g} mm: wider than the Hertz contact patch, 2a = {:.4g} mm under the smallest static wheel load "
-          "{:.4g} kN ({}): the wheel's point contact would drop into the gap, and the geometric filtering of a wheel "
-          "rolling over a gap comes with the seed-000 issue; use gap <= {:.4g} mm",
+          "{:.4g} kN ({}): the wheel's point contact would drop into the gap; use gap <= {:.4g} mm, or "
+          "contact.contact_filter = \"wheel\" (the wheel rolling over the gap) or contact.springs (a distributed "
+          "contact)",
           g.where, g.key, g.gap * 1e3, patch * 1e3, load / 1e3, how, patch * 1e3));
+  }
 }
 
 }  // namespace raildyn::reader

@@ -371,10 +371,61 @@ double read_vehicle(Table& t, CaseSpec& c) {
   return radius;
 }
 
+/// The wheel's contact over the rail surface (issue 18 §2, docs/input.md
+/// §4.5): contact_filter = "wheel" (theory §3.11) with its search width and
+/// step, or springs = N across the patch (theory §2.2) with their span.
+void read_contact_patch(Table& t, CaseSpec& c, double wheel_radius, Table& vehicle_wheel_where) {
+  ContactSpec& k = c.contact;
+  k.wheel_filter = t.choice("contact_filter", {"none", "wheel"}, "none") == "wheel";
+  if (!k.wheel_filter) {
+    for (const char* key : {"contact_filter_width", "contact_filter_step"})
+      if (t.has(key)) t.fail(key, "only used with contact.contact_filter = \"wheel\"");
+  } else {
+    if (!(wheel_radius > 0))
+      throw InputError(
+          fmt::format("{}[vehicle.wheel]: missing key 'radius' (the wheel rolling radius [m], e.g. "
+                      "\"0.46 m\"), needed by contact.contact_filter = \"wheel\" (the wheel's circle)",
+                      vehicle_wheel_where.where()));
+    k.filter_half_width = t.quantity_or("contact_filter_width", dim::length, std::min(0.02, wheel_radius));
+    if (k.filter_half_width > wheel_radius)
+      t.fail("contact_filter_width",
+             fmt::format("{:.4g} mm is wider than the wheel: the contact cannot lie farther from the wheel centre "
+                         "than its radius R = {:.4g} mm; use at most R",
+                         k.filter_half_width * 1e3, wheel_radius * 1e3));
+    k.filter_step = t.quantity_or("contact_filter_step", dim::length, std::min(1e-4, k.filter_half_width));
+    if (k.filter_step > k.filter_half_width)
+      t.fail("contact_filter_step", fmt::format("{:.4g} mm must be at most contact_filter_width = {:.4g} mm",
+                                                k.filter_step * 1e3, k.filter_half_width * 1e3));
+  }
+  k.springs = static_cast<int>(t.integer_or("springs", 1, 1, 201));
+  if (k.springs > 1 && k.springs % 2 == 0)
+    t.fail("springs", fmt::format("{} springs: give an odd number (one spring under the wheel centre), or 1 for the "
+                                  "point contact",
+                                  k.springs));
+  if (k.springs == 1) {
+    if (t.has("spring_span")) t.fail("spring_span", "only used with contact.springs > 1 (the distributed contact)");
+    return;
+  }
+  if (k.wheel_filter)
+    t.fail("springs",
+           "the distributed contact (springs > 1) and contact_filter = \"wheel\" are two models of the same "
+           "thing; choose one");
+  if (k.law != ContactLaw::hertz)
+    t.fail("springs", fmt::format("the distributed contact replaces the Hertz law by its springs; it cannot be "
+                                  "combined with contact.law = \"{}\"",
+                                  name_of(k.law)));
+  k.spring_span = t.quantity_or("spring_span", dim::length, 0.0, Check::positive);
+  if (wheel_radius > 0 && k.spring_span > wheel_radius)
+    t.fail("spring_span",
+           fmt::format("{:.4g} mm is wider than the wheel radius {:.4g} mm", k.spring_span * 1e3, wheel_radius * 1e3));
+}
+
 void read_contact(Table& t, CaseSpec& c, double wheel_radius, Table& vehicle_wheel_where) {
   t.keys({"model", "coefficient", "wheel_transverse_radius", "rail_radius", "rail_transverse_radius", "youngs_modulus",
-          "poisson_ratio", "law"});
+          "poisson_ratio", "law", "contact_filter", "contact_filter_width", "contact_filter_step", "springs",
+          "spring_span"});
   ContactSpec& k = c.contact;
+  k.wheel_radius = wheel_radius;
   // law = "hertz" (default, echoed only when given) | "linear" | "linear_two_sided" (issue 22; theory §2.1).
   if (t.has("law")) {
     k.law = t.enum_choice<ContactLaw>("law");
@@ -386,6 +437,7 @@ void read_contact(Table& t, CaseSpec& c, double wheel_radius, Table& vehicle_whe
           k.law == ContactLaw::linear ? " while P > 0 (loss of contact kept)"
                                       : " for every δ (tension allowed: the wheel never leaves the rail)"));
   }
+  read_contact_patch(t, c, wheel_radius, vehicle_wheel_where);
   // model = "zhai": Zhai's empirical constant G = 4.57 R^-0.149 × 1e-8 m/N^(2/3)
   // from the wheel radius (seed 001 Eq. 1), C_H = G^(-3/2).
   if (t.choice("model", {"hertz", "zhai"}, "hertz") == "zhai") {

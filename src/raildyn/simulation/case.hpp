@@ -36,6 +36,19 @@ struct ContactSpec {
   ElasticMaterial wheel_material{210e9, 0.3};
   ElasticMaterial rail_material{210e9, 0.3};
   ContactLaw law = ContactLaw::hertz;  ///< [contact] law (contact/hertz.hpp contact_law_force)
+  /// [contact] contact_filter = "wheel" (docs/theory.md §3.11): each wheel's
+  /// centre follows the envelope of its circle over the whole rail surface
+  /// (irregularities and joint gaps) and the rail is loaded and read where the
+  /// wheel touches; false: the point contact on the raw surface under the centre.
+  bool wheel_filter = false;
+  double filter_half_width = 0.02;  ///< w [m]: the envelope's search half-width, ≤ R
+  double filter_step = 1e-4;        ///< h [m]: its sampling step, ≤ w
+  /// [contact] springs (docs/theory.md §2.2): N > 1 (odd) one-sided linear
+  /// springs across the contact patch of each wheel (distributed contact);
+  /// 1: the point contact.
+  int springs = 1;
+  double spring_span = 0;   ///< length of the row of springs [m]; 0: twice the static Hertz patch 2a
+  double wheel_radius = 0;  ///< R [m] (vehicle.wheel.radius; 0: not given)
 };
 
 enum class ProbeTarget { rail, sleeper, ballast };

@@ -64,6 +64,12 @@ std::optional<double> impact_onset(const CaseSpec& spec, int wheel) {
   double onset = std::numeric_limits<double>::infinity();
   for (const IrregularitySpec& irr : spec.irregularities)
     if (const auto x = onset_position(irr, wheel, x0)) onset = std::min(onset, (*x - x0) / spec.vehicle.speed);
+  // A joint with a gap ahead of the wheel is a singular defect too: its left
+  // rail end (issue 18, the IRJ pass-by).
+  const int rail = spec.vehicle.wheels[wheel].rail;
+  for (const JointSpec& jt : spec.track.joints)
+    if (jt.gap > 0 && (jt.rail < 0 || jt.rail == rail) && jt.position - 0.5 * jt.gap >= x0)
+      onset = std::min(onset, (jt.position - 0.5 * jt.gap - x0) / spec.vehicle.speed);
   if (std::isinf(onset)) return std::nullopt;
   return onset;
 }

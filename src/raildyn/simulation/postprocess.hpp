@@ -41,7 +41,7 @@ class ForceHistory {
 /// The time [s] at which wheel `wheel` (at x_j(0) = vehicle.position + offset)
 /// reaches the first irregularity that begins ahead of it: a wheel flat on
 /// this wheel at its first contact at x ≥ x_j(0), else the start of a rail
-/// irregularity. nullopt if there is none (e.g. roughness under the wheel from
+/// irregularity or the left rail end of a joint gap. nullopt if there is none (e.g. roughness under the wheel from
 /// the start). It is the impact onset of the indicators (automatic detection
 /// would take another wheel's disturbance, felt through the rail, for this
 /// wheel's impact).

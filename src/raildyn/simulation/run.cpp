@@ -15,9 +15,12 @@
 #include "raildyn/excitation/contact_filter.hpp"
 #include "raildyn/excitation/corrugation.hpp"
 #include "raildyn/excitation/profile.hpp"
+#include "raildyn/excitation/rail_surface.hpp"
+#include "raildyn/excitation/wheel_envelope.hpp"
 #include "raildyn/excitation/wheel_profile.hpp"
 #include "raildyn/simulation/case.hpp"
 #include "raildyn/simulation/channels.hpp"
+#include "raildyn/simulation/contact_model.hpp"
 #include "raildyn/simulation/postprocess.hpp"
 #include "raildyn/simulation/window.hpp"
 #include "raildyn/solver/nonlinear_supports.hpp"
@@ -148,6 +151,93 @@ void add_irregularities(const CaseSpec& spec, CoupledModel& m) {
   }
 }
 
+// --- The wheel's contact over the rail surface (issue 18 §2) -------------------
+
+/// The joint gaps on rail `rail` of wheel j (global x): (x − g/2, x + g/2).
+std::vector<RailSurface::Gap> joint_gaps(const CaseSpec& spec, int rail) {
+  std::vector<RailSurface::Gap> gaps;
+  for (const JointSpec& j : spec.track.joints)
+    if (j.gap > 0 && (j.rail < 0 || j.rail == rail))
+      gaps.push_back({j.position - 0.5 * j.gap, j.position + 0.5 * j.gap});
+  return gaps;
+}
+
+/// contact_filter = "wheel" (docs/theory.md §3.11): each wheel sees the
+/// envelope of its circle over the whole rail surface (its rail
+/// irregularities and the joint gaps) and loads and reads the rail where it
+/// touches, s*.
+void apply_wheel_filter(const CaseSpec& spec, CoupledModel& m) {
+  const ContactSpec& c = spec.contact;
+  m.contact_point.assign(m.wheels(), nullptr);
+  m.excitation.rail_per_wheel.resize(m.wheels());
+  for (int j = 0; j < m.wheels(); ++j) {
+    std::vector<std::shared_ptr<const Irregularity>> parts = m.excitation.rail;
+    for (const auto& p : m.excitation.rail_per_wheel[j]) parts.push_back(p);
+    auto surface = std::make_shared<RailSurface>(std::move(parts), joint_gaps(spec, m.wheel_rail(j)), kGapDepth);
+    auto envelope =
+        std::make_shared<WheelEnvelope>(std::move(surface), c.wheel_radius, c.filter_half_width, c.filter_step);
+    m.excitation.rail_per_wheel[j] = {envelope};
+    m.contact_point[j] = std::move(envelope);
+  }
+  m.excitation.rail.clear();
+}
+
+/// A wheel irregularity seen a distance `shift` ahead on the tread (a contact
+/// point of the distributed contact at ξ from the wheel centre).
+class ShiftedIrregularity final : public Irregularity {
+ public:
+  ShiftedIrregularity(std::shared_ptr<const Irregularity> base, double shift) : base_(std::move(base)), shift_(shift) {}
+  double depth(double s) const override { return base_->depth(s + shift_); }
+  std::string describe() const override { return base_->describe(); }
+
+ private:
+  std::shared_ptr<const Irregularity> base_;
+  double shift_;
+};
+
+/// [contact] springs = N (docs/theory.md §2.2): every wheel becomes N contact
+/// points at x_j + ξ_k, each a one-sided linear spring with the separation
+/// ξ_k²/ρ of the patch's profile as its offset, seeing the rail surface
+/// (irregularities and gaps) at its own x and coupled to the rail there.
+void distribute_contact(const CaseSpec& spec, CoupledModel& m) {
+  const ContactSpec& c = spec.contact;
+  const Vehicle physical = m.vehicle;
+  const Excitation excitation = m.excitation;
+  const std::vector<double> ch = m.hertz_coefficient;
+  m.vehicle.wheels.clear();
+  m.excitation.wheel.clear();
+  m.excitation.rail_per_wheel.clear();
+  m.hertz_coefficient.clear();
+  m.contact_springs.clear();
+  for (int j = 0; j < static_cast<int>(physical.wheels.size()); ++j) {
+    const WheelSpec& ws = spec.vehicle.wheels.at(static_cast<std::size_t>(j));
+    const DistributedContact d =
+        distributed_contact(ch[j], contact_patch_length(c, ws.static_load), ws.static_load, c.springs,
+                            c.spring_span > 0 ? c.spring_span : 2 * contact_patch_length(c, ws.static_load));
+    auto gaps = joint_gaps(spec, physical.wheels[j].rail);
+    auto gap = gaps.empty() ? nullptr
+                            : std::make_shared<RailSurface>(std::vector<std::shared_ptr<const Irregularity>>{},
+                                                            std::move(gaps), kGapDepth);
+    for (int k = 0; k < c.springs; ++k) {
+      VehicleWheel w = physical.wheels[j];
+      w.name = fmt::format("{}.{}", w.name, k + 1);
+      w.offset += d.position[k];
+      m.vehicle.wheels.push_back(std::move(w));
+      std::vector<std::shared_ptr<const Irregularity>> own;
+      if (j < static_cast<int>(excitation.rail_per_wheel.size())) own = excitation.rail_per_wheel[j];
+      if (gap) own.push_back(gap);
+      m.excitation.rail_per_wheel.push_back(std::move(own));
+      std::vector<std::shared_ptr<const Irregularity>> tread;
+      if (j < static_cast<int>(excitation.wheel.size()))
+        for (const auto& p : excitation.wheel[j])
+          tread.push_back(std::make_shared<ShiftedIrregularity>(p, d.position[k]));
+      m.excitation.wheel.push_back(std::move(tread));
+      m.hertz_coefficient.push_back(ch[j]);
+      m.contact_springs.push_back(d.spring[k]);
+    }
+  }
+}
+
 }  // namespace
 
 CoupledModel assemble(const CaseSpec& spec) {
@@ -159,6 +249,8 @@ CoupledModel assemble(const CaseSpec& spec) {
   CoupledModel m{Track(track), assemble_vehicle(spec.vehicle), {}, {}, spec.vehicle.speed, spec.vehicle.position};
   add_irregularities(spec, m);
   m.hertz_coefficient.assign(m.wheels(), resolve_hertz(spec.contact));
+  if (spec.contact.wheel_filter) apply_wheel_filter(spec, m);
+  if (spec.contact.springs > 1) distribute_contact(spec, m);
   return m;
 }
 
@@ -270,8 +362,30 @@ class MovingWindow {
   CoupledState shifted_;  // work state of the shifts
 };
 
+/// The contact force on each wheel of the case [N]: the model's contact
+/// forces, summed over a wheel's contact points with the distributed contact
+/// (contact.springs = N: the model's points N j … N j + N − 1 are wheel j's,
+/// the middle one under its centre).
+class WheelForces {
+ public:
+  WheelForces(const CaseSpec& spec, const CoupledModel& m)
+      : per_(std::max(1, spec.contact.springs)), force_(Eigen::VectorXd::Zero(m.wheels() / per_)) {}
+  const Eigen::VectorXd& operator()(const Eigen::VectorXd& point_force) {
+    for (Eigen::Index j = 0; j < force_.size(); ++j) force_[j] = point_force.segment(j * per_, per_).sum();
+    return force_;
+  }
+  int wheels() const { return static_cast<int>(force_.size()); }
+  /// The model's contact point under wheel j's centre.
+  int centre(int j) const { return j * per_ + per_ / 2; }
+
+ private:
+  int per_;
+  Eigen::VectorXd force_;
+};
+
 /// The summary before the first step: sizes, and each wheel's static force.
-RunSummary initial_summary(const CaseSpec& spec, const CoupledModel& model, const TimeIntegrator& solver, long steps) {
+RunSummary initial_summary(const CaseSpec& spec, const CoupledModel& model, const TimeIntegrator& solver, long steps,
+                           WheelForces& forces) {
   RunSummary sum;
   sum.steps = steps;
   sum.time_step = spec.time.time_step;
@@ -281,13 +395,13 @@ RunSummary initial_summary(const CaseSpec& spec, const CoupledModel& model, cons
   sum.vehicle_dofs = model.vehicle.dofs();
   sum.dofs = sum.track_dofs + sum.vehicle_dofs;
   sum.hertz_coefficient = model.hertz_coefficient.empty() ? 0 : model.hertz_coefficient[0];
-  sum.wheels.resize(model.wheels());
-  const CoupledState& s = solver.state();
-  for (int j = 0; j < model.wheels(); ++j) {
+  sum.wheels.resize(forces.wheels());
+  const Eigen::VectorXd& f = forces(solver.state().force);
+  for (int j = 0; j < forces.wheels(); ++j) {
     WheelSummary& w = sum.wheels[j];
-    w.name = model.vehicle.wheels[j].name;
-    w.static_force = w.max_force = w.min_force = s.force[j];
-    w.x_of_max = model.global_x(j, 0.0);
+    w.name = spec.vehicle.wheels.at(static_cast<std::size_t>(j)).name;
+    w.static_force = w.max_force = w.min_force = f[j];
+    w.x_of_max = model.global_x(forces.centre(j), 0.0);
   }
   return sum;
 }
@@ -324,14 +438,15 @@ void track_probe_extremes(RunSummary& sum, const TimeSeriesRow& row, const std::
 }
 
 /// Each wheel's extremes and time without contact, over every step.
-void track_extremes(RunSummary& sum, const CoupledModel& model, const CoupledState& s, double dt) {
-  for (int j = 0; j < model.wheels(); ++j) {
+void track_extremes(RunSummary& sum, const CoupledModel& model, const CoupledState& s, double dt, WheelForces& forces) {
+  const Eigen::VectorXd& force = forces(s.force);
+  for (int j = 0; j < forces.wheels(); ++j) {
     WheelSummary& w = sum.wheels[j];
-    const double f = s.force[j];
+    const double f = force[j];
     if (f > w.max_force) {
       w.max_force = f;
       w.time_of_max = s.time;
-      w.x_of_max = model.global_x(j, s.time);
+      w.x_of_max = model.global_x(forces.centre(j), s.time);
     }
     w.min_force = std::min(w.min_force, f);
     if (f == 0.0) w.contact_loss += dt;
@@ -391,12 +506,21 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
   check_wheels_on_rail(spec, model, window ? &window->window() : nullptr, steps);
   if (window) window->cover_roughness(model, 0.0);
 
+  if (spec.contact.springs > 1 && spec.noise)
+    throw InputError(
+        "[noise] is not available with contact.springs > 1 (the distributed contact): its wheel records are per "
+        "contact point; use contact_filter = \"wheel\" for a noise run");
+  if (spec.contact.springs > 1 && !nonlinear_elements(model.track).empty())
+    throw InputError(
+        "contact.springs > 1 (the distributed contact) is not available with nonlinear track supports (voided "
+        "sleepers, nonlinear pads); use the point contact or contact_filter = \"wheel\"");
   const CoupledState initial = static_equilibrium(model, 0.0);
   if (spec.contact.law != ContactLaw::hertz) linearise_contact(spec, model, initial);  // [contact] law
   const std::unique_ptr<TimeIntegrator> solver = make_run_integrator(spec, model);
   solver->start(initial);
   TimeSeriesRow row(spec, model);
-  RunSummary sum = initial_summary(spec, model, *solver, steps);
+  WheelForces forces(spec, model);
+  RunSummary sum = initial_summary(spec, model, *solver, steps, forces);
   const CoupledState& s = solver->state();
   // The row is evaluated every step when there are probes (their extremes in
   // the summary use every step), else only the recorded steps.
@@ -409,8 +533,8 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
       recorder->record(r);
     }
   }
-  ForceHistory history(spec.postprocess, spec.time.time_step, model.wheels());
-  history.record(0, s.force);
+  ForceHistory history(spec.postprocess, spec.time.time_step, forces.wheels());
+  history.record(0, forces(s.force));
 
   const int every = std::max(1, spec.output.every);
   const long report = std::max(1L, steps / 200);
@@ -421,8 +545,8 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
       throw NumericalError(step_failure(e.what(), n, steps, spec, model, *solver));
     }
     sum.max_contact_iterations = std::max(sum.max_contact_iterations, solver->contact_iterations());
-    track_extremes(sum, model, s, spec.time.time_step);
-    history.record(n, s.force);
+    track_extremes(sum, model, s, spec.time.time_step, forces);
+    history.record(n, forces(s.force));
     const bool record = recorder && n % every == 0;
     if (record || probes) {
       const std::vector<double>& r = row(s, solver->wheel_points());

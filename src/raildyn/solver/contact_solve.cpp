@@ -66,6 +66,40 @@ ContactSolveResult newton(const Eigen::MatrixXd& A, const Eigen::VectorXd& dhat_
   return result;
 }
 
+/// The same equations in the forces, R(P) = P − P(δ̂ − A P) = 0, by
+/// semismooth Newton, J = I + D A (D the springs' slopes): for many contact
+/// points on one wheel (the distributed contact, docs/theory.md §2.2) A is
+/// nearly singular (the points share the wheel's DOF and a smooth rail), A⁻¹
+/// of the potential's Newton is round-off, and this form needs no inverse.
+/// Used when that Newton fails with springs given.
+ContactSolveResult force_newton(const Eigen::MatrixXd& A, const Eigen::VectorXd& dhat, Eigen::VectorXd& delta_io,
+                                int max_iterations, const ContactSpring* springs) {
+  const Eigen::Index n = dhat.size();
+  ContactSolveResult result;
+  Eigen::VectorXd P(n), delta = delta_io, R(n), D(n);
+  for (Eigen::Index j = 0; j < n; ++j) P[j] = contact_force(springs[j], delta[j]).force;
+  Eigen::MatrixXd J(n, n);
+  for (int it = 1; it <= 4 * max_iterations; ++it) {
+    delta = dhat - A * P;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const HertzForce h = contact_force(springs[j], delta[j]);
+      R[j] = P[j] - h.force;
+      D[j] = h.stiffness;
+    }
+    result.iterations = it;
+    const double scale = std::max(1.0, P.cwiseAbs().maxCoeff());
+    if (R.cwiseAbs().maxCoeff() <= 1e-12 * scale) {
+      result.converged = true;
+      break;
+    }
+    J = D.asDiagonal() * A;
+    J.diagonal().array() += 1.0;
+    P -= J.partialPivLu().solve(R);
+  }
+  delta_io = dhat - A * P;
+  return result;
+}
+
 }  // namespace
 
 ContactSolveResult solve_contact(const Eigen::MatrixXd& A, const Eigen::VectorXd& dhat, const Eigen::VectorXd& hertz,
@@ -78,7 +112,13 @@ ContactSolveResult solve_contact(const Eigen::MatrixXd& A, const Eigen::VectorXd
     }
     case 1: return newton<1>(A, dhat, hertz, delta, max_iterations, springs);
     case 2: return newton<2>(A, dhat, hertz, delta, max_iterations, springs);
-    default: return newton<Eigen::Dynamic>(A, dhat, hertz, delta, max_iterations, springs);
+    default: {
+      const Eigen::VectorXd guess = delta;
+      const ContactSolveResult r = newton<Eigen::Dynamic>(A, dhat, hertz, delta, max_iterations, springs);
+      if (r.converged || !springs) return r;
+      delta = guess;
+      return force_newton(A, dhat, delta, max_iterations, springs);
+    }
   }
 }
 

@@ -11,12 +11,14 @@
 /// upwards on the vehicle (−P_j bⱼ).
 
 #include <Eigen/Dense>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/excitation/irregularity.hpp"
+#include "raildyn/excitation/wheel_envelope.hpp"
 #include "raildyn/track/track.hpp"
 #include "raildyn/vehicle/vehicle.hpp"
 
@@ -36,12 +38,23 @@ struct CoupledModel {
   /// empty = the Hertz law with hertz_coefficient. Last, so that the
   /// positional initialisations of the members above stay valid.
   std::vector<ContactSpring> contact_springs{};
+  /// [contact] contact_filter = "wheel" (docs/theory.md §3.11): per wheel (empty,
+  /// or null for a wheel without), the envelope that says where the wheel
+  /// touches the rail, s*(x); the rail is loaded and read at s*, the
+  /// irregularity (the envelope's depth) is taken at the centre x.
+  std::vector<std::shared_ptr<const WheelEnvelope>> contact_point{};
 
   int wheels() const { return static_cast<int>(vehicle.wheels.size()); }
   /// Global contact position of wheel j at time t [m] (where the rail irregularity is evaluated).
   double global_x(int j, double t) const { return start + vehicle.wheels[j].offset + speed * t; }
-  /// Contact position of wheel j at time t on the track, x = global x − origin [m].
-  double wheel_x(int j, double t) const { return global_x(j, t) - origin; }
+  /// Contact position of wheel j at time t on the track, x = global x − origin [m]
+  /// (with the wheel filter, where the wheel touches).
+  double wheel_x(int j, double t) const { return contact_x(j, global_x(j, t)) - origin; }
+  /// Global x where wheel j with its centre at global x touches the rail [m]
+  /// (x itself without the wheel filter).
+  double contact_x(int j, double x) const {
+    return j < static_cast<int>(contact_point.size()) && contact_point[j] ? contact_point[j]->contact(x).point : x;
+  }
   /// The rail wheel j runs on (VehicleWheel::rail: 0 = left or the only rail, 1 = right).
   int wheel_rail(int j) const { return vehicle.wheels[j].rail; }
   /// The rail interpolation under wheel j at time t.

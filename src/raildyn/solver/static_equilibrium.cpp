@@ -141,11 +141,17 @@ CoupledState static_equilibrium(const CoupledModel& m, double time) {
   const std::vector<NonlinearElement> elements = nonlinear_elements(track);
   if (!elements.empty()) return with_nonlinear_supports(m, time, elements, kt, G, H, B, r, C);
 
-  // Start: wheels share the vehicle's total load equally.
+  // Start: wheels share the vehicle's total load equally. A model with its own
+  // contact springs (the distributed contact, theory §2.2: one-sided linear
+  // springs, some of which carry nothing) uses their laws; Newton on the
+  // piecewise-linear laws starts with every spring in contact.
+  const ContactSpring* springs = m.contact_springs.empty() ? nullptr : m.contact_springs.data();
   const double share = veh.load.sum() / nw;
   if (!(share > 0)) throw NumericalError("static equilibrium: the vehicle has no downward load");
   Eigen::VectorXd q = Eigen::VectorXd::Zero(nv), delta(nw);
-  for (int j = 0; j < nw; ++j) delta[j] = hertz_compression(C[j], share);
+  for (int j = 0; j < nw; ++j)
+    delta[j] = springs ? springs[j].offset + share / springs[j].k : hertz_compression(C[j], share);
+  auto law = [&](int j, double d) { return springs ? contact_force(springs[j], d) : hertz_force(C[j], d); };
 
   const int n = nv + nw;
   Eigen::VectorXd res(n), P(nw), D(nw);
@@ -153,7 +159,7 @@ CoupledState static_equilibrium(const CoupledModel& m, double time) {
   bool converged = false;
   for (int it = 0; it < 200 && !converged; ++it) {
     for (int j = 0; j < nw; ++j) {
-      const HertzForce h = hertz_force(C[j], delta[j]);
+      const HertzForce h = law(j, delta[j]);
       P[j] = h.force;
       D[j] = h.stiffness;
     }
@@ -168,7 +174,7 @@ CoupledState static_equilibrium(const CoupledModel& m, double time) {
     const Eigen::VectorXd step = -J.partialPivLu().solve(res);
     // Keep every compression positive: shrink the step if needed.
     double alpha = 1.0;
-    for (int j = 0; j < nw; ++j)
+    for (int j = 0; j < nw && !springs; ++j)
       if (delta[j] + alpha * step[nv + j] < 0.1 * delta[j]) alpha = 0.9 * delta[j] / -step[nv + j];
     q += alpha * step.head(nv);
     delta += alpha * step.tail(nw);
@@ -180,10 +186,11 @@ CoupledState static_equilibrium(const CoupledModel& m, double time) {
   s.time = time;
   s.force.resize(nw);
   for (int j = 0; j < nw; ++j) {
-    s.force[j] = hertz_force(C[j], delta[j]).force;
-    if (!(s.force[j] > 0))
+    s.force[j] = law(j, delta[j]).force;
+    if (!springs && !(s.force[j] > 0))
       throw NumericalError(fmt::format("static equilibrium: wheel '{}' carries no load", veh.wheels[j].name));
   }
+  if (springs && !(s.force.sum() > 0)) throw NumericalError("static equilibrium: no contact spring carries load");
   s.compression = delta;
   s.track_u = G * s.force;
   s.track_v = s.track_a = Eigen::VectorXd::Zero(nt);
