@@ -429,7 +429,8 @@ TEST(WheelContactInput, BadValuesNameFileLineAndKey) {
   }
   {
     const std::string t = with_contact("contact_filter_width = \"10 mm\"\n");
-    expect(t, "contact_filter_width", "only used with contact.contact_filter = \"wheel\"");
+    expect(t, "contact_filter_width",
+           "contact.contact_filter_width = \"10 mm\": only used with contact.contact_filter = \"wheel\"");
   }
   {
     const std::string t = with_contact("contact_filter = \"rail\"\n");
@@ -449,7 +450,7 @@ TEST(WheelContactInput, BadValuesNameFileLineAndKey) {
   }
   {
     const std::string t = with_contact("spring_span = \"20 mm\"\n");
-    expect(t, "spring_span", "only used with contact.springs > 1");
+    expect(t, "spring_span", "contact.spring_span = \"20 mm\": only used with contact.springs > 1");
   }
 }
 
