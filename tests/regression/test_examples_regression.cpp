@@ -144,6 +144,18 @@ double input_static_load(const json& summary, std::size_t index) {
     ADD_FAILURE() << "summary.json: input.vehicle of the zhai_half_car lacks car_body/bogie/wheel masses";
     return nan;
   }
+  if (summary.contains("input") && summary["input"].contains("vehicle")) {
+    // Body by body with one wheelset on one rail (no static_load): it carries
+    // the weight of every body and its own.
+    const json& v = summary["input"]["vehicle"];
+    const json* ws = v.contains("wheelset") ? &v["wheelset"] : nullptr;
+    if (ws && ws->is_array() && ws->size() == 1 && (*ws)[0].is_object() && (*ws)[0].contains("mass") &&
+        !(*ws)[0].contains("static_load") && v.contains("body") && v["body"].is_array()) {
+      double mass = (*ws)[0]["mass"].get<double>();
+      for (const json& body : v["body"]) mass += body.value("mass", 0.0);
+      return mass * 9.81;
+    }
+  }
   try {
     load = &summary.at("input").at("vehicle").at("wheel").at("static_load");
   } catch (const std::exception&) {
