@@ -450,8 +450,8 @@ TEST(Study, ExampleStudiesAreValid) {
     if (e.path().extension() == ".toml" && has_line(e.path(), "[study]")) studies.push_back(e.path());
   std::sort(studies.begin(), studies.end());
   // seed001_{sensitivity,speed_depth,width}, seed002_{wheelflat_speed,vehicle_models,track_models},
-  // diff_monte_carlo
-  ASSERT_EQ(studies.size(), 7u);
+  // diff_monte_carlo, seed000_irj_impact_study
+  ASSERT_EQ(studies.size(), 8u);
   const fs::path dir = scratch();
   for (const fs::path& s : studies) {
     SCOPED_TRACE(s.string());
