@@ -150,14 +150,7 @@ TEST(DecayRate, MatchesLeastAttenuatedWaveWhereItDominates) {
 /// Two rails (docs/theory.md §1.12): the one-rail track `one` as a two-rail
 /// track on rigid sleepers of twice its sleeper mass and roll inertia J.
 constexpr double kSeat = 1.5, kRoll = 95.0;
-TrackSpec two_rails_of(TrackSpec one) {
-  one.rails = 2;
-  one.rail_seat_spacing = kSeat;
-  one.sleeper.model = SleeperModel::rigid;
-  one.sleeper.roll_inertia = kRoll;
-  for (SupportSpec& s : one.supports) s.sleeper_mass *= 2;
-  return one;
-}
+TrackSpec two_rails_of(TrackSpec one) { return raildyn::testing::two_rails_of(one, kRoll, kSeat); }
 
 TEST(DecayRate, PerRailOnTwoRailsIsTheSuperpositionOfTheOneRailProblems) {
   // EN 15461 on one rail of the two-rail track: force and responses on that

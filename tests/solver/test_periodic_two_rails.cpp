@@ -27,16 +27,7 @@ constexpr double kRoll = 95.0;  // rigid sleeper roll inertia J [kg m²]
 
 double rel(Complex a, Complex b) { return std::abs(a - b) / std::abs(b); }
 
-/// The one-rail track `one` on two rails: rigid sleepers of twice its sleeper
-/// mass and roll inertia J.
-TrackSpec two_rails_of(TrackSpec one) {
-  one.rails = 2;
-  one.rail_seat_spacing = kSeat;
-  one.sleeper.model = SleeperModel::rigid;
-  one.sleeper.roll_inertia = kRoll;
-  for (SupportSpec& s : one.supports) s.sleeper_mass *= 2;
-  return one;
-}
+TrackSpec two_rails_of(TrackSpec one) { return raildyn::testing::two_rails_of(one, kRoll, kSeat); }
 
 /// A concrete beam sleeper (2.6 m, 10 elements) on distributed ballast.
 TrackSpec beam_sleeper_track(int bays) {

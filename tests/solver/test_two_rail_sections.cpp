@@ -21,12 +21,7 @@ namespace {
 using Complex = std::complex<double>;
 
 TrackSpec two_rails(std::vector<RailSectionZone> zones) {
-  TrackSpec t = testing::diff_track_a(40);
-  t.rails = 2;
-  t.rail_seat_spacing = 1.5;
-  t.sleeper.model = SleeperModel::rigid;
-  t.sleeper.roll_inertia = 95;
-  for (SupportSpec& s : t.supports) s.sleeper_mass *= 2;
+  TrackSpec t = raildyn::testing::two_rails_of(raildyn::testing::diff_track_a(40));
   t.rail_zones = std::move(zones);
   return t;
 }

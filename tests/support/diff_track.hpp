@@ -26,4 +26,17 @@ inline TrackSpec diff_track_a(int bays = 100, int elements_per_bay = 6, RailMode
   return t;
 }
 
+/// Two rails (docs/theory.md §1.12): the one-rail track `one` as a two-rail
+/// track with the same rail, pads and ballast per rail seat, seats `seat`
+/// apart, on rigid sleepers of twice its (half-)sleeper mass and roll inertia
+/// `roll`.
+inline TrackSpec two_rails_of(TrackSpec one, double roll = 95.0, double seat = 1.5) {
+  one.rails = 2;
+  one.rail_seat_spacing = seat;
+  one.sleeper.model = SleeperModel::rigid;
+  one.sleeper.roll_inertia = roll;
+  for (SupportSpec& s : one.supports) s.sleeper_mass *= 2;
+  return one;
+}
+
 }  // namespace raildyn::testing

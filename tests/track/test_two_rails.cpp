@@ -23,17 +23,7 @@ using Complex = std::complex<double>;
 constexpr double kSeat = 1.5;   // rail seat spacing s [m]
 constexpr double kRoll = 95.0;  // rigid sleeper roll inertia J [kg m^2]
 
-/// The two-rail track with the same rail, pads and ballast per rail seat as
-/// the one-rail track `one`, a rigid sleeper of twice its (half-)sleeper mass
-/// and roll inertia J.
-TrackSpec two_rails_of(TrackSpec one, double roll = kRoll) {
-  one.rails = 2;
-  one.rail_seat_spacing = kSeat;
-  one.sleeper.model = SleeperModel::rigid;
-  one.sleeper.roll_inertia = roll;
-  for (SupportSpec& s : one.supports) s.sleeper_mass *= 2;
-  return one;
-}
+TrackSpec two_rails_of(TrackSpec one, double roll = kRoll) { return raildyn::testing::two_rails_of(one, roll, kSeat); }
 
 /// Receptance w(x_r on rail_r) / F(x_e on rail_e) at ω [rad/s] (D = K − ω²M + iωC).
 Complex receptance(const Track& t, double xe, int re, double xr, int rr, double omega) {
