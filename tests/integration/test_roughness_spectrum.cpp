@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -124,6 +125,34 @@ TEST(Roughness, SameSeedSameProfileOtherSeedOtherProfile) {
     EXPECT_EQ(a.components()[i].amplitude, d.components()[i].amplitude);
   }
   EXPECT_LT(shift, 1e-5 * rms);
+}
+
+TEST(Roughness, OriginMovesTheProfileAlongTheRail) {
+  // shift_roughness(origin): the moved sum at x is the original sum at x − origin,
+  // for shifts much longer than the wavelengths (the reduction in cycles).
+  const auto lv = roughness_band_levels(iso3095_limit_spectrum(), 0, 0.00315, 0.4);
+  const auto base = roughness_components(lv, 20, 7);
+  double rms = 0;
+  for (int i = 0; i < 4000; ++i) rms += std::pow(roughness_sum(base, 1e-3 * i), 2);
+  rms = std::sqrt(rms / 4000);
+  for (const double origin : {0.65, -13.0, 1234.567}) {
+    auto moved = base;
+    shift_roughness(moved, origin);
+    double err = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const double x = 2.0 + 1e-3 * i;
+      err = std::max(err, std::abs(roughness_sum(moved, x) - roughness_sum(base, x - origin)));
+    }
+    EXPECT_LT(err, 1e-10 * rms) << "origin " << origin;
+    for (const RoughnessComponent& c : moved) {
+      EXPECT_GE(c.phase, 0.0);
+      EXPECT_LT(c.phase, 2 * std::numbers::pi);
+    }
+  }
+  auto same = base;
+  shift_roughness(same, 0.0);  // no origin: bit for bit
+  for (std::size_t i = 0; i < base.size(); ++i) EXPECT_EQ(same[i].phase, base[i].phase);
+  EXPECT_THROW(shift_roughness(same, std::numeric_limits<double>::infinity()), InputError);
 }
 
 TEST(Roughness, TabulationErrorIsWithinTheHermiteBound) {

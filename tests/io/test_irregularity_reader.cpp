@@ -260,6 +260,22 @@ TEST(IrregularityReader, RoughnessFromTheIso3095LimitNamesItsSeed) {
   EXPECT_EQ(c.effective["irregularity"][0]["seed"], 42);
 }
 
+TEST(IrregularityReader, RoughnessOriginIsALengthOfEitherSign) {
+  const auto c = load_case_text(
+      with_irregularity("[[irregularity]]\ntype = \"roughness\"\nspectrum = \"iso3095\"\norigin = \"-6.5 m\"\n"),
+      kName);
+  const auto& r = std::get<RoughnessSpec>(c.spec.irregularities[0]);
+  EXPECT_DOUBLE_EQ(r.origin, -6.5);
+  EXPECT_TRUE(any_note_contains(c.spec.notes, "moved by origin = -6.5 m"));
+  const auto d =
+      load_case_text(with_irregularity("[[irregularity]]\ntype = \"roughness\"\nspectrum = \"iso3095\"\n"), kName);
+  EXPECT_DOUBLE_EQ(std::get<RoughnessSpec>(d.spec.irregularities[0]).origin, 0.0);
+  EXPECT_FALSE(any_note_contains(d.spec.notes, "origin"));
+  const std::string text =
+      with_irregularity("[[irregularity]]\ntype = \"roughness\"\nspectrum = \"iso3095\"\norigin = \"3 s\"\n");
+  EXPECT_TRUE(Contains(error_of(text), "irregularity.0.origin")) << error_of(text);
+}
+
 TEST(IrregularityReader, RoughnessFromATableOrAFile) {
   auto c = load_case_text(with_irregularity("[[irregularity]]\ntype = \"roughness\"\nwavelengths = [\"10 cm\", \"5 "
                                             "cm\", \"2.5 cm\"]\nlevels = [10, 4, -2]\n"),

@@ -69,6 +69,7 @@ struct RoughnessSpec {
   double wavelength_min = 0, wavelength_max = 0;  ///< [m] bands generated
   int per_band = 20;                              ///< sinusoids per band
   std::uint64_t seed = 1;
+  double origin = 0;          ///< [m] where the synthesised profile's own x = 0 lies: r_rail(x) = r(x − origin)
   double start = 0, end = 0;  ///< [m] stretch with roughness
   ContactFilterSpec filter{};
   int rail = -1;  ///< the rail it lies on: −1 every rail (also the only one), 0 left, 1 right

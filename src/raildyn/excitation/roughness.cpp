@@ -127,6 +127,17 @@ std::vector<RoughnessComponent> roughness_components(const std::vector<std::pair
   return out;
 }
 
+void shift_roughness(std::vector<RoughnessComponent>& components, double origin) {
+  if (!std::isfinite(origin)) throw InputError(fmt::format("roughness: origin {} m is not finite", origin));
+  if (origin == 0) return;
+  for (RoughnessComponent& c : components) {
+    // Reduce the shift in cycles first: f·origin can be large, its fraction is what matters.
+    const double cycles = c.wavenumber * origin;
+    const double phase = c.phase - 2 * kPi * (cycles - std::floor(cycles));
+    c.phase = phase < 0 ? phase + 2 * kPi : phase;
+  }
+}
+
 double roughness_sum(const std::vector<RoughnessComponent>& components, double x) {
   double r = 0;
   for (const RoughnessComponent& c : components) r += c.amplitude * std::cos(2 * kPi * c.wavenumber * x + c.phase);

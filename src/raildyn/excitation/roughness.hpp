@@ -87,6 +87,12 @@ double roughness_phase(std::uint64_t u);
 std::vector<RoughnessComponent> roughness_components(const std::vector<std::pair<int, double>>& levels, int per_band,
                                                      std::uint64_t seed);
 
+/// Moves the profile by `origin` along x: each phase becomes
+/// φ − 2π f·origin (reduced to [0, 2π)), so the sum at x equals the unshifted
+/// sum at x − origin. origin = 0 leaves the components untouched (bit for bit).
+/// @throws InputError if origin is not finite.
+void shift_roughness(std::vector<RoughnessComponent>& components, double origin);
+
 /// Σ a cos(2π f x + φ) at x, summed directly (reference; O(components)).
 double roughness_sum(const std::vector<RoughnessComponent>& components, double x);
 

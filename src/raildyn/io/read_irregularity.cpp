@@ -256,7 +256,7 @@ void read_band_spectrum(Table& t, const std::string& case_file, std::vector<Roug
 
 void read_roughness(Table& t, CaseSpec& c, const std::string& case_file, const std::string& what) {
   t.keys({"spectrum", "wavelengths", "levels", "spectrum_file", "offset", "wavelength_min", "wavelength_max",
-          "per_band", "seed", "start", "end", "contact_filter"});
+          "per_band", "seed", "origin", "start", "end", "contact_filter"});
   RoughnessSpec s;
   read_band_spectrum(t, case_file, s.spectrum, s.source);
   double longest = 0, shortest = std::numeric_limits<double>::infinity();
@@ -271,6 +271,7 @@ void read_roughness(Table& t, CaseSpec& c, const std::string& case_file, const s
     t.fail("wavelength_min", fmt::format("must not exceed wavelength_max = {:.6g} m", s.wavelength_max));
   s.per_band = static_cast<int>(t.integer_or("per_band", 20, 1, 1000));
   s.seed = static_cast<std::uint64_t>(t.integer_or("seed", 1, 0, std::numeric_limits<long>::max()));
+  s.origin = t.quantity_or("origin", dim::length, 0.0, Check::any);
   s.start = t.quantity_or("start", dim::length, 0.0, Check::non_negative);
   if (c.window.moving && !t.has("end")) {  // a moving track window: rough all the way
     s.end = std::numeric_limits<double>::infinity();
@@ -290,10 +291,12 @@ void read_roughness(Table& t, CaseSpec& c, const std::string& case_file, const s
   for (const auto& [k, l] : levels) ms += 1e-12 * std::pow(10.0, l / 10.0);
   c.notes.push_back(fmt::format(
       "{}: random roughness, seed = {}, spectrum {}{}: {} one-third-octave bands {:.4g} … {:.4g} m × {} sinusoids, "
-      "rms {:.4g} µm; the same seed gives the same profile",
+      "rms {:.4g} µm; the same seed gives the same profile{}",
       what, s.seed, s.source, s.offset != 0 ? fmt::format(" {:+g} dB", s.offset) : std::string(), levels.size(),
       roughness_band_nominal_wavelength(levels.front().first), roughness_band_nominal_wavelength(levels.back().first),
-      s.per_band, std::sqrt(ms) * 1e6));
+      s.per_band, std::sqrt(ms) * 1e6,
+      s.origin != 0 ? fmt::format(", moved by origin = {:.6g} m (r(x) here is the profile at x - origin)", s.origin)
+                    : std::string()));
   s.filter = read_filter(t, c, c.notes, what);
   c.irregularities.emplace_back(s);
 }

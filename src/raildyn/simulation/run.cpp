@@ -114,8 +114,9 @@ void add_irregularities(const CaseSpec& spec, CoupledModel& m) {
               return filtered(std::make_shared<Corrugation>(s.wavelength, s.amplitude, s.start, s.end, s.taper), b);
             });
           } else if constexpr (std::is_same_v<T, RoughnessSpec>) {
-            const auto components = roughness_components(
+            auto components = roughness_components(
                 roughness_band_levels(s.spectrum, s.offset, s.wavelength_min, s.wavelength_max), s.per_band, s.seed);
+            shift_roughness(components, s.origin);
             add_rail(m, filter_lengths(s.filter, spec), s.rail, [&](double b) -> std::shared_ptr<const Irregularity> {
               const std::string label = fmt::format("({}, seed {})", s.source, s.seed);
               // Moving window: tabulated chunk by chunk as the wheels go (memory
