@@ -1,5 +1,6 @@
 // Long run on a moving track window (issue 7, target 2): vehicle D at 160 km/h
-// over random roughness, bench/cases/long_run_1km.toml, for 100 m and 1 km.
+// over random roughness, bench/cases/long_run_1km.toml (40 clamped bays) and
+// long_run_1km_short.toml (36 absorbing bays, as accurate), for 100 m and 1 km.
 // Never asserted in tests (the machine is shared). Prints wall time, time per
 // step, steps per second, DOFs, window shifts, the roughness table held at
 // once and the process's peak resident memory (getrusage: run one distance at
@@ -9,6 +10,9 @@
 #include <benchmark/benchmark.h>
 
 #include <sys/resource.h>
+
+#include <string>
+
 #include "yardstick.hpp"
 
 #include "raildyn/io/case_reader.hpp"
@@ -29,10 +33,10 @@ double peak_rss_mb() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kB
 }
 
-/// The whole run (assembly, static equilibrium, all steps, recording) over
-/// state.range(0) metres.
-void LongRun(benchmark::State& state) {
-  raildyn::CaseSpec spec = raildyn::load_case(RAILDYN_SOURCE_DIR "/bench/cases/long_run_1km.toml").spec;
+/// The whole run (assembly, static equilibrium, all steps, recording) of
+/// `file` over state.range(0) metres.
+void run_distance(benchmark::State& state, const char* file) {
+  raildyn::CaseSpec spec = raildyn::load_case(std::string(RAILDYN_SOURCE_DIR "/bench/cases/") + file).spec;
   spec.duration = static_cast<double>(state.range(0)) / spec.vehicle.speed;
   raildyn::RunSummary s;
   for (auto _ : state) {
@@ -49,7 +53,15 @@ void LongRun(benchmark::State& state) {
   state.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(s.steps), benchmark::Counter::kIsIterationInvariantRate);
 }
+
+/// The 40-bay clamped window (bench/cases/long_run_1km.toml).
+void LongRun(benchmark::State& state) { run_distance(state, "long_run_1km.toml"); }
 BENCHMARK(LongRun)->Arg(100)->Arg(1000)->Unit(benchmark::kSecond)->Iterations(1);
+
+/// The same accuracy on a 36-bay window with absorbing ends
+/// (bench/cases/long_run_1km_short.toml; tests/integration/test_short_tracks.cpp).
+void LongRunShort(benchmark::State& state) { run_distance(state, "long_run_1km_short.toml"); }
+BENCHMARK(LongRunShort)->Arg(100)->Arg(1000)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 
