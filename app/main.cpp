@@ -37,6 +37,7 @@
 #include "raildyn/commands/study_mpi.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/core/interrupt.hpp"
+#include "raildyn/core/version.hpp"
 #include "raildyn/io/case_reader.hpp"
 #include "unit_option.hpp"
 
@@ -348,7 +349,7 @@ int main(int argc, char** argv) {
 #endif
   CLI::App app{"raildyn — high-frequency vertical vehicle–track interaction"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "raildyn 0.1.0");
+  app.set_version_flag("--version", std::string("raildyn ") + raildyn::kVersion);
 
   std::string case_file, out;
   std::vector<std::string> sets;

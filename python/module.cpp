@@ -21,6 +21,7 @@
 #include "bindings.hpp"
 #include "common.hpp"
 #include "raildyn/core/error.hpp"
+#include "raildyn/core/version.hpp"
 
 namespace py = pybind11;
 
@@ -48,7 +49,7 @@ raildyn.NumericalError (a RuntimeError); messages name keyword arguments
 with warnings.warn as raildyn.RaildynNote / raildyn.RaildynWarning (a
 UserWarning). Reference: docs/input.md,
 docs/analysis.md, the C++ headers in src/raildyn/.)";
-  m.attr("__version__") = "0.1.0";
+  m.attr("__version__") = raildyn::kVersion;
 
   py::register_exception<raildyn::InputError>(m, "InputError", PyExc_ValueError);
   py::register_exception<raildyn::NumericalError>(m, "NumericalError", PyExc_RuntimeError);

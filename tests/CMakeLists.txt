@@ -22,6 +22,7 @@ foreach(folder ${_layer_tests} ${_program_tests})
   target_link_libraries(test_${folder} PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(test_${folder} PRIVATE
     RAILDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    RAILDYN_PROJECT_VERSION="${PROJECT_VERSION}"
     RAILDYN_CLI="$<TARGET_FILE:raildyn>")
   add_dependencies(test_${folder} raildyn)
   # The full-length example runs carry the label "long" (`ctest -LE long` skips them; CI runs everything).

@@ -72,12 +72,13 @@ Error error(const Forces& a, const Forces& ref) {
 // 0.31 % of the range, well inside the margin between the two.
 TEST(ShortTracks, TheDiffCaseOn78AbsorbingBaysIsAsAccurateAsOn100ClampedBays) {
   // 65 m more on each side: the vehicle 100 bays further on, the roughness with it.
-  const Forces ref = run_case("diff_case.toml", {"track.bays=300", "vehicle.position=\"81.35 m\"",
-                                                 "irregularity.0.origin=\"65 m\""});
+  const Forces ref =
+      run_case("diff_case.toml", {"track.bays=300", "vehicle.position=\"81.35 m\"", "irregularity.0.origin=\"65 m\""});
   const Error clamped = error(run_case("diff_case.toml"), ref);
   const Error absorbing = error(run_case("diff_case_short.toml"), ref);
-  std::printf("DIFF case vs 300 bays: 100 clamped bays max %.2f %% rms %.2f %%; 78 absorbing bays max %.2f %% rms %.2f %%\n",
-              100 * clamped.max, 100 * clamped.rms, 100 * absorbing.max, 100 * absorbing.rms);
+  std::printf(
+      "DIFF case vs 300 bays: 100 clamped bays max %.2f %% rms %.2f %%; 78 absorbing bays max %.2f %% rms %.2f %%\n",
+      100 * clamped.max, 100 * clamped.rms, 100 * absorbing.max, 100 * absorbing.rms);
   EXPECT_GT(clamped.max, 0.02);  // the clamped ends are seen: the comparison means something
   EXPECT_LE(absorbing.max, clamped.max);
   EXPECT_LE(absorbing.rms, clamped.rms);
@@ -100,9 +101,10 @@ TEST(ShortTracks, The1kmRunsWindowOf36AbsorbingBaysIsAsAccurateAsItsWindowOf40Cl
                               /*fixed=*/true);
   const Error clamped = error(run_case("long_run_1km.toml", forty_m), ref);
   const Error absorbing = error(run_case("long_run_1km_short.toml", forty_m), ref);
-  std::printf("1 km window vs fixed track: 40 clamped bays max %.2f %% rms %.2f %%; 36 absorbing bays max %.2f %% rms "
-              "%.2f %%\n",
-              100 * clamped.max, 100 * clamped.rms, 100 * absorbing.max, 100 * absorbing.rms);
+  std::printf(
+      "1 km window vs fixed track: 40 clamped bays max %.2f %% rms %.2f %%; 36 absorbing bays max %.2f %% rms "
+      "%.2f %%\n",
+      100 * clamped.max, 100 * clamped.rms, 100 * absorbing.max, 100 * absorbing.rms);
   EXPECT_GT(clamped.max, 0.005);
   EXPECT_LE(absorbing.max, clamped.max);
   EXPECT_LE(absorbing.rms, clamped.rms);

@@ -6,6 +6,7 @@
 #include <iterator>
 #include <sstream>
 
+#include "raildyn/core/version.hpp"
 #include "raildyn/io/crossing_table_csv.hpp"
 #include "raildyn/io/result_writer.hpp"
 
@@ -45,7 +46,7 @@ CrossingResult compute_crossing(const LoadedCrossingCase& c) {
 
 json crossing_summary(const LoadedCrossingCase& c, const std::string& case_file, const CrossingResult& r) {
   json o;
-  o["raildyn_version"] = "0.1.0";
+  o["raildyn_version"] = kVersion;
   o["command"] = "crossing";
   o["case_file"] = case_file;
   o["title"] = c.title;

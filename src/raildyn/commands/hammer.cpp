@@ -10,6 +10,7 @@
 #include "raildyn/analysis/peaks.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/core/parallel.hpp"
+#include "raildyn/core/version.hpp"
 #include "raildyn/io/receptance_writer.hpp"
 #include "raildyn/io/result_writer.hpp"
 #include "raildyn/solver/decay_rate.hpp"
@@ -117,7 +118,7 @@ void write_hits_csv(const OutputFolder& folder, const HammerSpec& s, const Hamme
 json hammer_summary(const LoadedHammerCase& c, const std::string& case_file, const HammerResult& r) {
   const HammerSpec& s = c.hammer;
   json o;
-  o["raildyn_version"] = "0.1.0";
+  o["raildyn_version"] = kVersion;
   o["command"] = "hammer";
   o["case_file"] = case_file;
   o["title"] = c.base.title;

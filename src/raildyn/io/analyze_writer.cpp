@@ -1,4 +1,5 @@
 #include "raildyn/io/analyze_writer.hpp"
+#include "raildyn/core/version.hpp"
 
 #include <fmt/format.h>
 
@@ -208,7 +209,7 @@ std::vector<std::string> analyze_files(const AnalyzeResult& r) {
 json analyze_summary(const AnalyzeResult& r) {
   const AnalyzeSignal& s = r.signal;
   json summary;
-  summary["raildyn_version"] = "0.1.0";
+  summary["raildyn_version"] = kVersion;
   summary["command"] = "analyze";
   summary["signal_file"] = r.signal_file;
   summary["column"] = r.column;

@@ -1,4 +1,5 @@
 #include "raildyn/io/freq_writer.hpp"
+#include "raildyn/core/version.hpp"
 
 #include <fmt/format.h>
 
@@ -113,7 +114,7 @@ json freq_summary(const LoadedFreqCase& c, const std::string& case_file, const F
 
   const TrackSpec& tr = cs.track;
   json s;
-  s["raildyn_version"] = "0.1.0";
+  s["raildyn_version"] = kVersion;
   s["command"] = "freq";
   s["case_file"] = case_file;
   s["title"] = c.title;

@@ -1,4 +1,5 @@
 #include "raildyn/io/modes_writer.hpp"
+#include "raildyn/core/version.hpp"
 
 #include <fmt/format.h>
 
@@ -123,7 +124,7 @@ json modes_summary(const ModesResult& r, const CaseEcho& echo) {
                     {"rail_sleeper_correlation", p.rail_sleeper_correlation}});
   }
   json s;
-  s["raildyn_version"] = "0.1.0";
+  s["raildyn_version"] = kVersion;
   s["command"] = "modes";
   s["case_file"] = echo.case_file;
   s["title"] = echo.title;

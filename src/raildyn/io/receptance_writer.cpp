@@ -1,4 +1,5 @@
 #include "raildyn/io/receptance_writer.hpp"
+#include "raildyn/core/version.hpp"
 
 #include <fmt/format.h>
 
@@ -202,7 +203,7 @@ json receptance_summary(const LoadedTrackCase& c, const std::string& case_file, 
   }
 
   json s;
-  s["raildyn_version"] = "0.1.0";
+  s["raildyn_version"] = kVersion;
   s["command"] = "receptance";
   s["case_file"] = case_file;
   s["title"] = c.title;

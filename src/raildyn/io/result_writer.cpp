@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "raildyn/core/error.hpp"
+#include "raildyn/core/version.hpp"
 
 namespace raildyn {
 
@@ -303,7 +304,7 @@ std::vector<std::string> run_warnings(const RunSummary& s) {
 nlohmann::ordered_json summary_json(const RunSummary& s, const CaseSpec& spec, const nlohmann::ordered_json& input,
                                     const std::string& case_file) {
   nlohmann::ordered_json j;
-  j["raildyn_version"] = "0.1.0";
+  j["raildyn_version"] = kVersion;
   j["case_file"] = case_file;
   j["title"] = spec.title;
   // "ok", or "interrupted" (SIGINT/SIGTERM): the data up to interrupted_at_s are complete.

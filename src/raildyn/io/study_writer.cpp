@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "raildyn/core/error.hpp"
+#include "raildyn/core/version.hpp"
 #include "raildyn/io/result_writer.hpp"
 #include "raildyn/io/study_statistics.hpp"
 
@@ -119,7 +120,7 @@ json study_document(const StudySpec& study, const StudyResult& result) {
   if (result.cases.size() != n)
     throw std::logic_error(fmt::format("study_document: {} results for {} cases", result.cases.size(), n));
   json doc;
-  doc["raildyn_version"] = "0.1.0";
+  doc["raildyn_version"] = kVersion;
   doc["study_file"] = study.file;
   doc["title"] = study.title;
   doc["base_case"] = study.base_file;
