@@ -682,4 +682,38 @@ TEST(ReceptanceCli, NonreflectingEndsOnFourBaysAreTheInfiniteTrack) {
   }
 }
 
+// Two rails (docs/theory.md §7.4): 4 bays of the concrete beam-sleeper
+// example with non-reflecting ends are the infinite periodic two-rail track,
+// every column (direct, same-rail and cross-rail transfer) to 1e-9 of its
+// scale (measured 1.8e-13).
+TEST(ReceptanceCli, NonreflectingEndsOnTwoRailsAreTheInfiniteTrack) {
+  const fs::path dir = scratch();
+  const std::string example = std::string(RAILDYN_SOURCE_DIR) + "/examples/two_rail_concrete_sleeper.toml";
+  const std::vector<std::string> sets{"--set", "track.bays=4",
+                                      "--set", "track.ends=\"nonreflecting\"",
+                                      "--set", "receptance.count=60",
+                                      "--set", "receptance.point.0.at=\"sleeper 2\"",
+                                      "--set", "receptance.point.1.at=\"midspan 2\"",
+                                      "--set", "receptance.point.2.at=\"sleeper 2\"",
+                                      "--set", "receptance.point.3.at=\"midspan 2\"",
+                                      "--set", "receptance.point.3.on=\"rail\""};
+  const json fin = run_ok(example, dir, "fin", sets);
+  std::vector<std::string> inf_sets = sets;
+  inf_sets.insert(inf_sets.end(), {"--set", "receptance.rail=\"infinite\""});
+  run_ok(example, dir, "inf", inf_sets);
+  ASSERT_FALSE(fin.is_null());
+  EXPECT_EQ(fin["track"]["left_end"], "nonreflecting");
+  const Csv a = read_csv(dir / "fin" / "receptance.csv"), b = read_csv(dir / "inf" / "receptance.csv");
+  ASSERT_EQ(a.rows, b.rows);
+  ASSERT_EQ(a.header, b.header);
+  for (const std::string& name : a.header) {
+    // (Phases through re and im: the cross-rail phase lies near ±π, where round-off may wrap it.)
+    if (name == "f_Hz" || name.find("_phase_") != std::string::npos) continue;
+    double scale = 0;
+    for (double v : b.col.at(name)) scale = std::max(scale, std::abs(v));
+    for (std::size_t k = 0; k < a.rows; ++k)
+      EXPECT_LT(std::abs(a.col.at(name)[k] - b.col.at(name)[k]), 1e-9 * scale) << name << " " << a.col.at("f_Hz")[k];
+  }
+}
+
 }  // namespace

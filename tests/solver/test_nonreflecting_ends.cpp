@@ -161,9 +161,7 @@ TEST(NonreflectingEnds, BoundaryStiffnessIsPassive) {
 }
 
 TEST(NonreflectingEnds, RefusesWhatIsNotDefined) {
-  TrackSpec two = nonreflecting(diff_track_a(4, 6));
-  two.rails = 2;
-  EXPECT_THROW(check_nonreflecting_ends(two), InputError);
+  // (Two rails are defined since session 13: test_nonreflecting_two_rails.cpp.)
   TrackSpec overhang = nonreflecting(diff_track_a(4, 6));
   overhang.length += 0.7;  // the rail runs past the last sleeper by more than a bay
   EXPECT_THROW(check_nonreflecting_ends(overhang), InputError);

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include "raildyn/core/error.hpp"
@@ -20,15 +22,12 @@ namespace {
 /// the end support; InputError where the continuation is not defined.
 struct EndBay {
   SupportModel support;
+  std::optional<SupportModel> right_seat;  // two rails: the end sleeper's right seat, when it differs
   double spacing = 0, overhang = 0;
 };
 
 EndBay end_bay(const TrackSpec& spec, int side) {
   const char* name = side == 0 ? "left" : "right";
-  if (spec.rails != 1)
-    throw InputError(
-        "non-reflecting rail ends continue the track as the one-rail periodic track: two rails "
-        "(track.rails = 2) need clamped, pinned or free ends");
   if (spec.elements_per_bay < 2)
     throw InputError(
         fmt::format("non-reflecting rail ends need track.elements_per_bay >= 2 (the periodic cell's "
@@ -44,6 +43,16 @@ EndBay end_bay(const TrackSpec& spec, int side) {
   const SupportSpec& next = side == 0 ? s[1] : s[s.size() - 2];
   EndBay b;
   b.support = end.model();
+  b.right_seat = end.right_seat;
+  if (spec.rails == 2)
+    for (int r = 0; r < 2; ++r) {
+      const SupportModel& seat = end.seat_model(r);
+      if (seat.ballast_mass > 0 && (seat.ballast_shear.stiffness > 0 || seat.ballast_shear.damping > 0))
+        throw InputError(
+            "non-reflecting rail ends on two rails: the infinite periodic two-rail track that continues the "
+            "track has no ballast shear (shear_stiffness, shear_damping between the ballast masses); use "
+            "clamped, pinned, free or absorbing ends, or one rail");
+    }
   b.spacing = std::abs(end.position - next.position);
   b.overhang = side == 0 ? end.position : spec.length - end.position;
   if (!(b.overhang >= 0 && b.overhang < b.spacing * (1 - 1e-9)))
@@ -87,6 +96,12 @@ PeriodicCell end_cell(const TrackSpec& spec, const EndBay& bay) {
   cell.elements_per_bay = spec.elements_per_bay;
   cell.rail_loss_factor = spec.rail_loss_factor;
   cell.rayleigh = spec.rayleigh;
+  if (spec.rails == 2) {  // both rails on the end sleeper, continued (docs/theory.md §7.4)
+    cell.rails = 2;
+    cell.rail_seat_spacing = spec.rail_seat_spacing;
+    cell.sleeper = spec.sleeper;
+    cell.right_seat = bay.right_seat;
+  }
   return cell;
 }
 
@@ -126,9 +141,14 @@ NonreflectingEnds::NonreflectingEnds(const Track& track) {
     p.left_end = p.right_end = RailEnd::free;
     p.rail_loss_factor = spec.rail_loss_factor;
     p.rayleigh = spec.rayleigh;
+    if (spec.rails == 2) {
+      p.rails = 2;
+      p.rail_seat_spacing = spec.rail_seat_spacing;
+      p.sleeper = spec.sleeper;
+    }
     const double first = left ? L - c : L - d;  // the piece's first support
     p.length = left ? (L - c) + L + (L - d) : (L - d) + L + c;
-    for (int k = 0; k < 2; ++k) p.supports.push_back(SupportSpec{bay.support, first + k * L, std::nullopt});
+    for (int k = 0; k < 2; ++k) p.supports.push_back(SupportSpec{bay.support, first + k * L, bay.right_seat});
     const Track piece(p);
 
     const bool shear = bay.support.ballast_mass > 0 &&
@@ -145,12 +165,18 @@ NonreflectingEnds::NonreflectingEnds(const Track& track) {
       e.S = Eigen::MatrixXd::Zero(n, n);
       e.S.topLeftCorner(nt, nt) = Eigen::MatrixXd(piece.structural_damping());
     }
-    const RailInterpolation start = piece.rail_at(0.0), stop = piece.rail_at(p.length);
-    const std::vector<int> at_start = {start.dofs[0], start.dofs[1]}, at_stop = {stop.dofs[2], stop.dofs[3]};
+    // (w, θ) of each rail in rail order, as PeriodicTrack's Z_L, Z_R (4×4 on two rails).
+    std::vector<int> at_start, at_stop;
+    for (int r = 0; r < spec.rails; ++r) {
+      const RailInterpolation start = piece.rail_at(0.0, r), stop = piece.rail_at(p.length, r);
+      at_start.insert(at_start.end(), {start.dofs[0], start.dofs[1]});
+      at_stop.insert(at_stop.end(), {stop.dofs[2], stop.dofs[3]});
+      const RailInterpolation end = left ? track.rail_at(0.0, r) : track.rail_at(spec.length, r);
+      e.finite_dofs.insert(e.finite_dofs.end(), left ? std::initializer_list<int>{end.dofs[0], end.dofs[1]}
+                                                     : std::initializer_list<int>{end.dofs[2], end.dofs[3]});
+    }
     e.interface = left ? at_stop : at_start;
     e.boundary = left ? at_start : at_stop;
-    const RailInterpolation end = left ? track.rail_at(0.0) : track.rail_at(spec.length);
-    e.finite_dofs = left ? std::vector<int>{end.dofs[0], end.dofs[1]} : std::vector<int>{end.dofs[2], end.dofs[3]};
     if (shear) {
       // Shear elements (with β K) from the end support's ballast mass (a DOF of
       // the finite track, its mass there) to the piece's nearer one, and on the

@@ -9,7 +9,8 @@
 /// The continuation beyond the right end of a track whose last two supports
 /// stand at x_{N−1} < x_N: the support x_N repeated at x_N + jL, j ≥ 1,
 /// L = x_N − x_{N−1}, under the track's rail (section, model, elements per
-/// bay, loss factor, Rayleigh damping); likewise at the left end. Its
+/// bay, loss factor, Rayleigh damping; on two rails both rails on the end
+/// sleeper, its right seat and the track's sleeper); likewise at the left end. Its
 /// stiffness is condensed from a piece of two bays (from the rail end to a cell
 /// boundary of PeriodicTrack) with the periodic track's Z_R (Z_L) attached at
 /// the piece's far end: exact for the FE model of the continuation. When the
@@ -56,14 +57,16 @@ class NonreflectingEnds {
  public:
   /// Builds the continuations of `track`'s rail ends (the track's spec need not
   /// ask for nonreflecting ends). Throws InputError when they are not
-  /// defined: two rails, fewer than two supports, a rail overhang beyond the
+  /// defined: fewer than two supports, ballast shear on two rails, a rail overhang beyond the
   /// end support of a bay or more (x_1 ≥ L at the left end), a rail zone or a
   /// joint between an end support and its rail end, or a support model the
   /// periodic track does not take.
   explicit NonreflectingEnds(const Track& track);
 
   /// DOFs of the finite track the continuation of end `side` (0 left, 1
-  /// right) acts on: the rail end's (w, θ) and, with ballast shear, the
+  /// right) acts on: the rail end's (w, θ) (on two rails the left rail's,
+  /// then the right rail's: the continuation's sleepers couple them) and,
+  /// with ballast shear (one rail only), the
   /// ballast mass of the end support (coupled to the next one by the shear
   /// element beyond the end).
   const std::vector<int>& dofs(int side) const { return ends_[side].finite_dofs; }
