@@ -212,6 +212,38 @@ TEST(TwoRailInput, PerRailZonesAndVoidsRefuseWhatIsShared) {
   EXPECT_NE(e.find("one rail"), std::string::npos) << e;
 }
 
+// A void under the distributed ballast of the beam-sleeper example: the
+// seat's half by default, a `length` centred under the seat; `length` on
+// ballast per rail seat and a void on the reduced sleeper name file:line:key.
+TEST(TwoRailInput, VoidsUnderDistributedBallast) {
+  const std::string text = kBeam +
+                           "\n[[track.void]]\nsleeper = 40\ngap = \"1 mm\"\nrail = \"left\"\n"
+                           "\n[[track.void]]\nsleeper = 41\ngap = \"0.5 mm\"\nlength = \"0.6 m\"\n";
+  const TrackSpec t = load_track_case_text(text, "case.toml", {}, true).track;
+  const SupportSpec &half = t.supports[39], &part = t.supports[40];
+  ASSERT_TRUE(half.seat_model(0).ballast_gap.has_value());
+  EXPECT_DOUBLE_EQ(*half.seat_model(0).ballast_gap, 1e-3);
+  EXPECT_FALSE(half.seat_model(0).void_length.has_value());  // the seat's half
+  EXPECT_FALSE(half.seat_model(1).ballast_gap.has_value());
+  for (int r : {0, 1}) {
+    ASSERT_TRUE(part.seat_model(r).void_length.has_value()) << r;
+    EXPECT_DOUBLE_EQ(*part.seat_model(r).void_length, 0.6) << r;
+  }
+  std::string e = run_error(rigid_dip_case() + "\n[[track.void]]\nsleeper = 5\ngap = \"1 mm\"\nlength = \"0.6 m\"\n");
+  EXPECT_NE(e.find("track.void.0.length = 0.6 m: a void's length along the sleeper needs a beam sleeper on "
+                   "distributed ballast"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(e.rfind("case.toml:", 0), 0u) << e;
+  e = track_error(replaced(kBeam, "elements = 12\n", "elements = 12\nreduction_frequency = \"500 Hz\"\n") +
+                  "\n[[track.void]]\nsleeper = 40\ngap = \"1 mm\"\n");
+  EXPECT_NE(e.find("track.void.0.sleeper = 40: a void on the distributed ballast acts on the layer under each "
+                   "element of the beam sleeper"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(e.rfind("case.toml:", 0), 0u) << e;
+}
+
 TEST(TwoRailInput, AJointNamesTheRailItCuts) {
   // Sleepers every 0.6 m from 0.3 m: x = 20.0 m lies in a bay.
   const std::string joint =

@@ -66,9 +66,11 @@ CoupledState run(const CoupledModel& m, Scheme kind, double dt, int steps) {
 
 // The ballast force of support i (full law) in a state.
 double ballast_force(const Track& t, int i, const CoupledState& s) {
-  NonlinearElement e{i, NonlinearKind::ballast, 0};
-  e.dof = {t.sleeper_dof(i), -1, t.ballast_dof(i)};  // Δ = z_s − z_b (z_b = 0: the ground)
-  e.coef = {1.0, 0.0, -1.0};
+  NonlinearElement e;
+  e.support = i;
+  e.kind = NonlinearKind::ballast;
+  e.dof = {t.sleeper_dof(i), -1, t.ballast_dof(i), -1, -1};  // Δ = z_s − z_b (z_b = 0: the ground)
+  e.coef = {1.0, 0.0, -1.0, 0.0, 0.0};
   return ballast_force_law(t.spec().supports[i], element_compression(e, s.track_u), element_compression(e, s.track_v))
       .force;
 }

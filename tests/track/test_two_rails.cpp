@@ -648,7 +648,12 @@ TEST(TwoRails, RefusesWhatItCannotModel) {
   refused(t);
   t = beam_sleeper_track(10, 4e6, 1e9, 110.0, true);
   t.supports[1].right_seat = t.supports[1].model();
-  t.supports[1].right_seat->ballast_gap = 1e-3;  // a void in a distributed ballast
+  t.supports[1].right_seat->ballast_gap = 1e-3;  // a void in a distributed ballast (session 13: modelled) …
+  t.sleeper.reduction_frequency = 500;           // … but not on the reduced sleeper
+  refused(t);
+  t = ok;  // a void's length along the sleeper on ballast per rail seat
+  t.supports[1].ballast_gap = 1e-3;
+  t.supports[1].void_length = 0.5;
   refused(t);
   EXPECT_THROW((void)Track(ok).rail_at(1.0, 2), std::out_of_range);
   EXPECT_THROW((void)Track(testing::diff_track_a(4)).rail_at(1.0, 1), std::out_of_range);

@@ -325,13 +325,17 @@ void check_overlaps(const std::vector<Zone>& zones, const std::vector<double>& x
 }
 
 /// [[track.void]]: the gap under sleeper k's ballast, on both rail seats or
-/// (two rails, `rail`) one of them.
-void read_voids(Table& t, std::vector<std::array<SupportModel, 2>>& seat, int rails,
+/// (two rails, `rail`) one of them; on a beam sleeper with distributed
+/// ballast the gap under the layer over the seat's half of the sleeper or,
+/// with `length`, that length centred under the seat (track/sleeper_void.hpp).
+void read_voids(Table& t, std::vector<std::array<SupportModel, 2>>& seat, const TrackSpec& tr,
                 std::vector<std::string>& non_periodic) {
+  const int rails = tr.rails;
+  const bool distributed = tr.rails == 2 && tr.sleeper.model == SleeperModel::beam && tr.sleeper.distributed_ballast;
   auto list = t.tables("void");
   std::vector<std::array<std::string, 2>> seen(seat.size());
   for (Table& v : list) {
-    v.keys({"sleeper", "gap", "rail"});
+    v.keys({"sleeper", "gap", "rail", "length"});
     const long n = static_cast<long>(seat.size());
     const auto k = v.integer_opt("sleeper", std::numeric_limits<long>::min(), std::numeric_limits<long>::max());
     if (!k) v.missing("sleeper", fmt::format("the voided sleeper's number, 1 … {} from the left", n));
@@ -342,6 +346,16 @@ void read_voids(Table& t, std::vector<std::array<SupportModel, 2>>& seat, int ra
     const int side = read_rail_side(v, rails);
     const std::string where = at(v.where());
     const double gap = v.quantity("gap", dim::length, Check::non_negative);
+    const std::optional<double> length = v.quantity_opt("length", dim::length, Check::non_negative);
+    if (length && !distributed)
+      v.fail("length",
+             "a void's length along the sleeper needs a beam sleeper on distributed ballast ([track.sleeper] "
+             "model = \"beam\", [track.ballast] model = \"distributed\"); with the ballast per rail seat the void "
+             "is the seat's");
+    if (distributed && tr.sleeper.reduction_frequency > 0)
+      v.fail("sleeper",
+             "a void on the distributed ballast acts on the layer under each element of the beam sleeper, which the "
+             "Craig-Bampton reduction ([track.sleeper] reduction_frequency) does not keep: leave out one of them");
     for (int r = 0; r < rails; ++r) {
       if (side >= 0 && side != r) continue;
       SupportModel& s = seat[static_cast<std::size_t>(*k - 1)][static_cast<std::size_t>(r)];
@@ -355,6 +369,7 @@ void read_voids(Table& t, std::vector<std::array<SupportModel, 2>>& seat, int ra
                                       "four-parameter ballast",
                                       *k, which));
       s.ballast_gap = gap;
+      if (distributed) s.void_length = length;
     }
     if (rails == 1) seat[static_cast<std::size_t>(*k - 1)][1] = seat[static_cast<std::size_t>(*k - 1)][0];
     v.finish();
@@ -518,7 +533,7 @@ void read_layout(Table& t, CaseSpec& c, const LayoutPositions& layout, const Sup
       }
     if (z->rail) paint_rail(tr.rail_zones, z->from, z->to, *z->rail, z->rail_side);
   }
-  read_voids(t, seat, tr.rails, tr.non_periodic);
+  read_voids(t, seat, tr, tr.non_periodic);
   for (std::size_t k = 0; k < x.size(); ++k) {
     static_cast<SupportModel&>(sup[k]) = seat[k][0];
     if (tr.rails == 2 && !(seat[k][1] == seat[k][0])) sup[k].right_seat = seat[k][1];

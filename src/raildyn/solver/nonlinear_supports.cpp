@@ -5,26 +5,60 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <memory>
+#include <utility>
+
+#include "raildyn/core/error.hpp"
+#include "raildyn/track/sleeper_void.hpp"
 
 namespace raildyn {
 
 std::vector<NonlinearElement> nonlinear_elements(const Track& track) {
   std::vector<NonlinearElement> out;
+  const auto element = [](int support, NonlinearKind kind, int rail) {
+    NonlinearElement e;
+    e.support = support;
+    e.kind = kind;
+    e.rail = rail;
+    return e;
+  };
   const auto& sup = track.spec().supports;
   for (int i = 0; i < track.supports(); ++i)
     for (int r = 0; r < track.rails(); ++r) {
       const SupportModel& s = sup[static_cast<std::size_t>(i)].seat_model(r);
       const SeatDofs& seat = track.seat(i, r);
       if (pad_is_nonlinear(s)) {  // Δ = w_rail − z_seat
-        NonlinearElement e{i, NonlinearKind::pad, r};
-        e.dof = {track.support_rail_dof(i, r), seat.dof[0], seat.dof[1]};
-        e.coef = {1.0, -seat.coef[0], -seat.coef[1]};
+        NonlinearElement e = element(i, NonlinearKind::pad, r);
+        e.dof = {track.support_rail_dof(i, r), seat.dof[0], seat.dof[1], -1, -1};
+        e.coef = {1.0, -seat.coef[0], -seat.coef[1], 0.0, 0.0};
         out.push_back(e);
       }
+      if (distributed_void(track.spec(), s)) {
+        if (!s.ballast_gap) continue;  // void_unsupported: linear, the layer over the span left out
+        // One element per node of the lumped layer over the void's span:
+        // Δ_j = w_j − z_b (track/sleeper_void.hpp).
+        const SleeperSpec& sl = track.spec().sleeper;
+        const std::vector<int>& beam = track.sleeper_beam_dofs(i);
+        for (const LayerNode& q : layer_nodes(track.sleeper_nodes(), void_span(track.spec(), s, r))) {
+          NonlinearElement e = element(i, NonlinearKind::ballast, r);
+          e.dof[0] = beam[static_cast<std::size_t>(2 * q.node)];
+          e.coef[0] = 1.0;
+          e.dof[1] = track.ballast_dof(i, r);
+          e.coef[1] = -1.0;
+          e.layer_element = q.node;
+          SupportModel law;
+          law.ballast = Kelvin{sl.foundation.stiffness * q.length, sl.foundation.damping * q.length};
+          law.ballast_gap = s.ballast_gap;
+          e.law = std::make_shared<const SupportModel>(std::move(law));
+          out.push_back(std::move(e));
+        }
+        continue;
+      }
       if (ballast_is_nonlinear(s)) {  // Δ = z_seat − z_ballast mass (or the ground)
-        NonlinearElement e{i, NonlinearKind::ballast, r};
-        e.dof = {seat.dof[0], seat.dof[1], track.ballast_dof(i, r)};
-        e.coef = {seat.coef[0], seat.coef[1], -1.0};
+        NonlinearElement e = element(i, NonlinearKind::ballast, r);
+        e.dof = {seat.dof[0], seat.dof[1], track.ballast_dof(i, r), -1, -1};
+        e.coef = {seat.coef[0], seat.coef[1], -1.0, 0.0, 0.0};
         out.push_back(e);
       }
     }
@@ -32,14 +66,16 @@ std::vector<NonlinearElement> nonlinear_elements(const Track& track) {
 }
 
 const SupportModel& element_model(const Track& track, const NonlinearElement& e) {
+  if (e.law) return *e.law;
   return track.spec().supports[static_cast<std::size_t>(e.support)].seat_model(e.rail);
 }
 
 std::string describe(const Track& track, const NonlinearElement& e) {
-  return fmt::format("sleeper {} (x = {} m) {}{}", e.support + 1,  // 1-based, as [[track.void]] sleeper
-                     track.spec().supports[static_cast<std::size_t>(e.support)].position,
-                     track.rails() == 2 ? (e.rail == 0 ? "left " : "right ") : "",
-                     e.kind == NonlinearKind::pad ? "pad" : "ballast");
+  return fmt::format(
+      "sleeper {} (x = {} m) {}{}{}", e.support + 1,  // 1-based, as [[track.void]] sleeper
+      track.spec().supports[static_cast<std::size_t>(e.support)].position,
+      track.rails() == 2 ? (e.rail == 0 ? "left " : "right ") : "", e.kind == NonlinearKind::pad ? "pad" : "ballast",
+      e.layer_element >= 0 ? fmt::format(" (distributed, at sleeper node {})", e.layer_element + 1) : std::string());
 }
 
 ElementForce element_force(const Track& track, const NonlinearElement& e, double d, double rate) {
@@ -148,14 +184,35 @@ SupportModel& own_seat(SupportSpec& s, int rails, int r) {
   return r == 1 ? *s.right_seat : static_cast<SupportModel&>(s);
 }
 
+/// A void on distributed ballast, linearised: hanging (the layer over its
+/// span removed) or bonded (the layer there).
+void linearise_void(SupportModel& s, bool touching) {
+  s.void_unsupported = !touching;
+  s.ballast_gap.reset();
+}
+
 }  // namespace
 
 TrackSpec linearised_track_spec(const Track& track, const Eigen::VectorXd* u) {
   TrackSpec spec = track.spec();
+  // Per seat with a void on distributed ballast: how many of its samples touch.
+  std::map<std::pair<int, int>, std::array<int, 2>> samples;  // (support, rail) → {open, touching}
   for (const NonlinearElement& e : nonlinear_elements(track)) {
     SupportModel& s = own_seat(spec.supports[static_cast<std::size_t>(e.support)], spec.rails, e.rail);
     const double d = u ? element_compression(e, *u) : 0.0;
+    if (e.layer_element >= 0) {
+      samples[{e.support, e.rail}][tangent_element(element_model(track, e), e.kind, d).stiffness > 0 ? 1 : 0] += 1;
+      continue;
+    }
     linearise(s, e.kind, tangent_element(element_model(track, e), e.kind, d));
+  }
+  for (const auto& [seat, n] : samples) {
+    if (n[0] > 0 && n[1] > 0)
+      throw NumericalError(fmt::format(
+          "the linearised track: the void under sleeper {} ({} rail seat) on the distributed ballast touches in "
+          "part ({} of {} samples of its layer); a linear track holds a void that touches everywhere or nowhere",
+          seat.first + 1, seat.second == 0 ? "left" : "right", n[1], n[0] + n[1]));
+    linearise_void(own_seat(spec.supports[static_cast<std::size_t>(seat.first)], spec.rails, seat.second), n[1] > 0);
   }
   return spec;
 }
@@ -166,8 +223,13 @@ TrackSpec linearised_track_spec(const TrackSpec& spec) {
     for (int r = 0; r < out.rails; ++r) {
       const SupportModel& original = spec.supports[i].seat_model(r);
       for (NonlinearKind kind : {NonlinearKind::pad, NonlinearKind::ballast})
-        if (kind == NonlinearKind::pad ? pad_is_nonlinear(original) : ballast_is_nonlinear(original))
-          linearise(own_seat(out.supports[i], out.rails, r), kind, tangent_element(original, kind, 0.0));
+        if (kind == NonlinearKind::pad ? pad_is_nonlinear(original) : ballast_is_nonlinear(original)) {
+          SupportModel& s = own_seat(out.supports[i], out.rails, r);
+          if (kind == NonlinearKind::ballast && distributed_void(spec, original))
+            linearise_void(s, *original.ballast_gap <= 0);  // unloaded: Δ = 0 touches for g = 0 only
+          else
+            linearise(s, kind, tangent_element(original, kind, 0.0));
+        }
     }
   return out;
 }
@@ -189,9 +251,17 @@ std::string linearisation_note(const TrackSpec& spec) {
 
 std::vector<std::pair<int, bool>> voided_contact_state(const Track& track, const Eigen::VectorXd& u) {
   std::vector<std::pair<int, bool>> out;
+  int last_support = -1, last_rail = -1;
   for (const NonlinearElement& e : nonlinear_elements(track))
     if (e.kind == NonlinearKind::ballast) {
-      out.emplace_back(e.support, element_compression(e, u) >= *element_model(track, e).ballast_gap);
+      const bool touching = element_compression(e, u) >= *element_model(track, e).ballast_gap;
+      if (e.layer_element >= 0 && e.support == last_support && e.rail == last_rail) {
+        out.back().second = out.back().second || touching;  // a distributed void touches where any sample does
+        continue;
+      }
+      out.emplace_back(e.support, touching);
+      last_support = e.layer_element >= 0 ? e.support : -1;
+      last_rail = e.rail;
     }
   return out;
 }

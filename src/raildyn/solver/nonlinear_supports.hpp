@@ -19,6 +19,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "raildyn/track/support_law.hpp"
@@ -36,12 +37,21 @@ enum class NonlinearKind { pad, ballast };
 /// b = e_upper − e_lower (rail − sleeper, sleeper − ballast mass; the ground
 /// has no entry); on the rigid two-rail sleeper the seat is z_s + y φ_s
 /// (Track::seat), e.g. the left pad's b = e_w − e_zs + (s/2) e_φ.
+///
+/// A void on distributed ballast under a beam sleeper (track/sleeper_void.hpp)
+/// is one ballast element per sleeper node j of the lumped layer over its
+/// span: Δ_j = w_j − z_b (the node's w and the seat's ballast block, or the
+/// ground), with its own law `law` (the ballast k_f ℓ_j ‖ c_f ℓ_j and the
+/// seat's gap); `layer_element` is the sleeper node j (−1 for the other
+/// elements).
 struct NonlinearElement {
   int support = 0;
   NonlinearKind kind = NonlinearKind::pad;
   int rail = 0;  ///< the rail seat: 0 (left, or the only rail) or 1 (right)
-  std::array<int, 3> dof{-1, -1, -1};
-  std::array<double, 3> coef{0, 0, 0};
+  std::array<int, 5> dof{-1, -1, -1, -1, -1};
+  std::array<double, 5> coef{0, 0, 0, 0, 0};
+  int layer_element = -1;                   ///< distributed void: the sleeper node; −1 otherwise
+  std::shared_ptr<const SupportModel> law;  ///< null: the seat's model (element_model)
 };
 
 /// The nonlinear elements of a track, in support order (per support: the
@@ -49,13 +59,13 @@ struct NonlinearElement {
 /// track.
 std::vector<NonlinearElement> nonlinear_elements(const Track& track);
 
-/// The model of the element's rail seat (SupportSpec::seat_model).
+/// The model of the element's rail seat (SupportSpec::seat_model), or its own law.
 const SupportModel& element_model(const Track& track, const NonlinearElement& e);
 
 /// Adds scale · b to the vector v (the element's load pattern).
 template <class Vector>
 void add_pattern(const NonlinearElement& e, double scale, Vector&& v) {
-  for (int k = 0; k < 3; ++k)
+  for (std::size_t k = 0; k < e.dof.size(); ++k)
     if (e.dof[k] >= 0) v[e.dof[k]] += scale * e.coef[k];
 }
 
@@ -68,7 +78,7 @@ std::string describe(const Track& track, const NonlinearElement& e);
 template <class Vector>
 double element_compression(const NonlinearElement& e, const Vector& u) {
   double d = 0;
-  for (int k = 0; k < 3; ++k)
+  for (std::size_t k = 0; k < e.dof.size(); ++k)
     if (e.dof[k] >= 0) d += e.coef[k] * u[e.dof[k]];
   return d;
 }
@@ -108,7 +118,11 @@ Kelvin tangent_element(const SupportModel& s, NonlinearKind kind, double compres
 /// Δ = 0). A table or bilinear pad becomes the Kelvin pad of its tangent
 /// slope; a voided ballast becomes the bonded ballast (k_b, c_b) if the
 /// sleeper touches (Δ ≥ g), else no ballast (k = c = 0: the sleeper hangs on
-/// its pad). `spec` is returned unchanged when nothing is nonlinear.
+/// its pad). A void on distributed ballast hangs (void_unsupported: the layer
+/// over its span removed) when no sample of it touches, is bonded when all
+/// touch, and is refused (NumericalError) when it touches in part (the
+/// per-seat description cannot hold that state). `spec` is returned
+/// unchanged when nothing is nonlinear.
 TrackSpec linearised_track_spec(const Track& track, const Eigen::VectorXd* u = nullptr);
 
 /// The same about the unloaded track (Δ = 0) from the spec alone, and the

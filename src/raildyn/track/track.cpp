@@ -1,6 +1,7 @@
 #include "raildyn/track/track.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/track/absorbing_layer.hpp"
+#include "raildyn/track/sleeper_void.hpp"
 #include "raildyn/track/support_law.hpp"
 
 #include <fmt/format.h>
@@ -211,14 +212,30 @@ void validate_rails(const TrackSpec& s) {
     for (int r = 0; r < 2; ++r) {
       const SupportModel& p = s.supports[i].seat_model(r);
       if (sl.model == SleeperModel::beam && sl.distributed_ballast) {
-        require(p.ballast == Kelvin{} && p.ballast_model == BallastModel::kelvin && !p.ballast_gap,
+        require(p.ballast == Kelvin{} && p.ballast_model == BallastModel::kelvin,
                 fmt::format("support {}: the beam sleeper's distributed ballast replaces the ballast per rail seat "
                             "(give one of them)",
                             i));
+        if (p.ballast_gap || p.void_unsupported)
+          require(sl.reduction_frequency == 0,
+                  fmt::format("support {}: a void on the distributed ballast acts on the layer under each element "
+                              "of the beam sleeper, which the Craig-Bampton reduction (reduction_frequency) does "
+                              "not keep: leave out one of them",
+                              i));
+        if (p.void_length)
+          require(std::isfinite(*p.void_length) && *p.void_length >= 0 && (p.ballast_gap || p.void_unsupported),
+                  fmt::format("support {}: the void length {} m along the sleeper must be >= 0 and belongs to a void "
+                              "(a ballast gap)",
+                              i, *p.void_length));
         require(p.ballast_mass == 0 || sl.reduction_frequency == 0,
                 fmt::format("support {}: the Craig-Bampton reduction of the beam sleeper (reduction_frequency) "
                             "keeps only the seats and the centre as DOFs, not the ballast masses under the "
                             "distributed ballast: leave out one of them",
+                            i));
+      } else {
+        require(!p.void_length && !p.void_unsupported,
+                fmt::format("support {}: a void's length along the sleeper (and its removed layer) needs a beam "
+                            "sleeper on distributed ballast; with ballast per rail seat the void is the seat's",
                             i));
       }
     }
@@ -274,6 +291,11 @@ void validate(const TrackSpec& s) {
                         p.position));
     prev = p.position;
     require(p.sleeper_mass > 0, fmt::format("support {}: sleeper mass must be > 0", i));
+    if (s.rails == 1)
+      require(!p.void_length && !p.void_unsupported,
+              fmt::format("support {}: a void's length along the sleeper (and its removed layer) needs two rails on "
+                          "a beam sleeper on distributed ballast",
+                          i));
     validate_seat(p, i, "");
     if (p.right_seat) {
       require(s.rails == 2, fmt::format("support {}: a right rail seat model needs two rails", i));
@@ -537,8 +559,14 @@ void add_seat_kelvin(Triplets& k, Triplets& c, int a, const SeatDofs& seat, cons
 /// adds −k_f ∫ Nᵀ dy = −W e between the element and the block and k_f l on
 /// the block (W the Winkler matrix, e = [1 0 1 0] the rigid translation,
 /// N e = 1; docs/theory.md §1.12).
+///
+/// `removed`: per rail seat the span of its open void (void_unsupported,
+/// track/sleeper_void.hpp; empty: from == to), over which the layer is
+/// left out — whole elements exactly, element parts by subtracting their
+/// exact integral (layer_part).
 void add_sleeper_beam(Triplets& tm, Triplets& tc, Triplets& tk, const SleeperSpec& sl, const std::vector<double>& y,
-                      const std::vector<int>& dofs, const std::array<int, 2>& below = {-1, -1}) {
+                      const std::vector<int>& dofs, const std::array<int, 2>& below = {-1, -1},
+                      const std::array<VoidSpan, 2>& removed = {}) {
   for (std::size_t e = 0; e + 1 < y.size(); ++e) {
     const double l = y[e + 1] - y[e];
     const RailSection section = sl.section_at(0.5 * (y[e] + y[e + 1]));
@@ -547,10 +575,22 @@ void add_sleeper_beam(Triplets& tm, Triplets& tc, Triplets& tk, const SleeperSpe
     add_block(tk, d, Eigen::Matrix4d(m.stiffness));
     add_block(tm, d, Eigen::Matrix4d(m.mass));
     if (!sl.distributed_ballast) continue;
+    // The part of the element under an open void: none (the layer as
+    // always), all of it (no layer) or [a, b] (the layer less that part).
+    double a = 0, b = 0;
+    for (const VoidSpan& v : removed)
+      if (std::min(v.to, y[e + 1]) > std::max(v.from, y[e])) {
+        a = std::max(v.from, y[e]);
+        b = std::min(v.to, y[e + 1]);
+      }
+    const bool whole = b > a && a <= y[e] && b >= y[e + 1];
+    if (whole) continue;
     const auto winkler = [&](double per_length) {
-      return Eigen::Matrix4d(
+      Eigen::Matrix4d w(
           beam_element_matrices(RailSection{section.bending_stiffness, per_length, section.shear_stiffness, 0.0}, l)
               .mass);
+      if (b > a) w -= per_length * layer_part(sl, y, static_cast<int>(e), a, b);
+      return w;
     };
     const int block = below[0.5 * (y[e] + y[e + 1]) < 0 ? 0 : 1];
     const auto layer = [&](Triplets& t, double per_length) {
@@ -563,7 +603,7 @@ void add_sleeper_beam(Triplets& tm, Triplets& tc, Triplets& tk, const SleeperSpe
         t.emplace_back(d[i], block, -we[i]);
         t.emplace_back(block, d[i], -we[i]);
       }
-      t.emplace_back(block, block, we[0] + we[2]);  // eᵀ W e = k_f l
+      t.emplace_back(block, block, we[0] + we[2]);  // eᵀ W e = k_f l (less the part removed)
     };
     layer(tk, sl.foundation.stiffness);
     layer(tc, sl.foundation.damping);
@@ -890,8 +930,20 @@ Track::Track(const TrackSpec& spec) : spec_(spec) {
       tm.emplace_back(sleeper_dof_[i], sleeper_dof_[i], p.sleeper_mass);
       tm.emplace_back(sleeper_roll_dof_[i], sleeper_roll_dof_[i], sl.roll_inertia);
     } else if (!reduced) {
+      // A void on the distributed ballast (track/sleeper_void.hpp): the
+      // consistent layer over its span left out; with a gap, lumped on the
+      // span's nodes instead (the reference of the one-sided springs).
+      std::array<VoidSpan, 2> removed{};
+      for (int r = 0; r < 2; ++r)
+        if (distributed_void(spec_, p.seat_model(r)))
+          removed[static_cast<std::size_t>(r)] = void_span(spec_, p.seat_model(r), r);
       add_sleeper_beam(tm, tc, tk, spec_.sleeper, sleeper_y_, sleeper_beam_dofs_[i],
-                       {ballast_dof_[0][i], ballast_dof_[1][i]});
+                       {ballast_dof_[0][i], ballast_dof_[1][i]}, removed);
+      for (int r = 0; r < 2; ++r)
+        if (distributed_void(spec_, p.seat_model(r)) && p.seat_model(r).ballast_gap)
+          for (const LayerNode& q : layer_nodes(sleeper_y_, removed[static_cast<std::size_t>(r)]))
+            add_kelvin(tk, tc, sleeper_beam_dofs_[i][static_cast<std::size_t>(2 * q.node)], ballast_dof_[r][i],
+                       Kelvin{sl.foundation.stiffness * q.length, sl.foundation.damping * q.length});
     } else {
       add_dense(tm, sleeper_beam_dofs_[i], sleeper_local.mass);
       add_dense(tc, sleeper_beam_dofs_[i], sleeper_local.damping);

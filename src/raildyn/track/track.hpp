@@ -132,6 +132,16 @@ struct SupportModel {
   /// more than g: F = max(0, k_b (Δ − g) + c_b Δ̇) for Δ > g, else 0
   /// (support_law.hpp). nullopt: the ballast is bonded (linear, also in tension).
   std::optional<double> ballast_gap;
+  /// Beam sleeper on distributed ballast (two rails; track/sleeper_void.hpp,
+  /// docs/theory.md §1.12): the void under this rail seat acts on the Winkler
+  /// layer over `void_length` [m] ≥ 0 of the sleeper, centred under the seat
+  /// and kept on the seat's half of the sleeper (from its end to its centre);
+  /// nullopt: that whole half. Only with such a void.
+  std::optional<double> void_length;
+  /// Beam sleeper on distributed ballast: the layer over this seat's void span
+  /// is absent (the linear track of an open void: linearised_track_spec sets
+  /// it for a gap > 0 and drops ballast_gap). false: the layer is there.
+  bool void_unsupported = false;
   /// Area of the sleeper's ballast footprint per rail seat [m^2] (output
   /// only: ballast pressure = ballast force / area; 0 = not given).
   double bearing_area = 0;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "raildyn/core/error.hpp"
+#include "raildyn/track/sleeper_void.hpp"
 #include "raildyn/track/support_law.hpp"
 
 namespace raildyn {
@@ -85,8 +86,32 @@ double ballast_force(const Track& t, int i, const Eigen::VectorXd& u, const Eige
     // k_f ∫ (w − z_b) dy ‖ c_f over the half, z_b the ballast block under it (0: the ground).
     const int below = t.ballast_dof(i, rail);
     const double half = 0.5 * sl.length;
-    return sl.foundation.stiffness * (sleeper_half_integral(t, i, rail, u) - half * at_dof(u, below)) +
-           sl.foundation.damping * (sleeper_half_integral(t, i, rail, v) - half * at_dof(v, below));
+    double force = sl.foundation.stiffness * (sleeper_half_integral(t, i, rail, u) - half * at_dof(u, below)) +
+                   sl.foundation.damping * (sleeper_half_integral(t, i, rail, v) - half * at_dof(v, below));
+    if (distributed_void(t.spec(), s)) {
+      // Over the void's span the bonded layer is not there
+      // (track/sleeper_void.hpp): its force (the exact integral, at the Gauss
+      // points) out, and with a gap the lumped one-sided springs' forces in.
+      const std::vector<int>& d = t.sleeper_beam_dofs(i);
+      const VoidSpan span = void_span(t.spec(), s, rail);
+      for (const LayerPoint& q : layer_points(sl, t.sleeper_nodes(), span)) {
+        double du = -at_dof(u, below), dv = -at_dof(v, below);
+        for (int k = 0; k < 4; ++k) {
+          du += q.shape[k] * u[d[static_cast<std::size_t>(2 * q.element + k)]];
+          dv += q.shape[k] * v[d[static_cast<std::size_t>(2 * q.element + k)]];
+        }
+        force -= q.length * (sl.foundation.stiffness * du + sl.foundation.damping * dv);
+      }
+      if (s.ballast_gap)
+        for (const LayerNode& q : layer_nodes(t.sleeper_nodes(), span)) {
+          SupportModel law;
+          law.ballast = Kelvin{sl.foundation.stiffness * q.length, sl.foundation.damping * q.length};
+          law.ballast_gap = s.ballast_gap;
+          const int w = d[static_cast<std::size_t>(2 * q.node)];
+          force += ballast_force_law(law, u[w] - at_dof(u, below), v[w] - at_dof(v, below)).force;
+        }
+    }
+    return force;
   }
   const SeatDofs& seat = t.seat(i, rail);
   const double zs = seat_value(u, seat), vs = seat_value(v, seat);
