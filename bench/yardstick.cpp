@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <string>
@@ -102,6 +103,9 @@ bool has_flag(int argc, char** argv, const char* prefix, const char* value = nul
 }  // namespace
 
 Yardstick measure_yardstick() {
+  // Under callgrind the yardstick's 2 × 82 000 solves cost minutes and mean
+  // nothing (instruction counts need no yardstick): RAILDYN_NO_YARDSTICK skips it.
+  if (std::getenv("RAILDYN_NO_YARDSTICK") != nullptr) return {1.0, 1.0};
   for (int i = 0; i < kN; ++i) {
     D[i] = 2.0 + 0.001 * (i % 7);
     for (int k = 0; k < kB; ++k) L[i][k] = 0.01 / (k + 1);

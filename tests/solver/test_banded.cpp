@@ -213,6 +213,69 @@ TEST(Banded, WideBandProductEqualsSparseProduct) {
   EXPECT_LT((y - ref).norm(), 1e-14 * ref.norm());
 }
 
+/// K̂ = K + a1 C + a0 M (Δt = 2e-5 s) of DIFF track A on two rails over
+/// `bays` bays, the sleepers Timoshenko beams of 10 elements (as
+/// bench/bench_two_rails.cpp layouts 2–5), `reduction` > 0: Craig–Bampton.
+Eigen::SparseMatrix<double> two_rail_beam_khat(int bays, bool distributed, double reduction) {
+  TrackSpec t = testing::two_rails_of(testing::diff_track_a(bays));
+  t.sleeper.model = SleeperModel::beam;
+  t.sleeper.length = 2.6;
+  t.sleeper.bending_stiffness = 6.3e6;
+  t.sleeper.shear_stiffness = 670e6;
+  t.sleeper.mass_per_length = 108;
+  t.sleeper.rotary_inertia = 0.4;
+  t.sleeper.elements = 10;
+  t.sleeper.reduction_frequency = reduction;
+  if (distributed) {
+    t.sleeper.distributed_ballast = true;
+    t.sleeper.foundation = {75e6, 60e3};
+    for (SupportSpec& s : t.supports) s.ballast = Kelvin{};
+  }
+  const Track track(t);
+  const double a0 = 1.0 / (0.25 * 4e-10), a1 = 0.5 / (0.25 * 2e-5);
+  return track.stiffness() + a1 * track.damping() + a0 * track.mass();
+}
+
+// The wide factor of the two-rail beam-sleeper tracks: each sleeper's
+// interior condensed onto the band of the rails and seats (banded.cpp,
+// WideFactor::condense; chosen for layouts 2, 3 and the reduced 4, 5 of
+// bench_two_rails), against the dense factorisation and Eigen's sparse LDLᵀ,
+// for one right-hand side and for four.
+TEST(Banded, TwoRailBeamSleeperMatrixIsSolvedLikeTheDenseFactorisation) {
+  for (const auto& [distributed, reduction] : {std::pair{false, 0.0}, {true, 0.0}, {false, 6000.0}, {true, 6000.0}}) {
+    const Eigen::SparseMatrix<double> A = two_rail_beam_khat(12, distributed, reduction);
+    const int n = static_cast<int>(A.rows());
+    ASSERT_GT(half_bandwidth(A), kMaxBandwidth);
+    const BandedCholesky chol(A);
+    ASSERT_TRUE(chol.info());
+    const Eigen::MatrixXd D(A);
+    Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0).array().sin();
+    const Eigen::VectorXd rhs = x;
+    const Eigen::VectorXd ref = D.llt().solve(rhs);
+    chol.solve_in_place(x);
+    EXPECT_LT((x - ref).norm(), 1e-13 * ref.norm()) << distributed << ", " << reduction;
+    EXPECT_LT((A * x - rhs).norm(), 1e-13 * (D.cwiseAbs() * ref.cwiseAbs()).norm());
+    const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+    Eigen::Matrix<double, Eigen::Dynamic, 4> X = Eigen::Matrix<double, Eigen::Dynamic, 4>::Random(n, 4);
+    const Eigen::MatrixXd R = ldlt.solve(Eigen::MatrixXd(X));
+    chol.solve_in_place(X);
+    EXPECT_LT((Eigen::MatrixXd(X) - R).norm(), 1e-13 * R.norm()) << distributed << ", " << reduction;
+  }
+}
+
+// A pivot failure anywhere — in a sleeper's interior (a leaf), at a seat or on
+// a rail (the band core) — makes the factor fail, as for every other path.
+TEST(Banded, TwoRailBeamSleeperFactorRejectsIndefiniteMatrices) {
+  const Eigen::SparseMatrix<double> A = two_rail_beam_khat(8, false, 0.0);
+  const int n = static_cast<int>(A.rows());
+  ASSERT_TRUE(BandedCholesky(A).info());
+  for (int i = 0; i < n; i += 7) {
+    Eigen::SparseMatrix<double> B = A;
+    B.coeffRef(i, i) = -B.coeffRef(i, i);
+    EXPECT_FALSE(BandedCholesky(B).info()) << "negative diagonal at " << i;
+  }
+}
+
 TEST(Banded, NewmarkMatrixOfTheSeed002TrackIsNarrowAndSolvedExactly) {
   const Track track(testing::diff_track_a(20));
   const double a0 = 1.0 / (0.25 * 4e-10), a1 = 0.5 / (0.25 * 2e-5);

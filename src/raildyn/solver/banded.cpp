@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <utility>
 
 #include "raildyn/solver/simd.hpp"
 
@@ -39,20 +41,23 @@ SymmetricBand::SymmetricBand(const Eigen::SparseMatrix<double>& A, int bandwidth
     : n_(static_cast<int>(A.rows())), b_(bandwidth < 0 ? half_bandwidth(A) : bandwidth), near_(b_) {
   if (b_ > kMaxBandwidth) {
     // Wide: the diagonals 0 … near by diagonals (vectorised, one multiply–add
-    // per stored value whether or not it is zero), the rest by rows (about
-    // three times the cost per value: index, gather, multiply–add); near is
-    // the width of least estimated cost. The lower triangle is read, mirrored.
+    // per stored value whether or not it is zero), the rest by rows (index,
+    // gather, multiply–add, and the row's bounds); near is the width of least
+    // estimated cost. The lower triangle is read, mirrored.
     std::vector<long> count(b_ + 1, 0);  // entries of the lower triangle per diagonal
     for (int j = 0; j < A.outerSize(); ++j)
       for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it)
         if (it.row() >= j && it.row() - j <= b_) ++count[it.row() - j];
     long far = 0;
     for (int k = 1; k <= b_; ++k) far += 2 * count[k];
-    double best = 3.0 * static_cast<double>(far);
+    // Measured (callgrind, bench_two_rails layout 2, AVX2): ≈ 2.4 instructions
+    // per row and diagonal by diagonals up to 8 diagonals (with 11, 6.6: the
+    // kernel runs out of registers), ≈ 11 per entry by rows.
+    double best = 11.0 * static_cast<double>(far);
     near_ = 0;
-    for (int k = 1; k <= kMaxBandwidth; ++k) {
+    for (int k = 1; k <= 8; ++k) {
       far -= 2 * count[k];
-      const double cost = 2.0 * k * n_ + 3.0 * static_cast<double>(far);
+      const double cost = 2.4 * k * n_ + 11.0 * static_cast<double>(far);
       if (cost < best) best = cost, near_ = k;
     }
     std::vector<Eigen::Triplet<double>> entries;
@@ -181,6 +186,30 @@ void SymmetricBand::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const
 struct BandedCholesky::WideFactor {
   std::vector<int> order, row_start, row_col, col_start, col_row;
   std::vector<double> row_val, col_val, inv_d;
+  // Or, when `core` is set, the condensed factor (condense() below): the
+  // retained DOFs R (`retained[k]` = the DOF of A that is row k of the core)
+  // in a band factor of their Schur complement S, and the interior I as small
+  // blocks ("leaves") c = 0, 1, …: DOFs leaf_dof[leaf_start[c] …) (s of them,
+  // ascending), their neighbours in R (core rows) leaf_nbr[nbr_start[c] …)
+  // (t); the LDLᵀ factor of the leaf's block A_cc, a band of half-bandwidth
+  // leaf_band[c] by rows from leaf_l[l_start[c]] (row a: 1 / D(a), then
+  // L(a, a − 1), …, L(a, a − band), zero beyond the leaf), and from
+  // leaf_w[w_start[c]] W_c = A_cc⁻¹ A_cR (s × t, row-major).
+  std::shared_ptr<const BandedCholesky> core;
+  // The couplings A_Rc by entries: leaf c has coupling_start[c] …, each a core
+  // row, the leaf-local DOF and the value.
+  std::vector<int> retained, leaf_start, leaf_dof, nbr_start, leaf_nbr, leaf_band, l_start, w_start;
+  std::vector<int> coupling_start, coupling_row, coupling_dof;
+  // The retained DOFs as runs of consecutive DOFs: run r is DOFs run_dof[r] …
+  // run_dof[r] + run_length[r] − 1, core rows from run_row[r] (gathers by copies).
+  std::vector<int> run_dof, run_row, run_length;
+  std::vector<double> leaf_l, leaf_w, coupling_val;
+  double cost = 0;  // estimated instructions per solve (the choice between factors)
+  // (Static members here: a nested class has the access of BandedCholesky's members.)
+  static std::shared_ptr<WideFactor> condense(const Eigen::SparseMatrix<double>& A, int reach, bool& failed);
+  /// The band factorisation (b ≤ kMaxBandwidth) of A into c; the pivot test
+  /// against `reference` (A's diagonal if null).
+  static void compute_band(BandedCholesky& c, const Eigen::SparseMatrix<double>& A, const double* reference);
 };
 
 BandedCholesky::BandedCholesky(const Eigen::SparseMatrix<double>& A) { compute(A); }
@@ -224,13 +253,196 @@ bool eliminate_band(double* a, int b, int size, int eliminate, const double* dia
   return true;
 }
 
+/// The leaves of the condensed wide factor: the DOFs of A with no coupling
+/// farther than `reach` from them in the DOF numbering (a beam sleeper's
+/// nodes, reach 3: two DOFs per node), in connected groups of at most
+/// kMaxLeaf DOFs and neighbours; the rest (the rails and the seats) is
+/// retained. The reaches tried (the cheapest factor is kept).
+constexpr int kMaxLeaf = 64;
+constexpr int kLeafReaches[] = {1, 2, 3, 4, 5, 6, 8, 12, 16};
+
+/// Estimated instructions per solve of a band factor (callgrind, fitted to
+/// bench_two_rails): the twisted kernel (b ≤ 8) ≈ 11 + 3.7 b per row (one
+/// rail b = 4: 25.6; two rails b = 7: 36.6), the one-sided one with the band
+/// at run time ≈ 10 + 9 b (b = 15: 145).
+double band_solve_cost(int n, int b) { return n * (b <= 8 ? 11.0 + 3.7 * b : 10.0 + 9.0 * b); }
+
 }  // namespace
+
+/// Block elimination of the leaves (exact, not an approximation):
+///   A = [A_II A_IR; A_RI A_RR],  S = A_RR − A_RI A_II⁻¹ A_IR  (retained DOFs in
+///   their original order, S banded if the leaves were what made A wide),
+///   A x = y  ⇔  S x_R = y_R − Wᵀ y_I,  x_I = A_II⁻¹ y_I − W x_R  (W = A_II⁻¹ A_IR),
+/// A_II block diagonal (one block per leaf). Each leaf's block is factorised
+/// LDLᵀ with the pivot test of eliminate_band against A's diagonal; S's band
+/// factor tests its pivots against A's diagonal too. Returns null if A does
+/// not have this shape (a leaf too large, S's band wider than kMaxBandwidth);
+/// `failed` is set if A is not (numerically) positive definite.
+std::shared_ptr<BandedCholesky::WideFactor> BandedCholesky::WideFactor::condense(const Eigen::SparseMatrix<double>& A,
+                                                                                 int reach, bool& failed) {
+  failed = false;
+  const int n = static_cast<int>(A.rows());
+  std::vector<std::vector<std::pair<int, double>>> adj(n);  // off-diagonal entries, both triangles
+  Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(n);
+  std::vector<char> leaf(n, 1);
+  for (int j = 0; j < A.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it) {
+      const int i = static_cast<int>(it.row());
+      if (i < j) continue;
+      if (i == j) {
+        diagonal[i] += it.value();
+        continue;
+      }
+      adj[i].emplace_back(j, it.value());
+      adj[j].emplace_back(i, it.value());
+      if (i - j > reach) leaf[i] = leaf[j] = 0;
+    }
+  std::vector<int> core_row(n, -1);
+  auto f = std::make_shared<WideFactor>();
+  for (int i = 0; i < n; ++i)
+    if (!leaf[i]) {
+      core_row[i] = static_cast<int>(f->retained.size());
+      f->retained.push_back(i);
+    }
+  const int nr = static_cast<int>(f->retained.size());
+  if (nr == 0 || nr == n) return nullptr;
+  for (int r = 0; r < nr; ++r)
+    if (r > 0 && f->retained[r] == f->retained[r - 1] + 1) {
+      ++f->run_length.back();
+    } else {
+      f->run_dof.push_back(f->retained[r]);
+      f->run_row.push_back(r);
+      f->run_length.push_back(1);
+    }
+  // S starts as A_RR; each leaf subtracts A_RI A_II⁻¹ A_IR on its neighbours.
+  std::map<std::pair<int, int>, double> s;  // (row, column) of S's lower triangle, core rows
+  for (int r = 0; r < nr; ++r) {
+    const int i = f->retained[r];
+    s[{r, r}] += diagonal[i];
+    for (const auto& [j, v] : adj[i])
+      if (core_row[j] >= 0 && core_row[j] < r) s[{r, core_row[j]}] += v;
+  }
+  std::vector<char> seen(n, 0);
+  f->leaf_start.push_back(0);
+  f->nbr_start.push_back(0);
+  f->l_start.push_back(0);
+  f->coupling_start.push_back(0);
+  f->w_start.push_back(0);
+  for (int i0 = 0; i0 < n; ++i0) {
+    if (!leaf[i0] || seen[i0]) continue;
+    std::vector<int> dofs{i0}, nbrs;  // the leaf (breadth first), its core neighbours
+    seen[i0] = 1;
+    for (std::size_t q = 0; q < dofs.size(); ++q)
+      for (const auto& [j, v] : adj[dofs[q]]) {
+        if (leaf[j] && !seen[j]) {
+          seen[j] = 1;
+          dofs.push_back(j);
+          if (static_cast<int>(dofs.size()) > kMaxLeaf) return nullptr;
+        } else if (!leaf[j] && std::find(nbrs.begin(), nbrs.end(), core_row[j]) == nbrs.end()) {
+          nbrs.push_back(core_row[j]);
+        }
+      }
+    std::sort(dofs.begin(), dofs.end());
+    std::sort(nbrs.begin(), nbrs.end());
+    const int ns = static_cast<int>(dofs.size()), nt = static_cast<int>(nbrs.size());
+    if (nt > kMaxLeaf) return nullptr;
+    Eigen::MatrixXd acc = Eigen::MatrixXd::Zero(ns, ns), acr = Eigen::MatrixXd::Zero(ns, nt);
+    for (int a = 0; a < ns; ++a) {
+      acc(a, a) = diagonal[dofs[a]];
+      for (const auto& [j, v] : adj[dofs[a]]) {
+        if (leaf[j]) {
+          acc(a, std::lower_bound(dofs.begin(), dofs.end(), j) - dofs.begin()) += v;
+        } else {
+          acr(a, std::lower_bound(nbrs.begin(), nbrs.end(), core_row[j]) - nbrs.begin()) += v;
+          f->coupling_row.push_back(core_row[j]);
+          f->coupling_dof.push_back(a);
+          f->coupling_val.push_back(v);
+        }
+      }
+    }
+    // LDLᵀ of the leaf's block in its DOF order, the pivot test of eliminate_band.
+    Eigen::MatrixXd l = acc;
+    for (int j = 0; j < ns; ++j) {
+      double d = l(j, j);
+      for (int k = 0; k < j; ++k) d -= l(j, k) * l(j, k) * l(k, k);
+      if (!(d > 1e-13 * diagonal[dofs[j]]) || !std::isfinite(d)) {
+        failed = true;
+        return nullptr;
+      }
+      l(j, j) = d;
+      for (int i = j + 1; i < ns; ++i) {
+        double v = l(i, j);
+        for (int k = 0; k < j; ++k) v -= l(i, k) * l(j, k) * l(k, k);
+        l(i, j) = v / d;
+      }
+    }
+    int band = 0;  // of the leaf's block in its DOF order; its factor has no fill beyond
+    for (int j = 0; j < ns; ++j)
+      for (int i = j + 1; i < ns; ++i)
+        if (acc(i, j) != 0) band = std::max(band, i - j);
+    Eigen::MatrixXd w = acr;  // W = A_cc⁻¹ A_cR by the factor
+    for (int c = 0; c < nt; ++c) {
+      for (int i = 1; i < ns; ++i)
+        for (int k = 0; k < i; ++k) w(i, c) -= l(i, k) * w(k, c);
+      for (int i = 0; i < ns; ++i) w(i, c) /= l(i, i);
+      for (int i = ns - 2; i >= 0; --i)
+        for (int k = i + 1; k < ns; ++k) w(i, c) -= l(k, i) * w(k, c);
+    }
+    const Eigen::MatrixXd update = acr.transpose() * w;  // A_RI A_II⁻¹ A_IR on the neighbours
+    for (int a = 0; a < nt; ++a)
+      for (int b = 0; b <= a; ++b) s[{nbrs[a], nbrs[b]}] -= 0.5 * (update(a, b) + update(b, a));
+    f->leaf_dof.insert(f->leaf_dof.end(), dofs.begin(), dofs.end());
+    f->leaf_nbr.insert(f->leaf_nbr.end(), nbrs.begin(), nbrs.end());
+    f->leaf_band.push_back(band);
+    for (int a = 0; a < ns; ++a) {
+      f->leaf_l.push_back(1.0 / l(a, a));
+      for (int k = 1; k <= band; ++k) f->leaf_l.push_back(a - k >= 0 ? l(a, a - k) : 0.0);
+    }
+    for (int a = 0; a < ns; ++a)
+      for (int b = 0; b < nt; ++b) f->leaf_w.push_back(w(a, b));
+    f->leaf_start.push_back(static_cast<int>(f->leaf_dof.size()));
+    f->nbr_start.push_back(static_cast<int>(f->leaf_nbr.size()));
+    f->l_start.push_back(static_cast<int>(f->leaf_l.size()));
+    f->w_start.push_back(static_cast<int>(f->leaf_w.size()));
+    f->coupling_start.push_back(static_cast<int>(f->coupling_row.size()));
+    // Per row: the copy in, the two substitutions (≈ 5 + 3 b each) and x_I = z − W x_R
+    // (≈ 5 + 4 t); per coupling ≈ 10 (callgrind, layout 2: ≈ 1 060 per 20-DOF sleeper).
+    // A band above 4 runs with the band at run time: ≈ 12 b per row instead of 6 b.
+    f->cost += ns * (22.0 + (band <= 4 ? 6.0 : 12.0) * band + 4.0 * nt) +
+               10.0 * (static_cast<double>(f->coupling_row.size()) - f->coupling_start[f->coupling_start.size() - 2]) +
+               60;
+  }
+  int bs = 0;
+  std::vector<Eigen::Triplet<double>> entries;
+  for (const auto& [rc, v] : s) {
+    bs = std::max(bs, rc.first - rc.second);
+    entries.emplace_back(rc.first, rc.second, v);
+    if (rc.first != rc.second) entries.emplace_back(rc.second, rc.first, v);
+  }
+  if (bs > kMaxBandwidth) return nullptr;
+  f->cost += band_solve_cost(nr, bs) + 30.0 * static_cast<double>(f->run_dof.size());  // the copies by runs
+  Eigen::SparseMatrix<double> S(nr, nr);
+  S.setFromTriplets(entries.begin(), entries.end());
+  Eigen::VectorXd reference(nr);
+  for (int r = 0; r < nr; ++r) reference[r] = diagonal[f->retained[r]];
+  auto core = std::make_shared<BandedCholesky>();
+  compute_band(*core, S, reference.data());
+  if (!core->info()) {
+    failed = true;
+    return nullptr;
+  }
+  f->core = std::move(core);
+  return f;
+}
 
 void BandedCholesky::compute(const Eigen::SparseMatrix<double>& A) {
   n_ = static_cast<int>(A.rows());
   b_ = half_bandwidth(A);
   wide_.reset();
-  if (b_ > kMaxBandwidth) {  // wide band: sparse LDLᵀ in minimum degree order, the same pivot test
+  if (b_ > kMaxBandwidth) {
+    // Wide band: a sparse LDLᵀ in minimum degree order, or the leaves
+    // condensed onto a band (exact block elimination), whichever solves in
+    // fewer instructions by estimate; the same pivot test.
     auto f = std::make_shared<WideFactor>();
     f->order = minimum_degree_order(A);
     std::vector<int> position(n_);
@@ -276,48 +488,66 @@ void BandedCholesky::compute(const Eigen::SparseMatrix<double>& A) {
         }
     f->inv_d.resize(n_);
     for (int k = 0; k < n_; ++k) f->inv_d[k] = 1.0 / d[k];
+    // ≈ 8.5 per entry of L and pass, ≈ 7 per row and pass (callgrind, layouts 2 and 4: 381 k and 438 k).
+    f->cost = 17.0 * nnz + 14.0 * n_;
+    for (const int reach : kLeafReaches) {
+      bool failed = false;
+      auto c = WideFactor::condense(A, reach, failed);
+      if (c && c->cost < f->cost) f = std::move(c);
+    }
+    work_.resize(n_);  // condensed: the core's vector, then the leaves' z_I
     wide_ = std::move(f);
-    work_.resize(n_);
     return;
   }
-  const Eigen::MatrixXd band = lower_band(A, b_);
-  split_ = 0;
-  middle_.clear();
-  if (b_ < 1 || b_ > 8 || n_ < 5 * b_) {  // one-sided
-    band_ = band;
-    ok_ = eliminate_band(band_.data(), b_, n_, n_, band.data(), b_ + 1);
+  WideFactor::compute_band(*this, A, nullptr);
+}
+
+void BandedCholesky::WideFactor::compute_band(BandedCholesky& c, const Eigen::SparseMatrix<double>& A,
+                                              const double* reference) {
+  c.n_ = static_cast<int>(A.rows());
+  c.b_ = half_bandwidth(A);
+  c.wide_.reset();
+  const Eigen::MatrixXd band = lower_band(A, c.b_);
+  // The pivot test's reference: A's diagonal, or (a condensed core) the
+  // diagonal of the matrix it was condensed from.
+  const Eigen::VectorXd diagonal = reference ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(reference, c.n_))
+                                             : Eigen::VectorXd(band.row(0).transpose());
+  c.split_ = 0;
+  c.middle_.clear();
+  if (c.b_ < 1 || c.b_ > 8 || c.n_ < 5 * c.b_) {  // one-sided
+    c.band_ = band;
+    c.ok_ = eliminate_band(c.band_.data(), c.b_, c.n_, c.n_, diagonal.data(), 1);
     return;
   }
   // Twisted: top T = 0 … m − 1, bottom n − 1 … n − m (numbered from the end),
   // middle M = the mb DOFs between. T and the bottom are more than b apart,
   // so each is a band factorisation of its rows and M, and M's block
   // receives both Schur complements.
-  const int b = b_, m = (n_ - b) / 2, mb = n_ - 2 * m;
-  split_ = m;
+  const int b = c.b_, m = (c.n_ - b) / 2, mb = c.n_ - 2 * m;
+  c.split_ = m;
   Eigen::MatrixXd top = Eigen::MatrixXd::Zero(b + 1, m + mb), bottom = Eigen::MatrixXd::Zero(b + 1, m + mb);
   for (int j = 0; j < m + mb; ++j)
     for (int k = 0; k <= b && j + k < m + mb; ++k) top(k, j) = band(k, j);
   for (int r = 0; r < m; ++r)  // bottom(k, r) = A(n−1−r, n−1−r−k); its M × M part stays 0
-    for (int k = 0; k <= b; ++k) bottom(k, r) = band(k, n_ - 1 - r - k);
-  const Eigen::VectorXd diagonal = band.row(0).transpose();
+    for (int k = 0; k <= b; ++k) bottom(k, r) = band(k, c.n_ - 1 - r - k);
   const Eigen::VectorXd bottom_diagonal = diagonal.reverse();
-  ok_ = eliminate_band(top.data(), b, m + mb, m, diagonal.data(), 1) &&
-        eliminate_band(bottom.data(), b, m + mb, m, bottom_diagonal.data(), 1);
-  if (!ok_) return;
-  band_.resize(2 * (b + 1), m);
+  c.ok_ = eliminate_band(top.data(), b, m + mb, m, diagonal.data(), 1) &&
+          eliminate_band(bottom.data(), b, m + mb, m, bottom_diagonal.data(), 1);
+  if (!c.ok_) return;
+  c.band_.resize(2 * (b + 1), m);
   for (int j = 0; j < m; ++j)
-    for (int k = 0; k <= b; ++k) band_(2 * k, j) = top(k, j), band_(2 * k + 1, j) = bottom(k, j);
+    for (int k = 0; k <= b; ++k) c.band_(2 * k, j) = top(k, j), c.band_(2 * k + 1, j) = bottom(k, j);
   // M's block S = A_MM − (top's Schur complement) − (bottom's); row r of M is
   // DOF m + r, the bottom's row m + mb − 1 − r. Then S = L D Lᵀ, dense.
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(mb, mb);
   for (int c = 0; c < mb; ++c)
     for (int r = c; r < mb && r - c <= b; ++r) S(r, c) = S(c, r) = top(r - c, m + c) + bottom(r - c, m + mb - 1 - r);
-  middle_.assign(static_cast<std::size_t>(mb) * mb, 0.0);
+  c.middle_.assign(static_cast<std::size_t>(mb) * mb, 0.0);
   for (int j = 0; j < mb; ++j) {
     double d = S(j, j);
     for (int k = 0; k < j; ++k) d -= S(j, k) * S(j, k) * S(k, k);
     if (!(d > 1e-13 * diagonal[m + j]) || !std::isfinite(d)) {
-      ok_ = false;
+      c.ok_ = false;
       return;
     }
     S(j, j) = d;
@@ -328,8 +558,8 @@ void BandedCholesky::compute(const Eigen::SparseMatrix<double>& A) {
     }
   }
   for (int i = 0; i < mb; ++i) {
-    for (int j = 0; j < i; ++j) middle_[static_cast<std::size_t>(i) * mb + j] = S(i, j);
-    middle_[static_cast<std::size_t>(i) * mb + i] = 1.0 / S(i, i);
+    for (int j = 0; j < i; ++j) c.middle_[static_cast<std::size_t>(i) * mb + j] = S(i, j);
+    c.middle_[static_cast<std::size_t>(i) * mb + i] = 1.0 / S(i, i);
   }
 }
 
@@ -391,6 +621,81 @@ void band_solve(const double* a, int n, int b_runtime, double* x) {
         w[0] = s;
       }
     }
+  }
+}
+
+/// A leaf's L D Lᵀ z = y in place (z holds y on entry), l by rows (WideFactor:
+/// row a = 1 / D(a), L(a, a − 1) … L(a, a − b)); B > 0: b at compile time, the
+/// rows ≥ B with a register window as in band_solve.
+template <int B>
+void leaf_solve(const double* l, int n, int b_runtime, double* z) {
+  const int b = B > 0 ? B : b_runtime, ld = b + 1;
+  int a = 0;
+  for (; a < std::min(n, b); ++a) {  // forward: z_a −= Σ_k L(a, a − k) z_{a−k}
+    double s = z[a];
+    for (int k = 1; k <= a; ++k) s -= l[a * ld + k] * z[a - k];
+    z[a] = s;
+  }
+  if constexpr (B > 0) {
+    if (a < n) {
+      double w[B];  // w[k − 1] = z_{a−k}
+      for (int k = 1; k <= B; ++k) w[k - 1] = z[a - k];
+      for (; a < n; ++a) {
+        const double* r = l + a * ld;
+        double s = z[a];
+        for (int k = B; k >= 2; --k) s -= r[k] * w[k - 1];
+        s -= r[1] * w[0];
+        z[a] = s;
+        for (int k = B - 1; k >= 1; --k) w[k] = w[k - 1];
+        w[0] = s;
+      }
+    }
+  } else {
+    for (; a < n; ++a) {
+      double s = z[a];
+      for (int k = 1; k <= b; ++k) s -= l[a * ld + k] * z[a - k];
+      z[a] = s;
+    }
+  }
+  // Backward: z_a = z_a / D(a) − Σ_k L(a + k, a) z_{a+k}.
+  for (a = n - 1; a >= std::max(0, n - b); --a) {
+    double s = z[a] * l[a * ld];
+    for (int k = 1; k <= n - 1 - a; ++k) s -= l[(a + k) * ld + k] * z[a + k];
+    z[a] = s;
+  }
+  if constexpr (B > 0) {
+    if (a >= 0) {
+      double v[B];  // v[k − 1] = z_{a+k}
+      for (int k = 1; k <= B; ++k) v[k - 1] = z[a + k];
+      for (; a >= 0; --a) {
+        double s = z[a] * l[a * ld];
+        for (int k = B; k >= 2; --k) s -= l[(a + k) * ld + k] * v[k - 1];
+        s -= l[(a + 1) * ld + 1] * v[0];
+        z[a] = s;
+        for (int k = B - 1; k >= 1; --k) v[k] = v[k - 1];
+        v[0] = s;
+      }
+    }
+  } else {
+    for (; a >= 0; --a) {
+      double s = z[a] * l[a * ld];
+      for (int k = 1; k <= b; ++k) s -= l[(a + k) * ld + k] * z[a + k];
+      z[a] = s;
+    }
+  }
+}
+
+/// A leaf's x_I = z_I − W x_R (W s × t row-major; T > 0: t at compile time).
+template <int T>
+void leaf_back(const double* w, const int* nbr, const double* z, const double* xr, const int* dof, int ns,
+               int t_runtime, double* x) {
+  const int t = T > 0 ? T : t_runtime;
+  double xn[T > 0 ? T : kMaxLeaf];
+  for (int k = 0; k < t; ++k) xn[k] = xr[nbr[k]];
+  for (int a = 0; a < ns; ++a) {
+    double s = z[a];
+    for (int k = 0; k < t; ++k) s -= w[a * t + k] * xn[k];
+    x[dof[a]] = s;
   }
 }
 
@@ -465,6 +770,50 @@ void twisted_solve(const double* pairs, const double* mid, int n, int m, double*
 }  // namespace
 
 void BandedCholesky::solve_column(double* x) const {
+  if (wide_ && wide_->core) {
+    // Condensed: z_I = A_II⁻¹ y_I, y_R −= A_RI z_I (= Wᵀ y_I), S x_R = y_R
+    // (band), x_I = z_I − W x_R.
+    const WideFactor& f = *wide_;
+    const int nr = static_cast<int>(f.retained.size());
+    double* __restrict xr = work_.data();
+    double* __restrict zi = work_.data() + nr;
+    const int runs = static_cast<int>(f.run_dof.size());
+    for (int r = 0; r < runs; ++r) std::copy_n(x + f.run_dof[r], f.run_length[r], xr + f.run_row[r]);
+    const int leaves = static_cast<int>(f.leaf_start.size()) - 1;
+    for (int c = 0; c < leaves; ++c) {
+      const int* dof = f.leaf_dof.data() + f.leaf_start[c];
+      double* z = zi + f.leaf_start[c];
+      const int ns = f.leaf_start[c + 1] - f.leaf_start[c];
+      for (int a = 0; a < ns; ++a) z[a] = x[dof[a]];
+      const double* l = f.leaf_l.data() + f.l_start[c];
+      switch (f.leaf_band[c]) {
+        case 1: leaf_solve<1>(l, ns, 1, z); break;
+        case 2: leaf_solve<2>(l, ns, 2, z); break;
+        case 3: leaf_solve<3>(l, ns, 3, z); break;
+        case 4: leaf_solve<4>(l, ns, 4, z); break;
+        default: leaf_solve<0>(l, ns, f.leaf_band[c], z); break;
+      }
+      for (int p = f.coupling_start[c]; p < f.coupling_start[c + 1]; ++p)
+        xr[f.coupling_row[p]] -= f.coupling_val[p] * z[f.coupling_dof[p]];
+    }
+    f.core->solve_column(xr);
+    for (int c = 0; c < leaves; ++c) {
+      const int ns = f.leaf_start[c + 1] - f.leaf_start[c], nt = f.nbr_start[c + 1] - f.nbr_start[c];
+      const int* dof = f.leaf_dof.data() + f.leaf_start[c];
+      const int* nbr = f.leaf_nbr.data() + f.nbr_start[c];
+      const double* w = f.leaf_w.data() + f.w_start[c];
+      const double* z = zi + f.leaf_start[c];
+      switch (nt) {
+        case 1: leaf_back<1>(w, nbr, z, xr, dof, ns, 1, x); break;
+        case 2: leaf_back<2>(w, nbr, z, xr, dof, ns, 2, x); break;
+        case 3: leaf_back<3>(w, nbr, z, xr, dof, ns, 3, x); break;
+        case 4: leaf_back<4>(w, nbr, z, xr, dof, ns, 4, x); break;
+        default: leaf_back<0>(w, nbr, z, xr, dof, ns, nt, x); break;
+      }
+    }
+    for (int r = 0; r < runs; ++r) std::copy_n(xr + f.run_row[r], f.run_length[r], x + f.run_dof[r]);
+    return;
+  }
   if (wide_) {
     // Forward L y = P x by rows, y in work_ (elimination order); backward
     // Lᵀ z = D⁻¹ y by columns, z overwriting y and written back to x at Pᵀ.
