@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -30,6 +31,7 @@ using raildyn::testing::write_text;
 
 const std::string kExample = std::string(RAILDYN_SOURCE_DIR) + "/examples/rolling_noise.toml";
 const std::string kImpact = std::string(RAILDYN_SOURCE_DIR) + "/examples/flagship_dip_noise.toml";
+const std::string kIrj = std::string(RAILDYN_SOURCE_DIR) + "/examples/seed000_irj_noise.toml";
 constexpr double kPi = std::numbers::pi;
 constexpr double kRhoC = 1.204 * 343.2;
 
@@ -320,6 +322,36 @@ TEST(NoiseCli, PlotOfARunDrawsTheImpactNoiseBarsAndTheFastLevel) {
   const std::vector<double>& far = t.at("far_LpF_dBZ");
   EXPECT_DOUBLE_EQ(figs["noise_time.png"]["values"]["far_LpF_dBZ_max"].get<double>(),
                    *std::max_element(far.begin(), far.end()));
+}
+
+// Impact noise of seed 000's IRJ pass-by, with the distributed contact (41
+// springs across the patch: 41 contact points on the one wheel). The wheel
+// radiates once, from its centre: its level does not depend on the number of
+// springs (21 and 41 springs: 0.00 dB apart measured, 0.2 dB allowed;
+// counting every spring as a wheel would make them 10 log10(41/21) = 2.9 dB
+// apart). docs/validation.md "Seed 000 noise".
+TEST(NoiseCli, IrjPassByWithTheDistributedContactRadiatesTheWheelOnce) {
+  const fs::path dir = scratch();
+  const Result r = raildyn({"run", kIrj, "-o", (dir / "springs").string(), "-q"}, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Result p = raildyn({"run", kIrj, "-o", (dir / "fewer").string(), "-q", "--set", "contact.springs=21"}, dir);
+  ASSERT_EQ(p.code, 0) << p.err;
+  const json n = json::parse(read_text(dir / "springs" / "summary.json"))["noise"];
+  const json np = json::parse(read_text(dir / "fewer" / "summary.json"))["noise"];
+  const auto level = [](const json& j, int receiver, const char* source) {
+    return j["receivers"][receiver]["sound_pressure_level_dB_re_20uPa"][source]["dBZ"].get<double>();
+  };
+  for (int i : {0, 1}) EXPECT_NEAR(level(n, i, "wheel"), level(np, i, "wheel"), 0.2) << i;
+  // Seed 000's trends (measured: the near field peaks at 1000 Hz, 800 Hz 0.2 dB below it;
+  // near − far 21.9 dB overall, the seed's ≈ 30 dB).
+  const Levels lv = read_noise(dir / "springs" / "noise.csv");
+  const auto& near = lv.at("near").at("total");
+  const auto peak = std::max_element(near.begin(), near.end(), [](auto& a, auto& b) { return a.second < b.second; });
+  EXPECT_GE(peak->first, 800);
+  EXPECT_LE(peak->first, 1000);
+  const double difference = level(n, 0, "total") - level(n, 1, "total");
+  EXPECT_GT(difference, 15);
+  EXPECT_LT(difference, 35);
 }
 
 TEST(NoiseCli, BadImpactNoiseInputExitsTwoNamingTheKeyOrTheProbesToAdd) {

@@ -5,8 +5,10 @@
 // the sleepers as baffled pistons on the ground, the wheel (still and moving)
 // as a point source from its displacement, and sources adding energetically.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -267,6 +269,49 @@ TEST(ImpactNoise, RefusesBandsAboveHalfTheSamplingRate) {
   const NoiseSpec n = spec();  // the 2 kHz band reaches 2.24 kHz
   EXPECT_THROW(impact_noise(tone(1000, 1e-3, 1, 0.5, 4000, 0.5), n), InputError);
   EXPECT_NO_THROW(impact_noise(tone(1000, 1e-3, 1, 0.5, 5000, 0.5), n));
+}
+
+// The distributed contact (contact.springs = 3): the time series has the
+// points w1.1 … w1.3 and w2.1 … w2.3 on two wheel bodies; the recorder keeps
+// each wheel once, from its middle point, under the wheel's name (else the
+// wheel would radiate N times its power, +10 log10 N dB).
+TEST(ImpactNoise, RecorderKeepsEachWheelOnceFromTheMiddleOfItsDistributedContact) {
+  NoiseSpec n = spec();
+  n.wheel = true;
+  const std::vector<ProbeSpec> probes = {{"noise0", ProbeTarget::rail, 0.0, {ProbeQuantity::velocity}},
+                                         {"noise1", ProbeTarget::rail, 0.1, {ProbeQuantity::velocity}}};
+  n.rail_probes = {0, 1};
+  std::vector<std::string> channels = {"t_s"};
+  for (const char* w : {"w1", "w2"})
+    for (int k = 1; k <= 3; ++k)
+      for (const char* c : {"x", "F", "zw", "zr", "delta"}) channels.push_back(fmt::format("{}_{}.{}_m", c, w, k));
+  for (std::string& c : channels)  // the force channel's unit
+    if (c.rfind("F_", 0) == 0) c.replace(c.size() - 2, 2, "_N");
+  channels.push_back("noise0_v_m_per_s");
+  channels.push_back("noise1_v_m_per_s");
+  RailVelocityRecorder rec(nullptr, n, probes, 0, 3);
+  rec.begin(channels);
+  std::vector<double> row(channels.size());
+  for (std::size_t c = 0; c < row.size(); ++c) row[c] = static_cast<double>(c);
+  rec.record(row);
+  rec.end();
+  const RailVelocityRecords r = rec.take_records(1000);
+  ASSERT_EQ(r.wheels.size(), 2u);
+  const auto col = [&](const std::string& name) {
+    return static_cast<double>(std::find(channels.begin(), channels.end(), name) - channels.begin());
+  };
+  EXPECT_EQ(r.wheels[0].name, "w1");
+  EXPECT_EQ(r.wheels[1].name, "w2");
+  EXPECT_EQ(r.wheels[0].position.at(0), col("x_w1.2_m"));
+  EXPECT_EQ(r.wheels[0].displacement.at(0), col("zw_w1.2_m"));
+  EXPECT_EQ(r.wheels[1].position.at(0), col("x_w2.2_m"));
+  EXPECT_EQ(r.wheels[1].displacement.at(0), col("zw_w2.2_m"));
+  EXPECT_EQ(r.velocity.at(1).at(0), col("noise1_v_m_per_s"));
+  // The point contact keeps every wheel channel as a wheel.
+  RailVelocityRecorder point(nullptr, n, probes, 0, 1);
+  point.begin(channels);
+  point.record(row);
+  EXPECT_EQ(point.take_records(1000).wheels.size(), 6u);
 }
 
 }  // namespace

@@ -75,7 +75,8 @@ RunResult execute_run(const PreparedRun& prepared, const RunRequest& request) {
   // the noise added go no further.
   std::unique_ptr<RailVelocityRecorder> noise;
   if (spec.noise)
-    noise = std::make_unique<RailVelocityRecorder>(downstream, *spec.noise, spec.output.probes, expected_rows(spec));
+    noise = std::make_unique<RailVelocityRecorder>(downstream, *spec.noise, spec.output.probes, expected_rows(spec),
+                                                   spec.contact.springs);
   Recorder* const first = noise ? static_cast<Recorder*>(noise.get()) : downstream;
 
   RunResult result;
@@ -103,7 +104,8 @@ RunResult run_in_memory(const PreparedRun& prepared, Recorder* recorder, const s
   const CaseSpec& spec = prepared.loaded.spec;
   std::unique_ptr<RailVelocityRecorder> noise;
   if (spec.noise)
-    noise = std::make_unique<RailVelocityRecorder>(recorder, *spec.noise, spec.output.probes, expected_rows(spec));
+    noise = std::make_unique<RailVelocityRecorder>(recorder, *spec.noise, spec.output.probes, expected_rows(spec),
+                                                   spec.contact.springs);
   RunResult result;
   result.summary = run(spec, noise ? static_cast<Recorder*>(noise.get()) : recorder, progress);
   if (noise) add_noise(spec, *noise, result);

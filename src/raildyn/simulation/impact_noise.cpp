@@ -121,8 +121,8 @@ bool added_name(const std::string& name, std::string_view prefix) {
 }  // namespace
 
 RailVelocityRecorder::RailVelocityRecorder(Recorder* inner, const NoiseSpec& noise,
-                                           const std::vector<ProbeSpec>& probes, std::size_t rows)
-    : inner_(inner), wheels_(noise.wheel), rows_(rows) {
+                                           const std::vector<ProbeSpec>& probes, std::size_t rows, int points_per_wheel)
+    : inner_(inner), wheels_(noise.wheel), points_per_wheel_(std::max(1, points_per_wheel)), rows_(rows) {
   for (std::size_t i : noise.rail_probes) {
     const ProbeSpec& p = probes.at(i);
     names_.push_back(probe_channel(p.name, ProbeQuantity::velocity));
@@ -148,15 +148,28 @@ void RailVelocityRecorder::begin(const std::vector<std::string>& channels) {
     return static_cast<std::size_t>(it - channels.begin());
   };
   for (const std::string& n : names_) columns_.push_back(column(n));
-  if (wheels_)
-    for (const std::string& c : channels) {  // zw_<wheel>_m, with its x_<wheel>_m
+  if (wheels_) {
+    std::vector<std::string> points;         // the contact points, in column order
+    for (const std::string& c : channels) {  // zw_<point>_m, with its x_<point>_m
       if (c.size() < 6 || c.rfind("zw_", 0) != 0 || c.substr(c.size() - 2) != "_m") continue;
       const std::string w = c.substr(3, c.size() - 5);
-      if (wheel_channel(WheelChannel::wheel_displacement, w) != c) continue;
-      wheel_names_.push_back(w);
-      columns_.push_back(column(wheel_channel(WheelChannel::position, w)));
-      columns_.push_back(column(c));
+      if (wheel_channel(WheelChannel::wheel_displacement, w) == c) points.push_back(w);
     }
+    // The distributed contact: N consecutive points "<wheel>.k" per wheel, the middle one at its centre.
+    const std::size_t per = static_cast<std::size_t>(points_per_wheel_);
+    if (points.size() % per != 0)
+      throw std::logic_error(
+          fmt::format("RailVelocityRecorder: {} contact points, not {} per wheel", points.size(), per));
+    for (std::size_t j = 0; j < points.size(); j += per) {
+      const std::string& p = points[j + per / 2];
+      const std::string name = per > 1 ? p.substr(0, p.rfind('.')) : p;
+      if (per > 1 && p != fmt::format("{}.{}", name, per / 2 + 1))
+        throw std::logic_error("RailVelocityRecorder: contact point " + p + " is not a wheel's centre");
+      wheel_names_.push_back(name);
+      columns_.push_back(column(wheel_channel(WheelChannel::position, p)));
+      columns_.push_back(column(wheel_channel(WheelChannel::wheel_displacement, p)));
+    }
+  }
   values_.assign(columns_.size(), {});
   for (std::vector<double>& v : values_) v.reserve(rows_);
   passed_.clear();

@@ -75,11 +75,17 @@ struct FastLevels {
 /// The probes the reader added for the noise (rail_probes = "auto": noise0,
 /// noise1, …; the sleepers: noise_sleeper<k>) are kept here and not passed on
 /// (they are not written to the time series).
+/// With the distributed contact (contact.springs = N > 1) the time series has
+/// N contact points per wheel, "<wheel>.1" … "<wheel>.N", consecutive, all on
+/// the one wheel body (the same zw): the recorder keeps the middle point's
+/// x and zw only, under the wheel's name, so that each wheel radiates once
+/// from its centre (points_per_wheel = N).
 class RailVelocityRecorder final : public Recorder {
  public:
-  /// `rows`: the number of rows expected (reserved; 0: unknown).
+  /// `rows`: the number of rows expected (reserved; 0: unknown);
+  /// `points_per_wheel`: contact.springs (1 for the point contact).
   RailVelocityRecorder(Recorder* inner, const NoiseSpec& noise, const std::vector<ProbeSpec>& probes,
-                       std::size_t rows = 0);
+                       std::size_t rows = 0, int points_per_wheel = 1);
   void begin(const std::vector<std::string>& channels) override;
   void record(const std::vector<double>& row) override;
   void end() override;
@@ -89,6 +95,7 @@ class RailVelocityRecorder final : public Recorder {
  private:
   Recorder* inner_;
   bool wheels_ = false;
+  int points_per_wheel_ = 1;
   std::size_t rail_count_ = 0;  // names_ and x_: the rail probes, then the sleepers
   std::vector<std::string> names_, wheel_names_, hidden_;
   std::vector<std::size_t> passed_;  // columns passed on to inner_

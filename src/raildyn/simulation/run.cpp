@@ -507,10 +507,6 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
   check_wheels_on_rail(spec, model, window ? &window->window() : nullptr, steps);
   if (window) window->cover_roughness(model, 0.0);
 
-  if (spec.contact.springs > 1 && spec.noise)
-    throw InputError(
-        "[noise] is not available with contact.springs > 1 (the distributed contact): its wheel records are per "
-        "contact point; use contact_filter = \"wheel\" for a noise run");
   if (spec.contact.springs > 1 && !nonlinear_elements(model.track).empty())
     throw InputError(
         "contact.springs > 1 (the distributed contact) is not available with nonlinear track supports (voided "
