@@ -12,6 +12,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "raildyn/analysis/filter.hpp"
 #include "raildyn/analysis/line_source.hpp"
 #include "raildyn/analysis/radiation.hpp"
 #include "raildyn/analysis/section_bem.hpp"
@@ -117,6 +118,70 @@ TEST(ImpactNoise, FastLevelOfASteadyToneSettlesAtTheBandLevel) {
     EXPECT_NEAR(fast.level[k][30000], band, 0.2) << k;
     EXPECT_LT(fast.level[k][100], band - 3) << k;  // still rising after 5 ms
   }
+}
+
+// The fast level's multirate bank (each band filtered at >= 8 times its upper
+// edge, impact_noise.cpp) against the single-rate bank (every band
+// band-passed at fs, the 6-pole Butterworth of the time weighting, computed
+// here) on an impact-like transient: three decaying tones (150, 900, 3000
+// Hz) and a decaying broadband click at t = 0.2 s, near receiver (the probe
+// nearest, |p₁|² per band). L_F,max within 0.05 dB; within 10 dB of it and
+// from 5 ms after the rise within 0.3 dB; at the rise itself the bands
+// filtered at low rates arrive a few ms late (anti-alias delays), so it is
+// not compared there.
+TEST(ImpactNoise, MultirateFastLevelMatchesTheSingleRateBank) {
+  NoiseSpec n = spec();
+  n.band_min = 100;
+  n.band_max = 4000;
+  n.receivers.resize(1);
+  const double fs = 20000, t0 = 0.2;
+  RailVelocityRecords rec = tone(1000, 0.0, 1, 0.5, fs, 0.5);
+  const std::size_t len = rec.velocity[0].size();
+  unsigned state = 12345;
+  const auto noise = [&] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<double>(state >> 8) / 16777216.0 - 0.5;
+  };
+  for (auto& v : rec.velocity)
+    for (std::size_t j = 0; j < len; ++j) {
+      const double t = static_cast<double>(j) / fs - t0;
+      if (t < 0) continue;
+      v[j] = 1e-3 *
+             (std::exp(-t / 0.05) * std::sin(2 * kPi * 150 * t) + std::exp(-t / 0.02) * std::sin(2 * kPi * 900 * t) +
+              0.5 * std::exp(-t / 0.01) * std::sin(2 * kPi * 3000 * t) + std::exp(-t / 0.002) * noise());
+    }
+  FastLevels fast;
+  const NoiseResult r = impact_noise(rec, n, &fast);
+  // The single-rate bank on the probe nearest the receiver (x = 0: probe 2 of −1 … 1 step 0.5).
+  std::vector<double> v = rec.velocity[2];
+  double mean = 0;
+  for (double x : v) mean += x / static_cast<double>(len);
+  for (double& x : v) x -= mean;
+  std::vector<double> p2(len, 0);
+  for (std::size_t b = 0; b < r.bands.size(); ++b) {
+    const analysis::ThirdOctaveBand& band = r.bands[b];
+    const analysis::SectionRadiation bem = analysis::solve_section_translation(n.section, band.centre, {0, 1});
+    const double k = std::norm(analysis::section_field_pressure(n.section, bem, {0.1, 0.1}));
+    const std::vector<double> y = analysis::sosfilt(analysis::butterworth_bandpass(3, band.lower, band.upper, fs), v);
+    for (std::size_t j = 0; j < len; ++j) p2[j] += k * y[j] * y[j];
+  }
+  const double a = 1 - std::exp(-1 / (fs * 0.125));
+  std::vector<double> level(len);
+  double y = 0;
+  for (std::size_t j = 0; j < len; ++j) {
+    y += a * (p2[j] - y);
+    level[j] = 10 * std::log10(y / 4e-10);
+  }
+  const double max_ref = *std::max_element(level.begin(), level.end());
+  const double max_new = *std::max_element(fast.level[0].begin(), fast.level[0].end());
+  EXPECT_NEAR(max_new, max_ref, 0.05);
+  std::size_t rise = 0;
+  while (level[rise] < max_ref - 10) ++rise;
+  double worst = 0;
+  for (std::size_t j = rise + static_cast<std::size_t>(0.005 * fs); j < len; ++j)
+    if (level[j] > max_ref - 10) worst = std::max(worst, std::abs(fast.level[0][j] - level[j]));
+  EXPECT_LT(worst, 0.3);
+  EXPECT_GT(worst, 0);  // the banks differ: the comparison is not vacuous
 }
 
 /// The section's centroid height and top [m].

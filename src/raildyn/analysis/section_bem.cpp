@@ -1,4 +1,5 @@
 #include "raildyn/analysis/section_bem.hpp"
+#include "raildyn/analysis/section_bem_table.hpp"
 #include "raildyn/core/error.hpp"
 
 #include <fmt/format.h>
@@ -212,8 +213,8 @@ SectionPolygon builtin_rail_section(std::string_view name) {
   return s;
 }
 
-SectionRadiation solve_section_radiation(const SectionPolygon& section, double frequency, const NormalVelocity& v_n,
-                                         const Air& air, const SectionBemOptions& options) {
+SectionRadiation section_boundary_mesh(const SectionPolygon& section, double frequency, const NormalVelocity& v_n,
+                                       const Air& air, const SectionBemOptions& options) {
   validate_section(section);
   check_options(options);
   if (!(std::isfinite(frequency) && frequency > 0))
@@ -248,6 +249,29 @@ SectionRadiation solve_section_radiation(const SectionPolygon& section, double f
   r.normal_velocity.resize(ne);
   for (std::size_t j = 0; j < ne; ++j) r.normal_velocity[j] = v_n(r.midpoint[j], r.normal[j]);
 
+  return r;
+}
+
+void section_radiated_power(SectionRadiation& r) {
+  const std::size_t ne = r.length.size();
+  double power = 0, ms = 0, perimeter = 0;
+  for (std::size_t j = 0; j < ne; ++j) {
+    power += 0.5 * std::real(r.pressure[j] * std::conj(r.normal_velocity[j])) * r.length[j];
+    ms += 0.5 * std::norm(r.normal_velocity[j]) * r.length[j];
+    perimeter += r.length[j];
+  }
+  r.power_per_length = power;
+  r.perimeter = perimeter;
+  const double rc = r.air.density * r.air.speed_of_sound;
+  r.efficiency = ms > 0 ? power / (rc * ms) : 0.0;
+}
+
+SectionRadiation solve_section_radiation(const SectionPolygon& section, double frequency, const NormalVelocity& v_n,
+                                         const Air& air, const SectionBemOptions& options) {
+  SectionRadiation r = section_boundary_mesh(section, frequency, v_n, air, options);
+  const std::size_t ne = r.length.size();
+  const double omega = 2 * kPi * frequency;
+  const double k = r.wavenumber;
   const std::vector<SectionPoint> chief = chief_points(section, options.chief_points);
   const std::size_t rows = ne + chief.size();
   Eigen::MatrixXcd A(rows, ne);
@@ -273,16 +297,7 @@ SectionRadiation solve_section_radiation(const SectionPolygon& section, double f
   const Eigen::VectorXcd p = A.colPivHouseholderQr().solve(rhs);
   r.pressure.assign(p.data(), p.data() + p.size());
 
-  double power = 0, ms = 0, perimeter = 0;
-  for (std::size_t j = 0; j < ne; ++j) {
-    power += 0.5 * std::real(r.pressure[j] * std::conj(r.normal_velocity[j])) * r.length[j];
-    ms += 0.5 * std::norm(r.normal_velocity[j]) * r.length[j];
-    perimeter += r.length[j];
-  }
-  r.power_per_length = power;
-  r.perimeter = perimeter;
-  const double rc = air.density * air.speed_of_sound;
-  r.efficiency = ms > 0 ? power / (rc * ms) : 0.0;
+  section_radiated_power(r);
   return r;
 }
 

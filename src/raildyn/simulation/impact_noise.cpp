@@ -16,6 +16,7 @@
 #include "raildyn/analysis/octave.hpp"
 #include "raildyn/analysis/radiation.hpp"
 #include "raildyn/analysis/section_bem.hpp"
+#include "raildyn/analysis/section_bem_table.hpp"
 #include "raildyn/analysis/weighting.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/simulation/channels.hpp"
@@ -25,6 +26,8 @@ namespace raildyn {
 namespace {
 
 constexpr double kFastTau = 0.125;  // [s] IEC 61672-1 "fast"
+// The fast level's multirate bank: a band is filtered at a rate >= this times its upper edge.
+constexpr double kRateOverBand = 8;
 constexpr double kPi = std::numbers::pi;
 
 /// The record with its mean removed, optionally high-passed.
@@ -108,6 +111,7 @@ void sosfilt_lanes(const analysis::Sos& sos, const std::vector<const std::vector
     out[l].resize(n);
   }
   if (sos.sections.size() == 3) return sosfilt_lanes_fixed<3>(sos, x, n, out);
+  if (sos.sections.size() == 2) return sosfilt_lanes_fixed<2>(sos, x, n, out);
   for (std::size_t l = 0; l < lanes; ++l) out[l] = analysis::sosfilt(sos, *in[l]);
 }
 
@@ -299,7 +303,7 @@ NoiseResult impact_noise(RailVelocityRecords rec, const NoiseSpec& noise, FastLe
                                                   std::vector<std::vector<double>>(nb, std::vector<double>(nsig, 0)));
   for (std::size_t b = 0; b < nb; ++b) {
     const double f = out.bands[b].centre, k_air = 2 * kPi * f / air.speed_of_sound;
-    const analysis::SectionRadiation bem = analysis::solve_section_translation(noise.section, f, {0, 1}, air);
+    const analysis::SectionRadiation bem = analysis::section_vertical_translation(noise.section, f, air);
     const double sigma = bem.translation_efficiency;
     out.rail_efficiency[b] = sigma;
     double w = 0;
@@ -355,21 +359,73 @@ NoiseResult impact_noise(RailVelocityRecords rec, const NoiseSpec& noise, FastLe
   if (fast) {
     fast->time.resize(n);
     for (std::size_t j = 0; j < n; ++j) fast->time[j] = static_cast<double>(j) / fs;
-    std::vector<std::vector<double>> p2(nr, std::vector<double>(n, 0));
-    std::array<std::vector<double>, kLanes> vb;
+    // Multirate filter bank (docs/theory.md §14.6): band b is band-passed at
+    // the rate fs/2^m of the deepest level m whose rate is at least
+    // kRateOverBand times its upper edge (and that keeps >= 16 samples);
+    // level m + 1 is level m low-passed (4th-order Butterworth at 0.15 of its
+    // rate: -0.002 dB at the next level's top band edge, >= 79 dB down where
+    // it would alias onto its bands) and decimated by 2. p² is accumulated
+    // per level and each low-rate sample held over its 2^m samples (the mean
+    // square is kept; τ = 0.125 s smooths the hold). Against the single-rate
+    // bank: ImpactNoise.MultirateFastLevelMatchesTheSingleRateBank.
+    std::vector<int> level(nb, 0);
+    int levels = 0;
     for (std::size_t b = 0; b < nb; ++b) {
-      const analysis::Sos bp = analysis::butterworth_bandpass(3, out.bands[b].lower, out.bands[b].upper, fs);
+      while (fs / std::ldexp(1.0, level[b] + 1) >= kRateOverBand * out.bands[b].upper && (n >> (level[b] + 1)) >= 16)
+        ++level[b];
+      levels = std::max(levels, level[b]);
+    }
+    std::vector<std::vector<bool>> used_in(nb, std::vector<bool>(nsig, false));
+    std::vector<bool> used_any(nsig, false);
+    for (std::size_t b = 0; b < nb; ++b)
+      for (std::size_t k = 0; k < nsig; ++k)
+        for (std::size_t r = 0; r < nr; ++r)
+          if (K[r][b][k] > 0) used_in[b][k] = used_any[k] = true;
+    // pyramid[m][k]: signal k at level m (level 0 is v itself).
+    std::vector<std::vector<std::vector<double>>> pyramid(static_cast<std::size_t>(levels) + 1);
+    pyramid[0].resize(nsig);
+    std::array<std::vector<double>, kLanes> vb;
+    for (int m = 0; m < levels; ++m) {
+      const double fs_m = fs / std::ldexp(1.0, m);
+      const analysis::Sos lp = analysis::butterworth_lowpass(4, 0.15 * fs_m, fs_m);
+      auto& next = pyramid[static_cast<std::size_t>(m) + 1];
+      next.resize(nsig);
+      std::vector<std::size_t> todo;
+      for (std::size_t k = 0; k < nsig; ++k)
+        if (used_any[k]) todo.push_back(k);
+      const auto at = [&](std::size_t k) -> const std::vector<double>& {
+        return m == 0 ? v[k] : pyramid[static_cast<std::size_t>(m)][k];
+      };
+      for (std::size_t first = 0; first < todo.size(); first += kLanes) {
+        const std::size_t lanes = std::min(kLanes, todo.size() - first);
+        std::vector<const std::vector<double>*> in;
+        for (std::size_t l = 0; l < lanes; ++l) in.push_back(&at(todo[first + l]));
+        sosfilt_lanes(lp, in, vb);
+        for (std::size_t l = 0; l < lanes; ++l) {
+          std::vector<double>& d = next[todo[first + l]];
+          d.resize((vb[l].size() + 1) / 2);
+          for (std::size_t i = 0; i < d.size(); ++i) d[i] = vb[l][2 * i];
+        }
+      }
+    }
+    // p2[m][r]: receiver r's p² at level m.
+    std::vector<std::vector<std::vector<double>>> p2(static_cast<std::size_t>(levels) + 1);
+    for (std::size_t m = 0, len = n; m <= static_cast<std::size_t>(levels); ++m, len = (len + 1) / 2)
+      p2[m].assign(nr, std::vector<double>(len, 0));  // level m has ceil(n / 2^m) samples
+    for (std::size_t b = 0; b < nb; ++b) {
+      const int m = level[b];
+      const std::size_t step = std::size_t{1} << m;
+      const double fs_m = fs / static_cast<double>(step);
+      const analysis::Sos bp = analysis::butterworth_bandpass(3, out.bands[b].lower, out.bands[b].upper, fs_m);
       const double wgt = std::pow(10.0, analysis::weighting_dB(noise.weighting, out.bands[b].centre) / 10);
       std::vector<std::size_t> used;
-      for (std::size_t k = 0; k < nsig; ++k) {
-        bool any = false;
-        for (std::size_t r = 0; r < nr; ++r) any = any || K[r][b][k] > 0;
-        if (any) used.push_back(k);
-      }
+      for (std::size_t k = 0; k < nsig; ++k)
+        if (used_in[b][k]) used.push_back(k);
       for (std::size_t first = 0; first < used.size(); first += kLanes) {
         const std::size_t lanes = std::min(kLanes, used.size() - first);
         std::vector<const std::vector<double>*> in;
-        for (std::size_t l = 0; l < lanes; ++l) in.push_back(&v[used[first + l]]);
+        for (std::size_t l = 0; l < lanes; ++l)
+          in.push_back(m == 0 ? &v[used[first + l]] : &pyramid[static_cast<std::size_t>(m)][used[first + l]]);
         sosfilt_lanes(bp, in, vb);
         for (std::size_t l = 0; l < lanes; ++l) {
           const std::size_t k = used[first + l];
@@ -378,23 +434,28 @@ NoiseResult impact_noise(RailVelocityRecords rec, const NoiseSpec& noise, FastLe
           for (std::size_t r = 0; r < nr; ++r)
             if (K[r][b][k] > 0) {
               const double c = wgt * K[r][b][k];
-              std::vector<double>& q = p2[r];
+              std::vector<double>& q = p2[static_cast<std::size_t>(m)][r];
               if (wheel) {
                 const std::vector<double>& g = G[k - np - ns][r];
-                for (std::size_t j = 0; j < n; ++j) q[j] += c * g[j] * y[j] * y[j];
+                for (std::size_t j = 0; j < q.size(); ++j) q[j] += c * g[j * step] * y[j] * y[j];
               } else {
-                for (std::size_t j = 0; j < n; ++j) q[j] += c * y[j] * y[j];
+                for (std::size_t j = 0; j < q.size(); ++j) q[j] += c * y[j] * y[j];
               }
             }
         }
       }
     }
+    for (int m = 1; m <= levels; ++m)  // hold each low-rate sample over its 2^m samples
+      for (std::size_t r = 0; r < nr; ++r) {
+        const std::vector<double>& q = p2[static_cast<std::size_t>(m)][r];
+        for (std::size_t j = 0; j < n; ++j) p2[0][r][j] += q[j >> m];
+      }
     const double a = 1 - std::exp(-1 / (fs * kFastTau));
     fast->level.assign(nr, std::vector<double>(n));
     for (std::size_t r = 0; r < nr; ++r) {
       double y = 0;
       for (std::size_t j = 0; j < n; ++j) {
-        y += a * (p2[r][j] - y);
+        y += a * (p2[0][r][j] - y);
         fast->level[r][j] = y > 0 ? 10 * std::log10(y / 4e-10) : -INFINITY;
       }
     }

@@ -30,7 +30,8 @@
 /// (analysis::incoherent_line_pressure_squared; rigid ground adds the image).
 /// Fast-weighted level vs time (IEC 61672-1, τ = 0.125 s) at each receiver:
 /// the records band-passed per band (3rd-order Butterworth band-pass, 6 poles,
-/// causal), p²(t) = Σ_b 10^{W(f_m)/10} Σ_k K_b,k v_k,b(t)² with K the factors
+/// causal; multirate: each band at ≥ 8 times its upper edge, docs/theory.md
+/// §14.6), p²(t) = Σ_b 10^{W(f_m)/10} Σ_k K_b,k v_k,b(t)² with K the factors
 /// above (|p₁|² for the nearest probe, or ρcσ_V PΔx_i/(4πR_i²) …; G_j(t) for
 /// a wheel), then y' = (p² − y)/τ (exact exponential step),
 /// L_F = 10 log10(y/(20 µPa)²).

@@ -9,6 +9,7 @@
 
 #include "raildyn/analysis/radiation.hpp"
 #include "raildyn/analysis/rolling_noise.hpp"
+#include "raildyn/analysis/section_bem_table.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/solver/decay_rate.hpp"
 #include "raildyn/solver/periodic_track.hpp"
@@ -114,7 +115,7 @@ NoiseResult rolling_noise_of_case(const TrackSpec& track, double speed, const st
     const double omega = 2 * kPi * t.f;
     t.k = omega / air.speed_of_sound;
     if (i % per == 0) {  // the BEM (the costly part) once per band, at its exact centre
-      t.bem = analysis::solve_section_translation(noise.section, out.bands[i / per].centre, {0, 1}, air);
+      t.bem = analysis::section_vertical_translation(noise.section, out.bands[i / per].centre, air);
     } else {
       t.bem = terms[i - 1].bem;
     }
