@@ -1563,8 +1563,12 @@ def plot_noise(out, figs, summary):
         ax.set_ylabel(f"L_p [{unit} re 20 µPa]")
         rec = next((r for r in summary["noise"]["receivers"] if r["name"] == name), {})
         tot = rec.get("sound_pressure_level_dB_re_20uPa", {}).get("total", {})
+        # The total in the file's weighting (noise.csv's level_dBA or level_dBZ), not always dB(A).
+        total_level = tot.get("dBA" if level.endswith("dBA") else "dBZ", float("nan"))
+        total_level = float("nan") if total_level is None else float(total_level)
         ax.set_title(f"Receiver {name}: {rec.get('distance_m', 0):g} m from the rail, {rec.get('height_m', 0):g} m "
-                     f"high ({rec.get('field', '')} field); total {tot.get('dBA', float('nan')):.1f} dB(A)")
+                     f"high ({rec.get('field', '')} field); total {total_level:.1f} {unit}")
+        values[f"{name}_total_{level.split('_')[-1]}"] = total_level
         ax.legend(ncol=len(srcs), fontsize=7.5, loc="upper right")
         values[f"{name}_peak_band_Hz"] = float(f_nom[int(np.nanargmax(total))])
     bpath = os.path.join(out, "noise_bands.csv")

@@ -322,6 +322,15 @@ TEST(NoiseCli, PlotOfARunDrawsTheImpactNoiseBarsAndTheFastLevel) {
   const std::vector<double>& far = t.at("far_LpF_dBZ");
   EXPECT_DOUBLE_EQ(figs["noise_time.png"]["values"]["far_LpF_dBZ_max"].get<double>(),
                    *std::max_element(far.begin(), far.end()));
+  // The bars' titles give the total in the files' weighting (Z here), not dB(A).
+  const json n = json::parse(read_text(out / "summary.json"))["noise"];
+  for (int i : {0, 1}) {
+    const std::string name = n["receivers"][i]["name"];
+    ASSERT_TRUE(figs["noise.png"]["values"].contains(name + "_total_dBZ")) << figs["noise.png"].dump();
+    EXPECT_DOUBLE_EQ(figs["noise.png"]["values"][name + "_total_dBZ"].get<double>(),
+                     n["receivers"][i]["sound_pressure_level_dB_re_20uPa"]["total"]["dBZ"].get<double>());
+    EXPECT_FALSE(figs["noise.png"]["values"].contains(name + "_total_dBA"));
+  }
 }
 
 // Impact noise of seed 000's IRJ pass-by, with the distributed contact (41
