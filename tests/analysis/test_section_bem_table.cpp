@@ -45,10 +45,10 @@ TEST(SectionBemTable, StoredSolutionsOfTheBuiltInSectionsEqualTheComputedOnes) {
 
 TEST(SectionBemTable, NoStoredSolutionOffTheTable) {
   const SectionPolygon uic60 = builtin_rail_section("UIC60");
-  EXPECT_FALSE(stored_section_vertical_translation(uic60, 1001.0));                          // not a band centre
-  EXPECT_FALSE(stored_section_vertical_translation(uic60, third_octave_band(8).centre));     // 6.3 kHz
-  EXPECT_FALSE(stored_section_vertical_translation(uic60, third_octave_band(-21).centre));   // 8 Hz
-  EXPECT_FALSE(stored_section_vertical_translation(uic60, 1000.0, Air{1.2, 340.0}));         // other air
+  EXPECT_FALSE(stored_section_vertical_translation(uic60, 1001.0));                         // not a band centre
+  EXPECT_FALSE(stored_section_vertical_translation(uic60, third_octave_band(8).centre));    // 6.3 kHz
+  EXPECT_FALSE(stored_section_vertical_translation(uic60, third_octave_band(-21).centre));  // 8 Hz
+  EXPECT_FALSE(stored_section_vertical_translation(uic60, 1000.0, Air{1.2, 340.0}));        // other air
   SectionPolygon other = uic60;
   other.vertices[0].y += 1e-4;
   EXPECT_FALSE(stored_section_vertical_translation(other, 1000.0));

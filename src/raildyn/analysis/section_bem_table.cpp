@@ -85,8 +85,9 @@ std::string section_bem_table_source() {
     sizes.push_back(size);
   }
   out += "// clang-format on\n\n}  // namespace\n\n";
-  out += fmt::format("const StoredSection kStoredSections[2] = {{{{\"UIC60\", kUIC60, {}}}, {{\"UIC54\", kUIC54, {}}}}};\n\n",
-                     sizes[0], sizes[1]);
+  out += fmt::format(
+      "const StoredSection kStoredSections[2] = {{{{\"UIC60\", kUIC60, {}}}, {{\"UIC54\", kUIC54, {}}}}};\n\n",
+      sizes[0], sizes[1]);
   out += "}  // namespace raildyn::analysis::detail\n";
   return out;
 }
