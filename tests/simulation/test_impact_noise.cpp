@@ -5,11 +5,14 @@
 // the sleepers as baffled pistons on the ground, the wheel (still and moving)
 // as a point source from its displacement, and sources adding energetically.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
+#include "raildyn/analysis/filter.hpp"
 #include "raildyn/analysis/line_source.hpp"
 #include "raildyn/analysis/radiation.hpp"
 #include "raildyn/analysis/section_bem.hpp"
@@ -115,6 +118,70 @@ TEST(ImpactNoise, FastLevelOfASteadyToneSettlesAtTheBandLevel) {
     EXPECT_NEAR(fast.level[k][30000], band, 0.2) << k;
     EXPECT_LT(fast.level[k][100], band - 3) << k;  // still rising after 5 ms
   }
+}
+
+// The fast level's multirate bank (each band filtered at >= 8 times its upper
+// edge, impact_noise.cpp) against the single-rate bank (every band
+// band-passed at fs, the 6-pole Butterworth of the time weighting, computed
+// here) on an impact-like transient: three decaying tones (150, 900, 3000
+// Hz) and a decaying broadband click at t = 0.2 s, near receiver (the probe
+// nearest, |p₁|² per band). L_F,max within 0.05 dB; within 10 dB of it and
+// from 5 ms after the rise within 0.3 dB; at the rise itself the bands
+// filtered at low rates arrive a few ms late (anti-alias delays), so it is
+// not compared there.
+TEST(ImpactNoise, MultirateFastLevelMatchesTheSingleRateBank) {
+  NoiseSpec n = spec();
+  n.band_min = 100;
+  n.band_max = 4000;
+  n.receivers.resize(1);
+  const double fs = 20000, t0 = 0.2;
+  RailVelocityRecords rec = tone(1000, 0.0, 1, 0.5, fs, 0.5);
+  const std::size_t len = rec.velocity[0].size();
+  unsigned state = 12345;
+  const auto noise = [&] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<double>(state >> 8) / 16777216.0 - 0.5;
+  };
+  for (auto& v : rec.velocity)
+    for (std::size_t j = 0; j < len; ++j) {
+      const double t = static_cast<double>(j) / fs - t0;
+      if (t < 0) continue;
+      v[j] = 1e-3 *
+             (std::exp(-t / 0.05) * std::sin(2 * kPi * 150 * t) + std::exp(-t / 0.02) * std::sin(2 * kPi * 900 * t) +
+              0.5 * std::exp(-t / 0.01) * std::sin(2 * kPi * 3000 * t) + std::exp(-t / 0.002) * noise());
+    }
+  FastLevels fast;
+  const NoiseResult r = impact_noise(rec, n, &fast);
+  // The single-rate bank on the probe nearest the receiver (x = 0: probe 2 of −1 … 1 step 0.5).
+  std::vector<double> v = rec.velocity[2];
+  double mean = 0;
+  for (double x : v) mean += x / static_cast<double>(len);
+  for (double& x : v) x -= mean;
+  std::vector<double> p2(len, 0);
+  for (std::size_t b = 0; b < r.bands.size(); ++b) {
+    const analysis::ThirdOctaveBand& band = r.bands[b];
+    const analysis::SectionRadiation bem = analysis::solve_section_translation(n.section, band.centre, {0, 1});
+    const double k = std::norm(analysis::section_field_pressure(n.section, bem, {0.1, 0.1}));
+    const std::vector<double> y = analysis::sosfilt(analysis::butterworth_bandpass(3, band.lower, band.upper, fs), v);
+    for (std::size_t j = 0; j < len; ++j) p2[j] += k * y[j] * y[j];
+  }
+  const double a = 1 - std::exp(-1 / (fs * 0.125));
+  std::vector<double> level(len);
+  double y = 0;
+  for (std::size_t j = 0; j < len; ++j) {
+    y += a * (p2[j] - y);
+    level[j] = 10 * std::log10(y / 4e-10);
+  }
+  const double max_ref = *std::max_element(level.begin(), level.end());
+  const double max_new = *std::max_element(fast.level[0].begin(), fast.level[0].end());
+  EXPECT_NEAR(max_new, max_ref, 0.05);
+  std::size_t rise = 0;
+  while (level[rise] < max_ref - 10) ++rise;
+  double worst = 0;
+  for (std::size_t j = rise + static_cast<std::size_t>(0.005 * fs); j < len; ++j)
+    if (level[j] > max_ref - 10) worst = std::max(worst, std::abs(fast.level[0][j] - level[j]));
+  EXPECT_LT(worst, 0.3);
+  EXPECT_GT(worst, 0);  // the banks differ: the comparison is not vacuous
 }
 
 /// The section's centroid height and top [m].
@@ -267,6 +334,49 @@ TEST(ImpactNoise, RefusesBandsAboveHalfTheSamplingRate) {
   const NoiseSpec n = spec();  // the 2 kHz band reaches 2.24 kHz
   EXPECT_THROW(impact_noise(tone(1000, 1e-3, 1, 0.5, 4000, 0.5), n), InputError);
   EXPECT_NO_THROW(impact_noise(tone(1000, 1e-3, 1, 0.5, 5000, 0.5), n));
+}
+
+// The distributed contact (contact.springs = 3): the time series has the
+// points w1.1 … w1.3 and w2.1 … w2.3 on two wheel bodies; the recorder keeps
+// each wheel once, from its middle point, under the wheel's name (else the
+// wheel would radiate N times its power, +10 log10 N dB).
+TEST(ImpactNoise, RecorderKeepsEachWheelOnceFromTheMiddleOfItsDistributedContact) {
+  NoiseSpec n = spec();
+  n.wheel = true;
+  const std::vector<ProbeSpec> probes = {{"noise0", ProbeTarget::rail, 0.0, {ProbeQuantity::velocity}},
+                                         {"noise1", ProbeTarget::rail, 0.1, {ProbeQuantity::velocity}}};
+  n.rail_probes = {0, 1};
+  std::vector<std::string> channels = {"t_s"};
+  for (const char* w : {"w1", "w2"})
+    for (int k = 1; k <= 3; ++k)
+      for (const char* c : {"x", "F", "zw", "zr", "delta"}) channels.push_back(fmt::format("{}_{}.{}_m", c, w, k));
+  for (std::string& c : channels)  // the force channel's unit
+    if (c.rfind("F_", 0) == 0) c.replace(c.size() - 2, 2, "_N");
+  channels.push_back("noise0_v_m_per_s");
+  channels.push_back("noise1_v_m_per_s");
+  RailVelocityRecorder rec(nullptr, n, probes, 0, 3);
+  rec.begin(channels);
+  std::vector<double> row(channels.size());
+  for (std::size_t c = 0; c < row.size(); ++c) row[c] = static_cast<double>(c);
+  rec.record(row);
+  rec.end();
+  const RailVelocityRecords r = rec.take_records(1000);
+  ASSERT_EQ(r.wheels.size(), 2u);
+  const auto col = [&](const std::string& name) {
+    return static_cast<double>(std::find(channels.begin(), channels.end(), name) - channels.begin());
+  };
+  EXPECT_EQ(r.wheels[0].name, "w1");
+  EXPECT_EQ(r.wheels[1].name, "w2");
+  EXPECT_EQ(r.wheels[0].position.at(0), col("x_w1.2_m"));
+  EXPECT_EQ(r.wheels[0].displacement.at(0), col("zw_w1.2_m"));
+  EXPECT_EQ(r.wheels[1].position.at(0), col("x_w2.2_m"));
+  EXPECT_EQ(r.wheels[1].displacement.at(0), col("zw_w2.2_m"));
+  EXPECT_EQ(r.velocity.at(1).at(0), col("noise1_v_m_per_s"));
+  // The point contact keeps every wheel channel as a wheel.
+  RailVelocityRecorder point(nullptr, n, probes, 0, 1);
+  point.begin(channels);
+  point.record(row);
+  EXPECT_EQ(point.take_records(1000).wheels.size(), 6u);
 }
 
 }  // namespace

@@ -30,7 +30,8 @@
 /// (analysis::incoherent_line_pressure_squared; rigid ground adds the image).
 /// Fast-weighted level vs time (IEC 61672-1, τ = 0.125 s) at each receiver:
 /// the records band-passed per band (3rd-order Butterworth band-pass, 6 poles,
-/// causal), p²(t) = Σ_b 10^{W(f_m)/10} Σ_k K_b,k v_k,b(t)² with K the factors
+/// causal; multirate: each band at ≥ 8 times its upper edge, docs/theory.md
+/// §14.6), p²(t) = Σ_b 10^{W(f_m)/10} Σ_k K_b,k v_k,b(t)² with K the factors
 /// above (|p₁|² for the nearest probe, or ρcσ_V PΔx_i/(4πR_i²) …; G_j(t) for
 /// a wheel), then y' = (p² − y)/τ (exact exponential step),
 /// L_F = 10 log10(y/(20 µPa)²).
@@ -75,11 +76,17 @@ struct FastLevels {
 /// The probes the reader added for the noise (rail_probes = "auto": noise0,
 /// noise1, …; the sleepers: noise_sleeper<k>) are kept here and not passed on
 /// (they are not written to the time series).
+/// With the distributed contact (contact.springs = N > 1) the time series has
+/// N contact points per wheel, "<wheel>.1" … "<wheel>.N", consecutive, all on
+/// the one wheel body (the same zw): the recorder keeps the middle point's
+/// x and zw only, under the wheel's name, so that each wheel radiates once
+/// from its centre (points_per_wheel = N).
 class RailVelocityRecorder final : public Recorder {
  public:
-  /// `rows`: the number of rows expected (reserved; 0: unknown).
+  /// `rows`: the number of rows expected (reserved; 0: unknown);
+  /// `points_per_wheel`: contact.springs (1 for the point contact).
   RailVelocityRecorder(Recorder* inner, const NoiseSpec& noise, const std::vector<ProbeSpec>& probes,
-                       std::size_t rows = 0);
+                       std::size_t rows = 0, int points_per_wheel = 1);
   void begin(const std::vector<std::string>& channels) override;
   void record(const std::vector<double>& row) override;
   void end() override;
@@ -89,6 +96,7 @@ class RailVelocityRecorder final : public Recorder {
  private:
   Recorder* inner_;
   bool wheels_ = false;
+  int points_per_wheel_ = 1;
   std::size_t rail_count_ = 0;  // names_ and x_: the rail probes, then the sleepers
   std::vector<std::string> names_, wheel_names_, hidden_;
   std::vector<std::size_t> passed_;  // columns passed on to inner_
