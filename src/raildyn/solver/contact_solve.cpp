@@ -111,7 +111,19 @@ ContactSolveResult solve_contact(const Eigen::MatrixXd& A, const Eigen::VectorXd
       return result;
     }
     case 1: return newton<1>(A, dhat, hertz, delta, max_iterations, springs);
-    case 2: return newton<2>(A, dhat, hertz, delta, max_iterations, springs);
+    case 2: {
+      if (!springs) return newton<2>(A, dhat, hertz, delta, max_iterations, springs);
+      // Two contact points of one wheel at one x (the crossing's wing and
+      // nose, docs/theory.md §15.4) have identical compliance rows: A is
+      // singular and only the force form can solve them.
+      const double det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+      if (!(det > 1e-10 * A(0, 0) * A(1, 1))) return force_newton(A, dhat, delta, max_iterations, springs);
+      const Eigen::Vector2d guess = delta;
+      const ContactSolveResult r = newton<2>(A, dhat, hertz, delta, max_iterations, springs);
+      if (r.converged) return r;
+      delta = guess;
+      return force_newton(A, dhat, delta, max_iterations, springs);
+    }
     default: {
       const Eigen::VectorXd guess = delta;
       const ContactSolveResult r = newton<Eigen::Dynamic>(A, dhat, hertz, delta, max_iterations, springs);

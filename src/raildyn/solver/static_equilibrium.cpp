@@ -149,7 +149,9 @@ CoupledState static_equilibrium(const CoupledModel& m, double time) {
   if (!(share > 0)) throw NumericalError("static equilibrium: the vehicle has no downward load");
   Eigen::VectorXd q = Eigen::VectorXd::Zero(nv), delta(nw);
   for (int j = 0; j < nw; ++j)
-    delta[j] = springs ? springs[j].offset + share / springs[j].k : hertz_compression(C[j], share);
+    delta[j] = springs && springs[j].law != ContactLaw::hertz
+                   ? springs[j].offset + share / springs[j].k
+                   : hertz_compression(springs ? springs[j].c_h : C[j], share);
   auto law = [&](int j, double d) { return springs ? contact_force(springs[j], d) : hertz_force(C[j], d); };
 
   const int n = nv + nw;
