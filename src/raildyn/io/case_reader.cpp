@@ -428,7 +428,7 @@ LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::
   echo = json::object();
   Table top(root, "", src, echo);
   top.keys({"title", "track", "vehicle", "contact", "irregularity", "solver", "output", "postprocess", "receptance",
-            "freq", "noise"});
+            "freq", "noise", "crossing"});
   CaseSpec& c = out.spec;
   c.title = top.string_opt("title").value_or("");
   top.echo("title", c.title);
@@ -447,6 +447,7 @@ LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::
     Table t = top.table("solver");
     read_solver(t, c);
   }
+  if (auto t = top.table_opt("crossing")) read_crossing_of_run(*t, c, src.file);  // needs the run's length
   if (auto t = top.table_opt("output")) {
     read_output(*t, c);
   } else {
@@ -504,7 +505,7 @@ LoadedTrackCase read_track_document(toml::table& root, Source& src, const std::v
   echo = json::object();
   Table top(root, "", src, echo);
   top.keys({"title", "track", "receptance", "vehicle", "contact", "irregularity", "solver", "output", "postprocess",
-            "freq", "noise", "calibrate", "hammer"});
+            "freq", "noise", "calibrate", "hammer", "crossing"});
   out.title = top.string_opt("title").value_or("");
   top.echo("title", out.title);
   CaseSpec c;
@@ -517,7 +518,8 @@ LoadedTrackCase read_track_document(toml::table& root, Source& src, const std::v
     read_receptance(t, c.track, out.receptance, c.notes);
   }
   const std::vector<std::string> ignored = ignore_tables(
-      top, echo, {"vehicle", "contact", "irregularity", "solver", "output", "postprocess", "freq", "noise"});
+      top, echo,
+      {"vehicle", "contact", "irregularity", "solver", "output", "postprocess", "freq", "noise", "crossing"});
   if (top.has("calibrate")) ignore_tables(top, echo, {"calibrate"});  // read by io/read_calibrate.cpp
   if (top.has("hammer")) ignore_tables(top, echo, {"hammer"});        // read by io/read_hammer.cpp
   if (!ignored.empty())

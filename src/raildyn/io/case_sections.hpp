@@ -83,6 +83,12 @@ void read_irregularities(std::vector<Table>& list, CaseSpec& c, double wheel_rad
 /// [freq] in a `raildyn run` case (read_freq.cpp): checked as for `raildyn
 /// freq` (a typo is still an error), then ignored with a note.
 void check_freq_of_run(Table& t, CaseSpec& c);
+/// [crossing] of a run (read_crossing.cpp; docs/input.md §4.11): the contact
+/// table (generated or table_file, relative to `case_file`'s folder), its
+/// position and rail, C_H per table rail, Method B's impact velocity. Needs
+/// [track], [vehicle], [contact] and [solver] read (it checks that the table
+/// covers the run).
+void read_crossing_of_run(Table& t, CaseSpec& c, const std::string& case_file);
 
 /// [receptance] (read_receptance.cpp; docs/input.md §8) of the track `tr`
 /// (rail points get mesh nodes: tr.extra_nodes); notes for the user are

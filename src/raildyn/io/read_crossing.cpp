@@ -3,7 +3,11 @@
 
 #include "raildyn/io/read_crossing.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
+#include <memory>
 
 #include "raildyn/io/case_sections.hpp"
 #include "raildyn/io/crossing_table_csv.hpp"
@@ -74,23 +78,9 @@ MethodBSpec read_method_b(Table& m) {
   return s;
 }
 
-}  // namespace
-
-LoadedCrossingCase load_crossing_case_text(const std::string& text, const std::string& name,
-                                           const std::vector<std::string>& overrides) {
-  LoadedCrossingCase out;
-  reader::Source src{name, {}};
-  const toml::table root = reader::parse_case_text(text, src, overrides);
-  json& echo = out.effective;
-  Table top(root, "", src, echo);
-  top.keys({"title", "crossing", "method_b"});
-  out.title = top.string_opt("title").value_or("");
-  top.echo("title", out.title);
-  if (!top.has("crossing")) top.missing("crossing", "a [crossing] table: the crossing geometry or a table_file");
-  Table c = top.table("crossing");
-  c.keys({"table_file", "crossing_ratio", "flangeway", "head_width", "head_radius", "corner_radius", "wing_rise",
-          "wing_rise_length", "nose_tip_width", "nose_drop", "nose_ramp", "rail_wear", "x_start", "x_end", "step",
-          "wheel"});
+/// The table of [crossing] (after its keys() call): read from table_file, or
+/// generated from the geometry and [crossing.wheel]; `c` is finished.
+void read_table(Table& c, const std::string& name, LoadedCrossingCase& out) {
   if (const auto file = c.string_opt("table_file")) {
     // A table from a file: the geometry keys would be ignored, so they are refused.
     for (const char* k :
@@ -126,6 +116,46 @@ LoadedCrossingCase load_crossing_case_text(const std::string& text, const std::s
       throw InputError(fmt::format("{}[crossing]: {}", c.where(), e.what()));
     }
   }
+}
+
+}  // namespace
+
+LoadedCrossingCase load_crossing_case_text(const std::string& text, const std::string& name,
+                                           const std::vector<std::string>& overrides) {
+  LoadedCrossingCase out;
+  reader::Source src{name, {}};
+  const toml::table root = reader::parse_case_text(text, src, overrides);
+  json& echo = out.effective;
+  Table top(root, "", src, echo);
+  top.keys({"title", "crossing", "method_b", "track", "vehicle", "contact", "irregularity", "solver", "output",
+            "postprocess"});
+  out.title = top.string_opt("title").value_or("");
+  top.echo("title", out.title);
+  // A run case with [crossing] (input.md §4.11) gives its table too: the run's
+  // tables and keys are for `raildyn run`.
+  const std::vector<std::string> ignored = reader::ignore_tables(
+      top, echo, {"track", "vehicle", "contact", "irregularity", "solver", "output", "postprocess"});
+  if (!ignored.empty())
+    out.notes.push_back(
+        fmt::format("{} not used by raildyn crossing (they are for raildyn run)", fmt::join(ignored, ", ")));
+  if (!top.has("crossing")) top.missing("crossing", "a [crossing] table: the crossing geometry or a table_file");
+  Table c = top.table("crossing");
+  c.keys({"table_file",     "crossing_ratio", "flangeway", "head_width",
+          "head_radius",    "corner_radius",  "wing_rise", "wing_rise_length",
+          "nose_tip_width", "nose_drop",      "nose_ramp", "rail_wear",
+          "x_start",        "x_end",          "step",      "wheel",
+          "position",       "rail",           "hertz_at",  "impact_velocity"});
+  {
+    std::vector<std::string> run_keys;
+    if (c.quantity_opt("position", dim::length, Check::any)) run_keys.push_back("position");
+    if (c.string_opt("rail")) run_keys.push_back("rail");
+    if (c.quantity_opt("hertz_at", dim::length, Check::any)) run_keys.push_back("hertz_at");
+    if (c.quantity_opt("impact_velocity", dim::velocity, Check::any)) run_keys.push_back("impact_velocity");
+    if (!run_keys.empty())
+      out.notes.push_back(fmt::format("crossing.{} not used by raildyn crossing (for raildyn run)",
+                                      fmt::join(run_keys, ", crossing.")));
+  }
+  read_table(c, name, out);
   if (auto m = top.table_opt("method_b")) {
     out.method_b = read_method_b(*m);
     if (out.method_b->takeoff_x) {
@@ -142,5 +172,127 @@ LoadedCrossingCase load_crossing_case_text(const std::string& text, const std::s
 LoadedCrossingCase load_crossing_case(const std::string& path, const std::vector<std::string>& overrides) {
   return load_crossing_case_text(reader::case_file_text(path), path, overrides);
 }
+
+namespace reader {
+
+namespace {
+
+/// The sample of table rail r nearest to x where r is a candidate.
+std::size_t nearest_candidate(const CrossingTable& t, std::size_t r, double x) {
+  std::size_t best = t.x.size();
+  for (std::size_t i = 0; i < t.x.size(); ++i)
+    if (t.points[r][i] && (best == t.x.size() || std::abs(t.x[i] - x) < std::abs(t.x[best] - x))) best = i;
+  return best;
+}
+
+HertzGeometry candidate_geometry(const ContactCandidate& p) {
+  return HertzGeometry{1.0 / p.wheel_radius, p.wheel_curvature_y, p.rail_curvature_x, p.rail_curvature_y};
+}
+
+}  // namespace
+
+void read_crossing_of_run(Table& c, CaseSpec& spec, const std::string& case_file) {
+  c.keys({"table_file",     "crossing_ratio", "flangeway", "head_width",
+          "head_radius",    "corner_radius",  "wing_rise", "wing_rise_length",
+          "nose_tip_width", "nose_drop",      "nose_ramp", "rail_wear",
+          "x_start",        "x_end",          "step",      "wheel",
+          "position",       "rail",           "hertz_at",  "impact_velocity"});
+  CrossingContactSpec x;
+  x.position = c.quantity("position", dim::length, Check::any);
+  if (spec.track.rails == 2) {
+    x.rail = c.choice("rail", {"left", "right"}) == "left" ? 0 : 1;
+  } else if (c.has("rail")) {
+    c.fail("rail", "only used on two rails ([track] rails = 2): on one rail every wheel runs over the crossing");
+  }
+  const std::optional<double> hertz_at = c.quantity_opt("hertz_at", dim::length, Check::any);
+  x.impact_velocity = c.quantity_or("impact_velocity", dim::velocity, 0.0, Check::non_negative);
+  const std::string table_key = c.has("table_file") ? "table_file" : "position";
+  const std::string table_where = c.where(table_key);
+  LoadedCrossingCase loaded;
+  read_table(c, case_file, loaded);
+  const CrossingTable& t = loaded.table;
+  const std::string source = loaded.generated ? "the generated table" : loaded.table_file;
+
+  // Where the table must hold a candidate: every wheel on the crossing, over the run.
+  const double travelled = spec.vehicle.speed * static_cast<double>(step_count(spec)) * spec.time.time_step;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const WheelSpec& w : spec.vehicle.wheels) {
+    if (x.rail >= 0 && w.rail != x.rail) continue;
+    const double a = spec.vehicle.position + w.offset - x.position;
+    if (!(a >= t.x.front() && a + travelled <= t.x.back()))
+      throw InputError(fmt::format(
+          "{}{}: wheel '{}' runs from table x = {:.6g} m to {:.6g} m (global x {:.6g} … {:.6g} m), but {} covers "
+          "only x = {:.6g} … {:.6g} m: the contact table must cover the whole run (extend the table, move "
+          "crossing.position or the vehicle, or shorten the run)",
+          table_where, c.dotted(table_key), w.name, a, a + travelled, a + x.position, a + travelled + x.position,
+          source, t.x.front(), t.x.back()));
+    lo = std::min(lo, a);
+    hi = std::max(hi, a + travelled);
+  }
+  // Between two samples a rail is a candidate only if it is one at both:
+  // some rail must be, wherever a wheel goes.
+  for (std::size_t i = 1; i < t.x.size(); ++i) {
+    if (t.x[i] < lo || t.x[i - 1] > hi) continue;
+    bool any = false;
+    for (std::size_t r = 0; r < t.rails.size() && !any; ++r) any = t.points[r][i - 1] && t.points[r][i];
+    if (!any)
+      throw InputError(fmt::format(
+          "{}{}: {} has no candidate contact point between x = {:.6g} m and x = {:.6g} m (no rail is a candidate at "
+          "both samples), where a wheel of the run passes: a wheel needs a rail to touch everywhere",
+          table_where, c.dotted(table_key), source, t.x[i - 1], t.x[i]));
+  }
+
+  // C_H per table rail (docs/theory.md §15.4): [contact] coefficient (or Zhai's)
+  // if given, else the table's curvatures at hertz_at with [contact]'s material.
+  const bool from_geometry = spec.contact.geometry.wheel_curvature_x > 0 && spec.contact.zhai_wheel_radius == 0;
+  double at = t.x.front();
+  if (hertz_at) {
+    if (!(*hertz_at >= t.x.front() && *hertz_at <= t.x.back()))
+      c.fail("hertz_at", fmt::format("must be inside the contact table [{:.6g}, {:.6g}] m", t.x.front(), t.x.back()));
+    at = *hertz_at;
+  } else if (std::find(t.rails.begin(), t.rails.end(), "wing") != t.rails.end()) {
+    if (const auto f = crossing_features(t); f.transfer_x) at = *f.transfer_x;
+  }
+  for (std::size_t r = 0; r < t.rails.size(); ++r) {
+    if (!from_geometry) {
+      x.hertz.push_back(spec.contact.coefficient);
+      continue;
+    }
+    const std::size_t i = nearest_candidate(t, r, at);
+    if (i == t.x.size()) {  // never a candidate: any C_H will do, it never touches
+      x.hertz.push_back(spec.contact.coefficient);
+      continue;
+    }
+    double ch = 0, ch_lo = std::numeric_limits<double>::infinity(), ch_hi = 0;
+    try {
+      ch = hertz_coefficient(candidate_geometry(*t.points[r][i]), spec.contact.wheel_material,
+                             spec.contact.rail_material);
+      for (std::size_t k = 0; k < t.x.size(); ++k)
+        if (t.points[r][k] && t.x[k] >= lo && t.x[k] <= hi) {
+          const double v = hertz_coefficient(candidate_geometry(*t.points[r][k]), spec.contact.wheel_material,
+                                             spec.contact.rail_material);
+          ch_lo = std::min(ch_lo, v);
+          ch_hi = std::max(ch_hi, v);
+        }
+    } catch (const InputError& e) {
+      c.fail(hertz_at ? "hertz_at" : table_key,
+             fmt::format("rail '{}' of {}: no Hertz constant from its curvatures: {}", t.rails[r], source, e.what()));
+    }
+    x.hertz.push_back(ch);
+    spec.notes.push_back(fmt::format(
+        "crossing: rail '{}' has C_H = {:.4g} N/m^1.5 from the table's curvatures at x = {:.6g} m (crossing.hertz_at); "
+        "along the run its curvatures give {:.4g} … {:.4g} N/m^1.5, held constant here (docs/theory.md §15.4)",
+        t.rails[r], ch, t.x[i], ch_lo <= ch_hi ? ch_lo : ch, ch_lo <= ch_hi ? ch_hi : ch));
+  }
+  if (!from_geometry)
+    spec.notes.push_back(fmt::format(
+        "crossing: every candidate contact point uses contact.coefficient = {:.4g} N/m^1.5 (the table's curvatures "
+        "are not used for C_H)",
+        spec.contact.coefficient));
+  x.table = std::make_shared<const CrossingTable>(std::move(loaded.table));
+  spec.crossing = std::move(x);
+}
+
+}  // namespace reader
 
 }  // namespace raildyn

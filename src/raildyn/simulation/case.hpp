@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -21,6 +22,7 @@
 #include "raildyn/analysis/spectrum.hpp"
 #include "raildyn/analysis/wavelet_peaks.hpp"
 #include "raildyn/contact/hertz.hpp"
+#include "raildyn/excitation/crossing_geometry.hpp"
 #include "raildyn/excitation/irregularity_spec.hpp"
 #include "raildyn/simulation/noise_spec.hpp"
 #include "raildyn/solver/coupled_model.hpp"
@@ -157,6 +159,22 @@ struct PostprocessSpec {
   double wavelet_prominence = 1;                  ///< minimum peak prominence [dB]
 };
 
+/// [crossing] of a run (docs/input.md §4.11, docs/theory.md §15.4, issue 20):
+/// the tabulated multi-point contact of a fixed crossing. Every wheel that
+/// runs over it (all wheels on one rail; on two rails those on `rail`) becomes
+/// one contact point per table rail, each a Hertz spring with its own C_H
+/// whose compression sees that rail's table depth at the wheel's x (no
+/// candidate there: no contact), loading the wheel's own track rail beam.
+struct CrossingContactSpec {
+  std::shared_ptr<const CrossingTable> table;  ///< candidates vs the table's x (from the crossing's IP)
+  double position = 0;                         ///< global x [m] of the table's x = 0
+  int rail = -1;              ///< two rails: the track rail of the crossing (0 left, 1 right); −1: one rail
+  std::vector<double> hertz;  ///< C_H [N/m^1.5] per table rail
+  /// Method B's initial condition (seed 003 §2.2): the downward velocity [m/s]
+  /// at t = 0 of the unsprung DOFs of every wheel on the crossing (0: at rest).
+  double impact_velocity = 0;
+};
+
 /// The track as a window moving with the vehicle (simulation/window.hpp,
 /// docs/theory.md §6.2, docs/input.md §4.7).
 struct WindowSpec {
@@ -176,8 +194,9 @@ struct CaseSpec {
   double duration = 0;  ///< simulated time [s]
   OutputSpec output;
   PostprocessSpec postprocess;
-  std::optional<NoiseSpec> noise;  ///< [noise] (simulation/noise_spec.hpp); empty: no noise
-  std::vector<std::string> notes;  ///< remarks for the user about the input (ignored values)
+  std::optional<NoiseSpec> noise;               ///< [noise] (simulation/noise_spec.hpp); empty: no noise
+  std::optional<CrossingContactSpec> crossing;  ///< [crossing]: the tabulated contact of a crossing; empty: none
+  std::vector<std::string> notes;               ///< remarks for the user about the input (ignored values)
   /// Doubts about the input that do not stop the run (e.g. a time step too
   /// coarse for an irregularity): printed before the run and in summary.json.
   std::vector<std::string> warnings;

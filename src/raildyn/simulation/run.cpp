@@ -195,20 +195,34 @@ class ShiftedIrregularity final : public Irregularity {
   double shift_;
 };
 
+/// The model's contact points (one per wheel) before they are replaced by
+/// several per wheel (distribute_contact, apply_crossing): a copy of them;
+/// the model's own are cleared.
+struct ContactPoints {
+  Vehicle vehicle;
+  Excitation excitation;
+  std::vector<double> hertz;
+};
+ContactPoints take_contact_points(CoupledModel& m) {
+  ContactPoints p{m.vehicle, m.excitation, m.hertz_coefficient};
+  m.vehicle.wheels.clear();
+  m.excitation.wheel.clear();
+  m.excitation.rail_per_wheel.clear();
+  m.hertz_coefficient.clear();
+  m.contact_springs.clear();
+  return p;
+}
+
 /// [contact] springs = N (docs/theory.md §2.2): every wheel becomes N contact
 /// points at x_j + ξ_k, each a one-sided linear spring with the separation
 /// ξ_k²/ρ of the patch's profile as its offset, seeing the rail surface
 /// (irregularities and gaps) at its own x and coupled to the rail there.
 void distribute_contact(const CaseSpec& spec, CoupledModel& m) {
   const ContactSpec& c = spec.contact;
-  const Vehicle physical = m.vehicle;
-  const Excitation excitation = m.excitation;
-  const std::vector<double> ch = m.hertz_coefficient;
-  m.vehicle.wheels.clear();
-  m.excitation.wheel.clear();
-  m.excitation.rail_per_wheel.clear();
-  m.hertz_coefficient.clear();
-  m.contact_springs.clear();
+  const ContactPoints p = take_contact_points(m);
+  const Vehicle& physical = p.vehicle;
+  const Excitation& excitation = p.excitation;
+  const std::vector<double>& ch = p.hertz;
   for (int j = 0; j < static_cast<int>(physical.wheels.size()); ++j) {
     const WheelSpec& ws = spec.vehicle.wheels.at(static_cast<std::size_t>(j));
     const DistributedContact d =
@@ -238,6 +252,68 @@ void distribute_contact(const CaseSpec& spec, CoupledModel& m) {
   }
 }
 
+// --- The tabulated contact of a crossing (issue 20, docs/theory.md §15.4) ------
+
+/// The depth of one table rail's candidate under a wheel at global x (the
+/// table's x = global x − position); where the rail is no candidate, "no
+/// rail" (kGapDepth: the contact point carries nothing).
+class CandidateDepth final : public Irregularity {
+ public:
+  CandidateDepth(std::shared_ptr<const CrossingTable> table, std::size_t rail, double position)
+      : table_(std::move(table)), rail_(rail), position_(position) {}
+  double depth(double x) const override { return table_->depth(rail_, x - position_).value_or(kGapDepth); }
+  std::string describe() const override {
+    return fmt::format("crossing contact table, rail '{}' (IP at x = {:.6g} m)", table_->rails[rail_], position_);
+  }
+
+ private:
+  std::shared_ptr<const CrossingTable> table_;
+  std::size_t rail_;
+  double position_;
+};
+
+/// True if wheel j of the case runs over the crossing: every wheel on one
+/// rail, the wheels on the crossing's rail on two.
+bool on_crossing(const CrossingContactSpec& x, int rail) { return x.rail < 0 || x.rail == rail; }
+
+/// [crossing] (docs/theory.md §15.4): every wheel on the crossing becomes one
+/// contact point per table rail at its centre, each a Hertz spring with that
+/// rail's C_H seeing the rail's table depth (plus the wheel's other
+/// irregularities) and loading the wheel's own track rail; the others keep
+/// their point contact. All are given as Hertz-law contact springs, so that a
+/// point without a candidate may carry nothing in the static equilibrium too.
+void apply_crossing(const CaseSpec& spec, CoupledModel& m) {
+  const CrossingContactSpec& x = *spec.crossing;
+  if (!x.table || x.hertz.size() != x.table->rails.size())
+    throw std::logic_error("assemble: [crossing] without a table or one C_H per table rail");
+  const ContactPoints p = take_contact_points(m);
+  const Vehicle& physical = p.vehicle;
+  const Excitation& excitation = p.excitation;
+  const std::vector<double>& ch = p.hertz;
+  for (int j = 0; j < static_cast<int>(physical.wheels.size()); ++j) {
+    std::vector<std::shared_ptr<const Irregularity>> own, tread;
+    if (j < static_cast<int>(excitation.rail_per_wheel.size())) own = excitation.rail_per_wheel[j];
+    if (j < static_cast<int>(excitation.wheel.size())) tread = excitation.wheel[j];
+    const bool crossing = on_crossing(x, physical.wheels[j].rail);
+    const std::size_t points = crossing ? x.table->rails.size() : 1;
+    for (std::size_t r = 0; r < points; ++r) {
+      VehicleWheel w = physical.wheels[j];
+      std::vector<std::shared_ptr<const Irregularity>> rail = own;
+      double c_h = ch[j];
+      if (crossing) {
+        w.name = fmt::format("{}.{}", w.name, x.table->rails[r]);
+        rail.push_back(std::make_shared<CandidateDepth>(x.table, r, x.position));
+        c_h = x.hertz[r];
+      }
+      m.vehicle.wheels.push_back(std::move(w));
+      m.excitation.rail_per_wheel.push_back(std::move(rail));
+      m.excitation.wheel.push_back(tread);
+      m.hertz_coefficient.push_back(c_h);
+      m.contact_springs.push_back(ContactSpring{ContactLaw::hertz, c_h, 0, 0});
+    }
+  }
+}
+
 }  // namespace
 
 CoupledModel assemble(const CaseSpec& spec) {
@@ -252,6 +328,13 @@ CoupledModel assemble(const CaseSpec& spec) {
   m.load_rule = RailLoadRule(m.track);
   if (spec.contact.wheel_filter) apply_wheel_filter(spec, m);
   if (spec.contact.springs > 1) distribute_contact(spec, m);
+  if (spec.crossing) {
+    if (spec.contact.springs > 1 || spec.contact.wheel_filter || spec.contact.law != ContactLaw::hertz)
+      throw InputError(
+          "[crossing] (the tabulated contact of a crossing) is its own contact model: it cannot be combined with "
+          "contact.springs > 1, contact_filter = \"wheel\" or a contact.law other than \"hertz\"");
+    apply_crossing(spec, m);
+  }
   return m;
 }
 
@@ -364,25 +447,56 @@ class MovingWindow {
 };
 
 /// The contact force on each wheel of the case [N]: the model's contact
-/// forces, summed over a wheel's contact points with the distributed contact
-/// (contact.springs = N: the model's points N j … N j + N − 1 are wheel j's,
-/// the middle one under its centre).
+/// forces, summed over a wheel's contact points (the distributed contact,
+/// contact.springs = N: the model's points N j … N j + N − 1 are wheel j's,
+/// the middle one under its centre; [crossing]: one point per table rail for
+/// each wheel on the crossing, all at its centre).
 class WheelForces {
  public:
-  WheelForces(const CaseSpec& spec, const CoupledModel& m)
-      : per_(std::max(1, spec.contact.springs)), force_(Eigen::VectorXd::Zero(m.wheels() / per_)) {}
+  WheelForces(const CaseSpec& spec, const CoupledModel& m) {
+    const int nw = static_cast<int>(spec.vehicle.wheels.size());
+    first_.push_back(0);
+    for (int j = 0; j < nw; ++j) {
+      int per = std::max(1, spec.contact.springs);
+      if (spec.crossing && spec.crossing->table && on_crossing(*spec.crossing, spec.vehicle.wheels[j].rail))
+        per = static_cast<int>(spec.crossing->table->rails.size());
+      first_.push_back(first_.back() + per);
+    }
+    if (first_.back() != m.wheels()) throw std::logic_error("WheelForces: the model's contact points do not match");
+    force_ = Eigen::VectorXd::Zero(nw);
+  }
   const Eigen::VectorXd& operator()(const Eigen::VectorXd& point_force) {
-    for (Eigen::Index j = 0; j < force_.size(); ++j) force_[j] = point_force.segment(j * per_, per_).sum();
+    for (Eigen::Index j = 0; j < force_.size(); ++j)
+      force_[j] = point_force.segment(first_[j], first_[j + 1] - first_[j]).sum();
     return force_;
   }
   int wheels() const { return static_cast<int>(force_.size()); }
   /// The model's contact point under wheel j's centre.
-  int centre(int j) const { return j * per_ + per_ / 2; }
+  int centre(int j) const { return first_[j] + (first_[j + 1] - first_[j]) / 2; }
 
  private:
-  int per_;
+  std::vector<int> first_;
   Eigen::VectorXd force_;
 };
+
+/// Method B's initial condition ([crossing] impact_velocity, docs/theory.md
+/// §15.5): on the static state, the unsprung DOFs of every wheel on the
+/// crossing — those whose coefficient is 1 in the wheel's contact vector or
+/// body point (the wheel's bounce; model B's contact mass too; a two-rail
+/// wheelset's bounce) — move down at V. The sprung parts and the track start
+/// at rest.
+void impact_velocity(const CaseSpec& spec, const CoupledModel& m, CoupledState& s) {
+  const double v = spec.crossing->impact_velocity;
+  for (int j = 0; j < m.wheels(); ++j) {
+    if (!on_crossing(*spec.crossing, m.wheel_rail(j))) continue;
+    const VehicleWheel& w = m.vehicle.wheels[j];
+    for (Eigen::Index i = 0; i < s.vehicle_v.size(); ++i)
+      if (w.contact[i] == 1.0 || (w.body_point.size() == s.vehicle_v.size() && w.body_point[i] == 1.0))
+        s.vehicle_v[i] = v;
+  }
+  // The static forces balance; the velocity adds the suspension's damping force.
+  s.vehicle_a = m.vehicle.mass.ldlt().solve(-(m.vehicle.damping * s.vehicle_v));
+}
 
 /// The summary before the first step: sizes, and each wheel's static force.
 RunSummary initial_summary(const CaseSpec& spec, const CoupledModel& model, const TimeIntegrator& solver, long steps,
@@ -515,7 +629,18 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
     throw InputError(
         "contact.springs > 1 (the distributed contact) is not available with nonlinear track supports (voided "
         "sleepers, nonlinear pads); use the point contact or contact_filter = \"wheel\"");
-  const CoupledState initial = static_equilibrium(model, 0.0);
+  if (spec.crossing) {
+    if (spec.noise)
+      throw InputError(
+          "[noise] is not available with [crossing] (the tabulated contact): its wheel records are per contact point");
+    if (!nonlinear_elements(model.track).empty())
+      throw InputError(
+          "[crossing] (the tabulated contact) is not available with nonlinear track supports (voided sleepers, "
+          "nonlinear pads): the static equilibrium with them knows only one Hertz contact per wheel");
+    if (window) throw InputError("[crossing] (the tabulated contact) is not available with solver.window = \"moving\"");
+  }
+  CoupledState initial = static_equilibrium(model, 0.0);
+  if (spec.crossing && spec.crossing->impact_velocity != 0) impact_velocity(spec, model, initial);
   if (spec.contact.law != ContactLaw::hertz) linearise_contact(spec, model, initial);  // [contact] law
   const std::unique_ptr<TimeIntegrator> solver = make_run_integrator(spec, model);
   solver->start(initial);
