@@ -59,12 +59,28 @@ TEST(CrossingRunInput, ATableThatDoesNotCoverTheRunIsRefused) {
 }
 
 TEST(CrossingRunInput, KeysOfOneRailAndTwoRailsAndRanges) {
-  EXPECT_NE(error_of(example_text(), {"crossing.rail=\"left\""}).find("crossing.rail = \"left\": only used on two rails"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(example_text(), {"crossing.rail=\"left\""}).find("crossing.rail = \"left\": only used on two rails"),
+      std::string::npos);
   EXPECT_NE(error_of(example_text(), {"crossing.hertz_at=\"3 m\""}).find("crossing.hertz_at"), std::string::npos);
   EXPECT_NE(error_of(example_text(), {"crossing.impact_velocity=\"-1 m/s\""}).find("crossing.impact_velocity"),
             std::string::npos);
   EXPECT_NE(error_of(example_text(), {"crossing.positon=\"1 m\""}).find("did you mean 'position'"), std::string::npos);
+}
+
+TEST(CrossingRunInput, OnTwoRailsTheCrossingNamesItsRail) {
+  // examples/two_rail_dip_left.toml with a crossing under its wheelset: `rail`
+  // is required, and names the rail whose wheels run over the crossing.
+  const std::string two =
+      raildyn::testing::read_text(std::filesystem::path(RAILDYN_SOURCE_DIR) / "examples" / "two_rail_dip_left.toml") +
+      "\n[crossing]\nposition = \"21 m\"\ncrossing_ratio = 9\nflangeway = \"40 mm\"\n"
+      "nose_drop = \"3 mm\"\nnose_ramp = \"0.3 m\"\nx_start = \"-1.5 m\"\nx_end = \"4.5 m\"\n"
+      "[crossing.wheel]\nradius = \"0.44 m\"\n";
+  const std::string e = error_of(two, {"solver.distance=\"4 m\""});
+  EXPECT_NE(e.find("missing required key 'rail'"), std::string::npos) << e;
+  const LoadedCase c = load_case_text(two, "case.toml", {"solver.distance=\"4 m\"", "crossing.rail=\"right\""});
+  ASSERT_TRUE(c.spec.crossing.has_value());
+  EXPECT_EQ(c.spec.crossing->rail, 1);
 }
 
 const std::string kHeader =
