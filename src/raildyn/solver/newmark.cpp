@@ -61,6 +61,40 @@ bool update_track(const UpdateCoefficients& c, int n, const double* u1, double* 
   return (update_rows_plain(c, n, u1, v, a, p) >> 63) == 0;
 }
 
+/// y += Z c for the n × 4 column-major Z (NewmarkSolver::step, part 4), row by
+/// row in the order of Eigen's coefficient-based product that did this before
+/// (`y.noalias() += Z * c`, an inner dimension of 4): rows in pairs (its
+/// packets) as y + (((z₀c₀ + z₁c₁) + z₂c₂) + z₃c₃), a last odd row (its
+/// scalar reduction) as y + ((z₀c₀ + z₁c₁) + (z₂c₂ + z₃c₃)); so the results
+/// are the same to the bit, and the AVX2 version (four rows per instruction,
+/// no FMA) gives them too.
+[[gnu::always_inline]] inline void add_columns_rows(int n, const double* __restrict z, const double* c,
+                                                    double* __restrict y) {
+  const double c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3];
+  const double *z0 = z, *z1 = z + n, *z2 = z + 2 * static_cast<std::ptrdiff_t>(n),
+               *z3 = z + 3 * static_cast<std::ptrdiff_t>(n);
+  const int pairs = n & ~1;
+  for (int i = 0; i < pairs; ++i) y[i] = y[i] + (((z0[i] * c0 + z1[i] * c1) + z2[i] * c2) + z3[i] * c3);
+  for (int i = pairs; i < n; ++i) y[i] = y[i] + ((z0[i] * c0 + z1[i] * c1) + (z2[i] * c2 + z3[i] * c3));
+}
+
+void add_columns_plain(int n, const double* z, const double* c, double* y) { add_columns_rows(n, z, c, y); }
+
+#if RAILDYN_HAVE_AVX2_KERNELS
+RAILDYN_AVX2_KERNEL void add_columns_avx2(int n, const double* z, const double* c, double* y) {
+  add_columns_rows(n, z, c, y);
+}
+#endif
+
+/// y += Z c (Z n × 4), four rows at a time where the CPU has AVX2.
+void add_columns(const Eigen::Matrix<double, Eigen::Dynamic, 4>& z, const Eigen::Vector4d& c, Eigen::VectorXd& y) {
+  const int n = static_cast<int>(y.size());
+#if RAILDYN_HAVE_AVX2_KERNELS
+  if (cpu_has_avx2()) return add_columns_avx2(n, z.data(), c.data(), y.data());
+#endif
+  add_columns_plain(n, z.data(), c.data(), y.data());
+}
+
 }  // namespace
 
 NewmarkConstants::NewmarkConstants(const TimeSettings& s) : NewmarkConstants(s.time_step, s.beta, s.gamma) {}
@@ -244,7 +278,7 @@ void NewmarkSolver::step() {
   for (int j = 0; j < nw; ++j)
     for (int q = 0; q < load_[j].parts; ++q) {
       const Eigen::Vector4d c = P[j] * load_[j].part[static_cast<std::size_t>(q)].w;
-      uhat_.noalias() += zp_[j][static_cast<std::size_t>(q)] * c;
+      add_columns(zp_[j][static_cast<std::size_t>(q)], c, uhat_);
     }
   qhat_.noalias() -= hv_ * P;
   // Newmark accelerations and velocities, and the next step's p, in one pass:
