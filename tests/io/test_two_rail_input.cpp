@@ -230,7 +230,7 @@ TEST(TwoRailInput, VoidsUnderDistributedBallast) {
     EXPECT_DOUBLE_EQ(*part.seat_model(r).void_length, 0.6) << r;
   }
   std::string e = run_error(rigid_dip_case() + "\n[[track.void]]\nsleeper = 5\ngap = \"1 mm\"\nlength = \"0.6 m\"\n");
-  EXPECT_NE(e.find("track.void.0.length = 0.6 m: a void's length along the sleeper needs a beam sleeper on "
+  EXPECT_NE(e.find("track.void.0.length = \"0.6 m\": a void's length along the sleeper needs a beam sleeper on "
                    "distributed ballast"),
             std::string::npos)
       << e;
