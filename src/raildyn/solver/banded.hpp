@@ -41,7 +41,13 @@ namespace raildyn {
 /// are gathers (dot products) in the order of elimination, with the
 /// permutation folded into the first and last access of each entry: nothing
 /// is allocated or copied per solve (Eigen's SimplicialLDLT, which computes
-/// the factor, permutes into temporaries at every solve).
+/// the factor, permutes into temporaries at every solve). Or, since session
+/// 13, the condensed factor: DOFs coupled only near themselves in the
+/// numbering (a beam sleeper's interior) are eliminated exactly as "leaves",
+/// each block by its own band LDLᵀ, and their Schur complement on the rest
+/// (rails and rail seats, half-bandwidth ≈ 7) is factorised by the twisted
+/// band kernel below. Which of the two is used is chosen per matrix from a
+/// fitted instruction estimate (banded.cpp; docs/theory.md §6).
 inline constexpr int kMaxBandwidth = 16;
 
 /// Largest |i − j| over the stored entries of A.

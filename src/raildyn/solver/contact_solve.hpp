@@ -31,6 +31,17 @@ struct ContactSolveResult {
 /// ContactLaw (P_j and the potential from contact_force, contact_energy).
 /// Converged when the full Newton update is below 1e-15 m + 1e-13 |δ|.
 /// One and two wheels allocate nothing (fixed-size storage).
+///
+/// With `springs` given and several contact points on one wheel (the
+/// distributed contact, docs/theory.md §2.2; a crossing's wing and nose,
+/// §15.4), A can be singular or nearly so: the points share the wheel's DOF.
+/// Then the potential's Newton needs A⁻¹, which is round-off. The same
+/// equations are solved in the forces instead, R(P) = P − P(δ̂ − A P) = 0, by
+/// a semismooth Newton with J = I + D A (D the springs' slopes), which needs
+/// no inverse of A. That form is taken directly for two points whose
+/// det A ≤ 1e-10 A₁₁A₂₂, and after a failed potential Newton for two or more
+/// points. One point, and any number without springs, never take it; cases
+/// the potential's Newton solves are unchanged.
 ContactSolveResult solve_contact(const Eigen::MatrixXd& compliance, const Eigen::VectorXd& free_compression,
                                  const Eigen::VectorXd& hertz, Eigen::VectorXd& compression, int max_iterations = 100,
                                  const ContactSpring* springs = nullptr);
