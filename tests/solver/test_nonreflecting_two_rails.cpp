@@ -36,23 +36,12 @@ TrackSpec rigid_sleepers(int bays) { return raildyn::testing::two_rails_of(raild
 /// A concrete beam sleeper (2.6 m, 10 elements) on distributed ballast, with
 /// ballast blocks of `blocks` kg per rail seat (0: none).
 TrackSpec beam_sleepers(int bays, double blocks = 0) {
-  TrackSpec t = rigid_sleepers(bays);
-  t.sleeper.model = SleeperModel::beam;
-  t.sleeper.length = 2.6;
-  t.sleeper.bending_stiffness = 4e6;
-  t.sleeper.shear_stiffness = 1.5e9;
-  t.sleeper.mass_per_length = 110;
-  t.sleeper.elements = 10;
-  t.sleeper.distributed_ballast = true;
-  t.sleeper.foundation = {50e6, 40e3};
-  for (SupportSpec& s : t.supports) {
-    s.ballast = Kelvin{};
-    s.sleeper_mass = 110 * 2.6;
-    if (blocks > 0) {
+  TrackSpec t = raildyn::testing::on_concrete_beam_sleepers(rigid_sleepers(bays));
+  if (blocks > 0)
+    for (SupportSpec& s : t.supports) {
       s.ballast_mass = blocks;
       s.subgrade = {80e6, 60e3};
     }
-  }
   return t;
 }
 

@@ -31,20 +31,7 @@ TrackSpec two_rails_of(TrackSpec one) { return raildyn::testing::two_rails_of(on
 
 /// A concrete beam sleeper (2.6 m, 10 elements) on distributed ballast.
 TrackSpec beam_sleeper_track(int bays) {
-  TrackSpec t = two_rails_of(testing::diff_track_a(bays));
-  t.sleeper.model = SleeperModel::beam;
-  t.sleeper.length = 2.6;
-  t.sleeper.bending_stiffness = 4e6;
-  t.sleeper.shear_stiffness = 1.5e9;
-  t.sleeper.mass_per_length = 110;
-  t.sleeper.elements = 10;
-  t.sleeper.distributed_ballast = true;
-  t.sleeper.foundation = {50e6, 40e3};
-  for (SupportSpec& s : t.supports) {
-    s.ballast = Kelvin{};
-    s.sleeper_mass = 110 * 2.6;
-  }
-  return t;
+  return testing::on_concrete_beam_sleepers(two_rails_of(testing::diff_track_a(bays)));
 }
 
 const std::vector<double> kFrequencies = {40, 120, 300, 520, 800, 945, 1300, 2000, 2900};

@@ -39,4 +39,23 @@ inline TrackSpec two_rails_of(TrackSpec one, double roll = 95.0, double seat = 1
   return one;
 }
 
+/// The concrete beam sleeper of the two-rail tests (2.6 m, 10 Timoshenko
+/// elements, 110 kg/m) on distributed ballast (50 MN/m², 40 kN s/m²) under
+/// the two-rail track `t`, the point ballast removed.
+inline TrackSpec on_concrete_beam_sleepers(TrackSpec t) {
+  t.sleeper.model = SleeperModel::beam;
+  t.sleeper.length = 2.6;
+  t.sleeper.bending_stiffness = 4e6;
+  t.sleeper.shear_stiffness = 1.5e9;
+  t.sleeper.mass_per_length = 110;
+  t.sleeper.elements = 10;
+  t.sleeper.distributed_ballast = true;
+  t.sleeper.foundation = {50e6, 40e3};
+  for (SupportSpec& s : t.supports) {
+    s.ballast = Kelvin{};
+    s.sleeper_mass = 110 * 2.6;
+  }
+  return t;
+}
+
 }  // namespace raildyn::testing
