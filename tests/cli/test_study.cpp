@@ -554,3 +554,89 @@ TEST(Seed002Study, WheelFlatImpactHasALocalMaximumNear35KmPerHour) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------
+// mode = "list": named cases, each with its own overrides (docs/input.md §10.1)
+
+const std::string kListCases =
+    "\n[[study.case]]\n"
+    "label = \"reference\"\n"
+    "\n[[study.case]]\n"
+    "label = \"soft pad\"\n"
+    "[study.case.set]\n"
+    "track.pad.stiffness = \"2e7 N/m\"\n"
+    "\n[[study.case]]\n"
+    "label = \"soft pad, slow\"\n"
+    "[study.case.set]\n"
+    "track.pad.stiffness = \"2e7 N/m\"\n"
+    "vehicle.speed = \"80 km/h\"\n";
+
+TEST(StudyList, NamedCasesRunWithTheirOwnOverridesAsRaildynRunWould) {
+  const fs::path dir = scratch();
+  const json doc = run_study(dir, study_head("mode = \"list\"\nwrite_timeseries = false\n") + kListCases);
+  ASSERT_TRUE(doc.contains("cases"));
+  ASSERT_EQ(doc["cases"].size(), 3u);
+  EXPECT_EQ(doc["mode"], "list");
+  EXPECT_EQ(doc["cases"][0]["label"], "reference");
+  EXPECT_EQ(doc["cases"][2]["label"], "soft pad, slow");
+  // Each case is the base case with [study.set] and its own set, as raildyn run
+  // with the same --set gives it.
+  for (int c : {0, 2}) {
+    SCOPED_TRACE(c);
+    std::vector<std::string> args{"run", kSeed, "-o", (dir / fmt::format("run{}", c)).string(), "-q", "--set"};
+    for (const auto& o : doc["cases"][c]["overrides"]) args.push_back(o.get<std::string>());
+    const Result r = raildyn(args, dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json s = read_json(dir / fmt::format("run{}", c) / "summary.json");
+    EXPECT_EQ(s["wheels"]["w1"]["max_contact_force_N"], doc["cases"][c]["wheels"]["w1"]["max_contact_force_N"]);
+  }
+  // The soft pad raises P_max (seed 001 §4, as the scale study above).
+  EXPECT_GT(p_max(doc["cases"][1]), 1.02 * p_max(doc["cases"][0]));
+  EXPECT_NE(p_max(doc["cases"][2]), p_max(doc["cases"][1]));
+  const std::string csv = read_text(dir / "out" / "study.csv");
+  EXPECT_TRUE(contains(csv, "\n2,ok,\"soft pad, slow\",")) << csv;
+}
+
+TEST(StudyList, BadListsAreRefusedWithTheirLine) {
+  const fs::path dir = scratch();
+  {  // a label twice
+    const std::string t = study_head("mode = \"list\"\n") + kListCases + "\n[[study.case]]\nlabel = \"soft pad\"\n";
+    const std::string err = input_error(dir, t);
+    EXPECT_TRUE(contains(err, "study.case.3.label = \"soft pad\": already the label")) << err;
+  }
+  {  // [[study.case]] without mode = "list"
+    const std::string t = study_head() + kListCases;
+    const std::string err = input_error(dir, t);
+    EXPECT_TRUE(contains(err, fmt::format("study.toml:{}: [[study.case]] lists the cases of mode = \"list\"",
+                                          line_of(t, "[[study.case]]"))))
+        << err;
+  }
+  {  // list mode with a scale
+    const std::string err = input_error(dir, study_head("mode = \"list\"\n") + kListCases + kPadScale);
+    EXPECT_TRUE(contains(err, "[[study.scale]] / [[study.sweep]] are for the other modes")) << err;
+  }
+  {  // no cases
+    const std::string err = input_error(dir, study_head("mode = \"list\"\n"));
+    EXPECT_TRUE(contains(err, "needs [[study.case]] tables")) << err;
+  }
+  {  // no label
+    const std::string err = input_error(dir, study_head("mode = \"list\"\n") +
+                                                 "\n[[study.case]]\n[study.case.set]\n"
+                                                 "vehicle.speed = \"80 km/h\"\n");
+    EXPECT_TRUE(contains(err, "missing required key 'label'")) << err;
+  }
+  {  // a key fixed by [study.set] and set by a case
+    const std::string t = study_head("mode = \"list\"\n") +
+                          "\n[[study.case]]\nlabel = \"a\"\n[study.case.set]\nsolver.distance = \"0.4 m\"\n";
+    const std::string err = input_error(dir, t);
+    EXPECT_TRUE(contains(err, fmt::format("study.toml:{}: study.case.0.set.solver.distance: also fixed by [study.set]",
+                                          line_of(t, "solver.distance = \"0.4 m\""))))
+        << err;
+  }
+  {  // a bad value in a case's set names its line and the case
+    const std::string t = study_head("mode = \"list\"\n") +
+                          "\n[[study.case]]\nlabel = \"fast\"\n[study.case.set]\nvehicle.speed = \"-5 km/h\"\n";
+    const std::string err = input_error(dir, t);
+    EXPECT_TRUE(contains(err, fmt::format("study.toml:{}: case 0 (fast)", line_of(t, "-5 km/h")))) << err;
+  }
+}

@@ -185,5 +185,23 @@ TEST(IrregularityReaderIssue22, TrackSpectrum) {
   EXPECT_TRUE(has(error_of(range), "reach beyond the spectrum's range 2 … 200 m")) << error_of(range);
 }
 
+// scale (seed 003's "good quality", 5 times lower) and origin, as for roughness.
+TEST(IrregularityReaderIssue22, TrackSpectrumScaleAndOrigin) {
+  const std::string block =
+      "[[irregularity]]\ntype = \"track_spectrum\"\nspectrum = \"german_high\"\n"
+      "wavelength_min = \"1 m\"\nwavelength_max = \"30 m\"\n";
+  const auto base = load_case_text(with_irregularity(block), kName);
+  const auto c = load_case_text(with_irregularity(block + "scale = 0.2\norigin = \"-12.5 m\"\n"), kName);
+  const auto& g = std::get<TrackSpectrumSpec>(c.spec.irregularities[0]);
+  EXPECT_EQ(g.scale, 0.2);
+  EXPECT_EQ(g.origin, -12.5);
+  EXPECT_EQ(std::get<TrackSpectrumSpec>(base.spec.irregularities[0]).scale, 1.0);
+  EXPECT_TRUE(any_note(c.spec.notes, "(the spectrum's amplitudes × 0.2), moved by origin = -12.5 m"))
+      << c.spec.notes[0];
+  const std::string bad = with_irregularity(block + "scale = 0\n");
+  EXPECT_TRUE(has(error_of(bad), fmt::format("{}:{}: irregularity.0.scale = 0", kName, line_of(bad, "scale ="))))
+      << error_of(bad);
+}
+
 }  // namespace
 }  // namespace raildyn

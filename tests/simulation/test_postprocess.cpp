@@ -96,5 +96,57 @@ TEST(Postprocess, PsdIntegratesToTheVarianceOfTheForce) {
   EXPECT_NEAR(integral, var, 1e-6 * var);
 }
 
+// [postprocess] probe_lowpass: each probe channel, at every step (also the
+// steps output.every does not record), filtered from t = 0 with the force's
+// Butterworth and reported from the skip on: max, min, rms. Checked against the
+// recorded column filtered here, and a cut-off far above the content against the
+// raw column's rms.
+TEST(Postprocess, ProbeLowPassFiltersEveryStepOfEachChannelAndReportsItsRms) {
+  CaseSpec c = dip_case();
+  c.postprocess.probe_lowpass = 500;
+  c.output.probes = {{"at_dip", ProbeTarget::rail, 30.0, {ProbeQuantity::acceleration, ProbeQuantity::displacement}},
+                     {"sleeper", ProbeTarget::sleeper, 30.0, {ProbeQuantity::acceleration}}};
+  testing::MemoryRecorder rec;
+  const RunSummary s = run(c, &rec);
+  const double fs = 1 / c.time.time_step;
+  const auto first = static_cast<std::size_t>(std::ceil(c.postprocess.skip * fs - 1e-9));
+  const auto sos = analysis::butterworth_lowpass(c.postprocess.lowpass_order, 500, fs);
+  ASSERT_EQ(s.probes.size(), 2u);
+  for (const ProbeSummary& p : s.probes)
+    for (const ProbeChannelSummary& ch : p.channels) {
+      SCOPED_TRACE(ch.channel);
+      ASSERT_TRUE(ch.lowpass.has_value());
+      const auto y = analysis::sosfiltfilt(sos, rec.column(ch.channel));
+      double mx = -1e300, mn = 1e300, sq = 0;
+      for (std::size_t n = first; n < y.size(); ++n) {
+        mx = std::max(mx, y[n]);
+        mn = std::min(mn, y[n]);
+        sq += y[n] * y[n];
+      }
+      const double rms = std::sqrt(sq / static_cast<double>(y.size() - first));
+      EXPECT_DOUBLE_EQ(ch.lowpass->max, mx);
+      EXPECT_DOUBLE_EQ(ch.lowpass->min, mn);
+      EXPECT_NEAR(ch.lowpass->rms, rms, 1e-12 * rms);
+      EXPECT_EQ(ch.lowpass->cutoff, 500);
+      EXPECT_GT(rms, 0);
+      EXPECT_LE(ch.lowpass->max, ch.max * (1 + 1e-9) + 1e-12 * std::abs(ch.max));
+    }
+  // The rail acceleration at the dip has content above 500 Hz: the filter
+  // lowers its peak; the displacement hardly changes.
+  const ProbeChannelSummary& a = s.probes[0].channels[0];
+  const ProbeChannelSummary& u = s.probes[0].channels[1];
+  EXPECT_LT(a.lowpass->max, 0.9 * a.max);
+  EXPECT_NEAR(u.lowpass->max, u.max, 0.02 * u.max);
+  // A cut-off near the Nyquist frequency: the raw column's rms to 1 %.
+  c.postprocess.probe_lowpass = 0.45 * fs;
+  testing::MemoryRecorder raw;
+  const RunSummary h = run(c, &raw);
+  const auto x = raw.column(h.probes[0].channels[1].channel);
+  double sq = 0;
+  for (std::size_t n = first; n < x.size(); ++n) sq += x[n] * x[n];
+  const double rms = std::sqrt(sq / static_cast<double>(x.size() - first));
+  EXPECT_NEAR(h.probes[0].channels[1].lowpass->rms, rms, 0.01 * rms);
+}
+
 }  // namespace
 }  // namespace raildyn

@@ -78,7 +78,8 @@ json to_json(const StudyCaseResult& r) {
           {"wheels", wheels},
           {"warnings", r.warnings},
           {"wheels_json", r.wheels_json},
-          {"postprocess_json", r.postprocess_json}};
+          {"postprocess_json", r.postprocess_json},
+          {"probes_json", r.probes_json}};
 }
 
 StudyCaseResult from_json(const json& j) {
@@ -93,6 +94,7 @@ StudyCaseResult from_json(const json& j) {
   r.warnings = j["warnings"].get<std::vector<std::string> >();
   r.wheels_json = j["wheels_json"];
   r.postprocess_json = j["postprocess_json"];
+  r.probes_json = j["probes_json"];
   return r;
 }
 

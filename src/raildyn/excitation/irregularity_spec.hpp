@@ -105,6 +105,8 @@ struct TrackSpectrumSpec {
   int count = 1000;                               ///< sinusoids
   std::uint64_t seed = 1;
   bool two_sided = false;     ///< read the source as two-sided (variance × 2)
+  double scale = 1;           ///< amplitude factor [-] (seed 003's "good quality": 1/5 of the level)
+  double origin = 0;          ///< [m] where the synthesised profile's own x = 0 lies: r_rail(x) = r(x − origin)
   double start = 0, end = 0;  ///< [m] stretch with the irregularity
   ContactFilterSpec filter{};
   int rail = -1;  ///< the rail it lies on: −1 every rail (also the only one), 0 left, 1 right

@@ -158,7 +158,7 @@ void read_postprocess_wavelet(Table& t, CaseSpec& c) {
 void read_postprocess(Table& t, CaseSpec& c) {
   t.keys({"skip", "indicators", "lowpass_max", "lowpass_order", "psd", "psd_segment", "psd_overlap", "psd_window",
           "wavelet", "wavelet_time", "wavelet_f_min", "wavelet_f_max", "wavelet_count", "wavelet_omega0",
-          "wavelet_prominence"});
+          "wavelet_prominence", "probe_lowpass"});
   PostprocessSpec& p = c.postprocess;
   p.enabled = true;
   // skip: a time [s] or a distance travelled [m].
@@ -178,6 +178,14 @@ void read_postprocess(Table& t, CaseSpec& c) {
                fmt::format("cut-off {} Hz must be below the Nyquist frequency 1/(2 dt) = {} Hz", f, nyquist));
   }
   p.lowpass_order = static_cast<int>(t.integer_or("lowpass_order", 4, 1, 20));
+  if (t.has("probe_lowpass")) {
+    p.probe_lowpass = t.quantity("probe_lowpass", dim::frequency, Check::positive);
+    if (!(p.probe_lowpass < nyquist))
+      t.fail("probe_lowpass", fmt::format("cut-off {:.6g} Hz must be below the Nyquist frequency 1/(2 dt) = {:.6g} Hz",
+                                          p.probe_lowpass, nyquist));
+    if (c.output.probes.empty())
+      t.fail("probe_lowpass", "filters the [[output.probe]] channels, but the case has none; add a probe");
+  }
   p.psd = t.boolean_or("psd", false);
   p.psd_segment = t.quantity_or("psd_segment", dim::time, 0.0, Check::positive);
   p.psd_overlap = t.quantity_or("psd_overlap", dim::dimensionless, 0.5, Check::non_negative);
@@ -185,10 +193,10 @@ void read_postprocess(Table& t, CaseSpec& c) {
   const std::string w = t.choice("psd_window", {"hann", "hamming", "blackman", "rectangular"}, "hann");
   p.psd_window = analysis::parse_window(w);
   read_postprocess_wavelet(t, c);
-  if (!p.indicators && p.lowpass_cutoffs.empty() && !p.psd && !p.wavelet)
+  if (!p.indicators && p.lowpass_cutoffs.empty() && !p.psd && !p.wavelet && p.probe_lowpass == 0)
     throw InputError(
         fmt::format("{}[postprocess]: asks for nothing; set indicators = true, psd = true, "
-                    "wavelet = true or lowpass_max = [cut-offs in Hz]",
+                    "wavelet = true, lowpass_max = [cut-offs in Hz] or probe_lowpass = a cut-off in Hz",
                     t.where()));
   // The force samples the post-processing gets, as run() keeps them (steps
   // first_kept … steps): checked here, so that a study finds it before any

@@ -583,7 +583,8 @@ void read_wheel_out_of_round(Table& t, CaseSpec& c, double radius, Table& wheel_
 
 /// Random vertical track geometry from a published spectrum.
 void read_track_spectrum(Table& t, CaseSpec& c, const std::string& what) {
-  t.keys({"spectrum", "wavelength_min", "wavelength_max", "count", "seed", "sides", "start", "end", "contact_filter"});
+  t.keys({"spectrum", "wavelength_min", "wavelength_max", "count", "seed", "sides", "scale", "origin", "start", "end",
+          "contact_filter"});
   TrackSpectrumSpec s;
   s.spectrum = *track_spectrum_from_name(t.choice("spectrum", track_spectrum_names()));
   s.wavelength_min = t.quantity("wavelength_min", dim::length);
@@ -593,6 +594,8 @@ void read_track_spectrum(Table& t, CaseSpec& c, const std::string& what) {
   s.count = static_cast<int>(t.integer_or("count", 1000, 1, 100000));
   s.seed = static_cast<std::uint64_t>(t.integer_or("seed", 1, 0, std::numeric_limits<long>::max()));
   s.two_sided = t.integer_or("sides", 1, 1, 2) == 2;
+  s.scale = t.quantity_or("scale", dim::dimensionless, 1.0, Check::positive);
+  s.origin = t.quantity_or("origin", dim::length, 0.0, Check::any);
   s.start = t.quantity_or("start", dim::length, 0.0, Check::non_negative);
   if (c.window.moving && !t.has("end")) {
     s.end = std::numeric_limits<double>::infinity();
@@ -614,9 +617,13 @@ void read_track_spectrum(Table& t, CaseSpec& c, const std::string& what) {
   const double period = s.count / (1 / s.wavelength_min - 1 / s.wavelength_max);
   c.notes.push_back(fmt::format(
       "{}: random vertical track geometry, spectrum {} ({}-sided), wavelengths {:.6g} … {:.6g} m, {} sinusoids, seed "
-      "= {}, rms {:.4g} mm; the profile repeats every {:.6g} m",
+      "= {}, rms {:.4g} mm{}{}; the profile repeats every {:.6g} m",
       what, track_spectrum_name(s.spectrum), s.two_sided ? "two" : "one", s.wavelength_min, s.wavelength_max, s.count,
-      s.seed, std::sqrt(ms) * 1e3, period));
+      s.seed, s.scale * std::sqrt(ms) * 1e3,
+      s.scale != 1 ? fmt::format(" (the spectrum's amplitudes × {:.6g})", s.scale) : std::string(),
+      s.origin != 0 ? fmt::format(", moved by origin = {:.6g} m (r(x) here is the profile at x - origin)", s.origin)
+                    : std::string(),
+      period));
   s.filter = read_filter(t, c, c.notes, what);
   c.irregularities.emplace_back(s);
 }

@@ -327,9 +327,15 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const CaseSpec& spec, c
     for (const ProbeSummary& p : s.probes) {
       auto& o = pr[p.name];
       o = nlohmann::ordered_json::object();
-      for (const ProbeChannelSummary& c : p.channels)
+      for (const ProbeChannelSummary& c : p.channels) {
         o[c.channel] = {
             {"max", c.max}, {"min", c.min}, {"time_of_max_s", c.time_of_max}, {"time_of_min_s", c.time_of_min}};
+        if (c.lowpass)  // [postprocess] probe_lowpass
+          o[c.channel]["lowpass"] = {{"cutoff_Hz", c.lowpass->cutoff},
+                                     {"max", c.lowpass->max},
+                                     {"min", c.lowpass->min},
+                                     {"rms", c.lowpass->rms}};
+      }
     }
   }
   j["steps"] = s.steps;

@@ -197,7 +197,7 @@ class StudyReader {
                       name_));
     reader::Table t = top.table("study");
     t.keys({"title", "base", "mode", "write_timeseries", "samples", "seed_start", "seed_irregularity", "set", "scale",
-            "sweep"});
+            "sweep", "case"});
     s.title = t.string_opt("title").value_or("");
     const auto base = t.string_opt("base");
     if (!base)
@@ -206,12 +206,13 @@ class StudyReader {
                 "\"seed001_singular_defect.toml\"");
     base_line_ = line_of(study().get("base"));
     if (base->empty()) t.fail("base", "must name a case file");
-    s.mode = t.choice("mode", {"one_at_a_time", "grid"}, "one_at_a_time");
+    s.mode = t.choice("mode", {"one_at_a_time", "grid", "list"}, "one_at_a_time");
     s.write_timeseries = t.boolean_or("write_timeseries", true);
     read_samples(t, s.samples);
     t.table_opt("set");
     t.tables("scale");
     t.tables("sweep");
+    t.tables("case");
     t.finish();
     top.finish();
 
@@ -227,6 +228,7 @@ class StudyReader {
     read_set(s);
     read_variations(s);
     check_conflicts(s);
+    read_list(s);
 
     // The base case with the fixed overrides: every error of the base file or
     // of [study.set] shows here, before any variation.
@@ -248,6 +250,16 @@ class StudyReader {
   }
 
  private:
+  struct SetEntry {
+    std::string key, item;
+    long line;
+  };
+  struct ListCase {
+    std::string label;
+    long line = 0;
+    std::vector<OverrideSource> more;  // its [study.case.set]
+  };
+
   const toml::table& study() const { return *root_["study"].as_table(); }
 
   static long line_of(const toml::node* n) { return n ? static_cast<long>(n->source().begin.line) : 0; }
@@ -374,18 +386,23 @@ class StudyReader {
     }
   }
 
-  void flatten_set(const toml::table& t, const std::string& prefix) {
+  void flatten_set(const toml::table& t, const std::string& prefix) { flatten_into(t, prefix, "study.set", set_); }
+
+  /// The values of table `t` (below the dotted `prefix`) as overrides "key=value",
+  /// errors naming `where` (e.g. "study.set").
+  void flatten_into(const toml::table& t, const std::string& prefix, const std::string& where,
+                    std::vector<SetEntry>& out) const {
     for (auto&& [k, v] : t) {
       const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       if (const auto* sub = v.as_table()) {  // also inline tables: only values are overrides
-        flatten_set(*sub, key);
+        flatten_into(*sub, key, where, out);
         continue;
       }
       const long line = static_cast<long>(v.source().begin.line);
-      if (!valid_key(key)) fail(line, fmt::format("study.set.{}: not a key path of a case file", key));
+      if (!valid_key(key)) fail(line, fmt::format("{}.{}: not a key path of a case file", where, key));
       const auto text = toml_text(v);
-      if (!text) fail(line, fmt::format("study.set.{}: dates and times are not case values", key));
-      set_.push_back({key, key + "=" + *text, line});
+      if (!text) fail(line, fmt::format("{}.{}: dates and times are not case values", where, key));
+      out.push_back({key, key + "=" + *text, line});
     }
   }
 
@@ -635,7 +652,95 @@ class StudyReader {
                                                  : fmt::format("{} = {}", v.key, v.labels[l]);
   }
 
+  /// mode = "list": the [[study.case]] tables, each a label and its own
+  /// overrides (docs/input.md §10.1); refused in the other modes.
+  void read_list(const StudySpec& s) {
+    const toml::node* n = study().get("case");
+    if (s.mode != "list") {
+      if (n)
+        fail(line_of(n),
+             "[[study.case]] lists the cases of mode = \"list\"; set study.mode = \"list\" or vary keys "
+             "with [[study.scale]] / [[study.sweep]]");
+      return;
+    }
+    const long mode_line = line_of(study().get("mode"));
+    if (!n || n->as_array()->empty())
+      fail(mode_line, "study.mode = \"list\" needs [[study.case]] tables (each a label and its [study.case.set])");
+    if (!s.variations.empty())
+      fail(s.variations.front().line,
+           "study.mode = \"list\": the cases are the [[study.case]] tables; "
+           "[[study.scale]] / [[study.sweep]] are for the other modes");
+    if (s.samples.count > 0) fail(s.samples.line, "study.mode = \"list\" does not take samples");
+    const auto& list = *n->as_array();
+    if (list.size() > kMaxCases)
+      fail(mode_line, fmt::format("{} cases, more than the limit {}", list.size(), kMaxCases));
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const toml::table& e = *list[i].as_table();
+      const std::string path = fmt::format("study.case.{}", i);
+      for (auto&& [k, v] : e)
+        if (k.str() != "label" && k.str() != "set")
+          fail(static_cast<long>(v.source().begin.line),
+               fmt::format("{}.{}: unknown key (a [[study.case]] has label and set)", path, k.str()));
+      ListCase c;
+      c.line = line_of(&e);
+      const toml::node* label = e.get("label");
+      if (!label)
+        fail(c.line, fmt::format("[[study.case]] number {}: missing required key 'label' (the case's name in the "
+                                 "tables, e.g. \"V2 profile correction\")",
+                                 i + 1));
+      if (!label->is_string() || label->value<std::string>()->empty())
+        fail(line_of(label), fmt::format("{}.label = {}: expected a non-empty string", path, reader::show(*label)));
+      c.label = *label->value<std::string>();
+      for (const ListCase& o : list_)
+        if (o.label == c.label)
+          fail(line_of(label), fmt::format("{}.label = {}: already the label of the case at line {}; labels must "
+                                           "differ",
+                                           path, toml_quoted(c.label), o.line));
+      if (const toml::node* set = e.get("set")) {
+        if (!set->is_table())
+          fail(line_of(set), fmt::format("{}.set: expected a table of case keys, e.g. [study.case.set] with "
+                                         "track.pad.stiffness = \"200 MN/m\"",
+                                         path));
+        std::vector<SetEntry> entries;
+        flatten_into(*set->as_table(), "", path + ".set", entries);
+        std::stable_sort(entries.begin(), entries.end(),
+                         [](const SetEntry& a, const SetEntry& b) { return a.line < b.line; });
+        for (const SetEntry& x : entries) {
+          for (const auto& [key, item, line] : set_)
+            if (overlaps(x.key, key))
+              fail(x.line, fmt::format("{}.set.{}: also fixed by [study.set] {} (line {}); a key is either fixed "
+                                       "for all cases or set per case",
+                                       path, x.key, key, line));
+          for (const auto& key : extra_keys_)
+            if (overlaps(x.key, key))
+              throw InputError(
+                  fmt::format("--set {}: case {} of the list sets {} ({}:{}); a key is either fixed "
+                              "for all cases or set per case",
+                              key, toml_quoted(c.label), x.key, name_, x.line));
+          c.more.push_back({x.key, x.item, at(x.line)});
+        }
+      }
+      list_.push_back(std::move(c));
+    }
+  }
+
+  void make_list_cases(StudySpec& s) const {
+    for (std::size_t c = 0; c < list_.size(); ++c) {
+      const ListCase& l = list_[c];
+      StudyCase sc;
+      sc.point = static_cast<int>(c);
+      sc.label = l.label;
+      s.points.push_back(sc.label);
+      for (const auto& o : sources_) sc.overrides.push_back(o.item);
+      for (const auto& o : l.more) sc.overrides.push_back(o.item);
+      const std::string context = fmt::format("case {} ({}): ", c, sc.label);
+      sc.loaded = load(l.more, context, at(l.line) + context);
+      s.cases.push_back(std::move(sc));
+    }
+  }
+
   void make_cases(StudySpec& s) const {
+    if (s.mode == "list") return make_list_cases(s);
     const std::size_t nv = s.variations.size();
     std::vector<std::vector<int>> levels;
     if (s.mode == "one_at_a_time") {
@@ -722,11 +827,8 @@ class StudyReader {
   long seed_irregularity_line_ = 0, seed_start_line_ = 0;
   std::string base_text_, base_name_;
   toml::table base_doc_;
-  struct SetEntry {
-    std::string key, item;
-    long line;
-  };
   std::vector<SetEntry> set_;
+  std::vector<ListCase> list_;           // mode = "list": the [[study.case]] tables
   std::vector<OverrideSource> sources_;  // [study.set], then --set
   std::vector<std::string> extra_keys_;
   std::map<std::string, const toml::array*> raw_values_;  // sweep key -> its values

@@ -60,6 +60,15 @@ std::vector<std::pair<std::string, json>> flat_row(const json& c, const json& va
           row.emplace_back(fmt::format("{}_lowpass_{}Hz_min_N", w, f), e["min_N"]);
         }
     }
+  if (c.contains("probes"))  // [postprocess] probe_lowpass: each channel's filtered extremes and rms
+    for (const auto& [p, channels] : c["probes"].items())
+      for (const auto& [ch, v] : channels.items()) {
+        if (!v.contains("lowpass")) continue;
+        const json& lp = v["lowpass"];
+        const std::string f = fmt::format("{}", lp["cutoff_Hz"].get<double>());
+        for (const char* k : {"rms", "max", "min"})
+          row.emplace_back(fmt::format("{}_lowpass_{}Hz_{}", ch, f, k), lp[k]);
+      }
   // The trailing columns: steps, dofs, warnings (their count; the text is in study.json).
   row.emplace_back(StudyColumns::trailing[0], c.value("steps", json()));
   row.emplace_back(StudyColumns::trailing[1], c.value("dofs", json()));
@@ -198,6 +207,7 @@ json study_document(const StudySpec& study, const StudyResult& result) {
       j["dofs"] = o.dofs;
       j["wheels"] = o.wheels_json;
       if (!o.postprocess_json.is_null()) j["postprocess"] = o.postprocess_json;
+      if (!o.probes_json.is_null()) j["probes"] = o.probes_json;  // [postprocess] probe_lowpass
       // Doubts that did not stop the case (coarse time step, contact loss, …), as in its summary.json.
       j["warnings"] = o.warnings;
     }
@@ -258,6 +268,7 @@ StudyResult study_result_of(const json& doc) {
       o.dofs = c["dofs"].get<int>();
       o.wheels_json = c["wheels"];
       if (c.contains("postprocess")) o.postprocess_json = c["postprocess"];
+      if (c.contains("probes")) o.probes_json = c["probes"];
       o.warnings = c.value("warnings", std::vector<std::string>());
       const auto num = [](const json& w, const char* k) {
         return w.contains(k) && w[k].is_number() ? w[k].get<double>() : 0.0;

@@ -54,6 +54,9 @@ struct StudyCaseResult {
   /// (io/result_writer.hpp summary_json()), carried into the tables verbatim
   /// (null: no post-processing).
   nlohmann::ordered_json wheels_json, postprocess_json;
+  /// ok, [postprocess] probe_lowpass: the "probes" section of its summary.json
+  /// (null otherwise).
+  nlohmann::ordered_json probes_json;
   /// ok, Monte-Carlo study, [postprocess] psd = true: its psd.csv (read_case_psds()).
   std::optional<CasePsd> psd;
 };

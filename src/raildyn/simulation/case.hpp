@@ -159,6 +159,10 @@ struct PostprocessSpec {
   int wavelet_count = 200;                        ///< log-spaced frequencies
   double wavelet_omega0 = 6;                      ///< Morlet ω0 [-]
   double wavelet_prominence = 1;                  ///< minimum peak prominence [dB]
+  /// > 0: every probe channel is also low-pass filtered (Butterworth of
+  /// lowpass_order, zero-phase) at this cut-off [Hz], and its maximum,
+  /// minimum and rms after `skip` are reported (seed 003 Tables 1–5). 0: off.
+  double probe_lowpass = 0;
 };
 
 /// [crossing] of a run (docs/input.md §4.11, docs/theory.md §15.4, issue 20):
@@ -220,6 +224,13 @@ struct ProbeChannelSummary {
   std::string channel;  ///< column name, e.g. "mid_bending_moment_N_m"
   double max = 0, min = 0;
   double time_of_max = 0, time_of_min = 0;  ///< [s]
+  /// With [postprocess] probe_lowpass: the channel low-pass filtered over the
+  /// whole run, its extremes and rms from `skip` on (channel units).
+  struct Filtered {
+    double cutoff = 0;  ///< [Hz]
+    double max = 0, min = 0, rms = 0;
+  };
+  std::optional<Filtered> lowpass;
 };
 
 /// A probe's channels' extremes, in the order of its quantities.

@@ -145,4 +145,34 @@ std::vector<WheelPostprocess> postprocess(const CaseSpec& spec, const RunSummary
   return out;
 }
 
+void probe_lowpass(const CaseSpec& spec, const std::vector<std::vector<double>>& records, RunSummary& sum) {
+  const PostprocessSpec& pp = spec.postprocess;
+  const double fs = 1 / spec.time.time_step;
+  const analysis::Sos sos = analysis::butterworth_lowpass(pp.lowpass_order, pp.probe_lowpass, fs);
+  const auto first = static_cast<std::size_t>(std::ceil(pp.skip * fs - 1e-9));
+  std::size_t c = 0;
+  for (ProbeSummary& p : sum.probes)
+    for (ProbeChannelSummary& ch : p.channels) {
+      const std::vector<double>& x = records.at(c++);
+      if (x.size() <= std::max(first, analysis::sosfiltfilt_padlen(sos)))
+        throw InputError(
+            fmt::format("postprocess.probe_lowpass: {} has only {} samples, too few to filter at {:.6g} Hz "
+                        "after the skip; run longer or skip less",
+                        ch.channel, x.size(), pp.probe_lowpass));
+      const std::vector<double> y = analysis::sosfiltfilt(sos, x);
+      ProbeChannelSummary::Filtered f;
+      f.cutoff = pp.probe_lowpass;
+      f.max = -std::numeric_limits<double>::infinity();
+      f.min = std::numeric_limits<double>::infinity();
+      double squares = 0;
+      for (std::size_t n = first; n < y.size(); ++n) {
+        f.max = std::max(f.max, y[n]);
+        f.min = std::min(f.min, y[n]);
+        squares += y[n] * y[n];
+      }
+      f.rms = std::sqrt(squares / static_cast<double>(y.size() - first));
+      ch.lowpass = f;
+    }
+}
+
 }  // namespace raildyn

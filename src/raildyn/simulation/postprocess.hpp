@@ -54,4 +54,11 @@ std::optional<double> impact_onset(const CaseSpec& spec, int wheel);
 /// for a psd_segment outside [2 Δt, analysed duration].
 std::vector<WheelPostprocess> postprocess(const CaseSpec& spec, const RunSummary& sum, const ForceHistory& history);
 
+/// postprocess.probe_lowpass (docs/input.md §4.10): each probe channel's record
+/// `records[c]` (every step from t = 0, channels in the order of sum.probes)
+/// low-pass filtered (Butterworth of postprocess.lowpass_order, zero-phase, the
+/// whole record), and its maximum, minimum and rms over the steps from
+/// postprocess.skip on, stored in each ProbeChannelSummary::lowpass.
+void probe_lowpass(const CaseSpec& spec, const std::vector<std::vector<double>>& records, RunSummary& sum);
+
 }  // namespace raildyn

@@ -136,8 +136,11 @@ void add_irregularities(const CaseSpec& spec, CoupledModel& m) {
                     ? WheelProfile::samples(s.angle, s.depth, s.radius, s.label)
                     : WheelProfile::harmonics(s.harmonics, 2 * std::numbers::pi * s.radius, b, s.label)));
           } else if constexpr (std::is_same_v<T, TrackSpectrumSpec>) {  // track geometry (theory §3.9), as roughness
-            const auto components = track_spectrum_components(s.spectrum, 1 / s.wavelength_max, 1 / s.wavelength_min,
-                                                              s.count, s.seed, s.two_sided);
+            auto components = track_spectrum_components(s.spectrum, 1 / s.wavelength_max, 1 / s.wavelength_min, s.count,
+                                                        s.seed, s.two_sided);
+            if (s.scale != 1)
+              for (RoughnessComponent& h : components) h.amplitude *= s.scale;
+            shift_roughness(components, s.origin);
             add_rail(m, filter_lengths(s.filter, spec), s.rail, [&](double b) -> std::shared_ptr<const Irregularity> {
               const std::string label =
                   fmt::format("(track geometry {}, seed {})", track_spectrum_name(s.spectrum), s.seed);
@@ -530,7 +533,7 @@ std::vector<ProbeSummary> initial_probe_summary(const CaseSpec& spec, const Time
   for (const ProbeSpec& p : spec.output.probes) {
     ProbeSummary ps{p.name, {}};
     for (std::size_t q = 0; q < p.quantities.size(); ++q, ++k)
-      ps.channels.push_back({row.names()[k], r[k], r[k], t, t});
+      ps.channels.push_back({row.names()[k], r[k], r[k], t, t, std::nullopt});
     out.push_back(std::move(ps));
   }
   return out;
@@ -551,6 +554,13 @@ void track_probe_extremes(RunSummary& sum, const TimeSeriesRow& row, const std::
         c.time_of_min = t;
       }
     }
+}
+
+/// Appends the probe channels of row `r` to their records (none kept: no-op).
+void keep_probe_records(std::vector<std::vector<double>>& records, const TimeSeriesRow& row,
+                        const std::vector<double>& r) {
+  const std::size_t k0 = row.first_probe_column();
+  for (std::size_t c = 0; c < records.size(); ++c) records[c].push_back(r[k0 + c]);
 }
 
 /// Each wheel's extremes and time without contact, over every step.
@@ -648,9 +658,14 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
   // The row is evaluated every step when there are probes (their extremes in
   // the summary use every step), else only the recorded steps.
   const bool probes = !spec.output.probes.empty();
+  // [postprocess] probe_lowpass: every probe channel at every step (8 bytes each).
+  std::vector<std::vector<double>> probe_records;
   if (recorder || probes) {
     const std::vector<double>& r = row(s, solver->wheel_points());
     sum.probes = initial_probe_summary(spec, row, r, s.time);
+    if (spec.postprocess.probe_lowpass > 0)
+      for (const ProbeSummary& p : sum.probes) probe_records.resize(probe_records.size() + p.channels.size());
+    keep_probe_records(probe_records, row, r);
     if (recorder) {
       recorder->begin(row.names());
       recorder->record(r);
@@ -673,7 +688,10 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
     const bool record = recorder && n % every == 0;
     if (record || probes) {
       const std::vector<double>& r = row(s, solver->wheel_points());
-      if (probes) track_probe_extremes(sum, row, r, s.time);
+      if (probes) {
+        track_probe_extremes(sum, row, r, s.time);
+        keep_probe_records(probe_records, row, r);
+      }
       if (record) recorder->record(r);
     }
     if (progress && n % report == 0) progress(static_cast<double>(n) / steps);
@@ -692,7 +710,10 @@ RunSummary run(const CaseSpec& spec, Recorder* recorder, const std::function<voi
     sum.window_roughness_points = window->roughness_points();
   }
   for (auto& w : sum.wheels) w.impact_factor = w.max_force / w.static_force;
-  if (spec.postprocess.enabled && !sum.interrupted) sum.postprocess = postprocess(spec, sum, history);
+  if (spec.postprocess.enabled && !sum.interrupted) {
+    sum.postprocess = postprocess(spec, sum, history);
+    if (spec.postprocess.probe_lowpass > 0) probe_lowpass(spec, probe_records, sum);
+  }
   sum.wall_time = std::chrono::duration<double>(clock::now() - t0).count();
   return sum;
 }

@@ -1,0 +1,99 @@
+// Seed 003 §4, Tables 4 and 5: the sensitivity cases V1–V9 of the RATP
+// crossing at 55 km/h, run as `raildyn study examples/seed003_v1_v9.toml`
+// runs them (load_study: the same cases and overrides), two at a time; about
+// 0.1 s of CPU per case. The accelerations are the rms of the 500 Hz low-pass
+// ([postprocess] probe_lowpass) of the rail at the nose and of the sleeper,
+// ballast mass and soil under it, as the seed's Table 5.
+//
+// Asserted: the differences to V1 that docs/validation.md reports as
+// reproduced, each within the seed's own ±3 dB ("Seed 003 … V1–V9"), and the
+// contact statements of §4 that raildyn reproduces. What raildyn does not
+// reproduce (the attenuation rail → sleeper → ballast → soil, the remaining
+// unloading with a corrected profile, contact loss with USP) is stated there
+// and not asserted here.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <future>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "raildyn/io/study_reader.hpp"
+
+namespace raildyn {
+namespace {
+
+struct Levels {
+  double rail, sleeper, ballast, soil;  // rms of the 500 Hz low-pass [m/s²]
+};
+
+double lowpass_rms(const RunSummary& s, const std::string& probe) {
+  for (const ProbeSummary& p : s.probes)
+    if (p.name == probe) return p.channels.at(0).lowpass.value().rms;
+  ADD_FAILURE() << "no probe " << probe;
+  return 0;
+}
+
+Levels levels(const RunSummary& s) {
+  return {lowpass_rms(s, "nose"), lowpass_rms(s, "sleeper"), lowpass_rms(s, "ballast"), lowpass_rms(s, "soil")};
+}
+
+double db(double a, double b) { return 20 * std::log10(a / b); }
+
+TEST(Seed003V1V9, TheMeasuresActWhereTheSeedSaysWithinItsThreeDecibels) {
+  const StudySpec study = load_study(RAILDYN_SOURCE_DIR "/examples/seed003_v1_v9.toml");
+  ASSERT_EQ(study.cases.size(), 9u);
+  std::vector<RunSummary> runs(study.cases.size());
+  for (std::size_t c = 0; c < study.cases.size(); c += 2) {
+    auto second = std::async(std::launch::async, [&, c] {
+      if (c + 1 < study.cases.size()) runs[c + 1] = run(study.cases[c + 1].loaded.spec, nullptr);
+    });
+    runs[c] = run(study.cases[c].loaded.spec, nullptr);
+    second.get();
+  }
+  std::vector<Levels> l;
+  for (std::size_t c = 0; c < runs.size(); ++c) {
+    l.push_back(levels(runs[c]));
+    std::cout << study.cases[c].label << ": rail " << l[c].rail << ", sleeper " << l[c].sleeper << ", ballast "
+              << l[c].ballast << ", soil " << l[c].soil << " m/s^2; P_max/P_static " << runs[c].wheels[0].impact_factor
+              << ", contact loss " << runs[c].wheels[0].contact_loss << " s\n";
+  }
+  const auto d_rail = [&](int c) { return db(l[c].rail, l[0].rail); };
+  const auto d_soil = [&](int c) { return db(l[c].soil, l[0].soil); };
+  // Seed Table 5 (dB vs V1): V2 rail −5.7, soil −3.4; V3 ≈ 0; V5 soil −4.2;
+  // V6 rail −1.5, soil −3.6; V7 soil −6.8; V8/V9 rail −7.5, soil −9.7/−9.9.
+  constexpr double kTol = 3.0;  // the TURNOUTS project's ±3 dB
+  EXPECT_NEAR(d_rail(1), -5.7, kTol);
+  EXPECT_NEAR(d_soil(1), -3.4, kTol);
+  EXPECT_LT(std::abs(d_rail(2)), 1.0);  // track geometry correction: "almost no effect"
+  EXPECT_LT(std::abs(d_soil(2)), 1.0);
+  EXPECT_LT(std::abs(db(l[3].rail, l[1].rail)), 1.0);  // V4 brings nothing over V2
+  EXPECT_NEAR(d_soil(4), -4.2, kTol);
+  EXPECT_NEAR(d_rail(4), -0.5, kTol);
+  EXPECT_NEAR(d_rail(5), -1.5, kTol);
+  EXPECT_NEAR(d_soil(5), -3.6, kTol);
+  EXPECT_NEAR(d_soil(6), -6.8, kTol);
+  for (int c : {7, 8}) {
+    SCOPED_TRACE(study.cases[static_cast<std::size_t>(c)].label);
+    EXPECT_NEAR(d_rail(c), -7.5, kTol);
+    EXPECT_NEAR(d_soil(c), -9.8, kTol);
+  }
+  // The order of the measures on the soil: BM+USP below each alone.
+  EXPECT_LT(l[6].soil, l[4].soil);
+  EXPECT_LT(l[6].soil, l[5].soil);
+  // §4: V1 loses contact and reaches nearly 3 × the static load; the profile
+  // correction (V2, V4) avoids the contact loss and reduces the maximum load.
+  EXPECT_GT(runs[0].wheels[0].contact_loss, 0.0);
+  EXPECT_GT(runs[0].wheels[0].impact_factor, 2.0);
+  EXPECT_LT(runs[0].wheels[0].impact_factor, 3.5);
+  for (int c : {1, 3}) {
+    EXPECT_EQ(runs[static_cast<std::size_t>(c)].wheels[0].contact_loss, 0.0);
+    EXPECT_LT(runs[static_cast<std::size_t>(c)].wheels[0].impact_factor, 0.85 * runs[0].wheels[0].impact_factor);
+  }
+  // V3: the track geometry correction alone does not prevent the contact loss.
+  EXPECT_GT(runs[2].wheels[0].contact_loss, 0.0);
+}
+
+}  // namespace
+}  // namespace raildyn
