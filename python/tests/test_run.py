@@ -235,3 +235,19 @@ def test_study_input_error_is_a_value_error(tmp):
     with pytest.raises(ValueError) as e:
         raildyn.study(str(study))
     assert str(e.value) == err[len("raildyn: error: "):].rstrip("\n")
+
+
+def test_study_of_named_cases_gives_the_low_passed_probe_levels(tmp):
+    # Seed 003's V1-V9 (examples/seed003_v1_v9.toml, mode = "list"): one row
+    # per named case with the probes' 500 Hz low-pass rms; the ballast mat
+    # (V5) lowers the soil level, the track geometry correction (V3) hardly
+    # changes the rail's (docs/validation.md "Seed 003 ... V1-V9").
+    r = raildyn.study(str(SOURCE / "examples" / "seed003_v1_v9.toml"), threads=2, output=tmp / "out")
+    table = r["table"]
+    assert list(table["label"])[:2] == ["V1 reference", "V2 profile correction (PC)"]
+    assert len(table["label"]) == 9
+    soil = np.asarray(table["soil_a_m_per_s2_lowpass_500Hz_rms"])
+    rail = np.asarray(table["nose_a_m_per_s2_lowpass_500Hz_rms"])
+    assert soil[4] < 0.8 * soil[0]
+    assert abs(20 * np.log10(rail[2] / rail[0])) < 1.0
+    assert r["study"]["mode"] == "list"
