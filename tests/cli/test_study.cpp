@@ -450,8 +450,8 @@ TEST(Study, ExampleStudiesAreValid) {
     if (e.path().extension() == ".toml" && has_line(e.path(), "[study]")) studies.push_back(e.path());
   std::sort(studies.begin(), studies.end());
   // seed001_{sensitivity,speed_depth,width}, seed002_{wheelflat_speed,vehicle_models,track_models},
-  // diff_monte_carlo, seed000_irj_impact_study
-  ASSERT_EQ(studies.size(), 8u);
+  // diff_monte_carlo, seed000_irj_impact_study, seed003_v1_v9
+  ASSERT_EQ(studies.size(), 9u);
   const fs::path dir = scratch();
   for (const fs::path& s : studies) {
     SCOPED_TRACE(s.string());
@@ -555,6 +555,8 @@ TEST(Seed002Study, WheelFlatImpactHasALocalMaximumNear35KmPerHour) {
 
 }  // namespace
 
+namespace {
+
 // ---------------------------------------------------------------------------
 // mode = "list": named cases, each with its own overrides (docs/input.md §10.1)
 
@@ -583,8 +585,11 @@ TEST(StudyList, NamedCasesRunWithTheirOwnOverridesAsRaildynRunWould) {
   // with the same --set gives it.
   for (int c : {0, 2}) {
     SCOPED_TRACE(c);
-    std::vector<std::string> args{"run", kSeed, "-o", (dir / fmt::format("run{}", c)).string(), "-q", "--set"};
-    for (const auto& o : doc["cases"][c]["overrides"]) args.push_back(o.get<std::string>());
+    std::vector<std::string> args{"run", kSeed, "-o", (dir / fmt::format("run{}", c)).string(), "-q"};
+    for (const auto& o : doc["cases"][c]["overrides"]) {
+      args.push_back("--set");
+      args.push_back(o.get<std::string>());
+    }
     const Result r = raildyn(args, dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const json s = read_json(dir / fmt::format("run{}", c) / "summary.json");
@@ -640,3 +645,5 @@ TEST(StudyList, BadListsAreRefusedWithTheirLine) {
     EXPECT_TRUE(contains(err, fmt::format("study.toml:{}: case 0 (fast)", line_of(t, "-5 km/h")))) << err;
   }
 }
+
+}  // namespace

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "raildyn/io/case_reader.hpp"
 #include "raildyn/io/study_reader.hpp"
 
 namespace raildyn {
@@ -93,6 +94,34 @@ TEST(Seed003V1V9, TheMeasuresActWhereTheSeedSaysWithinItsThreeDecibels) {
   }
   // V3: the track geometry correction alone does not prevent the contact loss.
   EXPECT_GT(runs[2].wheels[0].contact_loss, 0.0);
+}
+
+// Seed 003 §3, Fig. 6: the RATP metro crossing (55 km/h, 78.5 kN/axle, poor
+// geometry) is far louder than the STIB tram crossing (15 km/h, 48 kN/axle):
+// "a difference of 30 dB or more"; Tables 1 and 2 give 32–35 dB in the nose's
+// peaks. raildyn on its ASSUMED geometries (examples/seed003_crossing_run.toml,
+// one wheel of the RATP case; examples/seed003_stib.toml): 21.3 dB (positive
+// peak), 17.8 dB (negative), 23.4 dB (rms, over runs of different length).
+// Asserted: the order and at least 15 dB in each peak; the seed's 30 dB is
+// not reached (docs/validation.md "Seed 003", the STIB case).
+TEST(Seed003Sites, TheMetroCrossingIsFarLouderThanTheTramCrossing) {
+  const auto nose = [](const std::string& example) {
+    const LoadedCase c =
+        load_case(std::string(RAILDYN_SOURCE_DIR) + "/examples/" + example, {"postprocess.probe_lowpass=\"500 Hz\""});
+    const RunSummary s = run(c.spec, nullptr);
+    for (const ProbeSummary& p : s.probes)
+      if (p.name == "nose") return p.channels.at(0).lowpass.value();
+    ADD_FAILURE() << "no nose probe in " << example;
+    return ProbeChannelSummary::Filtered{};
+  };
+  const auto ratp = nose("seed003_crossing_run.toml");
+  const auto stib = nose("seed003_stib.toml");
+  std::cout << "RATP nose +" << ratp.max << " / " << ratp.min << " m/s^2, rms " << ratp.rms << "; STIB +" << stib.max
+            << " / " << stib.min << ", rms " << stib.rms << "; difference " << db(ratp.max, stib.max) << " / "
+            << db(ratp.min, stib.min) << " dB\n";
+  EXPECT_GT(db(ratp.max, stib.max), 15.0);
+  EXPECT_GT(db(ratp.min, stib.min), 15.0);
+  EXPECT_GT(db(ratp.rms, stib.rms), 15.0);
 }
 
 }  // namespace
