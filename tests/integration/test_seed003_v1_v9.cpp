@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/cases.hpp"
 #include "raildyn/io/case_reader.hpp"
 #include "raildyn/io/study_reader.hpp"
 
@@ -122,6 +123,51 @@ TEST(Seed003Sites, TheMetroCrossingIsFarLouderThanTheTramCrossing) {
   EXPECT_GT(db(ratp.max, stib.max), 15.0);
   EXPECT_GT(db(ratp.min, stib.min), 15.0);
   EXPECT_GT(db(ratp.rms, stib.rms), 15.0);
+}
+
+// Seed 003 §3.3 (De Lijn): on a flange-bearing crossing "the large impact on
+// the crossing nose is avoided, replaced by two smaller impacts, produced when
+// the contact is transferred from the wheel tread to the flange tape and when
+// tread contact is restored". examples/seed003_delijn.toml (geometry ASSUMED,
+// examples/data/make_delijn_table.py): the floor's up-ramp spans table x =
+// -0.8 ... -0.5 m, its down-ramp 0.7 ... 1.0 m. raildyn: 1.187 × static on the
+// up-ramp, 1.110 × at the landing on the nose, the plateau within 2 % of
+// static; the same wheel and speed over the gap (the STIB geometry, no floor):
+// one impact of 1.290 × static.
+TEST(Seed003Sites, TheFlangeBearingCrossingGivesTwoSmallerImpactsInsteadOfOne) {
+  const LoadedCase c = load_case(RAILDYN_SOURCE_DIR "/examples/seed003_delijn.toml", {"output.every=1"});
+  testing::MemoryRecorder rec;
+  const RunSummary s = run(c.spec, &rec);
+  const double ip = c.spec.crossing->position, st = s.wheels[0].static_force;
+  const auto x = rec.column("x_w1.wing_m");
+  std::vector<double> f(x.size(), 0.0);
+  for (const char* r : {"F_w1.wing_N", "F_w1.nose_N", "F_w1.floor_N"}) {
+    const auto col = rec.column(r);
+    ASSERT_EQ(col.size(), x.size()) << r;
+    for (std::size_t k = 0; k < f.size(); ++k) f[k] += col[k];
+  }
+  const auto peak = [&](double lo, double hi) {
+    double m = 0;
+    for (std::size_t k = 0; k < f.size(); ++k)
+      if (x[k] - ip >= lo && x[k] - ip < hi) m = std::max(m, f[k]);
+    return m / st;
+  };
+  const double entry = peak(-0.8, -0.3), plateau = peak(-0.3, 0.6), landing = peak(0.6, 1.1);
+  std::cout << "flange bearing: entry " << entry << ", plateau " << plateau << ", landing " << landing
+            << " x static\n";
+  EXPECT_GT(entry, 1.1);
+  EXPECT_GT(landing, 1.05);
+  EXPECT_LT(plateau, 1.03);
+  EXPECT_EQ(s.wheels[0].contact_loss, 0.0);
+  // The same wheel, load and speed over the crossing with a gap.
+  const LoadedCase gap = load_case(
+      RAILDYN_SOURCE_DIR "/examples/seed003_stib.toml",
+      {"vehicle.speed=\"20 km/h\"", "vehicle.body.0.mass=\"3320 kg\"", "crossing.wheel.hollow_depth=\"0 mm\""});
+  const RunSummary g = run(gap.spec, nullptr);
+  std::cout << "gap crossing: " << g.wheels[0].impact_factor << " x static\n";
+  EXPECT_NEAR(g.wheels[0].static_force, st, 1e-6 * st);
+  EXPECT_GT(g.wheels[0].impact_factor, entry);
+  EXPECT_GT(g.wheels[0].impact_factor, landing);
 }
 
 }  // namespace
