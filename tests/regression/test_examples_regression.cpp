@@ -173,6 +173,31 @@ void check_sanity(const json& summary) {
   ASSERT_TRUE(summary.contains("wheels") && summary["wheels"].is_object() && !summary["wheels"].empty())
       << "summary.json has no wheels";
   const json& wheels = summary["wheels"];
+  // A trainset of identical cars ([vehicle] cars, docs/input.md §4.3.4): the
+  // wheels are c<k>_<wheelset>; together they carry every car's bodies and
+  // wheelsets (each car stands in its own equilibrium).
+  if (summary.contains("input") && summary["input"].contains("vehicle") &&
+      summary["input"]["vehicle"].value("cars", 1) > 1) {
+    const json& v = summary["input"]["vehicle"];
+    const int cars = v["cars"].get<int>();
+    double car = 0;
+    for (const char* part : {"body", "wheelset"})
+      for (const json& b : v.at(part)) car += b.at("mass").get<double>();
+    double total = 0;
+    for (const auto& [w, wheel] : wheels.items()) {
+      SCOPED_TRACE("wheel " + w);
+      ASSERT_EQ(w.rfind('c', 0), 0u) << "a trainset's wheels are named c<k>_<wheelset>";
+      for (const char* key : kWheelValues) ASSERT_TRUE(is_number(wheel, key)) << key;
+      const double st = wheel["static_contact_force_N"].get<double>();
+      EXPECT_GE(wheel["min_contact_force_N"].get<double>(), 0.0);
+      EXPECT_LE(wheel["min_contact_force_N"].get<double>(), st);
+      EXPECT_GE(wheel["max_contact_force_N"].get<double>(), st);
+      total += st;
+    }
+    EXPECT_TRUE(close_rel(total, cars * car * 9.81, kStaticLoadRelTol))
+        << "the static contact forces sum to " << total << " N, the train weighs " << cars * car * 9.81 << " N";
+    return;
+  }
   // On two rails each wheelset k has the wheels wk_left and wk_right, both with wheelset k's input load.
   bool two = false;
   if (summary.contains("input") && summary["input"].contains("track"))
