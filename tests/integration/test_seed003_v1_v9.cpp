@@ -153,8 +153,7 @@ TEST(Seed003Sites, TheFlangeBearingCrossingGivesTwoSmallerImpactsInsteadOfOne) {
     return m / st;
   };
   const double entry = peak(-0.8, -0.3), plateau = peak(-0.3, 0.6), landing = peak(0.6, 1.1);
-  std::cout << "flange bearing: entry " << entry << ", plateau " << plateau << ", landing " << landing
-            << " x static\n";
+  std::cout << "flange bearing: entry " << entry << ", plateau " << plateau << ", landing " << landing << " x static\n";
   EXPECT_GT(entry, 1.1);
   EXPECT_GT(landing, 1.05);
   EXPECT_LT(plateau, 1.03);
