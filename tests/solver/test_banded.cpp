@@ -117,6 +117,61 @@ TEST(Banded, TwistedCholeskySolvesLikeTheDenseFactorisation) {
     }
 }
 
+// The block kernels (rows of a block of right-hand sides) give every column
+// exactly what the one-column kernels give it, whatever the number of
+// columns (up to and past the kernels' chunk of 64): one-sided and twisted
+// band factors, a wide factor, narrow and wide products, with and without `add`.
+TEST(Banded, BlockSolveAndProductEqualTheOneColumnKernelsExactly) {
+  struct Case {
+    Eigen::SparseMatrix<double> A;
+    const char* what;
+  };
+  std::vector<Case> cases;
+  for (int b : {0, 1, 4, 6, 8, 12}) cases.push_back({random_spd_band(b == 0 ? 20 : 23 * b + 3, b, 7 + b), "band"});
+  cases.push_back({random_spd_band(19, 4, 3), "one-sided band (n < 5 b)"});
+  cases.push_back({random_spd_ladder(6, 22, 9), "wide"});
+  {  // b = 4 with a few couplings at distance 10 in the middle (a joint's bars): b = 10, most rows reach 4
+    Eigen::SparseMatrix<double> A = random_spd_band(200, 4, 21);
+    for (int i : {100, 101, 104}) {
+      A.coeffRef(i + 10, i) = A.coeffRef(i, i + 10) = 0.5;
+      A.coeffRef(i, i) += 1.0;
+      A.coeffRef(i + 10, i + 10) += 1.0;
+    }
+    cases.push_back({A, "band with a local wide coupling"});
+  }
+  for (const Case& t : cases) {
+    const int n = static_cast<int>(t.A.rows());
+    const BandedCholesky chol(t.A);
+    ASSERT_TRUE(chol.info());
+    const SymmetricBand band(t.A);
+    for (int cols : {1, 3, 4, 8, 12, 70}) {
+      std::mt19937 gen(static_cast<unsigned>(n * cols));
+      std::uniform_real_distribution<double> u(-1.0, 1.0);
+      std::vector<double> X(static_cast<std::size_t>(n) * cols), Y(X.size()), Z(X.size());
+      for (double& v : X) v = u(gen);
+      for (double& v : Z) v = u(gen);
+      Y = X;
+      chol.solve_rows_in_place(Y.data(), cols);
+      std::vector<double> P(X.size()), Q = Z;
+      band.multiply_rows(X.data(), P.data(), cols, false);
+      band.multiply_rows(X.data(), Q.data(), cols, true);
+      for (int c = 0; c < cols; ++c) {
+        Eigen::VectorXd x(n), y, z(n);
+        for (int i = 0; i < n; ++i) x[i] = X[static_cast<std::size_t>(i) * cols + c];
+        for (int i = 0; i < n; ++i) z[i] = Z[static_cast<std::size_t>(i) * cols + c];
+        band.multiply(x, y);
+        chol.solve_in_place(x);
+        for (int i = 0; i < n; ++i) {
+          const std::size_t k = static_cast<std::size_t>(i) * cols + c;
+          ASSERT_EQ(Y[k], x[i]) << t.what << " n = " << n << ", cols = " << cols << ", column " << c << ", row " << i;
+          ASSERT_EQ(P[k], y[i]) << t.what << " n = " << n << ", cols = " << cols << ", column " << c << ", row " << i;
+          ASSERT_EQ(Q[k], z[i] + y[i]) << t.what << " n = " << n << ", column " << c << ", row " << i;
+        }
+      }
+    }
+  }
+}
+
 TEST(Banded, TwistedCholeskyRejectsIndefiniteMatricesWhereverThePivotFails) {
   // n = 41, b = 3: top 0 … 18, middle 19 … 21, bottom 22 … 40.
   for (int i : {0, 10, 18, 19, 20, 21, 22, 30, 40}) {

@@ -7,6 +7,7 @@
 
 #include "raildyn/core/error.hpp"
 
+#include <Eigen/SparseCholesky>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -153,6 +154,73 @@ TEST(HammerTest, AveragesHitsAndReportsTheValidBand) {
   EXPECT_EQ(single.displacement.size(), 2u);
   EXPECT_EQ(single.acceleration[1].size(), 5001u);
   EXPECT_GT(single.displacement[0][30], 0);  // pushed down (positive)
+}
+
+// The batch (every hit one column of one Newmark loop) gives each point
+// exactly what a one-point test gives it, whichever hits share the block and
+// however many blocks (threads); a repeated hit is simulated once, exactly.
+TEST(HammerTest, BatchOfPointsEqualsOnePointAtATimeExactly) {
+  const Track t(diff_track_a(20));
+  HammerOptions o;
+  o.duration = 0.02;
+  std::vector<double> pulse, longer;
+  for (double tn = 0; tn <= 3e-4 + 1e-12; tn += o.time_step)
+    pulse.push_back(800 * std::sin(std::numbers::pi * tn / 3e-4));
+  for (double tn = 0; tn <= 5e-4 + 1e-12; tn += o.time_step)
+    longer.push_back(1e3 * std::sin(std::numbers::pi * tn / 5e-4));
+  const std::vector<HammerPointHits> points = {
+      {10.5 * 0.65, {}}, {11 * 0.65 + 0.1, {pulse, longer, pulse}}, {8.5 * 0.65, {longer}}};
+  const std::vector<double> sensors = {10.5 * 0.65, 11 * 0.65, 12.5 * 0.65 + 0.2};
+  for (int threads : {1, 2, 3}) {
+    const auto batch = simulated_hammer_tests(t, points, sensors, o, threads);
+    ASSERT_EQ(batch.size(), points.size());
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      HammerOptions one = o;
+      one.force_histories = points[p].force_histories;
+      const auto ref = simulated_hammer_test(t, points[p].x, sensors, one);
+      EXPECT_EQ(batch[p].frf, ref.frf) << "point " << p << ", threads " << threads;
+      EXPECT_EQ(batch[p].displacement, ref.displacement) << "point " << p;
+      EXPECT_EQ(batch[p].acceleration, ref.acceleration) << "point " << p;
+      EXPECT_EQ(batch[p].force_power, ref.force_power) << "point " << p;
+      EXPECT_EQ(batch[p].valid_band, ref.valid_band) << "point " << p;
+    }
+  }
+  EXPECT_THROW(simulated_hammer_tests(t, {}, sensors, o), raildyn::InputError);
+}
+
+// The band kernels march the same Newmark scheme as a plain one-vector loop
+// with Eigen's sparse LDLᵀ and sparse products (the implementation before
+// session 15): the records agree to round-off.
+TEST(HammerTest, BandedBlockNewmarkEqualsAPlainSparseNewmarkToRoundOff) {
+  const Track t(diff_track_a(20));
+  HammerOptions o;
+  o.duration = 0.05;
+  const double x_f = 10.5 * 0.65 + 0.1, x_s = 11.5 * 0.65;
+  const auto h = simulated_hammer_test(t, x_f, {x_s}, o);
+  const int n = t.dofs();
+  const double dt = o.time_step, a0 = 4 / (dt * dt), a1 = 2 / dt, a2 = 4 / dt, a3 = 1;
+  const auto& M = t.mass();
+  const auto& C = t.damping();
+  const Eigen::SparseMatrix<double> Kh = t.stiffness() + a1 * C + a0 * M;
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> kh(Kh);
+  const RailInterpolation pf = t.rail_at(x_f), ps = t.rail_at(x_s);
+  Eigen::VectorXd load = Eigen::VectorXd::Zero(n);
+  for (int k = 0; k < 4; ++k)
+    if (pf.dofs[k] >= 0) load[pf.dofs[k]] += pf.w[k];
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(n), v = u, a = u;  // F(0) = 0: a(0) = 0
+  double err = 0, peak = 0;
+  for (std::size_t i = 1; i < h.force.size(); ++i) {
+    Eigen::VectorXd rhs = M * (a0 * u + a2 * v + a3 * a) + C * (a1 * u + v) + load * h.force[i];
+    const Eigen::VectorXd u1 = kh.solve(rhs);
+    const Eigen::VectorXd an = a0 * (u1 - u) - a2 * v - a3 * a;
+    v += dt * 0.5 * (a + an);
+    a = an;
+    u = u1;
+    const double w = t.rail_value(u, ps) + t.bubble(ps, pf) * h.force[i];
+    err = std::max(err, std::abs(w - h.displacement[0][i]));
+    peak = std::max(peak, std::abs(w));
+  }
+  EXPECT_LT(err, 1e-11 * peak);
 }
 
 TEST(HammerTest, RejectsInvalidOptions) {

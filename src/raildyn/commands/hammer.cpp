@@ -222,33 +222,36 @@ HammerResult compute_hammer(const LoadedHammerCase& c, int threads) {
       if (s.hits[h].point == g.point) g.hits.push_back(static_cast<int>(h));
     if (!g.hits.empty()) groups.push_back(std::move(g));
   }
-  // The hit points are independent simulations: one per worker (each writes
-  // only its own group, so the results do not depend on `threads`).
+  // Every hit of every point in one Newmark loop, one column per hit (the
+  // columns split into `threads` blocks; the results do not depend on it).
+  std::vector<HammerPointHits> points;
+  for (const HammerGroup& g : groups) {
+    HammerPointHits p{s.points[static_cast<std::size_t>(g.point)].x, {}};
+    for (int h : g.hits) p.force_histories.push_back(hit_history(s, s.hits[static_cast<std::size_t>(h)], r.samples));
+    points.push_back(std::move(p));
+  }
+  std::vector<HammerTestResult> tests = simulated_hammer_tests(track, points, sensors, options(s), threads);
   std::vector<std::vector<double>> frequency(groups.size());
   std::vector<std::size_t> fft_length(groups.size());
-  parallel_chunks(groups.size(), 1, threads, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      HammerGroup& g = groups[i];
-      HammerOptions o = options(s);
-      for (int h : g.hits) o.force_histories.push_back(hit_history(s, s.hits[static_cast<std::size_t>(h)], r.samples));
-      HammerTestResult t = simulated_hammer_test(track, s.points[static_cast<std::size_t>(g.point)].x, sensors, o);
-      std::size_t peak = 0;
-      for (std::size_t k = 0; k < t.force_power.size(); ++k)
-        if (t.force_power[k] > t.force_power[peak]) peak = k;
-      g.force_peak = std::sqrt(t.force_power[peak]);
-      g.valid_band_Hz = t.frequency.back();
-      for (std::size_t k = peak; k < t.force_power.size(); ++k)
-        if (t.force_power[k] < drop * t.force_power[peak]) {
-          g.valid_band_Hz = t.frequency[k];
-          break;
-        }
-      g.receptance = std::move(t.frf);
-      g.force = std::move(t.force);
-      g.acceleration = std::move(t.acceleration);
-      frequency[i] = std::move(t.frequency);
-      fft_length[i] = t.fft_length;
-    }
-  });
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    HammerGroup& g = groups[i];
+    HammerTestResult& t = tests[i];
+    std::size_t peak = 0;
+    for (std::size_t k = 0; k < t.force_power.size(); ++k)
+      if (t.force_power[k] > t.force_power[peak]) peak = k;
+    g.force_peak = std::sqrt(t.force_power[peak]);
+    g.valid_band_Hz = t.frequency.back();
+    for (std::size_t k = peak; k < t.force_power.size(); ++k)
+      if (t.force_power[k] < drop * t.force_power[peak]) {
+        g.valid_band_Hz = t.frequency[k];
+        break;
+      }
+    g.receptance = std::move(t.frf);
+    g.force = std::move(t.force);
+    g.acceleration = std::move(t.acceleration);
+    frequency[i] = std::move(t.frequency);
+    fft_length[i] = t.fft_length;
+  }
   r.groups = std::move(groups);
   r.fft_length = fft_length.front();  // the same record length for every hit
   for (std::size_t k = 1; k < frequency.front().size() && frequency.front()[k] <= s.f_max; ++k) {

@@ -5,10 +5,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <utility>
 
 #include "raildyn/solver/simd.hpp"
+
+// The quad kernels' helpers (Quad below) are always inlined into the kernels,
+// so GCC's note that a 32-byte vector is passed differently with and without
+// AVX (-Wpsabi, reported at the end of the file) never applies.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace raildyn {
 
@@ -153,6 +159,361 @@ void band_multiply(const double* d, int n, int b_runtime, const double* x, doubl
 }
 
 }  // namespace
+
+namespace {
+
+/// Columns per pass of the block kernels (their accumulators live on the stack).
+constexpr int kBlockChunk = 64;
+
+/// multiply_rows' kernel on the columns c0 … c0 + w − 1 (w ≤ kBlockChunk) of
+/// X and Y (row length `cols`): band_multiply_rows' products and sums, in its
+/// order, for each column.
+[[gnu::always_inline]] inline void band_multiply_block_rows(const double* d, int n, int b, const double* X, double* Y,
+                                                            int cols, int c0, int w, bool add) {
+  double s[kBlockChunk];
+  auto row = [&](int i) { return X + static_cast<std::ptrdiff_t>(i) * cols + c0; };
+  auto finish = [&](int i) {
+    double* __restrict y = Y + static_cast<std::ptrdiff_t>(i) * cols + c0;
+    if (add)
+      for (int c = 0; c < w; ++c) y[c] += s[c];
+    else
+      for (int c = 0; c < w; ++c) y[c] = s[c];
+  };
+  auto edge_row = [&](int i) {
+    const double* __restrict xi = row(i);
+    for (int c = 0; c < w; ++c) s[c] = d[i] * xi[c];
+    for (int k = 1; k <= b; ++k) {
+      const double* dk = d + static_cast<std::ptrdiff_t>(k) * n;
+      if (i + k < n) {
+        const double* __restrict xp = row(i + k);
+        const double a = dk[i];
+        for (int c = 0; c < w; ++c) s[c] += a * xp[c];
+      }
+      if (i - k >= 0) {
+        const double* __restrict xm = row(i - k);
+        const double a = dk[i - k];
+        for (int c = 0; c < w; ++c) s[c] += a * xm[c];
+      }
+    }
+    finish(i);
+  };
+  const int lo = std::min(b, n), hi = std::max(lo, n - b);
+  for (int i = 0; i < lo; ++i) edge_row(i);
+  for (int i = lo; i < hi; ++i) {
+    const double* __restrict xi = row(i);
+    const double a0 = d[i];
+    for (int c = 0; c < w; ++c) s[c] = a0 * xi[c];
+    for (int k = 1; k <= b; ++k) {
+      const double* dk = d + static_cast<std::ptrdiff_t>(k) * n;
+      const double ap = dk[i], am = dk[i - k];
+      const double* __restrict xp = row(i + k);
+      const double* __restrict xm = row(i - k);
+      for (int c = 0; c < w; ++c) s[c] += ap * xp[c] + am * xm[c];
+    }
+    finish(i);
+  }
+  for (int i = hi; i < n; ++i) edge_row(i);
+}
+
+void band_multiply_block_plain(const double* d, int n, int b, const double* X, double* Y, int cols, int c0, int w,
+                               bool add) {
+  band_multiply_block_rows(d, n, b, X, Y, cols, c0, w, add);
+}
+
+#if RAILDYN_HAVE_AVX2_KERNELS
+RAILDYN_AVX2_KERNEL void band_multiply_block_avx2(const double* d, int n, int b, const double* X, double* Y, int cols,
+                                                  int c0, int w, bool add) {
+  band_multiply_block_rows(d, n, b, X, Y, cols, c0, w, add);
+}
+#endif
+
+}  // namespace
+
+namespace {
+
+/// Four doubles: four columns of a block, lane-wise (GCC/Clang vector
+/// extension: two SSE2 or one AVX2 instruction; each lane computes exactly what
+/// a scalar loop would).
+using Quad = double __attribute__((vector_size(32)));
+
+[[gnu::always_inline]] inline Quad load_quad(const double* p) {
+  Quad q;
+  std::memcpy(&q, p, sizeof q);
+  return q;
+}
+[[gnu::always_inline]] inline void store_quad(double* p, Quad q) { std::memcpy(p, &q, sizeof q); }
+
+/// band_multiply_rows on four columns at once (X, Y point at the block's
+/// column c0; rows `cols` apart), B = the half-bandwidth at compile time.
+template <int B>
+[[gnu::always_inline]] inline void band_multiply_quad(const double* d, int n, const double* X, double* Y, int cols,
+                                                      bool add) {
+  auto x = [&](int i) { return load_quad(X + static_cast<std::ptrdiff_t>(i) * cols); };
+  auto finish = [&](int i, Quad s) {
+    double* y = Y + static_cast<std::ptrdiff_t>(i) * cols;
+    store_quad(y, add ? load_quad(y) + s : s);
+  };
+  auto edge_row = [&](int i) {
+    Quad s = d[i] * x(i);
+    for (int k = 1; k <= B; ++k) {
+      if (i + k < n) s += d[static_cast<std::ptrdiff_t>(k) * n + i] * x(i + k);
+      if (i - k >= 0) s += d[static_cast<std::ptrdiff_t>(k) * n + i - k] * x(i - k);
+    }
+    finish(i, s);
+  };
+  const int lo = std::min(B, n), hi = std::max(lo, n - B);
+  for (int i = 0; i < lo; ++i) edge_row(i);
+  for (int i = lo; i < hi; ++i) {
+    Quad s = d[i] * x(i);
+    for (int k = 1; k <= B; ++k) {
+      const double* dk = d + static_cast<std::ptrdiff_t>(k) * n;
+      s += dk[i] * x(i + k) + dk[i - k] * x(i - k);
+    }
+    finish(i, s);
+  }
+  for (int i = hi; i < n; ++i) edge_row(i);
+}
+
+/// twisted_solve on four columns at once (X at the block's column c0, rows
+/// `cols` apart): the same windows and order, the top and bottom chains in
+/// two quads instead of the two lanes of a pair.
+template <int B>
+[[gnu::always_inline]] inline void twisted_solve_quad(const double* pairs, const double* mid, int n, int m, double* X,
+                                                      int cols) {
+  constexpr int ld = B + 1;
+  const int mb = n - 2 * m;
+  auto at = [&](int i) { return X + static_cast<std::ptrdiff_t>(i) * cols; };
+  Quad wt[B], wb[B];
+  for (int k = 0; k < B; ++k) wt[k] = load_quad(at(k)), wb[k] = load_quad(at(n - 1 - k));
+  int j = 0;
+  for (; j < m - B; ++j) {
+    const double* l = pairs + static_cast<std::ptrdiff_t>(j) * ld * 2;
+    const Quad yt = wt[0], yb = wb[0];
+    store_quad(at(j), yt);
+    store_quad(at(n - 1 - j), yb);
+    for (int k = 1; k < B; ++k) wt[k - 1] = wt[k] - l[2 * k] * yt, wb[k - 1] = wb[k] - l[2 * k + 1] * yb;
+    wt[B - 1] = load_quad(at(j + B)) - l[2 * B] * yt;
+    wb[B - 1] = load_quad(at(n - 1 - j - B)) - l[2 * B + 1] * yb;
+  }
+  for (; j < m; ++j) {
+    const double* l = pairs + static_cast<std::ptrdiff_t>(j) * ld * 2;
+    const Quad yt = wt[0], yb = wb[0];
+    store_quad(at(j), yt);
+    store_quad(at(n - 1 - j), yb);
+    for (int k = 1; k < B; ++k) wt[k - 1] = wt[k] - l[2 * k] * yt, wb[k - 1] = wb[k] - l[2 * k + 1] * yb;
+    wt[B - 1] = load_quad(at(j + B)) - l[2 * B] * yt;
+    wb[B - 1] = Quad{} - l[2 * B + 1] * yb;  // in the middle block: the bottom's part starts at 0
+  }
+  Quad zb[B + 1];
+  for (int r = 0; r < mb; ++r) zb[r] = load_quad(at(m + r));
+  for (int k = 0; k < B; ++k) zb[k] = wt[k];
+  for (int k = 0; k < B; ++k) zb[mb - 1 - k] += wb[k];
+  for (int r = 1; r < mb; ++r)
+    for (int c = 0; c < r; ++c) zb[r] -= mid[r * mb + c] * zb[c];
+  for (int r = 0; r < mb; ++r) zb[r] *= mid[r * mb + r];
+  for (int r = mb - 2; r >= 0; --r)
+    for (int c = r + 1; c < mb; ++c) zb[r] -= mid[c * mb + r] * zb[c];
+  for (int r = 0; r < mb; ++r) store_quad(at(m + r), zb[r]);
+  Quad vt[B], vb[B];
+  for (int k = 1; k <= B; ++k) vt[k - 1] = zb[k - 1], vb[k - 1] = zb[mb - k];
+  for (j = m - 1; j >= 0; --j) {
+    const double* l = pairs + static_cast<std::ptrdiff_t>(j) * ld * 2;
+    Quad st = load_quad(at(j)) * l[0], sb = load_quad(at(n - 1 - j)) * l[1];
+    for (int k = B; k >= 2; --k) st -= l[2 * k] * vt[k - 1], sb -= l[2 * k + 1] * vb[k - 1];
+    st -= l[2] * vt[0];
+    sb -= l[3] * vb[0];
+    store_quad(at(j), st);
+    store_quad(at(n - 1 - j), sb);
+    for (int k = B - 1; k >= 1; --k) vt[k] = vt[k - 1], vb[k] = vb[k - 1];
+    vt[0] = st;
+    vb[0] = sb;
+  }
+}
+
+/// The quad kernels over all column quads of a block (cols a multiple of 4).
+template <int B>
+[[gnu::always_inline]] inline void band_multiply_quads(const double* d, int n, const double* X, double* Y, int cols,
+                                                       bool add) {
+  for (int c0 = 0; c0 < cols; c0 += 4) band_multiply_quad<B>(d, n, X + c0, Y + c0, cols, add);
+}
+template <int B>
+[[gnu::always_inline]] inline void twisted_solve_quads(const double* pairs, const double* mid, int n, int m, double* X,
+                                                       int cols) {
+  for (int c0 = 0; c0 < cols; c0 += 4) twisted_solve_quad<B>(pairs, mid, n, m, X + c0, cols);
+}
+
+template <int B>
+void band_multiply_quads_plain(const double* d, int n, const double* X, double* Y, int cols, bool add) {
+  band_multiply_quads<B>(d, n, X, Y, cols, add);
+}
+template <int B>
+void twisted_solve_quads_plain(const double* pairs, const double* mid, int n, int m, double* X, int cols) {
+  twisted_solve_quads<B>(pairs, mid, n, m, X, cols);
+}
+#if RAILDYN_HAVE_AVX2_KERNELS
+template <int B>
+RAILDYN_AVX2_KERNEL void band_multiply_quads_avx2(const double* d, int n, const double* X, double* Y, int cols,
+                                                  bool add) {
+  band_multiply_quads<B>(d, n, X, Y, cols, add);
+}
+template <int B>
+RAILDYN_AVX2_KERNEL void twisted_solve_quads_avx2(const double* pairs, const double* mid, int n, int m, double* X,
+                                                  int cols) {
+  twisted_solve_quads<B>(pairs, mid, n, m, X, cols);
+}
+#endif
+
+template <int B>
+void band_multiply_quads_any(const double* d, int n, const double* X, double* Y, int cols, bool add) {
+#if RAILDYN_HAVE_AVX2_KERNELS
+  if (cpu_has_avx2()) return band_multiply_quads_avx2<B>(d, n, X, Y, cols, add);
+#endif
+  band_multiply_quads_plain<B>(d, n, X, Y, cols, add);
+}
+template <int B>
+void twisted_solve_quads_any(const double* pairs, const double* mid, int n, int m, double* X, int cols) {
+#if RAILDYN_HAVE_AVX2_KERNELS
+  if (cpu_has_avx2()) return twisted_solve_quads_avx2<B>(pairs, mid, n, m, X, cols);
+#endif
+  twisted_solve_quads_plain<B>(pairs, mid, n, m, X, cols);
+}
+
+/// The product on four columns at a time for a half-bandwidth above 8 (a
+/// one-rail track with a joint's bars, b = 10, most rows reaching 4): row i's
+/// interior sum stops at reach[i], the last k with a nonzero entry A(i, i ± k)
+/// (the terms beyond add ±0: the same values as band_multiply_rows).
+[[gnu::always_inline]] inline void band_multiply_profile_quads(const double* d, const int* reach, int n, int b,
+                                                               const double* X, double* Y, int cols, bool add) {
+  for (int c0 = 0; c0 < cols; c0 += 4) {
+    auto x = [&](int i) { return load_quad(X + static_cast<std::ptrdiff_t>(i) * cols + c0); };
+    auto finish = [&](int i, const Quad& s) {
+      double* y = Y + static_cast<std::ptrdiff_t>(i) * cols + c0;
+      store_quad(y, add ? load_quad(y) + s : s);
+    };
+    auto edge_row = [&](int i) {
+      Quad s = d[i] * x(i);
+      for (int k = 1; k <= b; ++k) {
+        if (i + k < n) s += d[static_cast<std::ptrdiff_t>(k) * n + i] * x(i + k);
+        if (i - k >= 0) s += d[static_cast<std::ptrdiff_t>(k) * n + i - k] * x(i - k);
+      }
+      finish(i, s);
+    };
+    const int lo = std::min(b, n), hi = std::max(lo, n - b);
+    for (int i = 0; i < lo; ++i) edge_row(i);
+    for (int i = lo; i < hi; ++i) {
+      Quad s = d[i] * x(i);
+      for (int k = 1; k <= reach[i]; ++k) {
+        const double* dk = d + static_cast<std::ptrdiff_t>(k) * n;
+        s += dk[i] * x(i + k) + dk[i - k] * x(i - k);
+      }
+      finish(i, s);
+    }
+    for (int i = hi; i < n; ++i) edge_row(i);
+  }
+}
+
+/// band_solve<0> (one-sided, b > 8) on four columns at a time: column j of L
+/// is used up to reach[j], its last nonzero entry (x −= 0·y leaves x as it is).
+[[gnu::always_inline]] inline void band_solve_profile_quads(const double* a, const int* reach, int n, int b, double* X,
+                                                            int cols) {
+  const int ld = b + 1;
+  for (int c0 = 0; c0 < cols; c0 += 4) {
+    auto at = [&](int i) { return X + static_cast<std::ptrdiff_t>(i) * cols + c0; };
+    for (int j = 0; j < n; ++j) {
+      const double* l = a + static_cast<std::ptrdiff_t>(j) * ld;
+      const Quad y = load_quad(at(j));
+      for (int k = 1; k <= reach[j]; ++k) store_quad(at(j + k), load_quad(at(j + k)) - l[k] * y);
+    }
+    for (int j = n - 1; j >= 0; --j) {
+      const double* l = a + static_cast<std::ptrdiff_t>(j) * ld;
+      Quad s = load_quad(at(j)) * l[0];
+      for (int k = 1; k <= reach[j]; ++k) s -= l[k] * load_quad(at(j + k));
+      store_quad(at(j), s);
+    }
+  }
+}
+
+void band_multiply_profile_plain(const double* d, const int* reach, int n, int b, const double* X, double* Y, int cols,
+                                 bool add) {
+  band_multiply_profile_quads(d, reach, n, b, X, Y, cols, add);
+}
+void band_solve_profile_plain(const double* a, const int* reach, int n, int b, double* X, int cols) {
+  band_solve_profile_quads(a, reach, n, b, X, cols);
+}
+#if RAILDYN_HAVE_AVX2_KERNELS
+RAILDYN_AVX2_KERNEL void band_multiply_profile_avx2(const double* d, const int* reach, int n, int b, const double* X,
+                                                    double* Y, int cols, bool add) {
+  band_multiply_profile_quads(d, reach, n, b, X, Y, cols, add);
+}
+RAILDYN_AVX2_KERNEL void band_solve_profile_avx2(const double* a, const int* reach, int n, int b, double* X, int cols) {
+  band_solve_profile_quads(a, reach, n, b, X, cols);
+}
+#endif
+
+/// The quad product for half-bandwidths 1 … 8; false for others.
+bool band_multiply_by_quads(const double* d, int n, int b, const double* X, double* Y, int cols, bool add) {
+  switch (b) {
+    case 1: band_multiply_quads_any<1>(d, n, X, Y, cols, add); return true;
+    case 2: band_multiply_quads_any<2>(d, n, X, Y, cols, add); return true;
+    case 3: band_multiply_quads_any<3>(d, n, X, Y, cols, add); return true;
+    case 4: band_multiply_quads_any<4>(d, n, X, Y, cols, add); return true;
+    case 5: band_multiply_quads_any<5>(d, n, X, Y, cols, add); return true;
+    case 6: band_multiply_quads_any<6>(d, n, X, Y, cols, add); return true;
+    case 7: band_multiply_quads_any<7>(d, n, X, Y, cols, add); return true;
+    case 8: band_multiply_quads_any<8>(d, n, X, Y, cols, add); return true;
+    default: return false;
+  }
+}
+
+}  // namespace
+
+void SymmetricBand::multiply_rows(const double* X, double* Y, int cols, bool add) const {
+  if (!far_row_.empty()) {
+    // Wide (entries beyond the near band; no one-rail track has them): column
+    // by column through multiply().
+    Eigen::VectorXd x(n_), y(n_);
+    for (int c = 0; c < cols; ++c) {
+      for (int i = 0; i < n_; ++i) x[i] = X[static_cast<std::ptrdiff_t>(i) * cols + c];
+      multiply(x, y);
+      for (int i = 0; i < n_; ++i) {
+        double& out = Y[static_cast<std::ptrdiff_t>(i) * cols + c];
+        out = add ? out + y[i] : y[i];
+      }
+    }
+    return;
+  }
+  const double* d = diag_.data();
+  // Four columns at a time, the band compiled in: the common case.
+  if (cols % 4 == 0 && band_multiply_by_quads(d, n_, near_, X, Y, cols, add)) return;
+  if (cols % 4 == 0 && near_ > 8) {
+    // Wider bands (a joint's bars) are wide in a few rows only: each row's
+    // reach, found here (a few percent of the product's cost for a block).
+    std::vector<int> reach(static_cast<std::size_t>(n_), 0);
+    for (int i = 0; i < n_; ++i) {
+      int r = near_;
+      auto zero = [&](int k) {
+        const double* dk = d + static_cast<std::ptrdiff_t>(k) * n_;
+        return (i + k >= n_ || dk[i] == 0) && (i - k < 0 || dk[i - k] == 0);
+      };
+      while (r > 0 && zero(r)) --r;
+      reach[static_cast<std::size_t>(i)] = r;
+    }
+#if RAILDYN_HAVE_AVX2_KERNELS
+    if (cpu_has_avx2()) return band_multiply_profile_avx2(d, reach.data(), n_, near_, X, Y, cols, add);
+#endif
+    return band_multiply_profile_plain(d, reach.data(), n_, near_, X, Y, cols, add);
+  }
+  for (int c0 = 0; c0 < cols; c0 += kBlockChunk) {
+    const int w = std::min(kBlockChunk, cols - c0);
+#if RAILDYN_HAVE_AVX2_KERNELS
+    if (cpu_has_avx2()) {
+      band_multiply_block_avx2(d, n_, near_, X, Y, cols, c0, w, add);
+      continue;
+    }
+#endif
+    band_multiply_block_plain(d, n_, near_, X, Y, cols, c0, w, add);
+  }
+}
 
 void SymmetricBand::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
   y.resize(n_);
@@ -867,6 +1228,162 @@ void BandedCholesky::solve_column(double* x) const {
     case 7: return band_solve<7>(a, n_, b_, x);
     case 8: return band_solve<8>(a, n_, b_, x);
     default: return band_solve<0>(a, n_, b_, x);
+  }
+}
+
+namespace {
+
+/// The block versions of band_solve and twisted_solve (solve_rows_in_place):
+/// the columns c0 … c0 + w − 1 of X (row length `cols`), each column through
+/// exactly the operations of the one-column kernel, in its order.
+struct BlockRows {
+  double* X;
+  int cols, c0, w;
+  double* row(int i) const { return X + static_cast<std::ptrdiff_t>(i) * cols + c0; }
+  /// x_r −= l x_j
+  [[gnu::always_inline]] void sub(int r, double l, int j) const {
+    double* __restrict xr = row(r);
+    const double* __restrict xj = row(j);
+    for (int c = 0; c < w; ++c) xr[c] -= l * xj[c];
+  }
+  [[gnu::always_inline]] void scale(int r, double l) const {
+    double* __restrict xr = row(r);
+    for (int c = 0; c < w; ++c) xr[c] *= l;
+  }
+};
+
+/// band_solve on a block: `window` is band_solve's B > 0 (b ≤ 8 compiled in),
+/// whose interior rows sum the backward substitution from the far end of the
+/// band (k = b … 1) and whose last b rows, like every row of B = 0, from k = 1.
+[[gnu::always_inline]] inline void band_solve_block(const double* a, int n, int b, bool window, const BlockRows& x) {
+  const int ld = b + 1;
+  for (int j = 0; j < n; ++j) {
+    const double* l = a + static_cast<std::ptrdiff_t>(j) * ld;
+    for (int k = 1; k < std::min(ld, n - j); ++k) x.sub(j + k, l[k], j);
+  }
+  const int interior = window ? std::max(0, n - b) : 0;
+  for (int j = n - 1; j >= 0; --j) {
+    const double* l = a + static_cast<std::ptrdiff_t>(j) * ld;
+    x.scale(j, l[0]);
+    if (j >= interior)
+      for (int k = 1; k < std::min(ld, n - j); ++k) x.sub(j, l[k], j + k);
+    else
+      for (int k = b; k >= 1; --k) x.sub(j, l[k], j + k);
+  }
+}
+
+/// twisted_solve on a block (b = B ≤ 8): the bottom chain's contributions to
+/// the middle block are summed apart from zero and added at the end, as the
+/// one-column kernel's second lane does.
+[[gnu::always_inline]] inline void twisted_solve_block(const double* pairs, const double* mid, int n, int m, int b,
+                                                       const BlockRows& x) {
+  const int ld = b + 1, mb = n - 2 * m;
+  auto top = [&](int j, int k) { return pairs[(static_cast<std::ptrdiff_t>(j) * ld + k) * 2]; };
+  auto bottom = [&](int j, int k) { return pairs[(static_cast<std::ptrdiff_t>(j) * ld + k) * 2 + 1]; };
+  double pending[9][kBlockChunk];  // the bottom's part of middle row mb − 1 − k, k < b ≤ 8
+  for (int k = 0; k < b; ++k)
+    for (int c = 0; c < x.w; ++c) pending[k][c] = 0.0;
+  for (int j = 0; j < m; ++j) {
+    for (int k = 1; k <= b; ++k) x.sub(j + k, top(j, k), j);
+    const double* __restrict y = x.row(n - 1 - j);
+    for (int k = 1; k <= b; ++k) {
+      const int r = j + k;  // bottom row r = DOF n − 1 − r
+      if (r < m) {
+        x.sub(n - 1 - r, bottom(j, k), n - 1 - j);
+      } else {
+        const double l = bottom(j, k);
+        double* __restrict p = pending[r - m];
+        for (int c = 0; c < x.w; ++c) p[c] -= l * y[c];
+      }
+    }
+  }
+  for (int k = 0; k < b; ++k) {
+    double* __restrict z = x.row(m + mb - 1 - k);
+    const double* __restrict p = pending[k];
+    for (int c = 0; c < x.w; ++c) z[c] += p[c];
+  }
+  for (int r = 1; r < mb; ++r)
+    for (int c = 0; c < r; ++c) x.sub(m + r, mid[r * mb + c], m + c);
+  for (int r = 0; r < mb; ++r) x.scale(m + r, mid[r * mb + r]);
+  for (int r = mb - 2; r >= 0; --r)
+    for (int c = r + 1; c < mb; ++c) x.sub(m + r, mid[c * mb + r], m + c);
+  for (int j = m - 1; j >= 0; --j) {
+    x.scale(j, top(j, 0));
+    for (int k = b; k >= 1; --k) x.sub(j, top(j, k), j + k);
+    x.scale(n - 1 - j, bottom(j, 0));
+    for (int k = b; k >= 1; --k) x.sub(n - 1 - j, bottom(j, k), n - 1 - j - k);
+  }
+}
+
+void solve_block_plain(const double* a, const double* mid, int n, int m, int b, const BlockRows& x) {
+  if (m > 0)
+    twisted_solve_block(a, mid, n, m, b, x);
+  else
+    band_solve_block(a, n, b, b >= 1 && b <= 8, x);
+}
+
+#if RAILDYN_HAVE_AVX2_KERNELS
+RAILDYN_AVX2_KERNEL void solve_block_avx2(const double* a, const double* mid, int n, int m, int b, const BlockRows& x) {
+  if (m > 0)
+    twisted_solve_block(a, mid, n, m, b, x);
+  else
+    band_solve_block(a, n, b, b >= 1 && b <= 8, x);
+}
+#endif
+
+}  // namespace
+
+void BandedCholesky::solve_rows_in_place(double* X, int cols) const {
+  if (wide_) {
+    Eigen::VectorXd x(n_);
+    for (int c = 0; c < cols; ++c) {
+      for (int i = 0; i < n_; ++i) x[i] = X[static_cast<std::ptrdiff_t>(i) * cols + c];
+      solve_column(x.data());
+      for (int i = 0; i < n_; ++i) X[static_cast<std::ptrdiff_t>(i) * cols + c] = x[i];
+    }
+    return;
+  }
+  const int m = split_ > 0 && b_ >= 1 && b_ <= 8 ? split_ : 0;
+  if (m == 0 && b_ > 8 && cols % 4 == 0) {
+    // One-sided band_solve<0>, four columns at a time, each column of L up
+    // to its last nonzero entry (found here: a few percent of a block solve).
+    const int ld = b_ + 1;
+    const double* a = band_.data();
+    std::vector<int> reach(static_cast<std::size_t>(n_), 0);
+    for (int j = 0; j < n_; ++j) {
+      int r = std::min(b_, n_ - 1 - j);
+      while (r > 0 && a[static_cast<std::ptrdiff_t>(j) * ld + r] == 0) --r;
+      reach[static_cast<std::size_t>(j)] = r;
+    }
+#if RAILDYN_HAVE_AVX2_KERNELS
+    if (cpu_has_avx2()) return band_solve_profile_avx2(a, reach.data(), n_, b_, X, cols);
+#endif
+    return band_solve_profile_plain(a, reach.data(), n_, b_, X, cols);
+  }
+  if (m > 0 && cols % 4 == 0) {  // four columns at a time, the band compiled in: the common case
+    const double* a = band_.data();
+    const double* mid = middle_.data();
+    switch (b_) {
+      case 1: return twisted_solve_quads_any<1>(a, mid, n_, m, X, cols);
+      case 2: return twisted_solve_quads_any<2>(a, mid, n_, m, X, cols);
+      case 3: return twisted_solve_quads_any<3>(a, mid, n_, m, X, cols);
+      case 4: return twisted_solve_quads_any<4>(a, mid, n_, m, X, cols);
+      case 5: return twisted_solve_quads_any<5>(a, mid, n_, m, X, cols);
+      case 6: return twisted_solve_quads_any<6>(a, mid, n_, m, X, cols);
+      case 7: return twisted_solve_quads_any<7>(a, mid, n_, m, X, cols);
+      case 8: return twisted_solve_quads_any<8>(a, mid, n_, m, X, cols);
+      default: break;
+    }
+  }
+  for (int c0 = 0; c0 < cols; c0 += kBlockChunk) {
+    const BlockRows x{X, cols, c0, std::min(kBlockChunk, cols - c0)};
+#if RAILDYN_HAVE_AVX2_KERNELS
+    if (cpu_has_avx2()) {
+      solve_block_avx2(band_.data(), middle_.data(), n_, m, b_, x);
+      continue;
+    }
+#endif
+    solve_block_plain(band_.data(), middle_.data(), n_, m, b_, x);
   }
 }
 

@@ -68,6 +68,12 @@ class SymmetricBand {
 
   /// y = A x (y is overwritten; no allocation if y has the right size).
   void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const;
+  /// Y = A X, or Y += A X if `add`, for a block of `cols` vectors stored by
+  /// rows (X[i cols + c] is entry i of vector c; Y likewise, not overlapping
+  /// X). Each band entry is loaded once for the whole row of the block and the
+  /// loop over the columns vectorises. Every column gets the products and sums
+  /// of multiply() in the same order, so the same values whatever `cols`.
+  void multiply_rows(const double* X, double* Y, int cols, bool add) const;
 
  private:
   int n_ = 0, b_ = 0;
@@ -108,6 +114,13 @@ class BandedCholesky {
 
   /// x ← A⁻¹ x, in place, for one right-hand side.
   void solve_in_place(Eigen::VectorXd& x) const { solve_column(x.data()); }
+  /// X ← A⁻¹ X for a block of `cols` right-hand sides stored by rows
+  /// (X[i cols + c] is entry i of column c): each row of the substitutions
+  /// updates the whole row of the block (contiguous, vectorised), so a block
+  /// costs far less per column than `cols` separate chains. Every column gets
+  /// exactly the operations of solve_in_place, in the same order (the same
+  /// values, whatever `cols`). A wide factor solves column by column.
+  void solve_rows_in_place(double* X, int cols) const;
   /// X ← A⁻¹ X, in place, column by column.
   template <int Cols>
   void solve_in_place(Eigen::Matrix<double, Eigen::Dynamic, Cols>& X) const {

@@ -185,15 +185,15 @@ DecayRate roving_decay_rate(const Track& track, double x_sensor, const std::vect
   check_bands(bands, per_band, "roving_decay_rate");
   const std::vector<double> f = all_frequencies(bands, per_band);
   std::vector<std::vector<double>> a2(f.size(), std::vector<double>(distances.size()));
-  // One hit position per item; each writes only its own column of a2.
-  parallel_chunks(distances.size(), 1, threads, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t n = begin; n < end; ++n) {
-      const HammerTestResult r = simulated_hammer_test(track, x_sensor + distances[n], {x_sensor}, hammer);
-      check_valid_band(bands, r.valid_band, hammer.valid_fraction, "roving_decay_rate");
-      for (std::size_t k = 0; k < f.size(); ++k)
-        a2[k][n] = dft_ratio_squared(r.force, r.displacement[0], f[k], r.time_step);
-    }
-  });
+  // Every hit position in one Newmark loop (one column each, split into `threads` blocks).
+  std::vector<HammerPointHits> points;
+  for (double d : distances) points.push_back({x_sensor + d, hammer.force_histories});
+  const std::vector<HammerTestResult> r = simulated_hammer_tests(track, points, {x_sensor}, hammer, threads);
+  for (std::size_t n = 0; n < distances.size(); ++n) {
+    check_valid_band(bands, r[n].valid_band, hammer.valid_fraction, "roving_decay_rate");
+    for (std::size_t k = 0; k < f.size(); ++k)
+      a2[k][n] = dft_ratio_squared(r[n].force, r[n].displacement[0], f[k], r[n].time_step);
+  }
   return reduce(distances, bands, per_band, f, a2);
 }
 

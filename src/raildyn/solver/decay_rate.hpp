@@ -95,8 +95,9 @@ DecayRate infinite_track_decay_rate(const PeriodicTrack& track, double x_excitat
 /// the record length grows (Newmark's period elongation (ωΔt)²/12 and the
 /// truncation of the record are the only differences, and, with a rail loss
 /// factor, its viscous equivalent in the time domain, exact at f_ref only,
-/// docs/theory.md §1.10). Hits run in parallel
-/// on `threads`. @throws InputError if a band reaches above the
+/// docs/theory.md §1.10). All positions are
+/// marched in one Newmark loop (simulated_hammer_tests), split into `threads`
+/// blocks side by side. @throws InputError if a band reaches above the
 /// valid band of the pulse or for the errors of track_decay_rate and
 /// simulated_hammer_test.
 DecayRate roving_decay_rate(const Track& track, double x_sensor, const std::vector<double>& distances,

@@ -63,7 +63,8 @@ struct HammerTestResult {
 
 /// Simulated hammer test: force at x_force, sensors at x_sensors (all on the
 /// rail). The track starts at rest; K̂ = K + a1 C + a0 M is factorised once
-/// (banded sparse LDLᵀ) and each step is one solve with the load N(x_force)·F(t).
+/// (band LDLᵀ, BandedCholesky) and each step is one solve with the load
+/// N(x_force)·F(t); all hits at once, one column each (simulated_hammer_tests).
 /// C = Track::damping(), the time-domain model: a rail loss factor η enters as
 /// η/ω_ref K_rail, so the FRF measured here equals the direct receptance only
 /// at f_ref where the rail's damping matters (docs/theory.md §1.10).
@@ -71,5 +72,29 @@ struct HammerTestResult {
 ///         point off the rail, NumericalError if K̂ or M cannot be factorised.
 HammerTestResult simulated_hammer_test(const Track& track, double x_force, std::vector<double> x_sensors,
                                        const HammerOptions& options = {});
+
+/// The hits at one point of simulated_hammer_tests.
+struct HammerPointHits {
+  double x = 0;  ///< hit point on the rail [m]
+  /// Force samples per hit, as HammerOptions::force_histories; empty: one hit
+  /// with the options' default half-sine pulse.
+  std::vector<std::vector<double>> force_histories;
+};
+
+/// simulated_hammer_test at several hit points with the same sensors and
+/// options (options.force_histories is not read: each point brings its own),
+/// all hits marched in ONE Newmark loop: the track is linear and every hit
+/// has the same K̂, so the state is a block with one column per distinct hit
+/// (hits with the same point and force history are simulated once), K̂ is
+/// factorised once (BandedCholesky) and each step is one block product with M
+/// and with C and one block solve (banded.hpp: every column gets the
+/// operations of a one-column step, so a result does not depend on which hits
+/// share the block nor on `threads`, the number of blocks marched side by
+/// side). Returns per point what simulated_hammer_test with that point's
+/// histories returns (it is this function with one point).
+/// @throws as simulated_hammer_test; InputError if `points` is empty.
+std::vector<HammerTestResult> simulated_hammer_tests(const Track& track, const std::vector<HammerPointHits>& points,
+                                                     std::vector<double> x_sensors, const HammerOptions& options = {},
+                                                     int threads = 1);
 
 }  // namespace raildyn
