@@ -244,28 +244,32 @@ using Quad = double __attribute__((vector_size(32)));
 [[gnu::always_inline]] inline void store_quad(double* p, Quad q) { std::memcpy(p, &q, sizeof q); }
 
 /// band_multiply_rows on four columns at once (X, Y point at the block's
-/// column c0; rows `cols` apart), B = the half-bandwidth at compile time.
+/// column c0; rows `cols` apart). B > 0: the half-bandwidth at compile time;
+/// B = 0: `b` at run time, and each interior row's sum stops at reach[i], the
+/// last k with a nonzero A(i, i ± k) (the terms beyond add ±0: the same values).
 template <int B>
-[[gnu::always_inline]] inline void band_multiply_quad(const double* d, int n, const double* X, double* Y, int cols,
-                                                      bool add) {
+[[gnu::always_inline]] inline void band_multiply_quad(const double* d, const int* reach, int n, int b_runtime,
+                                                      const double* X, double* Y, int cols, bool add) {
+  const int b = B > 0 ? B : b_runtime;
   auto x = [&](int i) { return load_quad(X + static_cast<std::ptrdiff_t>(i) * cols); };
-  auto finish = [&](int i, Quad s) {
+  auto finish = [&](int i, const Quad& s) {
     double* y = Y + static_cast<std::ptrdiff_t>(i) * cols;
     store_quad(y, add ? load_quad(y) + s : s);
   };
   auto edge_row = [&](int i) {
     Quad s = d[i] * x(i);
-    for (int k = 1; k <= B; ++k) {
+    for (int k = 1; k <= b; ++k) {
       if (i + k < n) s += d[static_cast<std::ptrdiff_t>(k) * n + i] * x(i + k);
       if (i - k >= 0) s += d[static_cast<std::ptrdiff_t>(k) * n + i - k] * x(i - k);
     }
     finish(i, s);
   };
-  const int lo = std::min(B, n), hi = std::max(lo, n - B);
+  const int lo = std::min(b, n), hi = std::max(lo, n - b);
   for (int i = 0; i < lo; ++i) edge_row(i);
   for (int i = lo; i < hi; ++i) {
     Quad s = d[i] * x(i);
-    for (int k = 1; k <= B; ++k) {
+    const int r = B > 0 ? B : reach[i];
+    for (int k = 1; k <= r; ++k) {
       const double* dk = d + static_cast<std::ptrdiff_t>(k) * n;
       s += dk[i] * x(i + k) + dk[i - k] * x(i - k);
     }
@@ -286,15 +290,6 @@ template <int B>
   Quad wt[B], wb[B];
   for (int k = 0; k < B; ++k) wt[k] = load_quad(at(k)), wb[k] = load_quad(at(n - 1 - k));
   int j = 0;
-  for (; j < m - B; ++j) {
-    const double* l = pairs + static_cast<std::ptrdiff_t>(j) * ld * 2;
-    const Quad yt = wt[0], yb = wb[0];
-    store_quad(at(j), yt);
-    store_quad(at(n - 1 - j), yb);
-    for (int k = 1; k < B; ++k) wt[k - 1] = wt[k] - l[2 * k] * yt, wb[k - 1] = wb[k] - l[2 * k + 1] * yb;
-    wt[B - 1] = load_quad(at(j + B)) - l[2 * B] * yt;
-    wb[B - 1] = load_quad(at(n - 1 - j - B)) - l[2 * B + 1] * yb;
-  }
   for (; j < m; ++j) {
     const double* l = pairs + static_cast<std::ptrdiff_t>(j) * ld * 2;
     const Quad yt = wt[0], yb = wb[0];
@@ -302,7 +297,8 @@ template <int B>
     store_quad(at(n - 1 - j), yb);
     for (int k = 1; k < B; ++k) wt[k - 1] = wt[k] - l[2 * k] * yt, wb[k - 1] = wb[k] - l[2 * k + 1] * yb;
     wt[B - 1] = load_quad(at(j + B)) - l[2 * B] * yt;
-    wb[B - 1] = Quad{} - l[2 * B + 1] * yb;  // in the middle block: the bottom's part starts at 0
+    // From j = m − B on, row n − 1 − j − B is in the middle block: the bottom's part starts at 0.
+    wb[B - 1] = (j < m - B ? load_quad(at(n - 1 - j - B)) : Quad{}) - l[2 * B + 1] * yb;
   }
   Quad zb[B + 1];
   for (int r = 0; r < mb; ++r) zb[r] = load_quad(at(m + r));
@@ -334,7 +330,7 @@ template <int B>
 template <int B>
 [[gnu::always_inline]] inline void band_multiply_quads(const double* d, int n, const double* X, double* Y, int cols,
                                                        bool add) {
-  for (int c0 = 0; c0 < cols; c0 += 4) band_multiply_quad<B>(d, n, X + c0, Y + c0, cols, add);
+  for (int c0 = 0; c0 < cols; c0 += 4) band_multiply_quad<B>(d, nullptr, n, B, X + c0, Y + c0, cols, add);
 }
 template <int B>
 [[gnu::always_inline]] inline void twisted_solve_quads(const double* pairs, const double* mid, int n, int m, double* X,
@@ -379,37 +375,11 @@ void twisted_solve_quads_any(const double* pairs, const double* mid, int n, int 
 }
 
 /// The product on four columns at a time for a half-bandwidth above 8 (a
-/// one-rail track with a joint's bars, b = 10, most rows reaching 4): row i's
-/// interior sum stops at reach[i], the last k with a nonzero entry A(i, i ± k)
-/// (the terms beyond add ±0: the same values as band_multiply_rows).
+/// one-rail track with a joint's bars, b = 10, most rows reaching 4), each
+/// row up to its reach.
 [[gnu::always_inline]] inline void band_multiply_profile_quads(const double* d, const int* reach, int n, int b,
                                                                const double* X, double* Y, int cols, bool add) {
-  for (int c0 = 0; c0 < cols; c0 += 4) {
-    auto x = [&](int i) { return load_quad(X + static_cast<std::ptrdiff_t>(i) * cols + c0); };
-    auto finish = [&](int i, const Quad& s) {
-      double* y = Y + static_cast<std::ptrdiff_t>(i) * cols + c0;
-      store_quad(y, add ? load_quad(y) + s : s);
-    };
-    auto edge_row = [&](int i) {
-      Quad s = d[i] * x(i);
-      for (int k = 1; k <= b; ++k) {
-        if (i + k < n) s += d[static_cast<std::ptrdiff_t>(k) * n + i] * x(i + k);
-        if (i - k >= 0) s += d[static_cast<std::ptrdiff_t>(k) * n + i - k] * x(i - k);
-      }
-      finish(i, s);
-    };
-    const int lo = std::min(b, n), hi = std::max(lo, n - b);
-    for (int i = 0; i < lo; ++i) edge_row(i);
-    for (int i = lo; i < hi; ++i) {
-      Quad s = d[i] * x(i);
-      for (int k = 1; k <= reach[i]; ++k) {
-        const double* dk = d + static_cast<std::ptrdiff_t>(k) * n;
-        s += dk[i] * x(i + k) + dk[i - k] * x(i - k);
-      }
-      finish(i, s);
-    }
-    for (int i = hi; i < n; ++i) edge_row(i);
-  }
+  for (int c0 = 0; c0 < cols; c0 += 4) band_multiply_quad<0>(d, reach, n, b, X + c0, Y + c0, cols, add);
 }
 
 /// band_solve<0> (one-sided, b > 8) on four columns at a time: column j of L
