@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <vector>
 
 #include "raildyn/core/error.hpp"
 #include "raildyn/excitation/wheel_envelope.hpp"
@@ -91,6 +92,39 @@ TEST(WheelEnvelope, BridgesAGapOnTheNearerEdge) {
   EXPECT_NEAR(w.depth(x0 + g / 2), g * g / (8 * kRadius), 0.01 * g * g / (8 * kRadius));
   EXPECT_NEAR(g * g / (8 * kRadius), 9.78e-6, 0.01e-6);
   EXPECT_EQ(w.depth(x0 - 1e-3), 0.0) << "outside the gap the wheel is on the rail";
+}
+
+TEST(WheelEnvelope, PiecesAreTheContactOnEachRailEndOfAGap) {
+  // The two rail ends of a gap in the window are two pieces: on each the wheel
+  // rests on the edge, d from the centre, R − √(R² − d²) high; the lower of
+  // the two is contact(x) exactly. Without a gap in the window, one piece,
+  // contact(x) itself (the deformed-rail choice is then the rigid filter's).
+  const double g = 0.006, x0 = 10.0, h = 1e-5;
+  const RailSurface::Gap gap{x0, x0 + g};
+  const WheelEnvelope w(std::make_shared<Gap>(x0, g), kRadius, 0.01, h, {gap});
+  auto lift = [](double d) { return kRadius - std::sqrt(kRadius * kRadius - d * d); };
+  for (double x = x0 - 3e-3; x < x0 + g + 3e-3; x += 4.7e-4) {
+    const std::vector<WheelEnvelope::Contact> p = w.pieces(x);
+    const WheelEnvelope::Contact c = w.contact(x);
+    ASSERT_EQ(p.size(), 2u) << x;
+    EXPECT_LE(p[0].point, x0) << x;
+    EXPECT_GE(p[1].point, x0 + g) << x;
+    if (x > x0) EXPECT_NEAR(p[0].point, x0, 1.01 * h) << x;  // on the left edge
+    if (x < x0 + g) EXPECT_NEAR(p[1].point, x0 + g, 1.01 * h) << x;
+    if (x > x0) EXPECT_NEAR(p[0].depth, lift(x - x0), 2 * h * (x - x0) / kRadius + 1e-12) << x;
+    if (x < x0 + g) EXPECT_NEAR(p[1].depth, lift(x0 + g - x), 2 * h * (x0 + g - x) / kRadius + 1e-12) << x;
+    const WheelEnvelope::Contact& lower = p[0].depth <= p[1].depth ? p[0] : p[1];
+    EXPECT_EQ(lower.depth, c.depth) << x;
+    EXPECT_EQ(lower.point, c.point) << x;
+  }
+  for (double x : {x0 - 0.02, x0 + g + 0.0101, 3.0}) {
+    const std::vector<WheelEnvelope::Contact> p = w.pieces(x);
+    ASSERT_EQ(p.size(), 1u) << x;
+    EXPECT_EQ(p[0].depth, w.contact(x).depth) << x;
+    EXPECT_EQ(p[0].point, w.contact(x).point) << x;
+  }
+  EXPECT_TRUE(w.has_gaps());
+  EXPECT_FALSE(WheelEnvelope(std::make_shared<Flat>(), kRadius, 0.01, h).has_gaps());
 }
 
 TEST(WheelEnvelope, ShortSharpDipIsBridgedAndConvergesInTheStep) {

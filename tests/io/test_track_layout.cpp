@@ -469,6 +469,36 @@ TEST(WheelContactInput, GapsWiderThanThePatchNeedTheFilterReach) {
   EXPECT_TRUE(contains(error_of(u), "give contact.spring_span > 40 mm")) << error_of(u);
 }
 
+TEST(WheelContactInput, TheFilterOverAGapNeedsTheDeformedRail) {
+  // Across a gap the wheel filter chooses its contact over the deformed rail
+  // (docs/theory.md §3.11): the modal scheme and a spread wheel load do not
+  // have it; without a gap both stay available.
+  const std::string joint =
+      "[[track.joint]]\nx = \"40 m\"\ntype = \"hinge\"\nrotational_stiffness = 0\nshear_stiffness = 0\n"
+      "gap = \"6 mm\"\n";
+  auto with = [](std::string t, const std::string& header, const std::string& line) {
+    const auto p = t.find("\n" + header + "\n");
+    EXPECT_NE(p, std::string::npos) << header;
+    return t.insert(p + header.size() + 2, line);
+  };
+  const std::string filter = with_contact("contact_filter = \"wheel\"\n", joint);
+  EXPECT_NO_THROW(load_case_text(filter, "case.toml"));
+  const std::string spread = with(filter, "[track]", "wheel_load = \"element\"\n");
+  const std::string e = error_of(spread);
+  EXPECT_TRUE(contains(e, fmt::format("case.toml:{}: track.joint.0.gap = 6 mm: with contact.contact_filter = \"wheel\" "
+                                      "the contact over the gap is chosen over the deformed rail",
+                                      line_of(spread, "gap = \"6 mm\""))))
+      << e;
+  const std::string modal = with(filter, "[solver]", "scheme = \"modal\"\n");
+  const std::string m = error_of(modal);
+  EXPECT_TRUE(contains(m, fmt::format("case.toml:{}: solver.scheme", line_of(modal, "scheme = \"modal\""))) &&
+              contains(m, "not modal"))
+      << m;
+  const std::string no_gap = with_contact("contact_filter = \"wheel\"\n");
+  EXPECT_NO_THROW(load_case_text(with(no_gap, "[solver]", "scheme = \"modal\"\n"), "case.toml"));
+  EXPECT_NO_THROW(load_case_text(with(no_gap, "[track]", "wheel_load = \"element\"\n"), "case.toml"));
+}
+
 // ---------------------------------------------------------------------------
 // Voids, pads, rail damping, bearing area, Rayleigh
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "../support/cases.hpp"
+#include "../support/contact_runs.hpp"
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/simulation/contact_model.hpp"
@@ -210,6 +211,30 @@ TEST(WheelFilterRun, CrossesAGapWiderThanThePatch) {
   EXPECT_TRUE(std::isfinite(pmax));
   EXPECT_GT(pmax, 1.1 * static_load());
   EXPECT_GE(pmin, 0.0);
+}
+
+TEST(WheelFilterRun, OverTheDeformedRailItIsTheRigidFilterUntilAGapIsInTheWindow) {
+  // A 0.1 mm × 40 mm dip before a 6 mm gap: until the gap enters the ±20 mm
+  // search (the wheel centre 20 mm before the left rail end, t = 6.4 ms) the
+  // contact over the deformed rail is the rigid-profile filter's bit for bit;
+  // over the gap the deformed rail decides on which rail end the wheel rests
+  // (here: the far end, higher than the pressed near one, before mid-gap).
+  CaseSpec c = gap_case(6e-3);
+  c.irregularities = {CosineDipSpec{0.1e-3, 0.04, 30.15}};
+  c.contact.wheel_filter = true;
+  c.duration = 0.006;
+  CoupledModel deformed = assemble(c), rigid = assemble(c);
+  raildyn::testing::make_rigid_filter(rigid);
+  const std::vector<double> a = raildyn::testing::total_forces(c, deformed),
+                            b = raildyn::testing::total_forces(c, rigid);
+  ASSERT_EQ(a.size(), b.size());
+  const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
+  EXPECT_GT(*hi - *lo, 0.2 * static_load()) << "the dip is seen";
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << i;
+  c.duration = 0.012;
+  const std::vector<double> over = raildyn::testing::total_forces(c, deformed),
+                            rigid_over = raildyn::testing::total_forces(c, rigid);
+  EXPECT_GT(raildyn::testing::worst_difference(over, rigid_over), 0.1 * static_load()) << "over the gap they differ";
 }
 
 }  // namespace

@@ -2,14 +2,17 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
 
 #include "raildyn/core/error.hpp"
 
 namespace raildyn {
 
-WheelEnvelope::WheelEnvelope(std::shared_ptr<const Irregularity> base, double radius, double half_width, double step)
-    : base_(std::move(base)), radius_(radius), half_width_(half_width), step_(step) {
+WheelEnvelope::WheelEnvelope(std::shared_ptr<const Irregularity> base, double radius, double half_width, double step,
+                             std::vector<RailSurface::Gap> gaps)
+    : base_(std::move(base)), gaps_(std::move(gaps)), radius_(radius), half_width_(half_width), step_(step) {
   if (!base_) throw InputError("wheel contact filter: no irregularity to filter");
   if (!(std::isfinite(radius) && radius > 0))
     throw InputError(fmt::format("wheel contact filter: wheel radius {} m must be finite and > 0", radius));
@@ -21,6 +24,11 @@ WheelEnvelope::WheelEnvelope(std::shared_ptr<const Irregularity> base, double ra
   if (!(step > 0 && step <= half_width))
     throw InputError(
         fmt::format("wheel contact filter: step {} m must be > 0 and at most the half-width {} m", step, half_width));
+  for (const RailSurface::Gap& g : gaps_)
+    if (!(std::isfinite(g.from) && std::isfinite(g.to) && g.from < g.to))
+      throw InputError(fmt::format("wheel contact filter: gap ({}, {}) m must have from < to", g.from, g.to));
+  std::sort(gaps_.begin(), gaps_.end(),
+            [](const RailSurface::Gap& a, const RailSurface::Gap& b) { return a.from < b.from; });
   half_steps_ = static_cast<int>(std::floor(half_width / step + 1e-9));
 }
 
@@ -41,6 +49,10 @@ WheelEnvelope::Contact WheelEnvelope::contact(double x) const {
       kbest = k;
     }
   }
+  return refined(x, kbest, best);
+}
+
+WheelEnvelope::Contact WheelEnvelope::refined(double x, int kbest, Contact best) const {
   if (kbest == 0 || kbest == -half_steps_ || kbest == half_steps_) return best;
   // Parabola through the best sample and its neighbours (a smooth minimum
   // between grid points); kept only if it lies between them and is lower.
@@ -54,6 +66,40 @@ WheelEnvelope::Contact WheelEnvelope::contact(double x) const {
     if (std::abs(t) < 1 && v < best.depth) best = {v, x + d};
   }
   return best;
+}
+
+std::vector<WheelEnvelope::Contact> WheelEnvelope::pieces(double x) const {
+  // The gaps that cut the window (a sample s is in a gap for from < s < to).
+  const double lo = x - half_width_ - step_, hi = x + half_width_ + step_;
+  std::vector<RailSurface::Gap> cut;
+  for (const RailSurface::Gap& g : gaps_)
+    if (g.to > lo && g.from < hi) cut.push_back(g);
+  if (cut.empty()) return {contact(x)};
+  // Per piece its best sample, the samples visited in contact(x)'s order (the
+  // centre first, then from the left, a strictly lower value replacing).
+  const std::size_t n = cut.size() + 1;
+  std::vector<Contact> best(n);
+  std::vector<int> kbest(n, INT_MIN);
+  auto visit = [&](int k) {
+    const double d = k * step_, s = x + d;
+    std::size_t piece = 0;
+    for (const RailSurface::Gap& g : cut) {
+      if (s > g.from && s < g.to) return;  // no rail
+      if (s >= g.to) ++piece;
+    }
+    const double v = (k == 0 ? base_->depth(x) : base_->depth(s) + lift(d));
+    if (kbest[piece] == INT_MIN || v < best[piece].depth) {
+      best[piece] = {v, k == 0 ? x : s};
+      kbest[piece] = k;
+    }
+  };
+  visit(0);
+  for (int k = -half_steps_; k <= half_steps_; ++k)
+    if (k != 0) visit(k);
+  std::vector<Contact> out;
+  for (std::size_t p = 0; p < n; ++p)
+    if (kbest[p] != INT_MIN) out.push_back(refined(x, kbest[p], best[p]));
+  return out;
 }
 
 std::string WheelEnvelope::describe() const {

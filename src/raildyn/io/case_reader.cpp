@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -58,6 +59,13 @@ void read_solver(Table& t, CaseSpec& c) {
   if ((modal || alpha) && c.track.wheel_load != WheelLoad::point)
     t.fail("scheme", fmt::format("track.wheel_load = \"{}\" is available with scheme = \"newmark\" only",
                                  c.track.wheel_load == WheelLoad::hat ? "hat" : "element"));
+  // The wheel filter chooses its contact over a joint gap on the deformed
+  // rail (docs/theory.md §3.11), which the modal state does not give.
+  if (modal && c.contact.wheel_filter &&
+      std::any_of(c.track.joints.begin(), c.track.joints.end(), [](const JointSpec& j) { return j.gap > 0; }))
+    t.fail("scheme",
+           "contact.contact_filter = \"wheel\" over a joint gap (the contact chosen over the deformed rail) is "
+           "available with scheme = \"newmark\" or \"generalized_alpha\", not modal");
   // Moving track window (docs/input.md §4.7, docs/theory.md §6.1).
   c.window.moving = t.choice("window", {"fixed", "moving"}, "fixed") == "moving";
   if (c.window.moving) {

@@ -563,6 +563,12 @@ void check_joint_gaps(const TrackReadChecks& checks, const CaseSpec& c) {
             "not reach past half the gap, so a wheel over the gap's middle would find no rail; use "
             "contact_filter_width > {:.4g} mm",
             g.where, g.key, g.gap * 1e3, k.filter_half_width * 1e3, 0.5 * g.gap * 1e3));
+      if (c.track.wheel_load != WheelLoad::point)
+        throw InputError(fmt::format(
+            "{}{} = {:.4g} mm: with contact.contact_filter = \"wheel\" the contact over the gap is chosen over the "
+            "deformed rail (docs/theory.md §3.11), which track.wheel_load = \"{}\" does not have; use wheel_load = "
+            "\"point\"",
+            g.where, g.key, g.gap * 1e3, c.track.wheel_load == WheelLoad::hat ? "hat" : "element"));
       continue;
     }
     if (k.springs > 1) {

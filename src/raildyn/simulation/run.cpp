@@ -166,7 +166,8 @@ std::vector<RailSurface::Gap> joint_gaps(const CaseSpec& spec, int rail) {
 /// contact_filter = "wheel" (docs/theory.md §3.11): each wheel sees the
 /// envelope of its circle over the whole rail surface (its rail
 /// irregularities and the joint gaps) and loads and reads the rail where it
-/// touches, s*.
+/// touches, s*; across a gap the solver chooses s* over the deformed rail
+/// (solver/deformed_contact.hpp).
 void apply_wheel_filter(const CaseSpec& spec, CoupledModel& m) {
   const ContactSpec& c = spec.contact;
   m.contact_point.assign(m.wheels(), nullptr);
@@ -174,9 +175,10 @@ void apply_wheel_filter(const CaseSpec& spec, CoupledModel& m) {
   for (int j = 0; j < m.wheels(); ++j) {
     std::vector<std::shared_ptr<const Irregularity>> parts = m.excitation.rail;
     for (const auto& p : m.excitation.rail_per_wheel[j]) parts.push_back(p);
-    auto surface = std::make_shared<RailSurface>(std::move(parts), joint_gaps(spec, m.wheel_rail(j)), kGapDepth);
+    const std::vector<RailSurface::Gap> gaps = joint_gaps(spec, m.wheel_rail(j));
+    auto surface = std::make_shared<RailSurface>(std::move(parts), gaps, kGapDepth);
     auto envelope =
-        std::make_shared<WheelEnvelope>(std::move(surface), c.wheel_radius, c.filter_half_width, c.filter_step);
+        std::make_shared<WheelEnvelope>(std::move(surface), c.wheel_radius, c.filter_half_width, c.filter_step, gaps);
     m.excitation.rail_per_wheel[j] = {envelope};
     m.contact_point[j] = std::move(envelope);
   }

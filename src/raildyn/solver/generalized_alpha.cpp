@@ -9,6 +9,7 @@
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/solver/contact_solve.hpp"
+#include "raildyn/solver/deformed_contact.hpp"
 
 namespace raildyn {
 
@@ -52,6 +53,8 @@ GeneralizedAlphaSolver::GeneralizedAlphaSolver(const CoupledModel& model, const 
         fmt::format("track.wheel_load = \"{}\" is available with scheme = \"newmark\" only (not generalized_alpha)",
                     model.load_rule.hat() ? "hat" : "element"));
   if (!(set_.time_step > 0)) throw InputError("generalized-alpha: time step must be > 0");
+  deformed_ = has_deformed_contact(model);
+  extra_.assign(static_cast<std::size_t>(model.wheels()), 0.0);
   const double tol = 1e-12;
   if (!(p.alpha_m <= p.alpha_f + tol && p.alpha_f <= 0.5 + tol) ||
       !(std::abs(p.gamma - (0.5 - p.alpha_m + p.alpha_f)) <= tol) ||
@@ -126,8 +129,17 @@ void GeneralizedAlphaSolver::step() {
   kt_.solve_in_place(uhat_);
 
   // 2. Unit-force responses K̂⁻¹ N_j(x_j(t₁)), recomputed when a wheel enters another element.
+  //    With the wheel filter over a gap the contact point is chosen over the
+  //    rail deformed as at t_n (solver/deformed_contact.hpp).
+  const std::vector<RailInterpolation> at_n = deformed_ ? at_ : std::vector<RailInterpolation>{};
   for (int j = 0; j < nw; ++j) {
-    at_[j] = m_.wheel_point(j, t1);
+    if (deformed_) {
+      const ContactChoice c = deformed_contact(m_, j, m_.global_x(j, t1), u, at_n, s_.force);
+      extra_[static_cast<std::size_t>(j)] = c.extra;
+      at_[j] = t.rail_at(c.x - m_.origin, m_.wheel_rail(j));
+    } else {
+      at_[j] = m_.wheel_point(j, t1);
+    }
     if (at_[j].element != element_[j]) {
       z_[j].setZero(n, 4);
       for (int k = 0; k < 4; ++k)
@@ -152,6 +164,7 @@ void GeneralizedAlphaSolver::step() {
   dhat_.resize(nw);
   for (int i = 0; i < nw; ++i) {
     dhat_[i] = v.wheels[i].contact.dot(qhat_) - t.rail_value(uhat_, at_[i]) - m_.irregularity(i, t1);
+    if (deformed_) dhat_[i] -= extra_[static_cast<std::size_t>(i)];
     for (int j = 0; j < nw; ++j) {
       double track = 0;
       for (int k = 0; k < 4; ++k)

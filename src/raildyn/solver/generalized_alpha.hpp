@@ -106,6 +106,9 @@ class GeneralizedAlphaSolver final : public TimeIntegrator {
   bool started_ = false;
   double t_start_ = 0;
   long steps_ = 0;
+  // contact_filter = "wheel" over a joint gap (solver/deformed_contact.hpp), as NewmarkSolver.
+  bool deformed_ = false;
+  std::vector<double> extra_;
 };
 
 }  // namespace raildyn

@@ -11,6 +11,7 @@
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/solver/contact_solve.hpp"
+#include "raildyn/solver/deformed_contact.hpp"
 #include "raildyn/solver/nonlinear_supports.hpp"
 
 namespace raildyn {
@@ -106,6 +107,12 @@ void refuse_spread_load(const CoupledModel& m) {
   if (m.load_rule.spread())
     throw InputError(fmt::format("track.wheel_load = \"{}\" is available with scheme = \"newmark\" only (not modal)",
                                  m.load_rule.hat() ? "hat" : "element"));
+  // The contact over the deformed rail needs the rail's deflection at the
+  // candidate contact points, which the modal scheme does not compute.
+  if (has_deformed_contact(m))
+    throw InputError(
+        "contact.contact_filter = \"wheel\" on a rail with a joint gap (the contact over the deformed rail, "
+        "docs/theory.md §3.11) is available with scheme = \"newmark\" or \"generalized_alpha\", not modal");
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/solver/contact_solve.hpp"
+#include "raildyn/solver/deformed_contact.hpp"
 #include "raildyn/solver/simd.hpp"
 
 namespace raildyn {
@@ -341,6 +342,13 @@ NewmarkSolver::NewmarkSolver(const CoupledModel& model, const TimeSettings& sett
   hertz_.resize(nw);
   for (int j = 0; j < nw; ++j) hertz_[j] = m_.hertz_coefficient[j];
   at_.resize(nw);
+  deformed_ = has_deformed_contact(m_);
+  if (deformed_ && m_.load_rule.spread())
+    throw InputError(
+        fmt::format("track.wheel_load = \"{}\" is not available with contact_filter = \"wheel\" over a joint gap (the "
+                    "contact point over the deformed rail); use wheel_load = \"point\"",
+                    m_.load_rule.hat() ? "hat" : "element"));
+  extra_.assign(nw, 0.0);
 }
 
 void NewmarkSolver::start(const CoupledState& initial) {
@@ -438,8 +446,18 @@ void NewmarkSolver::step() {
   // 2. Unit-force responses K̂⁻¹ N_j(x_j(t₁)) = Σ_p Z_e(p) N_jp over the parts of
   //    the wheel's load (one for a point load), Z_e = K̂⁻¹ [e_d1 … e_d4] for the
   //    4 DOFs of element e; Z_e is computed only when a part enters another element.
+  //    With the wheel filter over a gap the contact point is chosen over the
+  //    rail deformed as at the last step (at_ and the forces still those of t₀).
+  if (deformed_) at_last_ = at_;
   for (int j = 0; j < nw; ++j) {
-    const RailLoad next = m_.wheel_load(j, t1);
+    RailLoad next;
+    if (deformed_) {
+      const ContactChoice c = deformed_contact(m_, j, m_.global_x(j, t1), u, at_last_, s_.force);
+      extra_[j] = c.extra;
+      next = m_.load_rule.at(t, c.x - m_.origin, m_.wheel_rail(j));
+    } else {
+      next = m_.wheel_load(j, t1);
+    }
     if (zp_[j].empty() || !same_elements(next, load_[j])) update_responses(j, next);
     load_[j] = next;
     at_[j] = next.centre;
@@ -457,6 +475,7 @@ void NewmarkSolver::step() {
   dhat_.resize(nw);
   for (int i = 0; i < nw; ++i) {
     dhat_[i] = v.wheels[i].contact.dot(qhat_) - rail_value(t, uhat_, load_[i]) - m_.irregularity(i, t1);
+    if (deformed_) dhat_[i] -= extra_[i];
     // + the exact static deflection inside the loaded elements (theory §1.3)
     for (int j = 0; j < nw; ++j) {
       double track = 0;

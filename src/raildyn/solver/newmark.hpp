@@ -117,6 +117,12 @@ class NewmarkSolver final : public TimeIntegrator {
   bool started_ = false;
   double t_start_ = 0;
   long steps_ = 0;
+  // contact_filter = "wheel" over a joint gap (solver/deformed_contact.hpp):
+  // the contact point chosen over the last step's deformed rail, and per wheel
+  // its depth above the rigid envelope [m].
+  bool deformed_ = false;
+  std::vector<double> extra_;
+  std::vector<RailInterpolation> at_last_;
 };
 
 }  // namespace raildyn
