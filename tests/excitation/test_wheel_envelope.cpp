@@ -109,10 +109,18 @@ TEST(WheelEnvelope, PiecesAreTheContactOnEachRailEndOfAGap) {
     ASSERT_EQ(p.size(), 2u) << x;
     EXPECT_LE(p[0].point, x0) << x;
     EXPECT_GE(p[1].point, x0 + g) << x;
-    if (x > x0) EXPECT_NEAR(p[0].point, x0, 1.01 * h) << x;  // on the left edge
-    if (x < x0 + g) EXPECT_NEAR(p[1].point, x0 + g, 1.01 * h) << x;
-    if (x > x0) EXPECT_NEAR(p[0].depth, lift(x - x0), 2 * h * (x - x0) / kRadius + 1e-12) << x;
-    if (x < x0 + g) EXPECT_NEAR(p[1].depth, lift(x0 + g - x), 2 * h * (x0 + g - x) / kRadius + 1e-12) << x;
+    if (x > x0) {  // on the left edge
+      EXPECT_NEAR(p[0].point, x0, 1.01 * h) << x;
+    }
+    if (x < x0 + g) {
+      EXPECT_NEAR(p[1].point, x0 + g, 1.01 * h) << x;
+    }
+    if (x > x0) {
+      EXPECT_NEAR(p[0].depth, lift(x - x0), 2 * h * (x - x0) / kRadius + 1e-12) << x;
+    }
+    if (x < x0 + g) {
+      EXPECT_NEAR(p[1].depth, lift(x0 + g - x), 2 * h * (x0 + g - x) / kRadius + 1e-12) << x;
+    }
     const WheelEnvelope::Contact& lower = p[0].depth <= p[1].depth ? p[0] : p[1];
     EXPECT_EQ(lower.depth, c.depth) << x;
     EXPECT_EQ(lower.point, c.point) << x;

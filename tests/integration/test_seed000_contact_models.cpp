@@ -53,10 +53,12 @@ double peak(const std::vector<double>& f) { return *std::max_element(f.begin(), 
 
 TEST(Seed000PassBy, DeformedRailEnvelopeMovesTowardTheDistributedContact) {
   // Measured (Δt = 10 µs): P_max 100.2 kN springs, 110.8 kN deformed-rail
-  // filter, 539 kN rigid-profile filter; the force averaged over 0.1 ms
-  // (10 steps, a tenth of the wheel's passage over a 2.8 mm ... patch)
-  // peaks at 92.9, 100.2 and ~ kN. Tolerances: deformed within 15 % of the
-  // springs (raw) and 10 % (averaged); the rigid filter > 3× the springs.
+  // filter, 539 kN rigid-profile filter (session 14); the force averaged
+  // over 0.1 ms (10 steps, the wheel's travel of 2.8 mm) peaks at 92.9 and
+  // 100.2 kN (springs, deformed). Tolerances: deformed within 15 % of the
+  // springs (raw) and 10 % (averaged); the rigid filter > 3× the springs; the
+  // deformed filter's averaged history nearer the springs' than a quarter of
+  // the rigid filter's largest difference.
   const double dt = 1e-5;
   const std::vector<double> springs = forces(false, dt), deformed = forces(true, dt), rigid = forces(true, dt, true);
   ASSERT_EQ(springs.size(), deformed.size());
