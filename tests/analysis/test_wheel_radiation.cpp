@@ -97,6 +97,18 @@ TEST(WheelRadiation, RigidWheelInItsPlaneIsADipoleOfItsVolumeAtLowFrequency) {
   EXPECT_NEAR(wheel_translation_radiation_efficiency(a, b, V, 2 * k) / sigma, 16, 0.02);
 }
 
+TEST(WheelRadiation, PulsatingTreadIsAMonopoleAndTheRadialDipoleIsTheTranslation) {
+  const double a = 0.46, b = 0.135, V = 0.045, k = 2 * kPi * 5 / 343.2, S = 2 * kPi * a * b;
+  // W = ρ c σ S ⟨v²⟩ → ρ c k² S² ⟨v²⟩ / (4π)
+  EXPECT_NEAR(wheel_radial_radiation_efficiency(0, a, b, V, k) / (k * k * S / (4 * kPi)), 1.0, 1e-3);
+  EXPECT_NEAR(wheel_radial_radiation_efficiency(0, a, b, V, 2 * k) / wheel_radial_radiation_efficiency(0, a, b, V, k),
+              4, 0.01);
+  EXPECT_NEAR(wheel_radial_radiation_efficiency(0, a, b, V, 2 * kPi * 2e4 / 343.2), 1.0, 1e-3);
+  EXPECT_DOUBLE_EQ(wheel_radial_radiation_efficiency(1, a, b, V, 3.0),
+                   wheel_translation_radiation_efficiency(a, b, V, 3.0));
+  EXPECT_THROW(wheel_radial_radiation_efficiency(2, a, b, V, 3.0), InputError);
+}
+
 TEST(WheelRadiation, RefusesBadArguments) {
   EXPECT_THROW(baffled_disc_mode_radiation_efficiency(-1, 1.0), InputError);
   EXPECT_THROW(baffled_disc_mode_radiation_efficiency(0, 0.0), InputError);

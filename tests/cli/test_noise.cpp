@@ -315,6 +315,59 @@ TEST(NoiseCli, ImpactNoiseOfTheFlagshipDipWritesBandsFastLevelAndTotals) {
   EXPECT_GT(lf_max, near - 10);
 }
 
+// A modal wheelset (vehicle model C, docs/input.md §4.4.1) whose modes file has
+// the radiation columns: noise.csv gets the axial modes as source
+// "wheel_axial", the radial ones add to "wheel"; the total is the energetic sum
+// of the four sources, the rail's levels are those of the same run without the
+// columns (the modes' radiation does not change the vibration), and the modal
+// velocities stay out of the time series.
+TEST(NoiseCli, ModalWheelsetRadiatesPerModeTypeInNoiseCsv) {
+  const fs::path dir = scratch();
+  const std::string modes =
+      "rigid_mass_kg, 567.5\n"
+      "mode, frequency_Hz, damping_ratio, shape_per_sqrt_kg{}\n"
+      "1, 85.2568, 0.01, 1.61599e-02{}\n"
+      "2, 394.584, 0.01, 1.90984e-02{}\n"
+      "3, 996.472, 0.01, 1.63000e-02{}\n";
+  write_text(dir / "silent.csv", fmt::format(fmt::runtime(modes), "", "", "", ""));
+  write_text(dir / "radiating.csv",
+             fmt::format(fmt::runtime(modes), ", nodal_diameters, axial_rms_per_sqrt_kg, radial_rms_per_sqrt_kg",
+                         ", 1, 0.01, 0.0114", ", 0, 0.02, 0", ", 1, 0, 0.0115"));
+  std::string text = replaced(read_text(kImpact), "model = \"B\"", "model = \"C\"");
+  text = replaced(text, "mass = \"567.5 kg\"", "modes = \"MODES\"");
+  write_text(dir / "silent.toml", replaced(text, "MODES", "silent.csv"));
+  write_text(dir / "radiating.toml", replaced(text, "MODES", "radiating.csv"));
+  for (const char* c : {"silent", "radiating"}) {
+    const Result r = raildyn({"run", (dir / (std::string(c) + ".toml")).string(), "-o", (dir / c).string(), "-q",
+                              "--set", "solver.distance=1 m"},
+                             dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  const Levels silent = read_noise(dir / "silent" / "noise.csv");
+  const Levels modal = read_noise(dir / "radiating" / "noise.csv");
+  for (const char* rec : {"near", "far"}) {
+    EXPECT_EQ(silent.at(rec).count("wheel_axial"), 0u) << rec;
+    ASSERT_EQ(modal.at(rec).size(), 5u) << rec;  // rail, sleeper, wheel, wheel_axial and total
+    const auto& s = modal.at(rec);
+    for (const auto& [band, total] : s.at("total")) {
+      EXPECT_NEAR(total,
+                  energetic({s.at("rail").at(band), s.at("sleeper").at(band), s.at("wheel").at(band),
+                             s.at("wheel_axial").at(band)}),
+                  1e-9);
+      EXPECT_NEAR(s.at("rail").at(band), silent.at(rec).at("rail").at(band), 1e-9);
+      EXPECT_GE(s.at("wheel").at(band), silent.at(rec).at("wheel").at(band) - 1e-9);  // the radial parts add
+    }
+  }
+  const json n = json::parse(read_text(dir / "radiating" / "summary.json"))["noise"];
+  EXPECT_TRUE(n["sound_power_level_dB_re_1pW"].contains("wheel_axial"));
+  const std::string header = read_text(dir / "radiating" / "timeseries.csv").substr(0, 400);
+  EXPECT_EQ(header.find("etadot"), std::string::npos) << header;
+  // The modes file without the columns: a note says the modes do not radiate.
+  const Result r = raildyn(
+      {"run", (dir / "silent.toml").string(), "-o", (dir / "again").string(), "--set", "solver.distance=0.1 m"}, dir);
+  EXPECT_NE(r.err.find("do not radiate"), std::string::npos) << r.err;
+}
+
 // raildyn plot of a run folder with [noise]: the bars per band and the fast level vs time.
 TEST(NoiseCli, PlotOfARunDrawsTheImpactNoiseBarsAndTheFastLevel) {
   const fs::path dir = scratch();

@@ -17,6 +17,7 @@
 #include "raildyn/analysis/radiation.hpp"
 #include "raildyn/analysis/section_bem.hpp"
 #include "raildyn/analysis/section_directivity.hpp"
+#include "raildyn/analysis/wheel_radiation.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/simulation/impact_noise.hpp"
 
@@ -258,8 +259,11 @@ TEST(ImpactNoise, StillWheelRadiatesAsAPointSourceFromItsDisplacement) {
   const double wh = 2 * kPi * f / fs, gain = (8 * std::sin(wh) - std::sin(2 * wh)) / (6 * wh);
   const double ms = std::pow(2 * kPi * f * z * gain, 2) / 2;
   const double k = 2 * kPi * r.bands[b].centre / 343.2, a = n.wheel_radius;
-  const double power = kRhoC * analysis::circular_piston_radiation_efficiency(a, k) * 2 * kPi * a * a * ms;
+  // The rigid wheel moving in its plane (docs/theory.md §14.7): W = ρ c σ_t π a b ⟨U²⟩.
+  const double sigma = analysis::wheel_translation_radiation_efficiency(a, n.wheel_width, n.wheel_volume, k);
+  const double power = kRhoC * sigma * kPi * a * n.wheel_width * ms;
   EXPECT_NEAR(r.power[b][2] / power, 1, 1e-4);  // the end samples' one-sided differences
+  EXPECT_FALSE(r.enabled[3]);                   // no modal wheel
   EXPECT_NEAR(r.wheel_velocity_ms[b] / ms, 1, 1e-4);
   const double hc = n.rail_height + centroid_and_top(n.section).second + a;  // wheel centre height
   const NoiseReceiverSpec& rs = n.receivers[1];
@@ -267,6 +271,54 @@ TEST(ImpactNoise, StillWheelRadiatesAsAPointSourceFromItsDisplacement) {
   const double g = 1 / (4 * kPi * (d2 + (rs.height - hc) * (rs.height - hc))) +
                    1 / (4 * kPi * (d2 + (rs.height + hc) * (rs.height + hc)));
   EXPECT_NEAR(r.pressure_ms[1][b][2] / (kRhoC * power * g), 1, 1e-4);
+}
+
+// A modal wheel (docs/theory.md §14.7): a still rigid wheel whose two modes'
+// velocities are tones, mode 1 axial with no nodal diameter, mode 2 radial
+// with one: each radiates W = ρ c σ S (rms per unit modal velocity)² ⟨η̇²⟩_b
+// from the wheel's centre, the axial part as source "wheel_axial", the radial
+// one added to "wheel".
+TEST(ImpactNoise, ModalWheelRadiatesEachModeByItsType) {
+  NoiseSpec n = spec();
+  n.ground = analysis::Ground::rigid;
+  n.wheel_modes = {{"w1.mode1", 0, 0.05, 0.0}, {"w1.mode2", 1, 0.0, 0.03}};
+  const double fs = 20000, f1 = 800, f2 = 1600, e = 1e-3;  // η̇ amplitude [m √kg / s]
+  RailVelocityRecords rec = tone(f1, 0.0, 1, 1, fs, 1.0);
+  const std::size_t samples = rec.velocity[0].size();
+  rec.wheels = {wheel_tone(f1, 0.0, 0.5, 0.0, fs, samples)};  // the rigid body still
+  rec.mode_dofs = {"w1.mode1", "w1.mode2"};
+  rec.mode_velocity.assign(2, std::vector<double>(samples));
+  for (std::size_t j = 0; j < samples; ++j) {
+    const double t = static_cast<double>(j) / fs;
+    rec.mode_velocity[0][j] = e * std::sin(2 * kPi * f1 * t);
+    rec.mode_velocity[1][j] = e * std::sin(2 * kPi * f2 * t);
+  }
+  const NoiseResult r = impact_noise(rec, n);
+  ASSERT_TRUE(r.enabled[2]);
+  ASSERT_TRUE(r.enabled[3]);
+  const double a = n.wheel_radius, b = n.wheel_width, ms = e * e / 2;
+  const std::size_t b1 = band_of(r, 800), b2 = band_of(r, 1600);
+  const double k1 = 2 * kPi * r.bands[b1].centre / 343.2, k2 = 2 * kPi * r.bands[b2].centre / 343.2;
+  const double w_axial =
+      kRhoC * analysis::unbaffled_disc_radiation_efficiency(0, k1 * a) * 2 * kPi * a * a * 0.05 * 0.05 * ms;
+  const double w_radial = kRhoC * analysis::wheel_radial_radiation_efficiency(1, a, b, n.wheel_volume, k2) * 2 * kPi *
+                          a * b * 0.03 * 0.03 * ms;
+  EXPECT_NEAR(r.power[b1][3] / w_axial, 1, 1e-9);
+  EXPECT_NEAR(r.power[b2][2] / w_radial, 1, 1e-9);
+  EXPECT_LT(r.power[b1][2], 1e-6 * w_axial);  // each mode in its own type (and band) only
+  EXPECT_LT(r.power[b2][3], 1e-6 * w_radial);
+  const double hc = n.rail_height + centroid_and_top(n.section).second + a;
+  const NoiseReceiverSpec& rs = n.receivers[1];
+  const double d2 = (rs.x - 0.5) * (rs.x - 0.5) + rs.distance * rs.distance;
+  const double g = 1 / (4 * kPi * (d2 + (rs.height - hc) * (rs.height - hc))) +
+                   1 / (4 * kPi * (d2 + (rs.height + hc) * (rs.height + hc)));
+  EXPECT_NEAR(r.pressure_ms[1][b1][3] / (kRhoC * w_axial * g), 1, 1e-9);
+  EXPECT_NEAR(r.pressure_ms[1][b2][2] / (kRhoC * w_radial * g), 1, 1e-9);
+  // Without the wheel source the modes are silent too.
+  n.wheel = false;
+  const NoiseResult off = impact_noise(rec, n);
+  EXPECT_FALSE(off.enabled[2]);
+  EXPECT_FALSE(off.enabled[3]);
 }
 
 TEST(ImpactNoise, MovingWheelAveragesItsGeometryOverThePassBy) {
@@ -377,6 +429,26 @@ TEST(ImpactNoise, RecorderKeepsEachWheelOnceFromTheMiddleOfItsDistributedContact
   EXPECT_EQ(r.wheels[1].position.at(0), col("x_w2.2_m"));
   EXPECT_EQ(r.wheels[1].displacement.at(0), col("zw_w2.2_m"));
   EXPECT_EQ(r.velocity.at(1).at(0), col("noise1_v_m_per_s"));
+  // The modal velocities of radiating modes are kept as records and not passed on.
+  struct Keep final : Recorder {
+    std::vector<std::string> names;
+    void begin(const std::vector<std::string>& c) override { names = c; }
+    void record(const std::vector<double>&) override {}
+    void end() override {}
+  } inner;
+  std::vector<std::string> with_modes = channels;
+  with_modes.insert(with_modes.end() - 2, "etadot_w1.mode1");
+  RailVelocityRecorder modal(&inner, n, probes, 0, 3);
+  modal.begin(with_modes);
+  std::vector<double> row2(with_modes.size());
+  for (std::size_t c = 0; c < row2.size(); ++c) row2[c] = static_cast<double>(c);
+  modal.record(row2);
+  const RailVelocityRecords rm = modal.take_records(1000);
+  ASSERT_EQ(rm.mode_dofs.size(), 1u);
+  EXPECT_EQ(rm.mode_dofs[0], "w1.mode1");
+  EXPECT_EQ(rm.mode_velocity.at(0).at(0), static_cast<double>(with_modes.size() - 3));
+  EXPECT_EQ(std::count(inner.names.begin(), inner.names.end(), "etadot_w1.mode1"), 0);
+  EXPECT_EQ(inner.names.size(), with_modes.size() - 1 - 2);  // the added noise probes are hidden too
   // The point contact keeps every wheel channel as a wheel.
   RailVelocityRecorder point(nullptr, n, probes, 0, 1);
   point.begin(channels);

@@ -86,4 +86,16 @@ double wheel_translation_radiation_efficiency(double a, double b, double volume,
   return s / (1 + s);
 }
 
+double wheel_radial_radiation_efficiency(int n, double a, double b, double volume, double k) {
+  const char* fn = "wheel_radial_radiation_efficiency";
+  check_disc_order(fn, n);
+  if (n == 1) return wheel_translation_radiation_efficiency(a, b, volume, k);
+  check_positive(fn, "a [m]", a);
+  check_positive(fn, "b [m]", b);
+  check_positive(fn, "volume [m³]", volume);
+  check_positive(fn, "k [rad/m]", k);
+  const double s = k * k * a * b / 2;
+  return s / (1 + s);
+}
+
 }  // namespace raildyn::analysis

@@ -38,6 +38,10 @@
 ///   W = ρ c k⁴ V² ⟨U²⟩ / (12π), so s(k) = k⁴ V² / (12 π² a b);
 ///   high ka: σ → 1 (the tread radiates as a plane);
 ///   σ_t = s / (1 + s): exact in both limits, an interpolation in between.
+/// A mode's radial part with one nodal diameter is given the same σ (its dipole
+/// strength taken as the wheel's volume: approximate, the web and hub of a
+/// flexible mode do not move with the tread); with none, the pulsating tread is a
+/// monopole (below).
 
 namespace raildyn::analysis {
 
@@ -60,5 +64,13 @@ double unbaffled_disc_low_frequency_efficiency(int n, double ka);
 /// the area π a b and the wheel's velocity: W = ρ c σ_t π a b ⟨U²⟩.
 /// @throws InputError unless a, b, V, k are finite and > 0.
 double wheel_translation_radiation_efficiency(double a, double b, double volume, double k);
+
+/// σ of the tread's radial motion with n nodal diameters, referred to the
+/// tread S = 2πab and its mean square normal velocity: n = 1 the motion in the
+/// plane (wheel_translation_radiation_efficiency; ⟨v_n²⟩ = ⟨U²⟩/2); n = 0 the
+/// pulsating tread, a compact monopole of volume velocity S v_n
+/// (W = ρ c k² S² ⟨v_n²⟩/(4π) for ka ≪ 1): s = k² a b / 2, σ = s/(1 + s).
+/// @throws InputError if n is not 0 or 1, or a, b, V, k are not finite and > 0.
+double wheel_radial_radiation_efficiency(int n, double a, double b, double volume, double k);
 
 }  // namespace raildyn::analysis

@@ -69,6 +69,10 @@ const char* const kShapeLeft = "shape_left_per_sqrt_kg";
 const char* const kShapeRight = "shape_right_per_sqrt_kg";
 const char* const kLabel = "mode";
 const char* const kRigidMass = "rigid_mass_kg";
+// Radiation of the mode (noise, docs/input.md §4.4.1, theory §14.7); optional, all three together.
+const char* const kNodal = "nodal_diameters";
+const char* const kAxial = "axial_rms_per_sqrt_kg";
+const char* const kRadial = "radial_rms_per_sqrt_kg";
 
 }  // namespace
 
@@ -79,7 +83,7 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
   int line = 0;
   int mass_line = 0;
   std::vector<std::string> header;
-  int col_f = -1, col_z = -1, col_s = -1, col_l = -1, col_sl = -1, col_sr = -1;
+  int col_f = -1, col_z = -1, col_s = -1, col_l = -1, col_sl = -1, col_sr = -1, col_n = -1, col_ax = -1, col_rad = -1;
   auto fail = [&](const std::string& what) -> void { throw InputError(fmt::format("{}:{}: {}", name, line, what)); };
   auto number = [&](const std::string& column, const std::string& cell) {
     double v = 0;
@@ -117,6 +121,9 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
                     : header[c] == kLabel      ? &col_l
                     : header[c] == kShapeLeft  ? &col_sl
                     : header[c] == kShapeRight ? &col_sr
+                    : header[c] == kNodal      ? &col_n
+                    : header[c] == kAxial      ? &col_ax
+                    : header[c] == kRadial     ? &col_rad
                                                : nullptr;
         if (!slot) {
           std::string hint;
@@ -124,8 +131,8 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
             hint =
                 " (raildyn is one-rail with symmetric loading: give only the modes symmetric about the track "
                 "centre line with their value at this rail's contact point, in column shape_per_sqrt_kg)";
-          fail(fmt::format("unknown column '{}' (valid: {}, {}, {}, {}){}", header[c], kLabel, kFrequency, kDamping,
-                           kShape, hint));
+          fail(fmt::format("unknown column '{}' (valid: {}, {}, {}, {}; for noise {}, {}, {}){}", header[c], kLabel,
+                           kFrequency, kDamping, kShape, kNodal, kAxial, kRadial, hint));
         }
         if (*slot >= 0) fail(fmt::format("column '{}' given twice", header[c]));
         *slot = static_cast<int>(c);
@@ -138,6 +145,13 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
         fail(fmt::format("missing column '{}' in the header (two rails need both contact points)",
                          col_sl < 0 ? kShapeLeft : kShapeRight));
       out.sided = sided;
+      const int radiation_columns = (col_n >= 0) + (col_ax >= 0) + (col_rad >= 0);
+      if (radiation_columns > 0 && radiation_columns < 3)
+        fail(fmt::format("missing column '{}' in the header (the radiation of the modes needs {}, {} and {})",
+                         col_n < 0    ? kNodal
+                         : col_ax < 0 ? kAxial
+                                      : kRadial,
+                         kNodal, kAxial, kRadial));
       for (const auto& [col, key] : {std::pair{col_f, kFrequency}, {col_z, kDamping}, {sided ? col_sl : col_s, kShape}})
         if (col < 0) fail(fmt::format("missing column '{}' in the header", key));
       continue;
@@ -156,6 +170,20 @@ ModalWheelset parse_modal_wheelset(const std::string& text, const std::string& n
     }
     if (!(m.frequency > 0)) fail(fmt::format("{} = {}: must be > 0 [Hz]", kFrequency, cells[col_f]));
     if (!(m.damping_ratio >= 0)) fail(fmt::format("{} = {}: must be >= 0", kDamping, cells[col_z]));
+    if (col_n >= 0) {
+      const double n = number(kNodal, cells[col_n]);
+      m.axial_rms = number(kAxial, cells[col_ax]);
+      m.radial_rms = number(kRadial, cells[col_rad]);
+      if (!(m.axial_rms >= 0)) fail(fmt::format("{} = {}: must be >= 0 [1/sqrt(kg)]", kAxial, cells[col_ax]));
+      if (!(m.radial_rms >= 0)) fail(fmt::format("{} = {}: must be >= 0 [1/sqrt(kg)]", kRadial, cells[col_rad]));
+      if (n != std::floor(n) || n < 0 || n > 1)
+        fail(
+            fmt::format("{} = {}: must be 0 or 1 (the radiation of modes with more nodal diameters is not "
+                        "modelled)",
+                        kNodal, cells[col_n]));
+      m.nodal_diameters = static_cast<int>(n);
+      if (m.axial_rms == 0 && m.radial_rms == 0) m.nodal_diameters = -1;  // it does not radiate
+    }
     out.modes.push_back(m);
     out.labels.push_back(col_l >= 0 ? cells[col_l] : "");
   }

@@ -3,7 +3,10 @@
 
 #include "raildyn/io/read_noise.hpp"
 
+#include <algorithm>
 #include <filesystem>
+
+#include <fmt/ranges.h>
 
 #include "raildyn/analysis/octave.hpp"
 #include "raildyn/excitation/roughness.hpp"
@@ -237,6 +240,8 @@ void read_common(Table& t, CaseSpec& c, NoiseSpec& n) {
           "roughness_offset",
           "contact_filter",
           "wheel_radius",
+          "wheel_width",
+          "wheel_volume",
           "sleeper_length",
           "sleeper_width",
           "rail_probes",
@@ -258,6 +263,8 @@ void read_common(Table& t, CaseSpec& c, NoiseSpec& n) {
 /// The radiating sizes of wheel and sleepers (both commands).
 void read_source_sizes(Table& t, NoiseSpec& n, double wheel_radius) {
   n.wheel_radius = t.quantity_or("wheel_radius", dim::length, wheel_radius > 0 ? wheel_radius : 0.46);
+  n.wheel_width = t.quantity_or("wheel_width", dim::length, 0.135);
+  n.wheel_volume = t.quantity_or("wheel_volume", Dimension{0, 3, 0}, 0.045);  // [m³]
   n.sleeper_length = t.quantity_or("sleeper_length", dim::length, 1.25);
   n.sleeper_width = t.quantity_or("sleeper_width", dim::length, 0.25);
 }
@@ -351,6 +358,29 @@ void add_sleeper_probes(CaseSpec& c, NoiseSpec& n) {
   }
 }
 
+/// The radiating modes of modal wheels (the modes file's radiation columns,
+/// docs/input.md §4.4.1): the wheels of model C that have them radiate from
+/// their modal velocities; a note names the others.
+void add_wheel_modes(CaseSpec& c, NoiseSpec& n) {
+  std::vector<std::string> silent;
+  for (const WheelSpec& w : c.vehicle.wheels) {
+    if (w.model != WheelModel::modal || w.modes.empty()) continue;
+    bool any = false;
+    for (std::size_t k = 0; k < w.modes.size(); ++k)
+      if (w.modes[k].nodal_diameters >= 0) {
+        n.wheel_modes.push_back({fmt::format("{}.mode{}", w.name, k + 1), w.modes[k].nodal_diameters,
+                                 w.modes[k].axial_rms, w.modes[k].radial_rms});
+        any = true;
+      }
+    if (!any) silent.push_back(w.name);
+  }
+  if (!silent.empty())
+    c.notes.push_back(fmt::format(
+        "noise: the modes of the modal wheel(s) {} do not radiate (their modes file has no columns nodal_diameters, "
+        "axial_rms_per_sqrt_kg, radial_rms_per_sqrt_kg); the wheel radiates from its rigid-body vertical velocity",
+        fmt::join(silent, ", ")));
+}
+
 }  // namespace
 
 void read_noise_of_freq(Table& t, CaseSpec& c, double wheel_radius, bool infinite_rail, double x_default) {
@@ -363,6 +393,14 @@ void read_noise_of_freq(Table& t, CaseSpec& c, double wheel_radius, bool infinit
                     t.where()));
   read_rolling(t, c, n);
   read_source_sizes(t, n, wheel_radius);
+  if (n.wheel)
+    for (const WheelSpec& w : c.vehicle.wheels)
+      if (std::any_of(w.modes.begin(), w.modes.end(), [](const WheelMode& m) { return m.nodal_diameters >= 0; })) {
+        c.notes.push_back(
+            "noise: raildyn freq radiates each wheel from its contact-point velocity as a rigid wheel moving in its "
+            "plane; the modes' radiation columns (nodal_diameters, ...) are used by raildyn run only");
+        break;
+      }
   read_receivers(t, n, x_default);
   bool run_keys = false;
   for (const char* k : kRunOnly) run_keys = run_keys || t.has(k);
@@ -398,10 +436,7 @@ void read_noise_of_run(Table& t, CaseSpec& c, double wheel_radius) {
   read_source_sizes(t, n, wheel_radius);
   if (n.coherent)
     c.notes.push_back("noise: a run sums the rail incoherently (coherent = true is used by raildyn freq)");
-  if (n.wheel)
-    c.notes.push_back(
-        "noise: the wheel of a run radiates from its rigid-body vertical velocity (the modal wheelset's modes are "
-        "not used)");
+  if (n.wheel) add_wheel_modes(c, n);
   read_receivers(t, n, c.vehicle.position);
   read_rail_probes(t, c, n);
   if (n.sleeper) add_sleeper_probes(c, n);

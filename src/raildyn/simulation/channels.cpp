@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <stdexcept>
+
 #include "raildyn/core/error.hpp"
 
 namespace raildyn {
@@ -47,6 +50,8 @@ std::string probe_channel(std::string_view probe, ProbeQuantity q) {
   return fmt::format("{}_{}", probe, probe_suffix(q));
 }
 
+std::string modal_velocity_channel(std::string_view dof) { return fmt::format("etadot_{}", dof); }
+
 std::vector<std::string> channel_names(const std::vector<std::string>& wheels, const std::vector<ProbeSpec>& probes) {
   std::vector<std::string> names{std::string(kTimeChannel)};
   for (const std::string& w : wheels)
@@ -89,6 +94,22 @@ TimeSeriesRow::TimeSeriesRow(const CaseSpec& spec, const CoupledModel& model) : 
   std::vector<std::string> wheels;
   for (const auto& w : model.vehicle.wheels) wheels.push_back(w.name);
   names_ = channel_names(wheels, spec.output.probes);
+  if (spec.noise && spec.noise->wheel) {  // the radiating modal coordinates, before the probes' channels
+    std::vector<std::string> modal;
+    for (const NoiseSpec::WheelModeRadiation& m : spec.noise->wheel_modes) {
+      const auto& dofs = model.vehicle.dof_names;
+      const auto it = std::find(dofs.begin(), dofs.end(), m.dof);
+      if (it == dofs.end()) throw std::logic_error("TimeSeriesRow: no vehicle DOF " + m.dof);
+      modal_velocity_dofs_.push_back(static_cast<int>(it - dofs.begin()));
+      modal.push_back(modal_velocity_channel(m.dof));
+    }
+    const std::size_t first_probe = names_.size() - [&] {
+      std::size_t q = 0;
+      for (const ProbeSpec& p : spec.output.probes) q += p.quantities.size();
+      return q;
+    }();
+    names_.insert(names_.begin() + static_cast<std::ptrdiff_t>(first_probe), modal.begin(), modal.end());
+  }
   const Track& track = model.track;
   for (const ProbeSpec& p : spec.output.probes) {
     for (ProbeQuantity q : p.quantities) {
@@ -171,6 +192,7 @@ const std::vector<double>& TimeSeriesRow::operator()(const CoupledState& s, cons
     row_[k++] = s.compression[j];
     wheel_forces_[static_cast<std::size_t>(j)] = {at[j], s.force[j]};
   }
+  for (int d : modal_velocity_dofs_) row_[k++] = s.vehicle_v[d];
   for (const Probe& c : probes_) row_[k++] = probe_value(c, s);
   return row_;
 }

@@ -43,6 +43,10 @@ std::string wheel_channel(WheelChannel c, std::string_view wheel);
 std::string_view probe_suffix(ProbeQuantity q);
 /// "<probe>_<suffix>", e.g. "rail_dip_a_m_per_s2".
 std::string probe_channel(std::string_view probe, ProbeQuantity q);
+
+/// The channel of the velocity of the modal coordinate named `dof` (a vehicle
+/// DOF, "<wheel>.mode<k>") [m √kg / s]: "etadot_<dof>".
+std::string modal_velocity_channel(std::string_view dof);
 /// Every channel of a run with these wheels and probes, in column order.
 std::vector<std::string> channel_names(const std::vector<std::string>& wheels, const std::vector<ProbeSpec>& probes);
 
@@ -57,7 +61,9 @@ SeatDofs probe_support_dofs(const Track& track, const ProbeSpec& probe);
 std::vector<int> probe_dofs(const Track& track, const ProbeSpec& probe);
 
 /// The rows of a run's time series: the channels of channel_names() for the
-/// model's wheels and spec.output.probes, evaluated from a state. The rail
+/// model's wheels and spec.output.probes, evaluated from a state (with
+/// [noise] and radiating modal wheels, the modal velocities between the
+/// wheels' and the probes' channels: modal_velocity_channel). The rail
 /// under a wheel, zr_j = rail_value(u, at_j) + Σ_i bubble(at_j, at_i) P_i,
 /// includes the local deflection of the loaded element (docs/theory.md §1.3);
 /// the rail's bending moment, stress and shear force at a probe include the
@@ -90,6 +96,10 @@ class TimeSeriesRow {
   const CoupledModel& m_;
   std::vector<std::string> names_;
   std::vector<Probe> probes_;
+  /// Vehicle DOFs whose velocity is a channel "etadot_<dof name>" after the
+  /// wheels' channels: the radiating modal coordinates of spec.noise
+  /// (NoiseSpec::wheel_modes; kept by the noise recorder, not written).
+  std::vector<int> modal_velocity_dofs_;
   std::vector<RailPointForce> wheel_forces_;  // the wheels as point forces on the rail
   std::vector<double> row_;
 };

@@ -20,6 +20,7 @@
 #include "raildyn/analysis/section_bem_table.hpp"
 #include "raildyn/analysis/section_directivity.hpp"
 #include "raildyn/analysis/weighting.hpp"
+#include "raildyn/analysis/wheel_radiation.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/simulation/channels.hpp"
 #include "raildyn/solver/simd.hpp"
@@ -201,12 +202,21 @@ void RailVelocityRecorder::begin(const std::vector<std::string>& channels) {
       columns_.push_back(column(wheel_channel(WheelChannel::wheel_displacement, p)));
     }
   }
+  // The modal velocities of radiating modal wheels (TimeSeriesRow adds them for the noise only).
+  mode_names_.clear();
+  const std::string modal_prefix = modal_velocity_channel("");
+  const auto modal = [&](const std::string& c) { return c.rfind(modal_prefix, 0) == 0; };
+  for (std::size_t c = 0; c < channels.size(); ++c)
+    if (modal(channels[c])) {
+      mode_names_.push_back(channels[c].substr(modal_prefix.size()));
+      columns_.push_back(c);
+    }
   values_.assign(columns_.size(), {});
   for (std::vector<double>& v : values_) v.reserve(rows_);
   passed_.clear();
   std::vector<std::string> passed;
   for (std::size_t c = 0; c < channels.size(); ++c)
-    if (!std::binary_search(hidden_.begin(), hidden_.end(), channels[c])) {
+    if (!std::binary_search(hidden_.begin(), hidden_.end(), channels[c]) && !modal(channels[c])) {
       passed_.push_back(c);
       passed.push_back(channels[c]);
     }
@@ -244,6 +254,10 @@ RailVelocityRecords RailVelocityRecorder::take_records(double sample_rate) {
   }
   for (std::size_t j = 0; j < wheel_names_.size(); ++j)
     r.wheels.push_back({wheel_names_[j], std::move(values_[probes + 2 * j]), std::move(values_[probes + 2 * j + 1])});
+  for (std::size_t m = 0; m < mode_names_.size(); ++m) {
+    r.mode_dofs.push_back(mode_names_[m]);
+    r.mode_velocity.push_back(std::move(values_[probes + 2 * wheel_names_.size() + m]));
+  }
   values_.clear();
   return r;
 }
@@ -276,6 +290,27 @@ NoiseResult impact_noise(RailVelocityRecords rec, const NoiseSpec& noise, FastLe
         out.bands.empty() ? 0.0 : out.bands.back().nominal, out.bands.empty() ? 0.0 : out.bands.back().upper, fs / 2));
   const std::size_t nb = out.bands.size(), nr = noise.receivers.size();
   const std::size_t ns = out.enabled[1] ? rec.sleeper_x.size() : 0, nw = out.enabled[2] ? rec.wheels.size() : 0;
+  // The radiating modes of modal wheels, each on the wheel its DOF name "<wheel>.mode<k>" starts with.
+  if (rec.mode_velocity.size() != rec.mode_dofs.size())
+    throw InputError("impact noise: one modal velocity record per mode");
+  const std::size_t nm = nw ? rec.mode_dofs.size() : 0;
+  std::vector<std::size_t> mode_wheel(nm);
+  std::vector<NoiseSpec::WheelModeRadiation> mode_spec(nm);
+  for (std::size_t m = 0; m < nm; ++m) {
+    const std::string& dof = rec.mode_dofs[m];
+    const auto spec = std::find_if(noise.wheel_modes.begin(), noise.wheel_modes.end(),
+                                   [&](const NoiseSpec::WheelModeRadiation& w) { return w.dof == dof; });
+    const std::string wheel = dof.substr(0, dof.rfind(".mode"));
+    const auto on =
+        std::find_if(rec.wheels.begin(), rec.wheels.end(), [&](const WheelNoiseRecord& w) { return w.name == wheel; });
+    if (spec == noise.wheel_modes.end() || on == rec.wheels.end())
+      throw InputError(fmt::format("impact noise: mode {}: no radiation data or no wheel '{}'", dof, wheel));
+    if (rec.mode_velocity[m].size() != n)
+      throw InputError("impact noise: the records must have one length >= 16 samples");
+    mode_spec[m] = *spec;
+    mode_wheel[m] = static_cast<std::size_t>(on - rec.wheels.begin());
+    if (spec->axial_rms > 0) out.enabled[3] = true;
+  }
 
   // Probes in increasing x, their weights.
   std::vector<std::size_t> order(np);
@@ -289,10 +324,11 @@ NoiseResult impact_noise(RailVelocityRecords rec, const NoiseSpec& noise, FastLe
   const analysis::Sos hp =
       noise.high_pass > 0 ? analysis::butterworth_highpass(4, noise.high_pass, fs) : analysis::Sos{};
   std::vector<std::vector<double>> v;
-  v.reserve(np + ns + nw);
+  v.reserve(np + ns + nw + nm);
   for (std::size_t k = 0; k < np; ++k) v.push_back(prepared(std::move(rec.velocity[order[k]])));
   for (std::size_t k = 0; k < ns; ++k) v.push_back(prepared(std::move(rec.sleeper_velocity[k])));
   for (std::size_t j = 0; j < nw; ++j) v.push_back(prepared(differentiated(rec.wheels[j].displacement, fs)));
+  for (std::size_t m = 0; m < nm; ++m) v.push_back(prepared(std::move(rec.mode_velocity[m])));
   const std::size_t nsig = v.size();
   if (noise.high_pass > 0) {  // kLanes records at a time (the same arithmetic as one sosfilt each)
     std::array<std::vector<double>, kLanes> hv;
@@ -320,11 +356,11 @@ NoiseResult impact_noise(RailVelocityRecords rec, const NoiseSpec& noise, FastLe
   }
 
   // Band mean squares by the FFT-band method, two records per complex transform, paired
-  // within each source (rail probes, sleepers, wheels) so that a source's levels do not
+  // within each source (rail probes, sleepers, wheels, modes) so that a source's levels do not
   // depend on the others' records, not even in the last bit.
   std::vector<std::vector<double>> ms(nsig);  // [signal][band]
-  const std::size_t group_end[] = {np, np + ns, nsig};
-  for (std::size_t g = 0; g < 3; ++g)
+  const std::size_t group_end[] = {np, np + ns, np + ns + nw, nsig};
+  for (std::size_t g = 0; g < 4; ++g)
     for (std::size_t k = g == 0 ? 0 : group_end[g - 1]; k < group_end[g]; k += 2) {
       const std::size_t other = std::min(k + 1, group_end[g] - 1);  // an odd last record is paired with itself
       const std::array<std::vector<double>, 2> p = analysis::power_spectra(v[k], v[other]);
@@ -339,8 +375,13 @@ NoiseResult impact_noise(RailVelocityRecords rec, const NoiseSpec& noise, FastLe
     for (std::size_t r = 0; r < nr; ++r)
       for (std::size_t t = 0; t < n; ++t)
         G[j][r][t] = point_factor(rec.wheels[j].position[t], wheel_centre, noise.ground, noise.receivers[r], air);
-  std::vector<std::vector<analysis::Complex>> wheel_spectrum(nw);
-  for (std::size_t j = 0; j < nw; ++j) wheel_spectrum[j] = analysis::rfft(v[np + ns + j]);
+  // The moving sources: the wheels, then the modes (mover i's wheel: i, or mode_wheel[i − nw]).
+  const std::size_t nmov = nw + nm;
+  const auto wheel_of = [&](std::size_t i) { return i < nw ? i : mode_wheel[i - nw]; };
+  std::vector<std::vector<analysis::Complex>> wheel_spectrum(nmov);
+  for (std::size_t i = 0; i < nmov; ++i) wheel_spectrum[i] = analysis::rfft(v[np + ns + i]);
+  const double tread_area = 2 * kPi * noise.wheel_radius * noise.wheel_width;
+  const double web_area = 2 * kPi * noise.wheel_radius * noise.wheel_radius;
 
   // K[r][b][k]: ⟨p²⟩ at receiver r per ⟨v_k²⟩ in band b (k over rail probes and sleepers; the
   // wheels' factors vary in time: Kw[r][b][j] is the ratio of ⟨p²⟩ to ⟨v_j²⟩ over the record).
@@ -357,12 +398,30 @@ NoiseResult impact_noise(RailVelocityRecords rec, const NoiseSpec& noise, FastLe
     out.rail_velocity_ms[b] = ms[nearest.empty() ? 0 : nearest[0]][b];  // at the first receiver's x
     const double sigma_s =
         ns ? analysis::rectangular_piston_radiation_efficiency(noise.sleeper_length, noise.sleeper_width, k_air) : 0;
-    const double sigma_w = nw ? analysis::circular_piston_radiation_efficiency(noise.wheel_radius, k_air) : 0;
+    const double sigma_w = nw ? analysis::wheel_translation_radiation_efficiency(noise.wheel_radius, noise.wheel_width,
+                                                                                 noise.wheel_volume, k_air)
+                              : 0;
     for (std::size_t k = 0; k < ns; ++k) out.power[b][1] += rc * sigma_s * sleeper_area * ms[np + k][b];
     for (std::size_t j = 0; j < nw; ++j) out.power[b][2] += rc * sigma_w * wheel_area * ms[np + ns + j][b];
     if (nw) out.wheel_velocity_ms[b] = ms[np + ns][b];
-    std::vector<std::vector<double>> wheel_band(nw);
-    for (std::size_t j = 0; j < nw; ++j) wheel_band[j] = band_part(wheel_spectrum[j], n, fs, out.bands[b]);
+    // Per mode: ⟨p²⟩ or W per ⟨η̇²⟩ of its radial ("wheel") and axial ("wheel_axial") parts.
+    std::vector<std::array<double, 2>> mode_factor(nm);
+    for (std::size_t m = 0; m < nm; ++m) {
+      const NoiseSpec::WheelModeRadiation& mr = mode_spec[m];
+      const double r2 = mr.radial_rms * mr.radial_rms, a2 = mr.axial_rms * mr.axial_rms;
+      mode_factor[m] = {
+          r2 > 0 ? rc * tread_area * r2 *
+                       analysis::wheel_radial_radiation_efficiency(mr.nodal_diameters, noise.wheel_radius,
+                                                                   noise.wheel_width, noise.wheel_volume, k_air)
+                 : 0.0,
+          a2 > 0 ? rc * web_area * a2 *
+                       analysis::unbaffled_disc_radiation_efficiency(mr.nodal_diameters, k_air * noise.wheel_radius)
+                 : 0.0};
+      out.power[b][2] += mode_factor[m][0] * ms[np + ns + nw + m][b];
+      out.power[b][3] += mode_factor[m][1] * ms[np + ns + nw + m][b];
+    }
+    std::vector<std::vector<double>> wheel_band(nmov);
+    for (std::size_t i = 0; i < nmov; ++i) wheel_band[i] = band_part(wheel_spectrum[i], n, fs, out.bands[b]);
     for (std::size_t r = 0; r < nr; ++r) {
       const NoiseReceiverSpec& rs = noise.receivers[r];
       if (out.receiver_field[r] == "section") {
@@ -391,6 +450,15 @@ NoiseResult impact_noise(RailVelocityRecords rec, const NoiseSpec& noise, FastLe
         for (std::size_t t = 0; t < n; ++t) sum += G[j][r][t] * wheel_band[j][t] * wheel_band[j][t];
         out.pressure_ms[r][b][2] += rc * sigma_w * wheel_area * sum / static_cast<double>(n);
         K[r][b][np + ns + j] = rc * sigma_w * wheel_area;  // times G(t) in the fast level
+      }
+      for (std::size_t m = 0; m < nm; ++m) {  // the modes, at their wheel's centre
+        const std::vector<double>& g = G[mode_wheel[m]][r];
+        const std::vector<double>& y = wheel_band[nw + m];
+        double sum = 0;
+        for (std::size_t t = 0; t < n; ++t) sum += g[t] * y[t] * y[t];
+        out.pressure_ms[r][b][2] += mode_factor[m][0] * sum / static_cast<double>(n);
+        out.pressure_ms[r][b][3] += mode_factor[m][1] * sum / static_cast<double>(n);
+        K[r][b][np + ns + nw + m] = mode_factor[m][0] + mode_factor[m][1];
       }
     }
   }
@@ -484,7 +552,7 @@ NoiseResult impact_noise(RailVelocityRecords rec, const NoiseSpec& noise, FastLe
               const double c = wgt * K[r][b][k];
               std::vector<double>& q = p2[static_cast<std::size_t>(m)][r];
               if (wheel) {
-                const std::vector<double>& g = G[k - np - ns][r];
+                const std::vector<double>& g = G[wheel_of(k - np - ns)][r];
                 for (std::size_t j = 0; j < q.size(); ++j) q[j] += c * g[j * step] * y[j] * y[j];
               } else {
                 for (std::size_t j = 0; j < q.size(); ++j) q[j] += c * y[j] * y[j];

@@ -35,8 +35,13 @@
 /// above (|p₁|² for the nearest probe, or ρcσ_V PΔx_i/(4πR_i²) …; G_j(t) for
 /// a wheel), then y' = (p² − y)/τ (exact exponential step),
 /// L_F = 10 log10(y/(20 µPa)²).
-/// The modal wheelset's modes (wheel model C) do not radiate here: only the
-/// wheel's rigid-body vertical motion.
+/// Modal wheels (model C with the modes file's radiation columns, docs/theory.md
+/// §14.7): each mode k radiates incoherently from its modal velocity η̇_k
+/// (channel etadot_<wheel>.mode<k>), a point source at its wheel's centre:
+///   W_k = ρ c [σ_rad,n S_t R_k² + σ_ax,n S_d A_k²] ⟨η̇_k²⟩_b,
+/// S_t = 2πab (tread), S_d = 2πa² (web, both faces), R_k, A_k the rms radial and
+/// axial velocities per unit modal velocity; the radial part adds to "wheel",
+/// the axial part is source "wheel_axial".
 
 #include <string>
 #include <vector>
@@ -62,6 +67,10 @@ struct RailVelocityRecords {
   std::vector<double> sleeper_x;
   std::vector<std::vector<double>> sleeper_velocity;
   std::vector<WheelNoiseRecord> wheels;
+  /// The radiating modal coordinates' velocities [m √kg / s] (NoiseSpec::wheel_modes,
+  /// by vehicle DOF name "<wheel>.mode<k>"; the wheel must be among `wheels`).
+  std::vector<std::string> mode_dofs;
+  std::vector<std::vector<double>> mode_velocity;
 };
 
 /// The fast-weighted level vs time at the receivers (weighting noise.weighting).
@@ -98,7 +107,7 @@ class RailVelocityRecorder final : public Recorder {
   bool wheels_ = false;
   int points_per_wheel_ = 1;
   std::size_t rail_count_ = 0;  // names_ and x_: the rail probes, then the sleepers
-  std::vector<std::string> names_, wheel_names_, hidden_;
+  std::vector<std::string> names_, wheel_names_, mode_names_, hidden_;
   std::vector<std::size_t> passed_;  // columns passed on to inner_
   std::vector<double> row_;
   std::vector<double> x_;

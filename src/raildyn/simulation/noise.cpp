@@ -11,6 +11,7 @@
 #include "raildyn/analysis/rolling_noise.hpp"
 #include "raildyn/analysis/section_bem_table.hpp"
 #include "raildyn/analysis/section_directivity.hpp"
+#include "raildyn/analysis/wheel_radiation.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/solver/decay_rate.hpp"
 #include "raildyn/solver/periodic_track.hpp"
@@ -67,7 +68,7 @@ RadiatorGeometry radiator_geometry(const NoiseSpec& noise) {
   g.rail_axis = noise.rail_height + cz / (3 * a);
   g.wheel_centre = noise.rail_height + top + noise.wheel_radius;
   g.sleeper_area = noise.sleeper_length * noise.sleeper_width;
-  g.wheel_area = 2 * kPi * noise.wheel_radius * noise.wheel_radius;
+  g.wheel_area = kPi * noise.wheel_radius * noise.wheel_width;
   return g;
 }
 
@@ -123,7 +124,8 @@ NoiseResult rolling_noise_of_case(const TrackSpec& track, double speed, const st
     t.rail_efficiency = t.bem.translation_efficiency;
     t.sleeper_efficiency =
         analysis::rectangular_piston_radiation_efficiency(noise.sleeper_length, noise.sleeper_width, t.k);
-    t.wheel_efficiency = analysis::circular_piston_radiation_efficiency(noise.wheel_radius, t.k);
+    t.wheel_efficiency = analysis::wheel_translation_radiation_efficiency(noise.wheel_radius, noise.wheel_width,
+                                                                          noise.wheel_volume, t.k);
     t.sleeper_transfer = 1.0 - support_dynamic_stiffness(track.supports.front(), omega) /
                                    pad_dynamic_stiffness(track.supports.front(), omega);
     t.bending_wavenumber =

@@ -67,8 +67,11 @@ struct RollingNoiseWheel {
 };
 
 /// The names of the sources, in output order.
-inline constexpr const char* kNoiseSourceNames[] = {"rail", "sleeper", "wheel"};
-inline constexpr std::size_t kNoiseSources = 3;
+/// "wheel": the wheel's motion in its plane (the rigid translation and the
+/// modes' radial parts); "wheel_axial": the modes' axial parts (modal wheelsets
+/// with radiation data only).
+inline constexpr const char* kNoiseSourceNames[] = {"rail", "sleeper", "wheel", "wheel_axial"};
+inline constexpr std::size_t kNoiseSources = 4;
 
 /// Results per band; per source s in kNoiseSourceNames order (0 for a source that is off).
 struct NoiseResult {

@@ -66,7 +66,19 @@ struct NoiseSpec {
   bool contact_filter = true;                 ///< multiply ⟨r²⟩ by the band mean of sinc²(π b/λ)
   double contact_length = 0;                  ///< b [m] (0: 2a of the static Hertz contact)
   // Geometry of the sources.
-  double wheel_radius = 0.46;    ///< [m] of the radiating web (baffled piston)
+  double wheel_radius = 0.46;   ///< a [m] of the wheel's tread and web
+  double wheel_width = 0.135;   ///< b [m] of the tread (the radiating cylinder segment)
+  double wheel_volume = 0.045;  ///< V [m³] of the wheel (its dipole strength moving in its plane)
+  /// The radiating modes of modal wheelsets (vehicle model C with the modes
+  /// file's radiation columns; docs/theory.md §14.7): the vehicle DOF name of
+  /// the modal coordinate ("<wheel>.mode<k>"), n, and the rms velocities per
+  /// unit modal velocity [1/√kg] (WheelMode).
+  struct WheelModeRadiation {
+    std::string dof;
+    int nodal_diameters = 0;
+    double axial_rms = 0, radial_rms = 0;
+  };
+  std::vector<WheelModeRadiation> wheel_modes;
   double sleeper_length = 1.25;  ///< [m] per rail seat (half a 2.5 m sleeper)
   double sleeper_width = 0.25;   ///< [m]
   // Impact noise (raildyn run): the rail velocity probes along x.

@@ -167,6 +167,13 @@ struct WheelMode {
   /// as symmetric, φ_L = φ_R = shape/√2, docs/theory.md §4.3).
   bool sided = false;
   double shape_right = 0;  ///< φ_k at the right contact point [1/√kg] (sided)
+  /// Radiation of the mode (noise, docs/theory.md §14.7; optional columns of the
+  /// modes file): its number of nodal diameters n (−1: the mode does not radiate)
+  /// and the spatial rms normal velocity per unit modal velocity [1/√kg] of the
+  /// web's axial motion (over both faces, 2πa²) and of the tread's radial motion
+  /// (over the tread, 2πab).
+  int nodal_diameters = -1;
+  double axial_rms = 0, radial_rms = 0;
 };
 
 /// Parameters of one wheel (one rail, half a wheelset).
