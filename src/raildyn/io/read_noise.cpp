@@ -363,6 +363,17 @@ void add_sleeper_probes(CaseSpec& c, NoiseSpec& n) {
 /// their modal velocities; a note names the others.
 void add_wheel_modes(CaseSpec& c, NoiseSpec& n) {
   std::vector<std::string> silent;
+  if (c.vehicle.model) {  // a vehicle of bodies and wheelsets (two rails): its modal coordinates are per wheelset
+    for (const WheelSpec& w : c.vehicle.wheels)
+      if (w.model == WheelModel::modal && !w.modes.empty()) {
+        c.notes.push_back(
+            "noise: the modes of a wheelset of [vehicle.model] do not radiate (only the one-rail modal wheel, "
+            "vehicle model C, uses the modes file's radiation columns); its wheels radiate from their rigid-body "
+            "vertical velocity");
+        break;
+      }
+    return;
+  }
   for (const WheelSpec& w : c.vehicle.wheels) {
     if (w.model != WheelModel::modal || w.modes.empty()) continue;
     bool any = false;
