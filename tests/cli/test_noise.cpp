@@ -258,7 +258,8 @@ TEST(NoiseCli, BadNoiseInputExitsTwoWithFileLineKeyAndWritesNothing) {
       {"sources = [\"rail\", \"sleeper\", \"wheel\"]", "sources = [\"rail\", \"bogie\"]", "unknown value 'bogie'"},
       {"at = \"midspan 50\"", "at = \"midspan 50\"\nrail = \"finite\"", "rolling noise needs the infinite rail"},
       {"height = \"1.2 m\"", "heigth = \"1.2 m\"", "noise.receiver.1.heigth: unknown key (did you mean 'height'?"},
-      {"weighting = \"A\"", "weighting = \"A\"\nwheel_volume = \"0 m^3\"", "noise.wheel_volume = \"0 m^3\": must be > 0"},
+      {"weighting = \"A\"", "weighting = \"A\"\nwheel_volume = \"0 m^3\"",
+       "noise.wheel_volume = \"0 m^3\": must be > 0"},
       {"weighting = \"A\"", "weighting = \"A\"\nwheel_width = \"-1 cm\"", "noise.wheel_width = \"-1 cm\": must be > 0"},
   };
   for (const Case& c : cases) {
