@@ -40,6 +40,11 @@ BENCHMARK(DiffCase)->Unit(benchmark::kMillisecond)->UseRealTime();
 void DiffCaseShort(benchmark::State& state) { run_case(state, "diff_case_short.toml"); }
 BENCHMARK(DiffCaseShort)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+/// 66 bays with non-reflecting ends, 10× the accuracy (bench/cases/diff_case_nonreflecting.toml;
+/// tests/integration/test_short_tracks.cpp): the kernel's build (≈ 8 200 continuation solves) is in the run.
+void DiffCaseNonreflecting(benchmark::State& state) { run_case(state, "diff_case_nonreflecting.toml"); }
+BENCHMARK(DiffCaseNonreflecting)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 }  // namespace
 
 RAILDYN_BENCHMARK_MAIN()

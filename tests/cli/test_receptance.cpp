@@ -642,7 +642,8 @@ namespace {
 // track.ends = "nonreflecting" (docs/input.md §4.2.9): 4 bays of the example's
 // track with non-reflecting ends give the infinite track's FRFs (every
 // column, direct and transfer, 10 Hz – 3 kHz) to round-off; the summary
-// names the ends; `run` and `modes` refuse them (exit 2, the key named).
+// names the ends; `modes` and `run` with generalized-α refuse them (exit 2,
+// the key named).
 TEST(ReceptanceCli, NonreflectingEndsOnFourBaysAreTheInfiniteTrack) {
   const fs::path dir = scratch();
   const std::vector<std::string> sets{"--set", "track.bays=4",
@@ -670,11 +671,16 @@ TEST(ReceptanceCli, NonreflectingEndsOnFourBaysAreTheInfiniteTrack) {
     const fs::path c = dir / (std::string(command) + ".toml");
     write_text(c, replaced(read_text(kFlagship), "ends = \"clamped\"", "ends = \"nonreflecting\""));
     std::vector<std::string> args{command, c.string(), "-o", (dir / command).string()};
-    if (std::string(command) == "modes") args.insert(args.end(), {"--count", "4"});
+    const bool modes = std::string(command) == "modes";
+    if (modes)
+      args.insert(args.end(), {"--count", "4"});
+    else  // run takes them with Newmark's average acceleration on a fixed track only
+      args.insert(args.end(), {"--set", "solver.scheme=\"generalized_alpha\""});
     const Result r = raildyn(args, dir);
     EXPECT_EQ(r.code, 2) << command << ": " << r.err;
-    EXPECT_NE(r.err.find("track.ends = \"nonreflecting\": the non-reflecting rail ends exist in the frequency domain "
-                         "only"),
+    EXPECT_NE(r.err.find(modes ? "track.ends = \"nonreflecting\": the non-reflecting rail ends exist in the frequency "
+                                 "domain (raildyn receptance"
+                               : "track.ends = \"nonreflecting\": not with solver.scheme = \"generalized_alpha\""),
               std::string::npos)
         << r.err;
     EXPECT_NE(r.err.find(c.filename().string() + ":"), std::string::npos) << r.err;

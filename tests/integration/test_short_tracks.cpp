@@ -89,6 +89,25 @@ TEST(ShortTracks, TheDiffCaseOn78AbsorbingBaysIsAsAccurateAsOn100ClampedBays) {
   EXPECT_GT(short_clamped.max, 1.5 * absorbing.max);
 }
 
+// Non-reflecting ends (docs/theory.md §7.4): the DIFF case on 66 bays, the
+// wheels 0.45 m from the rail ends at the start and the end
+// (bench/cases/diff_case_nonreflecting.toml), against the same 300-bay
+// reference. Measured: 0.42 % / 0.64 % (against a 400-bay reference 0.35 % /
+// 0.48 %, the 300-bay track itself 0.37 % / 0.50 %: the reference's own ends
+// are most of it); the 100 clamped bays 3.73 % / 3.97 %.
+TEST(ShortTracks, TheDiffCaseOn66NonreflectingBaysBeats100ClampedBays) {
+  const Forces ref =
+      run_case("diff_case.toml", {"track.bays=300", "vehicle.position=\"81.35 m\"", "irregularity.0.origin=\"65 m\""});
+  const Error clamped = error(run_case("diff_case.toml"), ref);
+  const Error nonreflecting = error(run_case("diff_case_nonreflecting.toml"), ref);
+  std::printf("DIFF case vs 300 bays: 66 non-reflecting bays max %.2f %% rms %.2f %%\n", 100 * nonreflecting.max,
+              100 * nonreflecting.rms);
+  EXPECT_LT(nonreflecting.max, 0.006);
+  EXPECT_LT(nonreflecting.rms, 0.008);
+  EXPECT_LT(nonreflecting.max, 0.2 * clamped.max);
+  EXPECT_LT(nonreflecting.rms, 0.2 * clamped.rms);
+}
+
 // The 1 km run's window, over its first 40 m: 40 clamped bays against 36
 // absorbing bays. Measured: 1.06 % / 1.95 % (40 clamped), 0.93 % / 1.85 %
 // (36 absorbing); the layers are worth 4 bays here (2.6 m).

@@ -76,23 +76,23 @@ TEST(NonreflectingInput, RefusesWhatIsNotDefinedNamingTheKey) {
   EXPECT_EQ(roving.rfind("--set receptance.decay_track: ", 0), 0u) << roving;  // given as an override
 }
 
-TEST(NonreflectingInput, RunRefusesThem) {
+// raildyn run takes them on a fixed track with Newmark's average acceleration
+// (docs/theory.md §7.4) and refuses them, naming track.ends, in a moving window.
+TEST(NonreflectingInput, RunTakesThemOnAFixedTrackAndRefusesTheMovingWindow) {
   std::string t = example("flagship_diff_dip.toml");
   const std::string old = "ends = \"clamped\"";
   const auto p = t.find(old);
   ASSERT_NE(p, std::string::npos);
   t.replace(p, old.size(), "ends = \"nonreflecting\"");
+  EXPECT_NO_THROW(load_case_text(t, "case.toml"));
   std::string e;
   try {
-    load_case_text(t, "case.toml");
+    load_case_text(t, "case.toml", {"solver.window=\"moving\""});
   } catch (const InputError& ex) {
     e = ex.what();
   }
   EXPECT_EQ(e.rfind("case.toml:", 0), 0u) << e;
-  EXPECT_NE(e.find("track.ends = \"nonreflecting\": the non-reflecting rail ends exist in the frequency domain only"),
-            std::string::npos)
-      << e;
-  EXPECT_NE(e.find("raildyn run"), std::string::npos) << e;
+  EXPECT_NE(e.find("track.ends = \"nonreflecting\": not with solver.window = \"moving\""), std::string::npos) << e;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
-// The discrete-time non-reflecting boundary (docs/theory.md §7.4, an
-// experiment that `run` does not use yet): a short track integrated by
+// The discrete-time non-reflecting boundary (docs/theory.md §7.4; `run`
+// uses it through NewmarkSolver, tests/integration/test_nonreflecting_run.cpp):
+// a short track integrated by
 // Newmark's average acceleration with the semi-infinite track's boundary
 // (M∞, C∞, K∞ on the end DOFs + the residual kernel h_k) against a long
 // track, for a hammer-like hit at the centre sleeper.

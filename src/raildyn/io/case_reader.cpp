@@ -12,7 +12,6 @@
 #include "raildyn/io/hdf5_writer.hpp"
 #include "raildyn/io/read_noise.hpp"
 #include "raildyn/solver/decay_rate.hpp"
-#include "raildyn/solver/nonreflecting_ends.hpp"
 #include "raildyn/track/mesh_resolution.hpp"
 #include "raildyn/track/track_forces.hpp"
 
@@ -426,6 +425,40 @@ void time_step_warnings(CaseSpec& c) {
   }
 }
 
+/// track.ends = "nonreflecting" in a run (docs/theory.md §7.4): only on a
+/// fixed track with scheme newmark, average acceleration, and no rail loss
+/// factor; InputError naming track.ends otherwise.
+void check_nonreflecting_run(const CaseSpec& c) {
+  const std::string& where = c.track.nonreflecting_ends;
+  if (where.empty()) return;
+  auto refuse = [&](const std::string& why) {
+    throw InputError(
+        fmt::format("{} = \"nonreflecting\": {}; use \"clamped\", \"pinned\", \"free\" or "
+                    "\"absorbing\" ends (docs/input.md §4.2.9)",
+                    where, why));
+  };
+  if (c.window.moving)
+    refuse(
+        "not with solver.window = \"moving\": the ends' discrete-time boundary is a convolution over the history "
+        "of fixed end DOFs of a track at rest beyond them, and a moving window's front end enters track it has not "
+        "seen while its DOFs are renumbered at each shift (docs/validation.md \"Absorbing ends\")");
+  if (c.scheme.kind != Scheme::newmark)
+    refuse(
+        fmt::format("not with solver.scheme = \"{}\": the ends' discrete-time boundary is that of Newmark's average "
+                    "acceleration (scheme = \"newmark\", beta = 0.25, gamma = 0.5)",
+                    scheme_name(c.scheme.kind)));
+  if (c.time.beta != 0.25 || c.time.gamma != 0.5)
+    refuse(fmt::format(
+        "not with solver.beta = {}, gamma = {}: the ends' discrete-time boundary is that of Newmark's average "
+        "acceleration (beta = 0.25, gamma = 0.5)",
+        c.time.beta, c.time.gamma));
+  if (c.track.rail_loss_factor > 0)
+    refuse(
+        "not with a rail loss factor (track.rail.loss_factor): the ends' discrete-time boundary is built from the "
+        "continuation without it (its Laplace-domain form has no hysteretic damping), while the run's rail has its "
+        "viscous equivalent; the frequency-domain commands take it");
+}
+
 LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::string>& overrides) {
   for (const auto& o : overrides) apply_override(root, o, src);
   LoadedCase out;
@@ -441,7 +474,6 @@ LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::
   // known before [solver] is read (the key itself is checked there).
   c.window.moving = root["solver"]["window"].value<std::string>() == std::optional<std::string>("moving");
   const double radius = read_track_vehicle_contact(top, c);
-  refuse_nonreflecting_ends(c.track, "raildyn run, a time-domain simulation,");
   {
     Table vehicle = top.table("vehicle");
     Table wheel_where = vehicle.table("wheel");
@@ -452,6 +484,7 @@ LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::
     Table t = top.table("solver");
     read_solver(t, c);
   }
+  check_nonreflecting_run(c);
   if (auto t = top.table_opt("crossing")) read_crossing_of_run(*t, c, src.file);  // needs the run's length
   if (auto t = top.table_opt("output")) {
     read_output(*t, c);

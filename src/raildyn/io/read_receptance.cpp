@@ -70,7 +70,8 @@ void read_decay(Table& t, const TrackSpec& tr, ReceptanceSpec& r) {
   if (d.roving && !tr.nonreflecting_ends.empty())
     t.fail("decay_track",
            "the simulated roving-hammer test is a time-domain simulation, and the non-reflecting rail ends "
-           "(track.ends = \"nonreflecting\") exist in the frequency domain only: use decay_track = \"finite\"");
+           "(track.ends = \"nonreflecting\") exist in the frequency domain and in raildyn run only: use "
+           "decay_track = \"finite\"");
   if (!d.roving)
     for (const char* k : {"decay_hammer_time_step", "decay_hammer_duration"})
       if (t.has(k)) t.fail(k, "is used only with receptance.decay_track = \"roving\" (simulated roving-hammer test)");

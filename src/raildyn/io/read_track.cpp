@@ -603,7 +603,7 @@ void read_track(Table& t, CaseSpec& c, TrackReadChecks* checks) {
     }
     c.notes.push_back(
         "non-reflecting rail ends: the track continues beyond each end as the semi-infinite periodic track of "
-        "its end bay (frequency domain only)");
+        "its end bay (frequency domain; raildyn run: a discrete-time boundary, docs/theory.md §7.4)");
   }
   t.finish();
 }

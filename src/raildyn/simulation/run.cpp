@@ -373,6 +373,7 @@ namespace {
 /// The integrator of the run (make_integrator), told which track DOFs the probes read.
 std::unique_ptr<TimeIntegrator> make_run_integrator(const CaseSpec& spec, const CoupledModel& model) {
   IntegratorSettings s{spec.time, spec.scheme, {}};
+  s.time.planned_steps = step_count(spec);  // sizes the kernel of non-reflecting ends
   for (const ProbeSpec& p : spec.output.probes)
     for (int d : probe_dofs(model.track, p)) s.output_dofs.push_back(d);
   return make_integrator(model, s);

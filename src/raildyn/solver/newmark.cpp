@@ -13,6 +13,7 @@
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/solver/contact_solve.hpp"
+#include "raildyn/solver/nonreflecting_ends.hpp"
 #include "raildyn/solver/simd.hpp"
 
 namespace raildyn {
@@ -275,6 +276,104 @@ double* damping_work(std::size_t size) {
 
 }  // namespace
 
+namespace {
+
+/// The discrete-time boundaries of non-reflecting track ends (docs/theory.md
+/// §7.4), read-only after the constructor: per end its DOFs, the kernel terms
+/// h_1 … h_{T−1} entry by entry (the history force −Σ_k h_k w_{n+1−k} is m²
+/// dot products over contiguous rows), and h_0 + K∞ − Z_end(0), which times the
+/// start state u0 is the constant part of the force (the track was at rest in
+/// u0 before the start: −Z_end(0) u0 of its ends' force is static).
+struct EndData {
+  struct End {
+    std::vector<int> dofs;
+    std::vector<double> kernel;  // [(a m + b) L + k − 1] = h_k(a, b), k = 1 … L
+    Eigen::MatrixXd constant;
+  };
+  std::array<End, 2> end;
+  int terms = 0;  // T, h_0 included
+  int ring = 0;   // L = max(T − 1, 1): the history terms kept
+  /// NewmarkSolver::end_history_: per end and DOF a ring of 2L, then per end u0 and the constant force of its DOFs.
+  std::size_t rings() const { return 2 * static_cast<std::size_t>(ring) * (end[0].dofs.size() + end[1].dofs.size()); }
+};
+
+}  // namespace
+
+struct NewmarkSolver::EndBoundary : EndData {};
+
+namespace {
+
+/// Σ_i h[i] w[i] over n terms in four interleaved partial sums (the history
+/// force of non-reflecting ends); the AVX2 build of it takes them in one register.
+[[gnu::always_inline]] inline double history_dot(const double* __restrict h, const double* __restrict w, int n) {
+  double acc[4] = {0, 0, 0, 0};
+  const int n4 = n & ~3;
+  for (int i = 0; i < n4; i += 4)
+    for (int j = 0; j < 4; ++j) acc[j] += h[i + j] * w[i + j];
+  for (int i = n4; i < n; ++i) acc[0] += h[i] * w[i];
+  return (acc[0] + acc[1]) + (acc[2] + acc[3]);
+}
+
+double history_dot_plain(const double* h, const double* w, int n) { return history_dot(h, w, n); }
+
+#if RAILDYN_HAVE_AVX2_KERNELS
+RAILDYN_AVX2_KERNEL double history_dot_avx2(const double* h, const double* w, int n) { return history_dot(h, w, n); }
+#endif
+
+double history_dot_any(const double* h, const double* w, int n) {
+#if RAILDYN_HAVE_AVX2_KERNELS
+  if (cpu_has_avx2()) return history_dot_avx2(h, w, n);
+#endif
+  return history_dot_plain(h, w, n);
+}
+
+/// Builds `b` for the track's non-reflecting ends and the boundary matrices
+/// M∞, C∞, K∞ + h_0 on their DOFs (the rest zero).
+void build_end_boundary(const Track& t, const TimeSettings& set_, EndData& b, Eigen::SparseMatrix<double>& mass,
+                        Eigen::SparseMatrix<double>& damping, Eigen::SparseMatrix<double>& stiffness) {
+  const std::string& where = t.spec().nonreflecting_ends;
+  if (set_.beta != 0.25 || set_.gamma != 0.5)
+    throw InputError(fmt::format(
+        "{} = \"nonreflecting\": the ends' discrete-time boundary is that of Newmark's average acceleration "
+        "(beta = 0.25, gamma = 0.5; here beta = {}, gamma = {}); use those or other ends",
+        where, set_.beta, set_.gamma));
+  const long planned = set_.planned_steps > 0 ? set_.planned_steps : NewmarkSolver::kMaxEndKernel;
+  const int terms = static_cast<int>(std::min(planned, NewmarkSolver::kMaxEndKernel));
+  const NonreflectingEnds ends(t);
+  b.terms = terms;
+  b.ring = std::max(terms - 1, 1);
+  const int n = t.dofs();
+  std::vector<Eigen::Triplet<double>> tm, tc, tk;
+  for (int side = 0; side < 2; ++side) {
+    const NewmarkBoundary nb = ends.newmark_boundary(side, set_.time_step, terms, 2 * terms, kNonreflectingFar);
+    EndData::End& e = b.end[static_cast<std::size_t>(side)];
+    e.dofs = ends.dofs(side);
+    const auto m = static_cast<Eigen::Index>(e.dofs.size());
+    for (Eigen::Index a = 0; a < m; ++a)
+      for (Eigen::Index c = 0; c < m; ++c) {
+        const int i = e.dofs[static_cast<std::size_t>(a)], j = e.dofs[static_cast<std::size_t>(c)];
+        tm.emplace_back(i, j, nb.mass(a, c));
+        tc.emplace_back(i, j, nb.damping(a, c));
+        tk.emplace_back(i, j, nb.stiffness(a, c) + nb.kernel[0](a, c));
+      }
+    e.constant = nb.kernel[0] + nb.stiffness - nb.static_stiffness;
+    e.kernel.assign(static_cast<std::size_t>(m * m * b.ring), 0.0);
+    for (Eigen::Index a = 0; a < m; ++a)
+      for (Eigen::Index c = 0; c < m; ++c)
+        for (int k = 1; k < terms; ++k)
+          e.kernel[static_cast<std::size_t>((a * m + c) * b.ring + k - 1)] =
+              nb.kernel[static_cast<std::size_t>(k)](a, c);
+  }
+  mass.resize(n, n);
+  damping.resize(n, n);
+  stiffness.resize(n, n);
+  mass.setFromTriplets(tm.begin(), tm.end());
+  damping.setFromTriplets(tc.begin(), tc.end());
+  stiffness.setFromTriplets(tk.begin(), tk.end());
+}
+
+}  // namespace
+
 NewmarkConstants::NewmarkConstants(const TimeSettings& s) : NewmarkConstants(s.time_step, s.beta, s.gamma) {}
 
 NewmarkConstants::NewmarkConstants(double dt, double b, double g) {
@@ -299,16 +398,42 @@ NewmarkSolver::NewmarkSolver(const CoupledModel& model, const TimeSettings& sett
   nc_ = NewmarkConstants(set_);
 
   const Track& t = m_.track;
-  const Eigen::SparseMatrix<double> kt = t.stiffness() + nc_.a1 * t.damping() + nc_.a0 * t.mass();
+  // Non-reflecting ends (docs/theory.md §7.4): M∞, C∞ and K∞ + h_0 on the end
+  // DOFs, added to the track's matrices (absent otherwise: the same matrices).
+  Eigen::SparseMatrix<double> end_m, end_c, end_k;
+  const Eigen::SparseMatrix<double>* track_m = &t.mass();
+  const Eigen::SparseMatrix<double>* track_c = &t.damping();
+  Eigen::SparseMatrix<double> with_m, with_c;
+  if (!t.spec().nonreflecting_ends.empty()) {
+    auto b = std::make_shared<EndBoundary>();
+    build_end_boundary(t, set_, *b, end_m, end_c, end_k);
+    ends_ = std::move(b);
+    with_m = t.mass() + end_m;
+    with_c = t.damping() + end_c;
+    track_m = &with_m;
+    track_c = &with_c;
+  }
+  const Eigen::SparseMatrix<double> kt =
+      ends_ ? Eigen::SparseMatrix<double>(t.stiffness() + end_k + nc_.a1 * with_c + nc_.a0 * with_m)
+            : Eigen::SparseMatrix<double>(t.stiffness() + nc_.a1 * t.damping() + nc_.a0 * t.mass());
+  if (ends_) {
+    const Eigen::SparseMatrix<double> plain = t.stiffness() + nc_.a1 * t.damping() + nc_.a0 * t.mass();
+    if (half_bandwidth(kt) > half_bandwidth(plain))
+      throw InputError(fmt::format(
+          "{} = \"nonreflecting\": raildyn run attaches the ends' boundary matrices to the rail ends' DOFs, which "
+          "on this track lie further apart than the band of its matrices (half-bandwidth {} > {}); use \"clamped\" "
+          "or \"absorbing\" ends",
+          t.spec().nonreflecting_ends, half_bandwidth(kt), half_bandwidth(plain)));
+  }
   kt_.compute(kt);
   if (!kt_.info())
     throw NumericalError(
         "Newmark: the track effective stiffness K + a1 C + a0 M is not positive definite or numerically singular "
         "(check for non-physical or extremely disparate stiffness values)");
   supports_.setup(t, kt_, m_.wheels());
-  mass_ = SymmetricBand(t.mass());
+  mass_ = SymmetricBand(*track_m);
   {
-    DampingSplit split = split_damping(t.damping());
+    DampingSplit split = split_damping(*track_c);
     damping_ = std::move(split.list);
     blocks_ = std::make_shared<DampingBlocks>();
     blocks_->blocks = std::move(split.blocks);
@@ -353,6 +478,18 @@ void NewmarkSolver::start(const CoupledState& initial) {
   p_ = nc_.a0 * s_.track_u + nc_.a2 * s_.track_v + nc_.a3 * s_.track_a;
   uhat_.resize(m_.track.dofs());
   pv_.resize(m_.vehicle.dofs());
+  if (ends_) {  // at rest in the initial state before it: no history, the constant force from u0
+    end_history_.assign(ends_->rings(), 0.0);
+    end_head_ = 0;
+    for (const EndData::End& e : ends_->end) {
+      const auto m = static_cast<Eigen::Index>(e.dofs.size());
+      Eigen::VectorXd u0(m);
+      for (Eigen::Index a = 0; a < m; ++a) u0[a] = s_.track_u[e.dofs[static_cast<std::size_t>(a)]];
+      const Eigen::VectorXd g = e.constant * u0;
+      for (Eigen::Index a = 0; a < m; ++a) end_history_.push_back(u0[a]);
+      for (Eigen::Index a = 0; a < m; ++a) end_history_.push_back(g[a]);
+    }
+  }
   // The per-wheel element responses are recomputed at the first step (a
   // restart may follow a shift of the state, simulation/window.hpp).
   zp_.assign(nw, {});
@@ -433,6 +570,7 @@ void NewmarkSolver::step() {
     for (int j = lo; j < hi; ++j) q[j] = nc_.a1 * ub[j] + nc_.a4 * vb[j] + nc_.a5 * ab[j];
     add_damping_block(b, q, uhat_.data() + b.start);
   }
+  if (ends_) add_end_history();
   kt_.solve_in_place(uhat_);
 
   // 2. Unit-force responses K̂⁻¹ N_j(x_j(t₁)) = Σ_p Z_e(p) N_jp over the parts of
@@ -509,6 +647,7 @@ void NewmarkSolver::step() {
   const bool track_finite =
       update_track({nc_.a0, nc_.a2, nc_.a3, cv0, cv1}, n, uhat_.data(), vel.data(), acc.data(), p_.data());
   u.swap(uhat_);  // u₁; uhat_ is overwritten by the next step's history load
+  if (ends_) record_end_history();
   for (int i = 0; i < nv; ++i) {
     const double a1 = nc_.a0 * (qhat_[i] - s_.vehicle_u[i]) - nc_.a2 * s_.vehicle_v[i] - nc_.a3 * s_.vehicle_a[i];
     s_.vehicle_v[i] += cv0 * s_.vehicle_a[i] + cv1 * a1;
@@ -519,6 +658,45 @@ void NewmarkSolver::step() {
   s_.compression.swap(delta_);
   if (!P.allFinite() || !track_finite || !s_.vehicle_u.allFinite() || !s_.vehicle_v.allFinite())
     throw NumericalError(fmt::format("the solution is not finite at t = {} s", t1));
+}
+
+int NewmarkSolver::end_kernel_terms() const { return ends_ ? ends_->terms : 0; }
+
+void NewmarkSolver::add_end_history() {
+  const EndBoundary& b = *ends_;
+  const int L = b.ring;
+  std::size_t ring = 0, tail = b.rings();  // this end's first ring; its u0 and constant force after all rings
+  for (const EndData::End& e : b.end) {
+    const auto m = e.dofs.size();
+    for (std::size_t a = 0; a < m; ++a) {
+      double f = end_history_[tail + m + a];  // the constant force
+      for (std::size_t c = 0; c < m; ++c)
+        f -= history_dot_any(
+            e.kernel.data() + (a * m + c) * static_cast<std::size_t>(L),
+            end_history_.data() + ring + c * 2 * static_cast<std::size_t>(L) + static_cast<std::size_t>(end_head_),
+            b.terms - 1);
+      uhat_[e.dofs[a]] += f;
+    }
+    ring += 2 * static_cast<std::size_t>(L) * m;
+    tail += 2 * m;
+  }
+}
+
+void NewmarkSolver::record_end_history() {
+  const EndBoundary& b = *ends_;
+  const long L = b.ring;
+  end_head_ = (end_head_ + L - 1) % L;  // newest first: w_n at the head, w_{n−k+1} k − 1 after it
+  std::size_t ring = 0, tail = b.rings();
+  for (const EndData::End& e : b.end) {
+    const auto m = e.dofs.size();
+    for (std::size_t c = 0; c < m; ++c) {
+      const double w = s_.track_u[e.dofs[c]] - end_history_[tail + c];
+      double* r = end_history_.data() + ring + c * 2 * static_cast<std::size_t>(L);
+      r[end_head_] = r[end_head_ + L] = w;
+    }
+    ring += 2 * static_cast<std::size_t>(L) * m;
+    tail += 2 * m;
+  }
 }
 
 }  // namespace raildyn

@@ -68,6 +68,13 @@ class NewmarkSolver final : public TimeIntegrator {
   int contact_iterations() const override { return iterations_; }
   std::string_view scheme() const override { return scheme_name(Scheme::newmark); }
 
+  /// Non-reflecting track ends (track.ends = "nonreflecting", docs/theory.md
+  /// §7.4): the kernel covers min(planned_steps, kMaxEndKernel) steps
+  /// (kMaxEndKernel when planned_steps is 0); older history is dropped.
+  static constexpr long kMaxEndKernel = 4096;
+  /// Kernel terms per end (0 without non-reflecting ends).
+  int end_kernel_terms() const;
+
  private:
   const CoupledModel& m_;
   TimeSettings set_;
@@ -112,6 +119,19 @@ class NewmarkSolver final : public TimeIntegrator {
   Eigen::VectorXd dhat_, hertz_;
   std::vector<RailInterpolation> at_;
   SupportCoupling supports_;  // the nonlinear supports (inactive for a linear track)
+  // Non-reflecting ends (docs/theory.md §7.4): M∞, C∞ are in mass_ and
+  // damping_, K∞ + h_0 in K̂; ends_ holds the kernel h_k (read-only, shared by
+  // copies), end_history_ the end DOFs' displacements since start() minus
+  // those at start() (per end and DOF, a ring of 2 × terms written twice so
+  // that the last `terms` are contiguous), end_head_ its position.
+  struct EndBoundary;
+  std::shared_ptr<const EndBoundary> ends_;
+  std::vector<double> end_history_;
+  long end_head_ = 0;
+  /// Adds the ends' history force to the history load uhat_ (before its solve).
+  void add_end_history();
+  /// Records the new end displacements (after the step).
+  void record_end_history();
   CoupledState s_;
   int iterations_ = 0;
   bool started_ = false;

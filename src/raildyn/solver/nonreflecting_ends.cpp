@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "raildyn/analysis/fft.hpp"
 #include "raildyn/core/error.hpp"
 
 namespace raildyn {
@@ -117,9 +118,10 @@ void check_nonreflecting_ends(const TrackSpec& spec) {
 void refuse_nonreflecting_ends(const TrackSpec& spec, const std::string& what) {
   if (spec.nonreflecting_ends.empty()) return;
   throw InputError(
-      fmt::format("{} = \"nonreflecting\": the non-reflecting rail ends exist in the frequency domain only (raildyn "
-                  "receptance with rail = \"finite\", freq, calibrate; docs/input.md §4.2.9); {} needs \"clamped\", "
-                  "\"pinned\", \"free\" or \"absorbing\" ends",
+      fmt::format("{} = \"nonreflecting\": the non-reflecting rail ends exist in the frequency domain (raildyn "
+                  "receptance with rail = \"finite\", freq, calibrate) and in raildyn run on a fixed track with "
+                  "scheme newmark (docs/input.md §4.2.9); {} needs \"clamped\", \"pinned\", \"free\" or "
+                  "\"absorbing\" ends",
                   spec.nonreflecting_ends, what));
 }
 
@@ -247,6 +249,13 @@ Eigen::MatrixXcd NonreflectingEnds::laplace_stiffness(int side, Complex s, doubl
   return condensed(e, s, 0.0, e.left ? &waves.left_stiffness : &waves.right_stiffness);
 }
 
+Eigen::MatrixXd NonreflectingEnds::static_stiffness(int side, double far) const {
+  // Z(s) = Z(0) + s Z'(0) + O(s²) on the real axis (the dampers' s C): two
+  // small s, extrapolated to 0, leave O(s²) ≈ 10⁻¹² of Z (s C / K ≈ 10⁻⁵ at s = 0.01).
+  const double s = 0.01;
+  return 2 * laplace_stiffness(side, s, far).real() - laplace_stiffness(side, 2 * s, far).real();
+}
+
 NewmarkBoundary NonreflectingEnds::newmark_boundary(int side, double dt, int terms, int points, double far) const {
   if (!(dt > 0) || terms < 1 || points < 2 * terms || !(far > 0))
     throw InputError(
@@ -287,13 +296,19 @@ NewmarkBoundary NonreflectingEnds::newmark_boundary(int side, double dt, int ter
     values[static_cast<std::size_t>(j)] = laplace_stiffness(side, sj_, far) - (sj_ * sj_) * b.mass.cast<Complex>() -
                                           sj_ * b.damping.cast<Complex>() - b.stiffness.cast<Complex>();
   }
-  b.kernel.resize(static_cast<std::size_t>(terms));
-  for (int k = 0; k < terms; ++k) {
-    Eigen::MatrixXcd acc = Eigen::MatrixXcd::Zero(m, m);
-    for (int j = 0; j < points; ++j)
-      acc += values[static_cast<std::size_t>(j)] * std::polar(1.0, 2 * std::numbers::pi * j * k / points);
-    b.kernel[static_cast<std::size_t>(k)] = (std::pow(r, k) / points) * acc.real();
-  }
+  // The inverse DFT of each entry's samples (analysis::fft, e^{+2πijk/N}, not divided by N).
+  b.kernel.assign(static_cast<std::size_t>(terms), Eigen::MatrixXd::Zero(m, m));
+  std::vector<Complex> series(static_cast<std::size_t>(points));
+  for (Eigen::Index row = 0; row < m; ++row)
+    for (Eigen::Index col = 0; col < m; ++col) {
+      for (int j = 0; j < points; ++j)
+        series[static_cast<std::size_t>(j)] = values[static_cast<std::size_t>(j)](row, col);
+      analysis::fft(series, true);
+      for (int k = 0; k < terms; ++k)
+        b.kernel[static_cast<std::size_t>(k)](row, col) =
+            std::pow(r, k) / points * series[static_cast<std::size_t>(k)].real();
+    }
+  b.static_stiffness = static_stiffness(side, far);
   return b;
 }
 

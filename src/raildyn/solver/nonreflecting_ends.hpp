@@ -40,7 +40,7 @@ void check_nonreflecting_ends(const TrackSpec& spec);
 void refuse_nonreflecting_ends(const TrackSpec& spec, const std::string& what);
 
 /// The discrete-time boundary of one end for Newmark's average-acceleration
-/// scheme (docs/theory.md §7.4; an experiment, not used by `run`): the
+/// scheme (docs/theory.md §7.4; NewmarkSolver uses it in `run`): the
 /// continuation's boundary force on the end DOFs is that of the matrices
 /// mass, damping, stiffness (M∞, C∞, K∞: the part of Z(s) that grows as
 /// s → ∞, integrated by the same scheme) plus the residual kernel,
@@ -49,7 +49,15 @@ struct NewmarkBoundary {
   double dt = 0;  ///< [s]
   Eigen::MatrixXd mass, damping, stiffness;
   std::vector<Eigen::MatrixXd> kernel;
+  /// Z_end(0), the continuation's static stiffness K∞ + Σ_{k≥0} h_k (all
+  /// terms, not only those kept): a track at rest in a static state u0 feels
+  /// −Z_end(0) u0 from its ends.
+  Eigen::MatrixXd static_stiffness;
 };
+
+/// The `far` of laplace_stiffness that raildyn run uses [1/s] (the test of
+/// docs/validation.md "Absorbing ends" too).
+inline constexpr double kNonreflectingFar = 1e7;
 
 /// The two continuations of a finite track (constant once built; its
 /// stiffness() may be called from several threads).
@@ -80,6 +88,10 @@ class NonreflectingEnds {
   /// Floquet waves for |s| ≤ far [1/s], beyond it from the piece alone with a
   /// free far end (the waves die within it there).
   Eigen::MatrixXcd laplace_stiffness(int side, std::complex<double> s, double far) const;
+
+  /// Z_end(0) [N/m …] on dofs(side): the continuation's static stiffness
+  /// (η = 0; from laplace_stiffness at two small real s, extrapolated to 0).
+  Eigen::MatrixXd static_stiffness(int side, double far) const;
 
   /// The Newmark boundary of end `side` for the time step dt [s]: `terms`
   /// kernel terms from `points` ≥ 2 terms samples of the residual on |z| = r

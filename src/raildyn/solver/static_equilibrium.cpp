@@ -8,6 +8,7 @@
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/solver/nonlinear_supports.hpp"
+#include "raildyn/solver/nonreflecting_ends.hpp"
 
 namespace raildyn {
 
@@ -113,6 +114,25 @@ CoupledState with_nonlinear_supports(const CoupledModel& m, double time, const s
   return s;
 }
 
+/// K of the track, with non-reflecting ends (docs/theory.md §7.4) plus their
+/// static stiffness Z_end(0) on the end DOFs: the track continues at rest
+/// beyond them.
+Eigen::SparseMatrix<double> static_stiffness(const Track& track) {
+  if (track.spec().nonreflecting_ends.empty()) return track.stiffness();
+  const NonreflectingEnds ends(track);
+  std::vector<Eigen::Triplet<double>> z;
+  for (int side = 0; side < 2; ++side) {
+    const Eigen::MatrixXd k = ends.static_stiffness(side, kNonreflectingFar);
+    const std::vector<int>& d = ends.dofs(side);
+    for (std::size_t a = 0; a < d.size(); ++a)
+      for (std::size_t b = 0; b < d.size(); ++b)
+        z.emplace_back(d[a], d[b], k(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)));
+  }
+  Eigen::SparseMatrix<double> extra(track.dofs(), track.dofs());
+  extra.setFromTriplets(z.begin(), z.end());
+  return track.stiffness() + extra;
+}
+
 }  // namespace
 
 CoupledState static_equilibrium(const CoupledModel& m, double time) {
@@ -120,7 +140,7 @@ CoupledState static_equilibrium(const CoupledModel& m, double time) {
   const Vehicle& veh = m.vehicle;
   const int nt = track.dofs(), nv = veh.dofs(), nw = m.wheels();
 
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> kt(track.stiffness());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> kt(static_stiffness(track));
   if (kt.info() != Eigen::Success) throw NumericalError("static equilibrium: track stiffness matrix is singular");
 
   std::vector<RailLoad> at(nw);

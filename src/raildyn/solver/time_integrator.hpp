@@ -34,6 +34,10 @@ struct TimeSettings {
   /// needs more throws NumericalError. Library-level: the default converges in
   /// a few iterations on every valid case we know.
   int contact_iterations = 100;
+  /// Steps the run will take (0: not known). Sizes the discrete-time kernel
+  /// of non-reflecting track ends (scheme newmark, docs/theory.md §7.4): it
+  /// covers the whole run when that is at most NewmarkSolver::kMaxEndKernel steps.
+  long planned_steps = 0;
 };
 
 /// [solver] scheme: which TimeIntegrator a run uses.
