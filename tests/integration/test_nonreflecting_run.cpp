@@ -22,65 +22,25 @@ namespace {
 
 using raildyn::testing::MemoryRecorder;
 
-/// Seed 002's track B and vehicle B (examples/seed002_track_b_dip.toml), a
-/// 0.1 mm × 40 mm dip 1 m ahead of the wheel, `bays` bays with the wheel
-/// `lead` bays of 0.65 m from the rail's left end plus 0.3 m.
-std::string dip_case(int bays, const std::string& ends, int lead, double distance) {
+const std::string kExample = RAILDYN_SOURCE_DIR "/examples/seed002_track_b_dip.toml";
+
+/// Overrides of examples/seed002_track_b_dip.toml (seed 002's track B and
+/// vehicle B): `bays` bays with `ends`, the wheel `lead` bays of 0.65 m from
+/// the rail's left end plus 0.3 m, the 0.1 mm × 40 mm dip 1 m ahead of it,
+/// `distance` of travel (the probes moved onto the track).
+std::vector<std::string> dip_case(int bays, const std::string& ends, int lead, double distance) {
   const double x0 = 0.65 * lead + 0.3;
-  return fmt::format(R"(
-[track]
-bays = {}
-spacing = "0.65 m"
-elements_per_bay = 6
-ends = "{}"
-[track.rail]
-model = "timoshenko"
-bending_stiffness = "6.4 MN m^2"
-mass_per_length = "60 kg/m"
-shear_stiffness = "250 MN"
-rotary_inertia = "0.24 kg m"
-[track.pad]
-model = "three_parameter"
-stiffness_1 = "240 MN/m"
-stiffness_2 = "240 MN/m"
-damping = "80 kN s/m"
-[track.sleeper]
-mass = "125 kg"
-[track.ballast]
-model = "four_parameter"
-stiffness_1 = "300 MN/m"
-damping_1 = "6 kN s/m"
-stiffness_2 = "150 MN/m"
-damping_2 = "190 kN s/m"
-[vehicle]
-model = "B"
-speed = "100 km/h"
-position = "{} m"
-[vehicle.wheel]
-mass = "567.5 kg"
-static_load = "66.2 kN"
-radius = "0.44 m"
-contact_mass = "3 kg"
-contact_stiffness = "3500 MN/m"
-contact_damping = "155 kN s/m"
-[contact]
-rail_transverse_radius = "0.3 m"
-youngs_modulus = "210 GPa"
-poisson_ratio = 0.3
-[[irregularity]]
-type = "cosine_dip"
-depth = "0.1 mm"
-length = "40 mm"
-start = "{} m"
-[solver]
-time_step = "2e-5 s"
-distance = "{} m"
-)",
-                     bays, ends, x0, x0 + 1.0, distance);
+  return {fmt::format("track.bays={}", bays),
+          fmt::format("track.ends=\"{}\"", ends),
+          fmt::format("vehicle.position=\"{} m\"", x0),
+          fmt::format("irregularity.0.start=\"{} m\"", x0 + 1.0),
+          fmt::format("solver.distance=\"{} m\"", distance),
+          fmt::format("output.probe.0.x=\"{} m\"", x0 + 1.0),
+          fmt::format("output.probe.1.x=\"{} m\"", x0 + 1.0)};
 }
 
-std::vector<double> force(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  CaseSpec c = load_case_text(text, "dip.toml", overrides).spec;
+std::vector<double> force(const std::vector<std::string>& overrides) {
+  CaseSpec c = load_case(kExample, overrides).spec;
   MemoryRecorder rec;
   run(c, &rec);
   return rec.column("F_w1_N");
@@ -122,18 +82,18 @@ TEST(NonreflectingRun, EightBaysFollowALongClampedTrack) {
 
 // What run refuses, naming track.ends and why.
 TEST(NonreflectingRun, RefusesTheMovingWindowGeneralizedAlphaAndALossFactor) {
-  const std::string text = dip_case(16, "nonreflecting", 6, 2.0);
-  auto message = [&](const std::vector<std::string>& overrides) {
+  auto message = [&](const std::vector<std::string>& more) {
+    std::vector<std::string> overrides = dip_case(16, "nonreflecting", 6, 2.0);
+    overrides.insert(overrides.end(), more.begin(), more.end());
     try {
-      load_case_text(text, "dip.toml", overrides);
+      load_case(kExample, overrides);
     } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string();
   };
   const std::string window = message({"solver.window=\"moving\""});
-  EXPECT_NE(window.find("dip.toml:6: track.ends = \"nonreflecting\": not with solver.window = \"moving\""),
-            std::string::npos)
+  EXPECT_NE(window.find("track.ends = \"nonreflecting\": not with solver.window = \"moving\""), std::string::npos)
       << window;
   const std::string alpha = message({"solver.scheme=\"generalized_alpha\""});
   EXPECT_NE(alpha.find("track.ends = \"nonreflecting\": not with solver.scheme = \"generalized_alpha\""),
@@ -143,6 +103,7 @@ TEST(NonreflectingRun, RefusesTheMovingWindowGeneralizedAlphaAndALossFactor) {
   EXPECT_NE(beta.find("not with solver.beta = 0.3, gamma = 0.6"), std::string::npos) << beta;
   const std::string eta = message({"track.rail.loss_factor=0.02"});
   EXPECT_NE(eta.find("not with a rail loss factor"), std::string::npos) << eta;
+  EXPECT_EQ(window.rfind("--set track.ends", 0), 0u) << window;  // given as an override
   EXPECT_EQ(message({}), "");
 }
 

@@ -428,7 +428,7 @@ void time_step_warnings(CaseSpec& c) {
 /// track.ends = "nonreflecting" in a run (docs/theory.md §7.4): only on a
 /// fixed track with scheme newmark, average acceleration, and no rail loss
 /// factor; InputError naming track.ends otherwise.
-void check_nonreflecting_run(const CaseSpec& c) {
+void check_nonreflecting_run(CaseSpec& c) {
   const std::string& where = c.track.nonreflecting_ends;
   if (where.empty()) return;
   auto refuse = [&](const std::string& why) {
@@ -457,6 +457,18 @@ void check_nonreflecting_run(const CaseSpec& c) {
         "not with a rail loss factor (track.rail.loss_factor): the ends' discrete-time boundary is built from the "
         "continuation without it (its Laplace-domain form has no hysteretic damping), while the run's rail has its "
         "viscous equivalent; the frequency-domain commands take it");
+  const long steps = step_count(c), kept = NewmarkSolver::kMaxEndKernel;
+  if (steps <= kept)
+    c.notes.push_back(fmt::format(
+        "{} = \"nonreflecting\": the ends' discrete-time kernel spans the whole run ({} steps): the track is the "
+        "infinite Newmark track (docs/theory.md §7.4)",
+        where, steps));
+  else
+    c.notes.push_back(fmt::format(
+        "{} = \"nonreflecting\": the ends' discrete-time kernel remembers the last {} steps ({:.3g} ms) of the "
+        "run's {}; older history is dropped, which left 0.3-0.5 % of the contact-force range on seed-002 track B "
+        "(docs/input.md §4.2.9)",
+        where, kept, static_cast<double>(kept) * c.time.time_step * 1e3, steps));
 }
 
 LoadedCase read_document(toml::table& root, Source& src, const std::vector<std::string>& overrides) {

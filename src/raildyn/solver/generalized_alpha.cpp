@@ -9,6 +9,7 @@
 #include "raildyn/contact/hertz.hpp"
 #include "raildyn/core/error.hpp"
 #include "raildyn/solver/contact_solve.hpp"
+#include "raildyn/solver/nonreflecting_ends.hpp"
 
 namespace raildyn {
 
@@ -47,6 +48,8 @@ double amplification_spectral_radius(const GeneralizedAlphaParameters& p, double
 GeneralizedAlphaSolver::GeneralizedAlphaSolver(const CoupledModel& model, const TimeSettings& settings,
                                                const GeneralizedAlphaParameters& p)
     : m_(model), set_(settings), par_(p) {
+  // The ends' discrete-time boundary is that of Newmark's average acceleration (theory §7.4).
+  refuse_nonreflecting_ends(model.track.spec(), "scheme generalized_alpha");
   if (model.load_rule.spread())
     throw InputError(
         fmt::format("track.wheel_load = \"{}\" is available with scheme = \"newmark\" only (not generalized_alpha)",

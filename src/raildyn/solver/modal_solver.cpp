@@ -12,6 +12,7 @@
 #include "raildyn/core/error.hpp"
 #include "raildyn/solver/contact_solve.hpp"
 #include "raildyn/solver/nonlinear_supports.hpp"
+#include "raildyn/solver/nonreflecting_ends.hpp"
 
 namespace raildyn {
 
@@ -111,6 +112,7 @@ void refuse_spread_load(const CoupledModel& m) {
 }  // namespace
 
 ModalSolver::ModalSolver(const CoupledModel& model, const ModalSettings& settings) : m_(model), set_(settings) {
+  refuse_nonreflecting_ends(model.track.spec(), "scheme modal");
   refuse_nonlinear_supports(model.track);
   refuse_spread_load(model);
   init(track_modes(model.track, settings));
@@ -119,6 +121,7 @@ ModalSolver::ModalSolver(const CoupledModel& model, const ModalSettings& setting
 ModalSolver::ModalSolver(const CoupledModel& model, const ModalSettings& settings, const ComplexModes& modes)
     : m_(model), set_(settings) {
   check_settings(settings);
+  refuse_nonreflecting_ends(model.track.spec(), "scheme modal");
   refuse_nonlinear_supports(model.track);
   refuse_spread_load(model);
   init(modes);

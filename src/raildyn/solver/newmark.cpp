@@ -329,15 +329,15 @@ double history_dot_any(const double* h, const double* w, int n) {
 
 /// Builds `b` for the track's non-reflecting ends and the boundary matrices
 /// M∞, C∞, K∞ + h_0 on their DOFs (the rest zero).
-void build_end_boundary(const Track& t, const TimeSettings& set_, EndData& b, Eigen::SparseMatrix<double>& mass,
+void build_end_boundary(const Track& t, const TimeSettings& set, EndData& b, Eigen::SparseMatrix<double>& mass,
                         Eigen::SparseMatrix<double>& damping, Eigen::SparseMatrix<double>& stiffness) {
   const std::string& where = t.spec().nonreflecting_ends;
-  if (set_.beta != 0.25 || set_.gamma != 0.5)
+  if (set.beta != 0.25 || set.gamma != 0.5)
     throw InputError(fmt::format(
         "{} = \"nonreflecting\": the ends' discrete-time boundary is that of Newmark's average acceleration "
         "(beta = 0.25, gamma = 0.5; here beta = {}, gamma = {}); use those or other ends",
-        where, set_.beta, set_.gamma));
-  const long planned = set_.planned_steps > 0 ? set_.planned_steps : NewmarkSolver::kMaxEndKernel;
+        where, set.beta, set.gamma));
+  const long planned = set.planned_steps > 0 ? set.planned_steps : NewmarkSolver::kMaxEndKernel;
   const int terms = static_cast<int>(std::min(planned, NewmarkSolver::kMaxEndKernel));
   const NonreflectingEnds ends(t);
   b.terms = terms;
@@ -345,7 +345,7 @@ void build_end_boundary(const Track& t, const TimeSettings& set_, EndData& b, Ei
   const int n = t.dofs();
   std::vector<Eigen::Triplet<double>> tm, tc, tk;
   for (int side = 0; side < 2; ++side) {
-    const NewmarkBoundary nb = ends.newmark_boundary(side, set_.time_step, terms, 2 * terms, kNonreflectingFar);
+    const NewmarkBoundary nb = ends.newmark_boundary(side, set.time_step, terms, 2 * terms, kNonreflectingFar);
     EndData::End& e = b.end[static_cast<std::size_t>(side)];
     e.dofs = ends.dofs(side);
     const auto m = static_cast<Eigen::Index>(e.dofs.size());
