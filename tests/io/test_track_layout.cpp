@@ -489,13 +489,13 @@ TEST(WheelContactInput, TheFilterOverAGapNeedsTheDeformedRail) {
                                       "the contact over the gap is chosen over the deformed rail",
                                       line_of(spread, "gap = \"6 mm\""))))
       << e;
-  const std::string modal = with(filter, "[solver]", "scheme = \"modal\"\n");
+  const std::string modal = with(filter, "[solver]", "scheme = \"modal\"\nmodal_count = 50\n");
   const std::string m = error_of(modal);
   EXPECT_TRUE(contains(m, fmt::format("case.toml:{}: solver.scheme", line_of(modal, "scheme = \"modal\""))) &&
               contains(m, "not modal"))
       << m;
   const std::string no_gap = with_contact("contact_filter = \"wheel\"\n");
-  EXPECT_NO_THROW(load_case_text(with(no_gap, "[solver]", "scheme = \"modal\"\n"), "case.toml"));
+  EXPECT_NO_THROW(load_case_text(with(no_gap, "[solver]", "scheme = \"modal\"\nmodal_count = 50\n"), "case.toml"));
   EXPECT_NO_THROW(load_case_text(with(no_gap, "[track]", "wheel_load = \"element\"\n"), "case.toml"));
 }
 
