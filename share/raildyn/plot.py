@@ -1203,6 +1203,9 @@ def plot_study(out, figs):
     pmax_col, psta_col = f"{first}_max_contact_force_N", f"{first}_static_contact_force_N"
     pmax, psta = d[pmax_col], d[psta_col]
     nv = len(variations)
+    if doc.get("mode") == "list":  # named cases (docs/input.md §10.1): one bar per case
+        plot_study_list(figs, doc, header, d, ok, first)
+        return
     if nv == 0:
         raise PlotError(f"{path}: a study without variations has nothing to plot")
     stopped = int(sum(1 for s in d["status"] if s == "interrupted"))
@@ -1317,6 +1320,53 @@ def plot_study(out, figs):
         figs.save(fig, "study_impact_factor", "Impact factor of the leading wheel per case, bars from 1",
                   [{"file": "study.csv", "columns": ["label", f"{first}_impact_factor"]}],
                   {"x_from": 1.0, "cases": n})
+
+
+def plot_study_list(figs, doc, header, d, ok, first):
+    """A study of named cases (mode = "list"): (a) the leading wheel's impact factor per case, bars
+    from 1; (b) with [postprocess] probe_lowpass, each probe channel's filtered rms in dB re the first
+    case (seed 003 Table 5 style), one bar group per case."""
+    labels = [d["label"][i] for i in range(len(ok)) if ok[i]]
+    if not labels:
+        raise PlotError("study.csv: no case ran")
+    n = len(labels)
+    rms_cols = [c for c in header if c.endswith("Hz_rms") and "_lowpass_" in c]
+    panels = 2 if rms_cols else 1
+    fig, axes = plt.subplots(1, panels, figsize=(WIDTH, 1.3 + 0.22 * n + (0.5 if rms_cols else 0)), sharey=True,
+                             squeeze=False)
+    y = np.arange(n)
+    a = axes[0, 0]
+    ifac = d[f"{first}_impact_factor"][ok]
+    a.barh(y, ifac - 1.0, left=1.0, color=COLOURS[0])
+    a.set_yticks(y)
+    a.set_yticklabels(labels, fontsize=7)
+    a.invert_yaxis()
+    a.set_xlim(1.0, float(np.max(ifac)) + 0.05 * (float(np.max(ifac)) - 1.0 + 1e-9))
+    a.set_xlabel(f"P_max / P_sta of {first} [–]", fontsize=8)
+    a.set_title("(a) impact factor, bars from 1", loc="left", fontsize=8)
+    a.grid(axis="y", visible=False)
+    used = ["label", "status", f"{first}_impact_factor"]
+    values = {"cases": n, "channels": len(rms_cols)}
+    if rms_cols:
+        b = axes[0, 1]
+        h = 0.8 / len(rms_cols)
+        for k, c in enumerate(rms_cols):
+            v = np.asarray(d[c][ok], dtype=float)
+            db = 20 * np.log10(v / v[0])
+            name = c.split("_lowpass_")[0]
+            b.barh(y - 0.4 + (k + 0.5) * h, db, height=h, color=COLOURS[k % len(COLOURS)],
+                   label=name.replace("_a_m_per_s2", " acceleration").replace("_", " "))
+            values[f"{name}_min_dB"] = float(np.min(db))
+        b.axvline(0, color="0.3", linewidth=0.8)
+        b.set_xlabel(f"filtered rms re {labels[0]} [dB]", fontsize=8)
+        b.set_title("(b) probe levels (" + rms_cols[0].split("_lowpass_")[1].replace("_rms", "") + " low-pass)",
+                    loc="left", fontsize=8)
+        b.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, frameon=False)
+        b.grid(axis="y", visible=False)
+        used += rms_cols
+    fig.suptitle(doc.get("title") or "study of named cases", fontsize=9.5)
+    figs.save(fig, "study_cases", "Impact factor and filtered probe levels per named case",
+              [{"file": "study.csv", "columns": used}, {"file": "study.json", "keys": ["mode"]}], values)
 
 
 MC_QUANTITIES = [("max_contact_force_N", "P_max"), ("min_contact_force_N", "P_min")]

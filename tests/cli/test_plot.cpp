@@ -291,6 +291,25 @@ TEST(Plot, StudyFolder) {
   EXPECT_EQ((*sf)["values"]["track.pad.stiffness_points"].get<int>(), 3);
 }
 
+// A study of named cases (mode = "list", examples/seed003_v1_v9.toml): one bar per
+// case of the impact factor, and the probes' filtered rms in dB re the first case.
+TEST(Plot, ListStudyFolder) {
+  const fs::path dir = raildyn::testing::scratch("plot_");
+  const fs::path out = dir / "study";
+  const Result r = raildyn(
+      {"study", kExamples + "seed003_v1_v9.toml", "-o", out.string(), "-q", "--threads", "2", "--set",
+       "output.every=100"},
+      dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json index = plot_and_check(out, dir, "study", {"study_cases"});
+  const json* sf = figure(index, "study_cases.png");
+  ASSERT_TRUE(sf);
+  EXPECT_EQ((*sf)["values"]["cases"].get<int>(), 9);
+  EXPECT_EQ((*sf)["values"]["channels"].get<int>(), 4);
+  // The largest drop of the soil level is the V8/V9 one (docs/validation.md, -11.9 dB).
+  EXPECT_LT((*sf)["values"]["soil_a_m_per_s2_min_dB"].get<double>(), -6.0);
+}
+
 TEST(Plot, FreqAndAnalyzeFolders) {
   const fs::path dir = raildyn::testing::scratch("plot_");
   const fs::path freq = dir / "freq";
