@@ -296,10 +296,9 @@ TEST(Plot, StudyFolder) {
 TEST(Plot, ListStudyFolder) {
   const fs::path dir = raildyn::testing::scratch("plot_");
   const fs::path out = dir / "study";
-  const Result r = raildyn(
-      {"study", kExamples + "seed003_v1_v9.toml", "-o", out.string(), "-q", "--threads", "2", "--set",
-       "output.every=100"},
-      dir);
+  const Result r = raildyn({"study", kExamples + "seed003_v1_v9.toml", "-o", out.string(), "-q", "--threads", "2",
+                            "--set", "output.every=100"},
+                           dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const json index = plot_and_check(out, dir, "study", {"study_cases"});
   const json* sf = figure(index, "study_cases.png");
